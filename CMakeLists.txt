@@ -1,0 +1,21 @@
+cmake_minimum_required(VERSION 3.25)
+project(aquaservo VERSION 0.1.0 LANGUAGES C CXX ASM)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+include(cmake/aquaservo.cmake)
+
+add_subdirectory(firmware)
+add_subdirectory(hal)
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(plant_sim)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

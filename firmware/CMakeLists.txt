@@ -1,0 +1,9 @@
+# Target-independent firmware: header-only, compiled into each binary with
+# that binary's toolchain flags.
+add_library(aquaservo_core INTERFACE)
+target_include_directories(aquaservo_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
+target_compile_features(aquaservo_core INTERFACE cxx_std_20)
+
+add_library(aquaservo_loop INTERFACE)
+target_include_directories(aquaservo_loop INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/loop/include)
+target_link_libraries(aquaservo_loop INTERFACE aquaservo_core aquaservo_hal_facade)

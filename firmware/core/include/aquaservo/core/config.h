@@ -1,0 +1,73 @@
+// Run-time controller configuration and its validation.
+//
+// The same limits guard the host command line and a configuration frame
+// arriving at the target: firmware never uses a value it did not check.
+#pragma once
+
+#include <cstdint>
+
+namespace aquaservo::core {
+
+/// Where the controller's velocity and acceleration come from.
+enum class Estimator : std::uint8_t {
+  kMeasured = 0,        ///< section 4: sensors provide x2 and x3
+  kObserver = 1,        ///< section 5: discrete Luenberger observer (default)
+  kDifferentiator = 2,  ///< section 6: filtered numerical derivatives
+};
+
+/// Which state-feedback gain the loop applies.
+enum class Design : std::uint8_t {
+  kPaper = 0,     ///< the paper's continuous K = [0, -7.4074, 1.1235] (default)
+  kDiscrete = 1,  ///< K placed for the sampled plant at e^(mu Ts)
+};
+
+/// Accepted ranges; shared by the CLI's error messages and the target.
+struct ConfigLimits {
+  static constexpr float kMinKpVPerM = 1.0f;      ///< below this the outer loop does nothing useful
+  static constexpr float kMaxKpVPerM = 30000.0f;  ///< Routh limit with K is 37037 V/m
+  static constexpr float kMinPfRadS = 1.0f;
+  static constexpr float kMaxPfRadS = 3000.0f;    ///< below Nyquist, pi/Ts = 3141 rad/s
+  static constexpr float kMinPositionM = 0.0f;    ///< cylinder stroke, retracted end
+  static constexpr float kMaxPositionM = 0.5f;    ///< cylinder stroke, extended end
+};
+
+/// Everything the controller needs beyond the compiled-in design.
+struct ControllerConfig {
+  Estimator estimator = Estimator::kObserver;
+  Design design = Design::kPaper;
+  float kp_v_per_m = 2500.0f;    ///< outer proportional gain, volts per metre of error
+  float pf_rad_s = 30.0f;        ///< differentiator filter bandwidth (section 6)
+  float setpoint_m = 0.28f;      ///< position setpoint r
+  bool observer_x0_given = false;  ///< false: observer starts at the first sample
+  float observer_x0_m = 0.0f;    ///< observer initial position when given
+};
+
+/// Outcome of validate(); kOk or the first field out of range.
+enum class ConfigError : std::uint8_t {
+  kOk = 0,
+  kEstimator,
+  kDesign,
+  kKp,
+  kPf,
+  kSetpoint,
+  kObserverX0,
+};
+
+/// True when lo <= x <= hi; false for NaN, which fails every comparison.
+constexpr bool in_range(float x, float lo, float hi) { return x >= lo && x <= hi; }
+
+/// Checks every field; pure, interrupt-safe.
+constexpr ConfigError validate(const ControllerConfig& c) {
+  using L = ConfigLimits;
+  if (static_cast<std::uint8_t>(c.estimator) > 2) return ConfigError::kEstimator;
+  if (static_cast<std::uint8_t>(c.design) > 1) return ConfigError::kDesign;
+  if (!in_range(c.kp_v_per_m, L::kMinKpVPerM, L::kMaxKpVPerM)) return ConfigError::kKp;
+  if (!in_range(c.pf_rad_s, L::kMinPfRadS, L::kMaxPfRadS)) return ConfigError::kPf;
+  if (!in_range(c.setpoint_m, L::kMinPositionM, L::kMaxPositionM)) return ConfigError::kSetpoint;
+  if (c.observer_x0_given &&
+      !in_range(c.observer_x0_m, L::kMinPositionM, L::kMaxPositionM))
+    return ConfigError::kObserverX0;
+  return ConfigError::kOk;
+}
+
+}  // namespace aquaservo::core

@@ -1,0 +1,119 @@
+// The control core: u = sat( Kp (r - y) - K xh ), xh from one of three
+// estimators. Pure: state in, command out, fixed-size members, no HAL, no
+// heap, no libm, no exceptions. The loop shell feeds it SI values.
+#pragma once
+
+#include "aquaservo/core/config.h"
+#include "aquaservo/core/estimators.h"
+#include "aquaservo/core/gains.h"
+#include "aquaservo/core/scalar.h"
+
+namespace aquaservo::core {
+
+/// One tick's input, already converted to SI and validated by the shell.
+template <class T>
+struct Measurement {
+  T position_m;
+  T velocity_mps;  ///< used by Estimator::kMeasured only
+  T accel_mps2;    ///< used by Estimator::kMeasured only
+};
+
+/// One tick's output.
+template <class T>
+struct Command {
+  T valve_v;          ///< saturated valve-card voltage
+  Vec<T, 3> estimate; ///< the state estimate that produced valve_v
+};
+
+/// Gains in the step's scalar type, rounded once from the double design.
+template <class T>
+struct StepGains {
+  RowVec<T, 3> k;
+  T kp;
+  T limit_v;
+  CurrentObserver<T> observer;
+  FilteredDifferentiator<T> differentiator;
+};
+
+/// Builds the step gains for a validated configuration from design tables.
+/// Runs at configure time (it calls exp_scalar in double), never per tick.
+template <class T>
+constexpr StepGains<T> make_step_gains(const ControllerConfig& cfg,
+                                       const DesignTables& d = kDesign,
+                                       double ts_s = kControlPeriodS) {
+  StepGains<T> g{};
+  g.k = cast<T>(cfg.design == Design::kDiscrete ? d.kd : d.k);
+  g.kp = scalar_from<T>(static_cast<double>(cfg.kp_v_per_m));
+  g.limit_v = scalar_from<T>(kSupplyLimitV);
+  g.observer.phi = cast<T>(d.phi);
+  g.observer.gamma = cast<T>(d.gamma);
+  g.observer.l = cast<T>(d.ld);
+  g.differentiator.pf = scalar_from<T>(static_cast<double>(cfg.pf_rad_s));
+  g.differentiator.b =
+      scalar_from<T>(1.0 - filter_pole(static_cast<double>(cfg.pf_rad_s), ts_s));
+  return g;
+}
+
+/// State-feedback position controller of Duarte & Cunha.
+/// Not interrupt-safe to share: one instance belongs to one loop.
+template <class T>
+class Controller {
+ public:
+  /// cfg must have passed validate(); the caller (loop shell) checks it.
+  constexpr explicit Controller(const ControllerConfig& cfg,
+                                const StepGains<T>& gains)
+      : g_(gains), estimator_(cfg.estimator),
+        setpoint_m_(scalar_from<T>(static_cast<double>(cfg.setpoint_m))),
+        x0_given_(cfg.observer_x0_given),
+        x0_m_(scalar_from<T>(static_cast<double>(cfg.observer_x0_m))) {}
+
+  /// Convenience: gains from the compiled-in nominal design.
+  constexpr explicit Controller(const ControllerConfig& cfg)
+      : Controller(cfg, make_step_gains<T>(cfg)) {}
+
+  /// New setpoint in metres; validated by the caller against the stroke.
+  constexpr void set_setpoint(T r_m) { setpoint_m_ = r_m; }
+
+  /// Setpoint in use, metres.
+  constexpr T setpoint() const { return setpoint_m_; }
+
+  /// One control period: estimate, feedback, saturate. O(1), no branches
+  /// beyond the estimator switch and the saturation.
+  constexpr Command<T> step(const Measurement<T>& m) {
+    if (!started_) start(m.position_m);
+    Vec<T, 3> xh{};
+    switch (estimator_) {
+      case Estimator::kMeasured:
+        xh(0, 0) = m.position_m;
+        xh(1, 0) = m.velocity_mps;
+        xh(2, 0) = m.accel_mps2;
+        break;
+      case Estimator::kDifferentiator:
+        xh = g_.differentiator.update(m.position_m);
+        break;
+      case Estimator::kObserver:
+        xh = g_.observer.correct(m.position_m);
+        break;
+    }
+    const T feedback = g_.k(0, 0) * xh(0, 0) + g_.k(0, 1) * xh(1, 0) + g_.k(0, 2) * xh(2, 0);
+    const T u = saturate(g_.kp * (setpoint_m_ - m.position_m) - feedback, g_.limit_v);
+    if (estimator_ == Estimator::kObserver) g_.observer.predict(xh, u);
+    return {u, xh};
+  }
+
+ private:
+  constexpr void start(T y_m) {
+    g_.observer.reset(x0_given_ ? x0_m_ : y_m);
+    g_.differentiator.reset(y_m);
+    started_ = true;
+  }
+
+  StepGains<T> g_;
+  Estimator estimator_;
+  T setpoint_m_;
+  bool x0_given_;
+  T x0_m_;
+  bool started_ = false;
+};
+
+}  // namespace aquaservo::core

@@ -1,0 +1,76 @@
+// Velocity and acceleration estimators of sections 5 and 6, each a small
+// fixed-size state with an update that uses + - * only.
+#pragma once
+
+#include "aquaservo/core/linalg.h"
+#include "aquaservo/core/scalar.h"
+
+namespace aquaservo::core {
+
+/// Current-form discrete Luenberger observer (Franklin & Powell):
+///   correct:  xh[k] = xbar[k] + L (y[k] - C xbar[k])
+///   predict:  xbar[k+1] = Phi xh[k] + Gamma u[k]
+/// The correction uses the sample taken this tick, so the estimate that
+/// feeds u[k] carries no extra sample of delay; the error obeys
+/// e[k+1] = (Phi - L C Phi) e[k].
+template <class T>
+struct CurrentObserver {
+  Mat<T, 3, 3> phi;
+  Vec<T, 3> gamma;
+  Vec<T, 3> l;
+  Vec<T, 3> xbar{};  ///< prediction for the coming tick
+
+  /// Starts the prediction at position x0_m, at rest.
+  constexpr void reset(T x0_m) {
+    xbar = Vec<T, 3>{};
+    xbar(0, 0) = x0_m;
+  }
+  /// Corrects the prediction with the measured position; returns xh[k].
+  constexpr Vec<T, 3> correct(T y_m) const {
+    const T innovation = y_m - xbar(0, 0);
+    Vec<T, 3> xh{};
+    for (int i = 0; i < 3; ++i) xh(i, 0) = xbar(i, 0) + l(i, 0) * innovation;
+    return xh;
+  }
+  /// Propagates the corrected estimate through the model with the applied u.
+  constexpr void predict(const Vec<T, 3>& xh, T u_v) {
+    xbar = phi * xh;
+    for (int i = 0; i < 3; ++i) xbar(i, 0) = xbar(i, 0) + gamma(i, 0) * u_v;
+  }
+};
+
+/// Section 6: velocity as the filtered derivative pf s/(s + pf) of the
+/// position, acceleration as the same filter applied to that velocity.
+/// Each stage keeps a low-pass state z with z[k+1] = z[k] + b (in - z[k]),
+/// b = 1 - e^(-pf Ts) (the exact ZOH of pf/(s+pf)), and outputs
+/// pf (in - z[k]) = the derivative of the low-passed input. In z this is
+/// pf (1 - z^-1) / (1 - a z^-1): a filtered backward difference.
+template <class T>
+struct FilteredDifferentiator {
+  T pf;  ///< filter bandwidth, rad/s
+  T b;   ///< 1 - e^(-pf Ts)
+  T z_vel{};
+  T z_acc{};
+
+  /// Primes the filters at a constant position so the first derivative is 0.
+  constexpr void reset(T y_m) {
+    z_vel = y_m;
+    z_acc = T(0);
+  }
+  /// Consumes one position sample; returns [y, velocity, acceleration].
+  constexpr Vec<T, 3> update(T y_m) {
+    const T dv = y_m - z_vel;
+    const T vel = pf * dv;
+    const T da = vel - z_acc;
+    const T acc = pf * da;
+    z_vel = z_vel + b * dv;
+    z_acc = z_acc + b * da;
+    Vec<T, 3> x{};
+    x(0, 0) = y_m;
+    x(1, 0) = vel;
+    x(2, 0) = acc;
+    return x;
+  }
+};
+
+}  // namespace aquaservo::core

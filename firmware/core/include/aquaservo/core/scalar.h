@@ -1,0 +1,37 @@
+// The scalar type of the 1 kHz step.
+//
+// The step is written against T using only +, -, *, comparisons and
+// scalar_from<T>(double) for constants computed at design time. float is
+// the default (the Cortex-M4F FPU is single precision); a fixed-point type
+// that provides those operators and specialises ScalarTraits drops in
+// without touching the step.
+#pragma once
+
+namespace aquaservo::core {
+
+/// Conversion of design-time doubles into the step's scalar type.
+template <class T>
+struct ScalarTraits {
+  /// Rounds a design constant to T. For float: IEEE round-to-nearest.
+  static constexpr T from_double(double x) { return static_cast<T>(x); }
+  /// Widens T for logging and comparisons on the host.
+  static constexpr double to_double(T x) { return static_cast<double>(x); }
+};
+
+/// Shorthand for ScalarTraits<T>::from_double.
+template <class T>
+constexpr T scalar_from(double x) {
+  return ScalarTraits<T>::from_double(x);
+}
+
+/// Clamps x into [-limit, limit]. A NaN (which only corrupted state could
+/// produce, since inputs are validated) maps to 0, the valve's closed centre.
+template <class T>
+constexpr T saturate(T x, T limit) {
+  if (x > limit) return limit;
+  if (x < -limit) return -limit;
+  if (x == x) return x;
+  return T(0);
+}
+
+}  // namespace aquaservo::core

@@ -1,0 +1,126 @@
+// The firmware loop shell: read -> step -> write, once per tick.
+//
+// This is the only firmware code that touches the HAL. It validates every
+// raw value before the control core sees it, converts codes with the
+// backend's named scalings, and owns the valve-enable and watchdog policy.
+#pragma once
+
+#include <cstdint>
+
+#include "aquaservo/core/config.h"
+#include "aquaservo/core/controller.h"
+#include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/hal/converters.h"
+
+namespace aquaservo::loop {
+
+/// Why the loop is holding the valve in its safe state.
+enum class Fault : std::uint8_t {
+  kNone = 0,
+  kNotConfigured,    ///< configure() has not succeeded yet
+  kPositionRange,    ///< ADC code outside the converter's valid range
+  kRatesMissing,     ///< measured estimator on a backend without rate sensors
+  kRatesInvalid,     ///< velocity/acceleration sample NaN or beyond physical bounds
+};
+
+/// Physical bounds for the rate sensors: 10x the saturated piston speed
+/// (Kqa * 10 V = 0.1 m/s) and far beyond any reachable acceleration.
+inline constexpr float kMaxSensedVelocityMps = 1.0f;
+inline constexpr float kMaxSensedAccelMps2 = 1000.0f;
+
+/// Control loop bound to one HAL backend. Single-context: tick() runs in the
+/// tick interrupt (target) or the simulator's step (host); configure() and
+/// set_setpoint() must not preempt it.
+template <hal::Backend B>
+class ControlLoop {
+ public:
+  /// Binds the loop to its backend; the valve stays disabled until a
+  /// successful configure() and the first valid sample.
+  explicit ControlLoop(B& backend)
+      : backend_(backend), adc_(backend.position_scale()), dac_(backend.valve_scale()),
+        deadline_(backend.timestamp_hz() / hal::kTicksPerSecond) {
+    backend_.set_valve_enabled(false);
+    backend_.write_valve(dac_.zero_code);
+  }
+
+  /// Validates cfg and (re)starts the controller with it. Clears a latched
+  /// fault. Builds gains in double: call before the tick runs, not from it.
+  core::ConfigError configure(const core::ControllerConfig& cfg) {
+    const core::ConfigError err = core::validate(cfg);
+    if (err != core::ConfigError::kOk) return err;
+    controller_ = core::Controller<float>(cfg);
+    estimator_ = cfg.estimator;
+    fault_ = Fault::kNone;
+    return err;
+  }
+
+  /// Moves the setpoint, metres; rejected (false) outside the stroke.
+  bool set_setpoint(float r_m) {
+    if (!core::in_range(r_m, core::ConfigLimits::kMinPositionM, core::ConfigLimits::kMaxPositionM))
+      return false;
+    controller_.set_setpoint(r_m);
+    return true;
+  }
+
+  /// One control period. A fault latches: valve to its closed centre and
+  /// disabled until the next configure().
+  void tick() {
+    const std::uint32_t t0 = backend_.timestamp();
+    const hal::SensorSample s = backend_.read_sensors();
+    const Fault f = fault_ != Fault::kNone ? fault_ : check(s);
+    if (f != Fault::kNone) {
+      hold_safe(f);
+      return;
+    }
+    measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
+    last_ = controller_.step(measurement_);
+    valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
+    backend_.write_valve(valve_code_);
+    backend_.set_valve_enabled(true);
+    last_compute_ = backend_.timestamp() - t0;
+    if (last_compute_ < deadline_) backend_.refresh_watchdog();
+  }
+
+  /// Command and estimate of the last healthy tick.
+  const core::Command<float>& last_command() const { return last_; }
+  /// Converted sample the last healthy tick used.
+  const core::Measurement<float>& last_measurement() const { return measurement_; }
+  /// DAC code written by the last tick.
+  std::int32_t last_valve_code() const { return valve_code_; }
+  /// Compute time of the last healthy tick, in backend timestamp units.
+  std::uint32_t last_compute() const { return last_compute_; }
+  /// Latched fault, kNone while running.
+  Fault fault() const { return fault_; }
+
+ private:
+  Fault check(const hal::SensorSample& s) const {
+    if (!hal::code_valid(s.position_code, adc_)) return Fault::kPositionRange;
+    if (estimator_ != core::Estimator::kMeasured) return Fault::kNone;
+    if (!s.rates_valid) return Fault::kRatesMissing;
+    if (!core::in_range(s.velocity_mps, -kMaxSensedVelocityMps, kMaxSensedVelocityMps) ||
+        !core::in_range(s.accel_mps2, -kMaxSensedAccelMps2, kMaxSensedAccelMps2))
+      return Fault::kRatesInvalid;
+    return Fault::kNone;
+  }
+
+  void hold_safe(Fault f) {
+    fault_ = f;
+    valve_code_ = dac_.zero_code;
+    backend_.write_valve(valve_code_);
+    backend_.set_valve_enabled(false);
+  }
+
+  B& backend_;
+  hal::AdcScale adc_;
+  hal::DacScale dac_;
+  std::uint32_t deadline_;
+  core::Controller<float> controller_{core::ControllerConfig{}};
+  core::Estimator estimator_ = core::Estimator::kObserver;
+  Fault fault_ = Fault::kNotConfigured;
+  core::Measurement<float> measurement_{};
+  core::Command<float> last_{};
+  std::int32_t valve_code_ = 0;
+  std::uint32_t last_compute_ = 0;
+};
+
+}  // namespace aquaservo::loop

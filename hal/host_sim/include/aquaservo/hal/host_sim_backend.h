@@ -1,0 +1,70 @@
+// Host backend in lockstep with the plant simulator (software in the loop).
+//
+// The simulator owns time: the driver calls ControlLoop::tick() and then
+// advance(), which holds the written valve code for exactly one control
+// period. No wall clock is read anywhere, so a run is as fast as the CPU
+// and bit-for-bit repeatable.
+#pragma once
+
+#include <cstdint>
+
+#include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/plant_sim/plant.h"
+#include "aquaservo/plant_sim/sensors.h"
+
+namespace aquaservo::hal {
+
+/// Lockstep simulator backend. Not thread-safe; one per simulated board.
+class HostSimBackend {
+ public:
+  /// Binds to plant (not owned; must outlive the backend) with the given
+  /// converter models.
+  HostSimBackend(plant_sim::Plant& plant, const plant_sim::ConverterOptions& converters)
+      : plant_(plant), sensors_(converters), dac_(plant_sim::dac_scale_for(converters)),
+        valve_code_(dac_.zero_code) {}
+
+  SensorSample read_sensors() { return sensors_.sample(plant_); }
+  void write_valve(std::int32_t code) { valve_code_ = code; }
+  void set_valve_enabled(bool on) { enabled_ = on; }
+  void refresh_watchdog() { ++watchdog_refreshes_; }
+  Tick now_ticks() const { return tick_; }
+  /// Simulated nanoseconds since start: compute time is not modelled, so a
+  /// tick costs 0 timestamp units and always meets its deadline.
+  std::uint32_t timestamp() const {
+    return static_cast<std::uint32_t>(tick_ * (1000000000ull / kTicksPerSecond));
+  }
+  std::uint32_t timestamp_hz() const { return 1000000000u; }
+  AdcScale position_scale() const { return sensors_.scale(); }
+  DacScale valve_scale() const { return dac_; }
+
+  /// Voltage the valve card applies: the DAC code's volts while enabled,
+  /// 0 V (closed centre) while the enable line is off.
+  double applied_volts() const {
+    return enabled_ ? counts_to_volts(valve_code_, dac_) : 0.0;
+  }
+  /// Ends the tick: the plant integrates applied_volts() over one period.
+  void advance() {
+    plant_.advance(applied_volts());
+    ++tick_;
+  }
+
+  /// Enable-line state, for contract tests.
+  bool valve_enabled() const { return enabled_; }
+  /// Last written DAC code.
+  std::int32_t valve_code() const { return valve_code_; }
+  /// Watchdog refreshes so far.
+  std::uint64_t watchdog_refreshes() const { return watchdog_refreshes_; }
+
+ private:
+  plant_sim::Plant& plant_;
+  plant_sim::SensorModel sensors_;
+  DacScale dac_;
+  std::int32_t valve_code_;
+  bool enabled_ = false;
+  Tick tick_ = 0;
+  std::uint64_t watchdog_refreshes_ = 0;
+};
+
+static_assert(Backend<HostSimBackend>);
+
+}  // namespace aquaservo::hal

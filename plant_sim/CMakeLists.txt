@@ -1,0 +1,7 @@
+# Host side: plant model, converters, SIL runner, analysis, plots, aquasim.
+add_library(aquaservo_plant STATIC src/noise.cc src/sensors.cc)
+target_include_directories(aquaservo_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade)
+
+add_library(aquaservo_sim STATIC src/trace.cc src/sil_run.cc)
+target_link_libraries(aquaservo_sim PUBLIC aquaservo_plant aquaservo_hal_host_sim)

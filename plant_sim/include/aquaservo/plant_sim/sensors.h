@@ -1,0 +1,53 @@
+// The converters between the simulated plant and the firmware: position
+// ADC (optional quantisation and seeded Gaussian noise), rate sensors for
+// section 4, and the valve DAC. Shared by the in-process backend and the
+// processor-in-the-loop harness so both feed the firmware the same codes.
+#pragma once
+
+#include <cstdint>
+
+#include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/hal/converters.h"
+#include "aquaservo/plant_sim/noise.h"
+#include "aquaservo/plant_sim/plant.h"
+
+namespace aquaservo::plant_sim {
+
+/// Converter options of a host run. The defaults are ideal: no
+/// quantisation beyond float resolution and no noise.
+struct ConverterOptions {
+  int adc_bits = 0;          ///< 0: ideal (30-bit); else 8..24 bits over the stroke
+  int dac_bits = 0;          ///< 0: ideal (31-bit bipolar); else 8..24 bits over +/-10 V
+  double noise_std_m = 0.0;  ///< position sensor noise, standard deviation in metres
+  std::uint64_t seed = 1;    ///< noise seed (logged by the caller)
+};
+
+/// ADC scaling for the options: ideal or an N-bit unipolar converter over
+/// the 0..0.5 m stroke.
+hal::AdcScale adc_scale_for(const ConverterOptions& o);
+
+/// DAC scaling for the options: ideal or an N-bit unipolar converter whose
+/// mid-code is 0 V and whose span is +/-10 V.
+hal::DacScale dac_scale_for(const ConverterOptions& o);
+
+/// Samples a plant the way the board's sensors would.
+class SensorModel {
+ public:
+  explicit SensorModel(const ConverterOptions& o)
+      : scale_(adc_scale_for(o)), noise_std_m_(o.noise_std_m), noise_(o.seed) {}
+
+  /// Converts the plant's position (plus noise) to an ADC code, clamped to
+  /// the converter range the way a real ADC saturates, and passes true
+  /// velocity and acceleration as the rate sensors.
+  hal::SensorSample sample(const Plant& plant);
+
+  /// The scaling the firmware must apply to the codes.
+  const hal::AdcScale& scale() const { return scale_; }
+
+ private:
+  hal::AdcScale scale_;
+  double noise_std_m_;
+  GaussianNoise noise_;
+};
+
+}  // namespace aquaservo::plant_sim

@@ -1,0 +1,38 @@
+#include "aquaservo/plant_sim/sil_run.h"
+
+#include "aquaservo/hal/host_sim_backend.h"
+#include "aquaservo/loop/control_loop.h"
+
+namespace aquaservo::plant_sim {
+
+Trace run_sil(const RunSpec& spec) {
+  const core::ControllerConfig cfg = controller_config(spec);
+  Plant plant(scaled(core::kNominalPlant, spec.scales), core::kControlPeriodS);
+  plant.reset_at_rest(targets(spec.scenario).start_m);
+  hal::HostSimBackend backend(plant, spec.converters);
+  loop::ControlLoop<hal::HostSimBackend> control(backend);
+  control.configure(cfg);
+
+  Trace trace;
+  trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);
+  for (std::int64_t k = 0; k <= spec.ticks; ++k) {
+    const auto x = plant.state();
+    control.tick();
+    const auto& cmd = control.last_command();
+    TraceRow row{};
+    row.t_s = static_cast<double>(k) * core::kControlPeriodS;
+    row.r_m = static_cast<double>(cfg.setpoint_m);
+    row.y_m = static_cast<double>(control.last_measurement().position_m);
+    for (int i = 0; i < 3; ++i) {
+      row.x[i] = x(i, 0);
+      row.xh[i] = static_cast<double>(cmd.estimate(i, 0));
+    }
+    row.u_v = backend.applied_volts();
+    row.valve_code = backend.valve_code();
+    trace.rows.push_back(row);
+    backend.advance();
+  }
+  return trace;
+}
+
+}  // namespace aquaservo::plant_sim

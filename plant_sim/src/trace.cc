@@ -1,0 +1,83 @@
+#include "aquaservo/plant_sim/trace.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "aquaservo/core/model.h"
+
+namespace aquaservo::plant_sim {
+
+Summary summarize(const Trace& trace, double start_m) {
+  Summary s{};
+  if (trace.rows.empty()) return s;
+  const double r = trace.rows.front().r_m;
+  const double step = std::fabs(r - start_m);
+  const double dir = r >= start_m ? 1.0 : -1.0;
+  const double band = 0.02 * step;
+  const double dt = core::kControlPeriodS;
+  double peak = 0.0;
+  std::size_t last_outside = 0;
+  bool ever_outside = false;
+  for (std::size_t i = 0; i < trace.rows.size(); ++i) {
+    const TraceRow& row = trace.rows[i];
+    const double err = r - row.x[0];
+    if (std::fabs(err) > band) {
+      last_outside = i;
+      ever_outside = true;
+    }
+    peak = std::fmax(peak, -dir * err);
+    if (std::fabs(row.u_v) >= core::kSupplyLimitV * (1.0 - 1e-6)) s.saturation_time_s += dt;
+    s.max_position_est_error_m = std::fmax(s.max_position_est_error_m, std::fabs(row.x[0] - row.xh[0]));
+    const double ev = std::fabs(row.x[1] - row.xh[1]);
+    s.max_velocity_est_error_mps = std::fmax(s.max_velocity_est_error_mps, ev);
+    s.iae_velocity_est_m += ev * dt;
+  }
+  const std::size_t first_inside = ever_outside ? last_outside + 1 : 0;
+  s.settled = first_inside < trace.rows.size();
+  s.settling_time_s = s.settled ? trace.rows[first_inside].t_s : NAN;
+  s.overshoot_pct = step > 0.0 ? 100.0 * peak / step : 0.0;
+  s.final_error_m = r - trace.rows.back().x[0];
+  return s;
+}
+
+void write_csv(std::ostream& out, const Trace& trace) {
+  out << "t,r,y,x1,x2,x3,xh1,xh2,xh3,u\n";
+  char line[512];
+  for (const TraceRow& w : trace.rows) {
+    std::snprintf(line, sizeof line,
+                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", w.t_s,
+                  w.r_m, w.y_m, w.x[0], w.x[1], w.x[2], w.xh[0], w.xh[1], w.xh[2], w.u_v);
+    out << line;
+  }
+}
+
+void print_summary(std::ostream& out, const Summary& s) {
+  char line[512];
+  if (s.settled)
+    std::snprintf(line, sizeof line, "settling(2%%)=%.4f s", s.settling_time_s);
+  else
+    std::snprintf(line, sizeof line, "settling(2%%)=not settled");
+  out << line;
+  std::snprintf(line, sizeof line,
+                " overshoot=%.3f %% saturation=%.4f s final_error=%.3e m "
+                "max_est_error=%.3e m, %.3e m/s\n",
+                s.overshoot_pct, s.saturation_time_s, s.final_error_m,
+                s.max_position_est_error_m, s.max_velocity_est_error_mps);
+  out << line;
+}
+
+std::uint64_t command_hash(const Trace& trace) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const TraceRow& row : trace.rows) {
+    unsigned char bytes[sizeof row.u_v];
+    std::memcpy(bytes, &row.u_v, sizeof bytes);
+    for (unsigned char b : bytes) {
+      h ^= b;
+      h *= 0x100000001b3ull;
+    }
+  }
+  return h;
+}
+
+}  // namespace aquaservo::plant_sim

@@ -1,0 +1,1 @@
+# Tests: unit (math), sil (closed loop), contract (backends).
