@@ -5,3 +5,8 @@ target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade
 
 add_library(aquaservo_sim STATIC src/trace.cc src/sil_run.cc)
 target_link_libraries(aquaservo_sim PUBLIC aquaservo_plant aquaservo_hal_host_sim)
+
+add_library(aquaservo_analysis STATIC src/analysis.cc src/svg.cc src/figures.cc src/output_file.cc)
+target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
+
+add_subdirectory(apps/aquasim)

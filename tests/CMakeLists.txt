@@ -1,1 +1,19 @@
-# Tests: unit (math), sil (closed loop), contract (backends).
+# Tests. Labels: unit (math against paper/analytic values), sil (closed-loop
+# simulations and golden traces), contract (one backend contract, every
+# backend), target (cross-compiled images under QEMU), timing (deterministic
+# timing-record checks).
+
+# aquaservo_add_test(<name> LABELS <label>... SOURCES <src>... [LIBS <lib>...])
+function(aquaservo_add_test name)
+  cmake_parse_arguments(ARG "" "" "LABELS;SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 300)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(sil)
+add_subdirectory(contract)

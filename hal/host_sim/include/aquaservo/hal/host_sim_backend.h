@@ -23,15 +23,30 @@ class HostSimBackend {
       : plant_(plant), sensors_(converters), dac_(plant_sim::dac_scale_for(converters)),
         valve_code_(dac_.zero_code) {}
 
-  SensorSample read_sensors() { return sensors_.sample(plant_); }
+  SensorSample read_sensors() {
+    if (override_pending_) {
+      override_pending_ = false;
+      return override_;
+    }
+    return sensors_.sample(plant_);
+  }
   void write_valve(std::int32_t code) { valve_code_ = code; }
   void set_valve_enabled(bool on) { enabled_ = on; }
   void refresh_watchdog() { ++watchdog_refreshes_; }
   Tick now_ticks() const { return tick_; }
   /// Simulated nanoseconds since start: compute time is not modelled, so a
-  /// tick costs 0 timestamp units and always meets its deadline.
+  /// tick costs 0 timestamp units and always meets its deadline. With a
+  /// time source set (real-time mode), that source's nanoseconds instead.
   std::uint32_t timestamp() const {
+    if (time_source_ != nullptr) return time_source_(time_context_);
     return static_cast<std::uint32_t>(tick_ * (1000000000ull / kTicksPerSecond));
+  }
+  /// Real-time mode: timestamp() returns source(context), a free-running
+  /// nanosecond count (CLOCK_MONOTONIC in the paced driver, a fake clock in
+  /// tests). nullptr restores lockstep time. Set before the loop runs.
+  void set_time_source(std::uint32_t (*source)(const void*), const void* context) {
+    time_source_ = source;
+    time_context_ = context;
   }
   std::uint32_t timestamp_hz() const { return 1000000000u; }
   AdcScale position_scale() const { return sensors_.scale(); }
@@ -48,6 +63,14 @@ class HostSimBackend {
     ++tick_;
   }
 
+  /// Makes the next read_sensors() return sample instead of the plant's
+  /// reading: the seam for contract tests and fault injection (a broken
+  /// wire, a code outside the valid range).
+  void override_next_sample(const SensorSample& sample) {
+    override_ = sample;
+    override_pending_ = true;
+  }
+
   /// Enable-line state, for contract tests.
   bool valve_enabled() const { return enabled_; }
   /// Last written DAC code.
@@ -61,8 +84,12 @@ class HostSimBackend {
   DacScale dac_;
   std::int32_t valve_code_;
   bool enabled_ = false;
+  bool override_pending_ = false;
+  SensorSample override_{};
   Tick tick_ = 0;
   std::uint64_t watchdog_refreshes_ = 0;
+  std::uint32_t (*time_source_)(const void*) = nullptr;
+  const void* time_context_ = nullptr;
 };
 
 static_assert(Backend<HostSimBackend>);

@@ -1,0 +1,112 @@
+// `aquasim paper --out DIR`: regenerates every figure of the paper that a
+// simulation can make (Figs. 1-23) and a Markdown table of the computed
+// numbers beside the paper's.
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "aquaservo/plant_sim/figures.h"
+#include "aquaservo/plant_sim/sil_run.h"
+#include "cli.h"
+#include "commands.h"
+#include "paper_table.h"
+
+namespace aquaservo::aquasim {
+namespace {
+
+using plant_sim::Panel;
+
+struct Output {
+  std::string dir;
+  std::vector<std::pair<std::string, std::string>> files;  // name, content
+  void add(const std::string& name, const std::string& title, const std::vector<Panel>& panels) {
+    files.emplace_back(name, plant_sim::render_svg(title, panels));
+  }
+};
+
+std::vector<Panel> join(std::vector<Panel> a, const std::vector<Panel>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+}  // namespace
+
+int cmd_paper(int argc, char** argv) {
+  std::string dir;
+  Args args(argc, argv, 2);
+  std::string f;
+  while (args.next_flag(f)) {
+    if (f == "--out") dir = args.value(f);
+    else throw UsageError("paper: unknown flag '" + f + "'");
+  }
+  if (dir.empty()) throw UsageError("paper: --out DIR is required");
+  if (::mkdir(dir.c_str(), 0777) != 0 && errno != EEXIST)
+    throw UsageError("--out: cannot create directory '" + dir + "': " + std::strerror(errno));
+  require_creatable("--out", dir + "/results.md");
+
+  const PaperRuns runs = run_paper_cases();
+  const core::DesignTables& d = core::kDesign;
+  Output out{dir, {}};
+  out.add("fig01_root_locus_plant.svg", "Fig. 1: root locus of G(s) under proportional feedback",
+          {plant_sim::locus_panel("1 + k G(s) = 0, k from 0 to 1e4 V/m",
+                                  plant_sim::plant_root_locus(d, plant_sim::log_gains(1, 1e4, 400)))});
+  out.add("fig02_root_locus_state_feedback.svg",
+          "Fig. 2: root locus with the poles moved to 0, -100, -300",
+          {plant_sim::locus_panel("A - B(K + Kp C), Kp from 0 to 3e4 V/m",
+                                  plant_sim::state_root_locus(d, plant_sim::log_gains(1, 3e4, 400)))});
+  out.add("fig03_short_full_state.svg", "Fig. 3: short trajectory, full state measured",
+          plant_sim::response_panels(runs.full[0]));
+  out.add("fig04_long_full_state.svg", "Fig. 4: long trajectory, full state measured",
+          plant_sim::response_panels(runs.full[1]));
+  const char* names[2] = {"short", "long"};
+  struct Group {
+    const char* tag;
+    const char* what;
+    const plant_sim::Trace* traces;
+    int fig_states, fig_error, fig_est;
+  };
+  const Group groups[] = {
+      {"observer", "observer", runs.observer, 5, -6, 0},
+      {"observer_x0_026", "observer started at 0.26 m", runs.observer_x0, 7, 9, 10},
+      {"wn_plus20", "observer, wn +20 %", runs.wn, 12, 14, 15},
+      {"kqa_plus20", "observer, Kqa +20 %", runs.kqa, 17, 19, 20},
+  };
+  for (const Group& g : groups) {
+    for (int s = 0; s < 2; ++s) {
+      char name[96], title[160];
+      std::snprintf(name, sizeof name, "fig%02d_%s_%s_states.svg", g.fig_states + s, names[s], g.tag);
+      std::snprintf(title, sizeof title, "Fig. %d: %s trajectory, %s: true vs estimated states",
+                    g.fig_states + s, names[s], g.what);
+      out.add(name, title, plant_sim::state_panels(g.traces[s], "observer"));
+      if (g.fig_est > 0) {
+        std::snprintf(name, sizeof name, "fig%02d_%s_%s_estimation_error.svg", g.fig_est + s, names[s], g.tag);
+        std::snprintf(title, sizeof title, "Fig. %d: %s trajectory, %s: estimation errors",
+                      g.fig_est + s, names[s], g.what);
+        out.add(name, title, plant_sim::estimation_error_panels(g.traces[s]));
+      }
+    }
+    const int fe = g.fig_error < 0 ? -g.fig_error : g.fig_error;
+    char name[96], title[160];
+    std::snprintf(name, sizeof name, "fig%02d%s_%s_position_error.svg", fe, g.fig_error < 0 ? "b" : "", g.tag);
+    std::snprintf(title, sizeof title, "Fig. %d%s: position error, %s", fe, g.fig_error < 0 ? " (second)" : "", g.what);
+    out.add(name, title, plant_sim::tracking_error_panels(g.traces[0], g.traces[1]));
+  }
+  out.add("fig22_root_locus_filter_30.svg",
+          "Fig. 22: root locus of the augmented system with a 30 rad/s filter",
+          {plant_sim::locus_panel("5-state loop, u = -K[x1 x4 x5] - Kp x1, Kp from 0 to 3e4 V/m",
+                                  plant_sim::filter_root_locus(d, 30.0, plant_sim::log_gains(1, 3e4, 400)))});
+  out.add("fig23_filter_30.svg", "Fig. 23: position with a 30 rad/s filter (1 kHz differentiator)",
+          join(plant_sim::response_panels(runs.filter30[0]), plant_sim::response_panels(runs.filter30[1])));
+  out.add("fig23b_filter_100.svg", "Section 6 (i): position with a 100 rad/s filter (1 kHz differentiator)",
+          join(plant_sim::response_panels(runs.filter100[0]), plant_sim::response_panels(runs.filter100[1])));
+  out.files.emplace_back("results.md", results_markdown(runs));
+
+  for (const auto& [name, content] : out.files) write_output("--out", dir + "/" + name, content);
+  std::printf("wrote %zu files to %s\n", out.files.size(), dir.c_str());
+  return 0;
+}
+
+}  // namespace aquaservo::aquasim

@@ -1,0 +1,44 @@
+// `aquasim run`: one closed-loop scenario, summary on stdout, optional CSV
+// and SVG written only after the run completed.
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "aquaservo/plant_sim/figures.h"
+#include "aquaservo/plant_sim/sil_run.h"
+#include "aquaservo/plant_sim/svg.h"
+#include "commands.h"
+#include "run_options.h"
+
+namespace aquaservo::aquasim {
+
+int cmd_run(int argc, char** argv) {
+  const RunOptions o = parse_run_options(argc, argv);
+  if (o.spec.converters.noise_std_m > 0.0)
+    std::printf("sensor noise %.3g m (std), seed %llu\n", o.spec.converters.noise_std_m,
+                static_cast<unsigned long long>(o.spec.converters.seed));
+
+  const plant_sim::Trace trace = plant_sim::run_sil(o.spec);
+
+  const double start_m = plant_sim::targets(o.spec.scenario).start_m;
+  plant_sim::print_summary(std::cout, plant_sim::summarize(trace, start_m));
+  if (!o.csv_path.empty()) {
+    std::ostringstream csv;
+    plant_sim::write_csv(csv, trace);
+    write_output("--csv", o.csv_path, csv.str());
+  }
+  if (!o.svg_path.empty()) {
+    const char* est = estimator_name(o.spec.controller.estimator);
+    std::vector<plant_sim::Panel> panels = plant_sim::response_panels(trace);
+    for (auto& p : plant_sim::state_panels(trace, std::string("estimate (") + est + ")"))
+      panels.push_back(p);
+    const std::string title = std::string(o.spec.scenario == plant_sim::Scenario::kShort
+                                              ? "Short trajectory 0.275 -> 0.280 m"
+                                              : "Long trajectory 0.250 -> 0.280 m") +
+                              ", estimator: " + est;
+    write_output("--svg", o.svg_path, plant_sim::render_svg(title, panels));
+  }
+  return 0;
+}
+
+}  // namespace aquaservo::aquasim

@@ -1,0 +1,40 @@
+// aquasim: the host simulator front end. Runs the firmware control loop
+// against the plant model in lockstep and reproduces the paper.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+
+#include "cli.h"
+#include "commands.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: aquasim design [--json] [--pf RAD_S]\n"
+    "       aquasim run --scenario short|long [--estimator measured|observer|differentiator]\n"
+    "                   [--design paper|discrete] [--kp V_PER_M] [--pf RAD_S] [--wn-scale S]\n"
+    "                   [--kqa-scale S] [--observer-x0 M] [--duration S] [--noise-std M]\n"
+    "                   [--seed N] [--adc-bits B] [--dac-bits B] [--csv FILE] [--svg FILE]\n"
+    "       aquasim paper --out DIR\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace aquaservo::aquasim;
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? kUsageExit : 0;
+  }
+  try {
+    if (std::strcmp(argv[1], "design") == 0) return cmd_design(argc, argv);
+    if (std::strcmp(argv[1], "run") == 0) return cmd_run(argc, argv);
+    if (std::strcmp(argv[1], "paper") == 0) return cmd_paper(argc, argv);
+    throw UsageError(std::string("unknown command '") + argv[1] + "' (design|run|paper)");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "aquasim: error: %s\n", e.what());
+    return kUsageExit;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "aquasim: error: %s\n", e.what());
+    return 1;
+  }
+}

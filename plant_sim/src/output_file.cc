@@ -1,0 +1,47 @@
+#include "aquaservo/plant_sim/output_file.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include <unistd.h>
+
+namespace aquaservo::plant_sim {
+namespace {
+
+std::string temp_path(const std::string& path) {
+  return path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
+}
+
+}  // namespace
+
+bool can_create(const std::string& path, std::string& why) {
+  const std::string tmp = temp_path(path);
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) {
+    why = "cannot create '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  std::fclose(f);
+  std::remove(tmp.c_str());
+  return true;
+}
+
+bool write_file_atomic(const std::string& path, const std::string& content, std::string& why) {
+  const std::string tmp = temp_path(path);
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) {
+    why = "cannot create '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
+  const bool closed = std::fclose(f) == 0;
+  if (!written || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    why = "cannot write '" + path + "': " + std::strerror(errno);
+    std::remove(tmp.c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace aquaservo::plant_sim
