@@ -103,7 +103,7 @@ void draw_panel(std::ostringstream& o, const Panel& p, double x0, double y0, dou
   }
   double ly = y0 + 14;
   for (const Series& s : p.series) {
-    const double lx = x0 + w - 190;
+    const double lx = x0 + w - 260;
     o << "<line x1='" << num(lx) << "' y1='" << num(ly - 4) << "' x2='" << num(lx + 22)
       << "' y2='" << num(ly - 4) << "' stroke='" << s.color << "' stroke-width='2'"
       << (s.dashed ? " stroke-dasharray='5,3'" : "") << "/>\n";

@@ -37,7 +37,8 @@ std::string poles_text(const std::vector<std::complex<double>>& p) {
   std::string s;
   for (const auto& z : p) {
     char buf[64];
-    if (std::fabs(z.imag()) < 5e-3) std::snprintf(buf, sizeof buf, "%s%.2f", s.empty() ? "" : ", ", z.real() + 0.0);
+    const double re = std::fabs(z.real()) < 5e-3 ? 0.0 : z.real();
+    if (std::fabs(z.imag()) < 5e-3) std::snprintf(buf, sizeof buf, "%s%.2f", s.empty() ? "" : ", ", re);
     else std::snprintf(buf, sizeof buf, "%s%.2f %c %.2fj", s.empty() ? "" : ", ", z.real(), z.imag() < 0 ? '-' : '+', std::fabs(z.imag()));
     s += buf;
   }

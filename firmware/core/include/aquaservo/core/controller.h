@@ -48,9 +48,9 @@ constexpr StepGains<T> make_step_gains(const ControllerConfig& cfg,
   g.observer.phi = cast<T>(d.phi);
   g.observer.gamma = cast<T>(d.gamma);
   g.observer.l = cast<T>(d.ld);
-  g.differentiator.pf = scalar_from<T>(static_cast<double>(cfg.pf_rad_s));
-  g.differentiator.b =
-      scalar_from<T>(1.0 - filter_pole(static_cast<double>(cfg.pf_rad_s), ts_s));
+  const double b = 1.0 - filter_pole(static_cast<double>(cfg.pf_rad_s), ts_s);
+  g.differentiator.b = scalar_from<T>(b);
+  g.differentiator.gain_per_s = scalar_from<T>(b / ts_s);
   return g;
 }
 

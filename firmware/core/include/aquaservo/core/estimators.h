@@ -39,16 +39,18 @@ struct CurrentObserver {
   }
 };
 
-/// Section 6: velocity as the filtered derivative pf s/(s + pf) of the
-/// position, acceleration as the same filter applied to that velocity.
-/// Each stage keeps a low-pass state z with z[k+1] = z[k] + b (in - z[k]),
-/// b = 1 - e^(-pf Ts) (the exact ZOH of pf/(s+pf)), and outputs
-/// pf (in - z[k]) = the derivative of the low-passed input. In z this is
-/// pf (1 - z^-1) / (1 - a z^-1): a filtered backward difference.
+/// Section 6: velocity as a filtered derivative of the position, and
+/// acceleration as the same filter applied to that velocity. Each stage
+/// low-passes its input with the exact ZOH of pf/(s + pf),
+///   z[k+1] = z[k] + b (in[k] - z[k]),  b = 1 - e^(-pf Ts),
+/// and outputs the backward difference of the low-passed signal,
+/// (z[k+1] - z[k]) / Ts = (b / Ts)(in[k] - z[k]). In z this is
+/// (b/Ts)(1 - z^-1)/(1 - a z^-1), a = 1 - b: unit slope on a ramp (exactly,
+/// unlike pf (in - z)) and pf s/(s + pf) as Ts -> 0.
 template <class T>
 struct FilteredDifferentiator {
-  T pf;  ///< filter bandwidth, rad/s
-  T b;   ///< 1 - e^(-pf Ts)
+  T gain_per_s;  ///< b / Ts, 1/s (-> pf as Ts -> 0)
+  T b;           ///< 1 - e^(-pf Ts)
   T z_vel{};
   T z_acc{};
 
@@ -60,9 +62,9 @@ struct FilteredDifferentiator {
   /// Consumes one position sample; returns [y, velocity, acceleration].
   constexpr Vec<T, 3> update(T y_m) {
     const T dv = y_m - z_vel;
-    const T vel = pf * dv;
+    const T vel = gain_per_s * dv;
     const T da = vel - z_acc;
-    const T acc = pf * da;
+    const T acc = gain_per_s * da;
     z_vel = z_vel + b * dv;
     z_acc = z_acc + b * da;
     Vec<T, 3> x{};

@@ -1,0 +1,88 @@
+// Converter scalings at the HAL boundary and configuration validation.
+#include <cmath>
+
+#include "aquaservo/core/config.h"
+#include "aquaservo/hal/converters.h"
+#include "aquaservo/plant_sim/sensors.h"
+#include "check.h"
+
+using namespace aquaservo;
+
+namespace {
+
+void test_dac_12bit() {
+  plant_sim::ConverterOptions o;
+  o.dac_bits = 12;
+  const hal::DacScale s = plant_sim::dac_scale_for(o);
+  CHECK(hal::volts_to_counts(0.0f, s) == 2048);
+  CHECK(hal::volts_to_counts(10.0f, s) == 4095);
+  CHECK(hal::volts_to_counts(-10.0f, s) == 0);
+  CHECK(hal::volts_to_counts(20.0f, s) == 4095);  // clamped, never wraps
+  // One count is 20 V / 4095 = 4.884 mV.
+  CHECK(hal::volts_to_counts(0.0049f, s) == 2049);
+  CHECK(hal::volts_to_counts(-0.0049f, s) == 2047);
+  CHECK_NEAR(hal::counts_to_volts(2049, s), 20.0 / 4095.0, 1e-9);
+}
+
+void test_rounding_half_away_from_zero() {
+  const hal::DacScale unit{1.0f, 0, -100, 100};
+  CHECK(hal::volts_to_counts(0.5f, unit) == 1);
+  CHECK(hal::volts_to_counts(-0.5f, unit) == -1);
+  CHECK(hal::volts_to_counts(0.49f, unit) == 0);
+}
+
+void test_ideal_converters() {
+  // Ideal DAC: 9.3e-9 V per count; the float product volts * counts_per_volt
+  // keeps 24 bits, so a command round-trips to float precision (2^-23 relative).
+  CHECK(hal::volts_to_counts(10.0f, hal::kIdealDac) == 1073741824);
+  CHECK(hal::volts_to_counts(-10.0f, hal::kIdealDac) == -1073741824);
+  CHECK_NEAR(hal::counts_to_volts(hal::volts_to_counts(1.2345f, hal::kIdealDac), hal::kIdealDac),
+             static_cast<double>(1.2345f), 1.2345 * 0x1p-23);
+  // Ideal ADC: the code of 0.28 m maps back to 0.28 m within a float ulp.
+  const std::int32_t code = static_cast<std::int32_t>(std::llround(0.28 / (0.5 / 1073741824.0)));
+  CHECK(hal::code_valid(code, hal::kIdealAdc));
+  CHECK_NEAR(hal::counts_to_metres(code, hal::kIdealAdc), 0.28, 3e-8);
+  CHECK(!hal::code_valid(-1, hal::kIdealAdc));
+  CHECK(!hal::code_valid(1073741825, hal::kIdealAdc));
+}
+
+void test_adc_quantisation() {
+  plant_sim::ConverterOptions o;
+  o.adc_bits = 12;
+  const hal::AdcScale s = plant_sim::adc_scale_for(o);
+  CHECK(s.max_code == 4095);
+  CHECK_NEAR(hal::counts_to_metres(4095, s), 0.5, 1e-7);
+  CHECK_NEAR(s.metres_per_count, 0.5 / 4095.0, 1e-10);
+}
+
+void test_config_validation() {
+  using E = core::ConfigError;
+  core::ControllerConfig c;
+  CHECK(core::validate(c) == E::kOk);
+  auto with = [](auto change) {
+    core::ControllerConfig x;
+    change(x);
+    return core::validate(x);
+  };
+  CHECK(with([](auto& x) { x.kp_v_per_m = std::nanf(""); }) == E::kKp);
+  CHECK(with([](auto& x) { x.kp_v_per_m = 0.0f; }) == E::kKp);
+  CHECK(with([](auto& x) { x.kp_v_per_m = 40000.0f; }) == E::kKp);
+  CHECK(with([](auto& x) { x.pf_rad_s = 5000.0f; }) == E::kPf);
+  CHECK(with([](auto& x) { x.pf_rad_s = INFINITY; }) == E::kPf);
+  CHECK(with([](auto& x) { x.setpoint_m = -0.01f; }) == E::kSetpoint);
+  CHECK(with([](auto& x) { x.observer_x0_m = 7.0f; }) == E::kOk);  // ignored unless given
+  CHECK(with([](auto& x) { x.observer_x0_given = true; x.observer_x0_m = 7.0f; }) == E::kObserverX0);
+  CHECK(with([](auto& x) { x.estimator = static_cast<core::Estimator>(3); }) == E::kEstimator);
+  CHECK(with([](auto& x) { x.design = static_cast<core::Design>(2); }) == E::kDesign);
+}
+
+}  // namespace
+
+int main() {
+  test_dac_12bit();
+  test_rounding_half_away_from_zero();
+  test_ideal_converters();
+  test_adc_quantisation();
+  test_config_validation();
+  return test::finish("test_converters");
+}
