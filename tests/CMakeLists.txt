@@ -17,3 +17,6 @@ endfunction()
 add_subdirectory(unit)
 add_subdirectory(sil)
 add_subdirectory(contract)
+
+add_test(NAME test_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:aquasim>)
+set_tests_properties(test_cli PROPERTIES LABELS "sil" TIMEOUT 300)

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# aquasim's command line: bad input gets one line on stderr, exit code 2
+# and no output file; good input gives the documented CSV and JSON.
+set -u
+sim="$1"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fails=0
+fail() { echo "FAILED: $*" >&2; fails=$((fails + 1)); }
+
+# expect_usage_error <needle> <args...>: exit 2, one stderr line naming needle, no CSV left.
+expect_usage_error() {
+  local needle="$1"; shift
+  rm -f "$work/out.csv"
+  "$sim" "$@" >"$work/stdout" 2>"$work/stderr"
+  local rc=$?
+  [ "$rc" -eq 2 ] || fail "'$*' exited $rc, expected 2"
+  [ "$(wc -l <"$work/stderr")" -eq 1 ] || fail "'$*' printed $(wc -l <"$work/stderr") stderr lines"
+  grep -q -- "$needle" "$work/stderr" || fail "'$*' error does not name $needle: $(cat "$work/stderr")"
+  [ ! -e "$work/out.csv" ] || fail "'$*' left an output file"
+  ls "$work" | grep -q '\.tmp\.' && fail "'$*' left a temporary file"
+}
+
+csv="$work/out.csv"
+expect_usage_error "--scenario" run --scenario medium --csv "$csv"
+expect_usage_error "--scenario" run --csv "$csv"
+expect_usage_error "--kp" run --scenario short --kp abc --csv "$csv"
+expect_usage_error "--kp" run --scenario short --kp -5 --csv "$csv"
+expect_usage_error "--kp" run --scenario short --kp nan --csv "$csv"
+expect_usage_error "--kp" run --scenario short --kp 1e9 --csv "$csv"
+expect_usage_error "--pf" run --scenario short --pf inf --csv "$csv"
+expect_usage_error "--duration" run --scenario short --duration 0 --csv "$csv"
+expect_usage_error "--duration" run --scenario short --duration 1e6 --csv "$csv"
+expect_usage_error "--wn-scale" run --scenario short --wn-scale 0 --csv "$csv"
+expect_usage_error "--observer-x0" run --scenario short --observer-x0 3 --csv "$csv"
+expect_usage_error "--noise-std" run --scenario short --noise-std -1 --csv "$csv"
+expect_usage_error "--seed" run --scenario short --seed -3 --csv "$csv"
+expect_usage_error "--adc-bits" run --scenario short --adc-bits 4 --csv "$csv"
+expect_usage_error "--estimator" run --scenario short --estimator kalman --csv "$csv"
+expect_usage_error "--bogus" run --scenario short --bogus 1 --csv "$csv"
+expect_usage_error "--kp" run --scenario short --csv "$csv" --kp
+expect_usage_error "--csv" run --scenario short --csv "$work/no/such/dir/out.csv"
+expect_usage_error "--pf" design --pf 0
+expect_usage_error "--out" paper --out "$work/no/such/dir"
+expect_usage_error "unknown command" simulate
+
+# A good run: header, 601 rows for 0.6 s, 17 significant digits, repeatable.
+"$sim" run --scenario short --csv "$work/a.csv" >"$work/summary" || fail "good run failed"
+grep -q "settling(2%)=" "$work/summary" || fail "no summary line"
+[ "$(head -1 "$work/a.csv")" = "t,r,y,x1,x2,x3,xh1,xh2,xh3,u" ] || fail "bad CSV header"
+[ "$(wc -l <"$work/a.csv")" -eq 602 ] || fail "expected 601 data rows"
+sed -n 3p "$work/a.csv" | grep -Eq '^0\.001,0\.2800000011920929,' || fail "row k=1 not t=0.001, r=0.28f to 17 digits"
+"$sim" run --scenario short --csv "$work/b.csv" >/dev/null
+cmp -s "$work/a.csv" "$work/b.csv" || fail "two identical runs differ"
+# Seeded noise: same seed, same file; another seed, another file.
+"$sim" run --scenario short --noise-std 1e-6 --seed 7 --csv "$work/n1.csv" | grep -q "seed 7" || fail "seed not logged"
+"$sim" run --scenario short --noise-std 1e-6 --seed 7 --csv "$work/n2.csv" >/dev/null
+"$sim" run --scenario short --noise-std 1e-6 --seed 8 --csv "$work/n3.csv" >/dev/null
+cmp -s "$work/n1.csv" "$work/n2.csv" || fail "same seed, different noise"
+cmp -s "$work/n1.csv" "$work/n3.csv" && fail "different seeds, same noise"
+# SVG: well-formed outline with axes labels and a legend entry.
+"$sim" run --scenario long --svg "$work/a.svg" >/dev/null || fail "svg run failed"
+grep -q "<svg" "$work/a.svg" && grep -q "position \[m\]" "$work/a.svg" && grep -q "u \[V\]" "$work/a.svg" \
+  || fail "svg lacks axes"
+
+# design --json carries every documented key.
+"$sim" design --json >"$work/design.json" || fail "design --json failed"
+for key in K Ke ctrb obsv phiA Phi Gamma Kd Ld filter_loop_eigenvalues; do
+  grep -q "\"$key\":" "$work/design.json" || fail "design JSON lacks $key"
+done
+grep -q '"Ke": \[2064, 1353296, 220407744\]' "$work/design.json" || fail "Ke not the paper's"
+
+# paper writes every figure and the table.
+"$sim" paper --out "$work/paper" >/dev/null || fail "paper failed"
+[ "$(ls "$work/paper"/fig*.svg | wc -l)" -ge 23 ] || fail "paper wrote too few figures"
+grep -q "220407744" "$work/paper/results.md" || fail "results table lacks Ke"
+
+echo "test_cli: $fails failed"
+[ "$fails" -eq 0 ]

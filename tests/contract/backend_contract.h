@@ -1,0 +1,122 @@
+// The backend contract: one set of checks that every HAL backend, driven
+// through the real ControlLoop, must pass. A board adapter feeds a chosen
+// sensor sample into one tick and reports what reached the valve outputs;
+// the host_sim adapter does it in-process, the QEMU adapter over the PIL
+// link (tests/target).
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "aquaservo/core/config.h"
+#include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/hal/converters.h"
+#include "check.h"
+
+namespace aquaservo::test {
+
+/// What the valve outputs showed after a tick.
+struct Observation {
+  std::int32_t valve_code;
+  bool valve_enabled;
+  std::int64_t watchdog_refreshes;  ///< -1 where the board cannot report it
+};
+
+/// A board (backend + loop) under test.
+class BoardUnderTest {
+ public:
+  virtual ~BoardUnderTest() = default;
+  virtual hal::AdcScale position_scale() = 0;
+  virtual hal::DacScale valve_scale() = 0;
+  /// Sends a configuration; true when the firmware accepted it.
+  virtual bool configure(const core::ControllerConfig& cfg) = 0;
+  /// Outputs before any tick.
+  virtual Observation observe() = 0;
+  /// Runs one tick on the given sample.
+  virtual Observation tick(const hal::SensorSample& s) = 0;
+};
+
+/// ADC code of a position on this board's scale.
+inline std::int32_t code_of(double position_m, const hal::AdcScale& s) {
+  return static_cast<std::int32_t>(
+      std::llround((position_m - s.offset_m) / static_cast<double>(s.metres_per_count)));
+}
+
+/// Runs every clause of the contract against board; CHECK failures count.
+inline void run_backend_contract(BoardUnderTest& board) {
+  const hal::AdcScale adc = board.position_scale();
+  const hal::DacScale dac = board.valve_scale();
+  const auto sample = [&](double pos_m) { return hal::SensorSample{code_of(pos_m, adc), 0.0f, 0.0f, true}; };
+  const auto refreshed = [](const Observation& before, const Observation& after) {
+    return before.watchdog_refreshes < 0 || after.watchdog_refreshes == before.watchdog_refreshes + 1;
+  };
+  const auto not_refreshed = [](const Observation& before, const Observation& after) {
+    return before.watchdog_refreshes < 0 || after.watchdog_refreshes == before.watchdog_refreshes;
+  };
+
+  // 1. Valve off and centred from reset until the loop runs.
+  Observation o = board.observe();
+  CHECK(!o.valve_enabled);
+  CHECK(o.valve_code == dac.zero_code);
+
+  // 2. Unconfigured ticks keep it that way and never feed the watchdog.
+  Observation n = board.tick(sample(0.28));
+  CHECK(!n.valve_enabled);
+  CHECK(n.valve_code == dac.zero_code);
+  CHECK(not_refreshed(o, n));
+
+  // 3. Invalid configurations are refused, a valid one accepted.
+  core::ControllerConfig bad;
+  bad.kp_v_per_m = std::nanf("");
+  CHECK(!board.configure(bad));
+  bad = {};
+  bad.pf_rad_s = 1e6f;
+  CHECK(!board.configure(bad));
+  core::ControllerConfig cfg;  // observer, paper design, Kp 2500 V/m, r = 0.28 m
+  CHECK(board.configure(cfg));
+
+  // 4. At rest at the setpoint the observer starts on the sample and K1 = 0,
+  //    so the command is exactly Kp (r - y) of the quantised reading, in float.
+  o = n;
+  const hal::SensorSample at_r = sample(static_cast<double>(cfg.setpoint_m));
+  const float y_m = hal::counts_to_metres(at_r.position_code, adc);
+  n = board.tick(at_r);
+  CHECK(n.valve_enabled);
+  CHECK(n.valve_code == hal::volts_to_counts(cfg.kp_v_per_m * (cfg.setpoint_m - y_m), dac));
+  CHECK(std::abs(n.valve_code - dac.zero_code) <= std::abs(hal::volts_to_counts(0.1f, dac) - dac.zero_code));
+  CHECK(refreshed(o, n));
+
+  // 5. 20 mm short of the setpoint: Kp e = 50 V, saturated to +10 V.
+  n = board.tick(sample(0.26));
+  CHECK(n.valve_enabled);
+  CHECK(n.valve_code == hal::volts_to_counts(10.0f, dac));
+
+  // 6. A code outside the valid range latches the safe state.
+  if (adc.max_code < INT32_MAX) {
+    o = n;
+    n = board.tick(hal::SensorSample{adc.max_code + 1, 0.0f, 0.0f, true});
+    CHECK(!n.valve_enabled);
+    CHECK(n.valve_code == dac.zero_code);
+    CHECK(not_refreshed(o, n));
+    n = board.tick(sample(0.27));  // a good sample does not unlatch it
+    CHECK(!n.valve_enabled);
+    CHECK(n.valve_code == dac.zero_code);
+  }
+
+  // 7. Reconfiguring clears the latch; the measured estimator then refuses
+  //    a sample without valid rate sensors and a NaN velocity.
+  cfg.estimator = core::Estimator::kMeasured;
+  CHECK(board.configure(cfg));
+  n = board.tick(sample(0.279));
+  CHECK(n.valve_enabled);
+  CHECK(n.valve_code > dac.zero_code);  // 1 mm short: +2.5 V
+  CHECK(board.configure(cfg));
+  n = board.tick(hal::SensorSample{code_of(0.279, adc), 0.0f, 0.0f, false});
+  CHECK(!n.valve_enabled);
+  CHECK(board.configure(cfg));
+  n = board.tick(hal::SensorSample{code_of(0.279, adc), std::nanf(""), 0.0f, true});
+  CHECK(!n.valve_enabled);
+  CHECK(n.valve_code == dac.zero_code);
+}
+
+}  // namespace aquaservo::test

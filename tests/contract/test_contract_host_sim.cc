@@ -1,0 +1,52 @@
+// The backend contract against the host_sim backend, for ideal and for
+// 12-bit converters.
+#include "aquaservo/hal/host_sim_backend.h"
+#include "aquaservo/loop/control_loop.h"
+#include "backend_contract.h"
+
+using namespace aquaservo;
+
+namespace {
+
+class HostSimBoard final : public test::BoardUnderTest {
+ public:
+  explicit HostSimBoard(const plant_sim::ConverterOptions& conv)
+      : plant_(core::kNominalPlant, core::kControlPeriodS), backend_(plant_, conv), loop_(backend_) {
+    plant_.reset_at_rest(0.28);
+  }
+  hal::AdcScale position_scale() override { return backend_.position_scale(); }
+  hal::DacScale valve_scale() override { return backend_.valve_scale(); }
+  bool configure(const core::ControllerConfig& cfg) override {
+    return loop_.configure(cfg) == core::ConfigError::kOk;
+  }
+  test::Observation observe() override {
+    return {backend_.valve_code(), backend_.valve_enabled(),
+            static_cast<std::int64_t>(backend_.watchdog_refreshes())};
+  }
+  test::Observation tick(const hal::SensorSample& s) override {
+    const hal::Tick before = backend_.now_ticks();
+    backend_.override_next_sample(s);
+    loop_.tick();
+    backend_.advance();
+    CHECK(backend_.now_ticks() == before + 1);  // one period per tick, in ticks
+    return observe();
+  }
+
+ private:
+  plant_sim::Plant plant_;
+  hal::HostSimBackend backend_;
+  loop::ControlLoop<hal::HostSimBackend> loop_;
+};
+
+}  // namespace
+
+int main() {
+  HostSimBoard ideal{plant_sim::ConverterOptions{}};
+  test::run_backend_contract(ideal);
+  plant_sim::ConverterOptions twelve;
+  twelve.adc_bits = 12;
+  twelve.dac_bits = 12;
+  HostSimBoard coarse{twelve};
+  test::run_backend_contract(coarse);
+  return test::finish("test_contract_host_sim");
+}

@@ -1,0 +1,43 @@
+// Golden traces: FNV-1a hashes of the applied-voltage sequence of fixed
+// scenarios. Any change to the numerics (gains, rounding, operation order,
+// compiler flags such as -ffp-contract) changes them. When a change is
+// intended, update the constants and say why in the commit.
+#include <cinttypes>
+#include <cstdio>
+
+#include "check.h"
+#include "sil_helpers.h"
+
+using namespace aquaservo;
+
+namespace {
+
+struct Golden {
+  const char* name;
+  plant_sim::Scenario scenario;
+  core::Estimator estimator;
+  std::uint64_t hash;
+};
+
+constexpr Golden kGolden[] = {
+    {"short/observer", plant_sim::Scenario::kShort, core::Estimator::kObserver, 0x99694d35c78dd9c1ull},
+    {"long/observer", plant_sim::Scenario::kLong, core::Estimator::kObserver, 0x98b4add4c3ca96c5ull},
+    {"long/differentiator", plant_sim::Scenario::kLong, core::Estimator::kDifferentiator, 0xef7130b06bc34c83ull},
+};
+
+}  // namespace
+
+int main() {
+  for (const Golden& g : kGolden) {
+    const auto run = [&] {
+      return test::run_case(g.scenario, [&](plant_sim::RunSpec& r) { r.controller.estimator = g.estimator; });
+    };
+    const std::uint64_t h = plant_sim::command_hash(run());
+    if (h != g.hash) {
+      std::fprintf(stderr, "%s: hash 0x%016" PRIx64 ", golden 0x%016" PRIx64 "\n", g.name, h, g.hash);
+      test::fail(__FILE__, __LINE__, g.name);
+    }
+    CHECK(plant_sim::command_hash(run()) == h);  // repeatable within a process
+  }
+  return test::finish("test_golden");
+}
