@@ -41,6 +41,23 @@ Summary summarize(const Trace& trace, double start_m) {
   return s;
 }
 
+double max_tracking_error(const Trace& trace, double from_s, double to_s) {
+  double m = 0.0;
+  for (const TraceRow& r : trace.rows)
+    if (r.t_s >= from_s && r.t_s < to_s) m = std::fmax(m, std::fabs(r.r_m - r.x[0]));
+  return m;
+}
+
+double peak_to_peak(const Trace& trace, double from_s, double to_s) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const TraceRow& r : trace.rows)
+    if (r.t_s >= from_s && r.t_s < to_s) {
+      lo = std::fmin(lo, r.x[0]);
+      hi = std::fmax(hi, r.x[0]);
+    }
+  return hi - lo;
+}
+
 void write_csv(std::ostream& out, const Trace& trace) {
   out << "t,r,y,x1,x2,x3,xh1,xh2,xh3,u\n";
   char line[512];

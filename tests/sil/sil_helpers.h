@@ -1,5 +1,4 @@
-// Shared helpers of the closed-loop tests: run a scenario, read figures
-// off a trace.
+// Shared helper of the closed-loop tests: run a scenario.
 #pragma once
 
 #include <cmath>
@@ -18,23 +17,7 @@ plant_sim::Trace run_case(plant_sim::Scenario s, Change change) {
   return plant_sim::run_sil(spec);
 }
 
-/// Max |r - x1| over rows with t in [from_s, to_s).
-inline double max_tracking_error(const plant_sim::Trace& t, double from_s, double to_s) {
-  double m = 0.0;
-  for (const auto& r : t.rows)
-    if (r.t_s >= from_s && r.t_s < to_s) m = std::fmax(m, std::fabs(r.r_m - r.x[0]));
-  return m;
-}
-
-/// Peak-to-peak of x1 over rows with t in [from_s, to_s).
-inline double peak_to_peak(const plant_sim::Trace& t, double from_s, double to_s) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (const auto& r : t.rows)
-    if (r.t_s >= from_s && r.t_s < to_s) {
-      lo = std::fmin(lo, r.x[0]);
-      hi = std::fmax(hi, r.x[0]);
-    }
-  return hi - lo;
-}
+using plant_sim::max_tracking_error;
+using plant_sim::peak_to_peak;
 
 }  // namespace aquaservo::test

@@ -45,18 +45,6 @@ std::string poles_text(const std::vector<std::complex<double>>& p) {
   return s;
 }
 
-// Ratio of the oscillation amplitude (peak-to-peak of r - x1) in the last
-// 0.25 s to that in the 0.25 s ending at 1 s: < 1 decays, >= 1 does not.
-double late_amplitude(const plant_sim::Trace& t, double from_s, double to_s) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (const auto& r : t.rows)
-    if (r.t_s >= from_s && r.t_s < to_s) {
-      lo = std::fmin(lo, r.x[0]);
-      hi = std::fmax(hi, r.x[0]);
-    }
-  return hi - lo;
-}
-
 }  // namespace
 
 PaperRuns run_paper_cases() {
@@ -127,11 +115,11 @@ std::string results_markdown(const PaperRuns& runs) {
         "|---|---|---|---|---|\n";
   for (int i = 0; i < 2; ++i) {
     md += std::string("| 30 rad/s | ") + names[i] + " | " +
-          fmt("%.3e", late_amplitude(runs.filter30[i], 0.75, 1.0)) + " | " +
-          fmt("%.3e", late_amplitude(runs.filter30[i], 1.75, 2.0)) + " | stable (Fig. 23) |\n";
+          fmt("%.3e", plant_sim::peak_to_peak(runs.filter30[i], 0.75, 1.0)) + " | " +
+          fmt("%.3e", plant_sim::peak_to_peak(runs.filter30[i], 1.75, 2.0)) + " | stable (Fig. 23) |\n";
     md += std::string("| 100 rad/s | ") + names[i] + " | " +
-          fmt("%.3e", late_amplitude(runs.filter100[i], 0.75, 1.0)) + " | " +
-          fmt("%.3e", late_amplitude(runs.filter100[i], 1.75, 2.0)) + " | unstable (two poles at +0.96) |\n";
+          fmt("%.3e", plant_sim::peak_to_peak(runs.filter100[i], 0.75, 1.0)) + " | " +
+          fmt("%.3e", plant_sim::peak_to_peak(runs.filter100[i], 1.75, 2.0)) + " | unstable (two poles at +0.96) |\n";
   }
   return md;
 }

@@ -38,6 +38,13 @@ struct Summary {
 /// Computes the summary; start_m is the position before the step.
 Summary summarize(const Trace& trace, double start_m);
 
+/// Max |r - x1| over the rows with from_s <= t < to_s.
+double max_tracking_error(const Trace& trace, double from_s, double to_s);
+
+/// Peak-to-peak of x1 over the rows with from_s <= t < to_s: the size of a
+/// residual oscillation.
+double peak_to_peak(const Trace& trace, double from_s, double to_s);
+
 /// Writes the header t,r,y,x1,x2,x3,xh1,xh2,xh3,u and one row per tick,
 /// every value with 17 significant digits (round-trips exactly).
 void write_csv(std::ostream& out, const Trace& trace);
