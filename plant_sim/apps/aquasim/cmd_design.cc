@@ -75,6 +75,7 @@ int cmd_design(int argc, char** argv) {
   const Poles cl_kp = plant_sim::eigenvalues(plant_sim::state_loop_matrix(d, kp));
   const Poles cl_obs = plant_sim::eigenvalues(d.a - d.ke * d.c);
   const Poles z_kd = plant_sim::eigenvalues(d.phi - d.gamma * d.kd);
+  const Poles z_k = plant_sim::eigenvalues(d.phi - d.gamma * d.k);
   const Poles z_obs = plant_sim::eigenvalues(d.phi - d.ld * (d.c * d.phi));
   const Poles filter = plant_sim::eigenvalues(plant_sim::filter_loop_matrix(d, pf));
 
@@ -92,9 +93,9 @@ int cmd_design(int argc, char** argv) {
     std::printf("  \"Kd\": %s,\n  \"Ld\": %s,\n", json_matrix(d.kd, true).c_str(),
                 json_matrix(d.ld, true).c_str());
     std::printf("  \"closed_loop_poles\": {\"state_feedback\": %s, \"state_feedback_kp2500\": %s, "
-                "\"observer\": %s, \"discrete_feedback_z\": %s, \"discrete_observer_z\": %s},\n",
+                "\"observer\": %s, \"discrete_feedback_z\": %s, \"discrete_paper_k_z\": %s, \"discrete_observer_z\": %s},\n",
                 json_poles(cl_k).c_str(), json_poles(cl_kp).c_str(), json_poles(cl_obs).c_str(),
-                json_poles(z_kd).c_str(), json_poles(z_obs).c_str());
+                json_poles(z_kd).c_str(), json_poles(z_k).c_str(), json_poles(z_obs).c_str());
     std::printf("  \"pf\": %.17g,\n  \"filter_loop_eigenvalues\": %s\n}\n", pf,
                 json_poles(filter).c_str());
     return 0;
@@ -118,6 +119,7 @@ int cmd_design(int argc, char** argv) {
   print_poles("eig(A - B (K + Kp C)), Kp = 2500 V/m", cl_kp);
   print_poles("eig(A - Ke C)", cl_obs);
   print_poles("eig(Phi - Gamma Kd) [z]", z_kd);
+  print_poles("eig(Phi - Gamma K), paper K sampled [z]", z_k);
   print_poles("eig(Phi - Ld C Phi) [z]", z_obs);
   std::printf("section 6, p_f = %g rad/s, u = -K [x1 x4 x5]:\n", pf);
   print_poles("  eigenvalues", filter);

@@ -21,10 +21,15 @@ constexpr const char* kUsage =
 
 int main(int argc, char** argv) {
   using namespace aquaservo::aquasim;
-  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
-    std::fputs(kUsage, argc < 2 ? stderr : stdout);
-    return argc < 2 ? kUsageExit : 0;
+  if (argc < 2) {
+    std::fputs(kUsage, stderr);
+    return kUsageExit;
   }
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
   try {
     if (std::strcmp(argv[1], "design") == 0) return cmd_design(argc, argv);
     if (std::strcmp(argv[1], "run") == 0) return cmd_run(argc, argv);

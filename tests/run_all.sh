@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The full test run: installs missing Debian packages, builds the host and
+# both Cortex-M4F presets, and runs every CTest label (unit, sil, contract,
+# timing, target). This is the README's test command and what .ci/run calls.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash tests/ensure_packages.sh
+cmake --preset host
+cmake --build --preset host
+cmake --preset qemu-m4f
+cmake --build --preset qemu-m4f
+cmake --preset cortex-m4f
+cmake --build --preset cortex-m4f
+ctest --preset host
