@@ -23,6 +23,8 @@ class HostSimBackend {
       : plant_(plant), sensors_(converters), dac_(plant_sim::dac_scale_for(converters)),
         valve_code_(dac_.zero_code) {}
 
+  /// The plant's position as an ADC code (quantised, with noise if set)
+  /// and its true velocity and acceleration as rate sensors.
   SensorSample read_sensors() {
     if (override_pending_) {
       override_pending_ = false;
@@ -30,9 +32,13 @@ class HostSimBackend {
     }
     return sensors_.sample(plant_);
   }
+  /// Latches the DAC code the plant will see during the next advance().
   void write_valve(std::int32_t code) { valve_code_ = code; }
+  /// Valve-card enable line; while off the card applies 0 V.
   void set_valve_enabled(bool on) { enabled_ = on; }
+  /// Counts refreshes; the simulated watchdog never bites.
   void refresh_watchdog() { ++watchdog_refreshes_; }
+  /// Ticks simulated so far (advance() calls).
   Tick now_ticks() const { return tick_; }
   /// Simulated nanoseconds since start: compute time is not modelled, so a
   /// tick costs 0 timestamp units and always meets its deadline. With a
@@ -48,8 +54,11 @@ class HostSimBackend {
     time_source_ = source;
     time_context_ = context;
   }
+  /// Timestamp units per second: nanoseconds.
   std::uint32_t timestamp_hz() const { return 1000000000u; }
+  /// Scaling of the simulated position ADC.
   AdcScale position_scale() const { return sensors_.scale(); }
+  /// Scaling of the simulated valve DAC.
   DacScale valve_scale() const { return dac_; }
 
   /// Voltage the valve card applies: the DAC code's volts while enabled,
