@@ -1,0 +1,59 @@
+// On-target cost of one control step, in timestamp units.
+//
+// The batch runs the real Controller<float>::step through a call the
+// compiler may not inline or drop, on a position sequence that keeps the
+// observer and differentiator busy; a second batch around an empty step of
+// the same shape is the baseline, so loop and call overhead cancel. Under
+// QEMU -icount shift=0 one timestamp count of the 25 MHz timer is exactly
+// 40 instructions.
+#pragma once
+
+#include <cstdint>
+
+#include "aquaservo/core/controller.h"
+#include "aquaservo/protocol/messages.h"
+
+namespace aquaservo::app {
+
+/// One step, kept out of line so its cost is what the batch measures.
+[[gnu::noinline]] inline core::Command<float> bench_step(core::Controller<float>& c,
+                                                         const core::Measurement<float>& m) {
+  return c.step(m);
+}
+
+/// Same signature and data flow as bench_step without the control law.
+[[gnu::noinline]] inline core::Command<float> bench_empty(core::Controller<float>&,
+                                                          const core::Measurement<float>& m) {
+  core::Command<float> out{};
+  out.valve_v = m.position_m;
+  asm volatile("" : : "r"(&out) : "memory");
+  return out;
+}
+
+/// Runs both batches with clock() (the board's timestamp) and returns the
+/// reply. req must carry a validated estimator and 1..kMaxBenchIterations.
+template <class Clock>
+protocol::BenchReply run_bench(const protocol::Bench& req, const Clock& clock) {
+  core::ControllerConfig cfg{};
+  cfg.estimator = req.estimator;
+  core::Controller<float> ctrl(cfg);
+  core::Controller<float> idle(cfg);
+  volatile float sink = 0.0f;
+  core::Measurement<float> m{0.275f, 0.0f, 0.0f};
+
+  const std::uint32_t t0 = clock.timestamp();
+  for (std::uint32_t i = 0; i < req.iterations; ++i) {
+    m.position_m = 0.275f + 1e-6f * static_cast<float>(i & 1023u);
+    sink = bench_step(ctrl, m).valve_v;
+  }
+  const std::uint32_t t1 = clock.timestamp();
+  for (std::uint32_t i = 0; i < req.iterations; ++i) {
+    m.position_m = 0.275f + 1e-6f * static_cast<float>(i & 1023u);
+    sink = bench_empty(idle, m).valve_v;
+  }
+  const std::uint32_t t2 = clock.timestamp();
+  (void)sink;
+  return {req.estimator, req.iterations, t1 - t0, t2 - t1, clock.timestamp_hz()};
+}
+
+}  // namespace aquaservo::app

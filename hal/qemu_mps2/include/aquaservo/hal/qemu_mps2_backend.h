@@ -1,0 +1,102 @@
+// Board backend for QEMU's mps2-an386 machine: processor in the loop.
+//
+// The emulated board has no position sensor or valve: the host harness
+// plays the plant. Each sample arrives over UART0 (CMSDK APB UART at
+// 0x40004000, exposed by QEMU as a pty or pipe), the loop ticks once, and
+// the valve code goes back in the reply. Its converters are the host's
+// ideal ones (hal::kIdealAdc / kIdealDac), reported to the host in the
+// hello reply, so a PIL run sees exactly the codes of a host SIL run.
+// Time stamps come from CMSDK timer 0 at the 25 MHz system clock.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "aquaservo/app/board.h"
+#include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/hal/converters.h"
+#include "aquaservo/protocol/messages.h"
+#include "cortex_m.h"
+
+namespace aquaservo::hal {
+
+/// mps2-an386 processor-in-the-loop board. Main context only (no interrupts).
+class QemuMps2Backend {
+ public:
+  /// System (and peripheral) clock of the AN386 image.
+  static constexpr std::uint32_t kSysclkHz = 25000000;
+  /// Link rate programmed into the UART; QEMU does not pace the bytes.
+  static constexpr std::uint32_t kBaud = 115200;
+
+  /// UART0 on, timer 0 free-running from 0xFFFFFFFF downwards.
+  void init() {
+    reg(kUart0 + kUartBauddiv) = kSysclkHz / kBaud;
+    reg(kUart0 + kUartCtrl) = kUartTxEn | kUartRxEn;
+    reg(kTimer0 + kTimerCtrl) = 0;
+    reg(kTimer0 + kTimerReload) = 0xFFFFFFFFu;
+    reg(kTimer0 + kTimerValue) = 0xFFFFFFFFu;
+    reg(kTimer0 + kTimerCtrl) = kTimerEnable;
+  }
+
+  // ---- hal::Backend ----
+  /// The sample the last link frame delivered.
+  SensorSample read_sensors() { return sample_; }
+  /// Holds the code for the reply frame (the host applies it).
+  void write_valve(std::int32_t code) { valve_code_ = code; }
+  void set_valve_enabled(bool on) { valve_enabled_ = on; }
+  /// Counted only: a watchdog on this board would time the host's pace.
+  void refresh_watchdog() { ++watchdog_refreshes_; }
+  Tick now_ticks() const { return ticks_; }
+  /// Timer 0 counts down at kSysclkHz; inverted so it counts up.
+  std::uint32_t timestamp() const { return ~reg(kTimer0 + kTimerValue); }
+  std::uint32_t timestamp_hz() const { return kSysclkHz; }
+  AdcScale position_scale() const { return kIdealAdc; }
+  DacScale valve_scale() const { return kIdealDac; }
+
+  // ---- app::Board ----
+  bool serial_read(std::uint8_t& byte) {
+    if ((reg(kUart0 + kUartState) & kUartRxFull) == 0) return false;
+    byte = static_cast<std::uint8_t>(reg(kUart0 + kUartData));
+    return true;
+  }
+  void serial_write(const std::uint8_t* data, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      while ((reg(kUart0 + kUartState) & kUartTxFull) != 0) {
+      }
+      reg(kUart0 + kUartData) = data[i];
+    }
+  }
+  void inject_sample(const SensorSample& s) {
+    sample_ = s;
+    ++ticks_;
+  }
+  /// No sensors of its own: every tick comes from a host sample.
+  bool start_hardware_ticks() { return false; }
+  void mask_ticks(bool) {}
+  void start_watchdog() {}
+  protocol::BoardId board_id() const { return protocol::BoardId::kQemuMps2An386; }
+
+ private:
+  static volatile std::uint32_t& reg(std::uintptr_t a) { return cortex_m::reg(a); }
+
+  // CMSDK APB UART (Arm DDI0479C 4.3) and timer (4.4) register offsets.
+  static constexpr std::uintptr_t kUart0 = 0x40004000;
+  static constexpr std::uintptr_t kUartData = 0x00, kUartState = 0x04, kUartCtrl = 0x08,
+                                  kUartBauddiv = 0x10;
+  static constexpr std::uint32_t kUartTxFull = 1u << 0, kUartRxFull = 1u << 1;
+  static constexpr std::uint32_t kUartTxEn = 1u << 0, kUartRxEn = 1u << 1;
+  static constexpr std::uintptr_t kTimer0 = 0x40000000;
+  static constexpr std::uintptr_t kTimerCtrl = 0x00, kTimerValue = 0x04, kTimerReload = 0x08;
+  static constexpr std::uint32_t kTimerEnable = 1u << 0;
+
+  SensorSample sample_{};
+  std::int32_t valve_code_ = 0;
+  bool valve_enabled_ = false;
+  Tick ticks_ = 0;
+  std::uint32_t watchdog_refreshes_ = 0;
+};
+
+static_assert(Backend<QemuMps2Backend>);
+static_assert(app::Board<QemuMps2Backend>);
+
+}  // namespace aquaservo::hal

@@ -1,0 +1,12 @@
+# STM32F407 board (RM0090 register level): timer-triggered ADC tick, DAC
+# valve command, valve-enable GPIO, IWDG, DWT cycle counter, USART2 link.
+add_library(aquaservo_hal_stm32f4 INTERFACE)
+target_include_directories(aquaservo_hal_stm32f4 INTERFACE
+  ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/toolchain/startup)
+target_sources(aquaservo_hal_stm32f4 INTERFACE
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/stm32f4_backend.cc
+  ${PROJECT_SOURCE_DIR}/toolchain/startup/reset.cc
+  ${PROJECT_SOURCE_DIR}/toolchain/startup/vectors_stm32f407.cc)
+target_link_libraries(aquaservo_hal_stm32f4 INTERFACE aquaservo_hal_facade aquaservo_app)
+target_link_options(aquaservo_hal_stm32f4 INTERFACE
+  -L${PROJECT_SOURCE_DIR}/toolchain/ld -T${PROJECT_SOURCE_DIR}/toolchain/ld/stm32f407.ld)

@@ -1,0 +1,73 @@
+// Board backend for the STM32F407 at register level (RM0090 rev 19).
+//
+// Clock: the 16 MHz HSI, no PLL (the step needs a few hundred cycles of
+// the 16000 in a period; fewer clocks to configure, fewer to get wrong).
+// Tick: TIM2 update at 1 kHz is ADC1's external trigger (TRGO); ADC1
+// converts the position on IN1 (PA1) and its end-of-conversion interrupt
+// runs the loop through aquaservo_on_tick(). Valve: DAC channel 1 (PA4),
+// valve-card enable on PB0 (push-pull, external pull-down: off while the
+// pin floats at reset). IWDG: about 5 ms, started by the first successful
+// configuration, refreshed only by ticks that met their deadline.
+// Link: USART2 (PA2 TX, PA3 RX, AF7) at 115200 8N1.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "aquaservo/app/board.h"
+#include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/hal/stm32f4_scaling.h"
+#include "aquaservo/protocol/messages.h"
+
+namespace aquaservo::hal {
+
+/// STM32F407 board. The ADC interrupt and the main context share it; the
+/// methods marked "tick" run in the interrupt, the rest in main.
+class Stm32f4Backend {
+ public:
+  static constexpr std::uint32_t kCoreHz = 16000000;  ///< HSI, the core and bus clock
+
+  /// Clocks, pins (valve enable low first), DAC at its centre code, ADC
+  /// armed on the TIM2 trigger, USART2, DWT. Ticks start with
+  /// start_hardware_ticks().
+  void init();
+
+  // ---- hal::Backend (tick context) ----
+  /// The conversion the ADC interrupt latched, or the injected link sample.
+  SensorSample read_sensors() const { return link_mode_ ? injected_ : latched_; }
+  void write_valve(std::int32_t code);
+  void set_valve_enabled(bool on);
+  void refresh_watchdog();
+  Tick now_ticks() const { return ticks_; }
+  /// DWT cycle counter, 16 MHz.
+  std::uint32_t timestamp() const;
+  std::uint32_t timestamp_hz() const { return kCoreHz; }
+  AdcScale position_scale() const { return stm32f4::kPositionAdc; }
+  DacScale valve_scale() const { return stm32f4::kValveDac; }
+
+  // ---- app::Board (main context) ----
+  bool serial_read(std::uint8_t& byte);
+  void serial_write(const std::uint8_t* data, std::size_t n);
+  void inject_sample(const SensorSample& s);
+  bool start_hardware_ticks();
+  void mask_ticks(bool masked);
+  void start_watchdog();
+  protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
+
+  /// ADC end-of-conversion: latches the code and runs the tick. Called by
+  /// ADC_IRQHandler only.
+  void on_conversion();
+
+ private:
+  SensorSample latched_{};  // written and read in the tick context only
+  SensorSample injected_{};
+  Tick ticks_ = 0;
+  bool link_mode_ = false;
+  bool hardware_ticks_ = false;
+  bool watchdog_started_ = false;
+};
+
+static_assert(Backend<Stm32f4Backend>);
+static_assert(app::Board<Stm32f4Backend>);
+
+}  // namespace aquaservo::hal

@@ -1,0 +1,47 @@
+// Converter scalings of the STM32F407 board and its analogue front end
+// (docs/target.md, "Analogue front end"). Every number derives from a
+// named component value, so a board revision changes one line.
+#pragma once
+
+#include <cstdint>
+
+#include "aquaservo/hal/converters.h"
+
+namespace aquaservo::hal::stm32f4 {
+
+inline constexpr float kVrefV = 3.3f;        ///< VREF+ = VDDA
+inline constexpr float kAdcFullScale = 4095.0f;  ///< 12-bit converters
+
+// Position: a 4-20 mA transducer over the 0.5 m stroke into a 150 ohm
+// shunt, 0.6-3.0 V at ADC1_IN1 (PA1). The live zero turns a broken wire
+// (0 mA) or a shorted loop into an out-of-range code; NAMUR NE 43 limits
+// 3.8 mA and 20.5 mA bound the valid codes.
+inline constexpr float kShuntOhm = 150.0f;
+inline constexpr float kStrokeM = 0.5f;
+constexpr float current_to_code(float amps) { return amps * kShuntOhm / kVrefV * kAdcFullScale; }
+inline constexpr float kCodeAt4mA = current_to_code(0.004f);
+inline constexpr float kCodeAt20mA = current_to_code(0.020f);
+inline constexpr float kMetresPerCount = kStrokeM / (kCodeAt20mA - kCodeAt4mA);
+inline constexpr AdcScale kPositionAdc{
+    kMetresPerCount, -kCodeAt4mA * kMetresPerCount,
+    static_cast<std::int32_t>(current_to_code(0.0038f)),
+    static_cast<std::int32_t>(current_to_code(0.0205f))};
+
+// Valve: DAC1_OUT1 (PA4) with its output buffer on swings 0.2 V to
+// VDDA - 0.2 V (DS8626). A difference amplifier centred at VREF/2 with
+// gain 20 V / 2.9 V maps that swing onto the valve card's +/-10 V, so the
+// closed centre is code 2048 and +/-10 V are the codes of 0.2 V / 3.1 V.
+inline constexpr float kDacMinV = 0.2f;
+inline constexpr float kDacMaxV = kVrefV - 0.2f;
+constexpr std::int32_t volts_to_dac_code(float v) {
+  return static_cast<std::int32_t>(v / kVrefV * kAdcFullScale + 0.5f);
+}
+inline constexpr std::int32_t kDacMinCode = volts_to_dac_code(kDacMinV);
+inline constexpr std::int32_t kDacMaxCode = volts_to_dac_code(kDacMaxV);
+inline constexpr DacScale kValveDac{static_cast<float>(kDacMaxCode - kDacMinCode) / 20.0f, 2048,
+                                    kDacMinCode, kDacMaxCode};
+
+static_assert(kPositionAdc.min_code > 0 && kPositionAdc.max_code < 4095);
+static_assert(kValveDac.min_code == 248 && kValveDac.max_code == 3847);
+
+}  // namespace aquaservo::hal::stm32f4

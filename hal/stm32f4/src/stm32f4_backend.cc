@@ -1,0 +1,224 @@
+// STM32F407 register-level backend. Register addresses, offsets and bit
+// positions from RM0090 rev 19 (section numbers in the comments).
+#include "aquaservo/hal/stm32f4_backend.h"
+
+#include "aquaservo/app/board.h"
+#include "cortex_m.h"
+
+namespace aquaservo::hal {
+namespace {
+
+using cortex_m::reg;
+
+// RCC (6.3)
+constexpr std::uintptr_t kRcc = 0x40023800;
+constexpr std::uintptr_t kRccAhb1enr = kRcc + 0x30, kRccApb1enr = kRcc + 0x40,
+                         kRccApb2enr = kRcc + 0x44;
+constexpr std::uint32_t kGpioaEn = 1u << 0, kGpiobEn = 1u << 1;
+constexpr std::uint32_t kTim2En = 1u << 0, kUsart2En = 1u << 17, kDacEn = 1u << 29;
+constexpr std::uint32_t kAdc1En = 1u << 8;
+
+// GPIO (8.4)
+constexpr std::uintptr_t kGpioa = 0x40020000, kGpiob = 0x40020400;
+constexpr std::uintptr_t kModer = 0x00, kBsrr = 0x18, kAfrl = 0x20;
+constexpr std::uint32_t kModeOutput = 1, kModeAf = 2, kModeAnalog = 3;
+constexpr unsigned kValveEnablePin = 0;  // PB0
+
+void set_mode(std::uintptr_t port, unsigned pin, std::uint32_t mode) {
+  std::uint32_t m = reg(port + kModer);
+  m &= ~(3u << (2 * pin));
+  m |= mode << (2 * pin);
+  reg(port + kModer) = m;
+}
+
+// TIM2 (18.4): 16 MHz / (PSC + 1) = 1 MHz, / (ARR + 1) = 1 kHz.
+constexpr std::uintptr_t kTim2 = 0x40000000;
+constexpr std::uintptr_t kTimCr1 = 0x00, kTimCr2 = 0x04, kTimEgr = 0x14, kTimCnt = 0x24,
+                         kTimPsc = 0x28, kTimArr = 0x2C;
+constexpr std::uint32_t kTimCen = 1u << 0, kTimMmsUpdate = 2u << 4, kTimUg = 1u << 0;
+
+// ADC1 (13.13), common registers at +0x300.
+constexpr std::uintptr_t kAdc1 = 0x40012000;
+constexpr std::uintptr_t kAdcSr = 0x00, kAdcCr1 = 0x04, kAdcCr2 = 0x08, kAdcSmpr2 = 0x10,
+                         kAdcSqr1 = 0x2C, kAdcSqr3 = 0x34, kAdcDr = 0x4C;
+constexpr std::uintptr_t kAdcCcr = 0x40012300 + 0x04;
+constexpr std::uint32_t kAdcEoc = 1u << 1, kAdcOvr = 1u << 5;
+constexpr std::uint32_t kAdcEocie = 1u << 5;
+constexpr std::uint32_t kAdcAdon = 1u << 0;
+constexpr std::uint32_t kAdcEocs = 1u << 10;  // EOC per conversion; enables overrun detection
+constexpr std::uint32_t kAdcExtselTim2Trgo = 6u << 24, kAdcExtenRising = 1u << 28;
+constexpr unsigned kPositionChannel = 1;  // ADC1_IN1 = PA1
+constexpr std::uint32_t kSample144Cycles = 5;  // SMPx = 101
+constexpr unsigned kAdcIrq = 18;
+
+// DAC (14.5)
+constexpr std::uintptr_t kDac = 0x40007400;
+constexpr std::uintptr_t kDacCr = 0x00, kDacDhr12r1 = 0x08;
+constexpr std::uint32_t kDacEn1 = 1u << 0;
+
+// IWDG (19.4): LSI ~32 kHz / 4 = 8 kHz; reload 40 = 5 ms nominal, 3.4 ms
+// at the fastest LSI (47 kHz), so one missed 1 ms tick is tolerated and
+// four are not.
+constexpr std::uintptr_t kIwdg = 0x40003000;
+constexpr std::uintptr_t kIwdgKr = 0x00, kIwdgPr = 0x04, kIwdgRlr = 0x08, kIwdgSr = 0x0C;
+constexpr std::uint32_t kIwdgStart = 0xCCCC, kIwdgUnlock = 0x5555, kIwdgRefresh = 0xAAAA;
+constexpr std::uint32_t kIwdgPrescaler4 = 0, kIwdgReload = 40;
+
+// USART2 (30.6): BRR = 16 MHz / 115200 = 138.9 -> 139 (0.08 % fast).
+constexpr std::uintptr_t kUsart2 = 0x40004400;
+constexpr std::uintptr_t kUsartSr = 0x00, kUsartDr = 0x04, kUsartBrr = 0x08, kUsartCr1 = 0x0C;
+constexpr std::uint32_t kUsartRxne = 1u << 5, kUsartTxe = 1u << 7, kUsartOre = 1u << 3;
+constexpr std::uint32_t kUsartUe = 1u << 13, kUsartTe = 1u << 3, kUsartRe = 1u << 2;
+constexpr std::uint32_t kUsartBrr115200 = 139;
+constexpr std::uint32_t kAf7 = 7;
+
+Stm32f4Backend* g_board = nullptr;
+
+}  // namespace
+
+void Stm32f4Backend::init() {
+  g_board = this;
+  reg(kRccAhb1enr) |= kGpioaEn | kGpiobEn;
+  reg(kRccApb1enr) |= kTim2En | kUsart2En | kDacEn;
+  reg(kRccApb2enr) |= kAdc1En;
+  asm volatile("dsb" ::: "memory");  // clocks on before the first peripheral access
+
+  // Valve enable: drive low before the pin becomes an output.
+  set_valve_enabled(false);
+  set_mode(kGpiob, kValveEnablePin, kModeOutput);
+
+  // DAC at the valve's closed centre before anything can enable the valve.
+  set_mode(kGpioa, 4, kModeAnalog);
+  reg(kDac + kDacDhr12r1) = static_cast<std::uint32_t>(stm32f4::kValveDac.zero_code);
+  reg(kDac + kDacCr) = kDacEn1;
+
+  // USART2 on PA2/PA3.
+  reg(kGpioa + kAfrl) = (reg(kGpioa + kAfrl) & ~(0xFFu << 8)) | (kAf7 << 8) | (kAf7 << 12);
+  set_mode(kGpioa, 2, kModeAf);
+  set_mode(kGpioa, 3, kModeAf);
+  reg(kUsart2 + kUsartBrr) = kUsartBrr115200;
+  reg(kUsart2 + kUsartCr1) = kUsartUe | kUsartTe | kUsartRe;
+
+  // ADC1: 12 bit, one conversion of IN1, started by TIM2 TRGO.
+  set_mode(kGpioa, 1, kModeAnalog);
+  reg(kAdcCcr) = 0;  // ADCPRE = PCLK2 / 2 = 8 MHz (limit 36 MHz)
+  reg(kAdc1 + kAdcSmpr2) = kSample144Cycles << (3 * kPositionChannel);
+  reg(kAdc1 + kAdcSqr1) = 0;  // L = 0: one conversion
+  reg(kAdc1 + kAdcSqr3) = kPositionChannel;
+  reg(kAdc1 + kAdcCr1) = kAdcEocie;
+  reg(kAdc1 + kAdcCr2) = kAdcAdon | kAdcEocs | kAdcExtselTim2Trgo | kAdcExtenRising;
+
+  // TIM2: 1 kHz update event as TRGO; counting starts in start_hardware_ticks().
+  reg(kTim2 + kTimPsc) = kCoreHz / 1000000 - 1;
+  reg(kTim2 + kTimArr) = 1000000 / kTicksPerSecond - 1;
+  reg(kTim2 + kTimCr2) = kTimMmsUpdate;
+  reg(kTim2 + kTimEgr) = kTimUg;  // load PSC now (it is buffered)
+  reg(kTim2 + kTimCnt) = 0;
+
+  // DWT cycle counter for compute times.
+  reg(cortex_m::kDemcr) |= 1u << 24;  // TRCENA
+  reg(cortex_m::kDwtCyccnt) = 0;
+  reg(cortex_m::kDwtCtrl) |= 1u << 0;  // CYCCNTENA
+
+  reg(cortex_m::kNvicIpr + kAdcIrq) = 0x40;  // byte-wide priority field
+}
+
+void Stm32f4Backend::write_valve(std::int32_t code) {
+  // volts_to_counts has clamped the code to kValveDac's range.
+  reg(kDac + kDacDhr12r1) = static_cast<std::uint32_t>(code) & 0xFFFu;
+}
+
+void Stm32f4Backend::set_valve_enabled(bool on) {
+  reg(kGpiob + kBsrr) = on ? (1u << kValveEnablePin) : (1u << (kValveEnablePin + 16));
+}
+
+void Stm32f4Backend::refresh_watchdog() {
+  if (watchdog_started_) reg(kIwdg + kIwdgKr) = kIwdgRefresh;
+}
+
+std::uint32_t Stm32f4Backend::timestamp() const { return reg(cortex_m::kDwtCyccnt); }
+
+bool Stm32f4Backend::serial_read(std::uint8_t& byte) {
+  const std::uint32_t sr = reg(kUsart2 + kUsartSr);
+  if ((sr & (kUsartRxne | kUsartOre)) == 0) return false;
+  // Reading DR after SR clears RXNE and an overrun (30.6.1); a lost byte
+  // shows up as a CRC error and the host retries.
+  byte = static_cast<std::uint8_t>(reg(kUsart2 + kUsartDr));
+  return (sr & kUsartRxne) != 0;
+}
+
+void Stm32f4Backend::serial_write(const std::uint8_t* data, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    while ((reg(kUsart2 + kUsartSr) & kUsartTxe) == 0) {
+    }
+    reg(kUsart2 + kUsartDr) = data[i];
+  }
+}
+
+void Stm32f4Backend::inject_sample(const SensorSample& s) {
+  if (hardware_ticks_) {
+    reg(kTim2 + kTimCr1) = 0;
+    cortex_m::nvic_disable(kAdcIrq);
+    hardware_ticks_ = false;
+  }
+  link_mode_ = true;
+  injected_ = s;
+  ++ticks_;
+}
+
+bool Stm32f4Backend::start_hardware_ticks() {
+  cortex_m::nvic_enable(kAdcIrq);
+  reg(kTim2 + kTimCr1) = kTimCen;
+  hardware_ticks_ = true;
+  return true;
+}
+
+void Stm32f4Backend::mask_ticks(bool masked) {
+  if (!hardware_ticks_) return;
+  if (masked) cortex_m::nvic_disable(kAdcIrq);
+  else cortex_m::nvic_enable(kAdcIrq);
+}
+
+void Stm32f4Backend::start_watchdog() {
+  if (watchdog_started_) return;
+  reg(kIwdg + kIwdgKr) = kIwdgStart;  // also starts the LSI
+  reg(kIwdg + kIwdgKr) = kIwdgUnlock;
+  reg(kIwdg + kIwdgPr) = kIwdgPrescaler4;
+  reg(kIwdg + kIwdgRlr) = kIwdgReload;
+  // PVU/RVU clear once the values reached the LSI domain (a few LSI
+  // cycles); bounded so a dead LSI cannot hang here (the IWDG then resets).
+  for (int i = 0; i < 100000 && reg(kIwdg + kIwdgSr) != 0; ++i) {
+  }
+  reg(kIwdg + kIwdgKr) = kIwdgRefresh;
+  watchdog_started_ = true;
+}
+
+void Stm32f4Backend::on_conversion() {
+  const std::uint32_t sr = reg(kAdc1 + kAdcSr);
+  // DR read clears EOC. An overrun means a conversion was lost (a tick
+  // ran late): the code is marked invalid so the loop faults safe.
+  const std::int32_t code = static_cast<std::int32_t>(reg(kAdc1 + kAdcDr) & 0xFFFu);
+  if ((sr & kAdcOvr) != 0) {
+    reg(kAdc1 + kAdcSr) = ~kAdcOvr;  // rc_w0
+    latched_ = {-1, 0.0f, 0.0f, false};
+  } else {
+    latched_ = {code, 0.0f, 0.0f, false};
+  }
+  ++ticks_;
+  app::aquaservo_on_tick();
+}
+
+}  // namespace aquaservo::hal
+
+extern "C" void ADC_IRQHandler() {
+  if (aquaservo::hal::g_board != nullptr) aquaservo::hal::g_board->on_conversion();
+}
+
+// Any fault or unexpected interrupt: valve disabled, DAC at its centre;
+// the watchdog (if started) then resets the chip into the same state.
+extern "C" void aquaservo_fault_stop() {
+  namespace h = aquaservo::hal;
+  aquaservo::cortex_m::reg(h::kGpiob + h::kBsrr) = 1u << (h::kValveEnablePin + 16);
+  aquaservo::cortex_m::reg(h::kDac + h::kDacDhr12r1) =
+      static_cast<std::uint32_t>(aquaservo::hal::stm32f4::kValveDac.zero_code);
+}

@@ -1,0 +1,60 @@
+// Processor-in-the-loop run: the firmware runs on a target (QEMU
+// mps2-an386, or a board on a serial line) while the plant stays here.
+// Same shape and same trace as run_sil(): at tick k the host samples
+// y(t_k) into the ADC code the board's converter would produce, the target
+// computes u_k from it, and the plant holds u_k over [t_k, t_k + Ts).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "aquaservo/plant_sim/pil_link.h"
+#include "aquaservo/plant_sim/pil_session.h"
+#include "aquaservo/plant_sim/scenario.h"
+#include "aquaservo/plant_sim/trace.h"
+
+namespace aquaservo::plant_sim {
+
+/// Where the target is.
+struct PilLink {
+  enum class Kind : std::uint8_t {
+    kQemu,    ///< path is an mps2-an386 ELF image; QEMU is started on it
+    kSerial,  ///< path is a serial device (a board, or an existing pty)
+  };
+  Kind kind = Kind::kQemu;
+  std::string path;
+  std::string qemu_binary = "qemu-system-arm";
+  int reply_timeout_ms = 2000;  ///< per reply; a silent target fails after this
+  int connect_timeout_ms = 5000;  ///< first hello (QEMU start-up, board reset)
+};
+
+/// A connected target: QEMU (when started here), the link and the session.
+class PilTarget {
+ public:
+  /// Connects and exchanges hello; false with a one-line reason in err.
+  /// icount: run QEMU with -icount shift=0 (one instruction per virtual ns).
+  bool open(const PilLink& link, bool icount, std::string& err);
+  PilSession& session() { return *session_; }
+  const protocol::HelloReply& hello() const { return hello_; }
+
+ private:
+  std::unique_ptr<QemuProcess> qemu_;
+  SerialLink serial_;
+  std::unique_ptr<PilSession> session_;
+  protocol::HelloReply hello_{};
+};
+
+/// Outcome of run_pil: the trace, or why there is none.
+struct PilResult {
+  bool ok = false;
+  std::string error;  ///< one line, set when !ok
+  Trace trace;
+};
+
+/// Runs spec against the target. spec.controller must validate (the CLI
+/// checks it; the target checks it again). The run's converter options
+/// must match the converters the board reports.
+PilResult run_pil(const RunSpec& spec, const PilLink& link);
+
+}  // namespace aquaservo::plant_sim

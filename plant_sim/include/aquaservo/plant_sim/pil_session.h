@@ -1,0 +1,55 @@
+// The host end of the link protocol (firmware/protocol): one request, one
+// reply, each bounded by a timeout, so a target that stops answering is a
+// clear error instead of a hang. Host-only.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "aquaservo/core/config.h"
+#include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/plant_sim/pil_link.h"
+#include "aquaservo/protocol/frame.h"
+#include "aquaservo/protocol/messages.h"
+
+namespace aquaservo::plant_sim {
+
+/// Request/response client over a SerialLink (not owned). Every call
+/// returns false with a one-line reason in error() on timeout, link loss,
+/// a malformed reply or a refusal by the target.
+class PilSession {
+ public:
+  /// reply_timeout_ms bounds each reply; the first hello may take longer
+  /// (QEMU notices a pty client only about once a second), see hello().
+  PilSession(SerialLink& link, int reply_timeout_ms) : link_(link), timeout_ms_(reply_timeout_ms) {}
+
+  /// Repeats hello every 250 ms until the target answers or connect_ms pass.
+  bool hello(protocol::HelloReply& out, int connect_ms);
+  /// Sends the configuration; true when the target validated and applied it.
+  bool configure(const core::ControllerConfig& cfg);
+  /// One tick: sends the sample, returns the command computed from it.
+  bool sample(std::uint32_t seq, const hal::SensorSample& s, protocol::CommandReply& out);
+  /// Times `iterations` control steps of one estimator on the target.
+  bool bench(core::Estimator e, std::uint32_t iterations, protocol::BenchReply& out,
+             int timeout_ms);
+
+  /// Reason of the last failure.
+  const std::string& error() const { return error_; }
+
+ private:
+  bool send(const protocol::Wire& w);
+  // Waits for a frame of type `want`; stale frames of other types are
+  // dropped, a kStatus refusal ends the wait with an error.
+  bool await(protocol::Type want, protocol::Frame& out, int timeout_ms);
+  bool fail(std::string why);
+
+  SerialLink& link_;
+  int timeout_ms_;
+  protocol::FrameParser parser_{};
+  std::string error_;
+};
+
+/// Text for a status code, for error messages.
+const char* status_name(protocol::Status s);
+
+}  // namespace aquaservo::plant_sim

@@ -1,0 +1,140 @@
+#include "aquaservo/plant_sim/pil_session.h"
+
+#include <chrono>
+#include <cstdio>
+
+namespace aquaservo::plant_sim {
+
+namespace {
+
+const char* type_name(protocol::Type t) {
+  switch (t) {
+    case protocol::Type::kHello: return "hello";
+    case protocol::Type::kConfig: return "config";
+    case protocol::Type::kSample: return "sample";
+    case protocol::Type::kSetpoint: return "setpoint";
+    case protocol::Type::kBench: return "bench";
+    case protocol::Type::kStatus: return "status";
+    case protocol::Type::kHelloReply: return "hello reply";
+    case protocol::Type::kCommand: return "command";
+    case protocol::Type::kBenchReply: return "bench reply";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+const char* status_name(protocol::Status s) {
+  switch (s) {
+    case protocol::Status::kOk: return "ok";
+    case protocol::Status::kBadConfig: return "configuration rejected";
+    case protocol::Status::kBadFrame: return "malformed frame";
+    case protocol::Status::kUnknownType: return "unknown message type";
+    case protocol::Status::kNotConfigured: return "not configured";
+    case protocol::Status::kBusy: return "busy (board is running its own loop)";
+    case protocol::Status::kBadValue: return "value out of range";
+  }
+  return "unknown status";
+}
+
+bool PilSession::fail(std::string why) {
+  error_ = std::move(why);
+  return false;
+}
+
+bool PilSession::send(const protocol::Wire& w) {
+  if (!link_.write_all(w.bytes, w.size)) return fail("target link write failed");
+  return true;
+}
+
+bool PilSession::await(protocol::Type want, protocol::Frame& out, int timeout_ms) {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
+  std::uint8_t buf[256];
+  for (;;) {
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+    if (left <= 0) break;
+    const long n = link_.read_some(buf, sizeof buf, static_cast<int>(left));
+    if (n < 0) return fail("target link closed while waiting for a " +
+                           std::string(type_name(want)) + " frame");
+    for (long i = 0; i < n; ++i) {
+      if (parser_.push(buf[i]) != protocol::ParseResult::kFrame) continue;
+      const protocol::Frame& f = parser_.frame();
+      if (f.type == static_cast<std::uint8_t>(want)) {
+        out = f;
+        return true;
+      }
+      protocol::StatusReply st{};
+      if (protocol::decode(f, st) && want != protocol::Type::kStatus) {
+        char line[160];
+        std::snprintf(line, sizeof line, "target refused the %s request: %s (detail %u)",
+                      type_name(st.request), status_name(st.status),
+                      static_cast<unsigned>(st.detail));
+        return fail(line);
+      }
+      // Anything else is stale (e.g. a second reply to a repeated hello).
+    }
+  }
+  char line[160];
+  std::snprintf(line, sizeof line, "target did not send a %s frame within %d ms", type_name(want),
+                timeout_ms);
+  return fail(line);
+}
+
+bool PilSession::hello(protocol::HelloReply& out, int connect_ms) {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::milliseconds(connect_ms);
+  protocol::Frame f{};
+  while (Clock::now() < deadline) {
+    if (!send(protocol::encode(protocol::Hello{}))) return false;
+    if (await(protocol::Type::kHelloReply, f, 250)) {
+      if (!protocol::decode(f, out)) return fail("malformed hello reply from the target");
+      if (out.protocol_version != protocol::kVersion)
+        return fail("target speaks link protocol version " +
+                    std::to_string(out.protocol_version) + ", this host speaks " +
+                    std::to_string(protocol::kVersion));
+      return true;
+    }
+    if (error_.rfind("target did not send", 0) != 0) return false;  // a real failure
+  }
+  return fail("target did not answer hello within " + std::to_string(connect_ms) + " ms");
+}
+
+bool PilSession::configure(const core::ControllerConfig& cfg) {
+  if (!send(protocol::encode(cfg))) return false;
+  protocol::Frame f{};
+  if (!await(protocol::Type::kStatus, f, timeout_ms_)) return false;
+  protocol::StatusReply st{};
+  if (!protocol::decode(f, st)) return fail("malformed status reply to config");
+  if (st.status != protocol::Status::kOk) {
+    char line[160];
+    std::snprintf(line, sizeof line, "target rejected the configuration: %s (detail %u)",
+                  status_name(st.status), static_cast<unsigned>(st.detail));
+    return fail(line);
+  }
+  return true;
+}
+
+bool PilSession::sample(std::uint32_t seq, const hal::SensorSample& s,
+                        protocol::CommandReply& out) {
+  if (!send(protocol::encode(protocol::Sample{seq, s}))) return false;
+  protocol::Frame f{};
+  if (!await(protocol::Type::kCommand, f, timeout_ms_)) return false;
+  if (!protocol::decode(f, out)) return fail("malformed command reply");
+  if (out.seq != seq)
+    return fail("command reply for tick " + std::to_string(out.seq) + " while waiting for tick " +
+                std::to_string(seq));
+  return true;
+}
+
+bool PilSession::bench(core::Estimator e, std::uint32_t iterations, protocol::BenchReply& out,
+                       int timeout_ms) {
+  if (!send(protocol::encode(protocol::Bench{e, iterations}))) return false;
+  protocol::Frame f{};
+  if (!await(protocol::Type::kBenchReply, f, timeout_ms)) return false;
+  if (!protocol::decode(f, out)) return fail("malformed bench reply");
+  return true;
+}
+
+}  // namespace aquaservo::plant_sim

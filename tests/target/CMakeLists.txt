@@ -1,0 +1,41 @@
+# Target tier (label `target`): the cross-compiled images. The fixture
+# test builds both presets from this source tree first (installing the
+# toolchain when missing), so these tests never run against stale images
+# and never skip.
+set(AQUASERVO_TARGET_BUILD_ROOT ${PROJECT_SOURCE_DIR}/build CACHE PATH
+    "Directory holding the cortex-m4f and qemu-m4f preset build trees")
+set(qemu_dir ${AQUASERVO_TARGET_BUILD_ROOT}/qemu-m4f)
+set(stm32_dir ${AQUASERVO_TARGET_BUILD_ROOT}/cortex-m4f)
+set(qemu_elf ${qemu_dir}/bin/aquaservo_qemu_mps2.elf)
+set(stm32_elf ${stm32_dir}/bin/aquaservo_stm32f4.elf)
+
+add_test(NAME target_images
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_images.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(target_images PROPERTIES LABELS target TIMEOUT 900
+                     FIXTURES_SETUP target_images)
+
+# aquaservo_add_target_test(<name> SOURCES ... LIBS ... ARGS ...)
+function(aquaservo_add_target_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;ARGS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME ${name} COMMAND ${name} ${ARG_ARGS})
+  set_tests_properties(${name} PROPERTIES LABELS target TIMEOUT 600
+                       FIXTURES_REQUIRED target_images)
+endfunction()
+
+aquaservo_add_target_test(test_pil SOURCES test_pil.cc LIBS aquaservo_pil ARGS ${qemu_elf})
+target_link_libraries(test_pil PRIVATE util)  # openpty()
+
+aquaservo_add_target_test(test_no_heap SOURCES test_no_heap.cc
+                          ARGS arm-none-eabi-nm ${qemu_elf} ${stm32_elf})
+
+# Stack budget of the tick path. 108 bytes: the Cortex-M4F extended
+# exception frame (26 words) plus the 4-byte alignment pad the core may add.
+set(AQUASERVO_TICK_STACK_BUDGET 256 CACHE STRING "Worst-case tick-path stack budget, bytes")
+aquaservo_add_target_test(test_stack_budget_stm32f4 SOURCES test_stack_budget.cc callgraph.cc
+                          ARGS ${stm32_dir} ADC_IRQHandler 108 ${AQUASERVO_TICK_STACK_BUDGET})
+aquaservo_add_target_test(test_stack_budget_qemu SOURCES test_stack_budget.cc callgraph.cc
+                          ARGS ${qemu_dir} aquaservo_on_tick 0 ${AQUASERVO_TICK_STACK_BUDGET})

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Builds both target images (presets cortex-m4f and qemu-m4f) from the
+# source tree given as $1. Used as the CTest fixture of the target tests,
+# so `ctest -L target` always tests images built from this source.
+set -euo pipefail
+src=${1:?usage: build_images.sh SOURCE_DIR}
+cd "$src"
+bash tests/target/ensure_toolchain.sh
+for preset in cortex-m4f qemu-m4f; do
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset" >"build/$preset/build.log" 2>&1 || {
+    cat "build/$preset/build.log" >&2
+    echo "build_images: $preset failed" >&2
+    exit 1
+  }
+  grep -A3 "Memory region" "build/$preset/build.log" | sed "s/^/$preset: /"
+done

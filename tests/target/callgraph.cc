@@ -1,0 +1,100 @@
+#include "callgraph.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace aquaservo::test {
+
+namespace {
+
+// Value of key: "..." in a VCG line (no escaped quotes occur in titles).
+std::string field(const std::string& line, const std::string& key) {
+  const std::string k = key + ": \"";
+  const std::size_t at = line.find(k);
+  if (at == std::string::npos) return {};
+  const std::size_t begin = at + k.size();
+  const std::size_t end = line.find('"', begin);
+  return end == std::string::npos ? std::string{} : line.substr(begin, end - begin);
+}
+
+}  // namespace
+
+void CallGraph::load_text(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("node:", 0) == 0) {
+      const std::string title = field(line, "title");
+      const std::string label = field(line, "label");
+      CgNode& n = nodes[title];
+      const std::size_t b = label.rfind("\\n");
+      const std::string tail = b == std::string::npos ? label : label.substr(b + 2);
+      const std::size_t sp = tail.find(" bytes (");
+      if (sp != std::string::npos) {
+        n.bytes = std::stol(tail.substr(0, sp));
+        n.bounded = tail.find("dynamic") == std::string::npos ||
+                    tail.find("bounded") != std::string::npos;
+        n.label = label.substr(0, label.find("\\n"));
+      } else if (n.label.empty()) {
+        n.label = label.substr(0, label.find("\\n"));
+      }
+    } else if (line.rfind("edge:", 0) == 0) {
+      nodes[field(line, "sourcename")].callees.insert(field(line, "targetname"));
+    }
+  }
+}
+
+int CallGraph::load_dir(const std::string& dir) {
+  int files = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file() || e.path().extension() != ".ci") continue;
+    // CMake's compiler-identification objects are not part of any image.
+    if (e.path().string().find("CompilerId") != std::string::npos) continue;
+    std::ifstream f(e.path());
+    std::stringstream ss;
+    ss << f.rdbuf();
+    load_text(ss.str());
+    ++files;
+  }
+  return files;
+}
+
+namespace {
+
+StackDepth search(const CallGraph& g, const std::string& name, std::set<std::string>& on_path) {
+  StackDepth d;
+  const auto it = g.nodes.find(name);
+  if (it == g.nodes.end() || it->second.bytes < 0) {
+    d.problems.push_back("no stack size for " + name);
+    d.path = {name};
+    return d;
+  }
+  const CgNode& n = it->second;
+  if (!n.bounded) d.problems.push_back("dynamic frame in " + n.label);
+  on_path.insert(name);
+  StackDepth deepest;
+  for (const std::string& c : n.callees) {
+    if (on_path.count(c) != 0) {
+      d.problems.push_back("recursion through " + c);
+      continue;
+    }
+    StackDepth sub = search(g, c, on_path);
+    d.problems.insert(d.problems.end(), sub.problems.begin(), sub.problems.end());
+    if (sub.bytes > deepest.bytes || deepest.path.empty()) deepest = sub;
+  }
+  on_path.erase(name);
+  d.bytes = n.bytes + deepest.bytes;
+  d.path = {n.label};
+  d.path.insert(d.path.end(), deepest.path.begin(), deepest.path.end());
+  return d;
+}
+
+}  // namespace
+
+StackDepth worst_case(const CallGraph& g, const std::string& root) {
+  std::set<std::string> on_path;
+  return search(g, root, on_path);
+}
+
+}  // namespace aquaservo::test

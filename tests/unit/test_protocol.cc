@@ -1,0 +1,172 @@
+// The link frame format (firmware/protocol): CRC-16/CCITT-FALSE against
+// its published check value, frames against byte vectors computed
+// independently (Python's binascii.crc_hqx with init 0xFFFF), every
+// message round trip, and the parser's rejection of damaged frames.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#include "aquaservo/protocol/crc16.h"
+#include "aquaservo/protocol/frame.h"
+#include "aquaservo/protocol/messages.h"
+#include "check.h"
+
+namespace {
+
+using namespace aquaservo;
+using namespace aquaservo::protocol;
+
+constexpr std::uint8_t kDigits[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
+// The catalogue check value of CRC-16/CCITT-FALSE (alias CRC-16/IBM-3740).
+static_assert(crc16(kDigits, sizeof kDigits) == 0x29B1);
+
+bool wire_equals(const Wire& w, const std::uint8_t* bytes, std::size_t n) {
+  return w.size == n && std::memcmp(w.bytes, bytes, n) == 0;
+}
+
+// Feeds a whole wire; returns the number of complete frames seen.
+int feed(FrameParser& p, const std::uint8_t* bytes, std::size_t n, ParseResult* last = nullptr) {
+  int frames = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const ParseResult r = p.push(bytes[i]);
+    if (r == ParseResult::kFrame) ++frames;
+    if (last != nullptr && r != ParseResult::kNeedMore) *last = r;
+  }
+  return frames;
+}
+
+void crc_vectors() {
+  CHECK(crc16(kDigits, sizeof kDigits) == 0x29B1);
+  const std::uint8_t a[] = {'A'};
+  CHECK(crc16(a, 1) == 0xB915);
+  CHECK(crc16(nullptr, 0) == 0xFFFF);
+  // No reflection, no final XOR: appending the CRC high byte first leaves
+  // a zero remainder.
+  const std::uint16_t c = crc16(kDigits, sizeof kDigits);
+  std::uint8_t with[11];
+  std::memcpy(with, kDigits, 9);
+  with[9] = static_cast<std::uint8_t>(c >> 8);
+  with[10] = static_cast<std::uint8_t>(c & 0xFF);
+  CHECK(crc16(with, sizeof with) == 0);
+}
+
+void golden_frames() {
+  const std::uint8_t hello[] = {0xA5, 0x01, 0x01, 0x00, 0x9D, 0xC8};
+  CHECK(wire_equals(encode(Hello{}), hello, sizeof hello));
+  // seq 7, code 590558003 (0.275 m on the ideal ADC), 0 m/s, -1.5 m/s^2, rates valid.
+  const std::uint8_t sample[] = {0xA5, 0x01, 0x03, 0x11, 0x07, 0x00, 0x00, 0x00, 0x33, 0x33,
+                                 0x33, 0x23, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xC0, 0xBF,
+                                 0x01, 0xE7, 0x5E};
+  const Wire w = encode(Sample{7, {590558003, 0.0f, -1.5f, true}});
+  CHECK(wire_equals(w, sample, sizeof sample));
+}
+
+void round_trips() {
+  core::ControllerConfig cfg{};
+  cfg.estimator = core::Estimator::kDifferentiator;
+  cfg.design = core::Design::kDiscrete;
+  cfg.kp_v_per_m = 1234.5f;
+  cfg.pf_rad_s = 30.0f;
+  cfg.setpoint_m = 0.28f;
+  cfg.observer_x0_given = true;
+  cfg.observer_x0_m = 0.26f;
+  FrameParser p;
+  Wire w = encode(cfg);
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  core::ControllerConfig back{};
+  CHECK(decode(p.frame(), back));
+  CHECK(back.estimator == cfg.estimator && back.design == cfg.design);
+  CHECK(back.kp_v_per_m == cfg.kp_v_per_m && back.pf_rad_s == cfg.pf_rad_s);
+  CHECK(back.setpoint_m == cfg.setpoint_m && back.observer_x0_given);
+  CHECK(back.observer_x0_m == cfg.observer_x0_m);
+  protocol::Sample wrong{};
+  CHECK(!decode(p.frame(), wrong));  // a config is not a sample
+
+  // A NaN crosses the link with its bits intact, so the target can reject it.
+  const float nan = std::nanf("0x123");
+  w = encode(CommandReply{42, -1073741824, {nan, -0.0f, 3.5e-39f}, 2, 99});
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  CommandReply c{};
+  CHECK(decode(p.frame(), c));
+  CHECK(c.seq == 42 && c.valve_code == -1073741824 && c.fault == 2 && c.compute == 99);
+  CHECK(std::memcmp(&c.estimate[0], &nan, 4) == 0);
+  CHECK(std::signbit(c.estimate[1]) && c.estimate[2] == 3.5e-39f);  // -0 and a subnormal
+
+  const HelloReply h{kVersion, BoardId::kStm32f407, 16000000, hal::kIdealAdc, hal::kIdealDac};
+  w = encode(h);
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  HelloReply hb{};
+  CHECK(decode(p.frame(), hb));
+  CHECK(hb.board == BoardId::kStm32f407 && hb.timestamp_hz == 16000000);
+  CHECK(hb.adc.metres_per_count == hal::kIdealAdc.metres_per_count);
+  CHECK(hb.dac.max_code == hal::kIdealDac.max_code);
+
+  w = encode(BenchReply{core::Estimator::kMeasured, 10000, 13797, 7251, 25000000});
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  BenchReply bb{};
+  CHECK(decode(p.frame(), bb));
+  CHECK(bb.elapsed == 13797 && bb.baseline == 7251 && bb.timestamp_hz == 25000000);
+}
+
+void damaged_frames() {
+  const Wire good = encode(Sample{1, {123, 0.5f, -0.5f, false}});
+  // Every single-bit error anywhere in the frame is caught: no frame comes out.
+  int accepted = 0;
+  for (std::size_t i = 0; i < good.size; ++i) {
+    for (int bit = 0; bit < 8; ++bit) {
+      Wire bad = good;
+      bad.bytes[i] = static_cast<std::uint8_t>(bad.bytes[i] ^ (1u << bit));
+      FrameParser p;
+      accepted += feed(p, bad.bytes, bad.size);
+    }
+  }
+  CHECK(accepted == 0);
+
+  // Garbage before a frame is skipped; the frame still parses.
+  FrameParser p;
+  const std::uint8_t junk[] = {0x00, 0xFF, 0x13, 0x37};
+  CHECK(feed(p, junk, sizeof junk) == 0);
+  CHECK(feed(p, good.bytes, good.size) == 1);
+
+  // Another protocol version is reported, not accepted.
+  std::uint8_t v2[] = {kSync, 2, 0x01, 0};
+  const std::uint16_t crc = crc16(v2 + 1, 3);
+  const std::uint8_t tail[] = {static_cast<std::uint8_t>(crc & 0xFF), static_cast<std::uint8_t>(crc >> 8)};
+  ParseResult last = ParseResult::kNeedMore;
+  CHECK(feed(p, v2, sizeof v2, &last) == 0);
+  CHECK(feed(p, tail, 2, &last) == 0);
+  CHECK(last == ParseResult::kBadVersion);
+
+  // A declared length beyond kMaxPayload is dropped at once.
+  const std::uint8_t too_long[] = {kSync, kVersion, 0x03, static_cast<std::uint8_t>(kMaxPayload + 1)};
+  last = ParseResult::kNeedMore;
+  CHECK(feed(p, too_long, sizeof too_long, &last) == 0);
+  CHECK(last == ParseResult::kBadLength);
+
+  // A payload of the wrong length for its type does not decode.
+  std::uint8_t short_cfg[18] = {};
+  const Wire w = encode_frame(static_cast<std::uint8_t>(Type::kConfig), short_cfg, sizeof short_cfg);
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  core::ControllerConfig cfg{};
+  CHECK(!decode(p.frame(), cfg));
+  // A flag byte other than 0/1 does not decode either.
+  Wire flag = encode(core::ControllerConfig{});
+  FrameParser q;
+  CHECK(feed(q, flag.bytes, flag.size) == 1);
+  protocol::Frame f = q.frame();
+  f.payload[2] = 2;
+  CHECK(!decode(f, cfg));
+  // Oversized payloads are refused by the encoder.
+  std::uint8_t big[kMaxPayload + 1] = {};
+  CHECK(encode_frame(0x01, big, sizeof big).size == 0);
+}
+
+}  // namespace
+
+int main() {
+  crc_vectors();
+  golden_frames();
+  round_trips();
+  damaged_frames();
+  return aquaservo::test::finish("test_protocol");
+}

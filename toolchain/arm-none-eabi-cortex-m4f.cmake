@@ -1,0 +1,46 @@
+# CMake toolchain file: bare-metal Cortex-M4F (ARMv7E-M, FPv4-SP-D16, hard
+# float ABI) with Debian's arm-none-eabi-gcc and newlib-nano.
+#
+# Used by the presets cortex-m4f (STM32F407 board) and qemu-m4f (QEMU
+# mps2-an386). The board itself is chosen with AQUASERVO_TARGET_BACKEND;
+# each backend brings its own startup objects and linker script.
+
+set(CMAKE_SYSTEM_NAME Generic)
+set(CMAKE_SYSTEM_PROCESSOR arm)
+set(CMAKE_CROSSCOMPILING ON)
+
+set(CMAKE_C_COMPILER arm-none-eabi-gcc)
+set(CMAKE_CXX_COMPILER arm-none-eabi-g++)
+set(CMAKE_ASM_COMPILER arm-none-eabi-gcc)
+set(CMAKE_OBJCOPY arm-none-eabi-objcopy CACHE FILEPATH "objcopy for the target")
+set(CMAKE_SIZE arm-none-eabi-size CACHE FILEPATH "size for the target")
+set(CMAKE_NM arm-none-eabi-nm CACHE FILEPATH "nm for the target")
+
+# The compiler cannot link a test program without our startup code, so
+# CMake's compiler check builds a static library instead.
+set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)
+
+set(AQUASERVO_CPU_FLAGS "-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16")
+# -ffp-contract=off: no fused multiply-add, so each float operation rounds
+# exactly as on the host. -fstack-usage/-fcallgraph-info feed the stack
+# budget test (tests/target).
+set(AQUASERVO_COMMON_FLAGS
+    "${AQUASERVO_CPU_FLAGS} -ffp-contract=off -fno-fast-math -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su")
+
+set(CMAKE_C_FLAGS_INIT "${AQUASERVO_COMMON_FLAGS}")
+set(CMAKE_CXX_FLAGS_INIT
+    "${AQUASERVO_COMMON_FLAGS} -fno-exceptions -fno-rtti -fno-unwind-tables -fno-threadsafe-statics -fno-use-cxa-atexit")
+set(CMAKE_ASM_FLAGS_INIT "${AQUASERVO_CPU_FLAGS}")
+# -O2 for the release image: the step is inlined into the tick.
+set(CMAKE_C_FLAGS_RELEASE_INIT "-O2")
+set(CMAKE_CXX_FLAGS_RELEASE_INIT "-O2")
+
+# Our own reset handler and vector table (-nostartfiles); newlib-nano for
+# the few libc/libgcc helpers (memcpy, soft double for configure-time
+# design arithmetic). No heap: the link test proves malloc/sbrk are absent.
+set(CMAKE_EXE_LINKER_FLAGS_INIT
+    "${AQUASERVO_CPU_FLAGS} -nostartfiles --specs=nano.specs -Wl,--gc-sections -Wl,--print-memory-usage")
+
+set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
+set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY ONLY)
+set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE ONLY)

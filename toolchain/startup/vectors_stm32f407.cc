@@ -1,0 +1,27 @@
+// Vector table of the STM32F407 (RM0090 table 61: 16 core exceptions and
+// 82 peripheral interrupts). Only the ADC interrupt, which runs the
+// control tick, has its own handler; every fault and unexpected interrupt
+// lands in Default_Handler, which makes the valve safe and waits for the
+// independent watchdog to reset the chip.
+#include "cortex_m.h"
+
+extern "C" char __stack_top[];
+extern "C" void ADC_IRQHandler();
+
+namespace {
+
+namespace cm = aquaservo::cortex_m;
+constexpr unsigned kExternalIrqs = 82;
+constexpr unsigned kAdcIrq = 18;  ///< ADC1/ADC2/ADC3 global interrupt
+
+constexpr cm::VectorTable<kExternalIrqs> make_table(void* sp) {
+  cm::VectorTable<kExternalIrqs> t = cm::default_vectors<kExternalIrqs>(sp);
+  t.handlers[cm::irq_slot(kAdcIrq)] = ADC_IRQHandler;
+  return t;
+}
+
+}  // namespace
+
+// constinit: the table must be in flash, not built at run time.
+extern "C" [[gnu::used, gnu::section(".isr_vector")]] constinit const
+    cm::VectorTable<kExternalIrqs> g_vectors = make_table(__stack_top);
