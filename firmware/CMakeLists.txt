@@ -7,3 +7,10 @@ target_compile_features(aquaservo_core INTERFACE cxx_std_20)
 add_library(aquaservo_loop INTERFACE)
 target_include_directories(aquaservo_loop INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/loop/include)
 target_link_libraries(aquaservo_loop INTERFACE aquaservo_core aquaservo_hal_facade)
+
+# Timing records of the loop (latency, period, compute histograms):
+# header-only, no heap, the same code on host and target.
+add_library(aquaservo_timing INTERFACE)
+target_include_directories(aquaservo_timing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/timing/include)
+target_compile_features(aquaservo_timing INTERFACE cxx_std_20)
+target_link_libraries(aquaservo_loop INTERFACE aquaservo_timing)

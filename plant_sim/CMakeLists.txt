@@ -10,3 +10,6 @@ add_library(aquaservo_analysis STATIC src/analysis.cc src/svg.cc src/figures.cc 
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
 
 add_subdirectory(apps/aquasim)
+
+add_subdirectory(realtime)
+add_subdirectory(apps/aquabench)

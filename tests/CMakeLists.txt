@@ -20,3 +20,4 @@ add_subdirectory(contract)
 
 add_test(NAME test_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:aquasim>)
 set_tests_properties(test_cli PROPERTIES LABELS "sil" TIMEOUT 300)
+add_subdirectory(timing)

@@ -11,6 +11,7 @@
 #include "aquaservo/core/controller.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/timing/timing_recorder.h"
 
 namespace aquaservo::loop {
 
@@ -64,22 +65,21 @@ class ControlLoop {
 
   /// One control period. A fault latches: valve to its closed centre and
   /// disabled until the next configure().
-  void tick() {
+  void tick() { run(backend_.timestamp()); }
+
+  /// One control period as tick(), also recording into timing() the
+  /// wake-up latency against planned_start (backend timestamp units), the
+  /// period since the previous timed tick and the compute time.
+  void tick(std::uint32_t planned_start) {
     const std::uint32_t t0 = backend_.timestamp();
-    const hal::SensorSample s = backend_.read_sensors();
-    const Fault f = fault_ != Fault::kNone ? fault_ : check(s);
-    if (f != Fault::kNone) {
-      hold_safe(f);
-      return;
-    }
-    measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
-    last_ = controller_.step(measurement_);
-    valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
-    backend_.write_valve(valve_code_);
-    backend_.set_valve_enabled(true);
-    last_compute_ = backend_.timestamp() - t0;
-    if (last_compute_ < deadline_) backend_.refresh_watchdog();
+    const std::uint32_t end = run(t0) ? t0 + last_compute_ : backend_.timestamp();
+    timing_.record(planned_start, t0, end);
   }
+
+  /// Timing records of the timed ticks. read() them from any context that
+  /// does not preempt the tick; add_missed()/reset() from the tick's context.
+  timing::TimingRecorder& timing() { return timing_; }
+  const timing::TimingRecorder& timing() const { return timing_; }
 
   /// Command and estimate of the last healthy tick.
   const core::Command<float>& last_command() const { return last_; }
@@ -93,6 +93,24 @@ class ControlLoop {
   Fault fault() const { return fault_; }
 
  private:
+  // The tick body from its start timestamp t0; false on a faulted tick.
+  bool run(std::uint32_t t0) {
+    const hal::SensorSample s = backend_.read_sensors();
+    const Fault f = fault_ != Fault::kNone ? fault_ : check(s);
+    if (f != Fault::kNone) {
+      hold_safe(f);
+      return false;
+    }
+    measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
+    last_ = controller_.step(measurement_);
+    valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
+    backend_.write_valve(valve_code_);
+    backend_.set_valve_enabled(true);
+    last_compute_ = backend_.timestamp() - t0;
+    if (last_compute_ < deadline_) backend_.refresh_watchdog();
+    return true;
+  }
+
   Fault check(const hal::SensorSample& s) const {
     if (!hal::code_valid(s.position_code, adc_)) return Fault::kPositionRange;
     if (estimator_ != core::Estimator::kMeasured) return Fault::kNone;
@@ -121,6 +139,7 @@ class ControlLoop {
   core::Command<float> last_{};
   std::int32_t valve_code_ = 0;
   std::uint32_t last_compute_ = 0;
+  timing::TimingRecorder timing_{};
 };
 
 }  // namespace aquaservo::loop

@@ -1,0 +1,148 @@
+// Per-tick timing records of the control loop: wake-up latency, period and
+// compute time, each into a fixed-size histogram with min/max/count, plus
+// the count of missed deadlines.
+//
+// Concurrency contract: exactly one writer, the context that runs the tick
+// (the timer interrupt on a target, the paced thread on a host). Any number
+// of readers elsewhere (a background loop, a monitoring thread) take a
+// consistent copy with read() while the loop keeps running. A sequence
+// counter guards the data: the writer makes it odd before an update and
+// even after; a reader copies and retries if the counter was odd or moved.
+// The writer never waits. Every shared word is accessed through 32-bit
+// relaxed atomics (plain loads and stores on x86-64 and Cortex-M4, no
+// LDREX/STREX, no locks), so the copy is free of data races in the C++
+// memory model.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <initializer_list>
+
+#include "aquaservo/timing/log_histogram.h"
+
+namespace aquaservo::timing {
+
+/// A consistent copy of the records, in the backend's timestamp units
+/// (ns on a host, CPU cycles on a target). Plain data: copy, keep, compare.
+struct TimingSnapshot {
+  HistogramData<> latency;  ///< actual start minus planned start
+  HistogramData<> period;   ///< actual start minus previous actual start
+  HistogramData<> compute;  ///< end of write minus start of read
+  std::uint32_t missed = 0; ///< deadlines missed (periods skipped)
+};
+
+/// The loop's timing records. One writer (the tick context), lock-free
+/// readers. Fixed size, no heap.
+class TimingRecorder {
+ public:
+  /// Records one tick from three timestamps of the same free-running clock
+  /// (uint32, wrapping; intervals must be shorter than one wrap). A start
+  /// before its plan (a clock that does not honour the plan) records 0 ns
+  /// latency rather than a wrapped huge value. Writer context only; O(1).
+  void record(std::uint32_t planned, std::uint32_t start, std::uint32_t end) {
+    begin_write();
+    const std::uint32_t late = start - planned;
+    add(data_.latency, static_cast<std::int32_t>(late) < 0 ? 0u : late);
+    if (has_prev_) add(data_.period, start - prev_start_);
+    add(data_.compute, end - start);
+    end_write();
+    prev_start_ = start;
+    has_prev_ = true;
+  }
+
+  /// Counts n missed deadlines (saturating). Writer context only.
+  void add_missed(std::uint32_t n) {
+    begin_write();
+    const std::uint32_t m = load(data_.missed);
+    store(data_.missed, m > 0xFFFFFFFFu - n ? 0xFFFFFFFFu : m + n);
+    end_write();
+  }
+
+  /// Clears every record and starts a new measurement window; the next
+  /// tick records no period. Writer context only (or with the loop stopped).
+  void reset() {
+    begin_write();
+    for_each_word([](std::uint32_t& w) { store(w, 0); });
+    end_write();
+    has_prev_ = false;
+  }
+
+  /// One attempt at a consistent copy; false if the writer was active.
+  /// Any context; never blocks the writer.
+  bool try_read(TimingSnapshot& out) const {
+    const std::uint32_t s1 = seq_.load(std::memory_order_acquire);
+    if ((s1 & 1u) != 0) return false;
+    copy_into(out);
+    std::atomic_thread_fence(std::memory_order_acquire);
+    return seq_.load(std::memory_order_relaxed) == s1;
+  }
+
+  /// Copies the records, retrying while the writer is mid-update. The
+  /// reader must never preempt the writer (on a target: call it below the
+  /// tick interrupt's priority), else it would spin on an odd counter.
+  TimingSnapshot read() const {
+    TimingSnapshot out;
+    while (!try_read(out)) {
+    }
+    return out;
+  }
+
+ private:
+  static std::uint32_t load(const std::uint32_t& w) {
+    // atomic_ref needs a non-const referent; the object itself is never const.
+    return std::atomic_ref<std::uint32_t>(const_cast<std::uint32_t&>(w))
+        .load(std::memory_order_relaxed);
+  }
+  static void store(std::uint32_t& w, std::uint32_t v) {
+    std::atomic_ref<std::uint32_t>(w).store(v, std::memory_order_relaxed);
+  }
+
+  static void add(HistogramData<>& h, std::uint32_t v) {
+    std::uint32_t& b = h.bins[HistogramData<>::Bins::index(v)];
+    const std::uint32_t bv = load(b);
+    if (bv != 0xFFFFFFFFu) store(b, bv + 1);
+    const std::uint32_t c = load(h.count);
+    if (c == 0 || v < load(h.min)) store(h.min, v);
+    if (v > load(h.max)) store(h.max, v);
+    if (c != 0xFFFFFFFFu) store(h.count, c + 1);
+  }
+
+  void begin_write() {
+    seq_.store(seq_.load(std::memory_order_relaxed) + 1u, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_release);
+  }
+  void end_write() {
+    seq_.store(seq_.load(std::memory_order_relaxed) + 1u, std::memory_order_release);
+  }
+
+  template <class F>
+  void for_each_word(F f) {
+    for (HistogramData<>* h : {&data_.latency, &data_.period, &data_.compute}) {
+      for (std::uint32_t& b : h->bins) f(b);
+      f(h->count);
+      f(h->min);
+      f(h->max);
+    }
+    f(data_.missed);
+  }
+
+  static void copy_hist(const HistogramData<>& from, HistogramData<>& to) {
+    for (std::size_t i = 0; i < from.bins.size(); ++i) to.bins[i] = load(from.bins[i]);
+    to.count = load(from.count);
+    to.min = load(from.min);
+    to.max = load(from.max);
+  }
+  void copy_into(TimingSnapshot& out) const {
+    copy_hist(data_.latency, out.latency);
+    copy_hist(data_.period, out.period);
+    copy_hist(data_.compute, out.compute);
+    out.missed = load(data_.missed);
+  }
+
+  TimingSnapshot data_{};
+  std::atomic<std::uint32_t> seq_{0};
+  std::uint32_t prev_start_ = 0;  // writer-only
+  bool has_prev_ = false;         // writer-only
+};
+
+}  // namespace aquaservo::timing
