@@ -66,6 +66,7 @@ void paced_thread(Loop& loop, const JitterOptions& o, realtime::RtStatus& status
   for (const std::string& w : status.warnings)
     std::fprintf(stderr, "aquabench jitter: warning: %s\n", w.c_str());
   result = loop.run(static_cast<std::int64_t>(o.seconds) * hal::kTicksPerSecond);
+  realtime::leave_realtime(status);
 }
 
 void print_row(const char* name, const Percentiles& p) {
@@ -117,8 +118,9 @@ int cmd_jitter(int argc, char** argv) {
   const Percentiles lat = percentiles_us(snap.latency, ns_per_unit);
   const Percentiles per = percentiles_us(snap.period, ns_per_unit);
   const Percentiles cmp = percentiles_us(snap.compute, ns_per_unit);
-  std::printf("  SCHED_FIFO %s, memory %s, pinned %s\n", status.fifo ? "yes" : "no",
-              status.memory_locked ? "locked" : "not locked", status.pinned ? "yes" : "no");
+  std::printf("  SCHED_FIFO %s, memory %s, pinned %s, cpu_dma_latency 0 %s\n",
+              status.fifo ? "yes" : "no", status.memory_locked ? "locked" : "not locked",
+              status.pinned ? "yes" : "no", status.no_idle ? "yes" : "no");
   std::printf("  %-22s %9s %9s %9s %9s %9s\n", "us", "min", "p50", "p99", "p99.9", "max");
   print_row("loop latency", lat);
   print_row("loop period", per);
@@ -133,7 +135,9 @@ int cmd_jitter(int argc, char** argv) {
                      ", \"priority\": " + std::to_string(o.rt.priority) +
                      ", \"cpu\": " + std::to_string(o.rt.cpu) +
                      ", \"sched_fifo\": " + (status.fifo ? "true" : "false") +
-                     ", \"memory_locked\": " + (status.memory_locked ? "true" : "false") + "}" +
+                     ", \"memory_locked\": " + (status.memory_locked ? "true" : "false") +
+                     ", \"pinned\": " + (status.pinned ? "true" : "false") +
+                     ", \"cpu_dma_latency_zero\": " + (status.no_idle ? "true" : "false") + "}" +
                      ",\n  \"loop\": {\"latency_us\": " + json_percentiles(lat) +
                      ", \"period_us\": " + json_percentiles(per) +
                      ", \"compute_us\": " + json_percentiles(cmp) +

@@ -1,5 +1,7 @@
-// Puts the calling thread into real-time mode: locked memory, SCHED_FIFO,
-// optional CPU pinning. Each step that the OS refuses leaves one warning
+// Puts the calling thread into real-time mode the way cyclictest does:
+// locked memory, SCHED_FIFO, optional CPU pinning, no timer slack, and a
+// zero /dev/cpu_dma_latency request that keeps the CPUs out of deep idle
+// states for the run. Each step that the OS refuses leaves one warning
 // line and the run goes on without it. Host-only (Linux).
 #pragma once
 
@@ -19,6 +21,8 @@ struct RtStatus {
   bool memory_locked = false;      ///< mlockall(MCL_CURRENT | MCL_FUTURE) succeeded
   bool fifo = false;               ///< the thread runs SCHED_FIFO at the priority
   bool pinned = false;             ///< the thread is pinned to the CPU
+  bool no_idle = false;            ///< /dev/cpu_dma_latency held at 0 us
+  int dma_latency_fd = -1;         ///< open while the request holds
   std::vector<std::string> warnings;  ///< one line per refused step
 };
 
@@ -26,6 +30,10 @@ struct RtStatus {
 /// Never fails hard: a refusal is a warning. Not real-time itself: call
 /// before the paced loop starts.
 RtStatus enter_realtime(const RtRequest& req);
+
+/// Drops the idle-state request of enter_realtime (closes its file);
+/// the status keeps saying what the run had.
+void leave_realtime(RtStatus& st);
 
 /// Online CPU count, for validating a --cpu value.
 int online_cpus();
