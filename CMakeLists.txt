@@ -14,6 +14,7 @@ include(cmake/aquaservo.cmake)
 
 add_subdirectory(firmware)
 add_subdirectory(hal)
+add_subdirectory(firmware/app)
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(plant_sim)
   enable_testing()

@@ -14,3 +14,6 @@ add_library(aquaservo_timing INTERFACE)
 target_include_directories(aquaservo_timing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/timing/include)
 target_compile_features(aquaservo_timing INTERFACE cxx_std_20)
 target_link_libraries(aquaservo_loop INTERFACE aquaservo_timing)
+
+# Host <-> target link frames (processor in the loop, board link).
+add_subdirectory(protocol)

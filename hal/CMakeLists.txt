@@ -6,4 +6,7 @@ target_include_directories(aquaservo_hal_facade INTERFACE ${CMAKE_CURRENT_SOURCE
 
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(host_sim)
+else()
+  add_subdirectory(stm32f4)
+  add_subdirectory(qemu_mps2)
 endif()

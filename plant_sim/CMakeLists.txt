@@ -9,6 +9,11 @@ target_link_libraries(aquaservo_sim PUBLIC aquaservo_plant aquaservo_hal_host_si
 add_library(aquaservo_analysis STATIC src/analysis.cc src/svg.cc src/figures.cc src/output_file.cc)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
 
+# Processor-in-the-loop harness: target link, protocol session, run_pil().
+add_library(aquaservo_pil STATIC src/pil_link.cc src/pil_session.cc src/pil_run.cc
+            src/pil_callgraph.cc src/pil_image.cc)
+target_link_libraries(aquaservo_pil PUBLIC aquaservo_sim aquaservo_protocol)
+
 add_subdirectory(apps/aquasim)
 
 add_subdirectory(realtime)

@@ -35,7 +35,10 @@ aquaservo_add_target_test(test_no_heap SOURCES test_no_heap.cc
 # Stack budget of the tick path. 108 bytes: the Cortex-M4F extended
 # exception frame (26 words) plus the 4-byte alignment pad the core may add.
 set(AQUASERVO_TICK_STACK_BUDGET 256 CACHE STRING "Worst-case tick-path stack budget, bytes")
-aquaservo_add_target_test(test_stack_budget_stm32f4 SOURCES test_stack_budget.cc callgraph.cc
+aquaservo_add_target_test(test_stack_budget_stm32f4 SOURCES test_stack_budget.cc LIBS aquaservo_pil
                           ARGS ${stm32_dir} ADC_IRQHandler 108 ${AQUASERVO_TICK_STACK_BUDGET})
-aquaservo_add_target_test(test_stack_budget_qemu SOURCES test_stack_budget.cc callgraph.cc
+aquaservo_add_target_test(test_stack_budget_qemu SOURCES test_stack_budget.cc LIBS aquaservo_pil
                           ARGS ${qemu_dir} aquaservo_on_tick 0 ${AQUASERVO_TICK_STACK_BUDGET})
+
+aquaservo_add_target_test(test_aquabench_target SOURCES test_aquabench_target.cc
+                          ARGS $<TARGET_FILE:aquabench> ${qemu_elf} ${stm32_elf} ${CMAKE_CURRENT_BINARY_DIR})

@@ -12,13 +12,13 @@
 #include <cstdlib>
 #include <string>
 
-#include "callgraph.h"
+#include "aquaservo/plant_sim/pil_callgraph.h"
 #include "check.h"
 
 namespace {
 
-using aquaservo::test::CallGraph;
-using aquaservo::test::worst_case;
+using aquaservo::plant_sim::CallGraph;
+using aquaservo::plant_sim::worst_case;
 
 // The analyser itself, on a graph with known answers, so a broken parser
 // cannot pass the budget check by finding nothing.

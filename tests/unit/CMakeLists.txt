@@ -6,3 +6,4 @@ aquaservo_add_test(test_converters LABELS unit SOURCES test_converters.cc LIBS a
 aquaservo_add_test(test_no_alloc LABELS unit SOURCES test_no_alloc.cc LIBS aquaservo_plant aquaservo_hal_host_sim)
 # The replaced operator delete frees what the replaced operator new took.
 target_compile_options(test_no_alloc PRIVATE -Wno-mismatched-new-delete)
+aquaservo_add_test(test_protocol LABELS unit SOURCES test_protocol.cc LIBS aquaservo_protocol)

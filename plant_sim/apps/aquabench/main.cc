@@ -4,6 +4,7 @@
 #include <string>
 
 #include "../aquasim/cli.h"
+#include "cmd_target.h"
 #include "commands.h"
 
 namespace {
@@ -18,7 +19,9 @@ constexpr const char* kUsage =
     "      nanoseconds per control step per estimator and per plant period\n"
     "      (median of 31 batches of N steps, with p10/p90)\n"
     "  sim [--seed S] [--json FILE]\n"
-    "      lockstep speed: 1 s short/long scenarios, batch of 1000 varied runs\n";
+    "      lockstep speed: 1 s short/long scenarios, batch of 1000 varied runs\n"
+    "  target --elf IMAGE [--json FILE] [--iterations N] [--board-elf ELF]\n"
+    "      instructions per control step on the Cortex-M4F (QEMU -icount), flash, RAM, stack\n";
 
 struct Command {
   const char* name;
@@ -29,6 +32,7 @@ constexpr Command kCommands[] = {
     {"jitter", aquaservo::aquabench::cmd_jitter},
     {"step", aquaservo::aquabench::cmd_step},
     {"sim", aquaservo::aquabench::cmd_sim},
+    {"target", aquaservo::aquabench::cmd_target},
 };
 
 }  // namespace

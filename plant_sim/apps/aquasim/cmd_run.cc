@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "aquaservo/plant_sim/figures.h"
+#include "aquaservo/plant_sim/pil_run.h"
 #include "aquaservo/plant_sim/sil_run.h"
 #include "aquaservo/plant_sim/svg.h"
 #include "commands.h"
@@ -18,7 +19,21 @@ int cmd_run(int argc, char** argv) {
     std::printf("sensor noise %.3g m (std), seed %llu\n", o.spec.converters.noise_std_m,
                 static_cast<unsigned long long>(o.spec.converters.seed));
 
-  const plant_sim::Trace trace = plant_sim::run_sil(o.spec);
+  plant_sim::Trace trace;
+  if (o.pil_elf.empty() && o.serial_device.empty()) {
+    trace = plant_sim::run_sil(o.spec);
+  } else {
+    // Processor in the loop: the same loop on the target, the plant here.
+    const plant_sim::PilLink link{o.pil_elf.empty() ? plant_sim::PilLink::Kind::kSerial
+                                                    : plant_sim::PilLink::Kind::kQemu,
+                                  o.pil_elf.empty() ? o.serial_device : o.pil_elf};
+    plant_sim::PilResult pil = plant_sim::run_pil(o.spec, link);
+    if (!pil.ok) {
+      std::fprintf(stderr, "aquasim run: %s\n", pil.error.c_str());
+      return 1;
+    }
+    trace = std::move(pil.trace);
+  }
 
   const double start_m = plant_sim::targets(o.spec.scenario).start_m;
   plant_sim::print_summary(std::cout, plant_sim::summarize(trace, start_m));

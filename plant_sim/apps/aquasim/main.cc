@@ -15,6 +15,7 @@ constexpr const char* kUsage =
     "                   [--design paper|discrete] [--kp V_PER_M] [--pf RAD_S] [--wn-scale S]\n"
     "                   [--kqa-scale S] [--observer-x0 M] [--duration S] [--noise-std M]\n"
     "                   [--seed N] [--adc-bits B] [--dac-bits B] [--csv FILE] [--svg FILE]\n"
+    "                   [--pil QEMU_IMAGE.elf | --serial DEVICE]\n"
     "       aquasim paper --out DIR\n";
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "run_options.h"
 
+#include <unistd.h>
+
 #include <cmath>
 
 namespace aquaservo::aquasim {
@@ -61,11 +63,23 @@ RunOptions parse_run_options(int argc, char** argv) {
     } else if (f == "--svg") {
       o.svg_path = args.value(f);
       require_creatable(f, o.svg_path);
+    } else if (f == "--pil") {
+      o.pil_elf = args.value(f);
+      if (::access(o.pil_elf.c_str(), R_OK) != 0)
+        throw UsageError("--pil: cannot read '" + o.pil_elf +
+                         "' (expected the qemu-m4f image, build/qemu-m4f/bin/aquaservo_qemu_mps2.elf)");
+    } else if (f == "--serial") {
+      o.serial_device = args.value(f);
+      if (::access(o.serial_device.c_str(), R_OK | W_OK) != 0)
+        throw UsageError("--serial: cannot open '" + o.serial_device +
+                         "' for reading and writing (expected a serial device, e.g. /dev/ttyUSB0)");
     } else {
       throw UsageError("run: unknown flag '" + f + "'");
     }
   }
   if (!o.scenario_given) throw UsageError("run: --scenario short|long is required");
+  if (!o.pil_elf.empty() && !o.serial_device.empty())
+    throw UsageError("--pil and --serial exclude each other (one target per run)");
   o.spec.ticks = static_cast<std::int64_t>(std::llround(duration_s / core::kControlPeriodS));
   return o;
 }

@@ -14,6 +14,8 @@ struct RunOptions {
   bool scenario_given = false;
   std::string csv_path;  ///< empty: no CSV
   std::string svg_path;  ///< empty: no SVG
+  std::string pil_elf;        ///< --pil: run the loop on this QEMU image
+  std::string serial_device;  ///< --serial: run the loop on a board on this device
 };
 
 /// Parses and validates argv[2..]; raises UsageError on the first problem.

@@ -1,6 +1,6 @@
-// Worst-case stack depth from GCC's -fcallgraph-info=su output (.ci files,
+// Worst-case stack depth of a target image from GCC's -fcallgraph-info=su output (.ci files,
 // VCG text: one node per function with "N bytes (static|dynamic...)", one
-// edge per call). Used by the stack budget test of the target images.
+// edge per call). Used by the stack budget test and aquabench target.
 #pragma once
 
 #include <cstddef>
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace aquaservo::test {
+namespace aquaservo::plant_sim {
 
 /// A function of the call graph.
 struct CgNode {
@@ -40,4 +40,4 @@ struct StackDepth {
 /// not proven.
 StackDepth worst_case(const CallGraph& g, const std::string& root);
 
-}  // namespace aquaservo::test
+}  // namespace aquaservo::plant_sim

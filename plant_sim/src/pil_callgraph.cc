@@ -1,10 +1,10 @@
-#include "callgraph.h"
+#include "aquaservo/plant_sim/pil_callgraph.h"
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-namespace aquaservo::test {
+namespace aquaservo::plant_sim {
 
 namespace {
 
@@ -97,4 +97,4 @@ StackDepth worst_case(const CallGraph& g, const std::string& root) {
   return search(g, root, on_path);
 }
 
-}  // namespace aquaservo::test
+}  // namespace aquaservo::plant_sim

@@ -1,0 +1,40 @@
+// Footprint of a linked target image: flash and static RAM from the ELF
+// section table, and the tick path's worst-case stack from the compiler's
+// call-graph files in the image's build tree. Host-only.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace aquaservo::plant_sim {
+
+/// Bytes the Cortex-M4F pushes on interrupt entry with an active FP
+/// context: the 26-word extended frame plus a possible 4-byte alignment pad.
+inline constexpr long kExceptionFrameBytes = 108;
+
+/// Section sums of an ELF image.
+struct ImageFootprint {
+  bool ok = false;
+  std::string error;
+  long flash_bytes = 0;           ///< loaded sections: vectors, code, constants, .data image
+  long ram_static_bytes = 0;      ///< .data + .bss (the reserved stack excluded)
+  long stack_reserved_bytes = 0;  ///< the .stack reservation of the linker script
+};
+
+/// Reads the section headers of a 32-bit little-endian ELF file.
+ImageFootprint read_footprint(const std::string& elf_path);
+
+/// Worst-case stack of the tick path.
+struct TickStack {
+  bool ok = false;
+  std::string error;
+  std::string root;   ///< ADC_IRQHandler (a board's interrupt) or aquaservo_on_tick
+  long bytes = 0;     ///< frames + kExceptionFrameBytes when entered by interrupt
+  std::vector<std::string> path;
+};
+
+/// Analyses the -fcallgraph-info files under build_dir (the image's
+/// preset build directory).
+TickStack tick_stack(const std::string& build_dir);
+
+}  // namespace aquaservo::plant_sim

@@ -1,0 +1,92 @@
+// aquabench target end to end: JSON keys and figures against the bounds
+// the hardware states (STM32F407: 1 MiB flash, 128 KiB SRAM, 16000 core
+// cycles per 1 ms tick at 16 MHz), and bad input refused with exit 2.
+//
+// usage: test_aquabench_target AQUABENCH QEMU_IMAGE.elf BOARD_IMAGE.elf TMPDIR
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "check.h"
+
+namespace {
+
+int run(const std::string& cmd, std::string& out) {
+  out.clear();
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (p == nullptr) return -1;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  const int status = pclose(p);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The number after "key": at or after position from; NAN when absent.
+double number_after(const std::string& json, const std::string& key, std::size_t from = 0) {
+  const std::size_t at = json.find("\"" + key + "\": ", from);
+  if (at == std::string::npos) return std::strtod("nan", nullptr);
+  return std::strtod(json.c_str() + at + key.size() + 4, nullptr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 5) {
+    std::fprintf(stderr, "usage: %s AQUABENCH QEMU_IMAGE BOARD_IMAGE TMPDIR\n", argv[0]);
+    return 2;
+  }
+  const std::string tool = argv[1], elf = argv[2], board = argv[3], tmp = argv[4];
+  const std::string json_path = tmp + "/aquabench_target.json";
+  std::remove(json_path.c_str());
+
+  std::string out;
+  const int rc = run(tool + " target --elf " + elf + " --board-elf " + board + " --iterations 5000 --json " +
+                         json_path, out);
+  std::fputs(out.c_str(), stdout);
+  CHECK(rc == 0);
+  std::ifstream f(json_path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string json = ss.str();
+  const std::size_t ips = json.find("\"instructions_per_step\": {");
+  CHECK(ips != std::string::npos);
+  const double observer = number_after(json, "observer", ips);
+  const double measured = number_after(json, "measured", ips);
+  const double differentiator = number_after(json, "differentiator", ips);
+  std::printf("instructions per step: observer %.2f, measured %.2f, differentiator %.2f\n", observer,
+              measured, differentiator);
+  // The observer does a 3x3 prediction on top of the differentiator's
+  // work; the measured estimator copies sensor values only.
+  CHECK(measured > 10.0);
+  CHECK(differentiator > measured);
+  CHECK(observer > differentiator);
+  CHECK(observer < 1600.0);  // 10 % of a 1 ms tick at 16 MHz, one instruction per cycle
+  const double flash = number_after(json, "flash_bytes"), ram = number_after(json, "ram_bytes");
+  const double stack = number_after(json, "stack_bytes_tick");
+  CHECK(flash > 1000.0 && flash < 1024.0 * 1024.0);
+  CHECK(ram > 0.0 && stack > 0.0);
+  const std::size_t b = json.find("\"board_image\"");
+  CHECK(b != std::string::npos);
+  const double board_flash = number_after(json, "flash_bytes", b);
+  const double board_ram = number_after(json, "ram_bytes", b);
+  const double board_stack = number_after(json, "stack_reserved_bytes", b);
+  CHECK(board_flash > 1000.0 && board_flash < 1024.0 * 1024.0);
+  CHECK(board_ram + board_stack <= 128.0 * 1024.0);
+
+  // Bad input: one line naming the flag, exit 2, no output file.
+  const std::string bad_json = tmp + "/aquabench_target_bad.json";
+  std::remove(bad_json.c_str());
+  CHECK(run(tool + " target --elf /nonexistent.elf --json " + bad_json, out) == 2);
+  CHECK(out.find("--elf") != std::string::npos);
+  CHECK(out.find('\n') == out.size() - 1);
+  CHECK(access(bad_json.c_str(), F_OK) != 0);
+  CHECK(run(tool + " target --elf " + elf + " --iterations 0", out) == 2);
+  CHECK(out.find("--iterations") != std::string::npos);
+  CHECK(run(tool + " target", out) == 2);
+  return aquaservo::test::finish("test_aquabench_target");
+}
