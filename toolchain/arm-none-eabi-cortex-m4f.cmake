@@ -31,9 +31,12 @@ set(CMAKE_C_FLAGS_INIT "${AQUASERVO_COMMON_FLAGS}")
 set(CMAKE_CXX_FLAGS_INIT
     "${AQUASERVO_COMMON_FLAGS} -fno-exceptions -fno-rtti -fno-unwind-tables -fno-threadsafe-statics -fno-use-cxa-atexit")
 set(CMAKE_ASM_FLAGS_INIT "${AQUASERVO_CPU_FLAGS}")
-# -O2 for the release image: the step is inlined into the tick.
-set(CMAKE_C_FLAGS_RELEASE_INIT "-O2")
-set(CMAKE_CXX_FLAGS_RELEASE_INIT "-O2")
+# -O3 for the release image: at -O2 GCC 12 keeps the fixed 3-iteration
+# loops of the 3x3 observer as loops (117 instructions per observer step
+# under QEMU, against 89 at -O3; docs/target.md). Cached here because
+# CMake would append its own flags to a *_RELEASE_INIT value.
+set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING "Release flags of the target image")
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING "Release flags of the target image")
 
 # Our own reset handler and vector table (-nostartfiles); newlib-nano for
 # the few libc/libgcc helpers (memcpy, soft double for configure-time
