@@ -11,9 +11,9 @@ namespace aquaservo::aquabench {
 
 /// One histogram to draw: (lower edge in us, count) pairs in any binning.
 struct LatencySeries {
-  std::string name;
+  std::string name;    ///< legend text
   std::string colour;  ///< SVG colour, e.g. "#1f77b4"
-  std::vector<std::pair<double, std::uint64_t>> bins;
+  std::vector<std::pair<double, std::uint64_t>> bins;  ///< (lower edge us, samples)
 };
 
 /// Renders the series re-binned onto common log-spaced bins (20 per

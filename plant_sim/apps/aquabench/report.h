@@ -12,9 +12,9 @@ namespace aquaservo::aquabench {
 
 /// Median and spread of repeated measurements (nearest-rank percentiles).
 struct Spread {
-  double median;
-  double p10;
-  double p90;
+  double median;  ///< 50th percentile
+  double p10;     ///< 10th percentile
+  double p90;     ///< 90th percentile
 };
 
 /// Spread of samples (non-empty).
@@ -22,11 +22,11 @@ Spread spread_of(std::vector<double> samples);
 
 /// Five-point summary of a latency-like distribution.
 struct Percentiles {
-  double min;
-  double p50;
-  double p99;
-  double p999;
-  double max;
+  double min;   ///< smallest sample
+  double p50;   ///< median
+  double p99;   ///< 99th percentile
+  double p999;  ///< 99.9th percentile
+  double max;   ///< largest sample
 };
 
 /// Percentiles of a loop histogram in microseconds; ns_per_unit converts
@@ -45,9 +45,9 @@ std::string json_string(const std::string& s);
 /// The machine a figure was measured on: CPU model (/proc/cpuinfo),
 /// online CPUs and kernel release (uname -r).
 struct Machine {
-  std::string cpu;
-  int cpus;
-  std::string kernel;
+  std::string cpu;     ///< "model name" of the first CPU
+  int cpus;            ///< online CPUs
+  std::string kernel;  ///< uname -r
 };
 /// Reads the current machine.
 Machine this_machine();

@@ -55,8 +55,11 @@ static_assert(LogBins<5>::lower(LogBins<5>::index(1000000)) <= 1000000 &&
 /// All-zero when empty, so a static instance lives in .bss, not in flash.
 template <unsigned kSubBits = 5>
 struct HistogramData {
+  /// The bin layout.
   using Bins = LogBins<kSubBits>;
+  /// Samples per bin; bins[Bins::index(v)] counts value v.
   std::array<std::uint32_t, Bins::kCount> bins{};
+  /// Samples added (saturating).
   std::uint32_t count = 0;
   std::uint32_t min = 0;  ///< valid only when count > 0
   std::uint32_t max = 0;            ///< valid only when count > 0
