@@ -7,3 +7,4 @@ aquaservo_add_test(test_no_alloc LABELS unit SOURCES test_no_alloc.cc LIBS aquas
 # The replaced operator delete frees what the replaced operator new took.
 target_compile_options(test_no_alloc PRIVATE -Wno-mismatched-new-delete)
 aquaservo_add_test(test_protocol LABELS unit SOURCES test_protocol.cc LIBS aquaservo_protocol)
+aquaservo_add_test(test_firmware_app LABELS unit SOURCES test_firmware_app.cc LIBS aquaservo_app)

@@ -175,8 +175,15 @@ bool Stm32f4Backend::start_hardware_ticks() {
 
 void Stm32f4Backend::mask_ticks(bool masked) {
   if (!hardware_ticks_) return;
-  if (masked) cortex_m::nvic_disable(kAdcIrq);
-  else cortex_m::nvic_enable(kAdcIrq);
+  if (masked) {
+    cortex_m::nvic_disable(kAdcIrq);
+    return;
+  }
+  // A conversion that completed while masked (configuration takes a few
+  // milliseconds) set OVR: that overrun is ours, not a late tick, so it is
+  // cleared and the next tick uses the latest conversion.
+  reg(kAdc1 + kAdcSr) = ~kAdcOvr;  // rc_w0
+  cortex_m::nvic_enable(kAdcIrq);
 }
 
 void Stm32f4Backend::start_watchdog() {
