@@ -13,5 +13,6 @@ for preset in cortex-m4f qemu-m4f; do
     echo "build_images: $preset failed" >&2
     exit 1
   }
-  grep -A3 "Memory region" "build/$preset/build.log" | sed "s/^/$preset: /"
+  # text/data/bss of the image (the link's --print-memory-usage is in build.log)
+  arm-none-eabi-size build/"$preset"/bin/*.elf | sed "s/^/$preset: /"
 done
