@@ -58,6 +58,35 @@ void counts_and_quantiles() {
   CHECK(s.count == 0xFFFFFFFFu && s.bins[3] == 0xFFFFFFFFu);
 }
 
+void deviation_around_a_reference() {
+  aquaservo::timing::DeviationHistogramData<> d;
+  d.reference = 1000000;
+  CHECK(d.count() == 0 && d.quantile(0.5) == 0 && d.min() == 0 && d.max() == 0);
+  for (const std::uint32_t v : {999000u, 1000000u, 1001000u, 1020000u}) d.add(v);
+  CHECK(d.count() == 4 && d.early.count == 1 && d.late.count == 3);
+  CHECK(d.early.bins[Bins::index(1000)] == 1 && d.late.bins[0] == 1);
+  CHECK(d.late.bins[Bins::index(1000)] == 1 && d.late.bins[Bins::index(20000)] == 1);
+  CHECK(d.min() == 999000 && d.max() == 1020000);
+  // Read at the bin edge nearer the reference: 1000 lies in [992, 1023].
+  CHECK(d.quantile(0.25) == 1000000 - 992);
+  CHECK(d.quantile(0.5) == 1000000);
+  CHECK(d.quantile(0.75) == 1000000 + 992);
+  CHECK(d.quantile(1.0) == 1020000 && d.quantile(0.0) == 999000);
+  // A recorder with a nominal period bins the period around it: a 1 ms +
+  // 40 ns period lands in the exact region, not in a 16 us bin.
+  TimingRecorder r(1000000);
+  r.record(0, 0, 10);
+  r.record(1000000, 1000040, 1000050);
+  r.record(2000000, 1999990, 2000000);
+  const auto s = r.read();
+  CHECK(s.period.reference == 1000000 && s.period.count() == 2);
+  CHECK(s.period.late.bins[40] == 1 && s.period.early.bins[50] == 1);
+  CHECK(s.period.min() == 999950 && s.period.max() == 1000040);
+  CHECK(s.period.quantile(0.5) == 999950 && s.period.quantile(0.99) == 1000040);
+  r.reset();
+  CHECK(r.read().period.reference == 1000000 && r.read().period.count() == 0);
+}
+
 void recorder_records_each_quantity() {
   TimingRecorder r;
   // Ticks planned every 1000 units; starts 5, 7, 2000 late; compute 30, 40, 50.
@@ -68,7 +97,7 @@ void recorder_records_each_quantity() {
   const auto s = r.read();
   CHECK(s.latency.count == 3 && s.latency.min == 5 && s.latency.max == 2000);
   CHECK(s.latency.bins[5] == 1 && s.latency.bins[7] == 1 && s.latency.bins[Bins::index(2000)] == 1);
-  CHECK(s.period.count == 2 && s.period.min == 1002 && s.period.max == 2993);
+  CHECK(s.period.count() == 2 && s.period.min() == 1002 && s.period.max() == 2993);
   CHECK(s.compute.count == 3 && s.compute.min == 30 && s.compute.max == 50);
   CHECK(s.compute.bins[30] == 1 && s.compute.bins[40] == 1 && s.compute.bins[50] == 1);
   CHECK(s.missed == 2);
@@ -81,7 +110,7 @@ void recorder_records_each_quantity() {
   CHECK(w.missed == 0 && w.latency.count == 2);
   CHECK(w.latency.min == 8 && w.latency.max == 16);
   CHECK(w.compute.min == 16 && w.compute.max == 256);
-  CHECK(w.period.count == 1 && w.period.min == 0x3E0 && w.period.max == 0x3E0);
+  CHECK(w.period.count() == 1 && w.period.min() == 0x3E0 && w.period.max() == 0x3E0);
 
   // A start before its plan records 0, not a wrapped 4e9.
   r.reset();
@@ -95,6 +124,7 @@ void recorder_records_each_quantity() {
 int main() {
   bin_layout();
   counts_and_quantiles();
+  deviation_around_a_reference();
   recorder_records_each_quantity();
   return aquaservo::test::finish("test_histogram");
 }

@@ -63,7 +63,7 @@ void skip_policy_on_a_late_tick() {
     CHECK(clock.deadlines[i] == t0 + k * rt::kPeriodNs);
   }
   // Shortest period: tick 8 at t8 after tick 5 at t5 + 2.5 ms.
-  CHECK(s.period.min == 500000);
+  CHECK(s.period.min() == 500000);
   CHECK(loop.loop().fault() == aquaservo::loop::Fault::kNone);
 }
 
@@ -76,7 +76,7 @@ void overrunning_compute_is_a_miss() {
   CHECK(r.ticks == 5 && r.missed == 5 && r.periods == 10);
   const auto s = loop.loop().timing().read();
   CHECK(s.missed == 5 && s.latency.max == 0);
-  CHECK(s.period.min == 2000000 && s.period.max == 2000000);
+  CHECK(s.period.min() == 2000000 && s.period.max() == 2000000);
 }
 
 void without_misses_equals_lockstep() {
@@ -95,7 +95,8 @@ void without_misses_equals_lockstep() {
   CHECK(loop.backend().valve_code() == trace.rows[299].valve_code);
   const auto s = loop.loop().timing().read();
   CHECK(s.latency.min == 40000 && s.latency.max == 40000);
-  CHECK(s.period.min == 1000000 && s.period.max == 1000000);
+  CHECK(s.period.min() == 1000000 && s.period.max() == 1000000);
+  CHECK(s.period.late.bins[0] == 299 && s.period.quantile(0.5) == 1000000);
 }
 
 }  // namespace

@@ -44,9 +44,9 @@ bool consistent(const TimingSnapshot& s) {
   for (const std::uint32_t b : s.latency.bins) lat += b;
   for (const std::uint32_t b : s.compute.bins) cmp += b;
   const std::uint32_t n = s.latency.count;
-  if (n == 0) return s.compute.count == 0 && s.period.count == 0 && s.missed == 0;
+  if (n == 0) return s.compute.count == 0 && s.period.count() == 0 && s.missed == 0;
   const bool missed_ok = s.missed == n / 1000u || (n % 1000u == 0 && s.missed + 1 == n / 1000u);
-  return lat == n && cmp == n && s.compute.count == n && s.period.count == n - 1 && missed_ok &&
+  return lat == n && cmp == n && s.compute.count == n && s.period.count() == n - 1 && missed_ok &&
          s.latency.max == (n > 96 ? 96u : n - 1) && s.compute.min == 10 &&
          s.compute.max == (n > 12 ? 22u : 9 + n);
 }

@@ -33,6 +33,13 @@ Percentiles percentiles_us(const timing::HistogramData<>& h, double ns_per_unit)
           h.max * k};
 }
 
+Percentiles percentiles_us(const timing::DeviationHistogramData<>& h, double ns_per_unit) {
+  const double k = ns_per_unit / 1000.0;
+  if (h.count() == 0) return {0, 0, 0, 0, 0};
+  return {h.min() * k, h.quantile(0.5) * k, h.quantile(0.99) * k, h.quantile(0.999) * k,
+          h.max() * k};
+}
+
 std::string json_number(double v) {
   if (!std::isfinite(v)) return "null";
   char buf[40];

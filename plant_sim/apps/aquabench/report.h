@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "aquaservo/timing/deviation_histogram.h"
 #include "aquaservo/timing/log_histogram.h"
 
 namespace aquaservo::aquabench {
@@ -32,6 +33,8 @@ struct Percentiles {
 /// Percentiles of a loop histogram in microseconds; ns_per_unit converts
 /// the backend's timestamp units.
 Percentiles percentiles_us(const timing::HistogramData<>& h, double ns_per_unit);
+/// The same for a histogram binned around a reference (the loop period).
+Percentiles percentiles_us(const timing::DeviationHistogramData<>& h, double ns_per_unit);
 
 /// A number as JSON (9 significant digits; null if not finite).
 std::string json_number(double v);

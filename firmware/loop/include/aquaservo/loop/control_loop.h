@@ -139,7 +139,7 @@ class ControlLoop {
   core::Command<float> last_{};
   std::int32_t valve_code_ = 0;
   std::uint32_t last_compute_ = 0;
-  timing::TimingRecorder timing_{};
+  timing::TimingRecorder timing_{deadline_};
 };
 
 }  // namespace aquaservo::loop

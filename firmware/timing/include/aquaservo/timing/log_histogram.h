@@ -62,7 +62,7 @@ struct HistogramData {
   /// Samples added (saturating).
   std::uint32_t count = 0;
   std::uint32_t min = 0;  ///< valid only when count > 0
-  std::uint32_t max = 0;            ///< valid only when count > 0
+  std::uint32_t max = 0;  ///< valid only when count > 0
 
   /// Adds one value. O(1), no branches beyond saturation; interrupt-safe
   /// for a single writer.

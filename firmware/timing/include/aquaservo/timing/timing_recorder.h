@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <initializer_list>
 
+#include "aquaservo/timing/deviation_histogram.h"
 #include "aquaservo/timing/log_histogram.h"
 
 namespace aquaservo::timing {
@@ -26,7 +27,8 @@ namespace aquaservo::timing {
 /// (ns on a host, CPU cycles on a target). Plain data: copy, keep, compare.
 struct TimingSnapshot {
   HistogramData<> latency;  ///< actual start minus planned start
-  HistogramData<> period;   ///< actual start minus previous actual start
+  DeviationHistogramData<> period;  ///< actual start minus previous actual start,
+                                    ///< binned around the nominal period
   HistogramData<> compute;  ///< end of write minus start of read
   std::uint32_t missed = 0; ///< deadlines missed (periods skipped)
 };
@@ -35,6 +37,12 @@ struct TimingSnapshot {
 /// readers. Fixed size, no heap.
 class TimingRecorder {
  public:
+  /// nominal_period: the tick period in timestamp units; periods are
+  /// binned by their deviation from it (0 bins them as plain values).
+  explicit TimingRecorder(std::uint32_t nominal_period = 0) {
+    data_.period.reference = nominal_period;
+  }
+
   /// Records one tick from three timestamps of the same free-running clock
   /// (uint32, wrapping; intervals must be shorter than one wrap). A start
   /// before its plan (a clock that does not honour the plan) records 0 ns
@@ -43,7 +51,12 @@ class TimingRecorder {
     begin_write();
     const std::uint32_t late = start - planned;
     add(data_.latency, static_cast<std::int32_t>(late) < 0 ? 0u : late);
-    if (has_prev_) add(data_.period, start - prev_start_);
+    if (has_prev_) {
+      const std::uint32_t p = start - prev_start_;
+      const std::uint32_t ref = data_.period.reference;
+      if (p < ref) add(data_.period.early, ref - p);
+      else add(data_.period.late, p - ref);
+    }
     add(data_.compute, end - start);
     end_write();
     prev_start_ = start;
@@ -117,7 +130,8 @@ class TimingRecorder {
 
   template <class F>
   void for_each_word(F f) {
-    for (HistogramData<>* h : {&data_.latency, &data_.period, &data_.compute}) {
+    for (HistogramData<>* h :
+         {&data_.latency, &data_.period.early, &data_.period.late, &data_.compute}) {
       for (std::uint32_t& b : h->bins) f(b);
       f(h->count);
       f(h->min);
@@ -134,7 +148,9 @@ class TimingRecorder {
   }
   void copy_into(TimingSnapshot& out) const {
     copy_hist(data_.latency, out.latency);
-    copy_hist(data_.period, out.period);
+    copy_hist(data_.period.early, out.period.early);
+    copy_hist(data_.period.late, out.period.late);
+    out.period.reference = data_.period.reference;  // constant after construction
     copy_hist(data_.compute, out.compute);
     out.missed = load(data_.missed);
   }
