@@ -1,7 +1,7 @@
-// Puts the calling thread into real-time mode the way cyclictest does:
-// locked memory, SCHED_FIFO, optional CPU pinning, no timer slack, and a
-// zero /dev/cpu_dma_latency request that keeps the CPUs out of deep idle
-// states for the run. Each step that the OS refuses leaves one warning
+// Puts the calling thread into real-time mode as cyclictest does: locked
+// memory, SCHED_FIFO, optional CPU pinning and a zero /dev/cpu_dma_latency
+// request that keeps the CPUs out of deep idle states for the run; plus a
+// 1 ns timer slack, which matters only at SCHED_OTHER. Each step that the OS refuses leaves one warning
 // line and the run goes on without it. Host-only (Linux).
 #pragma once
 
