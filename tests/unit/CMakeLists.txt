@@ -8,3 +8,5 @@ aquaservo_add_test(test_no_alloc LABELS unit SOURCES test_no_alloc.cc LIBS aquas
 target_compile_options(test_no_alloc PRIVATE -Wno-mismatched-new-delete)
 aquaservo_add_test(test_protocol LABELS unit SOURCES test_protocol.cc LIBS aquaservo_protocol)
 aquaservo_add_test(test_firmware_app LABELS unit SOURCES test_firmware_app.cc LIBS aquaservo_app)
+aquaservo_add_test(test_stm32f4_scaling LABELS unit SOURCES test_stm32f4_scaling.cc LIBS aquaservo_hal_facade)
+target_include_directories(test_stm32f4_scaling PRIVATE ${PROJECT_SOURCE_DIR}/hal/stm32f4/include)

@@ -11,14 +11,18 @@ namespace aquaservo::protocol {
 /// Appends fields to a fixed buffer; overflow sets !ok() instead of writing.
 class Writer {
  public:
+  /// Writes into buf[0..cap).
   constexpr Writer(std::uint8_t* buf, std::size_t cap) : buf_(buf), cap_(cap) {}
+  /// Appends one field (u8, u32, i32 two's complement, f32 IEEE bits), little-endian.
   constexpr void u8(std::uint8_t v) { put(v); }
   constexpr void u32(std::uint32_t v) {
     for (int i = 0; i < 4; ++i) put(static_cast<std::uint8_t>(v >> (8 * i)));
   }
   constexpr void i32(std::int32_t v) { u32(static_cast<std::uint32_t>(v)); }
   constexpr void f32(float v) { u32(std::bit_cast<std::uint32_t>(v)); }
+  /// Bytes written so far.
   constexpr std::size_t size() const { return n_; }
+  /// False once a field did not fit.
   constexpr bool ok() const { return ok_; }
 
  private:
@@ -35,7 +39,9 @@ class Writer {
 /// Reads fields from a payload; reading past the end sets !ok() and yields 0.
 class Reader {
  public:
+  /// Reads from buf[0..n).
   constexpr Reader(const std::uint8_t* buf, std::size_t n) : buf_(buf), n_(n) {}
+  /// Takes one field, the inverse of the Writer's.
   constexpr std::uint8_t u8() { return get(); }
   constexpr std::uint32_t u32() {
     std::uint32_t v = 0;

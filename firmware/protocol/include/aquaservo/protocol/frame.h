@@ -19,12 +19,17 @@
 
 namespace aquaservo::protocol {
 
+/// First byte of every frame.
 inline constexpr std::uint8_t kSync = 0xA5;
 /// Protocol version; bump on any change to a message layout.
 inline constexpr std::uint8_t kVersion = 1;
+/// Largest payload: the biggest message (hello reply) is 38 bytes.
 inline constexpr std::size_t kMaxPayload = 48;
+/// Sync, version, type, length.
 inline constexpr std::size_t kHeaderBytes = 4;
+/// CRC-16, low byte first.
 inline constexpr std::size_t kCrcBytes = 2;
+/// Longest frame on the wire.
 inline constexpr std::size_t kMaxFrameBytes = kHeaderBytes + kMaxPayload + kCrcBytes;
 
 /// A decoded frame: type and payload.

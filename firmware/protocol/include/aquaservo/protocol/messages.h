@@ -44,8 +44,10 @@ enum class Status : std::uint8_t {
 /// Board identities reported in kHelloReply.
 enum class BoardId : std::uint8_t { kQemuMps2An386 = 1, kStm32f407 = 2 };
 
+/// Host -> target: who is there? Empty payload.
 struct Hello {};
 
+/// The board's identity and converter scalings.
 struct HelloReply {
   std::uint8_t protocol_version;
   BoardId board;
@@ -54,17 +56,20 @@ struct HelloReply {
   hal::DacScale dac;           ///< how the board writes valve codes
 };
 
+/// Outcome of a request that has no data reply, or a refusal.
 struct StatusReply {
   Type request;
   Status status;
   std::uint8_t detail;  ///< ConfigError for kBadConfig, loop Fault for samples
 };
 
+/// One tick's raw sensor sample (processor in the loop).
 struct Sample {
   std::uint32_t seq;  ///< tick number, echoed in the reply
   hal::SensorSample sensors;
 };
 
+/// What the tick computed from a Sample.
 struct CommandReply {
   std::uint32_t seq;
   std::int32_t valve_code;
@@ -73,10 +78,12 @@ struct CommandReply {
   std::uint32_t compute;    ///< tick compute time, timestamp units
 };
 
+/// New position setpoint, metres (checked against the stroke).
 struct Setpoint {
   float setpoint_m;
 };
 
+/// Time `iterations` control steps of one estimator on the target.
 struct Bench {
   core::Estimator estimator;
   std::uint32_t iterations;
@@ -85,6 +92,7 @@ struct Bench {
 /// Largest accepted kBench batch: keeps one request far below any link timeout.
 inline constexpr std::uint32_t kMaxBenchIterations = 100000;
 
+/// Result of a Bench request.
 struct BenchReply {
   core::Estimator estimator;
   std::uint32_t iterations;

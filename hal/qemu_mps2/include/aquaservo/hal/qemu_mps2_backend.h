@@ -38,27 +38,34 @@ class QemuMps2Backend {
     reg(kTimer0 + kTimerCtrl) = kTimerEnable;
   }
 
-  // ---- hal::Backend ----
+  // ---- hal::Backend (see backend_concept.h); all main context ----
   /// The sample the last link frame delivered.
   SensorSample read_sensors() { return sample_; }
-  /// Holds the code for the reply frame (the host applies it).
+  /// Holds the DAC code for the reply frame (the host applies it).
   void write_valve(std::int32_t code) { valve_code_ = code; }
+  /// Records the enable line; the host models it from the reply's fault.
   void set_valve_enabled(bool on) { valve_enabled_ = on; }
   /// Counted only: a watchdog on this board would time the host's pace.
   void refresh_watchdog() { ++watchdog_refreshes_; }
+  /// Samples received so far.
   Tick now_ticks() const { return ticks_; }
   /// Timer 0 counts down at kSysclkHz; inverted so it counts up.
   std::uint32_t timestamp() const { return ~reg(kTimer0 + kTimerValue); }
+  /// 25 MHz: one count is 40 instructions under QEMU -icount shift=0.
   std::uint32_t timestamp_hz() const { return kSysclkHz; }
+  /// The host's ideal 30-bit position converter.
   AdcScale position_scale() const { return kIdealAdc; }
+  /// The host's ideal 31-bit bipolar valve converter.
   DacScale valve_scale() const { return kIdealDac; }
 
-  // ---- app::Board ----
+  // ---- app::Board (see firmware/app/.../board.h); all main context ----
+  /// One received byte, if UART0 holds one; never blocks.
   bool serial_read(std::uint8_t& byte) {
     if ((reg(kUart0 + kUartState) & kUartRxFull) == 0) return false;
     byte = static_cast<std::uint8_t>(reg(kUart0 + kUartData));
     return true;
   }
+  /// Sends n bytes, waiting for the 1-byte transmit buffer between them.
   void serial_write(const std::uint8_t* data, std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) {
       while ((reg(kUart0 + kUartState) & kUartTxFull) != 0) {
@@ -66,14 +73,18 @@ class QemuMps2Backend {
       reg(kUart0 + kUartData) = data[i];
     }
   }
+  /// Stores the host's sample for the coming tick.
   void inject_sample(const SensorSample& s) {
     sample_ = s;
     ++ticks_;
   }
   /// No sensors of its own: every tick comes from a host sample.
   bool start_hardware_ticks() { return false; }
+  /// Nothing to mask: there is no tick interrupt.
   void mask_ticks(bool) {}
+  /// No watchdog: see refresh_watchdog().
   void start_watchdog() {}
+  /// Reported in the hello reply.
   protocol::BoardId board_id() const { return protocol::BoardId::kQemuMps2An386; }
 
  private:

@@ -32,30 +32,45 @@ class Stm32f4Backend {
   /// start_hardware_ticks().
   void init();
 
-  // ---- hal::Backend (tick context) ----
+  // ---- hal::Backend (see backend_concept.h); tick context ----
   /// The conversion the ADC interrupt latched, or the injected link sample.
   SensorSample read_sensors() const { return link_mode_ ? injected_ : latched_; }
+  /// Writes the 12-bit DAC holding register; the output follows one APB1 clock later.
   void write_valve(std::int32_t code);
+  /// PB0 high (valve card enabled) or low, atomically through BSRR.
   void set_valve_enabled(bool on);
+  /// Reloads the IWDG, once it has been started.
   void refresh_watchdog();
+  /// ADC conversions (or link samples) since reset.
   Tick now_ticks() const { return ticks_; }
-  /// DWT cycle counter, 16 MHz.
+  /// DWT cycle counter, 16 MHz core clock.
   std::uint32_t timestamp() const;
+  /// 16 MHz.
   std::uint32_t timestamp_hz() const { return kCoreHz; }
+  /// 4-20 mA transducer through the front end (stm32f4_scaling.h).
   AdcScale position_scale() const { return stm32f4::kPositionAdc; }
+  /// DAC through the +/-10 V difference amplifier (stm32f4_scaling.h).
   DacScale valve_scale() const { return stm32f4::kValveDac; }
 
-  // ---- app::Board (main context) ----
+  // ---- app::Board (see firmware/app/.../board.h); main context ----
+  /// One byte from USART2 if one waits (an overrun drops a byte: the
+  /// frame's CRC catches it); never blocks.
   bool serial_read(std::uint8_t& byte);
+  /// Sends n bytes on USART2, polling TXE (87 us per byte at 115200).
   void serial_write(const std::uint8_t* data, std::size_t n);
+  /// Stops TIM2 and the ADC interrupt for good and stores the host's sample.
   void inject_sample(const SensorSample& s);
+  /// Enables the ADC interrupt and starts TIM2; true.
   bool start_hardware_ticks();
+  /// Masks or unmasks the ADC interrupt in the NVIC.
   void mask_ticks(bool masked);
+  /// Starts the IWDG at about 5 ms; it cannot be stopped again.
   void start_watchdog();
+  /// Reported in the hello reply.
   protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
 
   /// ADC end-of-conversion: latches the code and runs the tick. Called by
-  /// ADC_IRQHandler only.
+  /// ADC_IRQHandler only (interrupt context).
   void on_conversion();
 
  private:
