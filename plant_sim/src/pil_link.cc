@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <termios.h>
 #include <unistd.h>
@@ -125,6 +126,9 @@ bool QemuProcess::start(const std::string& binary, const std::string& elf_path,
     return false;
   }
   if (pid == 0) {
+    // QEMU busy-polls its UART: it must not outlive a harness that crashed.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() == 1) ::_exit(127);
     const int devnull = ::open("/dev/null", O_RDONLY);
     if (devnull >= 0) ::dup2(devnull, 0);
     ::dup2(pipe_fd[1], 1);

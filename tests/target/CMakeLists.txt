@@ -42,3 +42,8 @@ aquaservo_add_target_test(test_stack_budget_qemu SOURCES test_stack_budget.cc LI
 
 aquaservo_add_target_test(test_aquabench_target SOURCES test_aquabench_target.cc
                           ARGS $<TARGET_FILE:aquabench> ${qemu_elf} ${stm32_elf} ${CMAKE_CURRENT_BINARY_DIR})
+
+add_test(NAME test_aquasim_pil
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_aquasim_pil.sh $<TARGET_FILE:aquasim> ${qemu_elf})
+set_tests_properties(test_aquasim_pil PROPERTIES LABELS target TIMEOUT 600
+                     FIXTURES_REQUIRED target_images)

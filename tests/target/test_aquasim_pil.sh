@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# aquasim run --pil: the same CSV (byte for byte) and the same summary as
+# the host run; bad --pil/--serial input: one line, exit 2, no CSV.
+# usage: test_aquasim_pil.sh AQUASIM QEMU_IMAGE.elf
+set -uo pipefail
+aquasim=$1 elf=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { if ! eval "$1"; then echo "FAILED: $1"; fail=1; fi; }
+
+for scenario in short long; do
+  "$aquasim" run --scenario "$scenario" --csv "$tmp/sil.csv" >"$tmp/sil.txt"
+  "$aquasim" run --scenario "$scenario" --pil "$elf" --csv "$tmp/pil.csv" >"$tmp/pil.txt"
+  check "cmp -s '$tmp/sil.csv' '$tmp/pil.csv'"
+  check "cmp -s '$tmp/sil.txt' '$tmp/pil.txt'"
+  check "[ \$(wc -l <'$tmp/pil.csv') -eq 602 ]"  # header + ticks 0..600
+  echo "$scenario: $(cat "$tmp/pil.txt")"
+done
+
+"$aquasim" run --scenario short --pil "$tmp/missing.elf" --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
+check "[ $? -eq 2 ]"
+check "[ \$(wc -l <'$tmp/err.txt') -eq 1 ] && grep -q -- '--pil' '$tmp/err.txt'"
+check "[ ! -e '$tmp/bad.csv' ]"
+"$aquasim" run --scenario short --serial "$tmp/no-such-tty" 2>"$tmp/err.txt"
+check "[ $? -eq 2 ] && grep -q -- '--serial' '$tmp/err.txt'"
+"$aquasim" run --scenario short --pil "$elf" --serial /dev/null 2>"$tmp/err.txt"
+check "[ $? -eq 2 ]"
+# A target whose converters differ from the run's is refused, not run.
+"$aquasim" run --scenario short --pil "$elf" --adc-bits 12 --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
+check "[ $? -eq 1 ] && grep -q 'converters differ' '$tmp/err.txt' && [ ! -e '$tmp/bad.csv' ]"
+
+[ $fail -eq 0 ] && echo "test_aquasim_pil: all checks passed"
+exit $fail
