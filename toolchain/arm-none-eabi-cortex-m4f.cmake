@@ -31,12 +31,16 @@ set(CMAKE_C_FLAGS_INIT "${AQUASERVO_COMMON_FLAGS}")
 set(CMAKE_CXX_FLAGS_INIT
     "${AQUASERVO_COMMON_FLAGS} -fno-exceptions -fno-rtti -fno-unwind-tables -fno-threadsafe-statics -fno-use-cxa-atexit")
 set(CMAKE_ASM_FLAGS_INIT "${AQUASERVO_CPU_FLAGS}")
-# -O3 for the release image: at -O2 GCC 12 keeps the fixed 3-iteration
-# loops of the 3x3 observer as loops (117 instructions per observer step
-# under QEMU, against 89 at -O3; docs/target.md). Cached here because
-# CMake would append its own flags to a *_RELEASE_INIT value.
-set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING "Release flags of the target image")
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG" CACHE STRING "Release flags of the target image")
+# Release image: -O3, because at -O2 GCC 12 keeps the fixed 3-iteration
+# loops of the 3x3 observer as loops; and a scalar-replacement limit of 32
+# bytes, so the 3-vectors and the 16-byte command stay in FPU registers
+# instead of being copied through the stack. Observer step under QEMU:
+# 122 instructions at -O2, 94 at -O3, 81 with both (docs/target.md).
+# Optimisation only: the float operations and their order are unchanged.
+# Cached here because CMake would append its own flags to *_RELEASE_INIT.
+set(AQUASERVO_TARGET_OPT "-O3 --param=sra-max-scalarization-size-Ospeed=32 -DNDEBUG")
+set(CMAKE_C_FLAGS_RELEASE "${AQUASERVO_TARGET_OPT}" CACHE STRING "Release flags of the target image")
+set(CMAKE_CXX_FLAGS_RELEASE "${AQUASERVO_TARGET_OPT}" CACHE STRING "Release flags of the target image")
 
 # Our own reset handler and vector table (-nostartfiles); newlib-nano for
 # the few libc/libgcc helpers (memcpy, soft double for configure-time

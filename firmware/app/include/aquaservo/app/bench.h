@@ -16,18 +16,18 @@
 namespace aquaservo::app {
 
 /// One step, kept out of line so its cost is what the batch measures.
-[[gnu::noinline]] inline core::Command<float> bench_step(core::Controller<float>& c,
-                                                         const core::Measurement<float>& m) {
+/// noipa: no inlining and no interprocedural cloning, so this and
+/// bench_empty() are called exactly alike.
+[[gnu::noipa]] inline core::Command<float> bench_step(core::Controller<float>& c,
+                                                      const core::Measurement<float>& m) {
   return c.step(m);
 }
 
-/// Same signature and data flow as bench_step without the control law.
-[[gnu::noinline]] inline core::Command<float> bench_empty(core::Controller<float>&,
-                                                          const core::Measurement<float>& m) {
-  core::Command<float> out{};
-  out.valve_v = m.position_m;
-  asm volatile("" : : "r"(&out) : "memory");
-  return out;
+/// The baseline: the same call, arguments and result registers, no work
+/// beyond loading the position and zeroing the estimate.
+[[gnu::noipa]] inline core::Command<float> bench_empty(core::Controller<float>&,
+                                                       const core::Measurement<float>& m) {
+  return {m.position_m, {}};
 }
 
 /// Runs both batches with clock() (the board's timestamp) and returns the
