@@ -2,6 +2,9 @@
 
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdint>
+
 #include "aquaservo/core/model.h"
 #include "aquaservo/hal/converters.h"
 
@@ -18,6 +21,38 @@ bool same(const hal::DacScale& a, const hal::DacScale& b) {
   return a.counts_per_volt == b.counts_per_volt && a.zero_code == b.zero_code &&
          a.min_code == b.min_code && a.max_code == b.max_code;
 }
+
+// The host's side of the board's converters. When the board reports the
+// converters this run simulates (the QEMU board and the defaults), the run's
+// own SensorModel samples the plant, exactly as in run_sil(). A real board on
+// --serial reports its own scaling; with --adc-bits/--dac-bits left at 0 the
+// plant is then sampled into that board's codes: nearest code, seeded noise,
+// no clamping (an out-of-range code is the board's to reject).
+class PilSensors {
+ public:
+  PilSensors(const ConverterOptions& o, const hal::AdcScale& board_adc, bool board_scaling)
+      : model_(o), adc_(board_adc), board_(board_scaling), noise_std_m_(o.noise_std_m),
+        noise_(o.seed) {}
+
+  hal::SensorSample sample(const Plant& plant) {
+    if (!board_) return model_.sample(plant);
+    double y_m = plant.position_m();
+    if (noise_std_m_ > 0.0) y_m += noise_std_m_ * noise_.normal();
+    const double code = std::nearbyint((y_m - static_cast<double>(adc_.offset_m)) /
+                                       static_cast<double>(adc_.metres_per_count));
+    const double lo = INT32_MIN, hi = INT32_MAX;
+    const auto& x = plant.state();
+    return {static_cast<std::int32_t>(code < lo ? lo : (code > hi ? hi : code)),
+            static_cast<float>(x(1, 0)), static_cast<float>(x(2, 0)), true};
+  }
+
+ private:
+  SensorModel model_;
+  hal::AdcScale adc_;
+  bool board_;
+  double noise_std_m_;
+  GaussianNoise noise_;
+};
 
 }  // namespace
 
@@ -49,12 +84,15 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   PilTarget target;
   if (!target.open(link, false, result.error)) return result;
 
-  const hal::AdcScale adc = adc_scale_for(spec.converters);
-  const hal::DacScale dac = dac_scale_for(spec.converters);
-  if (!same(target.hello().adc, adc) || !same(target.hello().dac, dac)) {
+  const hal::AdcScale& adc = target.hello().adc;
+  const hal::DacScale& dac = target.hello().dac;
+  const bool same_converters =
+      same(adc, adc_scale_for(spec.converters)) && same(dac, dac_scale_for(spec.converters));
+  const bool defaults = spec.converters.adc_bits == 0 && spec.converters.dac_bits == 0;
+  if (!same_converters && !defaults) {
     result.error =
-        "the target's converters differ from this run's --adc-bits/--dac-bits "
-        "(the QEMU board has the ideal converters: leave both at 0)";
+        "--adc-bits/--dac-bits differ from the target's own converters "
+        "(leave both at 0 to use the board's)";
     return result;
   }
   const core::ControllerConfig cfg = controller_config(spec);
@@ -66,7 +104,7 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
 
   Plant plant(scaled(core::kNominalPlant, spec.scales), core::kControlPeriodS);
   plant.reset_at_rest(targets(spec.scenario).start_m);
-  SensorModel sensors(spec.converters);
+  PilSensors sensors(spec.converters, adc, !same_converters);
   result.trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);
   for (std::int64_t k = 0; k <= spec.ticks; ++k) {
     const auto x = plant.state();

@@ -28,7 +28,7 @@ check "[ $? -eq 2 ] && grep -q -- '--serial' '$tmp/err.txt'"
 check "[ $? -eq 2 ]"
 # A target whose converters differ from the run's is refused, not run.
 "$aquasim" run --scenario short --pil "$elf" --adc-bits 12 --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
-check "[ $? -eq 1 ] && grep -q 'converters differ' '$tmp/err.txt' && [ ! -e '$tmp/bad.csv' ]"
+check "[ $? -eq 1 ] && grep -q 'differ from the target' '$tmp/err.txt' && [ ! -e '$tmp/bad.csv' ]"
 
 [ $fail -eq 0 ] && echo "test_aquasim_pil: all checks passed"
 exit $fail
