@@ -14,6 +14,8 @@ const char* type_name(protocol::Type t) {
     case protocol::Type::kSample: return "sample";
     case protocol::Type::kSetpoint: return "setpoint";
     case protocol::Type::kBench: return "bench";
+    case protocol::Type::kObserve: return "observe";
+    case protocol::Type::kObserveReply: return "observe reply";
     case protocol::Type::kStatus: return "status";
     case protocol::Type::kHelloReply: return "hello reply";
     case protocol::Type::kCommand: return "command";
@@ -125,6 +127,14 @@ bool PilSession::sample(std::uint32_t seq, const hal::SensorSample& s,
   if (out.seq != seq)
     return fail("command reply for tick " + std::to_string(out.seq) + " while waiting for tick " +
                 std::to_string(seq));
+  return true;
+}
+
+bool PilSession::observe(protocol::ObserveReply& out) {
+  if (!send(protocol::encode(protocol::Observe{}))) return false;
+  protocol::Frame f{};
+  if (!await(protocol::Type::kObserveReply, f, timeout_ms_)) return false;
+  if (!protocol::decode(f, out)) return fail("malformed observe reply");
   return true;
 }
 

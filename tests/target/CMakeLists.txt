@@ -55,3 +55,8 @@ target_link_libraries(test_pil_board_double PRIVATE aquaservo_pil aquaservo_app 
 set_target_properties(test_pil_board_double PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME test_pil_board_double COMMAND test_pil_board_double)
 set_tests_properties(test_pil_board_double PROPERTIES LABELS target TIMEOUT 300)
+
+# The backend contract, run against the QEMU backend over the PIL link.
+aquaservo_add_target_test(test_contract_qemu SOURCES test_contract_qemu.cc LIBS aquaservo_pil
+                          ARGS ${qemu_elf})
+set_tests_properties(test_contract_qemu PROPERTIES LABELS "target;contract")

@@ -31,9 +31,12 @@ struct PtyBoard {
 
   void init() {}
   hal::SensorSample read_sensors() { return sample; }
-  void write_valve(std::int32_t) {}
-  void set_valve_enabled(bool) {}
-  void refresh_watchdog() {}
+  std::int32_t valve_code = 0;
+  bool valve_enabled = false;
+  std::uint32_t refreshes = 0;
+  void write_valve(std::int32_t c) { valve_code = c; }
+  void set_valve_enabled(bool on) { valve_enabled = on; }
+  void refresh_watchdog() { ++refreshes; }
   hal::Tick now_ticks() const { return 0; }
   std::uint32_t timestamp() const { return 0; }
   std::uint32_t timestamp_hz() const { return 16000000; }
@@ -59,6 +62,7 @@ struct PtyBoard {
   bool start_hardware_ticks() { return false; }
   void mask_ticks(bool) {}
   void start_watchdog() {}
+  protocol::ObserveReply valve_readback() const { return {valve_code, valve_enabled, refreshes}; }
   protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
 };
 

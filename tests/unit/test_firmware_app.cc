@@ -50,6 +50,9 @@ struct FakeBoard {
   bool start_hardware_ticks() { return hw_ticks = has_sensors; }
   void mask_ticks(bool m) { masked = m; }
   void start_watchdog() { watchdog = true; }
+  protocol::ObserveReply valve_readback() const {
+    return {valve_code, valve_enabled, static_cast<std::uint32_t>(refreshes)};
+  }
   protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
 };
 static_assert(app::Board<FakeBoard>);
@@ -117,6 +120,11 @@ void link_board() {
   CHECK(c.valve_code == hal::kIdealDac.max_code && b.valve_code == c.valve_code);
   CHECK(c.estimate[0] == hal::counts_to_metres(kCode0275, hal::kIdealAdc));
   CHECK(b.refreshes == 1);
+
+  // Observe reads the board's outputs back.
+  protocol::ObserveReply o{};
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Observe{})), o));
+  CHECK(o.valve_code == hal::kIdealDac.max_code && o.valve_enabled && o.watchdog_refreshes == 1);
 
   // An out-of-range code latches the fault: valve off, centre code.
   CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{3, {-5, 0, 0, true}})), c));

@@ -20,7 +20,7 @@ constexpr std::uint32_t kAdc1En = 1u << 8;
 
 // GPIO (8.4)
 constexpr std::uintptr_t kGpioa = 0x40020000, kGpiob = 0x40020400;
-constexpr std::uintptr_t kModer = 0x00, kBsrr = 0x18, kAfrl = 0x20;
+constexpr std::uintptr_t kModer = 0x00, kOdr = 0x14, kBsrr = 0x18, kAfrl = 0x20;
 constexpr std::uint32_t kModeOutput = 1, kModeAf = 2, kModeAnalog = 3;
 constexpr unsigned kValveEnablePin = 0;  // PB0
 
@@ -53,7 +53,7 @@ constexpr unsigned kAdcIrq = 18;
 
 // DAC (14.5)
 constexpr std::uintptr_t kDac = 0x40007400;
-constexpr std::uintptr_t kDacCr = 0x00, kDacDhr12r1 = 0x08;
+constexpr std::uintptr_t kDacCr = 0x00, kDacDhr12r1 = 0x08, kDacDor1 = 0x2C;
 constexpr std::uint32_t kDacEn1 = 1u << 0;
 
 // IWDG (19.4): LSI ~32 kHz / 4 = 8 kHz; reload 40 = 5 ms nominal, 3.4 ms
@@ -133,7 +133,13 @@ void Stm32f4Backend::set_valve_enabled(bool on) {
 }
 
 void Stm32f4Backend::refresh_watchdog() {
+  ++watchdog_refreshes_;
   if (watchdog_started_) reg(kIwdg + kIwdgKr) = kIwdgRefresh;
+}
+
+protocol::ObserveReply Stm32f4Backend::valve_readback() const {
+  return {static_cast<std::int32_t>(reg(kDac + kDacDor1) & 0xFFFu),
+          (reg(kGpiob + kOdr) & (1u << kValveEnablePin)) != 0, watchdog_refreshes_};
 }
 
 std::uint32_t Stm32f4Backend::timestamp() const { return reg(cortex_m::kDwtCyccnt); }

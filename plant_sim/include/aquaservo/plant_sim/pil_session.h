@@ -29,6 +29,8 @@ class PilSession {
   bool configure(const core::ControllerConfig& cfg);
   /// One tick: sends the sample, returns the command computed from it.
   bool sample(std::uint32_t seq, const hal::SensorSample& s, protocol::CommandReply& out);
+  /// Reads back the board's valve outputs (code, enable line, refreshes).
+  bool observe(protocol::ObserveReply& out);
   /// Times `iterations` control steps of one estimator on the target.
   bool bench(core::Estimator e, std::uint32_t iterations, protocol::BenchReply& out,
              int timeout_ms);

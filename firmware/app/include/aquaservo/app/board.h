@@ -40,6 +40,9 @@ concept Board = hal::Backend<B> &&
   { b.mask_ticks(masked) } -> std::same_as<void>;
   /// Starts the independent watchdog (it cannot be stopped again).
   { b.start_watchdog() } -> std::same_as<void>;
+  /// The valve outputs as the board holds them (registers read back on a
+  /// real board), for the host's kObserve request.
+  { cb.valve_readback() } -> std::same_as<protocol::ObserveReply>;
   /// Which board this is, for the host's hello.
   { cb.board_id() } -> std::same_as<protocol::BoardId>;
 };

@@ -57,6 +57,7 @@ class FirmwareApp {
       case Type::kSample: return on_sample(f);
       case Type::kSetpoint: return on_setpoint(f);
       case Type::kBench: return on_bench(f);
+      case Type::kObserve: return on_observe(f);
       default: return reply_status(f.type, Status::kUnknownType, 0);
     }
   }
@@ -118,6 +119,11 @@ class FirmwareApp {
     const protocol::BenchReply r = run_bench(b, board_);
     board_.mask_ticks(false);
     send(protocol::encode(r));
+  }
+
+  void on_observe(const protocol::Frame& f) {
+    if (f.length != 0) return reply_status(f.type, Status::kBadFrame, 0);
+    send(protocol::encode(board_.valve_readback()));
   }
 
   void reply_status(std::uint8_t request, Status s, std::uint8_t detail) {

@@ -24,10 +24,12 @@ enum class Type : std::uint8_t {
   kSample = 0x03,    ///< one tick's sensor sample; reply kCommand (or kStatus)
   kSetpoint = 0x04,  ///< new setpoint; reply kStatus
   kBench = 0x05,     ///< time a batch of control steps; reply kBenchReply
+  kObserve = 0x06,   ///< read back the valve outputs; reply kObserveReply
   kStatus = 0x80,
   kHelloReply = 0x81,
   kCommand = 0x83,
   kBenchReply = 0x85,
+  kObserveReply = 0x86,
 };
 
 /// Outcome carried by kStatus.
@@ -101,6 +103,17 @@ struct BenchReply {
   std::uint32_t timestamp_hz;
 };
 
+/// Host -> target: read back the valve outputs. Empty payload.
+struct Observe {};
+
+/// The valve outputs as the board itself holds them (on a real board, read
+/// back from the DAC and GPIO registers): what the backend contract checks.
+struct ObserveReply {
+  std::int32_t valve_code;          ///< DAC code being output
+  bool valve_enabled;               ///< state of the valve-enable line
+  std::uint32_t watchdog_refreshes; ///< refresh_watchdog() calls since reset
+};
+
 // ---- encoders: payload -> Wire (pure) ----
 
 /// Frames the payload that fill(Writer&) writes; pure.
@@ -147,6 +160,18 @@ constexpr Wire encode(const Bench& b) {
   return pack(Type::kBench, [&](Writer& w) {
     w.u8(static_cast<std::uint8_t>(b.estimator));
     w.u32(b.iterations);
+  });
+}
+
+constexpr Wire encode(const Observe&) {
+  return encode_frame(std::uint8_t(Type::kObserve), nullptr, 0);
+}
+
+constexpr Wire encode(const ObserveReply& o) {
+  return pack(Type::kObserveReply, [&](Writer& w) {
+    w.i32(o.valve_code);
+    w.u8(o.valve_enabled ? 1 : 0);
+    w.u32(o.watchdog_refreshes);
   });
 }
 
@@ -284,6 +309,16 @@ constexpr bool decode(const Frame& f, BenchReply& out) {
   out.baseline = r.u32();
   out.timestamp_hz = r.u32();
   return r.done();
+}
+
+constexpr bool decode(const Frame& f, ObserveReply& out) {
+  if (f.type != std::uint8_t(Type::kObserveReply)) return false;
+  Reader r(f.payload, f.length);
+  out.valve_code = r.i32();
+  const std::uint8_t enabled = r.u8();
+  out.valve_enabled = enabled != 0;
+  out.watchdog_refreshes = r.u32();
+  return r.done() && enabled <= 1;
 }
 
 }  // namespace aquaservo::protocol

@@ -84,6 +84,10 @@ class QemuMps2Backend {
   void mask_ticks(bool) {}
   /// No watchdog: see refresh_watchdog().
   void start_watchdog() {}
+  /// What the loop last wrote to the valve outputs.
+  protocol::ObserveReply valve_readback() const {
+    return {valve_code_, valve_enabled_, watchdog_refreshes_};
+  }
   /// Reported in the hello reply.
   protocol::BoardId board_id() const { return protocol::BoardId::kQemuMps2An386; }
 

@@ -66,6 +66,8 @@ class Stm32f4Backend {
   void mask_ticks(bool masked);
   /// Starts the IWDG at about 5 ms; it cannot be stopped again.
   void start_watchdog();
+  /// DAC output register (DOR1), PB0's output latch and the refresh count.
+  protocol::ObserveReply valve_readback() const;
   /// Reported in the hello reply.
   protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
 
@@ -80,6 +82,7 @@ class Stm32f4Backend {
   bool link_mode_ = false;
   bool hardware_ticks_ = false;
   bool watchdog_started_ = false;
+  std::uint32_t watchdog_refreshes_ = 0;  // counts the loop's refresh calls
 };
 
 static_assert(Backend<Stm32f4Backend>);

@@ -1,0 +1,67 @@
+// The backend contract (tests/contract/backend_contract.h) against the
+// QEMU mps2-an386 backend: each clause's sample goes over the PIL link,
+// the image ticks once, and the valve outputs are read back from the
+// board with an observe request.
+//
+// usage: test_contract_qemu IMAGE.elf
+#include <cstdio>
+#include <string>
+
+#include "aquaservo/plant_sim/pil_run.h"
+#include "contract/backend_contract.h"
+
+using namespace aquaservo;
+
+namespace {
+
+class QemuBoard final : public test::BoardUnderTest {
+ public:
+  explicit QemuBoard(plant_sim::PilTarget& t) : t_(t) {}
+  hal::AdcScale position_scale() override { return t_.hello().adc; }
+  hal::DacScale valve_scale() override { return t_.hello().dac; }
+  bool configure(const core::ControllerConfig& cfg) override {
+    return t_.session().configure(cfg);
+  }
+  test::Observation observe() override {
+    protocol::ObserveReply o{};
+    if (!t_.session().observe(o)) {
+      std::fprintf(stderr, "observe: %s\n", t_.session().error().c_str());
+      CHECK(false);
+    }
+    return {o.valve_code, o.valve_enabled, static_cast<std::int64_t>(o.watchdog_refreshes)};
+  }
+  test::Observation tick(const hal::SensorSample& s) override {
+    protocol::CommandReply c{};
+    const bool ok = t_.session().sample(seq_, s, c);
+    if (!ok) std::fprintf(stderr, "sample: %s\n", t_.session().error().c_str());
+    CHECK(ok);
+    ++seq_;
+    const test::Observation o = observe();
+    CHECK(o.valve_code == c.valve_code);  // the reply and the outputs agree
+    return o;
+  }
+
+ private:
+  plant_sim::PilTarget& t_;
+  std::uint32_t seq_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: test_contract_qemu IMAGE.elf\n");
+    return 2;
+  }
+  plant_sim::PilLink link;
+  link.path = argv[1];
+  plant_sim::PilTarget target;
+  std::string err;
+  if (!target.open(link, false, err)) {
+    std::fprintf(stderr, "test_contract_qemu: %s\n", err.c_str());
+    return 1;
+  }
+  QemuBoard board(target);
+  test::run_backend_contract(board);
+  return test::finish("test_contract_qemu");
+}
