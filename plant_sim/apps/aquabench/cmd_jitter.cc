@@ -7,7 +7,7 @@
 #include <string>
 #include <thread>
 
-#include "../aquasim/cli.h"
+#include "aquaservo/cli/cli.h"
 #include "aquaservo/realtime/clock.h"
 #include "aquaservo/realtime/paced_loop.h"
 #include "aquaservo/realtime/rt_setup.h"
@@ -20,7 +20,7 @@
 namespace aquaservo::aquabench {
 namespace {
 
-using aquasim::UsageError;
+using cli::UsageError;
 
 struct JitterOptions {
   int seconds = 10;
@@ -31,7 +31,7 @@ struct JitterOptions {
 
 JitterOptions parse(int argc, char** argv) {
   JitterOptions o;
-  aquasim::Args args(argc, argv, 1);
+  cli::Args args(argc, argv, 1);
   std::string flag;
   while (args.next_flag(flag)) {
     if (flag == "--seconds") {
@@ -51,8 +51,8 @@ JitterOptions parse(int argc, char** argv) {
                        "' (expected --seconds|--priority|--cpu|--json|--svg|--compare-cyclictest)");
     }
   }
-  if (!o.json_path.empty()) aquasim::require_creatable("--json", o.json_path);
-  if (!o.svg_path.empty()) aquasim::require_creatable("--svg", o.svg_path);
+  if (!o.json_path.empty()) cli::require_creatable("--json", o.json_path);
+  if (!o.svg_path.empty()) cli::require_creatable("--svg", o.svg_path);
   return o;
 }
 
@@ -173,9 +173,9 @@ int cmd_jitter(int argc, char** argv) {
     plot.push_back(std::move(cs));
   }
   json += "\n}\n";
-  if (!o.json_path.empty()) aquasim::write_output("--json", o.json_path, json);
+  if (!o.json_path.empty()) cli::write_output("--json", o.json_path, json);
   if (!o.svg_path.empty())
-    aquasim::write_output("--svg", o.svg_path,
+    cli::write_output("--svg", o.svg_path,
                           latency_histogram_svg(plot, "Wake-up latency at 1 kHz, " +
                                                           std::to_string(o.seconds) + " s: " +
                                                           describe(machine)));

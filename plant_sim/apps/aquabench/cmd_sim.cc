@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "../aquasim/cli.h"
+#include "aquaservo/cli/cli.h"
 #include "aquaservo/plant_sim/noise.h"
 #include "aquaservo/plant_sim/sil_run.h"
 #include "commands.h"
@@ -58,16 +58,16 @@ plant_sim::RunSpec varied(plant_sim::GaussianNoise& rng) {
 int cmd_sim(int argc, char** argv) {
   std::uint64_t seed = 1;
   std::string json_path;
-  aquasim::Args args(argc, argv, 1);
+  cli::Args args(argc, argv, 1);
   std::string flag;
   while (args.next_flag(flag)) {
     if (flag == "--seed") {
-      seed = aquasim::parse_u64(flag, args.value(flag));
+      seed = cli::parse_u64(flag, args.value(flag));
     } else if (flag == "--json") {
       json_path = args.value(flag);
-      aquasim::require_creatable(flag, json_path);
+      cli::require_creatable(flag, json_path);
     } else {
-      throw aquasim::UsageError("unknown flag '" + flag + "' (expected --seed|--json)");
+      throw cli::UsageError("unknown flag '" + flag + "' (expected --seed|--json)");
     }
   }
   const Machine machine = this_machine();
@@ -104,7 +104,7 @@ int cmd_sim(int argc, char** argv) {
       ",\n  \"batch_runs_per_second\": " + json_number(runs_per_s) +
       ",\n  \"batch_runs\": " + std::to_string(kBatchRuns) +
       ", \"batch_seed\": " + std::to_string(seed) + "\n}\n";
-  if (!json_path.empty()) aquasim::write_output("--json", json_path, json);
+  if (!json_path.empty()) cli::write_output("--json", json_path, json);
   return 0;
 }
 

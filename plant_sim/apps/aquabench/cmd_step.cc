@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "../aquasim/cli.h"
+#include "aquaservo/cli/cli.h"
 #include "aquaservo/core/controller.h"
 #include "aquaservo/core/model.h"
 #include "aquaservo/plant_sim/plant.h"
@@ -55,7 +55,7 @@ std::vector<core::Measurement<float>> inputs() {
 int cmd_step(int argc, char** argv) {
   std::uint64_t iterations = 100000;
   std::string json_path;
-  aquasim::Args args(argc, argv, 1);
+  cli::Args args(argc, argv, 1);
   std::string flag;
   while (args.next_flag(flag)) {
     if (flag == "--iterations") {
@@ -63,9 +63,9 @@ int cmd_step(int argc, char** argv) {
           parse_int(flag, args.value(flag), 1000, 100000000, "steps per batch"));
     } else if (flag == "--json") {
       json_path = args.value(flag);
-      aquasim::require_creatable(flag, json_path);
+      cli::require_creatable(flag, json_path);
     } else {
-      throw aquasim::UsageError("unknown flag '" + flag + "' (expected --iterations|--json)");
+      throw cli::UsageError("unknown flag '" + flag + "' (expected --iterations|--json)");
     }
   }
   const Machine machine = this_machine();
@@ -101,7 +101,7 @@ int cmd_step(int argc, char** argv) {
   });
   std::printf("  %-16s %9.2f %9.2f %9.2f\n", "plant period", p.median, p.p10, p.p90);
   json += "},\n  \"plant_period_ns\": " + json_spread(p) + "\n}\n";
-  if (!json_path.empty()) aquasim::write_output("--json", json_path, json);
+  if (!json_path.empty()) cli::write_output("--json", json_path, json);
   return 0;
 }
 

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "../aquasim/cli.h"
+#include "aquaservo/cli/cli.h"
 #include "aquaservo/plant_sim/pil_image.h"
 #include "aquaservo/plant_sim/pil_run.h"
 #include "flags.h"
@@ -34,33 +34,33 @@ struct Options {
 
 Options parse(int argc, char** argv) {
   Options o;
-  aquasim::Args args(argc, argv, 1);
+  cli::Args args(argc, argv, 1);
   std::string flag;
   while (args.next_flag(flag)) {
     if (flag == "--elf") {
       o.elf = args.value(flag);
       if (::access(o.elf.c_str(), R_OK) != 0)
-        throw aquasim::UsageError("--elf: cannot read '" + o.elf + "' (expected the qemu-m4f image)");
+        throw cli::UsageError("--elf: cannot read '" + o.elf + "' (expected the qemu-m4f image)");
     } else if (flag == "--json") {
       o.json_path = args.value(flag);
-      aquasim::require_creatable(flag, o.json_path);
+      cli::require_creatable(flag, o.json_path);
     } else if (flag == "--iterations") {
       o.iterations = static_cast<std::uint32_t>(
           parse_int(flag, args.value(flag), 100, protocol::kMaxBenchIterations, "steps"));
     } else if (flag == "--build-dir") {
       o.build_dir = args.value(flag);
       if (::access(o.build_dir.c_str(), R_OK | X_OK) != 0)
-        throw aquasim::UsageError("--build-dir: cannot read directory '" + o.build_dir + "'");
+        throw cli::UsageError("--build-dir: cannot read directory '" + o.build_dir + "'");
     } else if (flag == "--board-elf") {
       o.board_elf = args.value(flag);
       if (::access(o.board_elf.c_str(), R_OK) != 0)
-        throw aquasim::UsageError("--board-elf: cannot read '" + o.board_elf + "'");
+        throw cli::UsageError("--board-elf: cannot read '" + o.board_elf + "'");
     } else {
-      throw aquasim::UsageError("unknown flag '" + flag +
+      throw cli::UsageError("unknown flag '" + flag +
                                 "' (expected --elf|--json|--iterations|--build-dir|--board-elf)");
     }
   }
-  if (o.elf.empty()) throw aquasim::UsageError("--elf IMAGE is required (build/qemu-m4f/bin/aquaservo_qemu_mps2.elf)");
+  if (o.elf.empty()) throw cli::UsageError("--elf IMAGE is required (build/qemu-m4f/bin/aquaservo_qemu_mps2.elf)");
   return o;
 }
 
@@ -177,7 +177,7 @@ int cmd_target(int argc, char** argv) {
     for (std::size_t i = 0; i < costs.size(); ++i)
       json += std::string(i ? ", " : "") + "\"" + estimators[i].first + "\": " + json_cost_spread(costs[i]);
     json += "},\n  " + json_footprint(foot, stack) + board_json + "\n}\n";
-    aquasim::write_output("--json", o.json_path, json);
+    cli::write_output("--json", o.json_path, json);
   }
   return 0;
 }

@@ -2,16 +2,16 @@
 
 #include <cmath>
 
-#include "../aquasim/cli.h"
+#include "aquaservo/cli/cli.h"
 
 namespace aquaservo::aquabench {
 
 std::int64_t parse_int(const std::string& flag, const std::string& text, std::int64_t lo,
                        std::int64_t hi, const char* unit) {
-  const double v = aquasim::parse_number(flag, text, static_cast<double>(lo),
+  const double v = cli::parse_number(flag, text, static_cast<double>(lo),
                                          static_cast<double>(hi), unit);
   if (v != std::floor(v))
-    throw aquasim::UsageError(flag + ": expected an integer in [" + std::to_string(lo) + ", " +
+    throw cli::UsageError(flag + ": expected an integer in [" + std::to_string(lo) + ", " +
                               std::to_string(hi) + "] " + unit + ", got '" + text + "'");
   return static_cast<std::int64_t>(v);
 }

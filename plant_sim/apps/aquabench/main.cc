@@ -3,7 +3,7 @@
 #include <cstring>
 #include <string>
 
-#include "../aquasim/cli.h"
+#include "aquaservo/cli/cli.h"
 #include "cmd_target.h"
 #include "commands.h"
 
@@ -40,7 +40,7 @@ constexpr Command kCommands[] = {
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fputs(kUsage, stderr);
-    return aquaservo::aquasim::kUsageExit;
+    return aquaservo::cli::kUsageExit;
   }
   const std::string name = argv[1];
   if (name == "help" || name == "--help" || name == "-h") {
@@ -52,14 +52,14 @@ int main(int argc, char** argv) {
     if (name == c.name) {
       try {
         return c.run(argc - 1, argv + 1);
-      } catch (const aquaservo::aquasim::UsageError& e) {
+      } catch (const aquaservo::cli::UsageError& e) {
         std::fprintf(stderr, "aquabench %s: %s\n", c.name, e.what());
-        return aquaservo::aquasim::kUsageExit;
+        return aquaservo::cli::kUsageExit;
       }
     }
     known += known.empty() ? c.name : std::string("|") + c.name;
   }
   std::fprintf(stderr, "aquabench: unknown command '%s' (expected %s)\n", name.c_str(),
                known.c_str());
-  return aquaservo::aquasim::kUsageExit;
+  return aquaservo::cli::kUsageExit;
 }

@@ -8,10 +8,12 @@
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/gains.h"
 #include "aquaservo/plant_sim/analysis.h"
-#include "cli.h"
+#include "aquaservo/cli/cli.h"
 #include "commands.h"
 
 namespace aquaservo::aquasim {
+
+using namespace cli;
 namespace {
 
 using Poles = std::vector<std::complex<double>>;

@@ -10,11 +10,13 @@
 
 #include "aquaservo/plant_sim/figures.h"
 #include "aquaservo/plant_sim/sil_run.h"
-#include "cli.h"
+#include "aquaservo/cli/cli.h"
 #include "commands.h"
 #include "paper_table.h"
 
 namespace aquaservo::aquasim {
+
+using namespace cli;
 namespace {
 
 using plant_sim::Panel;

@@ -13,6 +13,8 @@
 
 namespace aquaservo::aquasim {
 
+using namespace cli;
+
 int cmd_run(int argc, char** argv) {
   const RunOptions o = parse_run_options(argc, argv);
   if (o.spec.converters.noise_std_m > 0.0)

@@ -4,7 +4,7 @@
 #include <cstring>
 #include <exception>
 
-#include "cli.h"
+#include "aquaservo/cli/cli.h"
 #include "commands.h"
 
 namespace {
@@ -22,6 +22,7 @@ constexpr const char* kUsage =
 
 int main(int argc, char** argv) {
   using namespace aquaservo::aquasim;
+  using namespace aquaservo::cli;
   if (argc < 2) {
     std::fputs(kUsage, stderr);
     return kUsageExit;

@@ -6,6 +6,8 @@
 
 namespace aquaservo::aquasim {
 
+using namespace cli;
+
 const char* estimator_name(core::Estimator e) {
   switch (e) {
     case core::Estimator::kMeasured: return "measured";

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "aquaservo/plant_sim/scenario.h"
-#include "cli.h"
+#include "aquaservo/cli/cli.h"
 
 namespace aquaservo::aquasim {
 

@@ -1,4 +1,4 @@
-#include "cli.h"
+#include "aquaservo/cli/cli.h"
 
 #include <cerrno>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "aquaservo/plant_sim/output_file.h"
 
-namespace aquaservo::aquasim {
+namespace aquaservo::cli {
 
 bool Args::next_flag(std::string& flag) {
   if (pos_ >= argv_.size()) return false;
@@ -73,4 +73,4 @@ void write_output(const std::string& flag, const std::string& path, const std::s
   if (!plant_sim::write_file_atomic(path, content, why)) throw UsageError(flag + ": " + why);
 }
 
-}  // namespace aquaservo::aquasim
+}  // namespace aquaservo::cli

@@ -1,4 +1,4 @@
-// Command-line parsing for aquasim: every value is checked against a stated
+// Command-line parsing shared by aquasim and aquabench: every value is checked against a stated
 // range; a bad one raises UsageError, which main turns into one line on
 // stderr and exit code 2 before any output file is touched.
 #pragma once
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace aquaservo::aquasim {
+namespace aquaservo::cli {
 
 /// Exit code for bad input.
 inline constexpr int kUsageExit = 2;
@@ -53,4 +53,4 @@ void require_creatable(const std::string& flag, const std::string& path);
 /// Writes content atomically or raises UsageError naming the flag.
 void write_output(const std::string& flag, const std::string& path, const std::string& content);
 
-}  // namespace aquaservo::aquasim
+}  // namespace aquaservo::cli
