@@ -14,6 +14,7 @@ add_library(aquaservo_pil STATIC src/pil_link.cc src/pil_session.cc src/pil_run.
             src/pil_callgraph.cc src/pil_image.cc)
 target_link_libraries(aquaservo_pil PUBLIC aquaservo_sim aquaservo_protocol)
 
+add_subdirectory(apps/cli)
 add_subdirectory(apps/aquasim)
 
 add_subdirectory(realtime)
