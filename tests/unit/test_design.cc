@@ -84,6 +84,13 @@ void test_exp_and_zoh() {
   const double y = k * (ts - 2 * z / w + e * (2 * z / w * std::cos(wd * ts) +
                                               (2 * z * z - 1) / wd * std::sin(wd * ts)));
   CHECK_REL(core::kDesign.gamma(0, 0), y, 1e-9);
+  // Phi's first column is exactly [1, 0, 0] for any plant (the observer's
+  // prediction skips it): checked over a spread of parameters.
+  for (double s : {0.5, 0.8, 1.2, 2.0}) {
+    const core::PlantParams p{0.01 * s, 180.0 / s, 0.1 * s};
+    const auto zoh = core::c2d_zoh(core::system_matrix(p), core::input_matrix(p), ts);
+    CHECK(zoh.phi(0, 0) == 1.0 && zoh.phi(1, 0) == 0.0 && zoh.phi(2, 0) == 0.0);
+  }
 }
 
 void test_discrete_design() {

@@ -77,31 +77,38 @@ class Controller {
   /// Setpoint in use, metres.
   constexpr T setpoint() const { return setpoint_m_; }
 
-  /// One control period: estimate, feedback, saturate. O(1), no branches
-  /// beyond the estimator switch and the saturation.
+  /// One control period: estimate, feedback, saturate. O(1); one branch on
+  /// the estimator, one for the first sample, two compares to saturate.
   constexpr Command<T> step(const Measurement<T>& m) {
-    if (!started_) start(m.position_m);
-    Vec<T, 3> xh{};
+    const T y = m.position_m;
+    if (!started_) start(y);
+    Vec<T, 3> xh;
     switch (estimator_) {
+      case Estimator::kObserver: {
+        xh = g_.observer.correct(y);
+        const T u = law(y, xh);
+        g_.observer.predict(xh, u);  // after u: it adds nothing to the output latency
+        return {u, xh};
+      }
+      case Estimator::kDifferentiator:
+        xh = g_.differentiator.update(y);
+        break;
       case Estimator::kMeasured:
-        xh(0, 0) = m.position_m;
+        xh(0, 0) = y;
         xh(1, 0) = m.velocity_mps;
         xh(2, 0) = m.accel_mps2;
         break;
-      case Estimator::kDifferentiator:
-        xh = g_.differentiator.update(m.position_m);
-        break;
-      case Estimator::kObserver:
-        xh = g_.observer.correct(m.position_m);
-        break;
     }
-    const T feedback = g_.k(0, 0) * xh(0, 0) + g_.k(0, 1) * xh(1, 0) + g_.k(0, 2) * xh(2, 0);
-    const T u = saturate(g_.kp * (setpoint_m_ - m.position_m) - feedback, g_.limit_v);
-    if (estimator_ == Estimator::kObserver) g_.observer.predict(xh, u);
-    return {u, xh};
+    return {law(y, xh), xh};
   }
 
  private:
+  // u = sat(Kp (r - y) - K xh), the law of section 4 with v = Kp e.
+  constexpr T law(T y_m, const Vec<T, 3>& xh) const {
+    const T feedback = g_.k(0, 0) * xh(0, 0) + g_.k(0, 1) * xh(1, 0) + g_.k(0, 2) * xh(2, 0);
+    return saturate(g_.kp * (setpoint_m_ - y_m) - feedback, g_.limit_v);
+  }
+
   constexpr void start(T y_m) {
     g_.observer.reset(x0_given_ ? x0_m_ : y_m);
     g_.differentiator.reset(y_m);

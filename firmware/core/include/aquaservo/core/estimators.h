@@ -33,9 +33,14 @@ struct CurrentObserver {
     return xh;
   }
   /// Propagates the corrected estimate through the model with the applied u.
+  /// Position integrates velocity (A's first column is zero), so Phi's first
+  /// column is exactly [1, 0, 0]^T for every plant: those three terms are
+  /// skipped, which changes no result bit (1 x = x, 0 x + y = y).
   constexpr void predict(const Vec<T, 3>& xh, T u_v) {
-    xbar = phi * xh;
-    for (int i = 0; i < 3; ++i) xbar(i, 0) = xbar(i, 0) + gamma(i, 0) * u_v;
+    const T x1 = xh(0, 0), x2 = xh(1, 0), x3 = xh(2, 0);
+    xbar(0, 0) = x1 + phi(0, 1) * x2 + phi(0, 2) * x3 + gamma(0, 0) * u_v;
+    xbar(1, 0) = phi(1, 1) * x2 + phi(1, 2) * x3 + gamma(1, 0) * u_v;
+    xbar(2, 0) = phi(2, 1) * x2 + phi(2, 2) * x3 + gamma(2, 0) * u_v;
   }
 };
 

@@ -72,6 +72,8 @@ constexpr DesignTables make_design(const PlantParams& p, double ts_s,
 /// The nominal design at 1 kHz; the firmware's gains come from here.
 inline constexpr DesignTables kDesign = make_design(kNominalPlant, kControlPeriodS);
 static_assert(kDesign.ok, "nominal design matrices must be invertible");
+static_assert(kDesign.phi(0, 0) == 1.0 && kDesign.phi(1, 0) == 0.0 && kDesign.phi(2, 0) == 0.0,
+              "CurrentObserver::predict relies on Phi's first column being [1, 0, 0]");
 
 /// Pole of the discretised first-order filter pf/(s + pf): e^(-pf ts).
 constexpr double filter_pole(double pf_rad_s, double ts_s) {

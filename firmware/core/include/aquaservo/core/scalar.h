@@ -28,9 +28,9 @@ constexpr T scalar_from(double x) {
 /// produce, since inputs are validated) maps to 0, the valve's closed centre.
 template <class T>
 constexpr T saturate(T x, T limit) {
+  if (x >= -limit && x <= limit) return x;  // the common case: two compares
   if (x > limit) return limit;
   if (x < -limit) return -limit;
-  if (x == x) return x;
   return T(0);
 }
 
