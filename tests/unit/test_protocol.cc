@@ -8,7 +8,7 @@
 
 #include "aquaservo/protocol/crc16.h"
 #include "aquaservo/protocol/frame.h"
-#include "aquaservo/protocol/messages.h"
+#include "aquaservo/protocol/message_codec.h"
 #include "check.h"
 
 namespace {

@@ -10,7 +10,7 @@
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/plant_sim/pil_link.h"
 #include "aquaservo/protocol/frame.h"
-#include "aquaservo/protocol/messages.h"
+#include "aquaservo/protocol/message_codec.h"
 
 namespace aquaservo::plant_sim {
 

@@ -13,7 +13,7 @@
 #include "aquaservo/app/board.h"
 #include "aquaservo/loop/control_loop.h"
 #include "aquaservo/protocol/frame.h"
-#include "aquaservo/protocol/messages.h"
+#include "aquaservo/protocol/message_codec.h"
 
 namespace aquaservo::app {
 

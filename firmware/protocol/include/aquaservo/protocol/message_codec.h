@@ -1,0 +1,221 @@
+// Encoders and decoders of the protocol's messages (messages.h): pure,
+// constexpr, one overload per message. Decoders check the layout only;
+// values are validated by whoever uses them.
+#pragma once
+
+#include <cstdint>
+
+#include "aquaservo/protocol/codec.h"
+#include "aquaservo/protocol/frame.h"
+#include "aquaservo/protocol/messages.h"
+
+namespace aquaservo::protocol {
+
+// ---- encoders: payload -> Wire (pure) ----
+
+/// Frames the payload that fill(Writer&) writes; pure.
+template <class Fill>
+constexpr Wire pack(Type t, Fill fill) {
+  std::uint8_t p[kMaxPayload]{};
+  Writer w(p, sizeof p);
+  fill(w);
+  return encode_frame(static_cast<std::uint8_t>(t), p, w.size());
+}
+
+/// Encodes a message; one overload per message, each pure.
+constexpr Wire encode(const Hello&) { return encode_frame(std::uint8_t(Type::kHello), nullptr, 0); }
+
+constexpr Wire encode(const core::ControllerConfig& c) {
+  return pack(Type::kConfig, [&](Writer& w) {
+    w.u8(static_cast<std::uint8_t>(c.estimator));
+    w.u8(static_cast<std::uint8_t>(c.design));
+    w.u8(c.observer_x0_given ? 1 : 0);
+    w.f32(c.kp_v_per_m);
+    w.f32(c.pf_rad_s);
+    w.f32(c.setpoint_m);
+    w.f32(c.observer_x0_m);
+  });
+}
+
+constexpr Wire encode(const Sample& s) {
+  return pack(Type::kSample, [&](Writer& w) {
+    w.u32(s.seq);
+    w.i32(s.sensors.position_code);
+    w.f32(s.sensors.velocity_mps);
+    w.f32(s.sensors.accel_mps2);
+    w.u8(s.sensors.rates_valid ? 1 : 0);
+  });
+}
+
+constexpr Wire encode(const Setpoint& s) {
+  return pack(Type::kSetpoint, [&](Writer& w) {
+    w.f32(s.setpoint_m);
+  });
+}
+
+constexpr Wire encode(const Bench& b) {
+  return pack(Type::kBench, [&](Writer& w) {
+    w.u8(static_cast<std::uint8_t>(b.estimator));
+    w.u32(b.iterations);
+  });
+}
+
+constexpr Wire encode(const Observe&) {
+  return encode_frame(std::uint8_t(Type::kObserve), nullptr, 0);
+}
+
+constexpr Wire encode(const ObserveReply& o) {
+  return pack(Type::kObserveReply, [&](Writer& w) {
+    w.i32(o.valve_code);
+    w.u8(o.valve_enabled ? 1 : 0);
+    w.u32(o.watchdog_refreshes);
+  });
+}
+
+constexpr Wire encode(const HelloReply& h) {
+  return pack(Type::kHelloReply, [&](Writer& w) {
+    w.u8(h.protocol_version);
+    w.u8(static_cast<std::uint8_t>(h.board));
+    w.u32(h.timestamp_hz);
+    w.f32(h.adc.metres_per_count);
+    w.f32(h.adc.offset_m);
+    w.i32(h.adc.min_code);
+    w.i32(h.adc.max_code);
+    w.f32(h.dac.counts_per_volt);
+    w.i32(h.dac.zero_code);
+    w.i32(h.dac.min_code);
+    w.i32(h.dac.max_code);
+  });
+}
+
+constexpr Wire encode(const StatusReply& s) {
+  return pack(Type::kStatus, [&](Writer& w) {
+    w.u8(static_cast<std::uint8_t>(s.request));
+    w.u8(static_cast<std::uint8_t>(s.status));
+    w.u8(s.detail);
+  });
+}
+
+constexpr Wire encode(const CommandReply& c) {
+  return pack(Type::kCommand, [&](Writer& w) {
+    w.u32(c.seq);
+    w.i32(c.valve_code);
+    for (float e : c.estimate) w.f32(e);
+    w.u8(c.fault);
+    w.u32(c.compute);
+  });
+}
+
+constexpr Wire encode(const BenchReply& b) {
+  return pack(Type::kBenchReply, [&](Writer& w) {
+    w.u8(static_cast<std::uint8_t>(b.estimator));
+    w.u32(b.iterations);
+    w.u32(b.elapsed);
+    w.u32(b.baseline);
+    w.u32(b.timestamp_hz);
+  });
+}
+
+// ---- decoders: Frame -> message; false when type or length is wrong ----
+
+/// Decodes f into out; false when f is not this message or its length is wrong.
+constexpr bool decode(const Frame& f, core::ControllerConfig& out) {
+  if (f.type != std::uint8_t(Type::kConfig)) return false;
+  Reader r(f.payload, f.length);
+  out.estimator = static_cast<core::Estimator>(r.u8());
+  out.design = static_cast<core::Design>(r.u8());
+  const std::uint8_t given = r.u8();
+  out.kp_v_per_m = r.f32();
+  out.pf_rad_s = r.f32();
+  out.setpoint_m = r.f32();
+  out.observer_x0_m = r.f32();
+  out.observer_x0_given = given != 0;
+  return r.done() && given <= 1;
+}
+
+constexpr bool decode(const Frame& f, Sample& out) {
+  if (f.type != std::uint8_t(Type::kSample)) return false;
+  Reader r(f.payload, f.length);
+  out.seq = r.u32();
+  out.sensors.position_code = r.i32();
+  out.sensors.velocity_mps = r.f32();
+  out.sensors.accel_mps2 = r.f32();
+  const std::uint8_t valid = r.u8();
+  out.sensors.rates_valid = valid != 0;
+  return r.done() && valid <= 1;
+}
+
+constexpr bool decode(const Frame& f, Setpoint& out) {
+  if (f.type != std::uint8_t(Type::kSetpoint)) return false;
+  Reader r(f.payload, f.length);
+  out.setpoint_m = r.f32();
+  return r.done();
+}
+
+constexpr bool decode(const Frame& f, Bench& out) {
+  if (f.type != std::uint8_t(Type::kBench)) return false;
+  Reader r(f.payload, f.length);
+  out.estimator = static_cast<core::Estimator>(r.u8());
+  out.iterations = r.u32();
+  return r.done();
+}
+
+constexpr bool decode(const Frame& f, HelloReply& out) {
+  if (f.type != std::uint8_t(Type::kHelloReply)) return false;
+  Reader r(f.payload, f.length);
+  out.protocol_version = r.u8();
+  out.board = static_cast<BoardId>(r.u8());
+  out.timestamp_hz = r.u32();
+  out.adc.metres_per_count = r.f32();
+  out.adc.offset_m = r.f32();
+  out.adc.min_code = r.i32();
+  out.adc.max_code = r.i32();
+  out.dac.counts_per_volt = r.f32();
+  out.dac.zero_code = r.i32();
+  out.dac.min_code = r.i32();
+  out.dac.max_code = r.i32();
+  return r.done();
+}
+
+constexpr bool decode(const Frame& f, StatusReply& out) {
+  if (f.type != std::uint8_t(Type::kStatus)) return false;
+  Reader r(f.payload, f.length);
+  out.request = static_cast<Type>(r.u8());
+  out.status = static_cast<Status>(r.u8());
+  out.detail = r.u8();
+  return r.done();
+}
+
+constexpr bool decode(const Frame& f, CommandReply& out) {
+  if (f.type != std::uint8_t(Type::kCommand)) return false;
+  Reader r(f.payload, f.length);
+  out.seq = r.u32();
+  out.valve_code = r.i32();
+  for (float& e : out.estimate) e = r.f32();
+  out.fault = r.u8();
+  out.compute = r.u32();
+  return r.done();
+}
+
+constexpr bool decode(const Frame& f, BenchReply& out) {
+  if (f.type != std::uint8_t(Type::kBenchReply)) return false;
+  Reader r(f.payload, f.length);
+  out.estimator = static_cast<core::Estimator>(r.u8());
+  out.iterations = r.u32();
+  out.elapsed = r.u32();
+  out.baseline = r.u32();
+  out.timestamp_hz = r.u32();
+  return r.done();
+}
+
+constexpr bool decode(const Frame& f, ObserveReply& out) {
+  if (f.type != std::uint8_t(Type::kObserveReply)) return false;
+  Reader r(f.payload, f.length);
+  out.valve_code = r.i32();
+  const std::uint8_t enabled = r.u8();
+  out.valve_enabled = enabled != 0;
+  out.watchdog_refreshes = r.u32();
+  return r.done() && enabled <= 1;
+}
+
+}  // namespace aquaservo::protocol
