@@ -1,10 +1,6 @@
-// The messages of link protocol version 1 (frame.h) and their payload
-// codecs. Host -> target requests have types below 0x80; each gets exactly
-// one reply, of type request | 0x80 or kStatus.
-//
-// Decoders check only the layout (length); the values are validated by
-// whoever uses them (the target with core::validate(), the loop's sample
-// checks), because firmware never trusts a value it did not validate.
+// The messages of link protocol version 1 (frame.h); their codecs are in
+// message_codec.h. Host -> target requests have types below 0x80; each gets
+// exactly one reply, of type request | 0x80 or kStatus.
 #pragma once
 
 #include <cstdint>
