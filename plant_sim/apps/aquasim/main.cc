@@ -13,8 +13,9 @@ constexpr const char* kUsage =
     "usage: aquasim design [--json] [--pf RAD_S]\n"
     "       aquasim run --scenario short|long [--estimator measured|observer|differentiator]\n"
     "                   [--design paper|discrete] [--kp V_PER_M] [--pf RAD_S] [--wn-scale S]\n"
-    "                   [--kqa-scale S] [--observer-x0 M] [--duration S] [--noise-std M]\n"
-    "                   [--seed N] [--adc-bits B] [--dac-bits B] [--csv FILE] [--svg FILE]\n"
+    "                   [--kqa-scale S] [--delta-scale S] [--observer-x0 M] [--duration S]\n"
+    "                   [--noise-std M] [--seed N] [--adc-bits B] [--dac-bits B]\n"
+    "                   [--csv FILE] [--svg FILE]\n"
     "                   [--pil QEMU_IMAGE.elf | --serial DEVICE]\n"
     "       aquasim paper --out DIR\n";
 

@@ -45,6 +45,8 @@ RunOptions parse_run_options(int argc, char** argv) {
       o.spec.scales.wn = parse_number(f, args.value(f), 0.5, 2.0, "(multiplier of wn)");
     } else if (f == "--kqa-scale") {
       o.spec.scales.kqa = parse_number(f, args.value(f), 0.5, 2.0, "(multiplier of Kqa)");
+    } else if (f == "--delta-scale") {
+      o.spec.scales.delta = parse_number(f, args.value(f), 0.1, 10.0, "(multiplier of the damping ratio)");
     } else if (f == "--observer-x0") {
       c.observer_x0_m = static_cast<float>(
           parse_number(f, args.value(f), L::kMinPositionM, L::kMaxPositionM, "m"));
