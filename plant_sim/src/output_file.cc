@@ -1,10 +1,11 @@
 #include "aquaservo/plant_sim/output_file.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-
-#include <unistd.h>
 
 namespace aquaservo::plant_sim {
 namespace {
@@ -13,9 +14,31 @@ std::string temp_path(const std::string& path) {
   return path + ".tmp." + std::to_string(static_cast<long>(::getpid()));
 }
 
+// The rename at the end replaces whatever is at path, so only a regular
+// file or a new name may be there: never a directory, a device node (as
+// root, /dev/null would be replaced) or a link.
+bool acceptable_target(const std::string& path, std::string& why) {
+  if (path.empty()) {
+    why = "empty output path";
+    return false;
+  }
+  struct stat st{};
+  if (::lstat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return true;
+    why = "cannot use '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    why = "'" + path + "' exists and is not a regular file";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool can_create(const std::string& path, std::string& why) {
+  if (!acceptable_target(path, why)) return false;
   const std::string tmp = temp_path(path);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) {
@@ -28,6 +51,7 @@ bool can_create(const std::string& path, std::string& why) {
 }
 
 bool write_file_atomic(const std::string& path, const std::string& content, std::string& why) {
+  if (!acceptable_target(path, why)) return false;
   const std::string tmp = temp_path(path);
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) {

@@ -40,6 +40,19 @@ expect_usage_error "--estimator" run --scenario short --estimator kalman --csv "
 expect_usage_error "--bogus" run --scenario short --bogus 1 --csv "$csv"
 expect_usage_error "--kp" run --scenario short --csv "$csv" --kp
 expect_usage_error "--csv" run --scenario short --csv "$work/no/such/dir/out.csv"
+# Not a regular file: a directory, a FIFO (stands in for a device node,
+# which the rename would replace), a symlink, and an empty path. The error
+# comes before the run, so nothing is printed on stdout.
+mkdir -p "$work/adir"
+mkfifo "$work/afifo"
+touch "$work/real.csv" && ln -s "$work/real.csv" "$work/link.csv"
+for bad in "$work/adir" "$work/afifo" "$work/link.csv" ""; do
+  expect_usage_error "--csv" run --scenario short --csv "$bad"
+  [ ! -s "$work/stdout" ] || fail "--csv '$bad': the run started before the path was refused"
+  expect_usage_error "--svg" run --scenario short --svg "$bad"
+done
+[ -d "$work/adir" ] && [ -p "$work/afifo" ] && [ -L "$work/link.csv" ] || fail "a refused path was replaced"
+rm -rf "$work/adir" "$work/afifo" "$work/link.csv" "$work/real.csv"
 expect_usage_error "--pf" design --pf 0
 expect_usage_error "--out" paper --out "$work/no/such/dir"
 expect_usage_error "unknown command" simulate

@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -30,12 +31,28 @@ inline std::string read_text(const std::string& path) {
 /// True when path exists.
 inline bool exists(const std::string& path) { return access(path.c_str(), F_OK) == 0; }
 
-/// A fresh scratch directory for this test process.
-inline std::string scratch_dir(const char* name) {
-  std::string tmpl = std::string("/tmp/") + name + ".XXXXXX";
-  const char* d = mkdtemp(tmpl.data());
-  return d != nullptr ? std::string(d) : std::string("/tmp");
-}
+/// A fresh scratch directory for this test process, removed with
+/// everything in it when the object goes out of scope. A test that cannot
+/// get one stops at once rather than write into a shared directory.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const char* name) {
+    std::string tmpl = std::string("/tmp/") + name + ".XXXXXX";
+    if (mkdtemp(tmpl.data()) == nullptr) {
+      std::perror("mkdtemp");
+      std::exit(1);
+    }
+    path_ = tmpl;
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  ~ScratchDir() { std::filesystem::remove_all(path_); }
+  /// The directory's path.
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
 
 /// Runs `env_prefix exe args` through the shell, output to files in dir.
 inline ToolRun run_tool(const std::string& dir, const std::string& exe, const std::string& args,

@@ -64,7 +64,8 @@ void rejected(const std::string& dir, const std::string& args, const std::string
 }  // namespace
 
 int main() {
-  const std::string dir = aquaservo::test::scratch_dir("aquabench_cli");
+  const aquaservo::test::ScratchDir scratch("aquabench_cli");
+  const std::string& dir = scratch.path();
   step_json(dir);
   sim_json(dir);
   rejected(dir, "jitter --seconds 0", "--seconds");
@@ -79,6 +80,11 @@ int main() {
   // Unwritable path: named flag, no file.
   const auto r = run_tool(dir, kExe, "sim --json /nonexistent-dir/sim.json");
   CHECK(r.exit_code == 2 && r.err.find("--json") != std::string::npos);
+  // Not a regular file: a directory is refused before the benchmark runs.
+  const auto d = run_tool(dir, kExe, "sim --json '" + dir + "'");
+  CHECK(d.exit_code == 2 && d.err.find("--json") != std::string::npos && d.out.empty());
+  const auto e = run_tool(dir, kExe, "step --json ''");
+  CHECK(e.exit_code == 2 && e.out.empty());
   // cyclictest missing: a clear error naming the package, before any run.
   const auto m = run_tool(dir, kExe, "jitter --seconds 1 --compare-cyclictest --json '" + dir +
                                          "/ct.json'", "PATH=/nonexistent");

@@ -29,7 +29,8 @@ void ordered_percentiles(const test::FlatJson& j, const std::string& base) {
 }  // namespace
 
 int main() {
-  const std::string dir = test::scratch_dir("aquabench_jitter");
+  const test::ScratchDir scratch("aquabench_jitter");
+  const std::string& dir = scratch.path();
   // 1. The loop alone at the default SCHED_FIFO 80 (a warning and normal
   //    priority where that is not permitted): the sanity bounds.
   const auto a = test::run_tool(dir, AQUABENCH_PATH, "jitter --seconds 1 --json '" + dir + "/loop.json'");
@@ -44,8 +45,11 @@ int main() {
   const double ticks = l.numbers.count("loop.ticks") ? l.numbers.at("loop.ticks") : 0;
   const double missed =
       l.numbers.count("loop.missed_deadlines") ? l.numbers.at("loop.missed_deadlines") : 0;
-  CHECK_NEAR(ticks, 1000, 20);
-  CHECK(ticks + missed >= 1000);
+  // Skip policy: every elapsed period is a tick or a counted miss, so the
+  // sum is the 1000 periods of 1 s whatever the load; a loaded VM may miss
+  // bursts, but never most of the run.
+  CHECK_NEAR(ticks + missed, 1000, 2);
+  CHECK(ticks >= 900);
   const double period_p50 =
       l.numbers.count("loop.period_us.p50") ? l.numbers.at("loop.period_us.p50") : 0;
   CHECK_NEAR(period_p50, 1000, 500);

@@ -22,11 +22,20 @@ constexpr auto kGap = std::chrono::nanoseconds(1500);
 
 // Tick k: planned k*1000, start +k%97, compute 10 + k%13, one miss every
 // 1000 ticks.
-void writer(TimingRecorder& r, std::atomic<bool>& go, std::atomic<bool>& done) {
+// Halfway through, the writer also waits (still ticking) until the reader
+// has taken kMinOverlap copies, so overlap does not depend on how the two
+// threads happen to be scheduled on a loaded machine.
+constexpr std::uint64_t kMinOverlap = 200;
+
+void writer(TimingRecorder& r, std::atomic<bool>& go, std::atomic<bool>& done,
+            const std::atomic<std::uint64_t>& copies) {
   while (!go.load(std::memory_order_acquire)) {
   }
   auto next = std::chrono::steady_clock::now();
   for (std::uint32_t k = 0; k < kTicks; ++k) {
+    if (k == kTicks / 2)
+      while (copies.load(std::memory_order_acquire) < kMinOverlap) {
+      }
     next += kGap;
     while (std::chrono::steady_clock::now() < next) {
     }
@@ -56,7 +65,8 @@ bool consistent(const TimingSnapshot& s) {
 int main() {
   TimingRecorder r;
   std::atomic<bool> go{false}, done{false};
-  std::thread w(writer, std::ref(r), std::ref(go), std::ref(done));
+  std::atomic<std::uint64_t> copies{0};
+  std::thread w(writer, std::ref(r), std::ref(go), std::ref(done), std::cref(copies));
   std::uint64_t during = 0, retries = 0, bad = 0;
   go.store(true, std::memory_order_release);
   while (!done.load(std::memory_order_acquire)) {
@@ -67,12 +77,13 @@ int main() {
     }
     if (s.latency.count == 0 || s.latency.count == kTicks) continue;
     ++during;
+    copies.store(during, std::memory_order_release);
     if (!consistent(s)) ++bad;
   }
   w.join();
   const TimingSnapshot last = r.read();
   CHECK(bad == 0);
-  CHECK(during >= 200);  // copies really were taken while the writer ran
+  CHECK(during >= kMinOverlap);  // copies really were taken while the writer ran
   CHECK(consistent(last));
   CHECK(last.latency.count == kTicks && last.missed == kTicks / 1000u);
   std::printf("test_snapshot_concurrent: %llu copies during writing, %llu retries, %llu torn\n",

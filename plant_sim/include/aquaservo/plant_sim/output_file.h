@@ -6,11 +6,13 @@
 
 namespace aquaservo::plant_sim {
 
-/// True when a file can be created at path (probes and removes a temporary
-/// file next to it); on false, why holds a one-line reason.
+/// True when a file can be created at path: path is non-empty, names a
+/// regular file or nothing yet, and a temporary file beside it can be
+/// created (and is removed again). On false, why holds a one-line reason.
 bool can_create(const std::string& path, std::string& why);
 
-/// Writes content to path atomically; on false, why holds a one-line reason
+/// Writes content to path atomically (temporary file, then rename) under
+/// the same rules as can_create(); on false, why holds a one-line reason
 /// and no file at path was created or changed.
 bool write_file_atomic(const std::string& path, const std::string& content, std::string& why);
 
