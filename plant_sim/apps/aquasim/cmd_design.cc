@@ -62,7 +62,8 @@ void print_poles(const char* name, const Poles& p) {
 
 int cmd_design(int argc, char** argv) {
   bool json = false;
-  double pf = 100.0;
+  const core::ControllerConfig defaults{};
+  double pf = static_cast<double>(defaults.pf_rad_s);
   Args args(argc, argv, 2);
   std::string f;
   while (args.next_flag(f)) {
@@ -72,7 +73,7 @@ int cmd_design(int argc, char** argv) {
     else throw UsageError("design: unknown flag '" + f + "'");
   }
   const core::DesignTables& d = core::kDesign;
-  const double kp = 2500.0;
+  const double kp = static_cast<double>(defaults.kp_v_per_m);
   const Poles cl_k = plant_sim::eigenvalues(d.a - d.b * d.k);
   const Poles cl_kp = plant_sim::eigenvalues(plant_sim::state_loop_matrix(d, kp));
   const Poles cl_obs = plant_sim::eigenvalues(d.a - d.ke * d.c);
@@ -94,7 +95,8 @@ int cmd_design(int argc, char** argv) {
                 json_matrix(d.gamma, true).c_str());
     std::printf("  \"Kd\": %s,\n  \"Ld\": %s,\n", json_matrix(d.kd, true).c_str(),
                 json_matrix(d.ld, true).c_str());
-    std::printf("  \"closed_loop_poles\": {\"state_feedback\": %s, \"state_feedback_kp2500\": %s, "
+    std::printf("  \"kp_v_per_m\": %.17g,\n", kp);
+    std::printf("  \"closed_loop_poles\": {\"state_feedback\": %s, \"state_feedback_with_kp\": %s, "
                 "\"observer\": %s, \"discrete_feedback_z\": %s, \"discrete_paper_k_z\": %s, \"discrete_observer_z\": %s},\n",
                 json_poles(cl_k).c_str(), json_poles(cl_kp).c_str(), json_poles(cl_obs).c_str(),
                 json_poles(z_kd).c_str(), json_poles(z_k).c_str(), json_poles(z_obs).c_str());
@@ -118,7 +120,9 @@ int cmd_design(int argc, char** argv) {
   print_matrix("Kd (discrete feedback, poles e^(mu Ts))", d.kd);
   print_matrix("Ld (current-form observer, poles e^(mu Ts))", d.ld);
   print_poles("eig(A - B K)", cl_k);
-  print_poles("eig(A - B (K + Kp C)), Kp = 2500 V/m", cl_kp);
+  char with_kp[64];
+  std::snprintf(with_kp, sizeof with_kp, "eig(A - B (K + Kp C)), Kp = %g V/m", kp);
+  print_poles(with_kp, cl_kp);
   print_poles("eig(A - Ke C)", cl_obs);
   print_poles("eig(Phi - Gamma Kd) [z]", z_kd);
   print_poles("eig(Phi - Gamma K), paper K sampled [z]", z_k);

@@ -86,16 +86,11 @@ constexpr Mat<double, N, N> ctrb(const Mat<double, N, N>& a, const Vec<double, N
   return m;
 }
 
-/// Observability matrix [C; CA; ...; C A^(N-1)] (eq. 13).
+/// Observability matrix [C; CA; ...; C A^(N-1)] (eq. 13): by duality the
+/// transpose of the controllability matrix of (A^T, C^T).
 template <std::size_t N>
 constexpr Mat<double, N, N> obsv(const Mat<double, N, N>& a, const RowVec<double, N>& c) {
-  Mat<double, N, N> m{};
-  RowVec<double, N> row = c;
-  for (std::size_t i = 0; i < N; ++i) {
-    for (std::size_t j = 0; j < N; ++j) m(i, j) = row(0, j);
-    row = row * a;
-  }
-  return m;
+  return transpose(ctrb(transpose(a), transpose(c)));
 }
 
 /// A gain with a flag telling whether the design matrix was invertible.

@@ -21,8 +21,6 @@ struct Mat {
   constexpr const T& operator()(std::size_t r, std::size_t c) const {
     return a[r][c];
   }
-  static constexpr std::size_t kRows = R;
-  static constexpr std::size_t kCols = C;
 };
 
 /// Column vector of N entries.

@@ -14,8 +14,6 @@ template <class T>
 struct ScalarTraits {
   /// Rounds a design constant to T. For float: IEEE round-to-nearest.
   static constexpr T from_double(double x) { return static_cast<T>(x); }
-  /// Widens T for logging and comparisons on the host.
-  static constexpr double to_double(T x) { return static_cast<double>(x); }
 };
 
 /// Shorthand for ScalarTraits<T>::from_double.
