@@ -1,5 +1,7 @@
 #include "aquaservo/plant_sim/sil_run.h"
 
+#include <stdexcept>
+
 #include "aquaservo/hal/host_sim_backend.h"
 #include "aquaservo/loop/control_loop.h"
 
@@ -11,7 +13,8 @@ Trace run_sil(const RunSpec& spec) {
   plant.reset_at_rest(targets(spec.scenario).start_m);
   hal::HostSimBackend backend(plant, spec.converters);
   loop::ControlLoop<hal::HostSimBackend> control(backend);
-  control.configure(cfg);
+  if (control.configure(cfg) != core::ConfigError::kOk)
+    throw std::invalid_argument("run_sil: the run's controller configuration does not validate");
 
   Trace trace;
   trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);

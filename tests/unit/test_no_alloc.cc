@@ -43,7 +43,7 @@ int main() {
     CHECK(g_allocations == before);
     CHECK(control.fault() == loop::Fault::kNone);
   }
-  // The counter works: a vector allocates.
+  // The counter works: a new-expression is counted.
   const long before = g_allocations;
   { auto* p = new int(3); delete p; }
   CHECK(g_allocations == before + 1);

@@ -11,19 +11,19 @@ namespace aquaservo::hal {
 /// Position ADC: position_m = offset_m + code * metres_per_count, for
 /// min_code <= code <= max_code. Codes outside that range are faults.
 struct AdcScale {
-  float metres_per_count;
-  float offset_m;
-  std::int32_t min_code;
-  std::int32_t max_code;
+  float metres_per_count;  ///< position step of one ADC count
+  float offset_m;          ///< position at code 0
+  std::int32_t min_code;   ///< lowest valid code (a live zero may lie above 0)
+  std::int32_t max_code;   ///< highest valid code
 };
 
 /// Valve DAC: code = zero_code + round(volts * counts_per_volt), clamped
 /// to [min_code, max_code]. zero_code is the valve's closed centre (0 V).
 struct DacScale {
-  float counts_per_volt;
-  std::int32_t zero_code;
-  std::int32_t min_code;
-  std::int32_t max_code;
+  float counts_per_volt;   ///< DAC counts per valve-card volt
+  std::int32_t zero_code;  ///< code for 0 V, the valve's closed centre
+  std::int32_t min_code;   ///< lowest code the converter accepts
+  std::int32_t max_code;   ///< highest code the converter accepts
 };
 
 /// True when the ADC code lies in the converter's valid range.

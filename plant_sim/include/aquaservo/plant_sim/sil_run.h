@@ -8,7 +8,7 @@ namespace aquaservo::plant_sim {
 
 /// Runs spec in lockstep: at tick k the firmware reads y(t_k), computes
 /// u_k, and the plant holds u_k over [t_k, t_k + Ts). spec.controller must
-/// validate (the CLI checks it first).
+/// validate (the CLI checks it first); std::invalid_argument otherwise.
 Trace run_sil(const RunSpec& spec);
 
 }  // namespace aquaservo::plant_sim

@@ -25,7 +25,7 @@ enum class Design : std::uint8_t {
 struct ConfigLimits {
   static constexpr float kMinKpVPerM = 1.0f;      ///< below this the outer loop does nothing useful
   static constexpr float kMaxKpVPerM = 30000.0f;  ///< Routh limit with K is 37037 V/m
-  static constexpr float kMinPfRadS = 1.0f;
+  static constexpr float kMinPfRadS = 1.0f;       ///< slower filters only add lag
   static constexpr float kMaxPfRadS = 3000.0f;    ///< below Nyquist, pi/Ts = 3141 rad/s
   static constexpr float kMinPositionM = 0.0f;    ///< cylinder stroke, retracted end
   static constexpr float kMaxPositionM = 0.5f;    ///< cylinder stroke, extended end
@@ -33,8 +33,8 @@ struct ConfigLimits {
 
 /// Everything the controller needs beyond the compiled-in design.
 struct ControllerConfig {
-  Estimator estimator = Estimator::kObserver;
-  Design design = Design::kPaper;
+  Estimator estimator = Estimator::kObserver;  ///< source of velocity and acceleration
+  Design design = Design::kPaper;              ///< which state-feedback gain
   float kp_v_per_m = 2500.0f;    ///< outer proportional gain, volts per metre of error
   float pf_rad_s = 30.0f;        ///< differentiator filter bandwidth (section 6)
   float setpoint_m = 0.28f;      ///< position setpoint r
@@ -44,13 +44,13 @@ struct ControllerConfig {
 
 /// Outcome of validate(); kOk or the first field out of range.
 enum class ConfigError : std::uint8_t {
-  kOk = 0,
-  kEstimator,
-  kDesign,
-  kKp,
-  kPf,
-  kSetpoint,
-  kObserverX0,
+  kOk = 0,      ///< every field valid
+  kEstimator,   ///< not one of the three estimators
+  kDesign,      ///< not paper or discrete
+  kKp,          ///< Kp outside [kMinKpVPerM, kMaxKpVPerM] or NaN
+  kPf,          ///< p_f outside [kMinPfRadS, kMaxPfRadS] or NaN
+  kSetpoint,    ///< setpoint outside the stroke or NaN
+  kObserverX0,  ///< given observer start outside the stroke or NaN
 };
 
 /// True when lo <= x <= hi; false for NaN, which fails every comparison.

@@ -13,7 +13,7 @@ namespace aquaservo::core {
 /// One tick's input, already converted to SI and validated by the shell.
 template <class T>
 struct Measurement {
-  T position_m;
+  T position_m;    ///< measured position y
   T velocity_mps;  ///< used by Estimator::kMeasured only
   T accel_mps2;    ///< used by Estimator::kMeasured only
 };
@@ -28,11 +28,11 @@ struct Command {
 /// Gains in the step's scalar type, rounded once from the double design.
 template <class T>
 struct StepGains {
-  RowVec<T, 3> k;
-  T kp;
-  T limit_v;
-  CurrentObserver<T> observer;
-  FilteredDifferentiator<T> differentiator;
+  RowVec<T, 3> k;                           ///< state feedback, volts per state unit
+  T kp_v_per_m;                             ///< outer proportional gain
+  T limit_v;                                ///< valve-card saturation
+  CurrentObserver<T> observer;              ///< section 5 estimator with its gains
+  FilteredDifferentiator<T> differentiator; ///< section 6 estimator with its gains
 };
 
 /// Builds the step gains for a validated configuration from design tables.
@@ -43,7 +43,7 @@ constexpr StepGains<T> make_step_gains(const ControllerConfig& cfg,
                                        double ts_s = kControlPeriodS) {
   StepGains<T> g{};
   g.k = cast<T>(cfg.design == Design::kDiscrete ? d.kd : d.k);
-  g.kp = scalar_from<T>(static_cast<double>(cfg.kp_v_per_m));
+  g.kp_v_per_m = scalar_from<T>(static_cast<double>(cfg.kp_v_per_m));
   g.limit_v = scalar_from<T>(kSupplyLimitV);
   g.observer.phi = cast<T>(d.phi);
   g.observer.gamma = cast<T>(d.gamma);
@@ -75,7 +75,7 @@ class Controller {
   constexpr void set_setpoint(T r_m) { setpoint_m_ = r_m; }
 
   /// Setpoint in use, metres.
-  constexpr T setpoint() const { return setpoint_m_; }
+  constexpr T setpoint_m() const { return setpoint_m_; }
 
   /// One control period: estimate, feedback, saturate. O(1); one branch on
   /// the estimator, one for the first sample, two compares to saturate.
@@ -106,7 +106,7 @@ class Controller {
   // u = sat(Kp (r - y) - K xh), the law of section 4 with v = Kp e.
   constexpr T law(T y_m, const Vec<T, 3>& xh) const {
     const T feedback = g_.k(0, 0) * xh(0, 0) + g_.k(0, 1) * xh(1, 0) + g_.k(0, 2) * xh(2, 0);
-    return saturate(g_.kp * (setpoint_m_ - y_m) - feedback, g_.limit_v);
+    return saturate(g_.kp_v_per_m * (setpoint_m_ - y_m) - feedback, g_.limit_v);
   }
 
   constexpr void start(T y_m) {

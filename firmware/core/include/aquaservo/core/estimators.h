@@ -15,10 +15,10 @@ namespace aquaservo::core {
 /// e[k+1] = (Phi - L C Phi) e[k].
 template <class T>
 struct CurrentObserver {
-  Mat<T, 3, 3> phi;
-  Vec<T, 3> gamma;
-  Vec<T, 3> l;
-  Vec<T, 3> xbar{};  ///< prediction for the coming tick
+  Mat<T, 3, 3> phi;   ///< model state transition e^(A Ts)
+  Vec<T, 3> gamma;    ///< model input vector, state units per volt
+  Vec<T, 3> l;        ///< current-form gain Ld, state units per metre of innovation
+  Vec<T, 3> xbar{};   ///< prediction for the coming tick
 
   /// Starts the prediction at position x0_m, at rest.
   constexpr void reset(T x0_m) {
@@ -56,8 +56,8 @@ template <class T>
 struct FilteredDifferentiator {
   T gain_per_s;  ///< b / Ts, 1/s (-> pf as Ts -> 0)
   T b;           ///< 1 - e^(-pf Ts)
-  T z_vel{};
-  T z_acc{};
+  T z_vel{};  ///< low-passed position, m
+  T z_acc{};  ///< low-passed velocity, m/s
 
   /// Primes the filters at a constant position so the first derivative is 0.
   constexpr void reset(T y_m) {

@@ -39,7 +39,7 @@ class ControlLoop {
   /// successful configure() and the first valid sample.
   explicit ControlLoop(B& backend)
       : backend_(backend), adc_(backend.position_scale()), dac_(backend.valve_scale()),
-        deadline_(backend.timestamp_hz() / hal::kTicksPerSecond) {
+        period_stamps_(backend.timestamp_hz() / hal::kTicksPerSecond) {
     backend_.set_valve_enabled(false);
     backend_.write_valve(dac_.zero_code);
   }
@@ -72,7 +72,7 @@ class ControlLoop {
   /// period since the previous timed tick and the compute time.
   void tick(std::uint32_t planned_start) {
     const std::uint32_t t0 = backend_.timestamp();
-    const std::uint32_t end = run(t0) ? t0 + last_compute_ : backend_.timestamp();
+    const std::uint32_t end = run(t0) ? t0 + last_compute_stamps_ : backend_.timestamp();
     timing_.record(planned_start, t0, end);
   }
 
@@ -88,7 +88,7 @@ class ControlLoop {
   /// DAC code written by the last tick.
   std::int32_t last_valve_code() const { return valve_code_; }
   /// Compute time of the last healthy tick, in backend timestamp units.
-  std::uint32_t last_compute() const { return last_compute_; }
+  std::uint32_t last_compute() const { return last_compute_stamps_; }
   /// Latched fault, kNone while running.
   Fault fault() const { return fault_; }
 
@@ -106,8 +106,8 @@ class ControlLoop {
     valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
     backend_.write_valve(valve_code_);
     backend_.set_valve_enabled(true);
-    last_compute_ = backend_.timestamp() - t0;
-    if (last_compute_ < deadline_) backend_.refresh_watchdog();
+    last_compute_stamps_ = backend_.timestamp() - t0;
+    if (last_compute_stamps_ < period_stamps_) backend_.refresh_watchdog();
     return true;
   }
 
@@ -131,15 +131,15 @@ class ControlLoop {
   B& backend_;
   hal::AdcScale adc_;
   hal::DacScale dac_;
-  std::uint32_t deadline_;
+  std::uint32_t period_stamps_;  // one control period in backend timestamp() units
   core::Controller<float> controller_{core::ControllerConfig{}};
   core::Estimator estimator_ = core::Estimator::kObserver;
   Fault fault_ = Fault::kNotConfigured;
   core::Measurement<float> measurement_{};
   core::Command<float> last_{};
   std::int32_t valve_code_ = 0;
-  std::uint32_t last_compute_ = 0;
-  timing::TimingRecorder timing_{deadline_};
+  std::uint32_t last_compute_stamps_ = 0;  // backend timestamp() units
+  timing::TimingRecorder timing_{period_stamps_};
 };
 
 }  // namespace aquaservo::loop

@@ -25,6 +25,7 @@ constexpr Wire pack(Type t, Fill fill) {
 /// Encodes a message; one overload per message, each pure.
 constexpr Wire encode(const Hello&) { return encode_frame(std::uint8_t(Type::kHello), nullptr, 0); }
 
+/// Frames a configuration message; pure, interrupt-safe.
 constexpr Wire encode(const core::ControllerConfig& c) {
   return pack(Type::kConfig, [&](Writer& w) {
     w.u8(static_cast<std::uint8_t>(c.estimator));
@@ -37,6 +38,7 @@ constexpr Wire encode(const core::ControllerConfig& c) {
   });
 }
 
+/// Frames a Sample message; pure, interrupt-safe.
 constexpr Wire encode(const Sample& s) {
   return pack(Type::kSample, [&](Writer& w) {
     w.u32(s.seq);
@@ -47,12 +49,14 @@ constexpr Wire encode(const Sample& s) {
   });
 }
 
+/// Frames a Setpoint message; pure, interrupt-safe.
 constexpr Wire encode(const Setpoint& s) {
   return pack(Type::kSetpoint, [&](Writer& w) {
     w.f32(s.setpoint_m);
   });
 }
 
+/// Frames a Bench message; pure, interrupt-safe.
 constexpr Wire encode(const Bench& b) {
   return pack(Type::kBench, [&](Writer& w) {
     w.u8(static_cast<std::uint8_t>(b.estimator));
@@ -60,10 +64,12 @@ constexpr Wire encode(const Bench& b) {
   });
 }
 
+/// Frames an Observe message; pure, interrupt-safe.
 constexpr Wire encode(const Observe&) {
   return encode_frame(std::uint8_t(Type::kObserve), nullptr, 0);
 }
 
+/// Frames an ObserveReply message; pure, interrupt-safe.
 constexpr Wire encode(const ObserveReply& o) {
   return pack(Type::kObserveReply, [&](Writer& w) {
     w.i32(o.valve_code);
@@ -72,6 +78,7 @@ constexpr Wire encode(const ObserveReply& o) {
   });
 }
 
+/// Frames a HelloReply message; pure, interrupt-safe.
 constexpr Wire encode(const HelloReply& h) {
   return pack(Type::kHelloReply, [&](Writer& w) {
     w.u8(h.protocol_version);
@@ -88,6 +95,7 @@ constexpr Wire encode(const HelloReply& h) {
   });
 }
 
+/// Frames a StatusReply message; pure, interrupt-safe.
 constexpr Wire encode(const StatusReply& s) {
   return pack(Type::kStatus, [&](Writer& w) {
     w.u8(static_cast<std::uint8_t>(s.request));
@@ -96,6 +104,7 @@ constexpr Wire encode(const StatusReply& s) {
   });
 }
 
+/// Frames a CommandReply message; pure, interrupt-safe.
 constexpr Wire encode(const CommandReply& c) {
   return pack(Type::kCommand, [&](Writer& w) {
     w.u32(c.seq);
@@ -106,6 +115,7 @@ constexpr Wire encode(const CommandReply& c) {
   });
 }
 
+/// Frames a BenchReply message; pure, interrupt-safe.
 constexpr Wire encode(const BenchReply& b) {
   return pack(Type::kBenchReply, [&](Writer& w) {
     w.u8(static_cast<std::uint8_t>(b.estimator));
@@ -133,6 +143,7 @@ constexpr bool decode(const Frame& f, core::ControllerConfig& out) {
   return r.done() && given <= 1;
 }
 
+/// Decodes a Sample payload; false for another type or a wrong length.
 constexpr bool decode(const Frame& f, Sample& out) {
   if (f.type != std::uint8_t(Type::kSample)) return false;
   Reader r(f.payload, f.length);
@@ -145,6 +156,7 @@ constexpr bool decode(const Frame& f, Sample& out) {
   return r.done() && valid <= 1;
 }
 
+/// Decodes a Setpoint payload; false for another type or a wrong length.
 constexpr bool decode(const Frame& f, Setpoint& out) {
   if (f.type != std::uint8_t(Type::kSetpoint)) return false;
   Reader r(f.payload, f.length);
@@ -152,6 +164,7 @@ constexpr bool decode(const Frame& f, Setpoint& out) {
   return r.done();
 }
 
+/// Decodes a Bench payload; false for another type or a wrong length.
 constexpr bool decode(const Frame& f, Bench& out) {
   if (f.type != std::uint8_t(Type::kBench)) return false;
   Reader r(f.payload, f.length);
@@ -160,6 +173,7 @@ constexpr bool decode(const Frame& f, Bench& out) {
   return r.done();
 }
 
+/// Decodes a HelloReply payload; false for another type or a wrong length.
 constexpr bool decode(const Frame& f, HelloReply& out) {
   if (f.type != std::uint8_t(Type::kHelloReply)) return false;
   Reader r(f.payload, f.length);
@@ -177,6 +191,7 @@ constexpr bool decode(const Frame& f, HelloReply& out) {
   return r.done();
 }
 
+/// Decodes a StatusReply payload; false for another type or a wrong length.
 constexpr bool decode(const Frame& f, StatusReply& out) {
   if (f.type != std::uint8_t(Type::kStatus)) return false;
   Reader r(f.payload, f.length);
@@ -186,6 +201,7 @@ constexpr bool decode(const Frame& f, StatusReply& out) {
   return r.done();
 }
 
+/// Decodes a CommandReply payload; false for another type or a wrong length.
 constexpr bool decode(const Frame& f, CommandReply& out) {
   if (f.type != std::uint8_t(Type::kCommand)) return false;
   Reader r(f.payload, f.length);
@@ -197,6 +213,7 @@ constexpr bool decode(const Frame& f, CommandReply& out) {
   return r.done();
 }
 
+/// Decodes a BenchReply payload; false for another type or a wrong length.
 constexpr bool decode(const Frame& f, BenchReply& out) {
   if (f.type != std::uint8_t(Type::kBenchReply)) return false;
   Reader r(f.payload, f.length);
@@ -208,6 +225,7 @@ constexpr bool decode(const Frame& f, BenchReply& out) {
   return r.done();
 }
 
+/// Decodes a ObserveReply payload; false for another type or a wrong length.
 constexpr bool decode(const Frame& f, ObserveReply& out) {
   if (f.type != std::uint8_t(Type::kObserveReply)) return false;
   Reader r(f.payload, f.length);
