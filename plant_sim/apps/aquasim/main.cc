@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   using namespace aquaservo::aquasim;
   using namespace aquaservo::cli;
   if (argc < 2) {
-    std::fputs(kUsage, stderr);
+    std::fputs("aquasim: error: no command given (design|run|paper); aquasim --help lists the flags\n",
+               stderr);
     return kUsageExit;
   }
   for (int i = 1; i < argc; ++i)
