@@ -22,6 +22,15 @@ inline volatile std::uint32_t& reg(std::uintptr_t address) {
   return *reinterpret_cast<volatile std::uint32_t*>(address);
 }
 
+/// A memory-mapped 8-bit register, for byte-accessible fields such as the
+/// NVIC priority bytes (PM0214, NVIC_IPRx). A 32-bit store to a byte
+/// address that is not a multiple of 4 would be an unaligned access to the
+/// Strongly-ordered PPB, which ARMv7-M leaves UNPREDICTABLE; through this
+/// reference the compiler emits strb/ldrb. Any context.
+inline volatile std::uint8_t& reg8(std::uintptr_t address) {
+  return *reinterpret_cast<volatile std::uint8_t*>(address);
+}
+
 inline constexpr std::uintptr_t kCpacr = 0xE000ED88;   ///< coprocessor access control
 inline constexpr std::uintptr_t kVtor = 0xE000ED08;    ///< vector table offset
 inline constexpr std::uintptr_t kAircr = 0xE000ED0C;   ///< reset control

@@ -120,7 +120,7 @@ void Stm32f4Backend::init() {
   reg(cortex_m::kDwtCyccnt) = 0;
   reg(cortex_m::kDwtCtrl) |= 1u << 0;  // CYCCNTENA
 
-  reg(cortex_m::kNvicIpr + kAdcIrq) = 0x40;  // byte-wide priority field
+  cortex_m::reg8(cortex_m::kNvicIpr + kAdcIrq) = 0x40;  // byte field at a non-word address
 }
 
 void Stm32f4Backend::write_valve(std::int32_t code) {
