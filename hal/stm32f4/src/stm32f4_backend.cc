@@ -63,6 +63,33 @@ constexpr std::uintptr_t kIwdg = 0x40003000;
 constexpr std::uintptr_t kIwdgKr = 0x00, kIwdgPr = 0x04, kIwdgRlr = 0x08, kIwdgSr = 0x0C;
 constexpr std::uint32_t kIwdgStart = 0xCCCC, kIwdgUnlock = 0x5555, kIwdgRefresh = 0xAAAA;
 constexpr std::uint32_t kIwdgPrescaler4 = 0, kIwdgReload = 40;
+// Link mode: the host paces the ticks (>= 4.7 ms per round trip at 115200
+// baud, plus USB latency), so the tick watchdog would reset a healthy
+// board. The longest timeout instead: LSI / 256, reload 0xFFF = 32.8 s at
+// 32 kHz (RM0090 19.3, IWDG timeout table), 22.3 s .. 61.7 s over the
+// datasheet's LSI range 17 .. 47 kHz; a host that stalls still resets it.
+constexpr std::uint32_t kIwdgPrescaler256 = 6, kIwdgReloadMax = 0xFFF;
+// PVU/RVU clear within 5 LSI cycles (<= 300 us at 17 kHz, < 5000 core
+// cycles); the cap only keeps a dead LSI from hanging the caller.
+constexpr int kIwdgSrPolls = 100000;
+
+void wait_iwdg_idle() {
+  for (int i = 0; i < kIwdgSrPolls && reg(kIwdg + kIwdgSr) != 0; ++i) {
+  }
+}
+
+// PR and RLR take writes only while PVU/RVU are clear (19.4.4), hence the
+// wait before; the one after makes the final refresh load the new reload.
+// The first refresh gives the update a full period of the old timeout.
+void program_iwdg(std::uint32_t prescaler, std::uint32_t reload) {
+  reg(kIwdg + kIwdgKr) = kIwdgRefresh;
+  reg(kIwdg + kIwdgKr) = kIwdgUnlock;
+  wait_iwdg_idle();
+  reg(kIwdg + kIwdgPr) = prescaler;
+  reg(kIwdg + kIwdgRlr) = reload;
+  wait_iwdg_idle();
+  reg(kIwdg + kIwdgKr) = kIwdgRefresh;  // also write-protects PR/RLR again
+}
 
 // USART2 (30.6): BRR = 16 MHz / 115200 = 138.9 -> 139 (0.08 % fast).
 constexpr std::uintptr_t kUsart2 = 0x40004400;
@@ -167,6 +194,9 @@ void Stm32f4Backend::inject_sample(const SensorSample& s) {
     cortex_m::nvic_disable(kAdcIrq);
     hardware_ticks_ = false;
   }
+  // After the tick interrupt is off: a tick's refresh would break the
+  // unlock sequence.
+  if (!link_mode_ && watchdog_started_) program_iwdg(kIwdgPrescaler256, kIwdgReloadMax);
   link_mode_ = true;
   injected_ = s;
   ++ticks_;
@@ -195,14 +225,8 @@ void Stm32f4Backend::mask_ticks(bool masked) {
 void Stm32f4Backend::start_watchdog() {
   if (watchdog_started_) return;
   reg(kIwdg + kIwdgKr) = kIwdgStart;  // also starts the LSI
-  reg(kIwdg + kIwdgKr) = kIwdgUnlock;
-  reg(kIwdg + kIwdgPr) = kIwdgPrescaler4;
-  reg(kIwdg + kIwdgRlr) = kIwdgReload;
-  // PVU/RVU clear once the values reached the LSI domain (a few LSI
-  // cycles); bounded so a dead LSI cannot hang here (the IWDG then resets).
-  for (int i = 0; i < 100000 && reg(kIwdg + kIwdgSr) != 0; ++i) {
-  }
-  reg(kIwdg + kIwdgKr) = kIwdgRefresh;
+  if (link_mode_) program_iwdg(kIwdgPrescaler256, kIwdgReloadMax);
+  else program_iwdg(kIwdgPrescaler4, kIwdgReload);
   watchdog_started_ = true;
 }
 

@@ -7,7 +7,8 @@
 // runs the loop through aquaservo_on_tick(). Valve: DAC channel 1 (PA4),
 // valve-card enable on PB0 (push-pull, external pull-down: off while the
 // pin floats at reset). IWDG: about 5 ms, started by the first successful
-// configuration, refreshed only by ticks that met their deadline.
+// configuration, refreshed only by ticks that met their deadline; about
+// 32 s once host samples pace the ticks (link mode).
 // Link: USART2 (PA2 TX, PA3 RX, AF7) at 115200 8N1.
 #pragma once
 
@@ -58,13 +59,16 @@ class Stm32f4Backend {
   bool serial_read(std::uint8_t& byte);
   /// Sends n bytes on USART2, polling TXE (87 us per byte at 115200).
   void serial_write(const std::uint8_t* data, std::size_t n);
-  /// Stops TIM2 and the ADC interrupt for good and stores the host's sample.
+  /// Stops TIM2 and the ADC interrupt for good and stores the host's
+  /// sample. The first one also stretches a running IWDG to its longest
+  /// timeout (about 32 s): the host's pace, not 1 ms, is the tick period now.
   void inject_sample(const SensorSample& s);
   /// Enables the ADC interrupt and starts TIM2; true.
   bool start_hardware_ticks();
   /// Masks or unmasks the ADC interrupt in the NVIC.
   void mask_ticks(bool masked);
-  /// Starts the IWDG at about 5 ms; it cannot be stopped again.
+  /// Starts the IWDG at about 5 ms (about 32 s in link mode); it cannot be
+  /// stopped again.
   void start_watchdog();
   /// DAC output register (DOR1), PB0's output latch and the refresh count.
   protocol::ObserveReply valve_readback() const;
