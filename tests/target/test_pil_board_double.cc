@@ -62,6 +62,7 @@ struct PtyBoard {
   bool start_hardware_ticks() { return false; }
   void mask_ticks(bool) {}
   void start_watchdog() {}
+  std::uint32_t tick_due_timestamp() const { return timestamp(); }
   protocol::ObserveReply valve_readback() const { return {valve_code, valve_enabled, refreshes}; }
   protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
 };
@@ -102,6 +103,8 @@ int main() {
   CHECK(r.ok);
   CHECK(r.trace.rows.size() == 601);
   CHECK(board.codes_seen.size() == r.trace.rows.size());
+  // Every link tick went through the loop's timing records.
+  CHECK(app.timing().read().latency.count == board.codes_seen.size());
 
   const hal::AdcScale& adc = hal::stm32f4::kPositionAdc;
   const hal::DacScale& dac = hal::stm32f4::kValveDac;

@@ -26,6 +26,7 @@ struct FakeBoard {
   bool hw_ticks = false, watchdog = false, masked = false;
   int refreshes = 0;
   std::uint32_t clock = 0;
+  std::uint32_t due_lag = 0;  // how long ago the running tick was due
 
   void init() {}
   hal::SensorSample read_sensors() { return sample; }
@@ -50,6 +51,7 @@ struct FakeBoard {
   bool start_hardware_ticks() { return hw_ticks = has_sensors; }
   void mask_ticks(bool m) { masked = m; }
   void start_watchdog() { watchdog = true; }
+  std::uint32_t tick_due_timestamp() const { return clock - due_lag; }
   protocol::ObserveReply valve_readback() const {
     return {valve_code, valve_enabled, static_cast<std::uint32_t>(refreshes)};
   }
@@ -99,10 +101,17 @@ void link_board() {
   CHECK(h.adc.max_code == hal::kIdealAdc.max_code);
 
   // A sample before any configuration: valve stays off, fault reported.
+  // The tick is timed from the board's due timestamp: 25 counts late.
+  CHECK(a.timing().read().latency.count == 0);
+  b.clock = 1000;
+  b.due_lag = 25;
   protocol::CommandReply c{};
   CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{1, {kCode0275, 0, 0, true}})), c));
   CHECK(c.seq == 1 && c.fault == static_cast<std::uint8_t>(loop::Fault::kNotConfigured));
   CHECK(c.valve_code == 0 && !b.valve_enabled);
+  const timing::TimingSnapshot t = a.timing().read();
+  CHECK(t.latency.count == 1 && t.latency.min == 25 && t.latency.max == 25);
+  CHECK(t.compute.count == 1 && t.period.early.count + t.period.late.count == 0);
 
   core::ControllerConfig bad{};
   bad.kp_v_per_m = 0.0f;
@@ -163,8 +172,11 @@ void sensor_board() {
   CHECK(status_of(exchange(b, a, protocol::encode(protocol::Setpoint{0.25f}))).status == Status::kOk);
   // A hardware tick (the ADC interrupt's path) drives the valve.
   b.sample = {kCode0275, 0, 0, false};
+  b.due_lag = 7;
   app::aquaservo_on_tick();
   CHECK(b.valve_enabled && b.valve_code == hal::kIdealDac.min_code);  // 0.25 m < 0.275 m: full reverse
+  const timing::TimingSnapshot t = a.timing().read();
+  CHECK(t.latency.count == 1 && t.latency.max == 7);  // the hardware tick was timed too
   // A link sample switches the board to processor-in-the-loop ticks.
   protocol::CommandReply c{};
   CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{9, {kCode0275, 0, 0, false}})), c));

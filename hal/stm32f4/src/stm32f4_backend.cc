@@ -36,6 +36,10 @@ constexpr std::uintptr_t kTim2 = 0x40000000;
 constexpr std::uintptr_t kTimCr1 = 0x00, kTimCr2 = 0x04, kTimEgr = 0x14, kTimCnt = 0x24,
                          kTimPsc = 0x28, kTimArr = 0x2C;
 constexpr std::uint32_t kTimCen = 1u << 0, kTimMmsUpdate = 2u << 4, kTimUg = 1u << 0;
+// APB1 prescaler 1 (reset value, no PLL): TIM2 runs at the 16 MHz core
+// clock (6.2), PSC 15 makes one count 16 core cycles.
+constexpr std::uint32_t kTim2CountHz = 1000000;
+constexpr std::uint32_t kCyclesPerTim2Count = Stm32f4Backend::kCoreHz / kTim2CountHz;
 
 // ADC1 (13.13), common registers at +0x300.
 constexpr std::uintptr_t kAdc1 = 0x40012000;
@@ -136,8 +140,8 @@ void Stm32f4Backend::init() {
   reg(kAdc1 + kAdcCr2) = kAdcAdon | kAdcEocs | kAdcExtselTim2Trgo | kAdcExtenRising;
 
   // TIM2: 1 kHz update event as TRGO; counting starts in start_hardware_ticks().
-  reg(kTim2 + kTimPsc) = kCoreHz / 1000000 - 1;
-  reg(kTim2 + kTimArr) = 1000000 / kTicksPerSecond - 1;
+  reg(kTim2 + kTimPsc) = kCyclesPerTim2Count - 1;
+  reg(kTim2 + kTimArr) = kTim2CountHz / kTicksPerSecond - 1;
   reg(kTim2 + kTimCr2) = kTimMmsUpdate;
   reg(kTim2 + kTimEgr) = kTimUg;  // load PSC now (it is buffered)
   reg(kTim2 + kTimCnt) = 0;
@@ -170,6 +174,16 @@ protocol::ObserveReply Stm32f4Backend::valve_readback() const {
 }
 
 std::uint32_t Stm32f4Backend::timestamp() const { return reg(cortex_m::kDwtCyccnt); }
+
+std::uint32_t Stm32f4Backend::tick_due_timestamp() const {
+  const std::uint32_t now = timestamp();
+  if (link_mode_) return now;
+  // CNT has counted 1 us (16-cycle) steps since the update event that
+  // triggered this conversion, so the due time is exact to one count. A
+  // tick a full period late is an ADC overrun and faults anyway, so CNT
+  // has not wrapped in a tick worth timing.
+  return now - reg(kTim2 + kTimCnt) * kCyclesPerTim2Count;
+}
 
 bool Stm32f4Backend::serial_read(std::uint8_t& byte) {
   const std::uint32_t sr = reg(kUsart2 + kUsartSr);

@@ -40,6 +40,11 @@ concept Board = hal::Backend<B> &&
   { b.mask_ticks(masked) } -> std::same_as<void>;
   /// Starts the independent watchdog (it cannot be stopped again).
   { b.start_watchdog() } -> std::same_as<void>;
+  /// Tick context: the timestamp() at which the running tick was due (its
+  /// sampling instant), so the loop's timing records measure the wake-up
+  /// latency from the hardware event. Link-paced ticks are due on arrival:
+  /// timestamp() itself.
+  { cb.tick_due_timestamp() } -> std::same_as<std::uint32_t>;
   /// The valve outputs as the board holds them (registers read back on a
   /// real board), for the host's kObserve request.
   { cb.valve_readback() } -> std::same_as<protocol::ObserveReply>;

@@ -14,6 +14,7 @@
 #include "aquaservo/loop/control_loop.h"
 #include "aquaservo/protocol/frame.h"
 #include "aquaservo/protocol/message_codec.h"
+#include "aquaservo/timing/timing_recorder.h"
 
 namespace aquaservo::app {
 
@@ -27,8 +28,12 @@ class FirmwareApp {
   /// Starts the board's own tick source when it has one.
   void start() { hardware_ticks_ = board_.start_hardware_ticks(); }
 
-  /// One control tick. Interrupt context on a real board.
-  void tick() { loop_.tick(); }
+  /// One control tick, timed into timing(). Interrupt context on a real board.
+  void tick() { loop_.tick(board_.tick_due_timestamp()); }
+
+  /// The loop's timing records (latency from tick_due_timestamp(), period,
+  /// compute), in timestamp() units. read() them from the main context.
+  const timing::TimingRecorder& timing() const { return loop_.timing(); }
 
   /// Drains the link: every complete frame gets exactly one reply. Main
   /// context; never blocks beyond the UART transmit of the replies.

@@ -84,6 +84,8 @@ class QemuMps2Backend {
   void mask_ticks(bool) {}
   /// No watchdog: see refresh_watchdog().
   void start_watchdog() {}
+  /// Every tick is paced by a host sample, so it is due when it runs.
+  std::uint32_t tick_due_timestamp() const { return timestamp(); }
   /// What the loop last wrote to the valve outputs.
   protocol::ObserveReply valve_readback() const {
     return {valve_code_, valve_enabled_, watchdog_refreshes_};

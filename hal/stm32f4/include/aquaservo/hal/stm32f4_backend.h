@@ -74,6 +74,10 @@ class Stm32f4Backend {
   protocol::ObserveReply valve_readback() const;
   /// Reported in the hello reply.
   protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
+  /// Tick context. Hardware ticks: the DWT count at TIM2's last update
+  /// event, which triggered the conversion (1 us resolution, TIM2's count);
+  /// link mode: now.
+  std::uint32_t tick_due_timestamp() const;
 
   /// ADC end-of-conversion: latches the code and runs the tick. Called by
   /// ADC_IRQHandler only (interrupt context).
