@@ -47,8 +47,15 @@ void CallGraph::load_text(const std::string& text) {
 
 int CallGraph::load_dir(const std::string& dir) {
   int files = 0;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
-    if (!e.is_regular_file() || e.path().extension() != ".ci") continue;
+  // error_code forms: a file, a missing or an unreadable directory yields
+  // no files (the callers' error) instead of an exception.
+  std::error_code ec;
+  namespace fs = std::filesystem;
+  for (fs::recursive_directory_iterator it(dir, fs::directory_options::skip_permission_denied, ec),
+       end;
+       !ec && it != end; it.increment(ec)) {
+    const fs::directory_entry& e = *it;
+    if (!e.is_regular_file(ec) || e.path().extension() != ".ci") continue;
     // CMake's compiler-identification objects are not part of any image.
     if (e.path().string().find("CompilerId") != std::string::npos) continue;
     std::ifstream f(e.path());

@@ -1,5 +1,10 @@
 #include "aquaservo/plant_sim/pil_image.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -22,18 +27,61 @@ std::uint16_t le16(const std::vector<unsigned char>& b, std::size_t at) {
 
 }  // namespace
 
+bool check_arm_elf(const std::string& path, std::string& why) {
+  // stat first: a directory opens and then fails every read (EISDIR).
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    why = "cannot read '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    why = "'" + path + "' is " + (S_ISDIR(st.st_mode) ? "a directory" : "not a regular file") +
+          ", not an image";
+    return false;
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    why = "cannot read '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  // e_ident[16], e_type (16 bit), e_machine (16 bit), little-endian.
+  unsigned char h[20] = {};
+  const ssize_t n = ::read(fd, h, sizeof h);
+  ::close(fd);
+  constexpr unsigned kElfClass32 = 1, kElfData2Lsb = 1, kEtExec = 2, kEmArm = 40;
+  if (n != static_cast<ssize_t>(sizeof h) || std::memcmp(h, "\x7f" "ELF", 4) != 0) {
+    why = "'" + path + "' is not an ELF file";
+    return false;
+  }
+  const unsigned type = h[16] | h[17] << 8, machine = h[18] | h[19] << 8;
+  if (h[4] != kElfClass32 || h[5] != kElfData2Lsb || machine != kEmArm || type != kEtExec) {
+    why = "'" + path + "' is not an ELF32 little-endian ARM executable (class " +
+          std::to_string(h[4]) + ", machine " + std::to_string(machine) + ", type " +
+          std::to_string(type) + ", not 1, 40, 2)";
+    return false;
+  }
+  return true;
+}
+
 ImageFootprint read_footprint(const std::string& elf_path) {
   ImageFootprint f;
-  std::ifstream in(elf_path, std::ios::binary);
-  if (!in) {
-    f.error = "cannot read " + elf_path;
+  if (!check_arm_elf(elf_path, f.error)) return f;
+  std::vector<unsigned char> b;
+  bool read_ok = false;
+  // libstdc++ reports a failed read() inside the iterator as an exception
+  // (e.g. a file replaced by a directory since the check).
+  try {
+    std::ifstream in(elf_path, std::ios::binary);
+    b.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    read_ok = !in.bad();
+  } catch (const std::exception&) {
+  }
+  if (!read_ok) {
+    f.error = "cannot read '" + elf_path + "'";
     return f;
   }
-  const std::vector<unsigned char> b((std::istreambuf_iterator<char>(in)),
-                                     std::istreambuf_iterator<char>());
-  // ELF32 header (System V ABI): class 1 = 32-bit, data 1 = little-endian.
-  if (b.size() < 52 || std::memcmp(b.data(), "\x7f" "ELF", 4) != 0 || b[4] != 1 || b[5] != 1) {
-    f.error = elf_path + " is not a 32-bit little-endian ELF image";
+  if (b.size() < 52) {  // the ELF32 header
+    f.error = elf_path + ": truncated ELF header";
     return f;
   }
   const std::uint32_t shoff = le32(b, 32);
@@ -50,9 +98,11 @@ ImageFootprint read_footprint(const std::string& elf_path) {
     const std::uint32_t name = le32(b, h), type = le32(b, h + 4), flags = le32(b, h + 8),
                         size = le32(b, h + 20);
     if ((flags & kAlloc) == 0) continue;
+    const std::size_t at = strtab + name;
     const std::string sname =
-        strtab + name < b.size() ? std::string(reinterpret_cast<const char*>(&b[strtab + name]))
-                                 : std::string();
+        at < b.size() ? std::string(reinterpret_cast<const char*>(&b[at]),
+                                    strnlen(reinterpret_cast<const char*>(&b[at]), b.size() - at))
+                      : std::string();
     if (sname == ".stack") {
       f.stack_reserved_bytes += size;
       continue;

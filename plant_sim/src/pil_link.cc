@@ -27,6 +27,19 @@ SerialLink::~SerialLink() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+bool check_serial_device(const std::string& path, std::string& why) {
+  // O_NONBLOCK: a tty without carrier would otherwise block the open.
+  const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    why = "cannot open '" + path + "' for reading and writing: " + std::strerror(errno);
+    return false;
+  }
+  const bool tty = ::isatty(fd) == 1;
+  ::close(fd);
+  if (!tty) why = "'" + path + "' is not a terminal (serial) device";
+  return tty;
+}
+
 bool SerialLink::open(const std::string& path, std::string& err) {
   const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC);
   if (fd < 0) {

@@ -88,5 +88,36 @@ int main(int argc, char** argv) {
   CHECK(run(tool + " target --elf " + elf + " --iterations 0", out) == 2);
   CHECK(out.find("--iterations") != std::string::npos);
   CHECK(run(tool + " target", out) == 2);
+  // Images that are not ELF32 ARM executables (a directory used to escape
+  // as an uncaught std::ios_failure, exit 134): refused while parsing.
+  const std::string text = tmp + "/aquabench_not_an_image.elf";
+  std::ofstream(text) << "not an image\n";
+  const struct {
+    const char* flag;
+    std::string args;
+  } bad[] = {
+      {"--elf", " --elf " + tmp},
+      {"--elf", " --elf " + text},
+      {"--elf", " --elf " + tool},  // a host executable: ELF64, x86-64
+      {"--board-elf", " --elf " + elf + " --board-elf " + tmp},
+      {"--board-elf", " --elf " + elf + " --board-elf " + text},
+      {"--build-dir", " --elf " + elf + " --build-dir " + text},
+  };
+  for (const auto& b : bad) {
+    const int code = run(tool + " target" + b.args + " --json " + bad_json, out);
+    std::printf("%s: exit %d: %s", b.args.c_str(), code, out.c_str());
+    CHECK(code == 2);
+    CHECK(out.find(b.flag) != std::string::npos);
+    CHECK(!out.empty() && out.find('\n') == out.size() - 1);
+    CHECK(access(bad_json.c_str(), F_OK) != 0);
+  }
+  std::remove(text.c_str());
+  // The usage line of target lists every flag cmd_target accepts.
+  CHECK(run(tool + " help", out) == 0);
+  const std::size_t at = out.find("  target --elf");
+  CHECK(at != std::string::npos);
+  const std::string usage = at == std::string::npos ? "" : out.substr(at, out.find('\n', at) - at);
+  for (const char* flag : {"--json", "--iterations", "--build-dir", "--board-elf"})
+    CHECK(usage.find(flag) != std::string::npos);
   return aquaservo::test::finish("test_aquabench_target");
 }

@@ -22,10 +22,30 @@ done
 check "[ $? -eq 2 ]"
 check "[ \$(wc -l <'$tmp/err.txt') -eq 1 ] && grep -q -- '--pil' '$tmp/err.txt'"
 check "[ ! -e '$tmp/bad.csv' ]"
-"$aquasim" run --scenario short --serial "$tmp/no-such-tty" 2>"$tmp/err.txt"
-check "[ $? -eq 2 ] && grep -q -- '--serial' '$tmp/err.txt'"
-"$aquasim" run --scenario short --pil "$elf" --serial /dev/null 2>"$tmp/err.txt"
-check "[ $? -eq 2 ]"
+# Not an ELF32 ARM executable: a directory, a text file, a host (x86-64)
+# executable, an ARM relocatable object (e_type 1). Each refused before QEMU
+# starts: exit 2, one line naming --pil, no CSV.
+mkdir "$tmp/dir.elf"
+echo "not an image" >"$tmp/text.elf"
+printf '\177ELF\001\001\001\000\000\000\000\000\000\000\000\000\001\000\050\000' >"$tmp/rel.elf"
+for bad in "$tmp/dir.elf" "$tmp/text.elf" "$aquasim" "$tmp/rel.elf"; do
+  "$aquasim" run --scenario short --pil "$bad" --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
+  check "[ $? -eq 2 ]"
+  check "[ \$(wc -l <'$tmp/err.txt') -eq 1 ] && grep -q -- '--pil' '$tmp/err.txt'"
+  check "[ ! -e '$tmp/bad.csv' ]"
+done
+"$aquasim" run --scenario short --pil "$tmp/dir.elf" 2>"$tmp/err.txt"
+check "grep -q 'is a directory' '$tmp/err.txt'"
+# --serial needs a terminal: missing, a directory, a regular file, /dev/null.
+for bad in "$tmp/no-such-tty" "$tmp/dir.elf" "$tmp/text.elf" /dev/null; do
+  "$aquasim" run --scenario short --serial "$bad" --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
+  check "[ $? -eq 2 ]"
+  check "[ \$(wc -l <'$tmp/err.txt') -eq 1 ] && grep -q -- '--serial' '$tmp/err.txt'"
+  check "[ ! -e '$tmp/bad.csv' ]"
+done
+# Both targets at once (/dev/ptmx opens as a fresh pty master, a terminal).
+"$aquasim" run --scenario short --pil "$elf" --serial /dev/ptmx 2>"$tmp/err.txt"
+check "[ $? -eq 2 ] && grep -q 'exclude each other' '$tmp/err.txt'"
 # A target whose converters differ from the run's is refused, not run.
 "$aquasim" run --scenario short --pil "$elf" --adc-bits 12 --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
 check "[ $? -eq 1 ] && grep -q 'differ from the target' '$tmp/err.txt' && [ ! -e '$tmp/bad.csv' ]"

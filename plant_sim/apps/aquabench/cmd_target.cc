@@ -39,8 +39,9 @@ Options parse(int argc, char** argv) {
   while (args.next_flag(flag)) {
     if (flag == "--elf") {
       o.elf = args.value(flag);
-      if (::access(o.elf.c_str(), R_OK) != 0)
-        throw cli::UsageError("--elf: cannot read '" + o.elf + "' (expected the qemu-m4f image)");
+      std::string why;
+      if (!plant_sim::check_arm_elf(o.elf, why))
+        throw cli::UsageError("--elf: " + why + " (expected the qemu-m4f image)");
     } else if (flag == "--json") {
       o.json_path = args.value(flag);
       cli::require_creatable(flag, o.json_path);
@@ -49,12 +50,16 @@ Options parse(int argc, char** argv) {
           parse_int(flag, args.value(flag), 100, protocol::kMaxBenchIterations, "steps"));
     } else if (flag == "--build-dir") {
       o.build_dir = args.value(flag);
-      if (::access(o.build_dir.c_str(), R_OK | X_OK) != 0)
-        throw cli::UsageError("--build-dir: cannot read directory '" + o.build_dir + "'");
+      std::error_code ec;
+      if (!std::filesystem::is_directory(o.build_dir, ec) ||
+          ::access(o.build_dir.c_str(), R_OK | X_OK) != 0)
+        throw cli::UsageError("--build-dir: '" + o.build_dir +
+                              "' is not a readable directory (expected the image's preset build tree)");
     } else if (flag == "--board-elf") {
       o.board_elf = args.value(flag);
-      if (::access(o.board_elf.c_str(), R_OK) != 0)
-        throw cli::UsageError("--board-elf: cannot read '" + o.board_elf + "'");
+      std::string why;
+      if (!plant_sim::check_arm_elf(o.board_elf, why))
+        throw cli::UsageError("--board-elf: " + why + " (expected the cortex-m4f image)");
     } else {
       throw cli::UsageError("unknown flag '" + flag +
                                 "' (expected --elf|--json|--iterations|--build-dir|--board-elf)");

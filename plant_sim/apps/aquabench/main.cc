@@ -20,8 +20,9 @@ constexpr const char* kUsage =
     "      (median of 31 batches of N steps, with p10/p90)\n"
     "  sim [--seed S] [--json FILE]\n"
     "      lockstep speed: 1 s short/long scenarios, batch of 1000 varied runs\n"
-    "  target --elf IMAGE [--json FILE] [--iterations N] [--board-elf ELF]\n"
-    "      instructions per control step on the Cortex-M4F (QEMU -icount), flash, RAM, stack\n";
+    "  target --elf IMAGE [--json FILE] [--iterations N] [--build-dir DIR] [--board-elf ELF]\n"
+    "      instructions per control step on the Cortex-M4F (QEMU -icount), flash, RAM, stack\n"
+    "      (--build-dir: IMAGE's build tree, for the stack; default the one holding its bin/)\n";
 
 struct Command {
   const char* name;

@@ -1,8 +1,9 @@
 #include "run_options.h"
 
-#include <unistd.h>
-
 #include <cmath>
+
+#include "aquaservo/plant_sim/pil_image.h"
+#include "aquaservo/plant_sim/pil_link.h"
 
 namespace aquaservo::aquasim {
 
@@ -69,14 +70,15 @@ RunOptions parse_run_options(int argc, char** argv) {
       require_creatable(f, o.svg_path);
     } else if (f == "--pil") {
       o.pil_elf = args.value(f);
-      if (::access(o.pil_elf.c_str(), R_OK) != 0)
-        throw UsageError("--pil: cannot read '" + o.pil_elf +
-                         "' (expected the qemu-m4f image, build/qemu-m4f/bin/aquaservo_qemu_mps2.elf)");
+      std::string why;
+      if (!plant_sim::check_arm_elf(o.pil_elf, why))
+        throw UsageError("--pil: " + why +
+                         " (expected the qemu-m4f image, build/qemu-m4f/bin/aquaservo_qemu_mps2.elf)");
     } else if (f == "--serial") {
       o.serial_device = args.value(f);
-      if (::access(o.serial_device.c_str(), R_OK | W_OK) != 0)
-        throw UsageError("--serial: cannot open '" + o.serial_device +
-                         "' for reading and writing (expected a serial device, e.g. /dev/ttyUSB0)");
+      std::string why;
+      if (!plant_sim::check_serial_device(o.serial_device, why))
+        throw UsageError("--serial: " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
     } else {
       throw UsageError("run: unknown flag '" + f + "'");
     }

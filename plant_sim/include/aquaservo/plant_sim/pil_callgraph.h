@@ -23,7 +23,8 @@ struct CgNode {
 struct CallGraph {
   std::map<std::string, CgNode> nodes;
 
-  /// Parses every *.ci file below dir (recursively); returns files read.
+  /// Parses every *.ci file below dir (recursively); returns files read,
+  /// 0 when dir is not a readable directory. Never throws.
   int load_dir(const std::string& dir);
   /// Parses one .ci text.
   void load_text(const std::string& text);

@@ -21,7 +21,15 @@ struct ImageFootprint {
   long stack_reserved_bytes = 0;  ///< the .stack reservation of the linker script
 };
 
-/// Reads the section headers of a 32-bit little-endian ELF file.
+/// True when path is a regular file starting with an ELF32 header for an
+/// ARM (e_machine 40) executable (e_type 2), the form of both target
+/// images. Otherwise false with a one-line reason in why that names path,
+/// for a usage error. Reads 20 bytes; never throws.
+bool check_arm_elf(const std::string& path, std::string& why);
+
+/// Reads the section headers of a 32-bit little-endian ARM ELF image
+/// (check_arm_elf first). Never throws: an unreadable or malformed file is
+/// ok = false with the reason in error.
 ImageFootprint read_footprint(const std::string& elf_path);
 
 /// Worst-case stack of the tick path.

@@ -14,6 +14,12 @@
 
 namespace aquaservo::plant_sim {
 
+/// True when path opens for reading and writing as a terminal (a serial
+/// adapter, or a pty); otherwise false with a one-line reason naming path
+/// in why, for a usage error. Opens it non-blocking, not as the
+/// controlling terminal, and closes it again.
+bool check_serial_device(const std::string& path, std::string& why);
+
 /// A serial device in raw 8N1 mode at 115200 baud. Owns the descriptor.
 class SerialLink {
  public:
