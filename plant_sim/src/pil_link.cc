@@ -179,7 +179,7 @@ bool QemuProcess::start(const std::string& binary, const std::string& elf_path,
   for (char& c : said)
     if (c == '\n') c = ' ';
   err = binary + " did not provide a UART pty" +
-        (said.empty() ? std::string(" (no output; is it installed? tests/target/ensure_toolchain.sh)")
+        (said.empty() ? std::string(" (no output; is it installed? tests/ensure_packages.sh)")
                       : ": " + said);
   return false;
 }

@@ -1,11 +1,10 @@
 # Target tier (label `target`): the cross-compiled images. The fixture
 # test builds both presets from this source tree first (installing the
 # toolchain when missing), so these tests never run against stale images
-# and never skip.
-set(AQUASERVO_TARGET_BUILD_ROOT ${PROJECT_SOURCE_DIR}/build CACHE PATH
-    "Directory holding the cortex-m4f and qemu-m4f preset build trees")
-set(qemu_dir ${AQUASERVO_TARGET_BUILD_ROOT}/qemu-m4f)
-set(stm32_dir ${AQUASERVO_TARGET_BUILD_ROOT}/cortex-m4f)
+# and never skip. The images are where the presets put them:
+# ${PROJECT_SOURCE_DIR}/build/<preset>.
+set(qemu_dir ${PROJECT_SOURCE_DIR}/build/qemu-m4f)
+set(stm32_dir ${PROJECT_SOURCE_DIR}/build/cortex-m4f)
 set(qemu_elf ${qemu_dir}/bin/aquaservo_qemu_mps2.elf)
 set(stm32_elf ${stm32_dir}/bin/aquaservo_stm32f4.elf)
 

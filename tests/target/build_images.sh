@@ -5,7 +5,7 @@
 set -euo pipefail
 src=${1:?usage: build_images.sh SOURCE_DIR}
 cd "$src"
-bash tests/target/ensure_toolchain.sh
+bash tests/ensure_packages.sh
 for preset in cortex-m4f qemu-m4f; do
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" >"build/$preset/build.log" 2>&1 || {
