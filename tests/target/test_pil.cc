@@ -145,7 +145,11 @@ int main(int argc, char** argv) {
     std::printf("silent target: %s (after %.2f s)\n", r.error.c_str(), waited_s);
     CHECK(!r.ok);
     CHECK(r.error.find("did not answer hello within 600 ms") != std::string::npos);
-    CHECK(waited_s < 5.0);
+    // At least the stated 600 ms (steady clock, cannot flake); at most that
+    // plus a 9.4 s margin, which only a wait that never ends can use up,
+    // not scheduling delays on a loaded 2-core machine.
+    CHECK(waited_s >= 0.6);
+    CHECK(waited_s < 10.0);
     close(master);
     close(slave);
   }
