@@ -40,7 +40,8 @@ constexpr Command kCommands[] = {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fputs(kUsage, stderr);
+    std::fputs("aquabench: error: no command given (jitter|step|sim|target); aquabench --help lists the flags\n",
+               stderr);
     return aquaservo::cli::kUsageExit;
   }
   const std::string name = argv[1];
