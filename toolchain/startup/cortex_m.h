@@ -38,8 +38,8 @@ inline constexpr std::uintptr_t kNvicIser = 0xE000E100;  ///< interrupt set-enab
 inline constexpr std::uintptr_t kNvicIcer = 0xE000E180;  ///< interrupt clear-enable, 8 words
 inline constexpr std::uintptr_t kNvicIpr = 0xE000E400;   ///< priority bytes
 inline constexpr std::uintptr_t kDemcr = 0xE000EDFC;   ///< debug exception and monitor control
-inline constexpr std::uintptr_t kDwtCtrl = 0xE0001000;
-inline constexpr std::uintptr_t kDwtCyccnt = 0xE0001004;
+inline constexpr std::uintptr_t kDwtCtrl = 0xE0001000;   ///< DWT control (CYCCNTENA, bit 0)
+inline constexpr std::uintptr_t kDwtCyccnt = 0xE0001004; ///< DWT cycle counter
 
 /// Enables external interrupt irq in the NVIC.
 inline void nvic_enable(unsigned irq) { reg(kNvicIser + 4 * (irq / 32)) = 1u << (irq % 32); }

@@ -16,12 +16,14 @@ inline constexpr float kAdcFullScale = 4095.0f;  ///< 12-bit converters
 // shunt, 0.6-3.0 V at ADC1_IN1 (PA1). The live zero turns a broken wire
 // (0 mA) or a shorted loop into an out-of-range code; NAMUR NE 43 limits
 // 3.8 mA and 20.5 mA bound the valid codes.
-inline constexpr float kShuntOhm = 150.0f;
-inline constexpr float kStrokeM = 0.5f;
+inline constexpr float kShuntOhm = 150.0f;  ///< burden resistor of the 4-20 mA loop, ohm
+inline constexpr float kStrokeM = 0.5f;  ///< transducer span: 4 mA at 0 m, 20 mA at the full stroke
+/// ADC code (fractional) of a loop current in amperes across the shunt.
 constexpr float current_to_code(float amps) { return amps * kShuntOhm / kVrefV * kAdcFullScale; }
-inline constexpr float kCodeAt4mA = current_to_code(0.004f);
-inline constexpr float kCodeAt20mA = current_to_code(0.020f);
-inline constexpr float kMetresPerCount = kStrokeM / (kCodeAt20mA - kCodeAt4mA);
+inline constexpr float kCodeAt4mA = current_to_code(0.004f);   ///< position 0 m
+inline constexpr float kCodeAt20mA = current_to_code(0.020f);  ///< position kStrokeM
+inline constexpr float kMetresPerCount = kStrokeM / (kCodeAt20mA - kCodeAt4mA);  ///< m per ADC count
+/// The position converter as the loop sees it.
 inline constexpr AdcScale kPositionAdc{
     kMetresPerCount, -kCodeAt4mA * kMetresPerCount,
     static_cast<std::int32_t>(current_to_code(0.0038f)),
@@ -31,13 +33,15 @@ inline constexpr AdcScale kPositionAdc{
 // VDDA - 0.2 V (DS8626). A difference amplifier centred at VREF/2 with
 // gain 20 V / 2.9 V maps that swing onto the valve card's +/-10 V, so the
 // closed centre is code 2048 and +/-10 V are the codes of 0.2 V / 3.1 V.
-inline constexpr float kDacMinV = 0.2f;
-inline constexpr float kDacMaxV = kVrefV - 0.2f;
+inline constexpr float kDacMinV = 0.2f;  ///< DAC output for -10 V at the valve card (buffer headroom)
+inline constexpr float kDacMaxV = kVrefV - 0.2f;  ///< DAC output for +10 V at the valve card
+/// 12-bit DAC code of an output voltage at the STM32 pin, rounded.
 constexpr std::int32_t volts_to_dac_code(float v) {
   return static_cast<std::int32_t>(v / kVrefV * kAdcFullScale + 0.5f);
 }
-inline constexpr std::int32_t kDacMinCode = volts_to_dac_code(kDacMinV);
-inline constexpr std::int32_t kDacMaxCode = volts_to_dac_code(kDacMaxV);
+inline constexpr std::int32_t kDacMinCode = volts_to_dac_code(kDacMinV);  ///< code for -10 V
+inline constexpr std::int32_t kDacMaxCode = volts_to_dac_code(kDacMaxV);  ///< code for +10 V
+/// The valve converter as the loop sees it.
 inline constexpr DacScale kValveDac{static_cast<float>(kDacMaxCode - kDacMinCode) / 20.0f, 2048,
                                     kDacMinCode, kDacMaxCode};
 
