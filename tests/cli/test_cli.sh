@@ -54,7 +54,10 @@ done
 [ -d "$work/adir" ] && [ -p "$work/afifo" ] && [ -L "$work/link.csv" ] || fail "a refused path was replaced"
 rm -rf "$work/adir" "$work/afifo" "$work/link.csv" "$work/real.csv"
 expect_usage_error "--pf" design --pf 0
-expect_usage_error "--out" paper --out "$work/no/such/dir"
+touch "$work/plain"
+expect_usage_error "--out" paper --out "$work/plain/sub"
+expect_usage_error "--out" paper --out "$work/plain"
+rm -f "$work/plain"
 expect_usage_error "unknown command" simulate
 
 # A good run: header, 601 rows for 0.6 s, 17 significant digits, repeatable.
@@ -83,8 +86,10 @@ for key in K Ke ctrb obsv phiA Phi Gamma Kd Ld filter_loop_eigenvalues; do
 done
 grep -q '"Ke": \[2064, 1353296, 220407744\]' "$work/design.json" || fail "Ke not the paper's"
 
-# paper writes every figure and the table.
-"$sim" paper --out "$work/paper" >/dev/null || fail "paper failed"
+# paper writes every figure and the table, creating missing parents (the
+# README's out/paper on a fresh clone).
+"$sim" paper --out "$work/new/paper" >/dev/null || fail "paper failed"
+mv "$work/new/paper" "$work/paper"
 [ "$(ls "$work/paper"/fig*.svg | wc -l)" -ge 23 ] || fail "paper wrote too few figures"
 grep -q "220407744" "$work/paper/results.md" || fail "results table lacks Ke"
 

@@ -1,10 +1,7 @@
 // `aquasim paper --out DIR`: regenerates every figure of the paper that a
 // simulation can make (Figs. 1-23) and a Markdown table of the computed
 // numbers beside the paper's.
-#include <sys/stat.h>
-
-#include <cerrno>
-#include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -45,8 +42,11 @@ int cmd_paper(int argc, char** argv) {
     else throw UsageError("paper: unknown flag '" + f + "'");
   }
   if (dir.empty()) throw UsageError("paper: --out DIR is required");
-  if (::mkdir(dir.c_str(), 0777) != 0 && errno != EEXIST)
-    throw UsageError("--out: cannot create directory '" + dir + "': " + std::strerror(errno));
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);  // like mkdir -p: out/paper on a fresh clone
+  if (ec || !std::filesystem::is_directory(dir))
+    throw UsageError("--out: cannot create directory '" + dir + "': " +
+                     (ec ? ec.message() : std::string("a file of that name exists")));
   require_creatable("--out", dir + "/results.md");
 
   const PaperRuns runs = run_paper_cases();
