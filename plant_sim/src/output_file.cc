@@ -35,29 +35,29 @@ bool acceptable_target(const std::string& path, std::string& why) {
   return true;
 }
 
+// Opens the temporary file beside an acceptable path; nullptr with why set.
+std::FILE* open_temp(const std::string& path, const std::string& tmp, std::string& why) {
+  if (!acceptable_target(path, why)) return nullptr;
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) why = "cannot create '" + path + "': " + std::strerror(errno);
+  return f;
+}
+
 }  // namespace
 
 bool can_create(const std::string& path, std::string& why) {
-  if (!acceptable_target(path, why)) return false;
   const std::string tmp = temp_path(path);
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) {
-    why = "cannot create '" + path + "': " + std::strerror(errno);
-    return false;
-  }
+  std::FILE* f = open_temp(path, tmp, why);
+  if (f == nullptr) return false;
   std::fclose(f);
   std::remove(tmp.c_str());
   return true;
 }
 
 bool write_file_atomic(const std::string& path, const std::string& content, std::string& why) {
-  if (!acceptable_target(path, why)) return false;
   const std::string tmp = temp_path(path);
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) {
-    why = "cannot create '" + path + "': " + std::strerror(errno);
-    return false;
-  }
+  std::FILE* f = open_temp(path, tmp, why);
+  if (f == nullptr) return false;
   const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
   const bool closed = std::fclose(f) == 0;
   if (!written || !closed || std::rename(tmp.c_str(), path.c_str()) != 0) {
