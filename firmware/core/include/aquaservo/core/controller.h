@@ -74,9 +74,6 @@ class Controller {
   /// New setpoint in metres; validated by the caller against the stroke.
   constexpr void set_setpoint(T r_m) { setpoint_m_ = r_m; }
 
-  /// Setpoint in use, metres.
-  constexpr T setpoint_m() const { return setpoint_m_; }
-
   /// One control period: estimate, feedback, saturate. O(1); one branch on
   /// the estimator, one for the first sample, two compares to saturate.
   constexpr Command<T> step(const Measurement<T>& m) {
