@@ -12,16 +12,6 @@ namespace aquaservo::plant_sim {
 
 namespace {
 
-bool same(const hal::AdcScale& a, const hal::AdcScale& b) {
-  return a.metres_per_count == b.metres_per_count && a.offset_m == b.offset_m &&
-         a.min_code == b.min_code && a.max_code == b.max_code;
-}
-
-bool same(const hal::DacScale& a, const hal::DacScale& b) {
-  return a.counts_per_volt == b.counts_per_volt && a.zero_code == b.zero_code &&
-         a.min_code == b.min_code && a.max_code == b.max_code;
-}
-
 // The host's side of the board's converters. When the board reports the
 // converters this run simulates (the QEMU board and the defaults), the run's
 // own SensorModel samples the plant, exactly as in run_sil(). A real board on
@@ -87,7 +77,7 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   const hal::AdcScale& adc = target.hello().adc;
   const hal::DacScale& dac = target.hello().dac;
   const bool same_converters =
-      same(adc, adc_scale_for(spec.converters)) && same(dac, dac_scale_for(spec.converters));
+      adc == adc_scale_for(spec.converters) && dac == dac_scale_for(spec.converters);
   const bool defaults = spec.converters.adc_bits == 0 && spec.converters.dac_bits == 0;
   if (!same_converters && !defaults) {
     result.error =

@@ -55,6 +55,34 @@ void test_adc_quantisation() {
   CHECK_NEAR(s.metres_per_count, 0.5 / 4095.0, 1e-10);
 }
 
+// run_pil() accepts a board only when its reported scalings equal the
+// simulated ones, so equality must see every field.
+void test_scale_equality() {
+  static_assert(hal::kIdealAdc == hal::AdcScale{0.5f / 1073741824.0f, 0.0f, 0, 1073741824});
+  static_assert(!(hal::kIdealDac == hal::DacScale{1073741824.0f / 10.0f, 0, -1073741824, 1}));
+  plant_sim::ConverterOptions o;
+  CHECK(plant_sim::adc_scale_for(o) == hal::kIdealAdc);
+  o.adc_bits = 12;
+  o.dac_bits = 12;
+  const hal::AdcScale a = plant_sim::adc_scale_for(o);
+  const hal::DacScale d = plant_sim::dac_scale_for(o);
+  CHECK(!(a == hal::kIdealAdc));
+  CHECK(!(d == hal::kIdealDac));
+  hal::AdcScale a2 = a;
+  CHECK(a2 == a);
+  a2.offset_m = 0.001f;
+  CHECK(!(a2 == a));
+  a2 = a;
+  a2.min_code = 1;
+  CHECK(!(a2 == a));
+  hal::DacScale d2 = d;
+  d2.zero_code += 1;
+  CHECK(!(d2 == d));
+  d2 = d;
+  d2.counts_per_volt *= 2.0f;
+  CHECK(!(d2 == d));
+}
+
 void test_config_validation() {
   using E = core::ConfigError;
   core::ControllerConfig c;
@@ -83,6 +111,7 @@ int main() {
   test_rounding_half_away_from_zero();
   test_ideal_converters();
   test_adc_quantisation();
+  test_scale_equality();
   test_config_validation();
   return test::finish("test_converters");
 }

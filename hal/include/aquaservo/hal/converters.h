@@ -15,6 +15,10 @@ struct AdcScale {
   float offset_m;          ///< position at code 0
   std::int32_t min_code;   ///< lowest valid code (a live zero may lie above 0)
   std::int32_t max_code;   ///< highest valid code
+
+  /// Field-wise equality (exact float compare: a scaling either is the
+  /// same bits or it is not); pure, interrupt-safe.
+  constexpr bool operator==(const AdcScale&) const = default;
 };
 
 /// Valve DAC: code = zero_code + round(volts * counts_per_volt), clamped
@@ -24,6 +28,9 @@ struct DacScale {
   std::int32_t zero_code;  ///< code for 0 V, the valve's closed centre
   std::int32_t min_code;   ///< lowest code the converter accepts
   std::int32_t max_code;   ///< highest code the converter accepts
+
+  /// Field-wise equality (exact float compare); pure, interrupt-safe.
+  constexpr bool operator==(const DacScale&) const = default;
 };
 
 /// True when the ADC code lies in the converter's valid range.
