@@ -13,7 +13,6 @@
 #include "aquaservo/realtime/rt_setup.h"
 #include "commands.h"
 #include "cyclictest.h"
-#include "flags.h"
 #include "latency_svg.h"
 #include "report.h"
 
@@ -35,11 +34,11 @@ JitterOptions parse(int argc, char** argv) {
   std::string flag;
   while (args.next_flag(flag)) {
     if (flag == "--seconds") {
-      o.seconds = static_cast<int>(parse_int(flag, args.value(flag), 1, 3600, "seconds"));
+      o.seconds = static_cast<int>(cli::parse_int(flag, args.value(flag), 1, 3600, "seconds"));
     } else if (flag == "--priority") {
-      o.rt.priority = static_cast<int>(parse_int(flag, args.value(flag), 0, 99, "(0 = SCHED_OTHER)"));
+      o.rt.priority = static_cast<int>(cli::parse_int(flag, args.value(flag), 0, 99, "(0 = SCHED_OTHER)"));
     } else if (flag == "--cpu") {
-      o.rt.cpu = static_cast<int>(parse_int(flag, args.value(flag), 0, realtime::online_cpus() - 1, "(CPU index)"));
+      o.rt.cpu = static_cast<int>(cli::parse_int(flag, args.value(flag), 0, realtime::online_cpus() - 1, "(CPU index)"));
     } else if (flag == "--json") {
       o.json_path = args.value(flag);
     } else if (flag == "--svg") {

@@ -8,7 +8,6 @@
 #include "aquaservo/plant_sim/noise.h"
 #include "aquaservo/plant_sim/sil_run.h"
 #include "commands.h"
-#include "flags.h"
 #include "keep.h"
 #include "report.h"
 

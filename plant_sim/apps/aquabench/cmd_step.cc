@@ -11,7 +11,6 @@
 #include "aquaservo/core/model.h"
 #include "aquaservo/plant_sim/plant.h"
 #include "commands.h"
-#include "flags.h"
 #include "keep.h"
 #include "report.h"
 
@@ -60,7 +59,7 @@ int cmd_step(int argc, char** argv) {
   while (args.next_flag(flag)) {
     if (flag == "--iterations") {
       iterations = static_cast<std::uint64_t>(
-          parse_int(flag, args.value(flag), 1000, 100000000, "steps per batch"));
+          cli::parse_int(flag, args.value(flag), 1000, 100000000, "steps per batch"));
     } else if (flag == "--json") {
       json_path = args.value(flag);
       cli::require_creatable(flag, json_path);

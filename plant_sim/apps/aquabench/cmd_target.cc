@@ -16,7 +16,6 @@
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/plant_sim/pil_image.h"
 #include "aquaservo/plant_sim/pil_run.h"
-#include "flags.h"
 #include "report.h"
 
 namespace aquaservo::aquabench {
@@ -47,7 +46,7 @@ Options parse(int argc, char** argv) {
       cli::require_creatable(flag, o.json_path);
     } else if (flag == "--iterations") {
       o.iterations = static_cast<std::uint32_t>(
-          parse_int(flag, args.value(flag), 100, protocol::kMaxBenchIterations, "steps"));
+          cli::parse_int(flag, args.value(flag), 100, protocol::kMaxBenchIterations, "steps"));
     } else if (flag == "--build-dir") {
       o.build_dir = args.value(flag);
       std::error_code ec;

@@ -37,6 +37,15 @@ double parse_number(const std::string& flag, const std::string& text, double lo,
   return v;
 }
 
+std::int64_t parse_int(const std::string& flag, const std::string& text, std::int64_t lo,
+                       std::int64_t hi, const char* unit) {
+  const double v = parse_number(flag, text, static_cast<double>(lo), static_cast<double>(hi), unit);
+  if (v != std::floor(v))
+    throw UsageError(flag + ": expected an integer in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "] " + unit + ", got '" + text + "'");
+  return static_cast<std::int64_t>(v);
+}
+
 std::uint64_t parse_u64(const std::string& flag, const std::string& text) {
   char* end = nullptr;
   errno = 0;
@@ -47,8 +56,8 @@ std::uint64_t parse_u64(const std::string& flag, const std::string& text) {
 }
 
 int parse_bits(const std::string& flag, const std::string& text) {
-  const double v = parse_number(flag, text, 0, 24, "bits (0 = ideal, else 8..24)");
-  if (v != std::floor(v) || (v != 0 && v < 8))
+  const std::int64_t v = parse_int(flag, text, 0, 24, "bits (0 = ideal, else 8..24)");
+  if (v != 0 && v < 8)
     throw UsageError(flag + ": expected 0 (ideal) or an integer in [8, 24] bits, got '" + text + "'");
   return static_cast<int>(v);
 }

@@ -37,6 +37,11 @@ class Args {
 double parse_number(const std::string& flag, const std::string& text, double lo, double hi,
                     const char* unit);
 
+/// Parses a whole number in [lo, hi] (|values| < 2^53); unit is used in
+/// the message.
+std::int64_t parse_int(const std::string& flag, const std::string& text, std::int64_t lo,
+                       std::int64_t hi, const char* unit);
+
 /// Parses an unsigned 64-bit integer (decimal).
 std::uint64_t parse_u64(const std::string& flag, const std::string& text);
 
