@@ -19,6 +19,20 @@ double nearest_rank(const std::vector<double>& sorted, double q) {
   return sorted[rank - 1];
 }
 
+// The two histogram layouts keep their extremes as fields and as
+// accessors respectively; the summary itself is one.
+struct Extremes {
+  std::uint32_t count, min, max;
+};
+
+template <class Histogram>
+Percentiles scaled_percentiles(const Histogram& h, const Extremes& e, double ns_per_unit) {
+  const double k = ns_per_unit / 1000.0;
+  if (e.count == 0) return {0, 0, 0, 0, 0};
+  return {e.min * k, h.quantile(0.5) * k, h.quantile(0.99) * k, h.quantile(0.999) * k,
+          e.max * k};
+}
+
 }  // namespace
 
 Spread spread_of(std::vector<double> samples) {
@@ -27,17 +41,11 @@ Spread spread_of(std::vector<double> samples) {
 }
 
 Percentiles percentiles_us(const timing::HistogramData<>& h, double ns_per_unit) {
-  const double k = ns_per_unit / 1000.0;
-  if (h.count == 0) return {0, 0, 0, 0, 0};
-  return {h.min * k, h.quantile(0.5) * k, h.quantile(0.99) * k, h.quantile(0.999) * k,
-          h.max * k};
+  return scaled_percentiles(h, {h.count, h.min, h.max}, ns_per_unit);
 }
 
 Percentiles percentiles_us(const timing::DeviationHistogramData<>& h, double ns_per_unit) {
-  const double k = ns_per_unit / 1000.0;
-  if (h.count() == 0) return {0, 0, 0, 0, 0};
-  return {h.min() * k, h.quantile(0.5) * k, h.quantile(0.99) * k, h.quantile(0.999) * k,
-          h.max() * k};
+  return scaled_percentiles(h, {h.count(), h.min(), h.max()}, ns_per_unit);
 }
 
 std::string json_number(double v) {
