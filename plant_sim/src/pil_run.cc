@@ -1,12 +1,11 @@
 #include "aquaservo/plant_sim/pil_run.h"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdint>
 
 #include "aquaservo/core/model.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/plant_sim/pil_image.h"
 
 namespace aquaservo::plant_sim {
 
@@ -49,8 +48,9 @@ class PilSensors {
 bool PilTarget::open(const PilLink& link, bool icount, std::string& err) {
   std::string device = link.path;
   if (link.kind == PilLink::Kind::kQemu) {
-    if (::access(link.path.c_str(), R_OK) != 0) {
-      err = "--pil: cannot read the image " + link.path;
+    std::string why;
+    if (!check_arm_elf(link.path, why)) {
+      err = "--pil: cannot read the image: " + why;
       return false;
     }
     qemu_ = std::make_unique<QemuProcess>();
