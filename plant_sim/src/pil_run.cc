@@ -1,49 +1,13 @@
 #include "aquaservo/plant_sim/pil_run.h"
 
-#include <cmath>
 #include <cstdint>
 
 #include "aquaservo/core/model.h"
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/plant_sim/pil_image.h"
+#include "aquaservo/plant_sim/sensors.h"
 
 namespace aquaservo::plant_sim {
-
-namespace {
-
-// The host's side of the board's converters. When the board reports the
-// converters this run simulates (the QEMU board and the defaults), the run's
-// own SensorModel samples the plant, exactly as in run_sil(). A real board on
-// --serial reports its own scaling; with --adc-bits/--dac-bits left at 0 the
-// plant is then sampled into that board's codes: nearest code, seeded noise,
-// no clamping (an out-of-range code is the board's to reject).
-class PilSensors {
- public:
-  PilSensors(const ConverterOptions& o, const hal::AdcScale& board_adc, bool board_scaling)
-      : model_(o), adc_(board_adc), board_(board_scaling), noise_std_m_(o.noise_std_m),
-        noise_(o.seed) {}
-
-  hal::SensorSample sample(const Plant& plant) {
-    if (!board_) return model_.sample(plant);
-    double y_m = plant.position_m();
-    if (noise_std_m_ > 0.0) y_m += noise_std_m_ * noise_.normal();
-    const double code = std::nearbyint((y_m - static_cast<double>(adc_.offset_m)) /
-                                       static_cast<double>(adc_.metres_per_count));
-    const double lo = INT32_MIN, hi = INT32_MAX;
-    const auto& x = plant.state();
-    return {static_cast<std::int32_t>(code < lo ? lo : (code > hi ? hi : code)),
-            static_cast<float>(x(1, 0)), static_cast<float>(x(2, 0)), true};
-  }
-
- private:
-  SensorModel model_;
-  hal::AdcScale adc_;
-  bool board_;
-  double noise_std_m_;
-  GaussianNoise noise_;
-};
-
-}  // namespace
 
 bool PilTarget::open(const PilLink& link, bool icount, std::string& err) {
   std::string device = link.path;
@@ -94,7 +58,12 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
 
   Plant plant(scaled(core::kNominalPlant, spec.scales), core::kControlPeriodS);
   plant.reset_at_rest(targets(spec.scenario).start_m);
-  PilSensors sensors(spec.converters, adc, !same_converters);
+  // When the board reports the converters this run simulates (the QEMU
+  // board and the defaults), the plant is sampled exactly as in run_sil().
+  // A real board on --serial reports its own scaling; with --adc-bits and
+  // --dac-bits left at 0 the plant is then sampled into that board's codes.
+  SensorModel sensors = same_converters ? SensorModel(spec.converters)
+                                        : SensorModel(spec.converters, adc);
   result.trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);
   for (std::int64_t k = 0; k <= spec.ticks; ++k) {
     const auto x = plant.state();

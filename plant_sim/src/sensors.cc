@@ -27,7 +27,7 @@ hal::SensorSample SensorModel::sample(const Plant& plant) {
   const double code =
       std::nearbyint((y_m - static_cast<double>(scale_.offset_m)) /
                      static_cast<double>(scale_.metres_per_count));
-  const double lo = scale_.min_code, hi = scale_.max_code;
+  const double lo = min_code_, hi = max_code_;
   const double clamped = code < lo ? lo : (code > hi ? hi : code);
   const auto& x = plant.state();
   return {static_cast<std::int32_t>(clamped), static_cast<float>(x(1, 0)),

@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "aquaservo/core/config.h"
+#include "aquaservo/core/model.h"
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/plant_sim/sensors.h"
 #include "check.h"
@@ -83,6 +84,36 @@ void test_scale_equality() {
   CHECK(!(d2 == d));
 }
 
+// PIL against a board with its own ADC samples through
+// SensorModel(o, board_adc): nearest code of the board's scaling, not
+// clamped, and the same seeded noise draws as SensorModel(o), so a run is
+// bit-identical to SIL whenever the scalings agree.
+void test_board_sensor_model() {
+  plant_sim::Plant plant(core::kNominalPlant, core::kControlPeriodS);
+  plant.reset_at_rest(0.28);
+  plant_sim::ConverterOptions o;
+  // 1e-4 m per count over codes 0..1000 (0..0.1 m): 0.28 m is code 2800.
+  const hal::AdcScale small{1e-4f, 0.0f, 0, 1000};
+  const hal::SensorSample board = plant_sim::SensorModel(o, small).sample(plant);
+  CHECK(board.position_code == static_cast<std::int32_t>(std::nearbyint(
+                                   0.28 / static_cast<double>(1e-4f))));
+  CHECK(board.position_code > small.max_code);
+  o.adc_bits = 12;  // 0.28 m is code 2293 of 4095: inside the range, so no clamp either way
+  o.noise_std_m = 1e-3;  // about 8 counts
+  o.seed = 7;
+  plant_sim::SensorModel sim(o);
+  plant_sim::SensorModel same(o, plant_sim::adc_scale_for(o));
+  bool varied = false;
+  std::int32_t first = 0;
+  for (int k = 0; k < 50; ++k) {
+    const std::int32_t a = sim.sample(plant).position_code;
+    CHECK(a == same.sample(plant).position_code);
+    if (k == 0) first = a;
+    varied = varied || a != first;
+  }
+  CHECK(varied);  // the noise is on, so equal codes mean equal draws
+}
+
 void test_config_validation() {
   using E = core::ConfigError;
   core::ControllerConfig c;
@@ -112,6 +143,7 @@ int main() {
   test_ideal_converters();
   test_adc_quantisation();
   test_scale_equality();
+  test_board_sensor_model();
   test_config_validation();
   return test::finish("test_converters");
 }

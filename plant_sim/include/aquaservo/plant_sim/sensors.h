@@ -33,12 +33,23 @@ hal::DacScale dac_scale_for(const ConverterOptions& o);
 /// Samples a plant the way the board's sensors would.
 class SensorModel {
  public:
+  /// The converter the options describe: codes clamped to its range the
+  /// way a real ADC saturates.
   explicit SensorModel(const ConverterOptions& o)
-      : scale_(adc_scale_for(o)), noise_std_m_(o.noise_std_m), noise_(o.seed) {}
+      : scale_(adc_scale_for(o)), min_code_(scale_.min_code), max_code_(scale_.max_code),
+        noise_std_m_(o.noise_std_m), noise_(o.seed) {}
 
-  /// Converts the plant's position (plus noise) to an ADC code, clamped to
-  /// the converter range the way a real ADC saturates, and passes true
-  /// velocity and acceleration as the rate sensors.
+  /// A board's own converter, as it reports it (PIL on --serial with
+  /// --adc-bits/--dac-bits left at 0): o gives the noise and its seed,
+  /// board_adc the codes. Not clamped to the board's range: an out-of-range
+  /// code is the board's to reject, so it must see one.
+  SensorModel(const ConverterOptions& o, const hal::AdcScale& board_adc)
+      : scale_(board_adc), min_code_(INT32_MIN), max_code_(INT32_MAX),
+        noise_std_m_(o.noise_std_m), noise_(o.seed) {}
+
+  /// Converts the plant's position (plus noise, one draw per call when
+  /// noise_std_m > 0) to the nearest ADC code, clamped as the constructor
+  /// says, and passes true velocity and acceleration as the rate sensors.
   hal::SensorSample sample(const Plant& plant);
 
   /// The scaling the firmware must apply to the codes.
@@ -46,6 +57,8 @@ class SensorModel {
 
  private:
   hal::AdcScale scale_;
+  std::int32_t min_code_;  // clamp range of the codes sample() returns
+  std::int32_t max_code_;
   double noise_std_m_;
   GaussianNoise noise_;
 };
