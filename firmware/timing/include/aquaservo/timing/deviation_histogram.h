@@ -12,17 +12,19 @@
 namespace aquaservo::timing {
 
 /// Two one-sided histograms of |value - reference|. Plain data for readers;
-/// TimingRecorder writes it with its own atomic accesses.
+/// TimingRecorder writes it through add() with relaxed atomic word access.
 template <unsigned kSubBits = 5>
 struct DeviationHistogramData {
   HistogramData<kSubBits> early;  ///< reference - value, for value < reference
   HistogramData<kSubBits> late;   ///< value - reference, for value >= reference
   std::uint32_t reference = 0;    ///< the value deviations are taken from
 
-  /// Adds one value. O(1); interrupt-safe for a single writer.
+  /// Adds one value. O(1); interrupt-safe for a single writer. Words as in
+  /// HistogramData::add; reference is constant once set, so read plainly.
+  template <class Words = PlainWords>
   constexpr void add(std::uint32_t v) {
-    if (v < reference) early.add(reference - v);
-    else late.add(v - reference);
+    if (v < reference) early.template add<Words>(reference - v);
+    else late.template add<Words>(v - reference);
   }
   /// Samples added (saturating).
   constexpr std::uint32_t count() const {
@@ -48,10 +50,7 @@ struct DeviationHistogramData {
     if (n == 0) return 0;
     if (q <= 0.0) return min();
     if (q >= 1.0) return max();
-    const double want = q * static_cast<double>(n);
-    std::uint64_t rank = static_cast<std::uint64_t>(want);
-    if (static_cast<double>(rank) < want) ++rank;
-    if (rank == 0) rank = 1;
+    const std::uint64_t rank = nearest_rank(q, n);
     std::uint32_t v = max();
     if (rank <= early.count) {
       // Ascending values run through the early side from its largest deviation down.

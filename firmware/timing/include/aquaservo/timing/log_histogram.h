@@ -50,6 +50,24 @@ static_assert(LogBins<5>::index(0xFFFFFFFFu) == LogBins<5>::kCount - 1);
 static_assert(LogBins<5>::lower(LogBins<5>::index(1000000)) <= 1000000 &&
               LogBins<5>::upper(LogBins<5>::index(1000000)) >= 1000000);
 
+/// Word access for a histogram with no concurrent reader: plain loads and
+/// stores. Pure, interrupt-safe.
+struct PlainWords {
+  /// Reads one word.
+  static constexpr std::uint32_t load(const std::uint32_t& w) { return w; }
+  /// Writes one word.
+  static constexpr void store(std::uint32_t& w, std::uint32_t v) { w = v; }
+};
+
+/// Nearest rank of quantile q in (0, 1) among n > 0 samples: ceil(q * n),
+/// at least 1. Pure, interrupt-safe.
+constexpr std::uint64_t nearest_rank(double q, std::uint64_t n) {
+  const double want = q * static_cast<double>(n);
+  std::uint64_t rank = static_cast<std::uint64_t>(want);
+  if (static_cast<double>(rank) < want) ++rank;
+  return rank == 0 ? 1 : rank;
+}
+
 /// A plain copy of a histogram: what a reader works on. Counts saturate at
 /// UINT32_MAX instead of wrapping (2^32 ticks is 49.7 days at 1 kHz).
 /// All-zero when empty, so a static instance lives in .bss, not in flash.
@@ -65,13 +83,17 @@ struct HistogramData {
   std::uint32_t max = 0;  ///< valid only when count > 0
 
   /// Adds one value. O(1), no branches beyond saturation; interrupt-safe
-  /// for a single writer.
+  /// for a single writer. Words says how each word is read and written
+  /// (PlainWords here; TimingRecorder passes relaxed atomics).
+  template <class Words = PlainWords>
   constexpr void add(std::uint32_t v) {
     std::uint32_t& b = bins[Bins::index(v)];
-    if (b != 0xFFFFFFFFu) ++b;
-    if (count == 0 || v < min) min = v;
-    if (v > max) max = v;
-    if (count != 0xFFFFFFFFu) ++count;
+    const std::uint32_t bv = Words::load(b);
+    if (bv != 0xFFFFFFFFu) Words::store(b, bv + 1u);
+    const std::uint32_t c = Words::load(count);
+    if (c == 0 || v < Words::load(min)) Words::store(min, v);
+    if (v > Words::load(max)) Words::store(max, v);
+    if (c != 0xFFFFFFFFu) Words::store(count, c + 1u);
   }
 
   /// Value at quantile q in [0, 1]: the lower edge of the first bin whose
@@ -81,10 +103,7 @@ struct HistogramData {
     if (count == 0) return 0;
     if (q <= 0.0) return min;
     if (q >= 1.0) return max;
-    const double want = q * static_cast<double>(count);
-    std::uint64_t rank = static_cast<std::uint64_t>(want);
-    if (static_cast<double>(rank) < want) ++rank;
-    if (rank == 0) rank = 1;
+    const std::uint64_t rank = nearest_rank(q, count);
     std::uint64_t seen = 0;
     for (std::size_t i = 0; i < bins.size(); ++i) {
       seen += bins[i];

@@ -50,14 +50,9 @@ class TimingRecorder {
   void record(std::uint32_t planned, std::uint32_t start, std::uint32_t end) {
     begin_write();
     const std::uint32_t late = start - planned;
-    add(data_.latency, static_cast<std::int32_t>(late) < 0 ? 0u : late);
-    if (has_prev_) {
-      const std::uint32_t p = start - prev_start_;
-      const std::uint32_t ref = data_.period.reference;
-      if (p < ref) add(data_.period.early, ref - p);
-      else add(data_.period.late, p - ref);
-    }
-    add(data_.compute, end - start);
+    data_.latency.add<RelaxedWords>(static_cast<std::int32_t>(late) < 0 ? 0u : late);
+    if (has_prev_) data_.period.add<RelaxedWords>(start - prev_start_);
+    data_.compute.add<RelaxedWords>(end - start);
     end_write();
     prev_start_ = start;
     has_prev_ = true;
@@ -101,24 +96,19 @@ class TimingRecorder {
   }
 
  private:
-  static std::uint32_t load(const std::uint32_t& w) {
-    // atomic_ref needs a non-const referent; the object itself is never const.
-    return std::atomic_ref<std::uint32_t>(const_cast<std::uint32_t&>(w))
-        .load(std::memory_order_relaxed);
-  }
-  static void store(std::uint32_t& w, std::uint32_t v) {
-    std::atomic_ref<std::uint32_t>(w).store(v, std::memory_order_relaxed);
-  }
-
-  static void add(HistogramData<>& h, std::uint32_t v) {
-    std::uint32_t& b = h.bins[HistogramData<>::Bins::index(v)];
-    const std::uint32_t bv = load(b);
-    if (bv != 0xFFFFFFFFu) store(b, bv + 1);
-    const std::uint32_t c = load(h.count);
-    if (c == 0 || v < load(h.min)) store(h.min, v);
-    if (v > load(h.max)) store(h.max, v);
-    if (c != 0xFFFFFFFFu) store(h.count, c + 1);
-  }
+  // Word access shared with readers: 32-bit relaxed atomics.
+  struct RelaxedWords {
+    static std::uint32_t load(const std::uint32_t& w) {
+      // atomic_ref needs a non-const referent; the object itself is never const.
+      return std::atomic_ref<std::uint32_t>(const_cast<std::uint32_t&>(w))
+          .load(std::memory_order_relaxed);
+    }
+    static void store(std::uint32_t& w, std::uint32_t v) {
+      std::atomic_ref<std::uint32_t>(w).store(v, std::memory_order_relaxed);
+    }
+  };
+  static std::uint32_t load(const std::uint32_t& w) { return RelaxedWords::load(w); }
+  static void store(std::uint32_t& w, std::uint32_t v) { RelaxedWords::store(w, v); }
 
   void begin_write() {
     seq_.store(seq_.load(std::memory_order_relaxed) + 1u, std::memory_order_relaxed);
