@@ -37,7 +37,6 @@ protocol::BenchReply run_bench(const protocol::Bench& req, const Clock& clock) {
   core::ControllerConfig cfg{};
   cfg.estimator = req.estimator;
   core::Controller<float> ctrl(cfg);
-  core::Controller<float> idle(cfg);
   volatile float sink = 0.0f;
   core::Measurement<float> m{0.275f, 0.0f, 0.0f};
 
@@ -49,7 +48,7 @@ protocol::BenchReply run_bench(const protocol::Bench& req, const Clock& clock) {
   const std::uint32_t t1 = clock.timestamp();
   for (std::uint32_t i = 0; i < req.iterations; ++i) {
     m.position_m = 0.275f + 1e-6f * static_cast<float>(i & 1023u);
-    sink = bench_empty(idle, m).valve_v;
+    sink = bench_empty(ctrl, m).valve_v;
   }
   const std::uint32_t t2 = clock.timestamp();
   (void)sink;
