@@ -32,8 +32,6 @@ inline volatile std::uint8_t& reg8(std::uintptr_t address) {
 }
 
 inline constexpr std::uintptr_t kCpacr = 0xE000ED88;   ///< coprocessor access control
-inline constexpr std::uintptr_t kVtor = 0xE000ED08;    ///< vector table offset
-inline constexpr std::uintptr_t kAircr = 0xE000ED0C;   ///< reset control
 inline constexpr std::uintptr_t kNvicIser = 0xE000E100;  ///< interrupt set-enable, 8 words
 inline constexpr std::uintptr_t kNvicIcer = 0xE000E180;  ///< interrupt clear-enable, 8 words
 inline constexpr std::uintptr_t kNvicIpr = 0xE000E400;   ///< priority bytes

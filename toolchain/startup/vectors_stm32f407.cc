@@ -4,6 +4,7 @@
 // lands in Default_Handler, which makes the valve safe and waits for the
 // independent watchdog to reset the chip.
 #include "cortex_m.h"
+#include "stm32f407_irqs.h"
 
 extern "C" char __stack_top[];
 extern "C" void ADC_IRQHandler();
@@ -12,11 +13,10 @@ namespace {
 
 namespace cm = aquaservo::cortex_m;
 constexpr unsigned kExternalIrqs = 82;
-constexpr unsigned kAdcIrq = 18;  ///< ADC1/ADC2/ADC3 global interrupt
 
 constexpr cm::VectorTable<kExternalIrqs> make_table(void* sp) {
   cm::VectorTable<kExternalIrqs> t = cm::default_vectors<kExternalIrqs>(sp);
-  t.handlers[cm::irq_slot(kAdcIrq)] = ADC_IRQHandler;
+  t.handlers[cm::irq_slot(aquaservo::stm32f407::kAdcIrq)] = ADC_IRQHandler;
   return t;
 }
 

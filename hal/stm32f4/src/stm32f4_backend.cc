@@ -4,6 +4,7 @@
 
 #include "aquaservo/app/board.h"
 #include "cortex_m.h"
+#include "stm32f407_irqs.h"
 
 namespace aquaservo::hal {
 namespace {
@@ -46,14 +47,14 @@ constexpr std::uintptr_t kAdc1 = 0x40012000;
 constexpr std::uintptr_t kAdcSr = 0x00, kAdcCr1 = 0x04, kAdcCr2 = 0x08, kAdcSmpr2 = 0x10,
                          kAdcSqr1 = 0x2C, kAdcSqr3 = 0x34, kAdcDr = 0x4C;
 constexpr std::uintptr_t kAdcCcr = 0x40012300 + 0x04;
-constexpr std::uint32_t kAdcEoc = 1u << 1, kAdcOvr = 1u << 5;
+constexpr std::uint32_t kAdcOvr = 1u << 5;
 constexpr std::uint32_t kAdcEocie = 1u << 5;
 constexpr std::uint32_t kAdcAdon = 1u << 0;
 constexpr std::uint32_t kAdcEocs = 1u << 10;  // EOC per conversion; enables overrun detection
 constexpr std::uint32_t kAdcExtselTim2Trgo = 6u << 24, kAdcExtenRising = 1u << 28;
 constexpr unsigned kPositionChannel = 1;  // ADC1_IN1 = PA1
 constexpr std::uint32_t kSample144Cycles = 5;  // SMPx = 101
-constexpr unsigned kAdcIrq = 18;
+using stm32f407::kAdcIrq;
 
 // DAC (14.5)
 constexpr std::uintptr_t kDac = 0x40007400;
