@@ -32,7 +32,6 @@ const char* status_name(protocol::Status s) {
     case protocol::Status::kBadConfig: return "configuration rejected";
     case protocol::Status::kBadFrame: return "malformed frame";
     case protocol::Status::kUnknownType: return "unknown message type";
-    case protocol::Status::kNotConfigured: return "not configured";
     case protocol::Status::kBusy: return "busy (board is running its own loop)";
     case protocol::Status::kBadValue: return "value out of range";
   }

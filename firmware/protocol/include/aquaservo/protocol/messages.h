@@ -33,7 +33,8 @@ enum class Status : std::uint8_t {
   kBadConfig = 1,      ///< detail = core::ConfigError
   kBadFrame = 2,       ///< payload length wrong for its type
   kUnknownType = 3,
-  kNotConfigured = 4,  ///< sample before a successful configuration
+  // 4 is unused: a sample before configuration is answered by a command
+  // reply whose fault is loop::Fault::kNotConfigured.
   kBusy = 5,           ///< board is running its own tick; reset to reconfigure
   kBadValue = 6,       ///< setpoint outside the stroke, bench count out of range
 };
