@@ -11,6 +11,7 @@
 
 #include "aquaservo/app/bench.h"
 #include "aquaservo/app/board.h"
+#include "aquaservo/core/config.h"
 #include "aquaservo/loop/control_loop.h"
 #include "aquaservo/protocol/frame.h"
 #include "aquaservo/protocol/message_codec.h"
@@ -116,7 +117,7 @@ class FirmwareApp {
   void on_bench(const protocol::Frame& f) {
     protocol::Bench b{};
     if (!protocol::decode(f, b)) return reply_status(f.type, Status::kBadFrame, 0);
-    if (static_cast<std::uint8_t>(b.estimator) > 2 || b.iterations == 0 ||
+    if (!core::valid(b.estimator) || b.iterations == 0 ||
         b.iterations > protocol::kMaxBenchIterations)
       return reply_status(f.type, Status::kBadValue, 0);
     if (hardware_ticks_ && running()) return reply_status(f.type, Status::kBusy, 0);

@@ -15,6 +15,12 @@ enum class Estimator : std::uint8_t {
   kDifferentiator = 2,  ///< section 6: filtered numerical derivatives
 };
 
+/// True when e is one of the three estimators (a decoded byte may be any
+/// value). Pure, interrupt-safe.
+constexpr bool valid(Estimator e) {
+  return static_cast<std::uint8_t>(e) <= static_cast<std::uint8_t>(Estimator::kDifferentiator);
+}
+
 /// Which state-feedback gain the loop applies.
 enum class Design : std::uint8_t {
   kPaper = 0,     ///< the paper's continuous K = [0, -7.4074, 1.1235] (default)
@@ -59,7 +65,7 @@ constexpr bool in_range(float x, float lo, float hi) { return x >= lo && x <= hi
 /// Checks every field; pure, interrupt-safe.
 constexpr ConfigError validate(const ControllerConfig& c) {
   using L = ConfigLimits;
-  if (static_cast<std::uint8_t>(c.estimator) > 2) return ConfigError::kEstimator;
+  if (!valid(c.estimator)) return ConfigError::kEstimator;
   if (static_cast<std::uint8_t>(c.design) > 1) return ConfigError::kDesign;
   if (!in_range(c.kp_v_per_m, L::kMinKpVPerM, L::kMaxKpVPerM)) return ConfigError::kKp;
   if (!in_range(c.pf_rad_s, L::kMinPfRadS, L::kMaxPfRadS)) return ConfigError::kPf;
