@@ -61,6 +61,13 @@ constexpr std::uintptr_t kDac = 0x40007400;
 constexpr std::uintptr_t kDacCr = 0x00, kDacDhr12r1 = 0x08, kDacDor1 = 0x2C;
 constexpr std::uint32_t kDacEn1 = 1u << 0;
 
+// The safe state: valve enable low, DAC data at the valve's closed centre.
+// Used at init and by the fault handler; any context.
+void drive_safe() {
+  reg(kGpiob + kBsrr) = 1u << (kValveEnablePin + 16);
+  reg(kDac + kDacDhr12r1) = static_cast<std::uint32_t>(stm32f4::kValveDac.zero_code);
+}
+
 // IWDG (19.4): LSI ~32 kHz / 4 = 8 kHz; reload 40 = 5 ms nominal, 3.4 ms
 // at the fastest LSI (47 kHz), so one missed 1 ms tick is tolerated and
 // four are not.
@@ -115,13 +122,11 @@ void Stm32f4Backend::init() {
   reg(kRccApb2enr) |= kAdc1En;
   asm volatile("dsb" ::: "memory");  // clocks on before the first peripheral access
 
-  // Valve enable: drive low before the pin becomes an output.
-  set_valve_enabled(false);
+  // Safe state first: the valve enable is low before the pin becomes an
+  // output, and the DAC holds the closed centre before it is enabled.
+  drive_safe();
   set_mode(kGpiob, kValveEnablePin, kModeOutput);
-
-  // DAC at the valve's closed centre before anything can enable the valve.
   set_mode(kGpioa, 4, kModeAnalog);
-  reg(kDac + kDacDhr12r1) = static_cast<std::uint32_t>(stm32f4::kValveDac.zero_code);
   reg(kDac + kDacCr) = kDacEn1;
 
   // USART2 on PA2/PA3.
@@ -268,9 +273,4 @@ extern "C" void ADC_IRQHandler() {
 
 // Any fault or unexpected interrupt: valve disabled, DAC at its centre;
 // the watchdog (if started) then resets the chip into the same state.
-extern "C" void aquaservo_fault_stop() {
-  namespace h = aquaservo::hal;
-  aquaservo::cortex_m::reg(h::kGpiob + h::kBsrr) = 1u << (h::kValveEnablePin + 16);
-  aquaservo::cortex_m::reg(h::kDac + h::kDacDhr12r1) =
-      static_cast<std::uint32_t>(aquaservo::hal::stm32f4::kValveDac.zero_code);
-}
+extern "C" void aquaservo_fault_stop() { aquaservo::hal::drive_safe(); }
