@@ -1,17 +1,30 @@
-# Host side: plant model, converters, SIL runner, analysis, plots, aquasim.
-add_library(aquaservo_plant STATIC src/noise.cc src/sensors.cc)
-target_include_directories(aquaservo_plant PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Host side, one folder per concept, each with include/aquaservo/plant_sim/
+# and src/:
+#   model/    the plant the firmware is proven against
+#   sensors/  converters between plant and firmware (ADC, DAC, noise)
+#   report/   a run's trace, its analysis, SVG figures, atomic output files
+#   sil/      software in the loop: scenarios and the lockstep runner
+#   pil/      processor in the loop: target link, protocol session, images
+#   realtime/ pacing the loop against the host clock
+#   apps/     aquasim, aquabench and their shared flag parsing
+add_library(aquaservo_plant STATIC sensors/src/noise.cc sensors/src/sensors.cc)
+target_include_directories(aquaservo_plant PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/model/include ${CMAKE_CURRENT_SOURCE_DIR}/sensors/include)
 target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade)
 
-add_library(aquaservo_sim STATIC src/trace.cc src/sil_run.cc)
-target_link_libraries(aquaservo_sim PUBLIC aquaservo_plant aquaservo_hal_host_sim)
-
-add_library(aquaservo_analysis STATIC src/analysis.cc src/svg.cc src/figures.cc src/output_file.cc)
+add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
+            report/src/svg.cc report/src/figures.cc report/src/output_file.cc)
+target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
 
+add_library(aquaservo_sim STATIC sil/src/sil_run.cc)
+target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include)
+target_link_libraries(aquaservo_sim PUBLIC aquaservo_analysis aquaservo_hal_host_sim)
+
 # Processor-in-the-loop harness: target link, protocol session, run_pil().
-add_library(aquaservo_pil STATIC src/pil_link.cc src/pil_session.cc src/pil_run.cc
-            src/pil_callgraph.cc src/pil_image.cc)
+add_library(aquaservo_pil STATIC pil/src/pil_link.cc pil/src/pil_session.cc pil/src/pil_run.cc
+            pil/src/pil_callgraph.cc pil/src/pil_image.cc)
+target_include_directories(aquaservo_pil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pil/include)
 target_link_libraries(aquaservo_pil PUBLIC aquaservo_sim aquaservo_protocol)
 
 add_subdirectory(apps/cli)
