@@ -7,7 +7,8 @@
 #   pil/      processor in the loop: target link, protocol session, images
 #   realtime/ pacing the loop against the host clock
 #   apps/     aquasim, aquabench and their shared flag parsing
-add_library(aquaservo_plant STATIC sensors/src/noise.cc sensors/src/sensors.cc)
+add_library(aquaservo_plant STATIC sensors/src/noise.cc sensors/src/sensors.cc
+            model/src/cylinder.cc model/src/nonlinear_plant.cc model/src/linearise.cc)
 target_include_directories(aquaservo_plant PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/model/include ${CMAKE_CURRENT_SOURCE_DIR}/sensors/include)
 target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade)
@@ -17,7 +18,7 @@ add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
 target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
 
-add_library(aquaservo_sim STATIC sil/src/sil_run.cc)
+add_library(aquaservo_sim STATIC sil/src/sil_run.cc sil/src/plant_factory.cc)
 target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include)
 target_link_libraries(aquaservo_sim PUBLIC aquaservo_analysis aquaservo_hal_host_sim)
 

@@ -5,6 +5,7 @@
 #include "aquaservo/core/model.h"
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/plant_sim/pil_image.h"
+#include "aquaservo/plant_sim/plant_factory.h"
 #include "aquaservo/plant_sim/sensors.h"
 
 namespace aquaservo::plant_sim {
@@ -56,8 +57,8 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
     return result;
   }
 
-  Plant plant(scaled(core::kNominalPlant, spec.scales), core::kControlPeriodS);
-  plant.reset_at_rest(targets(spec.scenario).start_m);
+  const std::unique_ptr<PlantModel> owned = make_plant(spec);
+  PlantModel& plant = *owned;
   // When the board reports the converters this run simulates (the QEMU
   // board and the defaults), the plant is sampled exactly as in run_sil().
   // A real board on --serial reports its own scaling; with --adc-bits and

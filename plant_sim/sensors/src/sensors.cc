@@ -21,7 +21,7 @@ hal::DacScale dac_scale_for(const ConverterOptions& o) {
   return {counts_per_volt, mid, 0, full};
 }
 
-hal::SensorSample SensorModel::sample(const Plant& plant) {
+hal::SensorSample SensorModel::sample(const PlantModel& plant) {
   double y_m = plant.position_m();
   if (noise_std_m_ > 0.0) y_m += noise_std_m_ * noise_.normal();
   const double code =

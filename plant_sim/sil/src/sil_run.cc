@@ -4,13 +4,14 @@
 
 #include "aquaservo/hal/host_sim_backend.h"
 #include "aquaservo/loop/control_loop.h"
+#include "aquaservo/plant_sim/plant_factory.h"
 
 namespace aquaservo::plant_sim {
 
 Trace run_sil(const RunSpec& spec) {
   const core::ControllerConfig cfg = controller_config(spec);
-  Plant plant(scaled(core::kNominalPlant, spec.scales), core::kControlPeriodS);
-  plant.reset_at_rest(targets(spec.scenario).start_m);
+  const std::unique_ptr<PlantModel> owned = make_plant(spec);
+  PlantModel& plant = *owned;
   hal::HostSimBackend backend(plant, spec.converters);
   loop::ControlLoop<hal::HostSimBackend> control(backend);
   if (control.configure(cfg) != core::ConfigError::kOk)

@@ -19,7 +19,7 @@ class HostSimBackend {
  public:
   /// Binds to plant (not owned; must outlive the backend) with the given
   /// converter models.
-  HostSimBackend(plant_sim::Plant& plant, const plant_sim::ConverterOptions& converters)
+  HostSimBackend(plant_sim::PlantModel& plant, const plant_sim::ConverterOptions& converters)
       : plant_(plant), sensors_(converters), dac_(plant_sim::dac_scale_for(converters)),
         valve_code_(dac_.zero_code) {}
 
@@ -88,7 +88,7 @@ class HostSimBackend {
   std::uint64_t watchdog_refreshes() const { return watchdog_refreshes_; }
 
  private:
-  plant_sim::Plant& plant_;
+  plant_sim::PlantModel& plant_;
   plant_sim::SensorModel sensors_;
   DacScale dac_;
   std::int32_t valve_code_;

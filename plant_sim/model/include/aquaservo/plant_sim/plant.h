@@ -5,6 +5,7 @@
 
 #include "aquaservo/core/design.h"
 #include "aquaservo/core/model.h"
+#include "aquaservo/plant_sim/plant_model.h"
 
 namespace aquaservo::plant_sim {
 
@@ -23,7 +24,7 @@ constexpr core::PlantParams scaled(const core::PlantParams& p, const PlantScales
 
 /// Linear plant stepped one control period at a time in lockstep with the
 /// controller. Time is the integer tick count; nothing here reads a clock.
-class Plant {
+class Plant final : public PlantModel {
  public:
   /// Discretises params over period_s / substeps; substeps > 1 lets a
   /// later fault model act inside a period (results agree within 1e-12 m).
@@ -33,18 +34,16 @@ class Plant {
         substeps_(substeps) {}
 
   /// Places the plant at rest at position_m.
-  void reset_at_rest(double position_m) {
+  void reset_at_rest(double position_m) override {
     x_ = core::Vec<double, 3>{};
     x_(0, 0) = position_m;
   }
   /// Holds valve_v over one control period (ZOH) and advances the state.
-  void advance(double valve_v) {
+  void advance(double valve_v) override {
     for (int i = 0; i < substeps_; ++i) x_ = zoh_.phi * x_ + valve_v * zoh_.gamma;
   }
   /// True state [position m, velocity m/s, acceleration m/s^2].
-  const core::Vec<double, 3>& state() const { return x_; }
-  /// Piston position, metres.
-  double position_m() const { return x_(0, 0); }
+  const core::Vec<double, 3>& state() const override { return x_; }
 
  private:
   core::Discrete<3> zoh_;

@@ -50,7 +50,7 @@ class SensorModel {
   /// Converts the plant's position (plus noise, one draw per call when
   /// noise_std_m > 0) to the nearest ADC code, clamped as the constructor
   /// says, and passes true velocity and acceleration as the rate sensors.
-  hal::SensorSample sample(const Plant& plant);
+  hal::SensorSample sample(const PlantModel& plant);
 
   /// The scaling the firmware must apply to the codes.
   const hal::AdcScale& scale() const { return scale_; }

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "aquaservo/core/config.h"
+#include "aquaservo/plant_sim/cylinder.h"
 #include "aquaservo/plant_sim/plant.h"
 #include "aquaservo/plant_sim/sensors.h"
 
@@ -27,11 +28,20 @@ constexpr StepTargets targets(Scenario s) {
   return s == Scenario::kShort ? StepTargets{0.275, 0.280} : StepTargets{0.250, 0.280};
 }
 
+/// Which plant model a run drives.
+enum class PlantKind : std::uint8_t {
+  kLinear,     ///< the paper's third-order model (default; every paper result)
+  kNonlinear,  ///< the valve-cylinder model of docs/nonlinear_model.md
+};
+
 /// Everything that defines one closed-loop run.
 struct RunSpec {
   Scenario scenario = Scenario::kShort;
   core::ControllerConfig controller{};  ///< setpoint_m is overwritten from the scenario
-  PlantScales scales{};
+  PlantScales scales{};  ///< linear plant only
+  PlantKind plant = PlantKind::kLinear;
+  bool cylinder_given = false;  ///< false: nonlinear_defaults() (nonlinear plant only)
+  CylinderParams cylinder{};    ///< used when cylinder_given
   ConverterOptions converters{};
   std::int64_t ticks = 600;  ///< rows k = 0..ticks (0.6 s at 1 kHz)
 };
