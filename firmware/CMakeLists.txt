@@ -17,3 +17,9 @@ target_link_libraries(aquaservo_loop INTERFACE aquaservo_timing)
 
 # Host <-> target link frames (processor in the loop, board link).
 add_subdirectory(protocol)
+
+# One axis's parameter set: field table, validation, design checks, flash
+# record and storage. Header-only, no heap, the same code on host and target.
+add_library(aquaservo_params INTERFACE)
+target_include_directories(aquaservo_params INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/params/include)
+target_link_libraries(aquaservo_params INTERFACE aquaservo_core)

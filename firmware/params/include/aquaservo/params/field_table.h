@@ -1,0 +1,159 @@
+// The field table: one constexpr entry per member of ParamSet, giving its
+// text key (units in the name), unit, kind, accepted range and default.
+//
+// Adding a setting is one member in ParamSet plus one entry here; the text
+// parser, the range errors, `aquasim params`, the flash record and the link
+// all iterate this table. Keys are part of the file format: never rename a
+// key (three of them, plant.*, are read by tools outside the project).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "aquaservo/params/param_set.h"
+
+namespace aquaservo::params {
+
+/// How a field's value is stored and checked.
+enum class Kind : std::uint8_t {
+  kReal,    ///< double in [min, max]
+  kChoice,  ///< enum stored as uint8; text is one of `choices`, value is the index
+  kSign,    ///< double that is exactly -1 or +1
+};
+
+/// Names of a choice field, indexed by the stored value.
+struct Choices {
+  const char* const* names;  ///< names[i] is the text of value i
+  std::uint8_t count;        ///< number of names
+};
+
+/// One field: everything the parser, validator and printer need.
+struct Field {
+  const char* key;        ///< text key, e.g. "plant.wn_rad_s"
+  const char* unit;       ///< unit for messages ("rad/s", "-" for none)
+  const char* help;       ///< one line for the reference and the default file
+  Kind kind;              ///< storage and check
+  double min;             ///< smallest accepted value (kReal)
+  double max;             ///< largest accepted value (kReal)
+  double ParamSet::*real;              ///< member for kReal and kSign, else nullptr
+  std::uint8_t ParamSet::*index;       ///< member for kChoice, else nullptr
+  Choices choices;                     ///< names for kChoice
+};
+
+inline constexpr const char* kSensorKindNames[] = {"analog", "digital"};
+inline constexpr const char* kFeedbackNames[] = {"paper", "discrete"};
+inline constexpr const char* kEstimatorNames[] = {"measured", "observer", "differentiator"};
+
+/// Builds a kReal entry.
+constexpr Field real(const char* key, const char* unit, double lo, double hi,
+                     double ParamSet::*m, const char* help) {
+  return {key, unit, help, Kind::kReal, lo, hi, m, nullptr, {nullptr, 0}};
+}
+
+/// Builds a kChoice entry.
+template <std::size_t N>
+constexpr Field choice(const char* key, std::uint8_t ParamSet::*m, const char* const (&names)[N],
+                       const char* help) {
+  return {key, "-", help, Kind::kChoice, 0.0, static_cast<double>(N - 1), nullptr, m,
+          {names, static_cast<std::uint8_t>(N)}};
+}
+
+/// Builds a kSign entry.
+constexpr Field sign(const char* key, double ParamSet::*m, const char* help) {
+  return {key, "-", help, Kind::kSign, -1.0, 1.0, m, nullptr, {nullptr, 0}};
+}
+
+/// Nyquist frequency of the 1 kHz loop, pi / 1 ms, rad/s: a pole beyond it
+/// has no distinct discrete image and the design refuses it.
+inline constexpr double kNyquistRadS = 3141.592653589793;
+
+/// Every field, in file order. Ranges are physical plausibility bounds;
+/// whether a combination can work is the design check's job (design_check.h).
+inline constexpr Field kFields[] = {
+    real("plant.kqa_m_per_s_per_v", "m/(s V)", 1e-4, 1.0, &ParamSet::plant_kqa_m_per_s_per_v,
+         "hydraulic gain Kqa: steady piston speed per valve volt"),
+    real("plant.wn_rad_s", "rad/s", 10.0, 2000.0, &ParamSet::plant_wn_rad_s,
+         "hydraulic natural frequency wn"),
+    real("plant.damping", "-", 0.005, 2.0, &ParamSet::plant_damping,
+         "hydraulic damping ratio delta"),
+    real("stroke.min_m", "m", -2.0, 2.0, &ParamSet::stroke_min_m,
+         "retracted end stop, sensor coordinates"),
+    real("stroke.max_m", "m", -2.0, 2.0, &ParamSet::stroke_max_m,
+         "extended end stop, sensor coordinates (above stroke.min_m)"),
+    real("limits.soft_min_m", "m", -2.0, 2.0, &ParamSet::soft_min_m,
+         "lowest accepted setpoint (inside the stroke)"),
+    real("limits.soft_max_m", "m", -2.0, 2.0, &ParamSet::soft_max_m,
+         "highest accepted setpoint (inside the stroke, above limits.soft_min_m)"),
+    choice("sensor.kind", &ParamSet::sensor_kind, kSensorKindNames,
+           "analog (ADC) or digital (encoder counts)"),
+    real("sensor.m_per_count", "m", 1e-10, 1e-3, &ParamSet::sensor_m_per_count,
+         "position per sensor count"),
+    real("sensor.offset_m", "m", -2.0, 2.0, &ParamSet::sensor_offset_m,
+         "position at sensor count 0"),
+    real("sensor.noise_std_m", "m", 0.0, 0.01, &ParamSet::sensor_noise_std_m,
+         "expected position noise, one standard deviation"),
+    real("valve.supply_limit_v", "V", 0.1, 10.0, &ParamSet::valve_supply_limit_v,
+         "valve command saturation (the card accepts +/-10 V)"),
+    sign("valve.sign", &ParamSet::valve_sign,
+         "+1: positive volts extend the piston; -1: valve wired reversed"),
+    choice("design.feedback", &ParamSet::design_feedback, kFeedbackNames,
+           "paper: continuous K on the sampled loop; discrete: K placed at z = e^(s Ts)"),
+    choice("design.estimator", &ParamSet::design_estimator, kEstimatorNames,
+           "source of velocity and acceleration"),
+    real("design.kp_v_per_m", "V/m", 1.0, 30000.0, &ParamSet::design_kp_v_per_m,
+         "outer proportional gain Kp"),
+    real("design.feedback_pole1_rad_s", "rad/s", -100000.0, 0.0,
+         &ParamSet::design_feedback_pole1_rad_s, "state-feedback pole 1 (real, s-plane)"),
+    real("design.feedback_pole2_rad_s", "rad/s", -100000.0, 0.0,
+         &ParamSet::design_feedback_pole2_rad_s, "state-feedback pole 2 (real, s-plane)"),
+    real("design.feedback_pole3_rad_s", "rad/s", -100000.0, 0.0,
+         &ParamSet::design_feedback_pole3_rad_s,
+         "state-feedback pole 3 (real, s-plane; 0 keeps the integrator)"),
+    real("design.observer_pole1_rad_s", "rad/s", -100000.0, 0.0,
+         &ParamSet::design_observer_pole1_rad_s, "observer pole 1 (real, s-plane)"),
+    real("design.observer_pole2_rad_s", "rad/s", -100000.0, 0.0,
+         &ParamSet::design_observer_pole2_rad_s, "observer pole 2 (real, s-plane)"),
+    real("design.observer_pole3_rad_s", "rad/s", -100000.0, 0.0,
+         &ParamSet::design_observer_pole3_rad_s, "observer pole 3 (real, s-plane)"),
+    real("design.differentiator_bandwidth_rad_s", "rad/s", 1.0, 3000.0,
+         &ParamSet::design_differentiator_bandwidth_rad_s,
+         "filtered-differentiator bandwidth p_f (below Nyquist, 3141 rad/s)"),
+};
+
+/// Number of fields.
+inline constexpr std::size_t kFieldCount = sizeof(kFields) / sizeof(kFields[0]);
+
+/// Reads field f of p as a double (a choice reads as its index). Pure.
+constexpr double get(const ParamSet& p, const Field& f) {
+  return f.kind == Kind::kChoice ? static_cast<double>(p.*(f.index)) : p.*(f.real);
+}
+
+/// Writes v into field f of p without checking it (check_value() first).
+/// A choice value that is not an index 0..254 is stored as 255, which no
+/// choice accepts, so the set cannot pass validate() by accident.
+constexpr void set(ParamSet& p, const Field& f, double v) {
+  if (f.kind == Kind::kChoice)
+    p.*(f.index) = v >= 0.0 && v <= 254.0 && v == static_cast<double>(static_cast<std::uint8_t>(v))
+                       ? static_cast<std::uint8_t>(v)
+                       : std::uint8_t{255};
+  else
+    p.*(f.real) = v;
+}
+
+/// Equal C strings (constexpr, no libc).
+constexpr bool same_key(const char* a, const char* b) {
+  while (*a != '\0' && *a == *b) {
+    ++a;
+    ++b;
+  }
+  return *a == *b;
+}
+
+/// Index of the field with this key, or kFieldCount. Pure.
+constexpr std::size_t find_field(const char* key) {
+  for (std::size_t i = 0; i < kFieldCount; ++i)
+    if (same_key(kFields[i].key, key)) return i;
+  return kFieldCount;
+}
+
+}  // namespace aquaservo::params

@@ -1,0 +1,87 @@
+// One axis's parameter set: the plant it was identified as, its stroke and
+// soft limits, its position sensor, its valve and the controller design.
+//
+// Plain data of fixed size, the same struct on the host and on the target.
+// Every field is described by exactly one entry of the field table
+// (field_table.h: key, unit, range, default); the defaults below are the
+// paper's actuator and design. Nothing here is trusted before validate()
+// (validate.h) has accepted it.
+#pragma once
+
+#include <cstdint>
+
+namespace aquaservo::params {
+
+/// How the position sensor reports the piston position.
+enum class SensorKind : std::uint8_t {
+  kAnalog = 0,   ///< potentiometer/LVDT through an ADC: offset + code x scale
+  kDigital = 1,  ///< absolute digital encoder (counts): offset + count x scale
+};
+
+/// Which state-feedback gain the loop applies (core::Design, same values).
+enum class FeedbackDesign : std::uint8_t {
+  kPaper = 0,     ///< continuous Ackermann K applied to the sampled loop
+  kDiscrete = 1,  ///< K placed for the sampled plant at z = e^(s Ts)
+};
+
+/// Source of velocity and acceleration (core::Estimator, same values).
+enum class EstimatorKind : std::uint8_t {
+  kMeasured = 0,
+  kObserver = 1,
+  kDifferentiator = 2,
+};
+
+/// Every setting of one axis. Units are in the member names; the field
+/// table gives each member its text key, range and default. Choice fields
+/// are stored as their uint8 index so every field is reached through one of
+/// two member-pointer types; the accessors below give them their enum type.
+struct ParamSet {
+  // plant: G(s) = Kqa wn^2 / (s (s^2 + 2 delta wn s + wn^2))
+  double plant_kqa_m_per_s_per_v = 0.01;  ///< steady piston speed per valve volt
+  double plant_wn_rad_s = 180.0;          ///< hydraulic natural frequency
+  double plant_damping = 0.1;             ///< hydraulic damping ratio
+
+  // stroke and soft limits (sensor coordinates, metres)
+  double stroke_min_m = 0.0;       ///< retracted end stop
+  double stroke_max_m = 0.5;       ///< extended end stop
+  double soft_min_m = 0.0;         ///< lowest commanded position
+  double soft_max_m = 0.5;         ///< highest commanded position
+
+  // position sensor
+  std::uint8_t sensor_kind = 0;                     ///< SensorKind: analog (ADC) or digital
+  double sensor_m_per_count = 0.5 / 1073741824.0;   ///< scale; the host's ideal 30-bit ADC
+  double sensor_offset_m = 0.0;                     ///< position at code 0
+  double sensor_noise_std_m = 0.0;                  ///< expected white noise, 1 sigma
+
+  // valve
+  double valve_supply_limit_v = 10.0;  ///< command saturation, volts
+  double valve_sign = 1.0;             ///< +1: positive volts extend; -1: wired reversed
+
+  // design
+  std::uint8_t design_feedback = 0;   ///< FeedbackDesign: paper or discrete K
+  std::uint8_t design_estimator = 1;  ///< EstimatorKind: velocity/acceleration source
+  double design_kp_v_per_m = 2500.0;           ///< outer proportional gain
+  double design_feedback_pole1_rad_s = -100.0; ///< state-feedback poles (real, s-plane)
+  double design_feedback_pole2_rad_s = -300.0;
+  double design_feedback_pole3_rad_s = 0.0;    ///< 0 keeps the integrator for the Kp loop
+  double design_observer_pole1_rad_s = -600.0; ///< Luenberger observer poles (real)
+  double design_observer_pole2_rad_s = -700.0;
+  double design_observer_pole3_rad_s = -800.0;
+  double design_differentiator_bandwidth_rad_s = 30.0;  ///< section 6 filter p_f
+
+  // Monitor and motion settings (issues 8 and 10) are added here, each
+  // with one entry in kFields.
+};
+
+/// The sensor kind of a validated set.
+constexpr SensorKind sensor_kind(const ParamSet& p) { return static_cast<SensorKind>(p.sensor_kind); }
+/// The feedback design of a validated set.
+constexpr FeedbackDesign feedback(const ParamSet& p) {
+  return static_cast<FeedbackDesign>(p.design_feedback);
+}
+/// The estimator of a validated set.
+constexpr EstimatorKind estimator(const ParamSet& p) {
+  return static_cast<EstimatorKind>(p.design_estimator);
+}
+
+}  // namespace aquaservo::params
