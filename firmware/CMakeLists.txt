@@ -23,3 +23,9 @@ add_subdirectory(protocol)
 add_library(aquaservo_params INTERFACE)
 target_include_directories(aquaservo_params INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/params/include)
 target_link_libraries(aquaservo_params INTERFACE aquaservo_core)
+
+# Plant identification on the target: PRBS excitation and the low-gain
+# experiment. Header-only, no heap, no libm, integer ticks.
+add_library(aquaservo_ident INTERFACE)
+target_include_directories(aquaservo_ident INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/ident/include)
+target_link_libraries(aquaservo_ident INTERFACE aquaservo_params)

@@ -37,12 +37,12 @@ struct CylinderParams {
   double overlap = 0.0;             ///< per-edge overlap, fraction of full opening (0: critical centre)
   double dp_laminar_pa = 1.0e5;     ///< below this |dp| the edge flow turns laminar (smooths sqrt)
   int spool_order = 1;              ///< 0: ideal, 1: first order, 2: second order
-  double spool_bandwidth_rad_s = 2000.0;  ///< 1/tau (order 1) or w_v (order 2)
+  double spool_bandwidth_rad_s = 3000.0;  ///< 1/tau (order 1) or w_v (order 2)
   double spool_damping = 0.7;       ///< z_v (order 2 only)
   // Friction and end stops.
   double viscous_n_s_per_m = 2.0e4; ///< b
-  double coulomb_n = 200.0;         ///< Fc
-  double coulomb_velocity_mps = 2.0e-3;  ///< v_s: tanh smoothing of sign(v)
+  double coulomb_n = 100.0;         ///< Fc
+  double coulomb_velocity_mps = 1.0e-3;  ///< v_s: tanh smoothing of sign(v)
   double stop_stiffness_n_per_m = 5.0e8;  ///< end-stop contact spring
   double stop_damping_n_s_per_m = 1.0e6;  ///< end-stop contact damper
 };
