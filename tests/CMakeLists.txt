@@ -20,5 +20,12 @@ add_subdirectory(contract)
 
 add_test(NAME test_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:aquasim>)
 set_tests_properties(test_cli PROPERTIES LABELS "sil" TIMEOUT 300)
+# Flag tables against their own help and validation (both tools).
+aquaservo_add_test(test_flag_tables LABELS unit SOURCES cli/test_flag_tables.cc
+  LIBS aquasim_commands aquabench_commands)
+# Black box: every flag named in a command's --help is one its parser knows.
+add_test(NAME test_help COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_help.sh
+  $<TARGET_FILE:aquasim> $<TARGET_FILE:aquabench>)
+set_tests_properties(test_help PROPERTIES LABELS "unit" TIMEOUT 120)
 add_subdirectory(timing)
 add_subdirectory(target)

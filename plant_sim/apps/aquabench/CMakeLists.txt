@@ -1,7 +1,10 @@
-# aquabench: timing benchmarks (jitter, step, sim, target). Uses the checked
-# flag parsing of aquaservo_cli and the atomic output files of aquaservo_analysis.
-aquaservo_add_executable(aquabench BACKEND host_sim
-  SOURCES main.cc cmd_jitter.cc cmd_step.cc cmd_sim.cc cyclictest.cc latency_svg.cc
-          report.cc cmd_target.cc)
-target_link_libraries(aquabench PRIVATE aquaservo_cli aquaservo_sim aquaservo_analysis aquaservo_realtime
-                      aquaservo_pil)
+# aquabench: timing benchmarks (jitter, step, sim, target). Commands in a
+# library (their flag tables are tested directly, tests/cli/test_flag_tables.cc);
+# main.cc is only the tool shell.
+add_library(aquabench_commands STATIC cmd_jitter.cc cmd_step.cc cmd_sim.cc cyclictest.cc latency_svg.cc
+            report.cc cmd_target.cc)
+target_include_directories(aquabench_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(aquabench_commands PUBLIC aquaservo_cli aquaservo_sim aquaservo_analysis
+                      aquaservo_realtime aquaservo_pil aquaservo_hal_host_sim)
+aquaservo_add_executable(aquabench BACKEND host_sim SOURCES main.cc)
+target_link_libraries(aquabench PRIVATE aquabench_commands)

@@ -21,40 +21,6 @@ namespace {
 
 using cli::UsageError;
 
-struct JitterOptions {
-  int seconds = 10;
-  realtime::RtRequest rt{};
-  std::string json_path, svg_path;
-  bool compare = false;
-};
-
-JitterOptions parse(int argc, char** argv) {
-  JitterOptions o;
-  cli::Args args(argc, argv, 1);
-  std::string flag;
-  while (args.next_flag(flag)) {
-    if (flag == "--seconds") {
-      o.seconds = static_cast<int>(cli::parse_int(flag, args.value(flag), 1, 3600, "seconds"));
-    } else if (flag == "--priority") {
-      o.rt.priority = static_cast<int>(cli::parse_int(flag, args.value(flag), 0, 99, "(0 = SCHED_OTHER)"));
-    } else if (flag == "--cpu") {
-      o.rt.cpu = static_cast<int>(cli::parse_int(flag, args.value(flag), 0, realtime::online_cpus() - 1, "(CPU index)"));
-    } else if (flag == "--json") {
-      o.json_path = args.value(flag);
-    } else if (flag == "--svg") {
-      o.svg_path = args.value(flag);
-    } else if (flag == "--compare-cyclictest") {
-      o.compare = true;
-    } else {
-      throw UsageError("unknown flag '" + flag +
-                       "' (expected --seconds|--priority|--cpu|--json|--svg|--compare-cyclictest)");
-    }
-  }
-  if (!o.json_path.empty()) cli::require_creatable("--json", o.json_path);
-  if (!o.svg_path.empty()) cli::require_creatable("--svg", o.svg_path);
-  return o;
-}
-
 using Loop = realtime::PacedLoop<realtime::MonotonicClock>;
 
 // The paced thread: real-time setup, then the loop. Warnings go out before
@@ -83,8 +49,22 @@ std::vector<std::pair<double, std::uint64_t>> loop_bins(const timing::HistogramD
 
 }  // namespace
 
+cli::Command jitter_command(JitterOptions& o) {
+  return {"aquabench jitter", "runs the firmware loop at 1 kHz in real time and prints wake-up latency, "
+          "period and compute-time percentiles and missed deadlines", {
+      cli::integer("--seconds", "N", "s", o.seconds, 1, 3600, "how long the paced loop runs"),
+      cli::integer("--priority", "P", "(0 = SCHED_OTHER)", o.rt.priority, 0, 99, "SCHED_FIFO priority of the loop thread"),
+      cli::integer("--cpu", "C", "(CPU index; -1 = any)", o.rt.cpu, -1, realtime::online_cpus() - 1,
+                   "pin the loop thread to this CPU"),
+      cli::output("--json", o.json_path, "results as JSON", cli::kStdoutAllowed),
+      cli::output("--svg", o.svg_path, "latency histogram"),
+      cli::option("--compare-cyclictest", o.compare, "also run cyclictest (rt-tests) at the same settings"),
+  }, ""};
+}
+
 int cmd_jitter(int argc, char** argv) {
-  const JitterOptions o = parse(argc, argv);
+  JitterOptions o;
+  if (!cli::parse(jitter_command(o), argc, argv)) return 0;
   std::string cyclictest_exe;
   if (o.compare) {
     cyclictest_exe = find_cyclictest();

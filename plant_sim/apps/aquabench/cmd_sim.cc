@@ -54,21 +54,18 @@ plant_sim::RunSpec varied(plant_sim::GaussianNoise& rng) {
 
 }  // namespace
 
+cli::Command sim_command(SimOptions& o) {
+  return {"aquabench sim", "lockstep simulation speed: 1 s short/long scenarios, a batch of 1000 varied runs", {
+      cli::integer("--seed", "S", "", o.seed, 0, UINT64_MAX, "seed of the varied batch (logged)"),
+      cli::output("--json", o.json_path, "results as JSON", cli::kStdoutAllowed),
+  }, ""};
+}
+
 int cmd_sim(int argc, char** argv) {
-  std::uint64_t seed = 1;
-  std::string json_path;
-  cli::Args args(argc, argv, 1);
-  std::string flag;
-  while (args.next_flag(flag)) {
-    if (flag == "--seed") {
-      seed = cli::parse_u64(flag, args.value(flag));
-    } else if (flag == "--json") {
-      json_path = args.value(flag);
-      cli::require_creatable(flag, json_path);
-    } else {
-      throw cli::UsageError("unknown flag '" + flag + "' (expected --seed|--json)");
-    }
-  }
+  SimOptions o;
+  if (!cli::parse(sim_command(o), argc, argv)) return 0;
+  const std::uint64_t seed = o.seed;
+  const std::string& json_path = o.json_path;
   const Machine machine = this_machine();
   std::printf("aquabench sim: lockstep, %s\n", describe(machine).c_str());
   const Spread short_ms = scenario_ms(plant_sim::Scenario::kShort);

@@ -51,22 +51,20 @@ std::vector<core::Measurement<float>> inputs() {
 
 }  // namespace
 
+cli::Command step_command(StepOptions& o) {
+  return {"aquabench step", "nanoseconds per control step per estimator and per plant period "
+          "(median of 31 batches of N steps, with p10/p90)", {
+      cli::integer("--iterations", "N", "steps per batch", o.iterations, 1000, 100000000,
+                   "calls timed per batch"),
+      cli::output("--json", o.json_path, "results as JSON", cli::kStdoutAllowed),
+  }, ""};
+}
+
 int cmd_step(int argc, char** argv) {
-  std::uint64_t iterations = 100000;
-  std::string json_path;
-  cli::Args args(argc, argv, 1);
-  std::string flag;
-  while (args.next_flag(flag)) {
-    if (flag == "--iterations") {
-      iterations = static_cast<std::uint64_t>(
-          cli::parse_int(flag, args.value(flag), 1000, 100000000, "steps per batch"));
-    } else if (flag == "--json") {
-      json_path = args.value(flag);
-      cli::require_creatable(flag, json_path);
-    } else {
-      throw cli::UsageError("unknown flag '" + flag + "' (expected --iterations|--json)");
-    }
-  }
+  StepOptions o;
+  if (!cli::parse(step_command(o), argc, argv)) return 0;
+  const std::uint64_t iterations = o.iterations;
+  const std::string& json_path = o.json_path;
   const Machine machine = this_machine();
   std::printf("aquabench step: median of %d batches of %llu calls, ns per call; %s\n", kBatches,
               static_cast<unsigned long long>(iterations), describe(machine).c_str());

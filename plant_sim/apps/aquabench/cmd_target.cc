@@ -3,7 +3,7 @@
 // timed with the board's 25 MHz timer; under -icount shift=0 QEMU advances
 // virtual time by exactly 1 ns per instruction, so (steps - empty) in ns
 // divided by N is instructions per step, call overhead cancelled.
-#include "cmd_target.h"
+#include "commands.h"
 
 #include <unistd.h>
 
@@ -22,51 +22,6 @@ namespace aquaservo::aquabench {
 namespace {
 
 constexpr int kBatches = 5;
-
-struct Options {
-  std::string elf;
-  std::string json_path;
-  std::string build_dir;
-  std::string board_elf;
-  std::uint32_t iterations = 20000;
-};
-
-Options parse(int argc, char** argv) {
-  Options o;
-  cli::Args args(argc, argv, 1);
-  std::string flag;
-  while (args.next_flag(flag)) {
-    if (flag == "--elf") {
-      o.elf = args.value(flag);
-      std::string why;
-      if (!plant_sim::check_arm_elf(o.elf, why))
-        throw cli::UsageError("--elf: " + why + " (expected the qemu-m4f image)");
-    } else if (flag == "--json") {
-      o.json_path = args.value(flag);
-      cli::require_creatable(flag, o.json_path);
-    } else if (flag == "--iterations") {
-      o.iterations = static_cast<std::uint32_t>(
-          cli::parse_int(flag, args.value(flag), 100, protocol::kMaxBenchIterations, "steps"));
-    } else if (flag == "--build-dir") {
-      o.build_dir = args.value(flag);
-      std::error_code ec;
-      if (!std::filesystem::is_directory(o.build_dir, ec) ||
-          ::access(o.build_dir.c_str(), R_OK | X_OK) != 0)
-        throw cli::UsageError("--build-dir: '" + o.build_dir +
-                              "' is not a readable directory (expected the image's preset build tree)");
-    } else if (flag == "--board-elf") {
-      o.board_elf = args.value(flag);
-      std::string why;
-      if (!plant_sim::check_arm_elf(o.board_elf, why))
-        throw cli::UsageError("--board-elf: " + why + " (expected the cortex-m4f image)");
-    } else {
-      throw cli::UsageError("unknown flag '" + flag +
-                                "' (expected --elf|--json|--iterations|--build-dir|--board-elf)");
-    }
-  }
-  if (o.elf.empty()) throw cli::UsageError("--elf IMAGE is required (build/qemu-m4f/bin/aquaservo_qemu_mps2.elf)");
-  return o;
-}
 
 // build/<preset>/bin/x.elf -> build/<preset>
 std::string preset_dir_of(const std::string& elf) {
@@ -108,8 +63,36 @@ bool footprint_of(const std::string& elf, const std::string& build_dir,
 
 }  // namespace
 
+cli::Command target_command(TargetOptions& o) {
+  const auto elf_check = [](const char* expected) {
+    return [expected](const cli::Flag& self, const std::string& v) {
+      std::string why;
+      if (!plant_sim::check_arm_elf(v, why))
+        throw cli::UsageError(self.name + ": " + why + " (expected the " + expected + " image)");
+    };
+  };
+  return {"aquabench target", "instructions per control step on the Cortex-M4F (QEMU -icount), flash, RAM, stack", {
+      cli::text("--elf", "IMAGE", o.elf, "the qemu-m4f ARM ELF image (build/qemu-m4f/bin/aquaservo_qemu_mps2.elf)",
+                "image to measure", elf_check("qemu-m4f")).needed(),
+      cli::output("--json", o.json_path, "results as JSON", cli::kStdoutAllowed),
+      cli::integer("--iterations", "N", "steps", o.iterations, 100, protocol::kMaxBenchIterations,
+                   "control steps per batch"),
+      cli::text("--build-dir", "DIR", o.build_dir, "a readable directory",
+                "IMAGE's build tree, for the tick stack (default: the one holding its bin/)",
+                [](const cli::Flag& self, const std::string& v) {
+                  std::error_code ec;
+                  if (!std::filesystem::is_directory(v, ec) || ::access(v.c_str(), R_OK | X_OK) != 0)
+                    throw cli::UsageError(self.name + ": '" + v +
+                                          "' is not a readable directory (expected the image's preset build tree)");
+                }),
+      cli::text("--board-elf", "ELF", o.board_elf, "the cortex-m4f ARM ELF image",
+                "also report the board image's flash, RAM and stack", elf_check("cortex-m4f")),
+  }, ""};
+}
+
 int cmd_target(int argc, char** argv) {
-  const Options o = parse(argc, argv);
+  TargetOptions o;
+  if (!cli::parse(target_command(o), argc, argv)) return 0;
   plant_sim::ImageFootprint foot;
   plant_sim::TickStack stack;
   if (!footprint_of(o.elf, o.build_dir.empty() ? preset_dir_of(o.elf) : o.build_dir, foot, stack))

@@ -1,8 +1,50 @@
-// aquabench subcommands. Each gets argv with argv[0] = its own name and
-// returns the process exit code (0, or 2 for bad input via UsageError).
+// aquabench's commands. Each has a flag table built bound to its options
+// (aquaservo/cli/flag_table.h) and a run function that gets argv[0] = its
+// own name and returns the exit code (errors.h).
 #pragma once
 
+#include <cstdint>
+#include <string>
+
+#include "aquaservo/cli/cli.h"
+#include "aquaservo/realtime/rt_setup.h"
+
 namespace aquaservo::aquabench {
+
+/// Options of `aquabench jitter`.
+struct JitterOptions {
+  int seconds = 10;
+  realtime::RtRequest rt{};
+  std::string json_path, svg_path;
+  bool compare = false;
+};
+
+/// Options of `aquabench step`.
+struct StepOptions {
+  std::uint64_t iterations = 100000;
+  std::string json_path;
+};
+
+/// Options of `aquabench sim`.
+struct SimOptions {
+  std::uint64_t seed = 1;
+  std::string json_path;
+};
+
+/// Options of `aquabench target`.
+struct TargetOptions {
+  std::string elf;
+  std::string json_path;
+  std::string build_dir;
+  std::string board_elf;
+  std::uint32_t iterations = 20000;
+};
+
+/// The flag tables, bound to the options they fill.
+cli::Command jitter_command(JitterOptions& o);
+cli::Command step_command(StepOptions& o);
+cli::Command sim_command(SimOptions& o);
+cli::Command target_command(TargetOptions& o);
 
 /// Paced 1 kHz loop: latency, period and compute percentiles, deadline
 /// misses; optionally beside cyclictest at the same settings.
@@ -13,5 +55,9 @@ int cmd_step(int argc, char** argv);
 
 /// Lockstep simulation speed: 1 s scenarios and a seeded batch of runs.
 int cmd_sim(int argc, char** argv);
+
+/// The control step's cost on the Cortex-M4F instruction set (QEMU
+/// mps2-an386 under -icount shift=0) and the image's flash, RAM and stack.
+int cmd_target(int argc, char** argv);
 
 }  // namespace aquaservo::aquabench

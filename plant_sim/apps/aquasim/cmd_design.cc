@@ -60,18 +60,21 @@ void print_poles(const char* name, const Poles& p) {
 
 }  // namespace
 
+Command design_command(DesignOptions& o) {
+  using L = core::ConfigLimits;
+  return {"aquasim design", "prints every matrix and pole set of the design (sections 3-6), as the firmware's tables compute them", {
+      option("--json", o.json, "print JSON instead of text"),
+      number("--pf", "RAD_S", "rad/s", o.pf_rad_s, L::kMinPfRadS, L::kMaxPfRadS,
+             "differentiator filter pole for the section-6 eigenvalues"),
+  }, ""};
+}
+
 int cmd_design(int argc, char** argv) {
-  bool json = false;
+  DesignOptions o;
+  if (!parse(design_command(o), argc, argv)) return 0;
+  const bool json = o.json;
+  const double pf = o.pf_rad_s;
   const core::ControllerConfig defaults{};
-  double pf = static_cast<double>(defaults.pf_rad_s);
-  Args args(argc, argv, 2);
-  std::string f;
-  while (args.next_flag(f)) {
-    if (f == "--json") json = true;
-    else if (f == "--pf") pf = parse_number(f, args.value(f), core::ConfigLimits::kMinPfRadS,
-                                            core::ConfigLimits::kMaxPfRadS, "rad/s");
-    else throw UsageError("design: unknown flag '" + f + "'");
-  }
   const core::DesignTables& d = core::kDesign;
   const double kp = static_cast<double>(defaults.kp_v_per_m);
   const Poles cl_k = plant_sim::eigenvalues(d.a - d.b * d.k);

@@ -33,15 +33,17 @@ std::vector<Panel> join(std::vector<Panel> a, const std::vector<Panel>& b) {
 
 }  // namespace
 
+Command paper_command(PaperOptions& o) {
+  return {"aquasim paper", "regenerates every simulated figure of the paper (Figs. 1-23) and results.md", {
+      text("--out", "DIR", o.out_dir, "a directory (created with its parents if missing)",
+           "where the SVG figures and results.md are written").needed(),
+  }, ""};
+}
+
 int cmd_paper(int argc, char** argv) {
-  std::string dir;
-  Args args(argc, argv, 2);
-  std::string f;
-  while (args.next_flag(f)) {
-    if (f == "--out") dir = args.value(f);
-    else throw UsageError("paper: unknown flag '" + f + "'");
-  }
-  if (dir.empty()) throw UsageError("paper: --out DIR is required");
+  PaperOptions o;
+  if (!parse(paper_command(o), argc, argv)) return 0;
+  const std::string& dir = o.out_dir;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);  // like mkdir -p: out/paper on a fresh clone
   if (ec || !std::filesystem::is_directory(dir))

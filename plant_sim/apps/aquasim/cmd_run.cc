@@ -16,10 +16,13 @@ namespace aquaservo::aquasim {
 using namespace cli;
 
 int cmd_run(int argc, char** argv) {
-  const RunOptions o = parse_run_options(argc, argv);
+  RunOptions o;
+  if (!parse_run_options(argc, argv, o)) return 0;
+  // With --csv - the CSV owns stdout; the summary lines go to stderr.
+  std::ostream& report = o.csv_path == "-" ? std::cerr : std::cout;
   if (o.spec.converters.noise_std_m > 0.0)
-    std::printf("sensor noise %.3g m (std), seed %llu\n", o.spec.converters.noise_std_m,
-                static_cast<unsigned long long>(o.spec.converters.seed));
+    report << "sensor noise " << cli::shortest(o.spec.converters.noise_std_m) << " m (std), seed "
+           << o.spec.converters.seed << "\n";
 
   plant_sim::Trace trace;
   if (o.pil_elf.empty() && o.serial_device.empty()) {
@@ -30,15 +33,12 @@ int cmd_run(int argc, char** argv) {
                                                     : plant_sim::PilLink::Kind::kQemu,
                                   o.pil_elf.empty() ? o.serial_device : o.pil_elf};
     plant_sim::PilResult pil = plant_sim::run_pil(o.spec, link);
-    if (!pil.ok) {
-      std::fprintf(stderr, "aquasim run: %s\n", pil.error.c_str());
-      return 1;
-    }
+    if (!pil.ok) throw RunError(pil.error);
     trace = std::move(pil.trace);
   }
 
   const double start_m = plant_sim::targets(o.spec.scenario).start_m;
-  plant_sim::print_summary(std::cout, plant_sim::summarize(trace, start_m));
+  plant_sim::print_summary(report, plant_sim::summarize(trace, start_m));
   if (!o.csv_path.empty()) {
     std::ostringstream csv;
     plant_sim::write_csv(csv, trace);

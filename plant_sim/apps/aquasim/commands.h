@@ -1,8 +1,30 @@
-// aquasim's subcommands; each parses its own flags (see cli.h) and returns
-// the process exit code.
+// aquasim's commands; each has a flag table (built bound to its options,
+// see aquaservo/cli/flag_table.h) and a run function that gets argv[0] =
+// the command's name and returns the exit code.
 #pragma once
 
+#include <string>
+
+#include "aquaservo/cli/cli.h"
+#include "aquaservo/core/config.h"
+
 namespace aquaservo::aquasim {
+
+/// Options of `aquasim design`.
+struct DesignOptions {
+  bool json = false;
+  double pf_rad_s = static_cast<double>(core::ControllerConfig{}.pf_rad_s);
+};
+
+/// Options of `aquasim paper`.
+struct PaperOptions {
+  std::string out_dir;
+};
+
+/// The table of `aquasim design`.
+cli::Command design_command(DesignOptions& o);
+/// The table of `aquasim paper`.
+cli::Command paper_command(PaperOptions& o);
 
 /// `aquasim design [--json] [--pf RAD_S]`: the paper's design, computed.
 int cmd_design(int argc, char** argv);

@@ -1,49 +1,14 @@
 // aquasim: the host simulator front end. Runs the firmware control loop
 // against the plant model in lockstep and reproduces the paper.
-#include <cstdio>
-#include <cstring>
-#include <exception>
-
-#include "aquaservo/cli/cli.h"
+#include "aquaservo/cli/tool.h"
 #include "commands.h"
-
-namespace {
-
-constexpr const char* kUsage =
-    "usage: aquasim design [--json] [--pf RAD_S]\n"
-    "       aquasim run --scenario short|long [--estimator measured|observer|differentiator]\n"
-    "                   [--design paper|discrete] [--kp V_PER_M] [--pf RAD_S] [--wn-scale S]\n"
-    "                   [--kqa-scale S] [--delta-scale S] [--observer-x0 M] [--duration S]\n"
-    "                   [--noise-std M] [--seed N] [--adc-bits B] [--dac-bits B]\n"
-    "                   [--csv FILE] [--svg FILE]\n"
-    "                   [--pil QEMU_IMAGE.elf | --serial DEVICE]\n"
-    "       aquasim paper --out DIR\n";
-
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace aquaservo::aquasim;
-  using namespace aquaservo::cli;
-  if (argc < 2) {
-    std::fputs("aquasim: error: no command given (design|run|paper); aquasim --help lists the flags\n",
-               stderr);
-    return kUsageExit;
-  }
-  for (int i = 1; i < argc; ++i)
-    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-  try {
-    if (std::strcmp(argv[1], "design") == 0) return cmd_design(argc, argv);
-    if (std::strcmp(argv[1], "run") == 0) return cmd_run(argc, argv);
-    if (std::strcmp(argv[1], "paper") == 0) return cmd_paper(argc, argv);
-    throw UsageError(std::string("unknown command '") + argv[1] + "' (design|run|paper)");
-  } catch (const UsageError& e) {
-    std::fprintf(stderr, "aquasim: error: %s\n", e.what());
-    return kUsageExit;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "aquasim: error: %s\n", e.what());
-    return 1;
-  }
+  return aquaservo::cli::run_tool(
+      "aquasim", "host simulator: the firmware control loop against the plant model",
+      {{"design", "print the design's matrices and poles", cmd_design},
+       {"run", "one closed-loop run (SIL, or PIL with --pil/--serial)", cmd_run},
+       {"paper", "regenerate the paper's figures and results table", cmd_paper}},
+      argc, argv);
 }

@@ -7,7 +7,7 @@
 
 namespace aquaservo::aquasim {
 
-using namespace cli;
+using cli::Flag;
 
 const char* estimator_name(core::Estimator e) {
   switch (e) {
@@ -18,76 +18,82 @@ const char* estimator_name(core::Estimator e) {
   return "observer";
 }
 
-RunOptions parse_run_options(int argc, char** argv) {
+namespace {
+
+// Converter resolution: 0 = ideal, else 8..24 bits over the stroke.
+Flag bits(std::string name, int& target, std::string help) {
+  Flag f = cli::integer(std::move(name), "BITS", "bits", target, 0, 24, std::move(help));
+  f.accepts = "0 (ideal) or [8, 24]";
+  f.apply = [inner = f.apply](const Flag& self, const std::string& v) {
+    const std::optional<std::int64_t> n = cli::decimal_int(v);
+    if (n && *n > 0 && *n < 8) cli::refuse(self, v);
+    inner(self, v);
+  };
+  return f;
+}
+
+std::string scenario_notes() {
+  const auto s = plant_sim::targets(plant_sim::Scenario::kShort);
+  const auto l = plant_sim::targets(plant_sim::Scenario::kLong);
+  return "scenarios (the plant starts at rest at the start position, setpoint from t = 0):\n"
+         "  short  " + cli::shortest(s.start_m) + " m -> " + cli::shortest(s.setpoint_m) + " m\n"
+         "  long   " + cli::shortest(l.start_m) + " m -> " + cli::shortest(l.setpoint_m) + " m\n"
+         "stdout: one summary line; --csv/--svg are written only after the run completed.";
+}
+
+}  // namespace
+
+cli::Command run_command(RunOptions& o) {
   using L = core::ConfigLimits;
-  RunOptions o;
   core::ControllerConfig& c = o.spec.controller;
-  double duration_s = 0.6;
-  Args args(argc, argv, 2);
-  std::string f;
-  while (args.next_flag(f)) {
-    if (f == "--scenario") {
-      o.spec.scenario = parse_choice(f, args.value(f), {"short", "long"}) == 0
-                            ? plant_sim::Scenario::kShort
-                            : plant_sim::Scenario::kLong;
-      o.scenario_given = true;
-    } else if (f == "--estimator") {
-      c.estimator = static_cast<core::Estimator>(
-          parse_choice(f, args.value(f), {"measured", "observer", "differentiator"}));
-    } else if (f == "--design") {
-      c.design = static_cast<core::Design>(parse_choice(f, args.value(f), {"paper", "discrete"}));
-    } else if (f == "--kp") {
-      c.kp_v_per_m = static_cast<float>(
-          parse_number(f, args.value(f), L::kMinKpVPerM, L::kMaxKpVPerM, "V/m"));
-    } else if (f == "--pf") {
-      c.pf_rad_s = static_cast<float>(
-          parse_number(f, args.value(f), L::kMinPfRadS, L::kMaxPfRadS, "rad/s"));
-    } else if (f == "--wn-scale") {
-      o.spec.scales.wn = parse_number(f, args.value(f), 0.5, 2.0, "(multiplier of wn)");
-    } else if (f == "--kqa-scale") {
-      o.spec.scales.kqa = parse_number(f, args.value(f), 0.5, 2.0, "(multiplier of Kqa)");
-    } else if (f == "--delta-scale") {
-      o.spec.scales.delta = parse_number(f, args.value(f), 0.1, 10.0, "(multiplier of the damping ratio)");
-    } else if (f == "--observer-x0") {
-      c.observer_x0_m = static_cast<float>(
-          parse_number(f, args.value(f), L::kMinPositionM, L::kMaxPositionM, "m"));
-      c.observer_x0_given = true;
-    } else if (f == "--duration") {
-      duration_s = parse_number(f, args.value(f), 0.001, 60.0, "s");
-    } else if (f == "--noise-std") {
-      o.spec.converters.noise_std_m = parse_number(f, args.value(f), 0.0, 0.01, "m");
-    } else if (f == "--seed") {
-      o.spec.converters.seed = parse_u64(f, args.value(f));
-    } else if (f == "--adc-bits") {
-      o.spec.converters.adc_bits = parse_bits(f, args.value(f));
-    } else if (f == "--dac-bits") {
-      o.spec.converters.dac_bits = parse_bits(f, args.value(f));
-    } else if (f == "--csv") {
-      o.csv_path = args.value(f);
-      require_creatable(f, o.csv_path);
-    } else if (f == "--svg") {
-      o.svg_path = args.value(f);
-      require_creatable(f, o.svg_path);
-    } else if (f == "--pil") {
-      o.pil_elf = args.value(f);
-      std::string why;
-      if (!plant_sim::check_arm_elf(o.pil_elf, why))
-        throw UsageError("--pil: " + why +
-                         " (expected the qemu-m4f image, build/qemu-m4f/bin/aquaservo_qemu_mps2.elf)");
-    } else if (f == "--serial") {
-      o.serial_device = args.value(f);
-      std::string why;
-      if (!plant_sim::check_serial_device(o.serial_device, why))
-        throw UsageError("--serial: " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
-    } else {
-      throw UsageError("run: unknown flag '" + f + "'");
-    }
-  }
-  if (!o.scenario_given) throw UsageError("run: --scenario short|long is required");
+  plant_sim::ConverterOptions& conv = o.spec.converters;
+  return {"aquasim run", "one closed-loop run of the firmware loop against the plant model (SIL), or on a target (PIL)", {
+      cli::choice("--scenario", o.spec.scenario, {"short", "long"}, "step test to run (see scenarios below)").needed(),
+      cli::choice("--estimator", c.estimator, {"measured", "observer", "differentiator"},
+                  "state estimate fed to the state feedback"),
+      cli::choice("--design", c.design, {"paper", "discrete"},
+                  "gains: the paper's continuous K, or the discrete pole placement Kd"),
+      cli::number("--kp", "V_PER_M", "V/m", c.kp_v_per_m, L::kMinKpVPerM, L::kMaxKpVPerM, "outer-loop position gain Kp"),
+      cli::number("--pf", "RAD_S", "rad/s", c.pf_rad_s, L::kMinPfRadS, L::kMaxPfRadS,
+                  "filter pole of the differentiator estimator"),
+      cli::number("--wn-scale", "S", "x wn", o.spec.scales.wn, 0.5, 2.0, "plant natural frequency as a multiple of the model's"),
+      cli::number("--kqa-scale", "S", "x Kqa", o.spec.scales.kqa, 0.5, 2.0, "plant velocity gain as a multiple of the model's"),
+      cli::number("--delta-scale", "S", "x delta", o.spec.scales.delta, 0.1, 10.0, "plant damping ratio as a multiple of the model's"),
+      cli::number("--observer-x0", "M", "m", c.observer_x0_m, L::kMinPositionM, L::kMaxPositionM,
+                  "observer's initial position estimate")
+          .also([&c] { c.observer_x0_given = true; })
+          .defaults_to("the first measured position"),
+      cli::number("--duration", "S", "s", o.duration_s, 0.001, 60.0, "simulated time"),
+      cli::number("--noise-std", "M", "m", conv.noise_std_m, 0.0, 0.01, "position sensor noise, standard deviation (0 = off)"),
+      cli::integer("--seed", "N", "", conv.seed, 0, UINT64_MAX, "seed of the sensor noise (logged)"),
+      bits("--adc-bits", conv.adc_bits, "position ADC resolution over the stroke"),
+      bits("--dac-bits", conv.dac_bits, "valve DAC resolution over +-10 V"),
+      cli::output("--csv", o.csv_path, "trace as CSV (t,r,y,x1..3,xh1..3,u)", cli::kStdoutAllowed),
+      cli::output("--svg", o.svg_path, "figure of the run"),
+      cli::text("--pil", "QEMU_IMAGE.elf", o.pil_elf, "the qemu-m4f ARM ELF image",
+                "run the loop in QEMU (processor in the loop)",
+                [](const Flag& self, const std::string& v) {
+                  std::string why;
+                  if (!plant_sim::check_arm_elf(v, why))
+                    throw cli::UsageError(self.name + ": " + why +
+                                          " (expected the qemu-m4f image, build/qemu-m4f/bin/aquaservo_qemu_mps2.elf)");
+                }),
+      cli::text("--serial", "DEVICE", o.serial_device, "a serial device",
+                "run the loop on a board on this serial device",
+                [](const Flag& self, const std::string& v) {
+                  std::string why;
+                  if (!plant_sim::check_serial_device(v, why))
+                    throw cli::UsageError(self.name + ": " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
+                }),
+  }, scenario_notes()};
+}
+
+bool parse_run_options(int argc, char** argv, RunOptions& o) {
+  if (!cli::parse(run_command(o), argc, argv)) return false;
   if (!o.pil_elf.empty() && !o.serial_device.empty())
-    throw UsageError("--pil and --serial exclude each other (one target per run)");
-  o.spec.ticks = static_cast<std::int64_t>(std::llround(duration_s / core::kControlPeriodS));
-  return o;
+    throw cli::UsageError("--pil and --serial exclude each other (one target per run)");
+  o.spec.ticks = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));
+  return true;
 }
 
 }  // namespace aquaservo::aquasim

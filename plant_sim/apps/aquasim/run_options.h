@@ -1,25 +1,29 @@
-// The flags of `aquasim run`, parsed into a RunSpec and output paths.
+// The flag table of `aquasim run`, filling a RunSpec and output paths.
 #pragma once
 
 #include <string>
 
-#include "aquaservo/plant_sim/scenario.h"
 #include "aquaservo/cli/cli.h"
+#include "aquaservo/plant_sim/scenario.h"
 
 namespace aquaservo::aquasim {
 
 /// A fully validated `aquasim run` command line.
 struct RunOptions {
   plant_sim::RunSpec spec;
-  bool scenario_given = false;
-  std::string csv_path;  ///< empty: no CSV
-  std::string svg_path;  ///< empty: no SVG
+  double duration_s = 0.6;    ///< --duration; spec.ticks is derived from it
+  std::string csv_path;       ///< empty: no CSV; "-": stdout
+  std::string svg_path;       ///< empty: no SVG
   std::string pil_elf;        ///< --pil: run the loop on this QEMU image
   std::string serial_device;  ///< --serial: run the loop on a board on this device
 };
 
-/// Parses and validates argv[2..]; raises UsageError on the first problem.
-RunOptions parse_run_options(int argc, char** argv);
+/// The table of `aquasim run`, bound to o (defaults shown are o's values).
+cli::Command run_command(RunOptions& o);
+
+/// Parses and validates argv[1..] (argv[0] = "run") into o; false when
+/// --help was printed. Raises UsageError on the first problem.
+bool parse_run_options(int argc, char** argv, RunOptions& o);
 
 /// Human name of an estimator ("observer", ...).
 const char* estimator_name(core::Estimator e);

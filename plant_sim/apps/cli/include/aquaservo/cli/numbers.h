@@ -1,0 +1,30 @@
+// Strict number parsing for flag values, and the shortest text of a number.
+// Accepted: plain decimal, optional leading '-', digits with an optional
+// fraction and exponent ("2500", "-0.5", ".5", "1e-6"). Refused: leading or
+// trailing blanks, '+', hex, inf/nan, and anything else strtod would take.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace aquaservo::cli {
+
+/// The finite double written in text, or nothing if text is not a plain
+/// decimal number or is out of double's range.
+std::optional<double> decimal(const std::string& text);
+
+/// The integer written in text (optional '-', then digits only), or nothing
+/// if text is not one or does not fit in 64 bits.
+std::optional<std::int64_t> decimal_int(const std::string& text);
+
+/// The unsigned integer written in text (digits only), or nothing.
+std::optional<std::uint64_t> decimal_uint(const std::string& text);
+
+/// Shortest text that reads back as exactly v (std::to_chars), e.g. "0.003".
+std::string shortest(double v);
+
+/// Shortest text that reads back as exactly the float v, e.g. "0.28".
+std::string shortest(float v);
+
+}  // namespace aquaservo::cli

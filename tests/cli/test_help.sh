@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Both tools' help as a user meets it: `tool --help`, `tool help`,
+# `tool help <cmd>` and `tool <cmd> --help` exit 0 on stdout; every flag a
+# command's help names is known to its parser (given with a bad trailing
+# flag, the error is about the trailing flag, never "unknown flag" for it),
+# and a flag the help does not name is refused as unknown.
+set -u
+sim="$1"; bench="$2"
+fails=0
+fail() { echo "FAILED: $*" >&2; fails=$((fails + 1)); }
+
+check_tool() {
+  local exe="$1"; shift
+  local tool; tool=$(basename "$exe")
+  for top in --help -h help; do
+    "$exe" $top >/tmp/help.$$ 2>&1 || fail "$tool $top exited $?"
+    for cmd in "$@"; do grep -q "^  $cmd " /tmp/help.$$ || fail "$tool $top does not list $cmd"; done
+  done
+  for cmd in "$@"; do
+    local help; help=$("$exe" "$cmd" --help) || fail "$tool $cmd --help exited $?"
+    [ "$help" = "$("$exe" help "$cmd")" ] || fail "$tool help $cmd differs from $tool $cmd --help"
+    [ "$help" = "$("$exe" "$cmd" -h)" ] || fail "$tool $cmd -h differs from --help"
+    echo "$help" | grep -q "^usage: $tool $cmd" || fail "$tool $cmd --help lacks its usage line"
+    local flags; flags=$(echo "$help" | grep -oE '^  --[a-z0-9-]+' | sed 's/^  //' | grep -v -- '^--help$')
+    [ -n "$flags" ] || fail "$tool $cmd --help lists no flags"
+    for f in $flags; do
+      local err; err=$("$exe" "$cmd" "$f" --zz-not-a-flag 2>&1 >/dev/null)
+      [ $? -eq 2 ] || fail "$tool $cmd $f --zz-not-a-flag did not exit 2"
+      case "$err" in *"unknown flag '$f'"*) fail "$tool $cmd: help lists $f but the parser refuses it";; esac
+    done
+    local err; err=$("$exe" "$cmd" --zz-not-a-flag 2>&1 >/dev/null)
+    case "$err" in *"unknown flag '--zz-not-a-flag'"*) ;; *) fail "$tool $cmd accepts an unlisted flag: $err";; esac
+  done
+  "$exe" help no-such-command >/dev/null 2>&1; [ $? -eq 2 ] || fail "$tool help no-such-command did not exit 2"
+}
+
+check_tool "$sim" design run paper
+check_tool "$bench" jitter step sim target
+rm -f /tmp/help.$$
+echo "test_help: $fails failed"
+[ "$fails" -eq 0 ]
