@@ -2,6 +2,7 @@
 aquaservo_add_test(test_design LABELS unit SOURCES test_design.cc LIBS aquaservo_analysis)
 aquaservo_add_test(test_plant LABELS unit SOURCES test_plant.cc LIBS aquaservo_plant)
 aquaservo_add_test(test_estimators LABELS unit SOURCES test_estimators.cc LIBS aquaservo_core)
+aquaservo_add_test(test_kalman LABELS unit SOURCES test_kalman.cc LIBS aquaservo_analysis)
 aquaservo_add_test(test_converters LABELS unit SOURCES test_converters.cc LIBS aquaservo_plant)
 aquaservo_add_test(test_no_alloc LABELS unit SOURCES test_no_alloc.cc LIBS aquaservo_plant aquaservo_hal_host_sim)
 # The replaced operator delete frees what the replaced operator new took.

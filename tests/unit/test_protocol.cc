@@ -70,6 +70,10 @@ void round_trips() {
   cfg.setpoint_m = 0.28f;
   cfg.observer_x0_given = true;
   cfg.observer_x0_m = 0.26f;
+  cfg.observer_gain = core::ObserverGain::kKalman;
+  cfg.design_noise_std_m = 5e-6f;
+  cfg.design_resolution_m = 1.5e-6f;
+  cfg.disturbance_v_rt_hz = 2e-3f;
   FrameParser p;
   Wire w = encode(cfg);
   CHECK(feed(p, w.bytes, w.size) == 1);
@@ -79,6 +83,9 @@ void round_trips() {
   CHECK(back.kp_v_per_m == cfg.kp_v_per_m && back.pf_rad_s == cfg.pf_rad_s);
   CHECK(back.setpoint_m == cfg.setpoint_m && back.observer_x0_given);
   CHECK(back.observer_x0_m == cfg.observer_x0_m);
+  CHECK(back.observer_gain == cfg.observer_gain && back.design_noise_std_m == cfg.design_noise_std_m);
+  CHECK(back.design_resolution_m == cfg.design_resolution_m &&
+        back.disturbance_v_rt_hz == cfg.disturbance_v_rt_hz);
   protocol::Sample wrong{};
   CHECK(!decode(p.frame(), wrong));  // a config is not a sample
 

@@ -27,6 +27,12 @@ enum class Design : std::uint8_t {
   kDiscrete = 1,  ///< K placed for the sampled plant at e^(mu Ts)
 };
 
+/// How the current-form observer's gain is chosen (Estimator::kObserver).
+enum class ObserverGain : std::uint8_t {
+  kPoles = 0,   ///< the paper's pole placement at -600, -700, -800 rad/s (default)
+  kKalman = 1,  ///< steady-state Kalman gain for the configured sensor noise (kalman.h)
+};
+
 /// Accepted ranges; shared by the CLI's error messages and the target.
 struct ConfigLimits {
   static constexpr float kMinKpVPerM = 1.0f;      ///< below this the outer loop does nothing useful
@@ -35,6 +41,12 @@ struct ConfigLimits {
   static constexpr float kMaxPfRadS = 3000.0f;    ///< below Nyquist, pi/Ts = 3141 rad/s
   static constexpr float kMinPositionM = 0.0f;    ///< cylinder stroke, retracted end
   static constexpr float kMaxPositionM = 0.5f;    ///< cylinder stroke, extended end
+  static constexpr float kMaxDesignNoiseM = 0.01f;  ///< Kalman sigma and q: 1 cm, 2 % of the stroke
+  /// Smallest Kalman measurement std sqrt(sigma^2 + q^2/12): 1 nm, below
+  /// any sensor and above the point where the Riccati equation loses digits.
+  static constexpr float kMinDesignStdM = 1e-9f;
+  static constexpr float kMinDisturbanceVRtHz = 1e-6f;  ///< Kalman process noise, V/sqrt(Hz)
+  static constexpr float kMaxDisturbanceVRtHz = 10.0f;  ///< the whole valve span per sqrt(Hz)
 };
 
 /// Everything the controller needs beyond the compiled-in design.
@@ -46,6 +58,10 @@ struct ControllerConfig {
   float setpoint_m = 0.28f;      ///< position setpoint r
   bool observer_x0_given = false;  ///< false: observer starts at the first sample
   float observer_x0_m = 0.0f;    ///< observer initial position when given
+  ObserverGain observer_gain = ObserverGain::kPoles;  ///< pole placement or Kalman
+  float design_noise_std_m = 0.0f;   ///< Kalman: sensor noise sigma designed for, m
+  float design_resolution_m = 0.0f;  ///< Kalman: converter step q designed for, m
+  float disturbance_v_rt_hz = 1e-3f; ///< Kalman: process noise density, V/sqrt(Hz) (kalman.h)
 };
 
 /// Outcome of validate(); kOk or the first field out of range.
@@ -57,6 +73,10 @@ enum class ConfigError : std::uint8_t {
   kPf,          ///< p_f outside [kMinPfRadS, kMaxPfRadS] or NaN
   kSetpoint,    ///< setpoint outside the stroke or NaN
   kObserverX0,  ///< given observer start outside the stroke or NaN
+  kObserverGain,  ///< not poles or kalman
+  kDesignNoise,   ///< Kalman sigma or q outside [0, kMaxDesignNoiseM], or R too small
+  kDisturbance,   ///< Kalman process noise outside its range
+  kKalmanDesign,  ///< the Riccati solution did not converge (configure() only)
 };
 
 /// True when lo <= x <= hi; false for NaN, which fails every comparison.
@@ -73,6 +93,17 @@ constexpr ConfigError validate(const ControllerConfig& c) {
   if (c.observer_x0_given &&
       !in_range(c.observer_x0_m, L::kMinPositionM, L::kMaxPositionM))
     return ConfigError::kObserverX0;
+  if (static_cast<std::uint8_t>(c.observer_gain) > 1) return ConfigError::kObserverGain;
+  if (c.observer_gain == ObserverGain::kKalman) {
+    if (!in_range(c.design_noise_std_m, 0.0f, L::kMaxDesignNoiseM) ||
+        !in_range(c.design_resolution_m, 0.0f, L::kMaxDesignNoiseM))
+      return ConfigError::kDesignNoise;
+    const float r = c.design_noise_std_m * c.design_noise_std_m +
+                    c.design_resolution_m * c.design_resolution_m / 12.0f;
+    if (!(r >= L::kMinDesignStdM * L::kMinDesignStdM)) return ConfigError::kDesignNoise;
+    if (!in_range(c.disturbance_v_rt_hz, L::kMinDisturbanceVRtHz, L::kMaxDisturbanceVRtHz))
+      return ConfigError::kDisturbance;
+  }
   return ConfigError::kOk;
 }
 

@@ -6,6 +6,7 @@
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/estimators.h"
 #include "aquaservo/core/gains.h"
+#include "aquaservo/core/kalman.h"
 #include "aquaservo/core/scalar.h"
 
 namespace aquaservo::core {
@@ -33,7 +34,14 @@ struct StepGains {
   T limit_v;                                ///< valve-card saturation
   CurrentObserver<T> observer;              ///< section 5 estimator with its gains
   FilteredDifferentiator<T> differentiator; ///< section 6 estimator with its gains
+  bool ok = true;                           ///< false: the Kalman design did not converge
 };
+
+/// The Kalman noise model a validated configuration asks for.
+constexpr KalmanNoise kalman_noise(const ControllerConfig& cfg) {
+  return {static_cast<double>(cfg.design_noise_std_m), static_cast<double>(cfg.design_resolution_m),
+          static_cast<double>(cfg.disturbance_v_rt_hz)};
+}
 
 /// Builds the step gains for a validated configuration from design tables.
 /// Runs at configure time (it calls exp_scalar in double), never per tick.
@@ -47,7 +55,13 @@ constexpr StepGains<T> make_step_gains(const ControllerConfig& cfg,
   g.limit_v = scalar_from<T>(kSupplyLimitV);
   g.observer.phi = cast<T>(d.phi);
   g.observer.gamma = cast<T>(d.gamma);
-  g.observer.l = cast<T>(d.ld);
+  if (cfg.observer_gain == ObserverGain::kKalman) {
+    const KalmanGain kg = design_kalman(d.a, d.b, d.phi, kalman_noise(cfg), ts_s);
+    g.observer.l = cast<T>(kg.l);
+    g.ok = kg.ok;
+  } else {
+    g.observer.l = cast<T>(d.ld);
+  }
   const double b = 1.0 - filter_pole(static_cast<double>(cfg.pf_rad_s), ts_s);
   g.differentiator.b = scalar_from<T>(b);
   g.differentiator.gain_per_s = scalar_from<T>(b / ts_s);

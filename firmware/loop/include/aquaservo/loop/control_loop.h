@@ -49,7 +49,9 @@ class ControlLoop {
   core::ConfigError configure(const core::ControllerConfig& cfg) {
     const core::ConfigError err = core::validate(cfg);
     if (err != core::ConfigError::kOk) return err;
-    controller_ = core::Controller<float>(cfg);
+    const core::StepGains<float> gains = core::make_step_gains<float>(cfg);
+    if (!gains.ok) return core::ConfigError::kKalmanDesign;
+    controller_ = core::Controller<float>(cfg, gains);
     estimator_ = cfg.estimator;
     fault_ = Fault::kNone;
     return err;

@@ -35,6 +35,10 @@ constexpr Wire encode(const core::ControllerConfig& c) {
     w.f32(c.pf_rad_s);
     w.f32(c.setpoint_m);
     w.f32(c.observer_x0_m);
+    w.u8(static_cast<std::uint8_t>(c.observer_gain));
+    w.f32(c.design_noise_std_m);
+    w.f32(c.design_resolution_m);
+    w.f32(c.disturbance_v_rt_hz);
   });
 }
 
@@ -139,6 +143,10 @@ constexpr bool decode(const Frame& f, core::ControllerConfig& out) {
   out.pf_rad_s = r.f32();
   out.setpoint_m = r.f32();
   out.observer_x0_m = r.f32();
+  out.observer_gain = static_cast<core::ObserverGain>(r.u8());
+  out.design_noise_std_m = r.f32();
+  out.design_resolution_m = r.f32();
+  out.disturbance_v_rt_hz = r.f32();
   out.observer_x0_given = given != 0;
   return r.done() && given <= 1;
 }
