@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "aquaservo/core/model.h"
+#include "aquaservo/plant_sim/valve_activity.h"
 
 namespace aquaservo::plant_sim {
 
@@ -38,6 +39,12 @@ Summary summarize(const Trace& trace, double start_m) {
   s.settling_time_s = s.settled ? trace.rows[first_inside].t_s : NAN;
   s.overshoot_pct = step > 0.0 ? 100.0 * peak / step : 0.0;
   s.final_error_m = r - trace.rows.back().x[0];
+  const ValveActivity a = valve_activity(trace, activity_window_start(trace, s));
+  s.activity_from_s = a.from_s;
+  s.u_std_v = a.u_std_v;
+  s.u_peak_to_peak_v = a.u_peak_to_peak_v;
+  s.valve_travel_v_per_s = a.travel_v_per_s;
+  s.position_jitter_m = a.position_jitter_m;
   return s;
 }
 
@@ -78,9 +85,15 @@ void print_summary(std::ostream& out, const Summary& s) {
   out << line;
   std::snprintf(line, sizeof line,
                 " overshoot=%.3f %% saturation=%.4f s final_error=%.3e m "
-                "max_est_error=%.3e m, %.3e m/s\n",
+                "max_est_error=%.3e m, %.3e m/s",
                 s.overshoot_pct, s.saturation_time_s, s.final_error_m,
                 s.max_position_est_error_m, s.max_velocity_est_error_mps);
+  out << line;
+  std::snprintf(line, sizeof line,
+                " | after %.4f s: u_std=%.3e V u_pp=%.3e V valve_travel=%.3e V/s "
+                "position_jitter=%.3e m\n",
+                s.activity_from_s, s.u_std_v, s.u_peak_to_peak_v, s.valve_travel_v_per_s,
+                s.position_jitter_m);
   out << line;
 }
 

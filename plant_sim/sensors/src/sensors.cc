@@ -21,6 +21,13 @@ hal::DacScale dac_scale_for(const ConverterOptions& o) {
   return {counts_per_volt, mid, 0, full};
 }
 
+double design_resolution_m(const ConverterOptions& o) {
+  const double q = static_cast<double>(adc_scale_for(o).metres_per_count);
+  return q > kFloatPositionStepM ? q : kFloatPositionStepM;
+}
+
+double design_noise_std_m(const ConverterOptions& o) { return o.noise_std_m; }
+
 hal::SensorSample SensorModel::sample(const Plant& plant) {
   double y_m = plant.position_m();
   if (noise_std_m_ > 0.0) y_m += noise_std_m_ * noise_.normal();

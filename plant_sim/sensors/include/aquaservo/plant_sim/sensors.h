@@ -30,6 +30,19 @@ hal::AdcScale adc_scale_for(const ConverterOptions& o);
 /// mid-code is 0 V and whose span is +/-10 V.
 hal::DacScale dac_scale_for(const ConverterOptions& o);
 
+/// Float resolution of a position in the stroke's upper half [0.25, 0.5) m:
+/// 2^-25 m, the finest step the firmware's float position can take. The
+/// ideal converter is finer, so this is the ideal sensor's resolution.
+inline constexpr double kFloatPositionStepM = 1.0 / 33554432.0;
+
+/// Resolution q the Kalman design assumes for the options' position
+/// reading: the converter step, at least kFloatPositionStepM.
+double design_resolution_m(const ConverterOptions& o);
+
+/// Standard deviation sigma the Kalman design assumes: the position noise
+/// of the options.
+double design_noise_std_m(const ConverterOptions& o);
+
 /// Samples a plant the way the board's sensors would.
 class SensorModel {
  public:
