@@ -1,7 +1,12 @@
-// Closed loop with a noisy position sensor: the issue's "numbers to reach".
+// Closed loop with a noisy position sensor: issue 7's "numbers to reach"
+// that are properties of the code (the trade-off figures are in
+// docs/results.md). Every run is seeded; three seeds each, so no number
+// rests on one lucky noise sequence.
 #include <cmath>
 #include <cstdio>
 
+#include "aquaservo/core/gains.h"
+#include "aquaservo/core/noise_gain.h"
 #include "aquaservo/plant_sim/valve_activity.h"
 #include "check.h"
 #include "sil_helpers.h"
@@ -12,44 +17,97 @@ using plant_sim::Scenario;
 
 namespace {
 
+constexpr std::uint64_t kSeeds[3] = {1, 2, 3};
+
 // Kalman gain designed for the run's own sensor, as `aquasim run --observer kalman` does.
-void use_kalman(RunSpec& s, double disturbance) {
+void use_kalman(RunSpec& s) {
   s.controller.observer_gain = core::ObserverGain::kKalman;
   s.controller.design_noise_std_m = static_cast<float>(plant_sim::design_noise_std_m(s.converters));
   s.controller.design_resolution_m = static_cast<float>(plant_sim::design_resolution_m(s.converters));
-  s.controller.disturbance_v_rt_hz = static_cast<float>(disturbance);
 }
 
-void explore() {
-  for (double dist : {1e-4, 3e-4, 1e-3, 3e-3, 1e-2})
-    for (int variant = 0; variant < 4; ++variant) {
-      const auto t = test::run_case(Scenario::kShort, [&](RunSpec& s) {
-        s.ticks = 1000;
-        s.converters.noise_std_m = 5e-6;
-        if (variant == 1) s.scales.kqa = 1.2;
-        if (variant == 2) s.scales.wn = 1.2;
-        if (variant == 3) { s.converters.noise_std_m = 0; s.converters.adc_bits = 12; }
-        use_kalman(s, dist);
-      });
-      const auto sum = plant_sim::summarize(t, 0.275);
-      const auto a = plant_sim::valve_activity(t, 0.5);
-      std::printf("dist %g variant %d: settle %.4f settled %d u_std(0.5) %.4g pp %.4g jitter %.3g\n", dist, variant,
-                  sum.settling_time_s, sum.settled, a.u_std_v, a.u_peak_to_peak_v, a.position_jitter_m);
-    }
-  for (int variant = 0; variant < 2; ++variant) {
-    const auto t = test::run_case(Scenario::kShort, [&](RunSpec& s) {
-      s.ticks = 1000;
-      if (variant == 1) s.converters.noise_std_m = 5e-6;
-    });
-    const auto sum = plant_sim::summarize(t, 0.275);
-    const auto a = plant_sim::valve_activity(t, 0.5);
-    std::printf("poles variant %d: settle %.4f u_std %.4g\n", variant, sum.settling_time_s, a.u_std_v);
+template <class Change>
+plant_sim::Trace short_step(Change change) {
+  return test::run_case(Scenario::kShort, [&](RunSpec& s) {
+    s.ticks = 1000;  // 1 s
+    change(s);
+  });
+}
+
+double settling(const plant_sim::Trace& t) {
+  const auto s = plant_sim::summarize(t, plant_sim::targets(Scenario::kShort).start_m);
+  return s.settled ? s.settling_time_s : INFINITY;
+}
+
+// 5 um of noise: the Kalman loop's u std after 0.5 s is <= 0.05 V and at
+// least 15x below the paper observer's on the same noise; the 2 % settling
+// time stays within 5 % of the ideal-sensor run's.
+void test_five_micron() {
+  const double ideal = settling(short_step([](RunSpec&) {}));
+  CHECK_NEAR(ideal, 0.087, 0.0005);
+  for (std::uint64_t seed : kSeeds) {
+    auto noisy = [&](RunSpec& s) {
+      s.converters.noise_std_m = 5e-6;
+      s.converters.seed = seed;
+    };
+    const auto paper = short_step(noisy);
+    const auto kalman = short_step([&](RunSpec& s) { noisy(s); use_kalman(s); });
+    const double u_paper = plant_sim::valve_activity(paper, 0.5).u_std_v;
+    const double u_kalman = plant_sim::valve_activity(kalman, 0.5).u_std_v;
+    std::printf("seed %llu: u std paper %.4f V, kalman %.4f V; settling %.4f s (ideal %.4f s)\n",
+                static_cast<unsigned long long>(seed), u_paper, u_kalman, settling(kalman), ideal);
+    CHECK(u_kalman <= 0.05);
+    CHECK(u_paper >= 15.0 * u_kalman);
+    CHECK_REL(u_paper, 0.72, 0.1);  // the issue's ~0.74 V: 1.4e5 V/m x 5 um
+    CHECK(std::fabs(settling(kalman) - ideal) <= 0.05 * ideal);
   }
+}
+
+// The same with the plant off the model (Kqa or wn +20 %): settles within
+// 0.25 s, and no sustained oscillation: over the last 0.4 s the position
+// stays within 10 um peak to peak (2x the noise std; the 2 % band is
+// 100 um) and the valve command within the 5 um noise's own spread.
+void test_off_model() {
+  for (int which = 0; which < 2; ++which)
+    for (std::uint64_t seed : kSeeds) {
+      const auto t = short_step([&](RunSpec& s) {
+        s.converters.noise_std_m = 5e-6;
+        s.converters.seed = seed;
+        (which == 0 ? s.scales.kqa : s.scales.wn) = 1.2;
+        use_kalman(s);
+      });
+      const auto a = plant_sim::valve_activity(t, 0.6);
+      std::printf("%s +20%% seed %llu: settling %.4f s, x1 p-p %.3g m, u std %.4f V\n",
+                  which == 0 ? "Kqa" : "wn", static_cast<unsigned long long>(seed), settling(t),
+                  test::peak_to_peak(t, 0.6, 1.001), a.u_std_v);
+      CHECK(settling(t) <= 0.25);
+      CHECK(test::peak_to_peak(t, 0.6, 1.001) < 10e-6);
+      CHECK(a.u_std_v <= 0.05);
+    }
+}
+
+// The measured u std agrees with the linear noise gain of noise_gain.h
+// (nominal plant, so the prediction is exact up to the sample's spread).
+void test_noise_gain_predicts_run() {
+  const auto& d = core::kDesign;
+  const auto poles = core::noise_gain(d.phi, d.gamma, d.k, 2500.0, d.ld);
+  double sum = 0.0;
+  for (std::uint64_t seed : kSeeds) {
+    const auto t = short_step([&](RunSpec& s) {
+      s.ticks = 3000;
+      s.converters.noise_std_m = 5e-6;
+      s.converters.seed = seed;
+    });
+    sum += plant_sim::valve_activity(t, 0.5).u_std_v;
+  }
+  CHECK_REL(sum / 3.0, poles.rms_v_per_m * 5e-6, 0.03);
 }
 
 }  // namespace
 
 int main() {
-  explore();
+  test_five_micron();
+  test_off_model();
+  test_noise_gain_predicts_run();
   return test::finish("test_noise_loop");
 }
