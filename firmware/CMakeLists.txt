@@ -15,5 +15,11 @@ target_include_directories(aquaservo_timing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR
 target_compile_features(aquaservo_timing INTERFACE cxx_std_20)
 target_link_libraries(aquaservo_loop INTERFACE aquaservo_timing)
 
+# Motion profiles: jerk-limited trajectory generator (pure, header-only).
+add_library(aquaservo_motion INTERFACE)
+target_include_directories(aquaservo_motion INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/motion/include)
+target_link_libraries(aquaservo_motion INTERFACE aquaservo_core)
+target_link_libraries(aquaservo_loop INTERFACE aquaservo_motion)
+
 # Host <-> target link frames (processor in the loop, board link).
 add_subdirectory(protocol)
