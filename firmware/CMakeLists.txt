@@ -17,3 +17,8 @@ target_link_libraries(aquaservo_loop INTERFACE aquaservo_timing)
 
 # Host <-> target link frames (processor in the loop, board link).
 add_subdirectory(protocol)
+
+# Device state machine and monitors (issue 8): pure, header-only.
+add_library(aquaservo_supervisor INTERFACE)
+target_include_directories(aquaservo_supervisor INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/include)
+target_compile_features(aquaservo_supervisor INTERFACE cxx_std_20)

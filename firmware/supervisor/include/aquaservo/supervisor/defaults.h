@@ -1,0 +1,36 @@
+// Default monitor configuration. Each number's reason is in
+// docs/supervisor.md ("Monitors"); tests/sil pin that the defaults raise no
+// false alarm over the fault-free sweep and catch every injected fault.
+#pragma once
+
+#include "aquaservo/supervisor/monitor_config.h"
+
+namespace aquaservo::supervisor {
+
+/// The configuration a device starts with.
+constexpr SupervisorConfig default_config() {
+  SupervisorConfig c{};
+  auto set = [&c](Monitor m, float threshold, std::uint16_t debounce, Reaction r) {
+    c.monitors[static_cast<std::size_t>(m)] = MonitorConfig{true, threshold, debounce, r};
+  };
+  set(Monitor::kPositionInput, 0.0f, 1, Reaction::kDisable);
+  set(Monitor::kFrozenSensor, 0.002f, 3, Reaction::kDisable);
+  set(Monitor::kInnovation, 200.0f, 1, Reaction::kDisable);
+  set(Monitor::kFollowingError, 0.002f, 30, Reaction::kDisable);
+  set(Monitor::kStrokeLimit, 0.0f, 1, Reaction::kDisable);
+  set(Monitor::kValveOutput, 0.0f, 1, Reaction::kDisable);
+  set(Monitor::kOverrun, 1.0f, 1, Reaction::kHold);
+  set(Monitor::kMissedTicks, 3.0f, 1, Reaction::kDisable);
+  set(Monitor::kLinkTimeout, 0.0f, 50, Reaction::kHold);
+  c.soft_min_m = 0.002f;
+  c.soft_max_m = 0.498f;
+  c.following_speed_mps = 0.05f;
+  c.innovation_sigma_m = 2.0e-5f;
+  c.innovation_drift = 4.0f;
+  c.sensor_noise_m = 0.0f;
+  return c;
+}
+
+static_assert(validate(default_config()).error == SupervisorConfigError::kOk);
+
+}  // namespace aquaservo::supervisor

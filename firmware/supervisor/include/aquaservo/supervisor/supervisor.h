@@ -1,0 +1,160 @@
+// The supervisor: the CiA 408 device state machine fed by the monitors.
+// Pure: step(TickInputs) -> TickOutputs, fixed-size state, no HAL, no heap,
+// no libm, no clock. One instance belongs to one loop.
+#pragma once
+
+#include <cstdint>
+
+#include "aquaservo/supervisor/device_state.h"
+#include "aquaservo/supervisor/fault_code.h"
+#include "aquaservo/supervisor/fault_history.h"
+#include "aquaservo/supervisor/monitor_config.h"
+#include "aquaservo/supervisor/monitors.h"
+#include "aquaservo/supervisor/tick_io.h"
+
+namespace aquaservo::supervisor {
+
+/// Device state machine plus monitors. Single-context: step() runs in the
+/// tick; configure(), history() and clear_history() from a context that
+/// does not preempt it (the link handler between ticks).
+class Supervisor {
+ public:
+  /// Starts in INIT with cfg, which must have passed validate().
+  constexpr Supervisor(const SupervisorConfig& cfg, const Platform& p)
+      : cfg_(cfg), monitors_(cfg, p) {}
+
+  /// Replaces the monitor configuration. Refused (false) unless cfg
+  /// validates and the valve is not driven (INIT, DISABLED, FAULT_DISABLED).
+  constexpr bool configure(const SupervisorConfig& cfg) {
+    if (validate(cfg).error != SupervisorConfigError::kOk) return false;
+    if (drives_valve(state_) || state_ == DeviceState::kFaultReaction) return false;
+    cfg_ = cfg;
+    monitors_.configure(cfg);
+    return true;
+  }
+
+  /// One tick: monitors, then transitions, then the output decision.
+  constexpr TickOutputs step(const TickInputs& in);
+
+  /// Present state.
+  constexpr DeviceState state() const { return state_; }
+  /// The configuration in use (read-back).
+  constexpr const SupervisorConfig& config() const { return cfg_; }
+  /// The last 8 faults.
+  constexpr const FaultHistory& history() const { return history_; }
+  /// Clears the fault history: only on an explicit command.
+  constexpr void clear_history() { history_.clear(); }
+
+ private:
+  constexpr void enter(DeviceState s, float y_m);
+
+  SupervisorConfig cfg_;
+  Monitors monitors_;
+  FaultHistory history_{};
+  DeviceState state_ = DeviceState::kInit;
+  Reaction reaction_ = Reaction::kDisable;  // of the fault being taken
+  std::uint32_t latched_ = 0;               // fault bits taken since the last reset
+  std::uint16_t prev_control_ = 0;
+  float hold_m_ = 0.0f;                     // HOLD / FAULT_HOLD setpoint
+  float active_m_ = 0.0f;                   // ACTIVE setpoint
+  bool ack_ = false;                        // last setpoint received was accepted
+  bool refused_ = false;                    // last setpoint received was outside the soft limits
+  bool drove_ = false;                      // the previous tick drove the valve
+};
+
+constexpr void Supervisor::enter(DeviceState s, float y_m) {
+  if (s == DeviceState::kHold) hold_m_ = y_m;
+  if (s == DeviceState::kActive) {
+    active_m_ = y_m;  // starts from the present position: no jump
+    ack_ = false;
+  }
+  state_ = s;
+}
+
+constexpr TickOutputs Supervisor::step(const TickInputs& in) {
+  using S = DeviceState;
+  const bool valid_y = in.position_input == PositionInput::kValid;
+  const float y = valid_y ? in.position_m : hold_m_;
+  const bool reset_edge = (in.control_word & ControlWord::kFaultReset) != 0 &&
+                          (prev_control_ & ControlWord::kFaultReset) == 0;
+  prev_control_ = in.control_word;
+  const S req = requested_state(in.control_word);
+
+  // Monitors run on the state this tick starts in.
+  const Verdict v = state_ == S::kInit ? Verdict{} : monitors_.evaluate(in, state_);
+  TickOutputs out{};
+
+  if (state_ == S::kFaultReaction)  // one tick, then the reaction's fault state
+    state_ = reaction_ == Reaction::kHold ? S::kFaultHold : S::kFaultDisabled;
+
+  if (v.tripped_mask & ~latched_) {
+    // A new fault: record it, take the worst reaction of what tripped.
+    history_.push({v.first_new(latched_), in.tick, v.value_of(v.first_new(latched_))});
+    out.fault_taken = v.first_new(latched_);
+    const bool disable = (v.disable_mask & ~latched_) != 0 || !drives_valve(state_) ||
+                         state_ == S::kFaultDisabled;
+    latched_ |= v.tripped_mask;
+    if (state_ != S::kFaultHold || disable) {
+      reaction_ = disable ? Reaction::kDisable : Reaction::kHold;
+      if (reaction_ == Reaction::kHold && state_ != S::kFaultHold) hold_m_ = y;
+      state_ = S::kFaultReaction;
+    }
+  } else {
+    switch (state_) {
+      case S::kInit:
+        if (in.configured) enter(S::kDisabled, y);
+        break;
+      case S::kDisabled:
+        if (req != S::kDisabled && valid_y) enter(S::kHold, y);
+        break;
+      case S::kHold:
+        if (req == S::kDisabled) enter(S::kDisabled, y);
+        else if (req == S::kActive) enter(S::kActive, y);
+        break;
+      case S::kActive:
+        if (req != S::kActive) enter(req, y);
+        break;
+      case S::kFaultHold:
+        if (req == S::kDisabled) {
+          state_ = S::kFaultDisabled;
+        } else if (reset_edge && v.cause_mask == 0 && req == S::kHold) {
+          latched_ = 0;
+          state_ = S::kHold;  // hold_m_ already holds the position captured at the fault
+        }
+        break;
+      case S::kFaultDisabled:
+        if (reset_edge && v.cause_mask == 0 && req == S::kDisabled) {
+          latched_ = 0;
+          state_ = S::kDisabled;
+        }
+        break;
+      case S::kFaultReaction:
+        break;
+    }
+  }
+
+  if (in.setpoint_received) {
+    const bool inside = within(in.setpoint_m, cfg_.soft_min_m, cfg_.soft_max_m);
+    ack_ = inside && state_ == S::kActive;
+    refused_ = !inside;
+    if (ack_) active_m_ = in.setpoint_m;
+  }
+
+  out.state = state_;
+  out.drive = drives_valve(state_) ||
+              (state_ == S::kFaultReaction && reaction_ == Reaction::kHold);
+  out.restart_estimator = out.drive && !drove_;
+  drove_ = out.drive;
+  out.setpoint_m = state_ == S::kActive ? active_m_ : (out.drive ? hold_m_ : y);
+  out.cause_mask = v.cause_mask;
+  std::uint16_t sw = state_bits(state_);
+  if (v.cause_mask & latched_) sw |= StatusWord::kCausePresent;
+  if (v.limit_touched || refused_) sw |= StatusWord::kLimitTouched;
+  if (v.following_window) sw |= StatusWord::kFollowingError;
+  if (ack_) sw |= StatusWord::kSetpointAck;
+  out.status_word = sw;
+  monitors_.commit(out.setpoint_m, in, out.drive);
+  return out;
+}
+
+}  // namespace aquaservo::supervisor

@@ -1,0 +1,63 @@
+// What the supervisor is fed each tick and what it decides. Plain data:
+// the loop shell fills TickInputs from the HAL, the link and the last
+// controller step, and applies TickOutputs. Nothing here reads a clock or
+// a peripheral.
+#pragma once
+
+#include <cstdint>
+
+#include "aquaservo/supervisor/device_state.h"
+#include "aquaservo/supervisor/fault_code.h"
+#include "aquaservo/supervisor/position_input.h"
+
+namespace aquaservo::supervisor {
+
+/// Facts of the board and loop, fixed while the supervisor runs; given by
+/// the loop shell from the converter scaling and the timer, not by the master.
+struct Platform {
+  float position_lsb_m = 0.0f;        ///< one ADC count, metres (the converter scale)
+  std::uint32_t period_stamps = 1;    ///< one control period in timestamp units
+};
+
+/// One tick's inputs. Estimator values come from the previous controller
+/// step (the supervisor runs before this tick's step, so that its decision
+/// applies to this tick's output).
+struct TickInputs {
+  std::uint32_t tick = 0;            ///< tick count of this period
+  bool configured = false;           ///< a valid controller configuration is loaded
+  // Master (link or scenario).
+  std::uint16_t control_word = 0;    ///< latest control word, see ControlWord
+  bool command_received = false;     ///< a valid command or heartbeat arrived since the last tick
+  bool setpoint_received = false;    ///< a new setpoint arrived since the last tick
+  float setpoint_m = 0.0f;           ///< that setpoint, metres (validated here)
+  // Position sample of this tick.
+  PositionInput position_input = PositionInput::kValid;  ///< the shell's verdict on the sample
+  std::int32_t position_code = 0;    ///< raw ADC code
+  float position_m = 0.0f;           ///< converted position; meaningful only when kValid
+  // Estimator, previous step.
+  float velocity_est_mps = 0.0f;     ///< estimated velocity x2
+  bool innovation_valid = false;     ///< the estimator is the observer and has stepped
+  float innovation_m = 0.0f;         ///< y - predicted y of the observer
+  // Valve output of the previous tick and its read-back.
+  std::int32_t dac_written_code = 0;   ///< code the loop wrote
+  std::int32_t dac_readback_code = 0;  ///< code the converter reports
+  bool enable_written = false;         ///< enable line as driven
+  bool enable_readback = false;        ///< enable acknowledge as read back
+  // Timing of the previous tick.
+  std::uint32_t compute_stamps = 0;  ///< compute time, timestamp units
+  std::uint32_t missed_in_row = 0;   ///< ticks missed in a row before this one
+};
+
+/// One tick's decision.
+struct TickOutputs {
+  DeviceState state = DeviceState::kInit;  ///< state after this tick's transitions
+  std::uint16_t status_word = 0;           ///< see StatusWord
+  bool drive = false;                      ///< true: write the loop's output and enable the valve;
+                                           ///< false: closed centre, enable off
+  bool restart_estimator = false;          ///< re-prime the estimator at the present position first
+  float setpoint_m = 0.0f;                 ///< setpoint the loop uses this tick, metres
+  FaultCode fault_taken = FaultCode::kNone;  ///< fault that entered FAULT_REACTION this tick
+  std::uint32_t cause_mask = 0;            ///< fault_bit() of every monitor violating now
+};
+
+}  // namespace aquaservo::supervisor
