@@ -59,3 +59,12 @@ set_tests_properties(test_pil_board_double PROPERTIES LABELS target TIMEOUT 300)
 aquaservo_add_target_test(test_contract_qemu SOURCES test_contract_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
 set_tests_properties(test_contract_qemu PROPERTIES LABELS "target;contract")
+
+# The host refuses a target that reports impossible values (a pty liar, no QEMU).
+add_executable(test_pil_liar test_pil_liar.cc)
+target_include_directories(test_pil_liar PRIVATE ${PROJECT_SOURCE_DIR}/tests
+                           ${PROJECT_SOURCE_DIR}/hal/stm32f4/include)
+target_link_libraries(test_pil_liar PRIVATE aquaservo_pil util)
+set_target_properties(test_pil_liar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME test_pil_liar COMMAND test_pil_liar)
+set_tests_properties(test_pil_liar PROPERTIES LABELS "unit;target" TIMEOUT 120)

@@ -1,5 +1,6 @@
 // Converter scalings at the HAL boundary and configuration validation.
 #include <cmath>
+#include <cstdint>
 
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/model.h"
@@ -23,6 +24,18 @@ void test_dac_12bit() {
   CHECK(hal::volts_to_counts(0.0049f, s) == 2049);
   CHECK(hal::volts_to_counts(-0.0049f, s) == 2047);
   CHECK_NEAR(hal::counts_to_volts(2049, s), 20.0 / 4095.0, 1e-9);
+}
+
+// A code a target reports may be any int32: the difference to the zero
+// code is exact in 64 bits (INT32_MIN - 2048 overflowed int32 before).
+void test_counts_to_volts_extreme_codes() {
+  const hal::DacScale stm32{179.95f, 2048, 248, 3847};
+  CHECK(hal::counts_to_volts(INT32_MIN, stm32) ==
+        (-2147483648.0 - 2048.0) / static_cast<double>(179.95f));
+  CHECK(hal::counts_to_volts(INT32_MAX, hal::kIdealDac) ==
+        2147483647.0 / static_cast<double>(hal::kIdealDac.counts_per_volt));
+  const hal::DacScale negative_zero{1.0f, -5, -10, 10};
+  CHECK(hal::counts_to_volts(INT32_MAX, negative_zero) == 2147483652.0);
 }
 
 void test_rounding_half_away_from_zero() {
@@ -139,6 +152,7 @@ void test_config_validation() {
 
 int main() {
   test_dac_12bit();
+  test_counts_to_volts_extreme_codes();
   test_rounding_half_away_from_zero();
   test_ideal_converters();
   test_adc_quantisation();

@@ -1,5 +1,7 @@
 #include "aquaservo/plant_sim/pil_session.h"
 
+#include "aquaservo/plant_sim/pil_checks.h"
+
 #include <chrono>
 #include <cstdio>
 
@@ -95,6 +97,10 @@ bool PilSession::hello(protocol::HelloReply& out, int connect_ms) {
         return fail("target speaks link protocol version " +
                     std::to_string(out.protocol_version) + ", this host speaks " +
                     std::to_string(protocol::kVersion));
+      std::string why;
+      if (!check_hello(out, why)) return fail(why + "; session refused");
+      dac_ = out.dac;
+      hello_ok_ = true;
       return true;
     }
     if (error_.rfind("target did not send", 0) != 0) return false;  // a real failure
@@ -126,6 +132,9 @@ bool PilSession::sample(std::uint32_t seq, const hal::SensorSample& s,
   if (out.seq != seq)
     return fail("command reply for tick " + std::to_string(out.seq) + " while waiting for tick " +
                 std::to_string(seq));
+  std::string why;
+  if (!hello_ok_) return fail("command reply before a checked hello");
+  if (!check_command(out, dac_, why)) return fail(why + "; session refused");
   return true;
 }
 
@@ -134,6 +143,9 @@ bool PilSession::observe(protocol::ObserveReply& out) {
   protocol::Frame f{};
   if (!await(protocol::Type::kObserveReply, f, timeout_ms_)) return false;
   if (!protocol::decode(f, out)) return fail("malformed observe reply");
+  std::string why;
+  if (!hello_ok_) return fail("observe reply before a checked hello");
+  if (!check_observe(out, dac_, why)) return fail(why + "; session refused");
   return true;
 }
 

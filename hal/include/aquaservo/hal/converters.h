@@ -56,9 +56,13 @@ constexpr std::int32_t volts_to_counts(float volts, const DacScale& s) {
 }
 
 /// DAC code back to volts (what the valve card receives), for simulation
-/// and logging. double: the plant side is not firmware.
+/// and logging. double: the plant side is not firmware. The difference is
+/// taken in 64 bits: a code reported by a target may be any int32 (INT32_MIN
+/// minus a positive zero code overflows int32); callers still check the
+/// code against [min_code, max_code] before applying it.
 constexpr double counts_to_volts(std::int32_t code, const DacScale& s) {
-  return static_cast<double>(code - s.zero_code) / static_cast<double>(s.counts_per_volt);
+  const std::int64_t offset = static_cast<std::int64_t>(code) - s.zero_code;
+  return static_cast<double>(offset) / static_cast<double>(s.counts_per_volt);
 }
 
 /// Host "ideal" position ADC: 30-bit over the 0.5 m stroke (4.7e-10 m per

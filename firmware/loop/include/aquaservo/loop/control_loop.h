@@ -22,6 +22,7 @@ enum class Fault : std::uint8_t {
   kPositionRange,    ///< ADC code outside the converter's valid range
   kRatesMissing,     ///< measured estimator on a backend without rate sensors
   kRatesInvalid,     ///< velocity/acceleration sample NaN or beyond physical bounds
+  kFaultCodes,       ///< not a fault: one past the last code (hosts check replies with it)
 };
 
 /// Physical bounds for the rate sensors: 10x the saturated piston speed

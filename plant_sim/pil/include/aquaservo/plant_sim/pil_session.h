@@ -24,10 +24,13 @@ class PilSession {
   PilSession(SerialLink& link, int reply_timeout_ms) : link_(link), timeout_ms_(reply_timeout_ms) {}
 
   /// Repeats hello every 250 ms until the target answers or connect_ms pass.
+  /// The reply is checked (pil_checks.h): a target that reports impossible
+  /// scalings is refused, and sample()/observe() fail until a hello passed.
   bool hello(protocol::HelloReply& out, int connect_ms);
   /// Sends the configuration; true when the target validated and applied it.
   bool configure(const core::ControllerConfig& cfg);
-  /// One tick: sends the sample, returns the command computed from it.
+  /// One tick: sends the sample, returns the command computed from it,
+  /// checked against the board's DAC (a code outside it ends the session).
   bool sample(std::uint32_t seq, const hal::SensorSample& s, protocol::CommandReply& out);
   /// Reads back the board's valve outputs (code, enable line, refreshes).
   bool observe(protocol::ObserveReply& out);
@@ -49,6 +52,8 @@ class PilSession {
   int timeout_ms_;
   protocol::FrameParser parser_{};
   std::string error_;
+  hal::DacScale dac_{};    // the checked hello's DAC, for checking replies
+  bool hello_ok_ = false;  // a hello passed check_hello()
 };
 
 /// Text for a status code, for error messages.
