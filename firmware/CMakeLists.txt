@@ -28,3 +28,8 @@ add_subdirectory(protocol)
 add_library(aquaservo_supervisor INTERFACE)
 target_include_directories(aquaservo_supervisor INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/include)
 target_compile_features(aquaservo_supervisor INTERFACE cxx_std_20)
+# One axis's parameter set: field table, validation, design checks, flash
+# record and storage. Header-only, no heap, the same code on host and target.
+add_library(aquaservo_params INTERFACE)
+target_include_directories(aquaservo_params INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/params/include)
+target_link_libraries(aquaservo_params INTERFACE aquaservo_core)
