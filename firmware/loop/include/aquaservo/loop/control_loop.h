@@ -22,6 +22,7 @@ enum class Fault : std::uint8_t {
   kPositionRange,    ///< ADC code outside the converter's valid range
   kRatesMissing,     ///< measured estimator on a backend without rate sensors
   kRatesInvalid,     ///< velocity/acceleration sample NaN or beyond physical bounds
+  kFaultCodes,       ///< not a fault: one past the last code (hosts check replies with it)
 };
 
 /// Physical bounds for the rate sensors: 10x the saturated piston speed
@@ -49,7 +50,9 @@ class ControlLoop {
   core::ConfigError configure(const core::ControllerConfig& cfg) {
     const core::ConfigError err = core::validate(cfg);
     if (err != core::ConfigError::kOk) return err;
-    controller_ = core::Controller<float>(cfg);
+    const core::StepGains<float> gains = core::make_step_gains<float>(cfg);
+    if (!gains.ok) return core::ConfigError::kKalmanDesign;
+    controller_ = core::Controller<float>(cfg, gains);
     estimator_ = cfg.estimator;
     fault_ = Fault::kNone;
     return err;
