@@ -56,9 +56,11 @@ cli::Command run_command(RunOptions& o) {
       cli::number("--kp", "V_PER_M", "V/m", c.kp_v_per_m, L::kMinKpVPerM, L::kMaxKpVPerM, "outer-loop position gain Kp"),
       cli::number("--pf", "RAD_S", "rad/s", c.pf_rad_s, L::kMinPfRadS, L::kMaxPfRadS,
                   "filter pole of the differentiator estimator"),
-      cli::number("--wn-scale", "S", "x wn", o.spec.scales.wn, 0.5, 2.0, "plant natural frequency as a multiple of the model's"),
-      cli::number("--kqa-scale", "S", "x Kqa", o.spec.scales.kqa, 0.5, 2.0, "plant velocity gain as a multiple of the model's"),
-      cli::number("--delta-scale", "S", "x delta", o.spec.scales.delta, 0.1, 10.0, "plant damping ratio as a multiple of the model's"),
+      cli::choice("--plant", o.spec.plant, {"linear", "nonlinear"},
+                  "plant model: the paper's linear G(s), or the valve-cylinder model (docs/nonlinear_model.md)"),
+      cli::number("--wn-scale", "S", "x wn", o.spec.scales.wn, 0.5, 2.0, "linear plant: natural frequency as a multiple of the model's"),
+      cli::number("--kqa-scale", "S", "x Kqa", o.spec.scales.kqa, 0.5, 2.0, "linear plant: velocity gain as a multiple of the model's"),
+      cli::number("--delta-scale", "S", "x delta", o.spec.scales.delta, 0.1, 10.0, "linear plant: damping ratio as a multiple of the model's"),
       cli::number("--observer-x0", "M", "m", c.observer_x0_m, L::kMinPositionM, L::kMaxPositionM,
                   "observer's initial position estimate")
           .also([&c] { c.observer_x0_given = true; })
@@ -90,6 +92,9 @@ cli::Command run_command(RunOptions& o) {
 
 bool parse_run_options(int argc, char** argv, RunOptions& o) {
   if (!cli::parse(run_command(o), argc, argv)) return false;
+  const plant_sim::PlantScales& sc = o.spec.scales;
+  if (o.spec.plant == plant_sim::PlantKind::kNonlinear && (sc.wn != 1.0 || sc.kqa != 1.0 || sc.delta != 1.0))
+    throw cli::UsageError("--wn-scale, --kqa-scale and --delta-scale apply to --plant linear only");
   if (!o.pil_elf.empty() && !o.serial_device.empty())
     throw cli::UsageError("--pil and --serial exclude each other (one target per run)");
   o.spec.ticks = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "aquaservo/core/gains.h"
 #include "aquaservo/hal/host_sim_backend.h"
 #include "aquaservo/loop/control_loop.h"
 #include "aquaservo/plant_sim/plant_factory.h"
@@ -14,7 +15,11 @@ Trace run_sil(const RunSpec& spec) {
   PlantModel& plant = *owned;
   hal::HostSimBackend backend(plant, spec.converters);
   loop::ControlLoop<hal::HostSimBackend> control(backend);
-  if (control.configure(cfg) != core::ConfigError::kOk)
+  const core::DesignTables design =
+      spec.design_plant_given ? core::make_design(spec.design_plant, core::kControlPeriodS)
+                              : core::kDesign;
+  if (!design.ok) throw std::invalid_argument("run_sil: the design for the given plant failed");
+  if (control.configure(cfg, design) != core::ConfigError::kOk)
     throw std::invalid_argument("run_sil: the run's controller configuration does not validate");
 
   Trace trace;

@@ -48,9 +48,15 @@ class ControlLoop {
   /// Validates cfg and (re)starts the controller with it. Clears a latched
   /// fault. Builds gains in double: call before the tick runs, not from it.
   core::ConfigError configure(const core::ControllerConfig& cfg) {
+    return configure(cfg, core::kDesign);
+  }
+
+  /// As configure(cfg), with the gains taken from design (a plant other
+  /// than the nominal one, e.g. identified; design.ok must hold).
+  core::ConfigError configure(const core::ControllerConfig& cfg, const core::DesignTables& design) {
     const core::ConfigError err = core::validate(cfg);
     if (err != core::ConfigError::kOk) return err;
-    const core::StepGains<float> gains = core::make_step_gains<float>(cfg);
+    const core::StepGains<float> gains = core::make_step_gains<float>(cfg, design);
     if (!gains.ok) return core::ConfigError::kKalmanDesign;
     controller_ = core::Controller<float>(cfg, gains);
     estimator_ = cfg.estimator;

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "aquaservo/core/config.h"
+#include "aquaservo/core/model.h"
 #include "aquaservo/plant_sim/cylinder.h"
 #include "aquaservo/plant_sim/plant.h"
 #include "aquaservo/plant_sim/sensors.h"
@@ -42,6 +43,8 @@ struct RunSpec {
   PlantKind plant = PlantKind::kLinear;
   bool cylinder_given = false;  ///< false: nonlinear_defaults() (nonlinear plant only)
   CylinderParams cylinder{};    ///< used when cylinder_given
+  bool design_plant_given = false;  ///< false: gains from the compiled-in nominal design
+  core::PlantParams design_plant{};  ///< plant the gains are designed for (e.g. identified)
   ConverterOptions converters{};
   std::int64_t ticks = 600;  ///< rows k = 0..ticks (0.6 s at 1 kHz)
 };
