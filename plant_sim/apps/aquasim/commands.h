@@ -7,6 +7,7 @@
 
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/core/config.h"
+#include "aquaservo/plant_sim/identify_run.h"
 
 namespace aquaservo::aquasim {
 
@@ -21,6 +22,24 @@ struct PaperOptions {
   std::string out_dir;
 };
 
+/// Options of `aquasim identify-run`.
+struct IdentifyRunOptions {
+  plant_sim::IdentRunSpec spec;
+  double duration_s = 2.0;
+  std::string csv_path;
+};
+
+/// Options of `aquasim identify`.
+struct IdentifyOptions {
+  std::string csv_path;
+  std::string params_path;  ///< empty: no parameter file
+};
+
+/// The table of `aquasim identify-run`.
+cli::Command identify_run_command(IdentifyRunOptions& o);
+/// The table of `aquasim identify`.
+cli::Command identify_command(IdentifyOptions& o);
+
 /// The table of `aquasim design`.
 cli::Command design_command(DesignOptions& o);
 /// The table of `aquasim paper`.
@@ -31,6 +50,12 @@ int cmd_design(int argc, char** argv);
 
 /// `aquasim run --scenario short|long [...]`: one closed-loop run.
 int cmd_run(int argc, char** argv);
+
+/// `aquasim identify-run --csv FILE [...]`: the identification experiment in SIL.
+int cmd_identify_run(int argc, char** argv);
+
+/// `aquasim identify --csv TRACE.csv [--params-out FILE]`: fit Kqa, wn, delta.
+int cmd_identify(int argc, char** argv);
 
 /// `aquasim paper --out DIR`: every simulated figure plus the results table.
 int cmd_paper(int argc, char** argv);

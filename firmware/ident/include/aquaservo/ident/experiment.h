@@ -42,10 +42,10 @@ enum class IdentState : std::uint8_t {
 /// Settings of one experiment; validated by valid() before use.
 struct IdentConfig {
   float hold_m = 0.25f;            ///< position held (start of the experiment), m
-  float amplitude_v = 0.5f;        ///< PRBS amplitude, volts
+  float amplitude_v = 1.0f;        ///< PRBS amplitude, volts
   float bias_v = 1.0f;             ///< sliding bias: +bias, -bias, ... volts (0: none)
   std::uint32_t bias_half_ticks = 500;  ///< ticks per bias half-period
-  std::uint32_t bit_ticks = 2;     ///< PRBS bit length, ticks
+  std::uint32_t bit_ticks = 8;     ///< PRBS bit length, ticks (energy up to ~55 Hz)
   std::uint32_t duration_ticks = 2000;  ///< experiment length, ticks (2 s at 1 kHz)
   float soft_min_m = 0.05f;        ///< stop below this position, m
   float soft_max_m = 0.45f;        ///< stop above this position, m

@@ -1,0 +1,123 @@
+// `aquasim identify-run`: the identification experiment in SIL, written as
+// the trace CSV `aquasim run` writes. `aquasim identify`: Kqa, wn, delta
+// fitted to such a trace (from SIL, PIL or a board), with 1-sigma
+// uncertainties, optionally written as a parameter file.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "aquaservo/cli/numbers.h"
+#include "aquaservo/cli/output.h"
+#include "aquaservo/params/field_table.h"
+#include "aquaservo/params/validate.h"
+#include "aquaservo/plant_sim/ident_trace.h"
+#include "aquaservo/plant_sim/identify_fit.h"
+#include "aquaservo/plant_sim/identify_run.h"
+#include "commands.h"
+
+namespace aquaservo::aquasim {
+
+cli::Command identify_run_command(IdentifyRunOptions& o) {
+  plant_sim::IdentRunSpec& s = o.spec;
+  ident::IdentConfig& c = s.ident;
+  return {"aquasim identify-run",
+          "the identification experiment (low-gain hold + sliding bias + PRBS) in SIL, as a trace CSV", {
+      cli::choice("--plant", s.plant, {"linear", "nonlinear"}, "plant model to identify"),
+      cli::number("--wn-scale", "S", "x wn", s.scales.wn, 0.5, 2.0, "linear plant: natural frequency as a multiple of the model's"),
+      cli::number("--kqa-scale", "S", "x Kqa", s.scales.kqa, 0.5, 2.0, "linear plant: velocity gain as a multiple of the model's"),
+      cli::number("--delta-scale", "S", "x delta", s.scales.delta, 0.1, 10.0, "linear plant: damping ratio as a multiple of the model's"),
+      cli::number("--duration", "S", "s", o.duration_s, 0.1, 60.0, "experiment length"),
+      cli::number("--amplitude", "V", "V", c.amplitude_v, 0.01, 5.0, "PRBS amplitude"),
+      cli::integer("--bit-ticks", "N", "ticks", c.bit_ticks, 1u, 100u, "PRBS bit length"),
+      cli::number("--bias", "V", "V", c.bias_v, 0.0, 5.0, "sliding bias, alternating sign (keeps the piston moving through friction)"),
+      cli::integer("--bias-half-ticks", "N", "ticks", c.bias_half_ticks, 1u, 60000u, "ticks per half-period of the bias"),
+      cli::number("--hold", "M", "m", c.hold_m, 0.1, 0.4, "start and hold position"),
+      cli::number("--noise-std", "M", "m", s.converters.noise_std_m, 0.0, 0.01, "position sensor noise, standard deviation (0 = off)"),
+      cli::integer("--seed", "N", "", s.converters.seed, 0, UINT64_MAX, "seed of the sensor noise (logged)"),
+      cli::output("--csv", o.csv_path, "trace as CSV (t,r,y,x1..3,xh1..3,u)", cli::kStdoutAllowed).needed(),
+  }, "The hold gain is " + cli::shortest(ident::kHoldKpVPerM) +
+         " V/m (stable for every plant the parameter ranges accept); the experiment stops, valve at 0 V,\n"
+         "if the position leaves [" + cli::shortest(c.soft_min_m) + ", " + cli::shortest(c.soft_max_m) +
+         "] m. Fit the trace with `aquasim identify --csv FILE`."};
+}
+
+int cmd_identify_run(int argc, char** argv) {
+  IdentifyRunOptions o;
+  if (!cli::parse(identify_run_command(o), argc, argv)) return 0;
+  const plant_sim::PlantScales& sc = o.spec.scales;
+  if (o.spec.plant == plant_sim::PlantKind::kNonlinear && (sc.wn != 1.0 || sc.kqa != 1.0 || sc.delta != 1.0))
+    throw cli::UsageError("--wn-scale, --kqa-scale and --delta-scale apply to --plant linear only");
+  o.spec.ident.duration_ticks = static_cast<std::uint32_t>(std::llround(o.duration_s / core::kControlPeriodS));
+  if (o.spec.ident.amplitude_v + o.spec.ident.bias_v > o.spec.ident.limit_v)
+    throw cli::UsageError("--amplitude plus --bias must not exceed the 10 V valve range");
+  std::ostream& report = o.csv_path == "-" ? std::cerr : std::cout;
+  if (o.spec.converters.noise_std_m > 0.0)
+    report << "sensor noise " << cli::shortest(o.spec.converters.noise_std_m) << " m (std), seed "
+           << o.spec.converters.seed << "\n";
+  ident::IdentState state{};
+  const plant_sim::Trace trace = plant_sim::run_identification(o.spec, &state);
+  double lo = trace.rows.front().x[0], hi = lo;
+  for (const plant_sim::TraceRow& r : trace.rows) {
+    lo = std::fmin(lo, r.x[0]);
+    hi = std::fmax(hi, r.x[0]);
+  }
+  report << "identification experiment: " << trace.rows.size() << " rows, "
+         << (state == ident::IdentState::kSoftLimit ? "STOPPED at the soft limits" : "completed")
+         << ", position " << cli::shortest(lo) << " .. " << cli::shortest(hi) << " m\n";
+  std::ostringstream csv;
+  plant_sim::write_csv(csv, trace);
+  cli::write_output("--csv", o.csv_path, csv.str());
+  return state == ident::IdentState::kSoftLimit ? cli::kFailureExit : 0;
+}
+
+cli::Command identify_command(IdentifyOptions& o) {
+  return {"aquasim identify", "fit Kqa, wn, delta to an identification trace", {
+      cli::text("--csv", "TRACE.csv", o.csv_path, "a trace CSV (t,...,y,...,u)", "the trace to fit",
+                [](const cli::Flag& self, const std::string& v) {
+                  std::ifstream f(v);
+                  if (!f) throw cli::UsageError(self.name + ": cannot read '" + v + "'");
+                }).needed(),
+      cli::output("--params-out", o.params_path, "parameter file with the identified plant.* keys"),
+  }, "Method: output-error fit (grid start, Levenberg-Marquardt) of the ZOH model driven by the recorded u;\n"
+     "uncertainties are 1-sigma from the residual and the Jacobian (white residuals assumed)."};
+}
+
+int cmd_identify(int argc, char** argv) {
+  IdentifyOptions o;
+  if (!cli::parse(identify_command(o), argc, argv)) return 0;
+  std::ifstream in(o.csv_path);
+  plant_sim::IdentData data;
+  std::string why;
+  if (!plant_sim::read_ident_csv(in, data, why)) throw cli::UsageError("--csv: " + o.csv_path + ": " + why);
+  if (data.y_m.size() < 100) throw cli::UsageError("--csv: " + o.csv_path + ": need at least 100 rows");
+  if (std::fabs(data.ts_s - core::kControlPeriodS) > 1e-9)
+    throw cli::UsageError("--csv: " + o.csv_path + ": rows must be 1 ms apart (the 1 kHz loop)");
+  const plant_sim::IdentFit f = plant_sim::identify(data.y_m, data.u_v, data.ts_s);
+  if (!f.ok) throw cli::RunError("identify: " + f.error);
+  std::printf("identified from %zu samples (%.3f s): rms residual %.3g m, valve offset %.4g V, %d iterations\n",
+              data.y_m.size(), (data.y_m.size() - 1) * data.ts_s, f.rms_residual_m, f.offset_v, f.iterations);
+  std::printf("  Kqa   = %.6g +- %.2g m/(s V)\n", f.plant.kqa_mps_per_v, f.std_dev.kqa_mps_per_v);
+  std::printf("  wn    = %.6g +- %.2g rad/s\n", f.plant.wn_rad_s, f.std_dev.wn_rad_s);
+  std::printf("  delta = %.6g +- %.2g\n", f.plant.delta, f.std_dev.delta);
+  // Only values the parameter set accepts are written.
+  const double values[3] = {f.plant.kqa_mps_per_v, f.plant.wn_rad_s, f.plant.delta};
+  const char* const keys[3] = {"plant.kqa_m_per_s_per_v", "plant.wn_rad_s", "plant.damping"};
+  std::ostringstream file;
+  file << "# aquaservo parameter set: plant identified by aquasim identify from " << o.csv_path << "\n"
+       << "# " << data.y_m.size() << " samples; 1-sigma: Kqa " << cli::shortest(f.std_dev.kqa_mps_per_v)
+       << ", wn " << cli::shortest(f.std_dev.wn_rad_s) << ", delta " << cli::shortest(f.std_dev.delta) << "\n";
+  for (int i = 0; i < 3; ++i) {
+    const params::Field& field = ident::field(keys[i]);
+    if (params::check_value(field, values[i]) != params::ParamCode::kOk)
+      throw cli::RunError(std::string("identify: ") + field.key + " = " + cli::shortest(values[i]) +
+                          " is outside its accepted range [" + cli::shortest(field.min) + ", " +
+                          cli::shortest(field.max) + "] " + field.unit);
+    file << field.key << " = " << cli::shortest(values[i]) << "\n";
+  }
+  if (!o.params_path.empty()) cli::write_output("--params-out", o.params_path, file.str());
+  return 0;
+}
+
+}  // namespace aquaservo::aquasim
