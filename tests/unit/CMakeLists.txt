@@ -14,3 +14,4 @@ target_include_directories(test_stm32f4_scaling PRIVATE ${PROJECT_SOURCE_DIR}/ha
 aquaservo_add_test(test_nonlinear_plant LABELS unit SOURCES test_nonlinear_plant.cc LIBS aquaservo_plant)
 aquaservo_add_test(test_motion LABELS unit SOURCES test_motion.cc LIBS aquaservo_motion)
 aquaservo_add_test(test_params LABELS unit SOURCES test_params.cc LIBS aquaservo_params)
+aquaservo_add_test(test_ident_experiment LABELS unit SOURCES test_ident_experiment.cc LIBS aquaservo_ident aquaservo_analysis)

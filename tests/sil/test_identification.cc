@@ -1,0 +1,120 @@
+// Plant identification end to end: the firmware's experiment in SIL, then
+// the output-error fit. On the linear plant (nominal and off-nominal) the
+// fit recovers Kqa, wn, delta within 1 % from 2 s with 5 um sensor noise,
+// for several noise seeds; on the nonlinear plant it is compared with the
+// mid-stroke linearisation; gains designed from the identified nonlinear
+// plant are run on it.
+#include <cmath>
+#include <cstdio>
+
+#include "aquaservo/plant_sim/identify_fit.h"
+#include "aquaservo/plant_sim/identify_run.h"
+#include "aquaservo/plant_sim/linearise.h"
+#include "aquaservo/plant_sim/sil_run.h"
+#include "check.h"
+
+using namespace aquaservo;
+
+namespace {
+
+plant_sim::IdentFit identify_plant(plant_sim::IdentRunSpec spec, std::uint64_t seed) {
+  spec.converters.noise_std_m = 5e-6;
+  spec.converters.seed = seed;
+  ident::IdentState state{};
+  const plant_sim::Trace t = plant_sim::run_identification(spec, &state);
+  CHECK(state == ident::IdentState::kDone);
+  CHECK(t.rows.size() == 2001);  // 2000 driven ticks: 2 s at 1 kHz
+  std::vector<double> y, u;
+  double lo = 1.0, hi = 0.0;
+  for (const plant_sim::TraceRow& r : t.rows) {
+    y.push_back(r.y_m);
+    u.push_back(r.u_v);
+    lo = std::fmin(lo, r.x[0]);
+    hi = std::fmax(hi, r.x[0]);
+  }
+  CHECK(lo > spec.ident.soft_min_m && hi < spec.ident.soft_max_m);
+  CHECK(hi - lo < 0.02);  // a small experiment: under 2 cm of travel
+  return plant_sim::identify(y, u, core::kControlPeriodS);
+}
+
+void check_within(const plant_sim::IdentFit& f, const core::PlantParams& truth, double rel) {
+  CHECK(f.ok);
+  CHECK_REL(f.plant.kqa_mps_per_v, truth.kqa_mps_per_v, rel);
+  CHECK_REL(f.plant.wn_rad_s, truth.wn_rad_s, rel);
+  CHECK_REL(f.plant.delta, truth.delta, rel);
+}
+
+void test_linear_plants() {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const plant_sim::IdentFit f = identify_plant({}, seed);
+    check_within(f, core::kNominalPlant, 0.01);
+    // The stated 1-sigma is honest: the error is within 4 sigma.
+    CHECK(std::fabs(f.plant.delta - 0.1) < 4.0 * f.std_dev.delta);
+    CHECK(std::fabs(f.plant.wn_rad_s - 180.0) < 4.0 * f.std_dev.wn_rad_s);
+    if (seed == 1)
+      std::printf("linear, seed 1: Kqa %.6g +- %.2g, wn %.6g +- %.2g, delta %.6g +- %.2g\n",
+                  f.plant.kqa_mps_per_v, f.std_dev.kqa_mps_per_v, f.plant.wn_rad_s,
+                  f.std_dev.wn_rad_s, f.plant.delta, f.std_dev.delta);
+  }
+  // Plants the experiment was not tuned on: slow, fast, lightly and heavily damped.
+  const plant_sim::PlantScales cases[] = {{1.5, 0.7, 3.0}, {0.6, 1.8, 0.3}, {2.0, 0.5, 0.5}};
+  for (const plant_sim::PlantScales& s : cases) {
+    plant_sim::IdentRunSpec spec;
+    spec.scales = s;
+    check_within(identify_plant(spec, 9), plant_sim::scaled(core::kNominalPlant, s), 0.01);
+  }
+}
+
+void test_nonlinear_plant() {
+  plant_sim::IdentRunSpec spec;
+  spec.plant = plant_sim::PlantKind::kNonlinear;
+  const plant_sim::IdentFit f = identify_plant(spec, 1);
+  const core::PlantParams lin = plant_sim::linearise_mid_stroke(plant_sim::nonlinear_defaults()).plant;
+  std::printf("nonlinear, seed 1: Kqa %.6g (%+.1f %%), wn %.6g (%+.1f %%), delta %.6g (%+.1f %%) "
+              "against the mid-stroke linearisation\n",
+              f.plant.kqa_mps_per_v, 100 * (f.plant.kqa_mps_per_v / lin.kqa_mps_per_v - 1),
+              f.plant.wn_rad_s, 100 * (f.plant.wn_rad_s / lin.wn_rad_s - 1), f.plant.delta,
+              100 * (f.plant.delta / lin.delta - 1));
+  CHECK(f.ok);
+  CHECK_REL(f.plant.kqa_mps_per_v, lin.kqa_mps_per_v, 0.10);
+  CHECK_REL(f.plant.wn_rad_s, lin.wn_rad_s, 0.10);
+  // The damping is NOT within 10 %: the valve's flow-pressure coefficient
+  // at the openings the experiment uses and the Coulomb friction add
+  // damping the null linearisation lacks (docs/commissioning.md). The
+  // identified value lies between the null value and 1.35x it.
+  CHECK(f.plant.delta > lin.delta && f.plant.delta < 1.35 * lin.delta);
+
+  // Gains designed from the identified parameters, on the nonlinear plant,
+  // against the linear plant with the nominal design.
+  for (plant_sim::Scenario sc : {plant_sim::Scenario::kShort, plant_sim::Scenario::kLong}) {
+    plant_sim::RunSpec lin_spec;
+    lin_spec.scenario = sc;
+    lin_spec.ticks = 1000;
+    plant_sim::RunSpec nl_spec = lin_spec;
+    nl_spec.plant = plant_sim::PlantKind::kNonlinear;
+    nl_spec.design_plant_given = true;
+    nl_spec.design_plant = f.plant;
+    const double start = plant_sim::targets(sc).start_m;
+    const plant_sim::Summary a = plant_sim::summarize(plant_sim::run_sil(lin_spec), start);
+    const plant_sim::Trace nt = plant_sim::run_sil(nl_spec);
+    const plant_sim::Summary b = plant_sim::summarize(nt, start);
+    std::printf("%s step: linear plant %.3f s, nonlinear plant with identified design %.3f s (%.2fx), "
+                "overshoot %.2f %%\n",
+                sc == plant_sim::Scenario::kShort ? "short" : "long", a.settling_time_s,
+                b.settling_time_s, b.settling_time_s / a.settling_time_s, b.overshoot_pct);
+    CHECK(a.settled && b.settled);
+    // No sustained oscillation: the last 0.3 s move less than 10 um.
+    CHECK(plant_sim::peak_to_peak(nt, 0.7, 1.01) < 1e-5);
+    if (sc == plant_sim::Scenario::kLong) CHECK(b.settling_time_s < 1.5 * a.settling_time_s);
+    // Short step: 1.94x (single-rod asymmetry, see docs); bounded, not within 1.5x.
+    if (sc == plant_sim::Scenario::kShort) CHECK(b.settling_time_s < 2.2 * a.settling_time_s);
+  }
+}
+
+}  // namespace
+
+int main() {
+  test_linear_plants();
+  test_nonlinear_plant();
+  return aquaservo::test::finish("test_identification");
+}
