@@ -40,3 +40,8 @@ add_library(aquaservo_ident_host STATIC ident/src/identify_run.cc ident/src/iden
             ident/src/ident_trace.cc)
 target_include_directories(aquaservo_ident_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ident/include)
 target_link_libraries(aquaservo_ident_host PUBLIC aquaservo_sim aquaservo_ident)
+
+# Monte Carlo over nonlinear plants (aquabench montecarlo).
+add_library(aquaservo_montecarlo STATIC montecarlo/src/montecarlo.cc)
+target_include_directories(aquaservo_montecarlo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/montecarlo/include)
+target_link_libraries(aquaservo_montecarlo PUBLIC aquaservo_sim)

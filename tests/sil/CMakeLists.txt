@@ -4,3 +4,4 @@ aquaservo_add_test(test_reference LABELS sil SOURCES test_reference.cc LIBS aqua
 aquaservo_add_test(test_golden LABELS sil SOURCES test_golden.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_noise_loop LABELS sil SOURCES test_noise_loop.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_identification LABELS sil SOURCES test_identification.cc LIBS aquaservo_ident_host)
+aquaservo_add_test(test_montecarlo LABELS sil SOURCES test_montecarlo.cc LIBS aquaservo_montecarlo)

@@ -41,6 +41,15 @@ struct TargetOptions {
 };
 
 /// The flag tables, bound to the options they fill.
+/// Options of `aquabench montecarlo`.
+struct MonteCarloOptions {
+  int plants = 10000;
+  std::uint64_t seed = 1;
+  std::string json_path;
+  std::string svg_path;
+};
+
+cli::Command montecarlo_command(MonteCarloOptions& o);
 cli::Command jitter_command(JitterOptions& o);
 cli::Command step_command(StepOptions& o);
 cli::Command sim_command(SimOptions& o);
@@ -55,6 +64,10 @@ int cmd_step(int argc, char** argv);
 
 /// Lockstep simulation speed: 1 s scenarios and a seeded batch of runs.
 int cmd_sim(int argc, char** argv);
+
+/// Nonlinear plants drawn in documented ranges through both steps:
+/// fraction settled and the settling-time distribution.
+int cmd_montecarlo(int argc, char** argv);
 
 /// The control step's cost on the Cortex-M4F instruction set (QEMU
 /// mps2-an386 under -icount shift=0) and the image's flash, RAM and stack.

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
       {{"jitter", "the loop at 1 kHz in real time: latency, period, compute, missed deadlines", cmd_jitter},
        {"step", "nanoseconds per control step and per plant period", cmd_step},
        {"sim", "lockstep simulation speed", cmd_sim},
+       {"montecarlo", "nonlinear plants drawn in stated ranges: fraction settled, settling times", cmd_montecarlo},
        {"target", "instructions per step on the Cortex-M4F (QEMU), flash, RAM, stack", cmd_target}},
       argc, argv);
 }

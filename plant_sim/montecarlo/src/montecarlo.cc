@@ -1,0 +1,76 @@
+#include "aquaservo/plant_sim/montecarlo.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "aquaservo/plant_sim/linearise.h"
+#include "aquaservo/plant_sim/sil_run.h"
+
+namespace aquaservo::plant_sim {
+namespace {
+
+double uniform_in(const double (&r)[2], GaussianNoise& rng) {
+  return r[0] + (r[1] - r[0]) * rng.uniform();
+}
+
+}  // namespace
+
+CylinderParams draw_plant(const CylinderParams& base, const McRanges& r, GaussianNoise& rng) {
+  CylinderParams p = base;
+  p.bulk_modulus_pa = uniform_in(r.bulk_modulus_pa, rng);
+  p.mass_kg = uniform_in(r.mass_kg, rng);
+  p.supply_pa = uniform_in(r.supply_pa, rng);
+  p.kv_m3_per_s_sqrt_pa = base.kv_m3_per_s_sqrt_pa * uniform_in(r.kv_scale, rng);
+  p.viscous_n_s_per_m = base.viscous_n_s_per_m * uniform_in(r.viscous_scale, rng);
+  p.coulomb_n = uniform_in(r.coulomb_n, rng);
+  p.leak_m3_per_s_pa = uniform_in(r.leak_m3_per_s_pa, rng);
+  p.spool_bandwidth_rad_s = uniform_in(r.spool_bandwidth_rad_s, rng);
+  p.overlap = uniform_in(r.overlap, rng);
+  p.dead_volume_m3 = base.dead_volume_m3 * uniform_in(r.dead_volume_scale, rng);
+  return p;
+}
+
+McResult run_plant(const CylinderParams& p) {
+  McResult out{};
+  const Scenario scenarios[2] = {Scenario::kShort, Scenario::kLong};
+  for (int i = 0; i < 2; ++i) {
+    RunSpec spec;
+    spec.scenario = scenarios[i];
+    spec.plant = PlantKind::kNonlinear;
+    spec.cylinder_given = true;
+    spec.cylinder = p;
+    spec.ticks = 1000;
+    const Trace t = run_sil(spec);
+    const Summary s = summarize(t, targets(spec.scenario).start_m);
+    out.final_error_m[i] = s.final_error_m;
+    out.residual_pp_m[i] = peak_to_peak(t, 0.7, 1.01);
+    out.settled[i] = s.settled;
+    out.settling_time_s[i] = s.settling_time_s;
+    out.overshoot_pct[i] = s.overshoot_pct;
+  }
+  return out;
+}
+
+std::vector<McResult> run_montecarlo(int n, std::uint64_t seed,
+                                     const std::function<void(int, int)>& progress) {
+  const CylinderParams base = nonlinear_defaults();
+  const McRanges ranges;
+  GaussianNoise rng(seed);
+  std::vector<McResult> results;
+  results.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    results.push_back(run_plant(draw_plant(base, ranges, rng)));
+    if (progress) progress(i + 1, n);
+  }
+  return results;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double rank = std::ceil(q / 100.0 * static_cast<double>(v.size()));
+  const std::size_t idx = rank < 1.0 ? 0 : static_cast<std::size_t>(rank) - 1;
+  return v[std::min(idx, v.size() - 1)];
+}
+
+}  // namespace aquaservo::plant_sim
