@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "aquaservo/cli/cli.h"
+#include "aquaservo/plant_sim/linearise.h"
+#include "aquaservo/plant_sim/nonlinear_plant.h"
 #include "aquaservo/plant_sim/noise.h"
 #include "aquaservo/plant_sim/sil_run.h"
 #include "commands.h"
@@ -23,11 +25,17 @@ double wall_ms(Clock::time_point t0, Clock::time_point t1) {
   return std::chrono::duration<double, std::milli>(t1 - t0).count();
 }
 
-// Wall time of one full 1 s scenario run (trace recording included).
-Spread scenario_ms(plant_sim::Scenario s) {
+// Wall time of one full 1 s scenario run (trace recording included). The
+// nonlinear plant's parameters are calibrated once, outside the timing.
+Spread scenario_ms(plant_sim::Scenario s, const plant_sim::CylinderParams* nonlinear = nullptr) {
   plant_sim::RunSpec spec;
   spec.scenario = s;
   spec.ticks = kOneSecondTicks;
+  if (nonlinear != nullptr) {
+    spec.plant = plant_sim::PlantKind::kNonlinear;
+    spec.cylinder_given = true;
+    spec.cylinder = *nonlinear;
+  }
   std::vector<double> ms;
   for (int r = 0; r <= kRepeats; ++r) {
     const auto t0 = Clock::now();
@@ -76,6 +84,15 @@ int cmd_sim(int argc, char** argv) {
               long_ms.p90);
   const double speed = 2.0 / ((short_ms.median + long_ms.median) / 1000.0);
   std::printf("  simulated seconds per wall second: %.0f\n", speed);
+  const plant_sim::CylinderParams cyl = plant_sim::nonlinear_defaults();
+  const Spread nl_short_ms = scenario_ms(plant_sim::Scenario::kShort, &cyl);
+  const Spread nl_long_ms = scenario_ms(plant_sim::Scenario::kLong, &cyl);
+  const double nl_speed = 2.0 / ((nl_short_ms.median + nl_long_ms.median) / 1000.0);
+  std::printf("  nonlinear plant (RK4, %d sub-steps/tick): 1 s scenario wall ms short %.4f (%.4f..%.4f), "
+              "long %.4f (%.4f..%.4f); %.0f simulated s per wall s, %.1fx the linear plant's cost\n",
+              plant_sim::kDefaultNonlinearSubsteps, nl_short_ms.median, nl_short_ms.p10,
+              nl_short_ms.p90, nl_long_ms.median, nl_long_ms.p10, nl_long_ms.p90, nl_speed,
+              speed / nl_speed);
 
   plant_sim::GaussianNoise rng(seed);
   std::vector<plant_sim::RunSpec> specs;
@@ -97,6 +114,9 @@ int cmd_sim(int argc, char** argv) {
       ",\n  \"scenario_wall_ms_spread\": {\"short\": " + json_spread(short_ms) +
       ", \"long\": " + json_spread(long_ms) + "}" +
       ",\n  \"sim_seconds_per_wall_second\": " + json_number(speed) +
+      ",\n  \"nonlinear_scenario_wall_ms\": {\"short\": " + json_number(nl_short_ms.median) +
+      ", \"long\": " + json_number(nl_long_ms.median) + "}" +
+      ",\n  \"nonlinear_sim_seconds_per_wall_second\": " + json_number(nl_speed) +
       ",\n  \"batch_runs_per_second\": " + json_number(runs_per_s) +
       ",\n  \"batch_runs\": " + std::to_string(kBatchRuns) +
       ", \"batch_seed\": " + std::to_string(seed) + "\n}\n";
