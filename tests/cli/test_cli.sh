@@ -2,7 +2,7 @@
 # aquasim's command line: bad input gets one line on stderr, exit code 2
 # and no output file; good input gives the documented CSV and JSON.
 set -u
-sim="$1"
+sim=$(realpath "$1")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fails=0
@@ -59,6 +59,21 @@ expect_usage_error "--out" paper --out "$work/plain/sub"
 expect_usage_error "--out" paper --out "$work/plain"
 rm -f "$work/plain"
 expect_usage_error "unknown command" simulate
+# Plain decimal numbers only: no blanks, hex or other strtod extras.
+expect_usage_error "--seed" run --scenario short --seed " -1" --csv "$csv"
+expect_usage_error "--duration" run --scenario short --duration 0x10 --csv "$csv"
+expect_usage_error "--duration" run --scenario short --duration " 0.5" --csv "$csv"
+expect_usage_error "--duration" run --scenario short --duration "$(printf '\t1')" --csv "$csv"
+expect_usage_error "--kp" run --scenario short --kp 2500 --kp 100 --csv "$csv"
+# Help is a flag, never a value: --csv -h / --csv --help are refused, no file.
+cd "$work"
+expect_usage_error "--csv" run --scenario short --csv -h
+expect_usage_error "--csv" run --scenario short --csv --help
+cd - >/dev/null
+[ ! -e "$work/-h" ] && [ ! -e "$work/--help" ] || fail "--csv -h wrote a file"
+# One file for two outputs is refused (the SVG would overwrite the CSV).
+expect_usage_error "--svg" run --scenario short --csv "$csv" --svg "$csv"
+expect_usage_error "--svg" run --scenario short --csv "$csv" --svg "$work/./out.csv"
 
 # A good run: header, 601 rows for 0.6 s, 17 significant digits, repeatable.
 "$sim" run --scenario short --csv "$work/a.csv" >"$work/summary" || fail "good run failed"
@@ -68,6 +83,11 @@ grep -q "settling(2%)=" "$work/summary" || fail "no summary line"
 sed -n 3p "$work/a.csv" | grep -Eq '^0\.001,0\.2800000011920929,' || fail "row k=1 not t=0.001, r=0.28f to 17 digits"
 "$sim" run --scenario short --csv "$work/b.csv" >/dev/null
 cmp -s "$work/a.csv" "$work/b.csv" || fail "two identical runs differ"
+# --csv - : the CSV on stdout, the summary on stderr.
+"$sim" run --scenario short --csv - >"$work/stdout.csv" 2>"$work/stderr.txt" || fail "--csv - failed"
+cmp -s "$work/a.csv" "$work/stdout.csv" || fail "--csv - differs from --csv FILE"
+grep -q "settling(2%)=" "$work/stderr.txt" || fail "--csv -: no summary on stderr"
+[ ! -e "$work/-" ] && [ ! -e ./- ] || fail "--csv - wrote a file named -"
 # Seeded noise: same seed, same file; another seed, another file.
 "$sim" run --scenario short --noise-std 1e-6 --seed 7 --csv "$work/n1.csv" | grep -q "seed 7" || fail "seed not logged"
 "$sim" run --scenario short --noise-std 1e-6 --seed 7 --csv "$work/n2.csv" >/dev/null

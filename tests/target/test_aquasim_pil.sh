@@ -46,9 +46,47 @@ done
 # Both targets at once (/dev/ptmx opens as a fresh pty master, a terminal).
 "$aquasim" run --scenario short --pil "$elf" --serial /dev/ptmx 2>"$tmp/err.txt"
 check "[ $? -eq 2 ] && grep -q 'exclude each other' '$tmp/err.txt'"
-# A target whose converters differ from the run's is refused, not run.
+# A target whose converters differ from the run's is refused, not run: a
+# usage error (exit 2) that says what the board's converters are.
 "$aquasim" run --scenario short --pil "$elf" --adc-bits 12 --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
-check "[ $? -eq 1 ] && grep -q 'differ from the target' '$tmp/err.txt' && [ ! -e '$tmp/bad.csv' ]"
+check "[ $? -eq 2 ] && grep -q \"target's converters are ADC codes\" '$tmp/err.txt' && [ ! -e '$tmp/bad.csv' ]"
+check "[ \$(wc -l <'$tmp/err.txt') -eq 1 ]"
+
+# A QEMU that dies or stops mid-run. pid_of_qemu waits (bounded) until a
+# background aquasim has opened QEMU's UART pty, then names the QEMU child;
+# each case must end aquasim with one line and exit 1, and leave no QEMU.
+pid_of_qemu() {
+  local q=""
+  for _ in $(seq 1 200); do
+    q=$(pgrep -P "$1" -f qemu-system-arm | head -1)
+    [ -n "$q" ] && ls -l "/proc/$1/fd" 2>/dev/null | grep -q '/dev/pts/' && break
+    q=""
+    sleep 0.05
+  done
+  echo "$q"
+}
+for signal in KILL STOP; do
+  "$aquasim" run --scenario short --pil "$elf" --duration 60 --csv "$tmp/bad.csv" >/dev/null 2>"$tmp/err.txt" &
+  sim=$!
+  qemu=$(pid_of_qemu "$sim")
+  check "[ -n '$qemu' ]"
+  [ -n "$qemu" ] || { kill "$sim"; wait "$sim"; continue; }
+  start=$(date +%s%N)
+  kill -"$signal" "$qemu"
+  wait "$sim"
+  rc=$?
+  ms=$(( ($(date +%s%N) - start) / 1000000 ))
+  echo "QEMU SIG$signal: aquasim exit $rc after $ms ms: $(cat "$tmp/err.txt")"
+  check "[ $rc -eq 1 ] && [ \$(wc -l <'$tmp/err.txt') -eq 1 ] && [ ! -e '$tmp/bad.csv' ]"
+  check "! kill -0 $qemu 2>/dev/null"
+  if [ "$signal" = KILL ]; then
+    # End of link reported at once, not after the 2000 ms reply timeout.
+    check "[ $ms -lt 1000 ] && grep -q 'link closed' '$tmp/err.txt' && grep -q 'QEMU exited' '$tmp/err.txt'"
+  else
+    # 2000 ms reply timeout, then SIGTERM + 1000 ms, then SIGKILL.
+    check "[ $ms -lt 6000 ] && grep -q 'within 2000 ms' '$tmp/err.txt'"
+  fi
+done
 
 [ $fail -eq 0 ] && echo "test_aquasim_pil: all checks passed"
 exit $fail

@@ -5,7 +5,10 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <system_error>
 #include <thread>
+
+#include <unistd.h>
 
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/realtime/clock.h"
@@ -81,16 +84,27 @@ int cmd_jitter(int argc, char** argv) {
   auto loop = std::make_unique<Loop>(plant_sim::RunSpec{}, clock);
   realtime::RtStatus status;
   realtime::PacedResult result;
-  std::thread worker(paced_thread, std::ref(*loop), std::cref(o), std::ref(status),
-                     std::ref(result));
-  // Live progress from snapshots, read while the loop keeps running.
+  std::fflush(stdout);  // the header before any progress on stderr
+  std::thread worker;
+  try {
+    worker = std::thread(paced_thread, std::ref(*loop), std::cref(o), std::ref(status), std::ref(result));
+  } catch (const std::system_error& e) {
+    throw cli::RunError(std::string("cannot start the paced loop thread: ") + e.what());
+  }
+  // Live progress from snapshots, read while the loop keeps running: one
+  // line on a terminal's stderr, rewritten in place and erased before the
+  // results, so it never mixes with them; nothing when stderr is not a tty.
+  const bool progress = ::isatty(2) == 1;
   for (int s = 1; s < o.seconds; ++s) {
     std::this_thread::sleep_for(std::chrono::seconds(1));
+    if (!progress) continue;
     const timing::TimingSnapshot snap = loop->loop().timing().read();
-    std::fprintf(stderr, "  %3d s: %u ticks, %u missed, latency max %.1f us\n", s,
-                 snap.latency.count, snap.missed, snap.latency.count ? snap.latency.max / 1000.0 : 0.0);
+    std::fprintf(stderr, "\r  %3d/%d s: %u ticks run, %u periods missed, latency max %.1f \u00b5s ", s,
+                 o.seconds, snap.latency.count, snap.missed,
+                 snap.latency.count ? snap.latency.max / 1000.0 : 0.0);
   }
   worker.join();
+  if (progress && o.seconds > 1) std::fputs("\r\033[K", stderr);
 
   const timing::TimingSnapshot snap = loop->loop().timing().read();
   const double ns_per_unit = 1e9 / static_cast<double>(loop->backend().timestamp_hz());
@@ -100,12 +114,12 @@ int cmd_jitter(int argc, char** argv) {
   std::printf("  SCHED_FIFO %s, memory %s, pinned %s, cpu_dma_latency 0 %s\n",
               status.fifo ? "yes" : "no", status.memory_locked ? "locked" : "not locked",
               status.pinned ? "yes" : "no", status.no_idle ? "yes" : "no");
-  std::printf("  %-22s %9s %9s %9s %9s %9s\n", "us", "min", "p50", "p99", "p99.9", "max");
+  std::printf("  %-23s %9s %9s %9s %9s %9s\n", "\u00b5s", "min", "p50", "p99", "p99.9", "max");
   print_row("loop latency", lat);
   print_row("loop period", per);
   print_row("loop compute", cmp);
-  std::printf("  ticks %lld, periods %lld, missed deadlines %llu, loop fault %d\n",
-              static_cast<long long>(result.ticks), static_cast<long long>(result.periods),
+  std::printf("  periods %lld = %lld ticks run + %llu missed deadlines (periods skipped); loop fault %d\n",
+              static_cast<long long>(result.periods), static_cast<long long>(result.ticks),
               static_cast<unsigned long long>(result.missed),
               static_cast<int>(loop->loop().fault()));
 

@@ -33,6 +33,7 @@ int cmd_run(int argc, char** argv) {
                                                     : plant_sim::PilLink::Kind::kQemu,
                                   o.pil_elf.empty() ? o.serial_device : o.pil_elf};
     plant_sim::PilResult pil = plant_sim::run_pil(o.spec, link);
+    if (!pil.ok && pil.refused) throw UsageError(pil.error);
     if (!pil.ok) throw RunError(pil.error);
     trace = std::move(pil.trace);
   }

@@ -89,6 +89,10 @@ long SerialLink::read_some(std::uint8_t* buf, std::size_t cap, int timeout_ms) {
   if ((p.revents & POLLIN) == 0) return -1;  // hang-up or error without data
   const ssize_t n = ::read(fd_, buf, cap);
   if (n < 0) return (errno == EINTR || errno == EAGAIN) ? 0 : -1;
+  // Readable but nothing to read: the other end is gone (a pty whose QEMU
+  // died reads end-of-file). Report it now instead of polling until the
+  // reply timeout.
+  if (n == 0) return -1;
   return n;
 }
 
@@ -98,9 +102,21 @@ void SerialLink::discard_input() {
 
 QemuProcess::~QemuProcess() {
   if (pid_ > 0) {
+    // SIGTERM first (QEMU cleans up its pty); SIGCONT so a stopped QEMU
+    // can act on it; SIGKILL after a bounded wait, since a process that
+    // ignores both must not hang the harness in waitpid.
     ::kill(pid_, SIGTERM);
+    ::kill(pid_, SIGCONT);
     int status = 0;
-    ::waitpid(pid_, &status, 0);
+    bool reaped = false;
+    for (int i = 0; i < kTermWaitMs / 10 && !reaped; ++i) {
+      reaped = ::waitpid(pid_, &status, WNOHANG) == pid_;
+      if (!reaped) ::usleep(10 * 1000);
+    }
+    if (!reaped) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, &status, 0);
+    }
   }
   if (out_fd_ >= 0) ::close(out_fd_);
 }

@@ -1,5 +1,8 @@
 #include "aquaservo/plant_sim/pil_run.h"
 
+#include <unistd.h>
+
+#include <bit>
 #include <cstdint>
 
 #include "aquaservo/core/model.h"
@@ -27,11 +30,35 @@ bool PilTarget::open(const PilLink& link, bool icount, std::string& err) {
   if (!serial_.open(device, err)) return false;
   session_ = std::make_unique<PilSession>(serial_, link.reply_timeout_ms);
   if (!session_->hello(hello_, link.connect_timeout_ms)) {
-    err = session_->error() + " on " + device;
+    err = annotate(session_->error() + " on " + device);
     return false;
   }
   return true;
 }
+
+std::string PilTarget::annotate(std::string err) {
+  if (!qemu_) return err;
+  // The pty reads end-of-file a moment before the process can be reaped.
+  for (int i = 0; i < 20; ++i) {
+    if (!qemu_->running()) return err + " (QEMU exited)";
+    ::usleep(10 * 1000);
+  }
+  return err;
+}
+
+namespace {
+
+// "ADC codes 0..4095 (12 bits), DAC codes 0..4095 (12 bits)".
+std::string describe(const hal::AdcScale& adc, const hal::DacScale& dac) {
+  const auto span = [](std::int32_t lo, std::int32_t hi) {
+    const auto n = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo) + 1;
+    return "codes " + std::to_string(lo) + ".." + std::to_string(hi) + " (" +
+           std::to_string(std::bit_width(n) - 1) + " bits)";
+  };
+  return "ADC " + span(adc.min_code, adc.max_code) + ", DAC " + span(dac.min_code, dac.max_code);
+}
+
+}  // namespace
 
 PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   PilResult result;
@@ -44,15 +71,15 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
       adc == adc_scale_for(spec.converters) && dac == dac_scale_for(spec.converters);
   const bool defaults = spec.converters.adc_bits == 0 && spec.converters.dac_bits == 0;
   if (!same_converters && !defaults) {
-    result.error =
-        "--adc-bits/--dac-bits differ from the target's own converters "
-        "(leave both at 0 to use the board's)";
+    result.refused = true;
+    result.error = "--adc-bits/--dac-bits: the target's converters are " + describe(adc, dac) +
+                   "; leave both at 0 to use the board's";
     return result;
   }
   const core::ControllerConfig cfg = controller_config(spec);
   PilSession& session = target.session();
   if (!session.configure(cfg)) {
-    result.error = session.error();
+    result.error = target.annotate(session.error());
     return result;
   }
 
@@ -70,7 +97,7 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
     const hal::SensorSample s = sensors.sample(plant);
     protocol::CommandReply c{};
     if (!session.sample(static_cast<std::uint32_t>(k), s, c)) {
-      result.error = session.error() + " (tick " + std::to_string(k) + ")";
+      result.error = target.annotate(session.error() + " (tick " + std::to_string(k) + ")");
       return result;
     }
     TraceRow row{};

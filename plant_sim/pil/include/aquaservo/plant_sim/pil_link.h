@@ -35,7 +35,7 @@ class SerialLink {
   /// Writes all n bytes; false on an I/O error.
   bool write_all(const std::uint8_t* data, std::size_t n);
   /// Waits up to timeout_ms for input; returns bytes read (0 on timeout,
-  /// -1 when the link is closed or failed).
+  /// -1 at once when the link is closed -- hang-up or end-of-file -- or failed).
   long read_some(std::uint8_t* buf, std::size_t cap, int timeout_ms);
   /// Drops whatever input is pending.
   void discard_input();
@@ -46,7 +46,8 @@ class SerialLink {
 };
 
 /// A qemu-system-arm process running an mps2-an386 image with UART0 on a
-/// pseudo-terminal. Killed (SIGTERM) and reaped by the destructor.
+/// pseudo-terminal. The destructor sends SIGTERM (and SIGCONT, for a
+/// stopped QEMU), waits up to kTermWaitMs, then SIGKILLs and reaps it.
 class QemuProcess {
  public:
   QemuProcess() = default;
@@ -65,6 +66,8 @@ class QemuProcess {
   const std::string& output() const { return output_; }
   /// True while the process has not exited.
   bool running();
+  /// How long the destructor waits after SIGTERM before SIGKILL, ms.
+  static constexpr int kTermWaitMs = 1000;
 
  private:
   pid_t pid_ = -1;

@@ -37,6 +37,8 @@ class PilTarget {
   bool open(const PilLink& link, bool icount, std::string& err);
   PilSession& session() { return *session_; }
   const protocol::HelloReply& hello() const { return hello_; }
+  /// err, plus " (QEMU exited)" when this target's QEMU is gone.
+  std::string annotate(std::string err);
 
  private:
   std::unique_ptr<QemuProcess> qemu_;
@@ -49,6 +51,7 @@ class PilTarget {
 struct PilResult {
   bool ok = false;
   std::string error;  ///< one line, set when !ok
+  bool refused = false;  ///< the request does not fit the target (usage error, exit 2); nothing ran
   Trace trace;
 };
 
