@@ -18,7 +18,7 @@ expect_usage_error() {
   [ "$(wc -l <"$work/stderr")" -eq 1 ] || fail "'$*' printed $(wc -l <"$work/stderr") stderr lines"
   grep -q -- "$needle" "$work/stderr" || fail "'$*' error does not name $needle: $(cat "$work/stderr")"
   [ ! -e "$work/out.csv" ] || fail "'$*' left an output file"
-  ls "$work" | grep -q '\.tmp\.' && fail "'$*' left a temporary file"
+  ls -A "$work" | grep -q '^\.aquaservo\..*\.tmp$' && fail "'$*' left a temporary file"
 }
 
 csv="$work/out.csv"
@@ -53,6 +53,32 @@ for bad in "$work/adir" "$work/afifo" "$work/link.csv" ""; do
 done
 [ -d "$work/adir" ] && [ -p "$work/afifo" ] && [ -L "$work/link.csv" ] || fail "a refused path was replaced"
 rm -rf "$work/adir" "$work/afifo" "$work/link.csv" "$work/real.csv"
+# Name lengths: 255 characters (NAME_MAX) work, the temporary name does not
+# lengthen them; 256 are refused before the run. A read-only (mode 444)
+# file is refused, not replaced.
+name255=$(printf 'a%.0s' $(seq 1 251)).csv
+"$sim" run --scenario short --duration 0.01 --csv "$work/$name255" >/dev/null || fail "255-character name refused"
+[ -s "$work/$name255" ] || fail "255-character name not written"
+rm -f "$work/$name255"
+expect_usage_error "--csv" run --scenario short --csv "$work/x$name255"
+echo keep >"$work/ro.csv" && chmod 444 "$work/ro.csv"
+expect_usage_error "--csv" run --scenario short --csv "$work/ro.csv"
+[ "$(cat "$work/ro.csv")" = keep ] || fail "a mode-444 file was replaced"
+rm -f "$work/ro.csv"
+# Sticky directory (like /tmp): another user's file there cannot be renamed
+# over, so it is refused before the run. Needs root to play two users.
+if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
+  chmod 711 "$work" && mkdir -m 1777 "$work/sticky" && echo theirs >"$work/sticky/theirs.csv" &&
+    chmod 666 "$work/sticky/theirs.csv"
+  as_nobody() { setpriv --reuid=65534 --regid=65534 --clear-groups "$sim" "$@"; }
+  as_nobody run --scenario short --csv "$work/sticky/theirs.csv" >"$work/stdout" 2>"$work/stderr"
+  [ $? -eq 2 ] && grep -q "sticky" "$work/stderr" && [ ! -s "$work/stdout" ] \
+    || fail "sticky directory: $(cat "$work/stderr")"
+  [ "$(cat "$work/sticky/theirs.csv")" = theirs ] || fail "another user's file was replaced"
+  as_nobody run --scenario short --duration 0.01 --csv "$work/sticky/mine.csv" >/dev/null \
+    || fail "sticky directory: a new file was refused"
+  rm -rf "$work/sticky"
+fi
 expect_usage_error "--pf" design --pf 0
 touch "$work/plain"
 expect_usage_error "--out" paper --out "$work/plain/sub"

@@ -49,7 +49,13 @@ int cmd_paper(int argc, char** argv) {
   if (ec || !std::filesystem::is_directory(dir))
     throw UsageError("--out: cannot create directory '" + dir + "': " +
                      (ec ? ec.message() : std::string("a file of that name exists")));
+  // Every file the run will replace is checked now, not at the end.
   require_creatable("--out", dir + "/results.md");
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("fig", 0) == 0 && entry.path().extension() == ".svg")
+      require_creatable("--out", entry.path().string());
+  }
 
   const PaperRuns runs = run_paper_cases();
   const core::DesignTables& d = core::kDesign;
