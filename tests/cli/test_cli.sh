@@ -101,12 +101,12 @@ cd - >/dev/null
 expect_usage_error "--svg" run --scenario short --csv "$csv" --svg "$csv"
 expect_usage_error "--svg" run --scenario short --csv "$csv" --svg "$work/./out.csv"
 
-# A good run: header, 601 rows for 0.6 s, 17 significant digits, repeatable.
+# A good run: header, 601 rows for 0.6 s, shortest round-trip numbers, repeatable.
 "$sim" run --scenario short --csv "$work/a.csv" >"$work/summary" || fail "good run failed"
 grep -q "settling(2%)=" "$work/summary" || fail "no summary line"
 [ "$(head -1 "$work/a.csv")" = "t,r,y,x1,x2,x3,xh1,xh2,xh3,u" ] || fail "bad CSV header"
 [ "$(wc -l <"$work/a.csv")" -eq 602 ] || fail "expected 601 data rows"
-sed -n 3p "$work/a.csv" | grep -Eq '^0\.001,0\.2800000011920929,' || fail "row k=1 not t=0.001, r=0.28f to 17 digits"
+sed -n 3p "$work/a.csv" | grep -Eq '^0\.001,0\.28,' || fail "row k=1 not t=0.001, r=0.28f as the shortest float text"
 "$sim" run --scenario short --csv "$work/b.csv" >/dev/null
 cmp -s "$work/a.csv" "$work/b.csv" || fail "two identical runs differ"
 # --csv - : the CSV on stdout, the summary on stderr.

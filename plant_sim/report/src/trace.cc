@@ -1,5 +1,6 @@
 #include "aquaservo/plant_sim/trace.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -58,14 +59,32 @@ double peak_to_peak(const Trace& trace, double from_s, double to_s) {
   return hi - lo;
 }
 
+namespace {
+
+// Appends the shortest text that reads back as exactly v (std::to_chars).
+// A firmware value (a float widened to double) is written as the shortest
+// text of the float: "0.28", not "0.2800000011920929"; read back as float
+// and widened it is the same double again.
+char* put(char* at, char* end, double v, bool firmware_float) {
+  const auto r = firmware_float ? std::to_chars(at, end, static_cast<float>(v))
+                                : std::to_chars(at, end, v);
+  return r.ptr;
+}
+
+}  // namespace
+
 void write_csv(std::ostream& out, const Trace& trace) {
   out << "t,r,y,x1,x2,x3,xh1,xh2,xh3,u\n";
   char line[512];
   for (const TraceRow& w : trace.rows) {
-    std::snprintf(line, sizeof line,
-                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", w.t_s,
-                  w.r_m, w.y_m, w.x[0], w.x[1], w.x[2], w.xh[0], w.xh[1], w.xh[2], w.u_v);
-    out << line;
+    const double v[10] = {w.t_s, w.r_m, w.y_m, w.x[0], w.x[1], w.x[2], w.xh[0], w.xh[1], w.xh[2], w.u_v};
+    char* at = line;
+    for (int i = 0; i < 10; ++i) {
+      if (i) *at++ = ',';
+      at = put(at, line + sizeof line, v[i], kCsvFloatColumn[i]);
+    }
+    *at++ = '\n';
+    out.write(line, at - line);
   }
 }
 

@@ -45,8 +45,15 @@ double max_tracking_error(const Trace& trace, double from_s, double to_s);
 /// residual oscillation.
 double peak_to_peak(const Trace& trace, double from_s, double to_s);
 
+/// Columns of the CSV that hold firmware values (floats, widened): r, y,
+/// xh1..xh3. The others (t, x1..x3, u) are host doubles.
+inline constexpr bool kCsvFloatColumn[10] = {false, true, true, false, false, false,
+                                             true, true, true, false};
+
 /// Writes the header t,r,y,x1,x2,x3,xh1,xh2,xh3,u and one row per tick,
-/// every value with 17 significant digits (round-trips exactly).
+/// each value as the shortest text that round-trips (std::to_chars): a
+/// double column read as double, a firmware column (kCsvFloatColumn) read
+/// as float, gives back exactly the traced value.
 void write_csv(std::ostream& out, const Trace& trace);
 
 /// One-line human summary.
