@@ -11,8 +11,10 @@ for pkg in gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-new
   dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || need+=("$pkg")
 done
 if [ ${#need[@]} -eq 0 ]; then
+  # name then version for each, as "tool version"
   echo "ensure_packages: present: arm-none-eabi-gcc $(arm-none-eabi-gcc -dumpversion)," \
-       "$(qemu-system-arm --version | head -n1 | awk '{print $4}') qemu-system-arm, cyclictest"
+       "qemu-system-arm $(qemu-system-arm --version | head -n1 | awk '{print $4}')," \
+       "cyclictest $(dpkg-query -W -f='${Version}' rt-tests)"
   exit 0
 fi
 sudo_cmd=()

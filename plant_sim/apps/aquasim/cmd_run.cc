@@ -50,10 +50,10 @@ int cmd_run(int argc, char** argv) {
     std::vector<plant_sim::Panel> panels = plant_sim::response_panels(trace);
     for (auto& p : plant_sim::state_panels(trace, std::string("estimate (") + est + ")"))
       panels.push_back(p);
-    const std::string title = std::string(o.spec.scenario == plant_sim::Scenario::kShort
-                                              ? "Short trajectory 0.275 -> 0.280 m"
-                                              : "Long trajectory 0.250 -> 0.280 m") +
-                              ", estimator: " + est;
+    const plant_sim::StepTargets tg = plant_sim::targets(o.spec.scenario);
+    const std::string title = std::string(o.spec.scenario == plant_sim::Scenario::kShort ? "Short" : "Long") +
+                              " trajectory " + shortest(tg.start_m) + " -> " + shortest(tg.setpoint_m) +
+                              " m\n" + run_settings(o);
     write_output("--svg", o.svg_path, plant_sim::render_svg(title, panels));
   }
   return 0;

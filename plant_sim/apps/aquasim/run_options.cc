@@ -18,6 +18,25 @@ const char* estimator_name(core::Estimator e) {
   return "observer";
 }
 
+std::string run_settings(const RunOptions& o) {
+  const core::ControllerConfig& c = o.spec.controller;
+  const plant_sim::ConverterOptions& v = o.spec.converters;
+  const plant_sim::PlantScales& p = o.spec.scales;
+  std::string s = estimator_name(c.estimator);
+  if (c.estimator == core::Estimator::kDifferentiator) s += " (p_f " + cli::shortest(c.pf_rad_s) + " rad/s)";
+  if (c.observer_x0_given) s += " (x0 " + cli::shortest(c.observer_x0_m) + " m)";
+  s += std::string(c.design == core::Design::kPaper ? ", paper K" : ", discrete Kd");
+  s += ", Kp " + cli::shortest(c.kp_v_per_m) + " V/m";
+  const auto bits = [](int b) { return b == 0 ? std::string("ideal") : std::to_string(b) + "-bit"; };
+  s += v.adc_bits == 0 && v.dac_bits == 0 ? std::string(", ideal converters")
+                                          : ", ADC " + bits(v.adc_bits) + ", DAC " + bits(v.dac_bits);
+  if (v.noise_std_m > 0) s += ", noise " + cli::shortest(v.noise_std_m) + " m (seed " + std::to_string(v.seed) + ")";
+  if (p.wn == 1.0 && p.kqa == 1.0 && p.delta == 1.0) s += ", nominal plant";
+  else s += ", plant wn x" + cli::shortest(p.wn) + " Kqa x" + cli::shortest(p.kqa) + " delta x" + cli::shortest(p.delta);
+  s += !o.pil_elf.empty() ? ", PIL (QEMU)" : !o.serial_device.empty() ? ", PIL (board)" : ", SIL";
+  return s;
+}
+
 namespace {
 
 // Converter resolution: 0 = ideal, else 8..24 bits over the stroke.

@@ -25,6 +25,10 @@ cli::Command run_command(RunOptions& o);
 /// --help was printed. Raises UsageError on the first problem.
 bool parse_run_options(int argc, char** argv, RunOptions& o);
 
+/// The settings that tell one run from another, for figure titles:
+/// "observer, paper K, Kp 2500 V/m, ideal converters, nominal plant, SIL".
+std::string run_settings(const RunOptions& o);
+
 /// Human name of an estimator ("observer", ...).
 const char* estimator_name(core::Estimator e);
 

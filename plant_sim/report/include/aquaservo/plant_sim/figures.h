@@ -1,6 +1,8 @@
 // Turns traces and loci into plot panels (the paper's figure layouts).
 #pragma once
 
+#include <complex>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -10,8 +12,9 @@
 
 namespace aquaservo::plant_sim {
 
-/// Position with setpoint, tracking error r - x1, valve command (Figs. 3-4).
-std::vector<Panel> response_panels(const Trace& t);
+/// Position with setpoint, tracking error r - x1, valve command (Figs. 3-4);
+/// each panel title starts with prefix (e.g. "Long step: ").
+std::vector<Panel> response_panels(const Trace& t, const std::string& prefix = "");
 
 /// True states against the estimates the controller used (Figs. 5-8, 12, ...).
 std::vector<Panel> state_panels(const Trace& t, const std::string& estimate_label);
@@ -23,7 +26,27 @@ std::vector<Panel> estimation_error_panels(const Trace& t);
 /// (Figs. 6b, 9, 14, 19).
 std::vector<Panel> tracking_error_panels(const Trace& short_run, const Trace& long_run);
 
-/// Root locus: every pole of every gain as a point in the s-plane.
-Panel locus_panel(const std::string& title, const std::vector<LocusPoint>& locus);
+/// p with its x axis fixed to [x_min_s, x_max_s] and note appended to its
+/// title: a zoomed copy of a panel (the observer's first milliseconds).
+Panel zoomed(Panel p, double x_min_s, double x_max_s, const std::string& note);
+
+/// A marked gain on a root locus: its closed-loop poles, drawn as symbols.
+struct LocusMark {
+  std::string label;  ///< legend text, e.g. "Kp = 2500 V/m (design)"
+  std::vector<std::complex<double>> poles;
+  std::string symbol = "s";
+  std::string color = "#2ca02c";
+};
+
+/// Root locus: each branch as a line (poles followed from gain to gain),
+/// the open-loop poles (zero gain) as large crosses, and the marks.
+Panel locus_panel(const std::string& title, const std::vector<LocusPoint>& locus,
+                  const std::vector<LocusMark>& marks = {});
+
+/// The lowest gain in [lo, hi] at which a closed-loop pole crosses into the
+/// right half plane (poles at the origin ignored), by scanning n log-spaced
+/// gains and bisecting; NAN if none does.
+double imaginary_axis_crossing(const std::function<std::vector<std::complex<double>>(double)>& poles_at,
+                               double lo, double hi, int n = 400);
 
 }  // namespace aquaservo::plant_sim
