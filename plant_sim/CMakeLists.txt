@@ -13,7 +13,8 @@ target_include_directories(aquaservo_plant PUBLIC
 target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade)
 
 add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
-            report/src/svg.cc report/src/figures.cc report/src/output_file.cc)
+            report/src/svg.cc report/src/figures.cc report/src/output_file.cc
+            report/src/valve_activity.cc)
 target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
 
@@ -23,7 +24,7 @@ target_link_libraries(aquaservo_sim PUBLIC aquaservo_analysis aquaservo_hal_host
 
 # Processor-in-the-loop harness: target link, protocol session, run_pil().
 add_library(aquaservo_pil STATIC pil/src/pil_link.cc pil/src/pil_session.cc pil/src/pil_run.cc
-            pil/src/pil_callgraph.cc pil/src/pil_image.cc)
+            pil/src/pil_callgraph.cc pil/src/pil_image.cc pil/src/pil_checks.cc)
 target_include_directories(aquaservo_pil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pil/include)
 target_link_libraries(aquaservo_pil PUBLIC aquaservo_sim aquaservo_protocol)
 
