@@ -7,10 +7,12 @@
 #   pil/      processor in the loop: target link, protocol session, images
 #   realtime/ pacing the loop against the host clock
 #   apps/     aquasim, aquabench and their shared flag parsing
-add_library(aquaservo_plant STATIC sensors/src/noise.cc sensors/src/sensors.cc)
+add_library(aquaservo_plant STATIC sensors/src/noise.cc sensors/src/sensors.cc
+            sensors/src/analog_transmitter.cc sensors/src/ssi_transducer.cc)
 target_include_directories(aquaservo_plant PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/model/include ${CMAKE_CURRENT_SOURCE_DIR}/sensors/include)
-target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade)
+target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade
+                      aquaservo_hal_stm32f4_front_end)
 
 add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
             report/src/svg.cc report/src/figures.cc report/src/output_file.cc

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "aquaservo/core/gains.h"
+#include "aquaservo/core/controller.h"
 #include "aquaservo/core/noise_gain.h"
 #include "aquaservo/plant_sim/valve_activity.h"
 #include "check.h"
@@ -103,11 +103,83 @@ void test_noise_gain_predicts_run() {
   CHECK_REL(sum / 3.0, poles.rms_v_per_m * 5e-6, 0.03);
 }
 
+// The board's 4-20 mA path, 16x oversampled, Kalman designed for it: the
+// short step settles within 0.12 s, and at standstill the valve moves no
+// more than quantisation can force. Bound: the loop is linear away from
+// the limits, the reading's error e = y_read - y is bounded by q/2
+// (q = 0.168 mm: without converter noise the 16 codes agree, so the sum is
+// no finer than one code), so |u - u_exact| <= ||h||_1 q/2 with h the
+// impulse response from position noise to u (noise_gain.h's peak gain),
+// and u's peak-to-peak <= ||h||_1 q. With converter noise (1 LSB rms) the
+// same bound holds for the rounding part; the noise adds its rms gain.
+void test_analog_sensor() {
+  const auto& d = core::kDesign;
+  for (double lsb : {0.0, 1.0}) {
+    const auto t = short_step([&](RunSpec& s) {
+      s.converters.sensor = plant_sim::PositionSensor::kAnalog;
+      s.converters.adc_noise_lsb = lsb;
+      use_kalman(s);
+    });
+    const auto cfg = plant_sim::controller_config(RunSpec{});
+    const double q = plant_sim::design_resolution_m(plant_sim::ConverterOptions{
+        .sensor = plant_sim::PositionSensor::kAnalog});
+    CHECK_REL(q, 1.6789e-4, 1e-4);
+    plant_sim::RunSpec spec;
+    spec.converters.sensor = plant_sim::PositionSensor::kAnalog;
+    spec.converters.adc_noise_lsb = lsb;
+    use_kalman(spec);
+    const auto kg = core::design_kalman(d.a, d.b, d.phi, core::kalman_noise(spec.controller),
+                                        core::kControlPeriodS);
+    const auto g = core::noise_gain(d.phi, d.gamma, d.k, cfg.kp_v_per_m, kg.l);
+    const double bound_pp = g.peak_v_per_m * q;
+    const auto a = plant_sim::valve_activity(t, 0.3);
+    std::printf("analog 16x, %g LSB: settling %.4f s, u p-p %.3f V (bound %.3f V), u std %.3f V\n",
+                lsb, settling(t), a.u_peak_to_peak_v, bound_pp, a.u_std_v);
+    CHECK(settling(t) <= 0.12);
+    if (lsb == 0.0) {
+      CHECK(a.u_peak_to_peak_v <= bound_pp);
+    } else {
+      // Noise: 4 sigma of the averaged converter noise through the rms gain on top.
+      const double sigma = 1.0 * q / 4.0;
+      CHECK(a.u_peak_to_peak_v <= bound_pp + 8.0 * g.rms_v_per_m * sigma);
+    }
+  }
+  // The paper's observer on the same sensor: the full-swing chatter.
+  const auto paper = short_step([](RunSpec& s) { s.converters.sensor = plant_sim::PositionSensor::kAnalog; });
+  CHECK(plant_sim::valve_activity(paper, 0.3).u_peak_to_peak_v > 19.0);
+}
+
+// A magnetostrictive SSI transducer at 1 um: u std after settling <= 0.02 V,
+// for Gray and binary frames of 24..26 bits and 0 or 500 us latency.
+void test_ssi_sensor() {
+  for (int bits = 24; bits <= 26; ++bits)
+    for (bool gray : {false, true})
+      for (double latency : {0.0, 500.0}) {
+        const auto t = short_step([&](RunSpec& s) {
+          s.converters.sensor = plant_sim::PositionSensor::kSsi;
+          s.converters.ssi_frame_bits = bits;
+          s.converters.ssi_gray = gray;
+          s.converters.ssi_latency_us = latency;
+          use_kalman(s);
+        });
+        const auto sum = plant_sim::summarize(t, plant_sim::targets(Scenario::kShort).start_m);
+        if (bits == 25 && gray)
+          std::printf("ssi 1 um, 25-bit Gray, latency %g us: settling %.4f s, u std %.2e V\n",
+                      latency, settling(t), sum.u_std_v);
+        CHECK(sum.settled);
+        CHECK(sum.u_std_v <= 0.02);
+        CHECK(plant_sim::valve_activity(t, 0.5).u_std_v <= 0.02);
+        CHECK(settling(t) <= 0.1);
+      }
+}
+
 }  // namespace
 
 int main() {
   test_five_micron();
   test_off_model();
   test_noise_gain_predicts_run();
+  test_analog_sensor();
+  test_ssi_sensor();
   return test::finish("test_noise_loop");
 }

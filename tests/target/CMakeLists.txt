@@ -48,9 +48,9 @@ set_tests_properties(test_aquasim_pil PROPERTIES LABELS target TIMEOUT 600
                      FIXTURES_REQUIRED target_images)
 
 add_executable(test_pil_board_double test_pil_board_double.cc)
-target_include_directories(test_pil_board_double PRIVATE ${PROJECT_SOURCE_DIR}/tests
-                           ${PROJECT_SOURCE_DIR}/hal/stm32f4/include)
-target_link_libraries(test_pil_board_double PRIVATE aquaservo_pil aquaservo_app util)
+target_include_directories(test_pil_board_double PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(test_pil_board_double PRIVATE aquaservo_pil aquaservo_app
+                      aquaservo_hal_stm32f4_front_end util)
 set_target_properties(test_pil_board_double PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME test_pil_board_double COMMAND test_pil_board_double)
 set_tests_properties(test_pil_board_double PROPERTIES LABELS target TIMEOUT 300)

@@ -1,4 +1,4 @@
-// The STM32F407 board's converter scalings (hal/stm32f4/.../stm32f4_scaling.h)
+// The STM32F407 board's converter scalings (hal/stm32f4/front_end/.../stm32f4_scaling.h)
 // against the front end's component values, worked by hand:
 // 4 mA x 150 ohm = 0.6 V = 0.6 / 3.3 x 4095 = 744.55 counts; 20 mA = 3.0 V =
 // 3722.73 counts; 0.5 m over 2978.18 counts = 1.6789e-4 m/count. DAC with

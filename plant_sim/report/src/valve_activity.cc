@@ -41,9 +41,9 @@ ValveActivity valve_activity(const Trace& trace, double from_s) {
 }
 
 double activity_window_start(const Trace& trace, const Summary& s) {
-  if (s.settled) return s.settling_time_s;
   if (trace.rows.empty()) return 0.0;
-  return 0.5 * trace.rows.back().t_s;
+  const double half = 0.5 * trace.rows.back().t_s;
+  return s.settled && s.settling_time_s > half ? s.settling_time_s : half;
 }
 
 }  // namespace aquaservo::plant_sim

@@ -3,10 +3,17 @@
 #include <cmath>
 
 #include "aquaservo/core/config.h"
+#include "aquaservo/hal/ssi_frame.h"
+#include "aquaservo/hal/stm32f4_scaling.h"
+#include "aquaservo/plant_sim/analog_transmitter.h"
+#include "aquaservo/plant_sim/ssi_transducer.h"
 
 namespace aquaservo::plant_sim {
 
 hal::AdcScale adc_scale_for(const ConverterOptions& o) {
+  if (o.sensor == PositionSensor::kAnalog)
+    return hal::stm32f4::oversampled(hal::stm32f4::kPositionAdc, o.oversampling);
+  if (o.sensor == PositionSensor::kSsi) return ssi_position_scale(o.ssi_resolution_m);
   if (o.adc_bits == 0) return hal::kIdealAdc;
   const std::int32_t full = (std::int32_t{1} << o.adc_bits) - 1;
   const float span_m = core::ConfigLimits::kMaxPositionM - core::ConfigLimits::kMinPositionM;
@@ -22,23 +29,51 @@ hal::DacScale dac_scale_for(const ConverterOptions& o) {
 }
 
 double design_resolution_m(const ConverterOptions& o) {
-  const double q = static_cast<double>(adc_scale_for(o).metres_per_count);
+  // Analog: one conversion's step, not the sum's. Without converter noise
+  // the n conversions agree and the average is no finer than one; with
+  // it, the noise term below carries what averaging gains. Conservative.
+  const double q = o.sensor == PositionSensor::kAnalog
+                       ? static_cast<double>(hal::stm32f4::kPositionAdc.metres_per_count)
+                       : static_cast<double>(adc_scale_for(o).metres_per_count);
   return q > kFloatPositionStepM ? q : kFloatPositionStepM;
 }
 
-double design_noise_std_m(const ConverterOptions& o) { return o.noise_std_m; }
+double design_noise_std_m(const ConverterOptions& o) {
+  if (o.sensor != PositionSensor::kAnalog) return o.noise_std_m;
+  const double lsb = static_cast<double>(hal::stm32f4::kPositionAdc.metres_per_count);
+  const double adc = o.adc_noise_lsb * lsb / std::sqrt(static_cast<double>(o.oversampling));
+  return std::sqrt(o.noise_std_m * o.noise_std_m + adc * adc);
+}
+
+std::int32_t SensorModel::position_code(double y_m) {
+  switch (options_.sensor) {
+    case PositionSensor::kAnalog:
+      return oversampled_code(transmitter_current_ma(y_m), options_.oversampling,
+                              options_.adc_noise_lsb, noise_);
+    case PositionSensor::kSsi: {
+      // The transducer sampled latency earlier: linear interpolation
+      // between this tick's and the previous tick's position.
+      const double f = options_.ssi_latency_us * 1e-6 / core::kControlPeriodS;
+      const double prev = have_previous_ ? previous_y_m_ : y_m;
+      previous_y_m_ = y_m;
+      have_previous_ = true;
+      const double seen = y_m - f * (y_m - prev);
+      const hal::SsiFormat fmt{options_.ssi_frame_bits, options_.ssi_gray};
+      return hal::decode_ssi(ssi_transducer_word(seen, options_.ssi_resolution_m, fmt), fmt);
+    }
+    case PositionSensor::kIdeal: break;
+  }
+  const double code = std::nearbyint((y_m - static_cast<double>(scale_.offset_m)) /
+                                     static_cast<double>(scale_.metres_per_count));
+  const double lo = min_code_, hi = max_code_;
+  return static_cast<std::int32_t>(code < lo ? lo : (code > hi ? hi : code));
+}
 
 hal::SensorSample SensorModel::sample(const Plant& plant) {
   double y_m = plant.position_m();
   if (noise_std_m_ > 0.0) y_m += noise_std_m_ * noise_.normal();
-  const double code =
-      std::nearbyint((y_m - static_cast<double>(scale_.offset_m)) /
-                     static_cast<double>(scale_.metres_per_count));
-  const double lo = min_code_, hi = max_code_;
-  const double clamped = code < lo ? lo : (code > hi ? hi : code);
   const auto& x = plant.state();
-  return {static_cast<std::int32_t>(clamped), static_cast<float>(x(1, 0)),
-          static_cast<float>(x(2, 0)), true};
+  return {position_code(y_m), static_cast<float>(x(1, 0)), static_cast<float>(x(2, 0)), true};
 }
 
 }  // namespace aquaservo::plant_sim

@@ -34,7 +34,7 @@ struct Summary {
   double max_velocity_est_error_mps;  ///< max |x2 - xh2|
   double iae_velocity_est_m;       ///< integral of |x2 - xh2| dt (metres)
   // Valve activity after settling (valve_activity.h, activity_window_start()).
-  double activity_from_s;          ///< window start: settling time, else half the run
+  double activity_from_s;          ///< window start: later of settling time and half the run
   double u_std_v;                  ///< std of u in the window, V
   double u_peak_to_peak_v;         ///< peak-to-peak of u in the window, V
   double valve_travel_v_per_s;     ///< sum |du| per second in the window, V/s

@@ -21,9 +21,11 @@ struct ValveActivity {
 /// between consecutive rows inside the window, divided by their span.
 ValveActivity valve_activity(const Trace& trace, double from_s);
 
-/// The window the run summary uses: from the settling time when the run
-/// settled, else the second half of the run (a loop that never settles
-/// is still judged on what it does at the end).
+/// The window the run summary uses: the later of the 2 % settling time
+/// and the run's midpoint. At the settling instant u still carries the
+/// transient's tail (the dominant poles decay in about 23 ms), which is not
+/// chatter; the midpoint of a 1 s run is the "after 0.5 s". A run
+/// that never settles is judged on its second half.
 double activity_window_start(const Trace& trace, const Summary& s);
 
 }  // namespace aquaservo::plant_sim

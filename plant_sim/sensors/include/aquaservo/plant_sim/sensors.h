@@ -13,13 +13,27 @@
 
 namespace aquaservo::plant_sim {
 
+/// Which position transducer and front end a run reads.
+enum class PositionSensor : std::uint8_t {
+  kIdeal,   ///< the converter of adc_bits (default: 30-bit, finer than float)
+  kAnalog,  ///< 4-20 mA transmitter into the STM32F4 board's 12-bit ADC, oversampled
+  kSsi,     ///< magnetostrictive transducer with an SSI interface
+};
+
 /// Converter options of a host run. The defaults are ideal: no
 /// quantisation beyond float resolution and no noise.
 struct ConverterOptions {
-  int adc_bits = 0;          ///< 0: ideal (30-bit); else 8..24 bits over the stroke
+  int adc_bits = 0;          ///< ideal sensor: 0 (30-bit) or 8..24 bits over the stroke
   int dac_bits = 0;          ///< 0: ideal (31-bit bipolar); else 8..24 bits over +/-10 V
   double noise_std_m = 0.0;  ///< position sensor noise, standard deviation in metres
   std::uint64_t seed = 1;    ///< noise seed (logged by the caller)
+  PositionSensor sensor = PositionSensor::kIdeal;  ///< transducer and front end
+  int oversampling = 16;     ///< analog: conversions summed per tick, 1, 4 or 16
+  double adc_noise_lsb = 0.0;  ///< analog: converter noise per conversion, LSB rms (0..8)
+  int ssi_frame_bits = 25;   ///< ssi: frame length, 24..26 (position bits + error bit)
+  bool ssi_gray = true;      ///< ssi: Gray (true) or binary position code
+  double ssi_resolution_m = 1e-6;  ///< ssi: metres per count, 1e-6..5e-6
+  double ssi_latency_us = 0.0;     ///< ssi: transducer's sampling latency, 0..1000 us
 };
 
 /// ADC scaling for the options: ideal or an N-bit unipolar converter over
@@ -40,7 +54,8 @@ inline constexpr double kFloatPositionStepM = 1.0 / 33554432.0;
 double design_resolution_m(const ConverterOptions& o);
 
 /// Standard deviation sigma the Kalman design assumes: the position noise
-/// of the options.
+/// of the options, plus for the analog path the converter noise after
+/// averaging (adc_noise_lsb / sqrt(oversampling) LSB).
 double design_noise_std_m(const ConverterOptions& o);
 
 /// Samples a plant the way the board's sensors would.
@@ -49,7 +64,7 @@ class SensorModel {
   /// The converter the options describe: codes clamped to its range the
   /// way a real ADC saturates.
   explicit SensorModel(const ConverterOptions& o)
-      : scale_(adc_scale_for(o)), min_code_(scale_.min_code), max_code_(scale_.max_code),
+      : options_(o), scale_(adc_scale_for(o)), min_code_(scale_.min_code), max_code_(scale_.max_code),
         noise_std_m_(o.noise_std_m), noise_(o.seed) {}
 
   /// A board's own converter, as it reports it (PIL on --serial with
@@ -57,8 +72,10 @@ class SensorModel {
   /// board_adc the codes. Not clamped to the board's range: an out-of-range
   /// code is the board's to reject, so it must see one.
   SensorModel(const ConverterOptions& o, const hal::AdcScale& board_adc)
-      : scale_(board_adc), min_code_(INT32_MIN), max_code_(INT32_MAX),
-        noise_std_m_(o.noise_std_m), noise_(o.seed) {}
+      : options_(o), scale_(board_adc), min_code_(INT32_MIN), max_code_(INT32_MAX),
+        noise_std_m_(o.noise_std_m), noise_(o.seed) {
+    options_.sensor = PositionSensor::kIdeal;  // nearest code of the board's linear scaling
+  }
 
   /// Converts the plant's position (plus noise, one draw per call when
   /// noise_std_m > 0) to the nearest ADC code, clamped as the constructor
@@ -69,7 +86,13 @@ class SensorModel {
   const hal::AdcScale& scale() const { return scale_; }
 
  private:
+  // The code of position y_m as the configured transducer reports it.
+  std::int32_t position_code(double y_m);
+
+  ConverterOptions options_;
   hal::AdcScale scale_;
+  double previous_y_m_ = 0.0;  // ssi latency: the position one tick ago
+  bool have_previous_ = false;
   std::int32_t min_code_;  // clamp range of the codes sample() returns
   std::int32_t max_code_;
   double noise_std_m_;

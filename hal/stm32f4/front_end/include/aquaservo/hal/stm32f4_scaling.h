@@ -29,6 +29,18 @@ inline constexpr AdcScale kPositionAdc{
     static_cast<std::int32_t>(current_to_code(0.0038f)),
     static_cast<std::int32_t>(current_to_code(0.0205f))};
 
+/// The position converter when every tick sums n conversions (hardware
+/// oversampling, docs/target.md): the loop gets the sum, so the scaling
+/// divides the step by n and multiplies the valid range by n. n = 1, 4, 16:
+/// a power of two, so metres_per_count / n is exact and the average costs
+/// no rounding. Pure.
+constexpr AdcScale oversampled(const AdcScale& a, int n) {
+  return {a.metres_per_count / static_cast<float>(n), a.offset_m, a.min_code * n, a.max_code * n};
+}
+
+/// True for the oversampling factors the board supports.
+constexpr bool valid_oversampling(int n) { return n == 1 || n == 4 || n == 16; }
+
 // Valve: DAC1_OUT1 (PA4) with its output buffer on swings 0.2 V to
 // VDDA - 0.2 V (DS8626). A difference amplifier centred at VREF/2 with
 // gain 20 V / 2.9 V maps that swing onto the valve card's +/-10 V, so the

@@ -1,0 +1,30 @@
+// A magnetostrictive position transducer with an SSI interface: its
+// resolution, frame format, measuring length and sampling latency. It
+// produces the SPI word the board would receive (hal/ssi_frame.h); the
+// simulator decodes it with the board's own decoder.
+#pragma once
+
+#include <cstdint>
+
+#include "aquaservo/hal/converters.h"
+#include "aquaservo/hal/ssi_frame.h"
+
+namespace aquaservo::plant_sim {
+
+/// Distance from the transducer's count 0 to the stroke's start (its null
+/// zone), metres: count 0, a data line stuck low, lies outside the stroke.
+inline constexpr double kSsiZeroOffsetM = 0.025;
+/// Measuring length beyond the stroke's end, metres. Outside
+/// [-kSsiZeroOffsetM, 0.5 + kSsiOverTravelM] the magnet is lost: the
+/// transducer sets its error bit and sends count 0.
+inline constexpr double kSsiOverTravelM = 0.025;
+
+/// The position scaling of an SSI transducer of this resolution over the
+/// 0..0.5 m stroke (hal::ssi_scale with kSsiZeroOffsetM).
+hal::AdcScale ssi_position_scale(double metres_per_count);
+
+/// The SPI word for position y_m: count = nearest (y + offset) / res,
+/// error bit and count 0 outside the measuring length.
+std::uint32_t ssi_transducer_word(double y_m, double metres_per_count, const hal::SsiFormat& f);
+
+}  // namespace aquaservo::plant_sim
