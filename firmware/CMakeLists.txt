@@ -15,5 +15,21 @@ target_include_directories(aquaservo_timing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR
 target_compile_features(aquaservo_timing INTERFACE cxx_std_20)
 target_link_libraries(aquaservo_loop INTERFACE aquaservo_timing)
 
+# Motion profiles: jerk-limited trajectory generator (pure, header-only).
+add_library(aquaservo_motion INTERFACE)
+target_include_directories(aquaservo_motion INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/motion/include)
+target_link_libraries(aquaservo_motion INTERFACE aquaservo_core)
+target_link_libraries(aquaservo_loop INTERFACE aquaservo_motion)
+
 # Host <-> target link frames (processor in the loop, board link).
 add_subdirectory(protocol)
+
+# Device state machine and monitors (issue 8): pure, header-only.
+add_library(aquaservo_supervisor INTERFACE)
+target_include_directories(aquaservo_supervisor INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/include)
+target_compile_features(aquaservo_supervisor INTERFACE cxx_std_20)
+# One axis's parameter set: field table, validation, design checks, flash
+# record and storage. Header-only, no heap, the same code on host and target.
+add_library(aquaservo_params INTERFACE)
+target_include_directories(aquaservo_params INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/params/include)
+target_link_libraries(aquaservo_params INTERFACE aquaservo_core)
