@@ -4,6 +4,7 @@
 #   sensors/  converters between plant and firmware (ADC, DAC, noise)
 #   report/   a run's trace, its analysis, SVG figures, atomic output files
 #   sil/      software in the loop: scenarios and the lockstep runner
+#   setpoint/ setpoint sources: steps, profiled moves, sine, recorded trajectories
 #   pil/      processor in the loop: target link, protocol session, images
 #   realtime/ pacing the loop against the host clock
 #   apps/     aquasim, aquabench and their shared flag parsing
@@ -17,8 +18,10 @@ add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
 target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
 
-add_library(aquaservo_sim STATIC sil/src/sil_run.cc)
-target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include)
+add_library(aquaservo_sim STATIC sil/src/sil_run.cc setpoint/src/setpoint.cc)
+target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include
+                           ${CMAKE_CURRENT_SOURCE_DIR}/setpoint/include)
+target_link_libraries(aquaservo_sim PUBLIC aquaservo_motion)
 target_link_libraries(aquaservo_sim PUBLIC aquaservo_analysis aquaservo_hal_host_sim)
 
 # Processor-in-the-loop harness: target link, protocol session, run_pil().

@@ -2,3 +2,4 @@
 aquaservo_add_test(test_closed_loop LABELS sil SOURCES test_closed_loop.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_reference LABELS sil SOURCES test_reference.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_golden LABELS sil SOURCES test_golden.cc LIBS aquaservo_sim)
+aquaservo_add_test(test_motion_sil LABELS sil SOURCES test_motion_sil.cc LIBS aquaservo_sim)

@@ -164,7 +164,7 @@ void default_long_move() {
     const double u = core::feedforward_v(ff, g.step());
     if (std::fabs(u) > peak) peak = std::fabs(u);
   }
-  CHECK(peak <= 9.0 + 1e-3);
+  CHECK(peak <= 9.0 + 1e-3);  // cruise: 0.09 m/s / Kqa
   CHECK(peak >= 8.999);
 }
 

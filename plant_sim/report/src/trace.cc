@@ -11,7 +11,7 @@ namespace aquaservo::plant_sim {
 Summary summarize(const Trace& trace, double start_m) {
   Summary s{};
   if (trace.rows.empty()) return s;
-  const double r = trace.rows.front().r_m;
+  const double r = trace.rows.back().r_m;
   const double step = std::fabs(r - start_m);
   const double dir = r >= start_m ? 1.0 : -1.0;
   const double band = 0.02 * step;
@@ -27,6 +27,7 @@ Summary summarize(const Trace& trace, double start_m) {
       ever_outside = true;
     }
     peak = std::fmax(peak, -dir * err);
+    s.max_following_error_m = std::fmax(s.max_following_error_m, std::fabs(row.r_m - row.x[0]));
     if (std::fabs(row.u_v) >= core::kSupplyLimitV * (1.0 - 1e-6)) s.saturation_time_s += dt;
     s.max_position_est_error_m = std::fmax(s.max_position_est_error_m, std::fabs(row.x[0] - row.xh[0]));
     const double ev = std::fabs(row.x[1] - row.xh[1]);
@@ -59,13 +60,17 @@ double peak_to_peak(const Trace& trace, double from_s, double to_s) {
 }
 
 void write_csv(std::ostream& out, const Trace& trace) {
-  out << "t,r,y,x1,x2,x3,xh1,xh2,xh3,u\n";
-  char line[512];
+  out << (trace.reference_rates ? "t,r,y,x1,x2,x3,xh1,xh2,xh3,u,rv,ra\n"
+                                 : "t,r,y,x1,x2,x3,xh1,xh2,xh3,u\n");
+  char line[640];
   for (const TraceRow& w : trace.rows) {
-    std::snprintf(line, sizeof line,
-                  "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", w.t_s,
-                  w.r_m, w.y_m, w.x[0], w.x[1], w.x[2], w.xh[0], w.xh[1], w.xh[2], w.u_v);
-    out << line;
+    int n = std::snprintf(line, sizeof line,
+                          "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", w.t_s,
+                          w.r_m, w.y_m, w.x[0], w.x[1], w.x[2], w.xh[0], w.xh[1], w.xh[2], w.u_v);
+    if (trace.reference_rates)
+      n += std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), ",%.17g,%.17g",
+                         w.r_v, w.r_a);
+    out << line << '\n';
   }
 }
 

@@ -10,21 +10,37 @@ namespace aquaservo::plant_sim {
 Trace run_sil(const RunSpec& spec) {
   const core::ControllerConfig cfg = controller_config(spec);
   Plant plant(scaled(core::kNominalPlant, spec.scales), core::kControlPeriodS);
-  plant.reset_at_rest(targets(spec.scenario).start_m);
+  plant.reset_at_rest(run_targets(spec).start_m);
   hal::HostSimBackend backend(plant, spec.converters);
   loop::ControlLoop<hal::HostSimBackend> control(backend);
   if (control.configure(cfg) != core::ConfigError::kOk)
     throw std::invalid_argument("run_sil: the run's controller configuration does not validate");
 
+  const SetpointSpec& sp = spec.setpoint;
+  if (sp.kind == SetpointKind::kMove && !control.move_to(static_cast<float>(sp.target_m), sp.limits))
+    throw std::invalid_argument("run_sil: the move's target or limits do not validate");
+  std::size_t next_move = 0;
+  const bool streamed = sp.kind == SetpointKind::kSine || sp.kind == SetpointKind::kTrajectory;
+
   Trace trace;
+  trace.reference_rates = sp.kind != SetpointKind::kScenario && sp.kind != SetpointKind::kStep;
   trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);
   for (std::int64_t k = 0; k <= spec.ticks; ++k) {
     const auto x = plant.state();
+    const double t_s = static_cast<double>(k) * core::kControlPeriodS;
+    if (streamed && !control.set_reference(streamed_reference(sp, t_s)))
+      throw std::invalid_argument("run_sil: the streamed reference left the stroke");
+    for (; next_move < sp.moves.size() && sp.moves[next_move].at_tick == k; ++next_move)
+      if (!control.move_to(sp.moves[next_move].target_m, sp.limits))
+        throw std::invalid_argument("run_sil: a move of the sequence does not validate");
     control.tick();
     const auto& cmd = control.last_command();
     TraceRow row{};
-    row.t_s = static_cast<double>(k) * core::kControlPeriodS;
-    row.r_m = static_cast<double>(cfg.setpoint_m);
+    row.t_s = t_s;
+    const core::Reference<float> ref = control.reference();
+    row.r_m = static_cast<double>(ref.position_m);
+    row.r_v = static_cast<double>(ref.velocity_mps);
+    row.r_a = static_cast<double>(ref.accel_mps2);
     row.y_m = static_cast<double>(control.last_measurement().position_m);
     for (int i = 0; i < 3; ++i) {
       row.x[i] = x(i, 0);

@@ -1,10 +1,13 @@
 // The control core: u = sat( Kp (r - y) - K xh ), xh from one of three
-// estimators. Pure: state in, command out, fixed-size members, no HAL, no
+// estimators; when following a moving reference (a profiled move) it is
+// u = sat( Kp (r - y) - K (xh - xr) + u_ff ), xr = [r, v, a] and u_ff the
+// model-inverse feedforward (feedforward.h). Pure: state in, command out, fixed-size members, no HAL, no
 // heap, no libm, no exceptions. The loop shell feeds it SI values.
 #pragma once
 
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/estimators.h"
+#include "aquaservo/core/feedforward.h"
 #include "aquaservo/core/gains.h"
 #include "aquaservo/core/scalar.h"
 
@@ -33,6 +36,7 @@ struct StepGains {
   T limit_v;                                ///< valve-card saturation
   CurrentObserver<T> observer;              ///< section 5 estimator with its gains
   FilteredDifferentiator<T> differentiator; ///< section 6 estimator with its gains
+  FeedforwardGains<T> feedforward;          ///< model inverse of the design's plant
 };
 
 /// Builds the step gains for a validated configuration from design tables.
@@ -51,6 +55,7 @@ constexpr StepGains<T> make_step_gains(const ControllerConfig& cfg,
   const double b = 1.0 - filter_pole(static_cast<double>(cfg.pf_rad_s), ts_s);
   g.differentiator.b = scalar_from<T>(b);
   g.differentiator.gain_per_s = scalar_from<T>(b / ts_s);
+  g.feedforward = make_feedforward<T>(kNominalPlant);
   return g;
 }
 
@@ -72,7 +77,25 @@ class Controller {
       : Controller(cfg, make_step_gains<T>(cfg)) {}
 
   /// New setpoint in metres; validated by the caller against the stroke.
-  constexpr void set_setpoint(T r_m) { setpoint_m_ = r_m; }
+  /// Back to the paper's law (no reference rates, no feedforward).
+  constexpr void set_setpoint(T r_m) {
+    setpoint_m_ = r_m;
+    following_ = false;
+  }
+
+  /// Reference state for the next step (position validated by the caller):
+  /// the law follows [r, v, a] and adds the feedforward of (v, a, j).
+  constexpr void set_reference(const Reference<T>& ref) {
+    setpoint_m_ = ref.position_m;
+    ref_ = ref;
+    following_ = true;
+  }
+
+  /// The reference the last (or next) step follows: the setpoint at rest,
+  /// or the last set_reference().
+  constexpr Reference<T> reference() const {
+    return following_ ? ref_ : Reference<T>{setpoint_m_, T(0), T(0), T(0)};
+  }
 
   /// One control period: estimate, feedback, saturate. O(1); one branch on
   /// the estimator, one for the first sample, two compares to saturate.
@@ -100,8 +123,18 @@ class Controller {
   }
 
  private:
-  // u = sat(Kp (r - y) - K xh), the law of section 4 with v = Kp e.
+  // u = sat(Kp (r - y) - K xh), the law of section 4 with v = Kp e; or,
+  // following a reference, the same law on the error state xh - xr plus
+  // the feedforward: on the model the error then obeys the paper's closed
+  // loop with no input, so it stays at zero.
   constexpr T law(T y_m, const Vec<T, 3>& xh) const {
+    if (following_) {
+      const T fb = g_.k(0, 0) * (xh(0, 0) - ref_.position_m) +
+                   g_.k(0, 1) * (xh(1, 0) - ref_.velocity_mps) +
+                   g_.k(0, 2) * (xh(2, 0) - ref_.accel_mps2);
+      return saturate(g_.kp_v_per_m * (setpoint_m_ - y_m) - fb + feedforward_v(g_.feedforward, ref_),
+                      g_.limit_v);
+    }
     const T feedback = g_.k(0, 0) * xh(0, 0) + g_.k(0, 1) * xh(1, 0) + g_.k(0, 2) * xh(2, 0);
     return saturate(g_.kp_v_per_m * (setpoint_m_ - y_m) - feedback, g_.limit_v);
   }
@@ -118,6 +151,8 @@ class Controller {
   bool x0_given_;
   T x0_m_;
   bool started_ = false;
+  bool following_ = false;  // set_reference() given since the last set_setpoint()
+  Reference<T> ref_{};
 };
 
 }  // namespace aquaservo::core

@@ -5,7 +5,11 @@
 // solved for u along a reference (r, v, a, j) gives
 //   u_ff = v / Kqa + 2 delta a / (Kqa wn) + j / (Kqa wn^2),
 // the voltage that makes the nominal plant follow the reference exactly
-// (in continuous time). The feedback then only corrects what the model
+// in continuous time. The valve card holds each command for a tick, so the
+// command at t_k is the average of u_ff over [t_k, t_k + Ts) along the
+// reference's constant-jerk piece (v + a Ts/2 + j Ts^2/6, a + j Ts/2, j):
+// still three coefficients, and no half-tick lag (which left 0.045 mm
+// behind a 0.09 m/s move). The feedback then only corrects what the model
 // gets wrong.
 #pragma once
 
@@ -24,21 +28,25 @@ struct Reference {
   T jerk_mps3;       ///< d3r/dt3 (piecewise constant for an S-curve)
 };
 
-/// Coefficients of u_ff in the step's scalar type, volts per state unit.
+/// Coefficients of the tick-averaged u_ff in the step's scalar type, volts
+/// per state unit of the reference at the tick's start.
 template <class T>
 struct FeedforwardGains {
   T per_velocity;  ///< 1 / Kqa, V per m/s
-  T per_accel;     ///< 2 delta / (Kqa wn), V per m/s^2
-  T per_jerk;      ///< 1 / (Kqa wn^2), V per m/s^3
+  T per_accel;     ///< 2 delta / (Kqa wn) + Ts / (2 Kqa), V per m/s^2
+  T per_jerk;      ///< 1 / (Kqa wn^2) + delta Ts / (Kqa wn) + Ts^2 / (6 Kqa), V per m/s^3
 };
 
-/// Feedforward coefficients of the model p (configure time, double).
+/// Feedforward coefficients of the model p held over ts_s (configure
+/// time, double). ts_s = 0 gives the continuous inverse.
 template <class T>
-constexpr FeedforwardGains<T> make_feedforward(const PlantParams& p = kNominalPlant) {
-  const double kqa = p.kqa_mps_per_v;
-  return {scalar_from<T>(1.0 / kqa),
-          scalar_from<T>(2.0 * p.delta / (kqa * p.wn_rad_s)),
-          scalar_from<T>(1.0 / (kqa * p.wn_rad_s * p.wn_rad_s))};
+constexpr FeedforwardGains<T> make_feedforward(const PlantParams& p = kNominalPlant,
+                                               double ts_s = kControlPeriodS) {
+  const double kv = 1.0 / p.kqa_mps_per_v;
+  const double ka = 2.0 * p.delta / (p.kqa_mps_per_v * p.wn_rad_s);
+  const double kj = 1.0 / (p.kqa_mps_per_v * p.wn_rad_s * p.wn_rad_s);
+  return {scalar_from<T>(kv), scalar_from<T>(ka + kv * ts_s / 2.0),
+          scalar_from<T>(kj + ka * ts_s / 2.0 + kv * ts_s * ts_s / 6.0)};
 }
 
 /// u_ff for reference ref, volts (unsaturated). Pure, interrupt-safe.

@@ -11,6 +11,7 @@
 #include "aquaservo/core/controller.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/motion/generator.h"
 #include "aquaservo/timing/timing_recorder.h"
 
 namespace aquaservo::loop {
@@ -50,18 +51,61 @@ class ControlLoop {
     const core::ConfigError err = core::validate(cfg);
     if (err != core::ConfigError::kOk) return err;
     controller_ = core::Controller<float>(cfg);
+    generator_.hold(cfg.setpoint_m);
+    profiled_ = false;
     estimator_ = cfg.estimator;
     fault_ = Fault::kNone;
     return err;
   }
 
-  /// Moves the setpoint, metres; rejected (false) outside the stroke.
+  /// Moves the setpoint, metres; rejected (false) outside the stroke. A
+  /// plain step: the paper's law, any profiled move is abandoned.
   bool set_setpoint(float r_m) {
-    if (!core::in_range(r_m, core::ConfigLimits::kMinPositionM, core::ConfigLimits::kMaxPositionM))
-      return false;
+    if (!in_stroke(r_m)) return false;
     controller_.set_setpoint(r_m);
+    generator_.hold(r_m);
+    profiled_ = false;
     return true;
   }
+
+  /// Profiled move to target_m (metres) under limits l: the generator
+  /// plans from its current reference state (from rest at the current
+  /// setpoint if no move runs) and each tick feeds its reference state and
+  /// feedforward to the controller. Rejected (false) when the target is
+  /// outside the stroke, a limit outside motion::LimitRanges, or the
+  /// running move already faster than the new limits allow. Main context,
+  /// tick masked (planning takes ~40 profile evaluations).
+  bool move_to(float target_m, const motion::Limits& l) {
+    if (!in_stroke(target_m) || !motion::valid(l)) return false;
+    const core::Reference<float>& r = generator_.reference();
+    if (!core::in_range(r.velocity_mps, -l.velocity_mps, l.velocity_mps) ||
+        !core::in_range(r.accel_mps2, -l.accel_mps2, l.accel_mps2))
+      return false;
+    generator_.move_to(target_m, l);
+    profiled_ = true;
+    return true;
+  }
+
+  /// One tick's reference state from an outside source (a host streaming a
+  /// sine or a recorded trajectory): followed with feedforward on the next
+  /// tick. Rejected (false) when the position is outside the stroke or a
+  /// rate is not finite. Ends a profiled move.
+  bool set_reference(const core::Reference<float>& ref) {
+    if (!in_stroke(ref.position_m) || !finite(ref.velocity_mps) || !finite(ref.accel_mps2) ||
+        !finite(ref.jerk_mps3))
+      return false;
+    controller_.set_reference(ref);
+    generator_.hold(ref.position_m);
+    profiled_ = false;
+    return true;
+  }
+
+  /// Reference state the last tick followed (the setpoint at rest for the
+  /// paper's law).
+  core::Reference<float> reference() const { return controller_.reference(); }
+
+  /// The generator (its reference, plan and limits) for reports.
+  const motion::Generator& generator() const { return generator_; }
 
   /// One control period. A fault latches: valve to its closed centre and
   /// disabled until the next configure().
@@ -102,6 +146,7 @@ class ControlLoop {
       return false;
     }
     measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
+    if (profiled_) controller_.set_reference(generator_.step());
     last_ = controller_.step(measurement_);
     valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
     backend_.write_valve(valve_code_);
@@ -110,6 +155,11 @@ class ControlLoop {
     if (last_compute_stamps_ < period_stamps_) backend_.refresh_watchdog();
     return true;
   }
+
+  static bool in_stroke(float x) {
+    return core::in_range(x, core::ConfigLimits::kMinPositionM, core::ConfigLimits::kMaxPositionM);
+  }
+  static bool finite(float x) { return core::in_range(x, -3.0e38f, 3.0e38f); }
 
   Fault check(const hal::SensorSample& s) const {
     if (!hal::code_valid(s.position_code, adc_)) return Fault::kPositionRange;
@@ -133,6 +183,8 @@ class ControlLoop {
   hal::DacScale dac_;
   std::uint32_t period_stamps_;  // one control period in backend timestamp() units
   core::Controller<float> controller_{core::ControllerConfig{}};
+  motion::Generator generator_{};
+  bool profiled_ = false;  // the generator feeds the controller each tick
   core::Estimator estimator_ = core::Estimator::kObserver;
   Fault fault_ = Fault::kNotConfigured;
   core::Measurement<float> measurement_{};

@@ -10,17 +10,20 @@ namespace aquaservo::plant_sim {
 /// One tick k: state at t_k = k Ts and the command computed from it.
 struct TraceRow {
   double t_s;
-  double r_m;         ///< setpoint
+  double r_m;         ///< reference position the controller followed at t_k (the setpoint of a step)
   double y_m;         ///< position as the firmware read it (ADC code in metres)
   double x[3];        ///< true plant state at t_k
   double xh[3];       ///< estimate that produced u
   double u_v;         ///< applied, saturated valve voltage
   std::int32_t valve_code;  ///< DAC code written by the firmware
+  double r_v;         ///< reference velocity at t_k (0 for a step)
+  double r_a;         ///< reference acceleration at t_k (0 for a step)
 };
 
 /// Rows k = 0..N of one run.
 struct Trace {
   std::vector<TraceRow> rows;
+  bool reference_rates = false;  ///< a moving reference: the CSV adds rv, ra
 };
 
 /// Figures of merit printed after a run.
@@ -33,9 +36,11 @@ struct Summary {
   double max_position_est_error_m; ///< max |x1 - xh1|
   double max_velocity_est_error_mps;  ///< max |x2 - xh2|
   double iae_velocity_est_m;       ///< integral of |x2 - xh2| dt (metres)
+  double max_following_error_m;    ///< max |r(t_k) - x1| over the run (r moving or not)
 };
 
-/// Computes the summary; start_m is the position before the step.
+/// Computes the summary against the last row's reference (the step's
+/// setpoint, a move's final target); start_m is the position before it.
 Summary summarize(const Trace& trace, double start_m);
 
 /// Max |r - x1| over the rows with from_s <= t < to_s.
@@ -45,7 +50,8 @@ double max_tracking_error(const Trace& trace, double from_s, double to_s);
 /// residual oscillation.
 double peak_to_peak(const Trace& trace, double from_s, double to_s);
 
-/// Writes the header t,r,y,x1,x2,x3,xh1,xh2,xh3,u and one row per tick,
+/// Writes the header t,r,y,x1,x2,x3,xh1,xh2,xh3,u (then rv,ra when
+/// trace.reference_rates) and one row per tick,
 /// every value with 17 significant digits (round-trips exactly).
 void write_csv(std::ostream& out, const Trace& trace);
 

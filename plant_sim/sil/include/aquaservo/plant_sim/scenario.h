@@ -6,6 +6,7 @@
 #include "aquaservo/core/config.h"
 #include "aquaservo/plant_sim/plant.h"
 #include "aquaservo/plant_sim/sensors.h"
+#include "aquaservo/plant_sim/setpoint.h"
 
 namespace aquaservo::plant_sim {
 
@@ -31,15 +32,35 @@ constexpr StepTargets targets(Scenario s) {
 struct RunSpec {
   Scenario scenario = Scenario::kShort;
   core::ControllerConfig controller{};  ///< setpoint_m is overwritten from the scenario
+  SetpointSpec setpoint{};  ///< kScenario (default): the scenario's step
   PlantScales scales{};
   ConverterOptions converters{};
   std::int64_t ticks = 600;  ///< rows k = 0..ticks (0.6 s at 1 kHz)
 };
 
-/// The controller configuration the run applies (setpoint from scenario).
+/// Where the plant starts at rest and where the run's reference ends.
+constexpr StepTargets run_targets(const RunSpec& spec) {
+  const SetpointSpec& s = spec.setpoint;
+  switch (s.kind) {
+    case SetpointKind::kScenario: return targets(spec.scenario);
+    case SetpointKind::kStep: return {s.start_m, s.target_m};
+    case SetpointKind::kMove:
+      return {s.start_m, s.moves.empty() ? s.target_m : static_cast<double>(s.moves.back().target_m)};
+    case SetpointKind::kSine: return {s.start_m, s.start_m};
+    case SetpointKind::kTrajectory: break;
+  }
+  return {s.start_m, s.trajectory.empty() ? s.start_m : s.trajectory.back().r_m};
+}
+
+/// The controller configuration the run applies: the setpoint is the
+/// scenario's or the plain step's target; for a profiled or streamed
+/// reference the loop holds the start until the reference moves.
 constexpr core::ControllerConfig controller_config(const RunSpec& spec) {
   core::ControllerConfig c = spec.controller;
-  c.setpoint_m = static_cast<float>(targets(spec.scenario).setpoint_m);
+  const SetpointKind k = spec.setpoint.kind;
+  c.setpoint_m = static_cast<float>(k == SetpointKind::kScenario || k == SetpointKind::kStep
+                                        ? run_targets(spec).setpoint_m
+                                        : spec.setpoint.start_m);
   return c;
 }
 
