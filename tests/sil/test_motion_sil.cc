@@ -32,19 +32,17 @@ plant_sim::Summary report(const char* name, const RunSpec& spec, const plant_sim
 
 // Short and long moves of the paper, profiled, against the step law.
 void paper_moves() {
-  {
-    const RunSpec spec = move(0.275, 0.280, 0.6);
-    const auto s = report("short move, profile + feedforward", spec, plant_sim::run_sil(spec));
+  struct Case {
+    const char* name;
+    double start_m, settling_bound_s;
+  };
+  // Bounds of issue 10: the step law takes 87 ms and 307 ms.
+  for (const Case& c : {Case{"short move, profile + feedforward", 0.275, 0.070},
+                        Case{"long move, profile + feedforward", 0.250, 0.345}}) {
+    const RunSpec spec = move(c.start_m, 0.280, 0.6);
+    const auto s = report(c.name, spec, plant_sim::run_sil(spec));
     CHECK(s.settled);
-    CHECK(s.settling_time_s <= 0.070);
-    CHECK(s.overshoot_pct <= 0.5);
-    CHECK(s.saturation_time_s <= 0.005);
-  }
-  {
-    const RunSpec spec = move(0.250, 0.280, 0.6);
-    const auto s = report("long move, profile + feedforward", spec, plant_sim::run_sil(spec));
-    CHECK(s.settled);
-    CHECK(s.settling_time_s <= 0.345);
+    CHECK(s.settling_time_s <= c.settling_bound_s);
     CHECK(s.overshoot_pct <= 0.5);
     CHECK(s.saturation_time_s <= 0.005);
   }
