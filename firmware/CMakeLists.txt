@@ -13,7 +13,7 @@ target_link_libraries(aquaservo_loop INTERFACE aquaservo_core aquaservo_hal_faca
 add_library(aquaservo_timing INTERFACE)
 target_include_directories(aquaservo_timing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/timing/include)
 target_compile_features(aquaservo_timing INTERFACE cxx_std_20)
-target_link_libraries(aquaservo_loop INTERFACE aquaservo_timing)
+target_link_libraries(aquaservo_loop INTERFACE aquaservo_timing aquaservo_supervisor)
 
 # Host <-> target link frames (processor in the loop, board link).
 add_subdirectory(protocol)
@@ -22,3 +22,4 @@ add_subdirectory(protocol)
 add_library(aquaservo_supervisor INTERFACE)
 target_include_directories(aquaservo_supervisor INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/include)
 target_compile_features(aquaservo_supervisor INTERFACE cxx_std_20)
+target_link_libraries(aquaservo_supervisor INTERFACE aquaservo_core)

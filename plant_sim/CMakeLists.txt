@@ -2,14 +2,17 @@
 # and src/:
 #   model/    the plant the firmware is proven against
 #   sensors/  converters between plant and firmware (ADC, DAC, noise)
+#   faults/   fault injection (--fault) and the fault campaign
 #   report/   a run's trace, its analysis, SVG figures, atomic output files
 #   sil/      software in the loop: scenarios and the lockstep runner
 #   pil/      processor in the loop: target link, protocol session, images
 #   realtime/ pacing the loop against the host clock
 #   apps/     aquasim, aquabench and their shared flag parsing
-add_library(aquaservo_plant STATIC sensors/src/noise.cc sensors/src/sensors.cc)
+add_library(aquaservo_plant STATIC sensors/src/noise.cc sensors/src/sensors.cc
+            faults/src/fault_spec.cc faults/src/fault_injector.cc)
 target_include_directories(aquaservo_plant PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR}/model/include ${CMAKE_CURRENT_SOURCE_DIR}/sensors/include)
+  ${CMAKE_CURRENT_SOURCE_DIR}/model/include ${CMAKE_CURRENT_SOURCE_DIR}/sensors/include
+  ${CMAKE_CURRENT_SOURCE_DIR}/faults/include)
 target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade)
 
 add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
@@ -17,7 +20,7 @@ add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
 target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
 
-add_library(aquaservo_sim STATIC sil/src/sil_run.cc)
+add_library(aquaservo_sim STATIC sil/src/sil_run.cc faults/src/fault_campaign.cc)
 target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include)
 target_link_libraries(aquaservo_sim PUBLIC aquaservo_analysis aquaservo_hal_host_sim)
 

@@ -2,3 +2,5 @@
 aquaservo_add_test(test_closed_loop LABELS sil SOURCES test_closed_loop.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_reference LABELS sil SOURCES test_reference.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_golden LABELS sil SOURCES test_golden.cc LIBS aquaservo_sim)
+aquaservo_add_test(test_fault_campaign LABELS sil SOURCES test_fault_campaign.cc LIBS aquaservo_sim)
+aquaservo_add_test(test_no_false_alarm LABELS sil SOURCES test_no_false_alarm.cc LIBS aquaservo_sim)

@@ -28,6 +28,16 @@ struct SensorSample {
   bool rates_valid;            ///< the board has velocity/acceleration sensors
 };
 
+/// Read-back of the valve outputs: the code the DAC actually outputs and the
+/// valve card's enable acknowledge. Optional: a backend that has them
+/// provides `ValveReadback valve_readback() const`; the loop shell checks
+/// them against what it wrote (supervisor valve-output monitor) and, on a
+/// backend without them, monitors nothing there.
+struct ValveReadback {
+  std::int32_t code;  ///< DAC output code as read back
+  bool enabled;       ///< enable acknowledge as read back
+};
+
 /// What a backend must provide. Every call is made from the loop's context
 /// (the tick interrupt on a target) and must return without blocking.
 template <class B>

@@ -23,6 +23,7 @@ template <class T>
 struct Command {
   T valve_v;          ///< saturated valve-card voltage
   Vec<T, 3> estimate; ///< the state estimate that produced valve_v
+  T innovation_m{};   ///< observer only: y - predicted y before the correction (0 otherwise)
 };
 
 /// Gains in the step's scalar type, rounded once from the double design.
@@ -71,6 +72,14 @@ class Controller {
   constexpr explicit Controller(const ControllerConfig& cfg)
       : Controller(cfg, make_step_gains<T>(cfg)) {}
 
+  /// Re-primes the estimator at the next sample, as at the first one (the
+  /// supervisor's "start from the present position"; --observer-x0 applies
+  /// to the first start only).
+  constexpr void restart() {
+    started_ = false;
+    x0_given_ = false;
+  }
+
   /// New setpoint in metres; validated by the caller against the stroke.
   constexpr void set_setpoint(T r_m) { setpoint_m_ = r_m; }
 
@@ -82,10 +91,11 @@ class Controller {
     Vec<T, 3> xh;
     switch (estimator_) {
       case Estimator::kObserver: {
+        const T innovation = y - g_.observer.xbar(0, 0);
         xh = g_.observer.correct(y);
         const T u = law(y, xh);
         g_.observer.predict(xh, u);  // after u: it adds nothing to the output latency
-        return {u, xh};
+        return {u, xh, innovation};
       }
       case Estimator::kDifferentiator:
         xh = g_.differentiator.update(y);

@@ -11,6 +11,9 @@
 #include "aquaservo/core/controller.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/loop/supervisor_io.h"
+#include "aquaservo/supervisor/defaults.h"
+#include "aquaservo/supervisor/supervisor.h"
 #include "aquaservo/timing/timing_recorder.h"
 
 namespace aquaservo::loop {
@@ -23,11 +26,6 @@ enum class Fault : std::uint8_t {
   kRatesMissing,     ///< measured estimator on a backend without rate sensors
   kRatesInvalid,     ///< velocity/acceleration sample NaN or beyond physical bounds
 };
-
-/// Physical bounds for the rate sensors: 10x the saturated piston speed
-/// (Kqa * 10 V = 0.1 m/s) and far beyond any reachable acceleration.
-inline constexpr float kMaxSensedVelocityMps = 1.0f;
-inline constexpr float kMaxSensedAccelMps2 = 1000.0f;
 
 /// Control loop bound to one HAL backend. Single-context: tick() runs in the
 /// tick interrupt (target) or the simulator's step (host); configure() and
@@ -66,6 +64,41 @@ class ControlLoop {
   /// One control period. A fault latches: valve to its closed centre and
   /// disabled until the next configure().
   void tick() { run(backend_.timestamp()); }
+
+  /// One supervised control period: the device state machine and monitors
+  /// (docs/supervisor.md) decide, from m, the sample and the last step,
+  /// whether the loop drives the valve and on which setpoint.
+  supervisor::TickOutputs tick(const MasterInputs& m) {
+    const std::uint32_t t0 = backend_.timestamp();
+    const hal::SensorSample s = backend_.read_sensors();
+    const hal::ValveReadback rb = valve_readback(backend_, valve_code_, enabled_);
+    const supervisor::PositionInput verdict = sample_verdict(s, adc_, estimator_);
+    const bool valid = verdict == supervisor::PositionInput::kValid;
+    if (valid) measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
+    const supervisor::TickOutputs out = supervisor_.step(
+        {ticks_++, fault_ != Fault::kNotConfigured, m.control_word, m.command_received,
+         m.setpoint_received, m.setpoint_m, verdict, s.position_code, measurement_.position_m,
+         last_.estimate(1, 0), estimator_ == core::Estimator::kObserver, last_.innovation_m,
+         valve_code_, rb.code, enabled_, rb.enabled, last_compute_stamps_, m.missed_in_row});
+    enabled_ = out.drive && valid;
+    valve_code_ = dac_.zero_code;
+    if (enabled_) {
+      if (out.restart_estimator) controller_.restart();
+      controller_.set_setpoint(out.setpoint_m);
+      last_ = controller_.step(measurement_);
+      valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
+    }
+    backend_.write_valve(valve_code_);
+    backend_.set_valve_enabled(enabled_);
+    last_compute_stamps_ = backend_.timestamp() - t0;
+    if (last_compute_stamps_ < period_stamps_) backend_.refresh_watchdog();
+    return out;
+  }
+
+  /// The supervisor of the supervised tick: configure() its monitors,
+  /// read its state and fault history, clear_history(). Between ticks only.
+  supervisor::Supervisor& supervisor() { return supervisor_; }
+  const supervisor::Supervisor& supervisor() const { return supervisor_; }
 
   /// One control period as tick(), also recording into timing() the
   /// wake-up latency against planned_start (backend timestamp units), the
@@ -140,6 +173,10 @@ class ControlLoop {
   std::int32_t valve_code_ = 0;
   std::uint32_t last_compute_stamps_ = 0;  // backend timestamp() units
   timing::TimingRecorder timing_{period_stamps_};
+  supervisor::Supervisor supervisor_{supervisor::default_config(),
+                                     {adc_.metres_per_count, period_stamps_}};
+  std::uint32_t ticks_ = 0;  // supervised ticks so far
+  bool enabled_ = false;     // enable line as the supervised tick drove it
 };
 
 }  // namespace aquaservo::loop

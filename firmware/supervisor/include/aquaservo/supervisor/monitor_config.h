@@ -12,10 +12,10 @@
 namespace aquaservo::supervisor {
 
 /// One monitor's settings. Units of threshold depend on the monitor (see
-/// SupervisorConfig). A violating tick adds 1 to the monitor's persistence
+/// SupervisorConfig). A violating tick adds 2 to the monitor's persistence
 /// counter and a clean tick subtracts 1 (floor 0); the fault trips when the
-/// counter reaches debounce_ticks. Counting rather than "true for T" also
-/// catches a fault that oscillates in and out of its window. The link
+/// counter reaches 2 debounce_ticks (persistence.h). Counting rather than
+/// "true for T" also catches a fault that oscillates in and out of its window. The link
 /// monitor is the exception: any valid command resets its counter.
 struct MonitorConfig {
   bool enabled = true;                   ///< false: the monitor never trips (refused for position input)
@@ -67,7 +67,7 @@ struct SupervisorConfigCheck {
 
 /// Accepted ranges of the supervisor configuration.
 struct SupervisorLimits {
-  static constexpr std::uint16_t kMaxDebounceTicks = 10000;  ///< 10 s at 1 kHz
+  static constexpr std::uint16_t kMaxDebounceTicks = 10000;  ///< 10 s at 1 kHz (2x fits the 16-bit counter)
   static constexpr float kStrokeMinM = 0.0f;                 ///< cylinder stroke, retracted end
   static constexpr float kStrokeMaxM = 0.5f;                 ///< cylinder stroke, extended end
   static constexpr float kValveSpeedLimitMps = 0.1f;         ///< Kqa * 10 V at the nominal plant

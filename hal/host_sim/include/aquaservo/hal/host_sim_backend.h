@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/plant_sim/fault_injector.h"
 #include "aquaservo/plant_sim/plant.h"
 #include "aquaservo/plant_sim/sensors.h"
 
@@ -30,10 +31,15 @@ class HostSimBackend {
       override_pending_ = false;
       return override_;
     }
-    return sensors_.sample(plant_);
+    in_tick_ = true;
+    const SensorSample s = sensors_.sample(plant_);
+    return faults_ != nullptr ? faults_->sensor(s) : s;
   }
   /// Latches the DAC code the plant will see during the next advance().
-  void write_valve(std::int32_t code) { valve_code_ = code; }
+  void write_valve(std::int32_t code) {
+    valve_code_ = code;
+    output_code_ = faults_ != nullptr ? faults_->dac_output(code) : code;
+  }
   /// Valve-card enable line; while off the card applies 0 V.
   void set_valve_enabled(bool on) { enabled_ = on; }
   /// Counts refreshes; the simulated watchdog never bites.
@@ -45,7 +51,9 @@ class HostSimBackend {
   /// time source set (real-time mode), that source's nanoseconds instead.
   std::uint32_t timestamp() const {
     if (time_source_ != nullptr) return time_source_(time_context_);
-    return static_cast<std::uint32_t>(tick_ * (1000000000ull / kTicksPerSecond));
+    const std::uint64_t stall_ns =
+        in_tick_ && faults_ != nullptr ? static_cast<std::uint64_t>(faults_->compute_stall_s() * 1e9) : 0;
+    return static_cast<std::uint32_t>(tick_ * (1000000000ull / kTicksPerSecond) + stall_ns);
   }
   /// Real-time mode: timestamp() returns source(context), a free-running
   /// nanosecond count (CLOCK_MONOTONIC in the paced driver, a fake clock in
@@ -64,13 +72,26 @@ class HostSimBackend {
   /// Voltage the valve card applies: the DAC code's volts while enabled,
   /// 0 V (closed centre) while the enable line is off.
   double applied_volts() const {
-    return enabled_ ? counts_to_volts(valve_code_, dac_) : 0.0;
+    if (!enabled_) return 0.0;
+    const double v = counts_to_volts(output_code_, dac_);
+    return faults_ != nullptr ? faults_->valve_volts(v) : v;
   }
   /// Ends the tick: the plant integrates applied_volts() over one period.
   void advance() {
+    if (faults_ != nullptr && faults_->jammed()) plant_.block();
     plant_.advance(applied_volts());
     ++tick_;
+    in_tick_ = false;
   }
+
+  /// What the converter outputs and the enable acknowledge, as a board's
+  /// read-back registers report them (the DAC output differs from the
+  /// written code only under an injected valve-stuck fault).
+  ValveReadback valve_readback() const { return {output_code_, enabled_}; }
+
+  /// Injects faults (not owned; nullptr: none). The driver calls
+  /// faults->begin_tick() before each tick. Set before the loop runs.
+  void set_faults(plant_sim::FaultInjector* faults) { faults_ = faults; }
 
   /// Makes the next read_sensors() return sample instead of the plant's
   /// reading: the seam for contract tests and fault injection (a broken
@@ -92,7 +113,10 @@ class HostSimBackend {
   plant_sim::SensorModel sensors_;
   DacScale dac_;
   std::int32_t valve_code_;
+  std::int32_t output_code_ = valve_code_;  // what the DAC outputs (== valve_code_ unless stuck)
   bool enabled_ = false;
+  bool in_tick_ = false;  // between read_sensors() and advance()
+  plant_sim::FaultInjector* faults_ = nullptr;
   bool override_pending_ = false;
   SensorSample override_{};
   Tick tick_ = 0;

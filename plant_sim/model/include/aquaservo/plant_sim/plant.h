@@ -40,6 +40,15 @@ class Plant {
   /// Holds valve_v over one control period (ZOH) and advances the state.
   void advance(double valve_v) {
     for (int i = 0; i < substeps_; ++i) x_ = zoh_.phi * x_ + valve_v * zoh_.gamma;
+    if (blocked_) {  // a jammed piston: position held, at rest whatever the valve does
+      x_ = core::Vec<double, 3>{};
+      x_(0, 0) = blocked_at_m_;
+    }
+  }
+  /// Blocks the piston where it is (fault injection: load jam).
+  void block() {
+    blocked_ = true;
+    blocked_at_m_ = x_(0, 0);
   }
   /// True state [position m, velocity m/s, acceleration m/s^2].
   const core::Vec<double, 3>& state() const { return x_; }
@@ -50,6 +59,8 @@ class Plant {
   core::Discrete<3> zoh_;
   int substeps_;
   core::Vec<double, 3> x_{};
+  bool blocked_ = false;
+  double blocked_at_m_ = 0.0;
 };
 
 }  // namespace aquaservo::plant_sim

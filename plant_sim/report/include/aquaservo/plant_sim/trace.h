@@ -16,6 +16,10 @@ struct TraceRow {
   double xh[3];       ///< estimate that produced u
   double u_v;         ///< applied, saturated valve voltage
   std::int32_t valve_code;  ///< DAC code written by the firmware
+  // Supervised runs only (0 otherwise); not in the CSV.
+  std::uint8_t state;        ///< supervisor::DeviceState after the tick
+  std::uint16_t status_word; ///< supervisor status word
+  std::uint8_t fault_taken;  ///< supervisor::FaultCode that entered FAULT_REACTION, 0 if none
 };
 
 /// Rows k = 0..N of one run.

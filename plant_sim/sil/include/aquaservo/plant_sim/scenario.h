@@ -2,10 +2,13 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "aquaservo/core/config.h"
 #include "aquaservo/plant_sim/plant.h"
+#include "aquaservo/plant_sim/fault_spec.h"
 #include "aquaservo/plant_sim/sensors.h"
+#include "aquaservo/supervisor/defaults.h"
 
 namespace aquaservo::plant_sim {
 
@@ -34,6 +37,14 @@ struct RunSpec {
   PlantScales scales{};
   ConverterOptions converters{};
   std::int64_t ticks = 600;  ///< rows k = 0..ticks (0.6 s at 1 kHz)
+  /// Run the device state machine and monitors (docs/supervisor.md): the
+  /// scenario's master requests ACTIVE and sends the setpoint every tick.
+  /// false (default): the unsupervised loop, as the golden hashes pin it.
+  bool supervised = false;
+  supervisor::SupervisorConfig supervisor = supervisor::default_config();  ///< when supervised
+  std::vector<FaultSpec> faults;  ///< injections (supervised runs only)
+  std::uint64_t fault_seed = 1;   ///< noise-burst seed (logged by the caller)
+  std::int64_t return_tick = -1;  ///< supervised: from this tick the master commands the start position (-1: never)
 };
 
 /// The controller configuration the run applies (setpoint from scenario).

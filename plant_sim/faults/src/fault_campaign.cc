@@ -1,0 +1,191 @@
+#include "aquaservo/plant_sim/fault_campaign.h"
+
+#include <cmath>
+#include <iomanip>
+
+#include "aquaservo/plant_sim/noise.h"
+#include "aquaservo/plant_sim/sil_run.h"
+#include "aquaservo/supervisor/defaults.h"
+#include "aquaservo/supervisor/device_state.h"
+#include "aquaservo/supervisor/innovation_bound.h"
+
+namespace aquaservo::plant_sim {
+
+namespace {
+
+const char* scenario_name(Scenario s) { return s == Scenario::kShort ? "short" : "long"; }
+
+const char* state_name(std::uint8_t s) {
+  switch (static_cast<supervisor::DeviceState>(s)) {
+    case supervisor::DeviceState::kInit: return "INIT";
+    case supervisor::DeviceState::kDisabled: return "DISABLED";
+    case supervisor::DeviceState::kHold: return "HOLD";
+    case supervisor::DeviceState::kActive: return "ACTIVE";
+    case supervisor::DeviceState::kFaultDisabled: return "FAULT_DISABLED";
+    case supervisor::DeviceState::kFaultHold: return "FAULT_HOLD";
+    case supervisor::DeviceState::kFaultReaction: return "FAULT_REACTION";
+  }
+  return "?";
+}
+
+// The supervisor configuration for a sensor with noise std dev noise_m.
+supervisor::SupervisorConfig config_for_noise(double noise_m) {
+  supervisor::SupervisorConfig c = supervisor::default_config();
+  c.sensor_noise_m = static_cast<float>(noise_m);
+  c.innovation_sigma_m = static_cast<float>(
+      supervisor::innovation_sigma_m(noise_m, supervisor::kInnovationModelFloorM));
+  return c;
+}
+
+}  // namespace
+
+RunSpec campaign_spec(FaultKind k, Scenario s, double t_s) {
+  RunSpec spec{};
+  spec.scenario = s;
+  spec.supervised = true;
+  spec.converters.noise_std_m = kCampaignNoiseM;
+  spec.converters.seed = 1;
+  spec.supervisor = config_for_noise(kCampaignNoiseM);
+  spec.faults = {FaultSpec{k, t_s, default_param(k)}};
+  spec.ticks = kCampaignTicks;
+  spec.return_tick = kCampaignReturnTick;
+  return spec;
+}
+
+FaultOutcome evaluate_fault_run(const RunSpec& spec, const Trace& trace) {
+  const FaultSpec& f = spec.faults.at(0);
+  FaultOutcome o{};
+  o.kind = f.kind;
+  o.scenario = spec.scenario;
+  o.t_s = f.t_s;
+  o.inject_tick = f.tick();
+  o.observable_tick = o.inject_tick;
+  o.latency_ticks = -1;
+  o.inside_stroke = true;
+  const auto& rows = trace.rows;
+  const auto at = [&rows](std::int64_t k) -> const TraceRow& {
+    return rows.at(static_cast<std::size_t>(k < 0 ? 0 : k));
+  };
+  if (f.kind == FaultKind::kValveStuck) {
+    // The DAC holds the code of the tick before: nothing differs until the
+    // loop writes another code (a saturated command writes the same one).
+    const std::int32_t frozen = at(o.inject_tick - 1).valve_code;
+    std::int64_t k = o.inject_tick;
+    while (k < static_cast<std::int64_t>(rows.size()) && at(k).valve_code == frozen) ++k;
+    o.observable_tick = k;
+  } else if (f.kind == FaultKind::kLoadJam || f.kind == FaultKind::kValveSign) {
+    // At rest on the setpoint a jam changes nothing and a reversed valve
+    // only slowly amplifies the noise: observable once the axis is asked
+    // to move (still during the step: at injection; else at the return).
+    if (std::fabs(at(o.inject_tick).x[1]) < 1e-3 && std::fabs(at(o.inject_tick).r_m - at(o.inject_tick).x[0]) < 1e-4)
+      o.observable_tick = spec.return_tick;
+  }
+  const double x_inject =
+      rows.at(static_cast<std::size_t>(o.inject_tick < 0 ? 0 : o.inject_tick)).x[0];
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const TraceRow& r = rows[k];
+    const auto tick = static_cast<std::int64_t>(k);
+    if (r.x[0] < 0.0 || r.x[0] > 0.5) o.inside_stroke = false;
+    if (tick >= o.inject_tick) {
+      const double e = std::fabs(r.x[0] - x_inject);
+      if (e > o.max_excursion_m) o.max_excursion_m = e;
+    }
+    if (r.fault_taken != 0) {
+      if (tick < o.inject_tick) {
+        o.early_alarm = true;
+      } else if (!o.detected) {
+        o.detected = true;
+        o.latency_ticks = tick - (tick >= o.observable_tick ? o.observable_tick : o.inject_tick);
+        o.fault_code = r.fault_taken;
+        const auto code = static_cast<supervisor::FaultCode>(r.fault_taken);
+        o.reaction = static_cast<std::uint8_t>(
+            spec.supervisor.monitors[static_cast<std::size_t>(supervisor::monitor_of(code))].reaction);
+      }
+    }
+  }
+  o.final_state = rows.empty() ? 0 : rows.back().state;
+  return o;
+}
+
+std::vector<FaultOutcome> run_fault_campaign() {
+  std::vector<FaultOutcome> out;
+  for (FaultKind k : kAllFaultKinds)
+    for (Scenario s : {Scenario::kShort, Scenario::kLong})
+      for (double t : kCampaignTimesS) {
+        const RunSpec spec = campaign_spec(k, s, t);
+        out.push_back(evaluate_fault_run(spec, run_sil(spec)));
+      }
+  return out;
+}
+
+void write_campaign_markdown(std::ostream& out, const std::vector<FaultOutcome>& r) {
+  out << "| fault | step | injected s | observable after ticks | detected | latency ticks | fault code | reaction | "
+         "state reached | max excursion mm | inside stroke |\n"
+      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const FaultOutcome& o : r) {
+    out << "| " << fault_name(o.kind) << " | " << scenario_name(o.scenario) << " | " << o.t_s
+        << " | " << (o.observable_tick - o.inject_tick) << " | " << (o.detected ? "yes" : "**no**") << " | " << o.latency_ticks << " | "
+        << int(o.fault_code) << " | " << (o.reaction == 0 ? "HOLD" : "DISABLE") << " | "
+        << state_name(o.final_state) << " | " << std::fixed << std::setprecision(3)
+        << o.max_excursion_m * 1e3 << std::defaultfloat << " | "
+        << (o.inside_stroke ? "yes" : "**no**") << " |\n";
+  }
+}
+
+void write_campaign_json(std::ostream& out, const std::vector<FaultOutcome>& r) {
+  out << "{\n  \"noise_std_m\": " << kCampaignNoiseM << ",\n  \"runs\": [\n";
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const FaultOutcome& o = r[i];
+    out << "    {\"fault\": \"" << fault_name(o.kind) << "\", \"step\": \""
+        << scenario_name(o.scenario) << "\", \"t_s\": " << o.t_s
+        << ", \"inject_tick\": " << o.inject_tick << ", \"observable_tick\": " << o.observable_tick
+        << ", \"detected\": " << (o.detected ? "true" : "false")
+        << ", \"latency_ticks\": " << o.latency_ticks << ", \"fault_code\": " << int(o.fault_code)
+        << ", \"reaction\": \"" << (o.reaction == 0 ? "hold" : "disable") << "\""
+        << ", \"state\": \"" << state_name(o.final_state) << "\""
+        << ", \"false_alarm_before\": " << (o.early_alarm ? "true" : "false")
+        << ", \"max_excursion_m\": " << std::setprecision(9) << o.max_excursion_m
+        << std::defaultfloat << ", \"inside_stroke\": " << (o.inside_stroke ? "true" : "false")
+        << "}" << (i + 1 < r.size() ? "," : "") << "\n";
+  }
+  out << "  ]\n}\n";
+}
+
+RunSpec false_alarm_spec(std::uint64_t seed) {
+  GaussianNoise draw(seed);
+  RunSpec spec{};
+  spec.scenario = draw.uniform() < 0.5 ? Scenario::kShort : Scenario::kLong;
+  spec.scales.wn = 0.8 + 0.4 * draw.uniform();
+  spec.scales.kqa = 0.8 + 0.4 * draw.uniform();
+  spec.scales.delta = 0.5 + 1.0 * draw.uniform();
+  const double noise_m = 10.0e-6 * draw.uniform();
+  spec.converters.noise_std_m = noise_m;
+  spec.converters.seed = seed;
+  spec.supervised = true;
+  spec.supervisor = config_for_noise(noise_m);
+  spec.ticks = 600;
+  return spec;
+}
+
+FalseAlarmSummary run_false_alarm_sweep(std::uint64_t first, std::uint64_t n,
+                                        const std::function<void(std::uint64_t)>& progress) {
+  FalseAlarmSummary s{};
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const std::uint64_t seed = first + i;
+    const Trace t = run_sil(false_alarm_spec(seed));
+    for (const TraceRow& r : t.rows) {
+      if (r.fault_taken == 0) continue;
+      if (s.alarms == 0) {
+        s.first_alarm_seed = seed;
+        s.first_alarm_code = r.fault_taken;
+      }
+      ++s.alarms;
+      break;
+    }
+    ++s.runs;
+    if (progress) progress(i);
+  }
+  return s;
+}
+
+}  // namespace aquaservo::plant_sim
