@@ -1,0 +1,184 @@
+// Device state machine (issue 8): transitions, the status word's R M H D
+// patterns from the CiA 408 profile, fault reset rules, no jump on entering
+// ACTIVE, the fault history and configuration validation.
+#include <cstdio>
+
+#include "aquaservo/supervisor/defaults.h"
+#include "aquaservo/supervisor/innovation_bound.h"
+#include "aquaservo/supervisor/supervisor.h"
+#include "check.h"
+
+using namespace aquaservo::supervisor;
+
+namespace {
+
+// A healthy tick at position y with control word cw.
+TickInputs healthy(std::uint32_t tick, std::uint16_t cw, float y) {
+  TickInputs in{};
+  in.tick = tick;
+  in.configured = true;
+  in.control_word = cw;
+  in.command_received = true;
+  in.position_m = y;
+  in.position_code = static_cast<std::int32_t>(tick);  // a live sensor: the code moves
+  in.innovation_valid = true;
+  return in;
+}
+
+}  // namespace
+
+int main() {
+  // Status patterns straight from the profile (reference notes, 0x6041).
+  CHECK(state_bits(DeviceState::kInit) == 0b1000);
+  CHECK(state_bits(DeviceState::kDisabled) == 0b1001);
+  CHECK(state_bits(DeviceState::kHold) == 0b1011);
+  CHECK(state_bits(DeviceState::kActive) == 0b1111);
+  CHECK(state_bits(DeviceState::kFaultDisabled) == 0b0001);
+  CHECK(state_bits(DeviceState::kFaultHold) == 0b0011);
+  CHECK(state_bits(DeviceState::kFaultReaction) == 0b0111);
+  CHECK(requested_state(0b001) == DeviceState::kDisabled);
+  CHECK(requested_state(0b011) == DeviceState::kHold);
+  CHECK(requested_state(0b111) == DeviceState::kActive);
+  CHECK(requested_state(0b101) == DeviceState::kDisabled);  // M without H is not HOLD
+
+  Supervisor s(default_config(), Platform{1e-6f, 1000000});
+  std::uint32_t k = 0;
+  // INIT until configured, then one transition per tick up to ACTIVE.
+  TickInputs in = healthy(k++, ControlWord::kRequestActive, 0.25f);
+  in.configured = false;
+  CHECK(s.step(in).state == DeviceState::kInit);
+  auto out = s.step(healthy(k++, ControlWord::kRequestActive, 0.25f));
+  CHECK(out.state == DeviceState::kDisabled && !out.drive);
+  out = s.step(healthy(k++, ControlWord::kRequestActive, 0.25f));
+  CHECK(out.state == DeviceState::kHold && out.drive && out.restart_estimator);
+  CHECK(out.setpoint_m == 0.25f);  // hold setpoint captured at entry
+  // Entering ACTIVE starts from the present position, not a stale setpoint.
+  TickInputs a = healthy(k++, ControlWord::kRequestActive, 0.2501f);
+  out = s.step(a);
+  CHECK(out.state == DeviceState::kActive);
+  CHECK(out.setpoint_m == 0.2501f);
+  CHECK((out.status_word & StatusWord::kSetpointAck) == 0);
+  // A setpoint outside the soft limits is refused; inside is acknowledged.
+  a = healthy(k++, ControlWord::kRequestActive, 0.2501f);
+  a.setpoint_received = true;
+  a.setpoint_m = 0.4999f;
+  out = s.step(a);
+  CHECK(out.setpoint_m == 0.2501f && (out.status_word & StatusWord::kLimitTouched) != 0);
+  a.tick = k++;
+  a.setpoint_m = 0.26f;
+  out = s.step(a);
+  CHECK(out.setpoint_m == 0.26f && (out.status_word & StatusWord::kSetpointAck) != 0);
+
+  // Open wire: FAULT_REACTION on the first bad sample, then FAULT_DISABLED.
+  TickInputs bad = healthy(k++, ControlWord::kRequestActive, 0.0f);
+  bad.position_input = PositionInput::kRange;
+  bad.position_code = -5;
+  out = s.step(bad);
+  CHECK(out.state == DeviceState::kFaultReaction && !out.drive);
+  CHECK(out.fault_taken == FaultCode::kPositionRange);
+  bad.tick = k++;
+  out = s.step(bad);
+  CHECK(out.state == DeviceState::kFaultDisabled);
+  CHECK(s.history().size() == 1 && s.history().at(0).code == FaultCode::kPositionRange);
+  CHECK(s.history().at(0).value == -5.0f && s.history().at(0).tick == 6);
+  // Reset refused while the cause is present...
+  bad.tick = k++;
+  bad.control_word = ControlWord::kRequestDisabled | ControlWord::kFaultReset;
+  CHECK(s.step(bad).state == DeviceState::kFaultDisabled);
+  // ...and refused with the request still ACTIVE (the master must lower it)...
+  TickInputs r = healthy(k++, ControlWord::kRequestActive, 0.26f);
+  s.step(r);
+  r = healthy(k++, ControlWord::kRequestActive | ControlWord::kFaultReset, 0.26f);
+  CHECK(s.step(r).state == DeviceState::kFaultDisabled);
+  // ...accepted on a rising reset edge with the request lowered: DISABLED,
+  // never straight back to ACTIVE.
+  r = healthy(k++, ControlWord::kRequestDisabled, 0.26f);
+  s.step(r);
+  r = healthy(k++, ControlWord::kRequestDisabled | ControlWord::kFaultReset, 0.26f);
+  CHECK(s.step(r).state == DeviceState::kDisabled);
+  r = healthy(k++, ControlWord::kRequestDisabled | ControlWord::kFaultReset, 0.26f);
+  CHECK(s.step(r).state == DeviceState::kDisabled);
+
+  // Link timeout: 50 silent ticks in ACTIVE -> FAULT_HOLD on the position.
+  for (int i = 0; i < 3; ++i) s.step(healthy(k++, ControlWord::kRequestActive, 0.27f));
+  CHECK(s.state() == DeviceState::kActive);
+  int silent = 0;
+  for (; silent < 100; ++silent) {
+    TickInputs q = healthy(k++, ControlWord::kRequestActive, 0.27f);
+    q.command_received = false;
+    out = s.step(q);
+    if (out.fault_taken != FaultCode::kNone) break;
+  }
+  CHECK(silent + 1 == 50);  // the 50th silent tick trips
+  CHECK(out.state == DeviceState::kFaultReaction && out.drive && out.setpoint_m == 0.27f);
+  out = s.step(healthy(k++, ControlWord::kRequestActive, 0.27f));
+  CHECK(out.state == DeviceState::kFaultHold);
+  // FAULT_HOLD -> FAULT_DISABLED when the master asks for DISABLED.
+  out = s.step(healthy(k++, ControlWord::kRequestDisabled, 0.27f));
+  CHECK(out.state == DeviceState::kFaultDisabled && !out.drive);
+  CHECK(s.history().size() == 2);
+  s.clear_history();
+  CHECK(s.history().size() == 0);
+
+  // Fault history keeps the last 8, newest first.
+  FaultHistory h;
+  for (std::uint32_t i = 0; i < 11; ++i) h.push({FaultCode::kOverrun, i, 0.0f});
+  CHECK(h.size() == 8 && h.total() == 11 && h.at(0).tick == 10 && h.at(7).tick == 3);
+
+  // Validation.
+  SupervisorConfig c = default_config();
+  CHECK(validate(c).error == SupervisorConfigError::kOk);
+  c.monitors[static_cast<std::size_t>(Monitor::kValveOutput)].reaction = Reaction::kHold;
+  CHECK(validate(c).error == SupervisorConfigError::kReaction);
+  c = default_config();
+  c.monitors[static_cast<std::size_t>(Monitor::kFollowingError)].debounce_ticks = 0;
+  CHECK(validate(c).error == SupervisorConfigError::kDebounce);
+  c = default_config();
+  c.soft_min_m = 0.3f;
+  c.soft_max_m = 0.2f;
+  CHECK(validate(c).error == SupervisorConfigError::kSoftLimits);
+  c = default_config();
+  c.innovation_sigma_m = 0.0f / 0.0f;
+  CHECK(validate(c).error == SupervisorConfigError::kInnovationScale);
+  c = default_config();
+  c.monitors[static_cast<std::size_t>(Monitor::kPositionInput)].enabled = false;
+  CHECK(validate(c).error == SupervisorConfigError::kDisabledMonitor);
+  // Configuration is refused while the valve is driven.
+  Supervisor busy(default_config(), Platform{});
+  for (std::uint32_t i = 0; i < 4; ++i) busy.step(healthy(i, ControlWord::kRequestActive, 0.25f));
+  CHECK(busy.state() == DeviceState::kActive);
+  CHECK(!busy.configure(default_config()));
+
+  // Innovation variance ratio against an independent Monte Carlo of the
+  // observer error recursion with unit white noise (seeded LCG + CLT).
+  {
+    using namespace aquaservo::core;
+    const auto& d = kDesign;
+    double e[3] = {0, 0, 0}, sum2 = 0.0;
+    std::uint64_t st = 12345;
+    auto gauss = [&st]() {
+      double acc = 0.0;
+      for (int i = 0; i < 12; ++i) {
+        st = st * 6364136223846793005ull + 1442695040888963407ull;
+        acc += static_cast<double>(st >> 11) * 0x1.0p-53;
+      }
+      return acc - 6.0;
+    };
+    const int n = 200000;
+    for (int i = 0; i < n; ++i) {
+      const double v = gauss();
+      const double nu = e[0] + v;  // innovation = C ebar + v
+      if (i > 100) sum2 += nu * nu;
+      // e+ = ebar - Ld nu ; ebar' = Phi e+   (x - xh = ebar - Ld (C ebar + v))
+      double ep[3];
+      for (int j = 0; j < 3; ++j) ep[j] = e[j] - d.ld(j, 0) * nu;
+      for (int j = 0; j < 3; ++j)
+        e[j] = d.phi(j, 0) * ep[0] + d.phi(j, 1) * ep[1] + d.phi(j, 2) * ep[2];
+    }
+    const double mc = sum2 / (n - 101);
+    std::printf("innovation variance ratio: design %.4f, Monte Carlo %.4f\n",
+                innovation_variance_ratio(), mc);
+    CHECK(aquaservo::test::near(mc, innovation_variance_ratio(), 0.03 * innovation_variance_ratio()));
+  }
+  return aquaservo::test::finish("test_supervisor");
+}
