@@ -14,4 +14,7 @@ int cmd_step(int argc, char** argv);
 /// Lockstep simulation speed: 1 s scenarios and a seeded batch of runs.
 int cmd_sim(int argc, char** argv);
 
+/// No-false-alarm sweep: 10,000 seeded fault-free supervised runs.
+int cmd_alarms(int argc, char** argv);
+
 }  // namespace aquaservo::aquabench

@@ -22,7 +22,9 @@ constexpr const char* kUsage =
     "      lockstep speed: 1 s short/long scenarios, batch of 1000 varied runs\n"
     "  target --elf IMAGE [--json FILE] [--iterations N] [--build-dir DIR] [--board-elf ELF]\n"
     "      instructions per control step on the Cortex-M4F (QEMU -icount), flash, RAM, stack\n"
-    "      (--build-dir: IMAGE's build tree, for the stack; default the one holding its bin/)\n";
+    "      (--build-dir: IMAGE's build tree, for the stack; default the one holding its bin/)\n"
+    "  alarms\n"
+    "      no-false-alarm sweep: 10,000 seeded fault-free supervised runs (docs/supervisor.md)\n";
 
 struct Command {
   const char* name;
@@ -34,13 +36,14 @@ constexpr Command kCommands[] = {
     {"step", aquaservo::aquabench::cmd_step},
     {"sim", aquaservo::aquabench::cmd_sim},
     {"target", aquaservo::aquabench::cmd_target},
+    {"alarms", aquaservo::aquabench::cmd_alarms},
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fputs("aquabench: error: no command given (jitter|step|sim|target); aquabench --help lists the flags\n",
+    std::fputs("aquabench: error: no command given (jitter|step|sim|target|alarms); aquabench --help lists the flags\n",
                stderr);
     return aquaservo::cli::kUsageExit;
   }

@@ -1,0 +1,38 @@
+// aquabench alarms: the no-false-alarm sweep of issue 8. 10,000 seeded
+// fault-free supervised runs (seeds 1..10000: short or long step, wn and
+// Kqa +-20 %, delta +-50 %, sensor noise 0..10 um, drawn uniformly); a
+// progress line on stderr, the summary on stdout. Flags wait for the CLI
+// flag table; the command takes none yet.
+#include <chrono>
+#include <cstdio>
+
+#include "aquaservo/cli/cli.h"
+#include "aquaservo/plant_sim/fault_campaign.h"
+#include "commands.h"
+
+namespace aquaservo::aquabench {
+
+int cmd_alarms(int argc, char** argv) {
+  if (argc > 1) throw cli::UsageError(std::string("takes no flags yet, got ") + argv[1]);
+  constexpr std::uint64_t kRuns = 10000, kFirstSeed = 1;
+  const auto t0 = std::chrono::steady_clock::now();  // benchmark wall time, not firmware time
+  const plant_sim::FalseAlarmSummary s =
+      plant_sim::run_false_alarm_sweep(kFirstSeed, kRuns, [](std::uint64_t i) {
+        if ((i + 1) % 500 == 0 || i + 1 == kRuns)
+          std::fprintf(stderr, "\ralarms: %llu / %llu runs", static_cast<unsigned long long>(i + 1),
+                       static_cast<unsigned long long>(kRuns));
+      });
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::fprintf(stderr, "\n");
+  std::printf("no-false-alarm sweep: seeds %llu..%llu, %llu runs of 0.6 s, %llu with a fault",
+              static_cast<unsigned long long>(kFirstSeed),
+              static_cast<unsigned long long>(kFirstSeed + kRuns - 1),
+              static_cast<unsigned long long>(s.runs), static_cast<unsigned long long>(s.alarms));
+  if (s.alarms != 0)
+    std::printf(" (first: seed %llu, fault code %d)", static_cast<unsigned long long>(s.first_alarm_seed),
+                s.first_alarm_code);
+  std::printf("; %.2f s wall\n", secs);
+  return s.alarms == 0 ? 0 : 1;
+}
+
+}  // namespace aquaservo::aquabench
