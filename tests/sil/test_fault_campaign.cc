@@ -3,9 +3,11 @@
 // the detection latencies meet the issue's numbers: <= 2 ticks for
 // open-wire, <= 5 ms for valve read-back and overrun, <= 20 ms for stuck and
 // offset, within the 50 ms link timeout for link-loss. valve-sign does NOT
-// meet the issue's 20 ms (it is caught by the following-error monitor,
-// measured 23..240 ticks): its bound here is the measured worst case plus
-// margin, 300 ticks, and docs/supervisor.md says so. No fault is taken
+// meet the issue's 20 ms in every run (innovation or following error,
+// measured 15..70 ticks from the tick the valve is asked for >= 2 V): its
+// bound here is 100 ticks, and docs/supervisor.md says so; load-jam (no
+// number in the issue) measured 2..60, bound 100. Latencies count from the
+// tick the fault is observable (evaluate_fault_run). No fault is taken
 // before its injection.
 #include <cstdio>
 #include <iostream>
@@ -26,7 +28,7 @@ std::int64_t latency_bound(FaultKind k) {
     case FaultKind::kStuck: case FaultKind::kOffset: return 20;
     case FaultKind::kNoiseBurst: return 20;
     case FaultKind::kLinkLoss: return 50;
-    default: return 300;  // valve-sign (misses the issue's 20 ms) and load-jam (no number in the issue)
+    default: return 100;  // valve-sign (misses the issue's 20 ms) and load-jam (no number in the issue)
   }
 }
 

@@ -13,6 +13,11 @@ namespace aquaservo::plant_sim {
 
 namespace {
 
+// Valve command above which a jam or a reversed valve has an effect the
+// monitors can see: 5x the +-0.4 V the loop commands at rest with the
+// campaign's 2 um sensor noise.
+constexpr double kObservableCommandV = 2.0;
+
 const char* scenario_name(Scenario s) { return s == Scenario::kShort ? "short" : "long"; }
 
 const char* state_name(std::uint8_t s) {
@@ -66,6 +71,7 @@ FaultOutcome evaluate_fault_run(const RunSpec& spec, const Trace& trace) {
   const auto at = [&rows](std::int64_t k) -> const TraceRow& {
     return rows.at(static_cast<std::size_t>(k < 0 ? 0 : k));
   };
+  const double x_inject = at(o.inject_tick).x[0];
   if (f.kind == FaultKind::kValveStuck) {
     // The DAC holds the code of the tick before: nothing differs until the
     // loop writes another code (a saturated command writes the same one).
@@ -74,14 +80,14 @@ FaultOutcome evaluate_fault_run(const RunSpec& spec, const Trace& trace) {
     while (k < static_cast<std::int64_t>(rows.size()) && at(k).valve_code == frozen) ++k;
     o.observable_tick = k;
   } else if (f.kind == FaultKind::kLoadJam || f.kind == FaultKind::kValveSign) {
-    // At rest on the setpoint a jam changes nothing and a reversed valve
-    // only slowly amplifies the noise: observable once the axis is asked
-    // to move (still during the step: at injection; else at the return).
-    if (std::fabs(at(o.inject_tick).x[1]) < 1e-3 && std::fabs(at(o.inject_tick).r_m - at(o.inject_tick).x[0]) < 1e-4)
-      o.observable_tick = spec.return_tick;
+    // A jam, or a reversed valve, changes nothing while the loop asks the
+    // valve for (almost) nothing: observable from the first tick the
+    // command reaches kObservableCommandV (the step itself, the return
+    // move, or a noise-driven oscillation that has grown).
+    std::int64_t k = o.inject_tick;
+    while (k < static_cast<std::int64_t>(rows.size()) && std::fabs(at(k).u_v) < kObservableCommandV) ++k;
+    o.observable_tick = k;
   }
-  const double x_inject =
-      rows.at(static_cast<std::size_t>(o.inject_tick < 0 ? 0 : o.inject_tick)).x[0];
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const TraceRow& r = rows[k];
     const auto tick = static_cast<std::int64_t>(k);

@@ -10,7 +10,7 @@ namespace aquaservo::supervisor {
 /// Model-error floor of the innovation scale, metres: the innovation a
 /// fault-free plant inside the accepted uncertainty (Kqa +-20 %, wn +-20 %,
 /// delta +-50 %) produces without any noise (docs/supervisor.md).
-inline constexpr double kInnovationModelFloorM = 20.0e-6;
+inline constexpr double kInnovationModelFloorM = 15.0e-6;
 
 /// The configuration a device starts with.
 constexpr SupervisorConfig default_config() {
@@ -20,7 +20,7 @@ constexpr SupervisorConfig default_config() {
   };
   set(Monitor::kPositionInput, 0.0f, 1, Reaction::kDisable);
   set(Monitor::kFrozenSensor, 0.002f, 3, Reaction::kDisable);
-  set(Monitor::kInnovation, 200.0f, 1, Reaction::kDisable);
+  set(Monitor::kInnovation, 50.0f, 1, Reaction::kDisable);
   set(Monitor::kFollowingError, 0.0015f, 10, Reaction::kDisable);
   set(Monitor::kStrokeLimit, 0.0f, 1, Reaction::kDisable);
   set(Monitor::kValveOutput, 0.0f, 1, Reaction::kDisable);

@@ -158,9 +158,17 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
     // Following error: y must lie within the window of the segment between
     // the tube reference (moving toward r at the slowest speed the loop is
     // allowed) and r itself.
+    // The reference ratchets to the best progress so far: it never lags
+    // behind a position already reached, so a jam in mid-travel is seen
+    // after window / speed, not after the slow reference catches up.
     const float r = setpoint_m_;
-    if (tube_m_ < r) tube_m_ = (tube_m_ + tube_step_m_ < r) ? tube_m_ + tube_step_m_ : r;
-    else if (tube_m_ > r) tube_m_ = (tube_m_ - tube_step_m_ > r) ? tube_m_ - tube_step_m_ : r;
+    if (tube_m_ < r) {
+      if (y > tube_m_) tube_m_ = y < r ? y : r;
+      tube_m_ = (tube_m_ + tube_step_m_ < r) ? tube_m_ + tube_step_m_ : r;
+    } else if (tube_m_ > r) {
+      if (y < tube_m_) tube_m_ = y > r ? y : r;
+      tube_m_ = (tube_m_ - tube_step_m_ > r) ? tube_m_ - tube_step_m_ : r;
+    }
     const float lo = tube_m_ < r ? tube_m_ : r;
     const float hi = tube_m_ < r ? r : tube_m_;
     const float dev = y < lo ? lo - y : (y > hi ? y - hi : 0.0f);
