@@ -13,3 +13,4 @@ aquaservo_add_test(test_stm32f4_scaling LABELS unit SOURCES test_stm32f4_scaling
 aquaservo_add_test(test_position_sensors LABELS unit SOURCES test_position_sensors.cc LIBS aquaservo_plant aquaservo_hal_host_sim)
 aquaservo_add_test(test_motion LABELS unit SOURCES test_motion.cc LIBS aquaservo_motion)
 aquaservo_add_test(test_params LABELS unit SOURCES test_params.cc LIBS aquaservo_params)
+aquaservo_add_test(test_supervisor LABELS unit SOURCES test_supervisor.cc LIBS aquaservo_supervisor)

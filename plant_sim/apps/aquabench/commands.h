@@ -60,4 +60,7 @@ int cmd_sim(int argc, char** argv);
 /// mps2-an386 under -icount shift=0) and the image's flash, RAM and stack.
 int cmd_target(int argc, char** argv);
 
+/// No-false-alarm sweep: 10,000 seeded fault-free supervised runs.
+int cmd_alarms(int argc, char** argv);
+
 }  // namespace aquaservo::aquabench

@@ -18,6 +18,10 @@ struct TraceRow {
   std::int32_t valve_code;  ///< DAC code written by the firmware
   double r_v;         ///< reference velocity at t_k (0 for a step)
   double r_a;         ///< reference acceleration at t_k (0 for a step)
+  // Supervised runs only (0 otherwise); not in the CSV.
+  std::uint8_t state;        ///< supervisor::DeviceState after the tick
+  std::uint16_t status_word; ///< supervisor status word
+  std::uint8_t fault_taken;  ///< supervisor::FaultCode that entered FAULT_REACTION, 0 if none
 };
 
 /// Rows k = 0..N of one run.
