@@ -28,8 +28,12 @@ class BoardUnderTest {
   virtual ~BoardUnderTest() = default;
   virtual hal::AdcScale position_scale() = 0;
   virtual hal::DacScale valve_scale() = 0;
-  /// Sends a configuration; true when the firmware accepted it.
+  /// Sends a configuration; true when the firmware accepted it. The drive
+  /// is off afterwards (DISABLED) until set_drive(true).
   virtual bool configure(const core::ControllerConfig& cfg) = 0;
+  /// Turns the loop's drive on (ACTIVE) or off (DISABLED): the loop on the
+  /// host, the device state's control word on a target.
+  virtual void set_drive(bool on) = 0;
   /// Outputs before any tick.
   virtual Observation observe() = 0;
   /// Runs one tick on the given sample.
@@ -75,6 +79,12 @@ inline void run_backend_contract(BoardUnderTest& board) {
   core::ControllerConfig cfg;  // observer, paper design, Kp 2500 V/m, r = 0.28 m
   CHECK(board.configure(cfg));
 
+  // 3b. Configured but DISABLED: the tick holds the valve off at the centre.
+  n = board.tick(sample(0.27));
+  CHECK(!n.valve_enabled);
+  CHECK(n.valve_code == dac.zero_code);
+  board.set_drive(true);
+
   // 4. At rest at the setpoint the observer starts on the sample and K1 = 0,
   //    so the command is exactly Kp (r - y) of the quantised reading, in float.
   o = n;
@@ -90,6 +100,18 @@ inline void run_backend_contract(BoardUnderTest& board) {
   n = board.tick(sample(0.26));
   CHECK(n.valve_enabled);
   CHECK(n.valve_code == hal::volts_to_counts(10.0f, dac));
+
+  // 5b. Disabling drops the enable and centres the DAC on the next tick;
+  //     enabling again drives the valve (from where the axis is).
+  board.set_drive(false);
+  n = board.tick(sample(0.26));
+  CHECK(!n.valve_enabled);
+  CHECK(n.valve_code == dac.zero_code);
+  board.set_drive(true);
+  n = board.tick(sample(0.26));
+  CHECK(n.valve_enabled);
+  n = board.tick(sample(0.26));
+  CHECK(n.valve_enabled);
 
   // 6. A code outside the valid range latches the safe state.
   if (adc.max_code < INT32_MAX) {
@@ -107,13 +129,16 @@ inline void run_backend_contract(BoardUnderTest& board) {
   //    a sample without valid rate sensors and a NaN velocity.
   cfg.estimator = core::Estimator::kMeasured;
   CHECK(board.configure(cfg));
+  board.set_drive(true);
   n = board.tick(sample(0.279));
   CHECK(n.valve_enabled);
   CHECK(n.valve_code > dac.zero_code);  // 1 mm short: +2.5 V
   CHECK(board.configure(cfg));
+  board.set_drive(true);
   n = board.tick(hal::SensorSample{code_of(0.279, adc), 0.0f, 0.0f, false});
   CHECK(!n.valve_enabled);
   CHECK(board.configure(cfg));
+  board.set_drive(true);
   n = board.tick(hal::SensorSample{code_of(0.279, adc), std::nanf(""), 0.0f, true});
   CHECK(!n.valve_enabled);
   CHECK(n.valve_code == dac.zero_code);

@@ -13,12 +13,15 @@ class HostSimBoard final : public test::BoardUnderTest {
   explicit HostSimBoard(const plant_sim::ConverterOptions& conv)
       : plant_(core::kNominalPlant, core::kControlPeriodS), backend_(plant_, conv), loop_(backend_) {
     plant_.reset_at_rest(0.28);
+    loop_.set_drive(false);
   }
   hal::AdcScale position_scale() override { return backend_.position_scale(); }
   hal::DacScale valve_scale() override { return backend_.valve_scale(); }
   bool configure(const core::ControllerConfig& cfg) override {
+    loop_.set_drive(false);
     return loop_.configure(cfg) == core::ConfigError::kOk;
   }
+  void set_drive(bool on) override { loop_.set_drive(on); }
   test::Observation observe() override {
     return {backend_.valve_code(), backend_.valve_enabled(),
             static_cast<std::int64_t>(backend_.watchdog_refreshes())};

@@ -20,7 +20,18 @@ class QemuBoard final : public test::BoardUnderTest {
   hal::AdcScale position_scale() override { return t_.hello().adc; }
   hal::DacScale valve_scale() override { return t_.hello().dac; }
   bool configure(const core::ControllerConfig& cfg) override {
+    set_drive(false);  // a master lowers its request before it reconfigures
     return t_.session().configure(cfg);
+  }
+  void set_drive(bool on) override {
+    protocol::DeviceStatus st{};
+    const bool ok = t_.session().control(
+        {on ? protocol::Request::kActive : protocol::Request::kDisabled, false}, st);
+    if (!ok) std::fprintf(stderr, "control: %s\n", t_.session().error().c_str());
+    CHECK(ok);
+    // The state the board reports is the one asked for (or a fault).
+    const auto state = static_cast<protocol::DeviceState>(st.status_word & 0xF);
+    CHECK(!on || state == protocol::DeviceState::kActive);
   }
   test::Observation observe() override {
     protocol::ObserveReply o{};
@@ -59,6 +70,10 @@ int main(int argc, char** argv) {
   std::string err;
   if (!target.open(link, false, err)) {
     std::fprintf(stderr, "test_contract_qemu: %s\n", err.c_str());
+    return 1;
+  }
+  if (!target.session().link_mode()) {
+    std::fprintf(stderr, "test_contract_qemu: %s\n", target.session().error().c_str());
     return 1;
   }
   QemuBoard board(target);

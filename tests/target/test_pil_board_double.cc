@@ -55,6 +55,8 @@ struct PtyBoard {
       n -= static_cast<std::size_t>(w);
     }
   }
+  bool enter_link_mode() { return true; }
+  void service_watchdog() {}
   void inject_sample(const hal::SensorSample& s) {
     sample = s;
     codes_seen.push_back(s.position_code);

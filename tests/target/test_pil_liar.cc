@@ -19,7 +19,7 @@
 #include "aquaservo/hal/stm32f4_scaling.h"
 #include "aquaservo/plant_sim/pil_checks.h"
 #include "aquaservo/plant_sim/pil_run.h"
-#include "aquaservo/protocol/message_codec.h"
+#include "aquaservo/protocol/device_codec.h"
 #include "check.h"
 
 namespace {
@@ -69,6 +69,9 @@ void serve(int fd, const Lie& lie, std::atomic<bool>& stop) {
         // answer when estimate0 is NaN-free.
         send(protocol::encode(protocol::CommandReply{
             s.seq, lie.valve_code, {lie.estimate0, 0.0f, 0.0f}, lie.fault, 0}));
+      } else if (f.type == std::uint8_t(protocol::device::kControl)) {
+        send(protocol::encode(protocol::DeviceStatus{
+            static_cast<std::uint16_t>(protocol::DeviceState::kActive), 0, 0, 0.28f, 0.275f, 0}));
       } else {
         send(protocol::encode(
             protocol::StatusReply{static_cast<protocol::Type>(f.type), protocol::Status::kOk, 0}));

@@ -8,6 +8,7 @@
 
 #include "aquaservo/protocol/crc16.h"
 #include "aquaservo/protocol/frame.h"
+#include "aquaservo/protocol/device_codec.h"
 #include "aquaservo/protocol/message_codec.h"
 #include "check.h"
 
@@ -51,12 +52,18 @@ void crc_vectors() {
 }
 
 void golden_frames() {
-  const std::uint8_t hello[] = {0xA5, 0x01, 0x01, 0x00, 0x9D, 0xC8};
+  const std::uint8_t hello[] = {0xA5, 0x02, 0x01, 0x00, 0xCD, 0x91};
   CHECK(wire_equals(encode(Hello{}), hello, sizeof hello));
+  // The version-1 hello an old host sends, and its reframing.
+  const std::uint8_t hello_v1[] = {0xA5, 0x01, 0x01, 0x00, 0x9D, 0xC8};
+  CHECK(wire_equals(reframed(encode(Hello{}), kLegacyVersion), hello_v1, sizeof hello_v1));
+  // Control word ACTIVE (2), no fault reset.
+  const std::uint8_t active[] = {0xA5, 0x02, 0x11, 0x02, 0x02, 0x00, 0x9E, 0x30};
+  CHECK(wire_equals(encode(ControlWord{Request::kActive, false}), active, sizeof active));
   // seq 7, code 590558003 (0.275 m on the ideal ADC), 0 m/s, -1.5 m/s^2, rates valid.
-  const std::uint8_t sample[] = {0xA5, 0x01, 0x03, 0x11, 0x07, 0x00, 0x00, 0x00, 0x33, 0x33,
+  const std::uint8_t sample[] = {0xA5, 0x02, 0x03, 0x11, 0x07, 0x00, 0x00, 0x00, 0x33, 0x33,
                                  0x33, 0x23, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xC0, 0xBF,
-                                 0x01, 0xE7, 0x5E};
+                                 0x01, 0x32, 0x00};
   const Wire w = encode(Sample{7, {590558003, 0.0f, -1.5f, true}});
   CHECK(wire_equals(w, sample, sizeof sample));
 }
@@ -108,6 +115,38 @@ void round_trips() {
   CHECK(bb.elapsed == 13797 && bb.baseline == 7251 && bb.timestamp_hz == 25000000);
 }
 
+void device_round_trips() {
+  FrameParser p;
+  Wire w = encode(DeviceStatus{0x01CF, 2, 123456, 0.28f, -0.0f, -7});
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  DeviceStatus d{};
+  CHECK(decode(p.frame(), d));
+  CHECK(d.status_word == 0x01CF && d.loop_fault == 2 && d.tick == 123456);
+  CHECK(d.setpoint_m == 0.28f && std::signbit(d.position_m) && d.valve_code == -7);
+  w = encode(MonitorConfig{MonitorId::kLink, Reaction::kHold, 1.5f, 50});
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  MonitorConfig m{};
+  CHECK(decode(p.frame(), m) && m.monitor == MonitorId::kLink && m.reaction == Reaction::kHold);
+  CHECK(m.threshold == 1.5f && m.debounce_ticks == 50);
+  CHECK(!decode(p.frame(), m, true));  // a set request is not a reply
+  // Unknown enum values never decode.
+  const std::uint8_t bad_request[] = {3, 0};
+  w = encode_frame(std::uint8_t(device::kControl), bad_request, 2);
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  ControlWord c{};
+  CHECK(!decode(p.frame(), c));
+  const std::uint8_t bad_reset[] = {0, 2};
+  w = encode_frame(std::uint8_t(device::kControl), bad_reset, 2);
+  CHECK(feed(p, w.bytes, w.size) == 1 && !decode(p.frame(), c));
+  const std::uint8_t bad_reaction[] = {7, 3, 0, 0, 0, 0, 50, 0, 0, 0};
+  w = encode_frame(std::uint8_t(device::kMonitorSet), bad_reaction, sizeof bad_reaction);
+  CHECK(feed(p, w.bytes, w.size) == 1 && !decode(p.frame(), m));
+  const std::uint8_t bad_monitor[] = {0};
+  w = encode_frame(std::uint8_t(device::kMonitorGet), bad_monitor, 1);
+  MonitorGet g{};
+  CHECK(feed(p, w.bytes, w.size) == 1 && !decode(p.frame(), g));
+}
+
 void damaged_frames() {
   const Wire good = encode(Sample{1, {123, 0.5f, -0.5f, false}});
   // Every single-bit error anywhere in the frame is caught: no frame comes out.
@@ -128,8 +167,12 @@ void damaged_frames() {
   CHECK(feed(p, junk, sizeof junk) == 0);
   CHECK(feed(p, good.bytes, good.size) == 1);
 
-  // Another protocol version is reported, not accepted.
-  std::uint8_t v2[] = {kSync, 2, 0x01, 0};
+  // A version-1 frame parses, tagged with its version; a version-3 one is
+  // reported, not accepted.
+  const Wire v1 = reframed(encode(Hello{}), kLegacyVersion);
+  CHECK(feed(p, v1.bytes, v1.size) == 1 && p.frame().version == kLegacyVersion);
+  CHECK(feed(p, good.bytes, good.size) == 1 && p.frame().version == kVersion);
+  std::uint8_t v2[] = {kSync, 3, 0x01, 0};
   const std::uint16_t crc = crc16(v2 + 1, 3);
   const std::uint8_t tail[] = {static_cast<std::uint8_t>(crc & 0xFF), static_cast<std::uint8_t>(crc >> 8)};
   ParseResult last = ParseResult::kNeedMore;
@@ -167,6 +210,7 @@ int main() {
   crc_vectors();
   golden_frames();
   round_trips();
+  device_round_trips();
   damaged_frames();
   return aquaservo::test::finish("test_protocol");
 }

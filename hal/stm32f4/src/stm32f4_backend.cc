@@ -75,12 +75,6 @@ constexpr std::uintptr_t kIwdg = 0x40003000;
 constexpr std::uintptr_t kIwdgKr = 0x00, kIwdgPr = 0x04, kIwdgRlr = 0x08, kIwdgSr = 0x0C;
 constexpr std::uint32_t kIwdgStart = 0xCCCC, kIwdgUnlock = 0x5555, kIwdgRefresh = 0xAAAA;
 constexpr std::uint32_t kIwdgPrescaler4 = 0, kIwdgReload = 40;
-// Link mode: the host paces the ticks (>= 4.7 ms per round trip at 115200
-// baud, plus USB latency), so the tick watchdog would reset a healthy
-// board. The longest timeout instead: LSI / 256, reload 0xFFF = 32.8 s at
-// 32 kHz (RM0090 19.3, IWDG timeout table), 22.3 s .. 61.7 s over the
-// datasheet's LSI range 17 .. 47 kHz; a host that stalls still resets it.
-constexpr std::uint32_t kIwdgPrescaler256 = 6, kIwdgReloadMax = 0xFFF;
 // PVU/RVU clear within 5 LSI cycles (<= 300 us at 17 kHz, < 5000 core
 // cycles); the cap only keeps a dead LSI from hanging the caller.
 constexpr int kIwdgSrPolls = 100000;
@@ -166,11 +160,16 @@ void Stm32f4Backend::write_valve(std::int32_t code) {
 }
 
 void Stm32f4Backend::set_valve_enabled(bool on) {
-  reg(kGpiob + kBsrr) = on ? (1u << kValveEnablePin) : (1u << (kValveEnablePin + 16));
+  const bool drive = on && !link_mode_;
+  reg(kGpiob + kBsrr) = drive ? (1u << kValveEnablePin) : (1u << (kValveEnablePin + 16));
 }
 
 void Stm32f4Backend::refresh_watchdog() {
   ++watchdog_refreshes_;
+  if (watchdog_started_) reg(kIwdg + kIwdgKr) = kIwdgRefresh;
+}
+
+void Stm32f4Backend::service_watchdog() {
   if (watchdog_started_) reg(kIwdg + kIwdgKr) = kIwdgRefresh;
 }
 
@@ -208,16 +207,19 @@ void Stm32f4Backend::serial_write(const std::uint8_t* data, std::size_t n) {
   }
 }
 
-void Stm32f4Backend::inject_sample(const SensorSample& s) {
+bool Stm32f4Backend::enter_link_mode() {
   if (hardware_ticks_) {
     reg(kTim2 + kTimCr1) = 0;
     cortex_m::nvic_disable(kAdcIrq);
     hardware_ticks_ = false;
   }
-  // After the tick interrupt is off: a tick's refresh would break the
-  // unlock sequence.
-  if (!link_mode_ && watchdog_started_) program_iwdg(kIwdgPrescaler256, kIwdgReloadMax);
   link_mode_ = true;
+  drive_safe();  // enable low, DAC at the centre: the plant is on the host now
+  return true;
+}
+
+void Stm32f4Backend::inject_sample(const SensorSample& s) {
+  if (!link_mode_) return;
   injected_ = s;
   ++ticks_;
 }
@@ -245,8 +247,7 @@ void Stm32f4Backend::mask_ticks(bool masked) {
 void Stm32f4Backend::start_watchdog() {
   if (watchdog_started_) return;
   reg(kIwdg + kIwdgKr) = kIwdgStart;  // also starts the LSI
-  if (link_mode_) program_iwdg(kIwdgPrescaler256, kIwdgReloadMax);
-  else program_iwdg(kIwdgPrescaler4, kIwdgReload);
+  program_iwdg(kIwdgPrescaler4, kIwdgReload);
   watchdog_started_ = true;
 }
 

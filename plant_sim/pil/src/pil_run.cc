@@ -51,7 +51,15 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   }
   const core::ControllerConfig cfg = controller_config(spec);
   PilSession& session = target.session();
-  if (!session.configure(cfg)) {
+  // Link mode (explicit, in DISABLED), the configuration, a link monitor
+  // longer than the reply timeout (the plant is simulated here, and a
+  // loaded host may pause), then ACTIVE before the first sample, so tick 0
+  // runs the configured controller exactly as run_sil() does.
+  const protocol::MonitorConfig watch{protocol::MonitorId::kLink, protocol::Reaction::kDisable,
+                                      0.0f, kPilLinkTimeoutTicks};
+  protocol::DeviceStatus st{};
+  if (!session.link_mode() || !session.configure(cfg) || !session.monitor_set(watch) ||
+      !session.control({protocol::Request::kActive, false}, st)) {
     result.error = session.error();
     return result;
   }
@@ -87,6 +95,11 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
     row.valve_code = c.valve_code;
     result.trace.rows.push_back(row);
     plant.advance(row.u_v);
+  }
+  // Leave the target's valve off rather than to its link monitor.
+  if (!session.control({protocol::Request::kDisabled, false}, st)) {
+    result.error = session.error();
+    return result;
   }
   result.ok = true;
   return result;

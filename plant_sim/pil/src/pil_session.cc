@@ -10,6 +10,14 @@ namespace aquaservo::plant_sim {
 namespace {
 
 const char* type_name(protocol::Type t) {
+  namespace d = protocol::device;
+  if (t == d::kLinkMode) return "link mode";
+  if (t == d::kControl) return "control";
+  if (t == d::kHeartbeat) return "heartbeat";
+  if (t == d::kMonitorSet) return "monitor set";
+  if (t == d::kMonitorGet) return "monitor get";
+  if (t == d::kStatusReply) return "device status";
+  if (t == d::kMonitorReply) return "monitor reply";
   switch (t) {
     case protocol::Type::kHello: return "hello";
     case protocol::Type::kConfig: return "config";
@@ -29,6 +37,8 @@ const char* type_name(protocol::Type t) {
 }  // namespace
 
 const char* status_name(protocol::Status s) {
+  if (s == protocol::kBadState) return "not allowed in the device's present state";
+  if (s == protocol::kBadVersion) return "frame of another protocol version";
   switch (s) {
     case protocol::Status::kOk: return "ok";
     case protocol::Status::kBadConfig: return "configuration rejected";
@@ -64,6 +74,13 @@ bool PilSession::await(protocol::Type want, protocol::Frame& out, int timeout_ms
     for (long i = 0; i < n; ++i) {
       if (parser_.push(buf[i]) != protocol::ParseResult::kFrame) continue;
       const protocol::Frame& f = parser_.frame();
+      if (f.version != protocol::kVersion) {
+        // A version-1 target answers a version-2 frame with a version-1
+        // refusal (or, for a hello, a hello reply naming version 1).
+        return fail("target speaks link protocol version " + std::to_string(f.version) +
+                    ", this host speaks " + std::to_string(protocol::kVersion) +
+                    ": flash an image built from this tree");
+      }
       if (f.type == static_cast<std::uint8_t>(want)) {
         out = f;
         return true;
@@ -108,19 +125,65 @@ bool PilSession::hello(protocol::HelloReply& out, int connect_ms) {
   return fail("target did not answer hello within " + std::to_string(connect_ms) + " ms");
 }
 
-bool PilSession::configure(const core::ControllerConfig& cfg) {
-  if (!send(protocol::encode(cfg))) return false;
+bool PilSession::request_ok(const protocol::Wire& w, const char* what) {
+  if (!send(w)) return false;
   protocol::Frame f{};
   if (!await(protocol::Type::kStatus, f, timeout_ms_)) return false;
   protocol::StatusReply st{};
-  if (!protocol::decode(f, st)) return fail("malformed status reply to config");
+  if (!protocol::decode(f, st)) return fail(std::string("malformed status reply to ") + what);
   if (st.status != protocol::Status::kOk) {
-    char line[160];
-    std::snprintf(line, sizeof line, "target rejected the configuration: %s (detail %u)",
+    char line[200];
+    std::snprintf(line, sizeof line, "target rejected the %s: %s (detail %u)", what,
                   status_name(st.status), static_cast<unsigned>(st.detail));
     return fail(line);
   }
   return true;
+}
+
+bool PilSession::configure(const core::ControllerConfig& cfg) {
+  return request_ok(protocol::encode(cfg), "configuration");
+}
+
+bool PilSession::link_mode() {
+  return request_ok(protocol::encode_empty(protocol::device::kLinkMode), "link mode request");
+}
+
+bool PilSession::setpoint(float r_m) {
+  return request_ok(protocol::encode(protocol::Setpoint{r_m}), "setpoint");
+}
+
+bool PilSession::monitor_set(const protocol::MonitorConfig& m) {
+  return request_ok(protocol::encode(m), "monitor configuration");
+}
+
+bool PilSession::monitor_get(protocol::MonitorId id, protocol::MonitorConfig& out) {
+  if (!send(protocol::encode(protocol::MonitorGet{id}))) return false;
+  protocol::Frame f{};
+  if (!await(protocol::device::kMonitorReply, f, timeout_ms_)) return false;
+  if (!protocol::decode(f, out, true)) return fail("malformed monitor reply");
+  return true;
+}
+
+bool PilSession::device_reply(const protocol::Wire& w, protocol::DeviceStatus& out) {
+  if (!send(w)) return false;
+  protocol::Frame f{};
+  if (!await(protocol::device::kStatusReply, f, timeout_ms_)) return false;
+  if (!protocol::decode(f, out)) return fail("malformed device status reply");
+  const std::uint16_t state = out.status_word & protocol::status_bits::kStateMask;
+  using S = protocol::DeviceState;
+  for (S known : {S::kInit, S::kDisabled, S::kHold, S::kActive, S::kFaultDisabled, S::kFaultHold,
+                  S::kFaultReaction})
+    if (state == static_cast<std::uint16_t>(known)) return true;
+  return fail("target reports unknown device state " + std::to_string(state) +
+              "; session refused");
+}
+
+bool PilSession::control(const protocol::ControlWord& c, protocol::DeviceStatus& out) {
+  return device_reply(protocol::encode(c), out);
+}
+
+bool PilSession::heartbeat(protocol::DeviceStatus& out) {
+  return device_reply(protocol::encode_empty(protocol::device::kHeartbeat), out);
 }
 
 bool PilSession::sample(std::uint32_t seq, const hal::SensorSample& s,

@@ -30,10 +30,19 @@ namespace aquaservo::app {
   return {m.position_m, {}};
 }
 
-/// Runs both batches with clock() (the board's timestamp) and returns the
-/// reply. req must carry a validated estimator and 1..kMaxBenchIterations.
+/// Batch steps between two service_watchdog() calls: 64 steps of at most
+/// a few hundred cycles are well under a millisecond on a 16 MHz core,
+/// against the IWDG's 3.4 ms shortest timeout. Both batches call it alike,
+/// so its cost cancels in the difference.
+inline constexpr std::uint32_t kBenchStepsPerWatchdogService = 64;
+
+/// Runs both batches with board.timestamp() and returns the reply; the
+/// board's watchdog is serviced every kBenchStepsPerWatchdogService steps
+/// (a started watchdog cannot be stopped, and the bench masks the ticks
+/// that would refresh it). req must carry a validated estimator and
+/// 1..kMaxBenchIterations.
 template <class Clock>
-protocol::BenchReply run_bench(const protocol::Bench& req, const Clock& clock) {
+protocol::BenchReply run_bench(const protocol::Bench& req, Clock& clock) {
   core::ControllerConfig cfg{};
   cfg.estimator = req.estimator;
   core::Controller<float> ctrl(cfg);
@@ -44,11 +53,13 @@ protocol::BenchReply run_bench(const protocol::Bench& req, const Clock& clock) {
   for (std::uint32_t i = 0; i < req.iterations; ++i) {
     m.position_m = 0.275f + 1e-6f * static_cast<float>(i & 1023u);
     sink = bench_step(ctrl, m).valve_v;
+    if (i % kBenchStepsPerWatchdogService == 0) clock.service_watchdog();
   }
   const std::uint32_t t1 = clock.timestamp();
   for (std::uint32_t i = 0; i < req.iterations; ++i) {
     m.position_m = 0.275f + 1e-6f * static_cast<float>(i & 1023u);
     sink = bench_empty(ctrl, m).valve_v;
+    if (i % kBenchStepsPerWatchdogService == 0) clock.service_watchdog();
   }
   const std::uint32_t t2 = clock.timestamp();
   (void)sink;

@@ -29,16 +29,30 @@ concept Board = hal::Backend<B> &&
   { b.serial_read(byte) } -> std::same_as<bool>;
   /// Sends n bytes; blocks only while the UART drains (bounded by n).
   { b.serial_write(data, n) } -> std::same_as<void>;
-  /// Processor-in-the-loop: the next read_sensors() returns s, and the
-  /// board's own sampling (if any) stops until reset.
+  /// Processor-in-the-loop: switches the board to ticks paced by host
+  /// samples for good (until reset): its own sampling interrupt stops, and
+  /// a board with a physical valve holds the valve-enable line off from
+  /// now on whatever the loop asks (the plant is on the host). The
+  /// application calls it only on the master's explicit request, only in
+  /// DISABLED. True once in link mode.
+  { b.enter_link_mode() } -> std::same_as<bool>;
+  /// Link mode only: the next read_sensors() returns s.
   { b.inject_sample(s) } -> std::same_as<void>;
+  /// Main-context watchdog reload where no tick can: in link mode (the
+  /// host paces the ticks, the valve is off) and during a bench (ticks
+  /// masked, valve off). Not counted in valve_readback().watchdog_refreshes,
+  /// which counts the loop's tick refreshes only.
+  { b.service_watchdog() } -> std::same_as<void>;
   /// Starts the board's own 1 kHz sampling interrupt, which calls
   /// aquaservo_on_tick(). False when the board has no sensors of its own.
   { b.start_hardware_ticks() } -> std::same_as<bool>;
   /// Masks (true) or unmasks the tick interrupt around changes made from
   /// the main context.
   { b.mask_ticks(masked) } -> std::same_as<void>;
-  /// Starts the independent watchdog (it cannot be stopped again).
+  /// Starts the independent watchdog (it cannot be stopped again). The
+  /// application starts it before the valve can first be enabled on a
+  /// board with its own tick source; its timeout protects the axis (a few
+  /// ms, against 5 s for a full stroke at the valve's speed limit).
   { b.start_watchdog() } -> std::same_as<void>;
   /// Tick context: the timestamp() at which the running tick was due (its
   /// sampling instant), so the loop's timing records measure the wake-up

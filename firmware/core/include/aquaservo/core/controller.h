@@ -74,6 +74,16 @@ class Controller {
   /// New setpoint in metres; validated by the caller against the stroke.
   constexpr void set_setpoint(T r_m) { setpoint_m_ = r_m; }
 
+  /// The next step() restarts the estimators on its own sample, as the
+  /// first step does, but never at a configured observer start: that one
+  /// belongs to the first sample after configuration only. No effect
+  /// before the first step. Not interrupt-safe against step().
+  constexpr void restart() {
+    if (!started_) return;
+    started_ = false;
+    x0_given_ = false;
+  }
+
   /// One control period: estimate, feedback, saturate. O(1); one branch on
   /// the estimator, one for the first sample, two compares to saturate.
   constexpr Command<T> step(const Measurement<T>& m) {

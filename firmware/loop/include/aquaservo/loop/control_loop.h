@@ -52,8 +52,49 @@ class ControlLoop {
     if (err != core::ConfigError::kOk) return err;
     controller_ = core::Controller<float>(cfg);
     estimator_ = cfg.estimator;
+    setpoint_m_ = cfg.setpoint_m;
+    capture_hold_ = false;
     fault_ = Fault::kNone;
     return err;
+  }
+
+  /// Output gate of the device state: on (the default, as the simulator
+  /// and the contract use the loop) the tick drives the valve; off, it
+  /// still reads, checks and converts the sample but holds the valve
+  /// disabled at the closed centre and does not step the controller.
+  /// Main context with ticks masked (or no tick source).
+  void set_drive(bool on) { drive_ = on; }
+  /// True while set_drive(true).
+  bool drive() const { return drive_; }
+
+  /// False: the tick still writes its valve codes but never raises the
+  /// valve enable (a real board in link mode, whose plant is on the host).
+  /// Main context with ticks masked.
+  void allow_enable(bool allowed) { enable_allowed_ = allowed; }
+
+  /// HOLD: the next tick takes its own position as the setpoint (no jump).
+  /// Main context with ticks masked.
+  void hold_here() { capture_hold_ = true; }
+
+  /// Restarts the estimators from the next sample (as after configure),
+  /// so a drive that comes back on after a pause starts from where the
+  /// axis is, not from a stale estimate. A controller that has not run yet
+  /// keeps its configured start. Main context with ticks masked.
+  void restart_estimate() { controller_.restart(); }
+
+  /// Clears a latched fault other than kNotConfigured; the next tick checks
+  /// its sample again. The drive stays as set. Main context, ticks masked.
+  void reset_fault() {
+    if (fault_ != Fault::kNotConfigured) fault_ = Fault::kNone;
+  }
+
+  /// Valve disabled at the closed centre now, from the main context (a
+  /// link timeout where no tick will come). Ticks masked or none.
+  void drive_safe_now() {
+    drive_ = false;
+    valve_code_ = dac_.zero_code;
+    backend_.write_valve(valve_code_);
+    backend_.set_valve_enabled(false);
   }
 
   /// Moves the setpoint, metres; rejected (false) outside the stroke.
@@ -61,8 +102,12 @@ class ControlLoop {
     if (!core::in_range(r_m, core::ConfigLimits::kMinPositionM, core::ConfigLimits::kMaxPositionM))
       return false;
     controller_.set_setpoint(r_m);
+    setpoint_m_ = r_m;
     return true;
   }
+
+  /// The setpoint the controller follows, metres.
+  float setpoint() const { return setpoint_m_; }
 
   /// One control period. A fault latches: valve to its closed centre and
   /// disabled until the next configure().
@@ -103,10 +148,27 @@ class ControlLoop {
       return false;
     }
     measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
+    if (!drive_) {
+      valve_code_ = dac_.zero_code;
+      backend_.write_valve(valve_code_);
+      backend_.set_valve_enabled(false);
+      return finish(t0);
+    }
+    if (capture_hold_) {
+      setpoint_m_ = measurement_.position_m;
+      controller_.set_setpoint(setpoint_m_);
+      capture_hold_ = false;
+    }
     last_ = controller_.step(measurement_);
     valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
     backend_.write_valve(valve_code_);
-    backend_.set_valve_enabled(true);
+    backend_.set_valve_enabled(enable_allowed_);
+    return finish(t0);
+  }
+
+  // A healthy tick's end: compute time, and the watchdog only when the
+  // tick met its deadline.
+  bool finish(std::uint32_t t0) {
     last_compute_stamps_ = backend_.timestamp() - t0;
     if (last_compute_stamps_ < period_stamps_) backend_.refresh_watchdog();
     return true;
@@ -136,6 +198,10 @@ class ControlLoop {
   core::Controller<float> controller_{core::ControllerConfig{}};
   core::Estimator estimator_ = core::Estimator::kObserver;
   Fault fault_ = Fault::kNotConfigured;
+  float setpoint_m_ = 0.0f;
+  bool drive_ = true;
+  bool enable_allowed_ = true;
+  bool capture_hold_ = false;
   core::Measurement<float> measurement_{};
   core::Command<float> last_{};
   std::int32_t valve_code_ = 0;

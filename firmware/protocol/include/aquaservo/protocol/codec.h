@@ -13,8 +13,12 @@ class Writer {
  public:
   /// Writes into buf[0..cap).
   constexpr Writer(std::uint8_t* buf, std::size_t cap) : buf_(buf), cap_(cap) {}
-  /// Appends one field (u8, u32, i32 two's complement, f32 IEEE bits), little-endian.
+  /// Appends one field (u8, u16, u32, i32 two's complement, f32 IEEE bits), little-endian.
   constexpr void u8(std::uint8_t v) { put(v); }
+  constexpr void u16(std::uint16_t v) {
+    put(static_cast<std::uint8_t>(v & 0xFFu));
+    put(static_cast<std::uint8_t>(v >> 8));
+  }
   constexpr void u32(std::uint32_t v) {
     for (int i = 0; i < 4; ++i) put(static_cast<std::uint8_t>(v >> (8 * i)));
   }
@@ -43,6 +47,10 @@ class Reader {
   constexpr Reader(const std::uint8_t* buf, std::size_t n) : buf_(buf), n_(n) {}
   /// Takes one field, the inverse of the Writer's.
   constexpr std::uint8_t u8() { return get(); }
+  constexpr std::uint16_t u16() {
+    const std::uint16_t lo = get();
+    return static_cast<std::uint16_t>(lo | (get() << 8));
+  }
   constexpr std::uint32_t u32() {
     std::uint32_t v = 0;
     for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(get()) << (8 * i);

@@ -21,8 +21,17 @@ namespace aquaservo::protocol {
 
 /// First byte of every frame.
 inline constexpr std::uint8_t kSync = 0xA5;
-/// Protocol version; bump on any change to a message layout.
-inline constexpr std::uint8_t kVersion = 1;
+/// Protocol version; bump on any change to a message layout. Version 2
+/// added the device state (link mode, control and status words, heartbeat,
+/// link monitor), telemetry and trace capture (device_messages.h,
+/// telemetry_messages.h).
+inline constexpr std::uint8_t kVersion = 2;
+/// The one older version still recognised: a version-1 host's hello gets a
+/// version-1 hello reply that names kVersion, so the old host stops with
+/// its own "target speaks version 2" error; a version-1 target's refusal
+/// of a version-2 frame lets a new host say why. Nothing else of version 1
+/// is served.
+inline constexpr std::uint8_t kLegacyVersion = 1;
 /// Largest payload: the biggest message (hello reply) is 38 bytes.
 inline constexpr std::size_t kMaxPayload = 48;
 /// Sync, version, type, length.
@@ -34,6 +43,7 @@ inline constexpr std::size_t kMaxFrameBytes = kHeaderBytes + kMaxPayload + kCrcB
 
 /// A decoded frame: type and payload.
 struct Frame {
+  std::uint8_t version = kVersion;  ///< kVersion or kLegacyVersion
   std::uint8_t type = 0;
   std::uint8_t length = 0;
   std::uint8_t payload[kMaxPayload]{};
@@ -46,12 +56,14 @@ struct Wire {
 };
 
 /// Encodes type + payload; length must be <= kMaxPayload (callers pass
-/// message encoders' fixed sizes). Pure.
-constexpr Wire encode_frame(std::uint8_t type, const std::uint8_t* payload, std::size_t length) {
+/// message encoders' fixed sizes). version: kVersion except for the
+/// legacy refusal (reframed()). Pure.
+constexpr Wire encode_frame(std::uint8_t type, const std::uint8_t* payload, std::size_t length,
+                            std::uint8_t version = kVersion) {
   Wire w{};
   if (length > kMaxPayload) return w;  // size 0: nothing to send
   w.bytes[0] = kSync;
-  w.bytes[1] = kVersion;
+  w.bytes[1] = version;
   w.bytes[2] = type;
   w.bytes[3] = static_cast<std::uint8_t>(length);
   for (std::size_t i = 0; i < length; ++i) w.bytes[kHeaderBytes + i] = payload[i];
@@ -62,12 +74,18 @@ constexpr Wire encode_frame(std::uint8_t type, const std::uint8_t* payload, std:
   return w;
 }
 
+/// The same frame under another version byte (CRC recomputed); pure.
+constexpr Wire reframed(const Wire& w, std::uint8_t version) {
+  if (w.size < kHeaderBytes + kCrcBytes) return Wire{};
+  return encode_frame(w.bytes[2], w.bytes + kHeaderBytes, w.bytes[3], version);
+}
+
 /// What push() made of the latest byte.
 enum class ParseResult : std::uint8_t {
   kNeedMore,    ///< frame incomplete (or hunting for kSync)
   kFrame,       ///< frame() holds a complete, checked frame
   kBadCrc,      ///< a frame arrived with a wrong CRC and was dropped
-  kBadVersion,  ///< a frame of another protocol version was dropped
+  kBadVersion,  ///< a frame of an unknown protocol version was dropped
   kBadLength,   ///< declared length above kMaxPayload; dropped
 };
 
@@ -75,7 +93,8 @@ enum class ParseResult : std::uint8_t {
 /// per link, fed from one context.
 class FrameParser {
  public:
-  /// Consumes one byte. After kFrame, frame() is valid until the next push().
+  /// Consumes one byte. After kFrame, frame() is valid until the next push();
+  /// frame().version tells a kLegacyVersion frame from a current one.
   constexpr ParseResult push(std::uint8_t b) {
     switch (state_) {
       case State::kHunt:
@@ -117,7 +136,8 @@ class FrameParser {
         state_ = State::kHunt;
         const std::uint16_t got = static_cast<std::uint16_t>(crc_low_ | (b << 8));
         if (got != crc_) return ParseResult::kBadCrc;
-        if (version_ != kVersion) return ParseResult::kBadVersion;
+        if (version_ != kVersion && version_ != kLegacyVersion) return ParseResult::kBadVersion;
+        frame_.version = version_;
         return ParseResult::kFrame;
       }
     }

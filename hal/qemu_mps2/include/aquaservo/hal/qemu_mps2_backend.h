@@ -73,6 +73,10 @@ class QemuMps2Backend {
       reg(kUart0 + kUartData) = data[i];
     }
   }
+  /// Every tick is a host sample anyway; there is no physical valve.
+  bool enter_link_mode() { return true; }
+  /// No watchdog: nothing to service.
+  void service_watchdog() {}
   /// Stores the host's sample for the coming tick.
   void inject_sample(const SensorSample& s) {
     sample_ = s;

@@ -6,9 +6,11 @@
 // converts the position on IN1 (PA1) and its end-of-conversion interrupt
 // runs the loop through aquaservo_on_tick(). Valve: DAC channel 1 (PA4),
 // valve-card enable on PB0 (push-pull, external pull-down: off while the
-// pin floats at reset). IWDG: about 5 ms, started by the first successful
-// configuration, refreshed only by ticks that met their deadline; about
-// 32 s once host samples pace the ticks (link mode).
+// pin floats at reset). IWDG: about 5 ms (3.4 ms at the fastest LSI),
+// started before the valve can first be enabled, refreshed by ticks that
+// met their deadline; in link mode (host-paced ticks, entered only on the
+// master's request) the valve-enable line stays low for good and the main
+// loop services the IWDG instead.
 // Link: USART2 (PA2 TX, PA3 RX, AF7) at 115200 8N1.
 #pragma once
 
@@ -38,7 +40,8 @@ class Stm32f4Backend {
   SensorSample read_sensors() const { return link_mode_ ? injected_ : latched_; }
   /// Writes the 12-bit DAC holding register; the output follows one APB1 clock later.
   void write_valve(std::int32_t code);
-  /// PB0 high (valve card enabled) or low, atomically through BSRR.
+  /// PB0 high (valve card enabled) or low, atomically through BSRR. In
+  /// link mode PB0 stays low: the plant is on the host.
   void set_valve_enabled(bool on);
   /// Reloads the IWDG, once it has been started.
   void refresh_watchdog();
@@ -59,16 +62,19 @@ class Stm32f4Backend {
   bool serial_read(std::uint8_t& byte);
   /// Sends n bytes on USART2, polling TXE (87 us per byte at 115200).
   void serial_write(const std::uint8_t* data, std::size_t n);
-  /// Stops TIM2 and the ADC interrupt for good and stores the host's
-  /// sample. The first one also stretches a running IWDG to its longest
-  /// timeout (about 32 s): the host's pace, not 1 ms, is the tick period now.
+  /// Stops TIM2 and the ADC interrupt for good and drives the valve
+  /// enable low; from now on ticks come from host samples. True.
+  bool enter_link_mode();
+  /// Link mode only: stores the host's sample for the coming tick.
   void inject_sample(const SensorSample& s);
+  /// Reloads a started IWDG from the main context (link mode, bench); not
+  /// counted as a loop refresh.
+  void service_watchdog();
   /// Enables the ADC interrupt and starts TIM2; true.
   bool start_hardware_ticks();
   /// Masks or unmasks the ADC interrupt in the NVIC.
   void mask_ticks(bool masked);
-  /// Starts the IWDG at about 5 ms (about 32 s in link mode); it cannot be
-  /// stopped again.
+  /// Starts the IWDG at about 5 ms; it cannot be stopped again.
   void start_watchdog();
   /// DAC output register (DOR1), PB0's output latch and the refresh count.
   protocol::ObserveReply valve_readback() const;

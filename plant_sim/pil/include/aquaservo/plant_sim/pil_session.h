@@ -9,6 +9,7 @@
 #include "aquaservo/core/config.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/plant_sim/pil_link.h"
+#include "aquaservo/protocol/device_codec.h"
 #include "aquaservo/protocol/frame.h"
 #include "aquaservo/protocol/message_codec.h"
 
@@ -29,6 +30,18 @@ class PilSession {
   bool hello(protocol::HelloReply& out, int connect_ms);
   /// Sends the configuration; true when the target validated and applied it.
   bool configure(const core::ControllerConfig& cfg);
+  /// Asks the target to take its ticks from host samples (link mode).
+  bool link_mode();
+  /// New setpoint, metres (the target accepts it in ACTIVE only).
+  bool setpoint(float r_m);
+  /// Sends a control word; out is the device status after it.
+  bool control(const protocol::ControlWord& c, protocol::DeviceStatus& out);
+  /// Heartbeat; out is the device status.
+  bool heartbeat(protocol::DeviceStatus& out);
+  /// Configures one monitor; true when the target accepted it.
+  bool monitor_set(const protocol::MonitorConfig& m);
+  /// Reads one monitor's configuration back.
+  bool monitor_get(protocol::MonitorId id, protocol::MonitorConfig& out);
   /// One tick: sends the sample, returns the command computed from it,
   /// checked against the board's DAC (a code outside it ends the session).
   bool sample(std::uint32_t seq, const hal::SensorSample& s, protocol::CommandReply& out);
@@ -43,6 +56,10 @@ class PilSession {
 
  private:
   bool send(const protocol::Wire& w);
+  // Sends w and expects a kStatus kOk; what names the request in errors.
+  bool request_ok(const protocol::Wire& w, const char* what);
+  // Sends w and expects a checked device status reply.
+  bool device_reply(const protocol::Wire& w, protocol::DeviceStatus& out);
   // Waits for a frame of type `want`; stale frames of other types are
   // dropped, a kStatus refusal ends the wait with an error.
   bool await(protocol::Type want, protocol::Frame& out, int timeout_ms);
