@@ -136,7 +136,7 @@ int cmd_jitter(int argc, char** argv) {
                      ", \"compute_us\": " + json_percentiles(cmp) +
                      ", \"missed_deadlines\": " + std::to_string(result.missed) +
                      ", \"ticks\": " + std::to_string(result.ticks) + "}";
-  std::vector<LatencySeries> plot{{"aquaservo loop", "#1f77b4", loop_bins(snap.latency)}};
+  std::vector<LatencySeries> plot{{"aquaservo loop", "#1f77b4", loop_bins(snap.latency), lat}};
 
   if (o.compare) {
     CyclictestResult ct;
@@ -159,7 +159,7 @@ int cmd_jitter(int argc, char** argv) {
             ", \"command\": " + json_string(ct.command) + "}" +
             ",\n  \"ratio\": {\"p50\": " + json_number(r.p50) + ", \"p99\": " + json_number(r.p99) +
             ", \"p999\": " + json_number(r.p999) + ", \"max\": " + json_number(r.max) + "}";
-    LatencySeries cs{"cyclictest", "#d62728", {}};
+    LatencySeries cs{"cyclictest", "#d62728", {}, cl};
     for (std::size_t i = 0; i < ct.bins.size(); ++i)
       if (ct.bins[i] != 0) cs.bins.emplace_back(static_cast<double>(i), ct.bins[i]);
     if (ct.overflow != 0) cs.bins.emplace_back(ct.max_us, ct.overflow);
@@ -169,9 +169,11 @@ int cmd_jitter(int argc, char** argv) {
   if (!o.json_path.empty()) cli::write_output("--json", o.json_path, json);
   if (!o.svg_path.empty())
     cli::write_output("--svg", o.svg_path,
-                          latency_histogram_svg(plot, "Wake-up latency at 1 kHz, " +
-                                                          std::to_string(o.seconds) + " s: " +
-                                                          describe(machine)));
+                          latency_histogram_svg(plot, "Wake-up latency at 1 kHz, " + std::to_string(o.seconds) +
+                                                          " s, priority " + std::to_string(o.rt.priority) +
+                                                          (status.fifo ? " (SCHED_FIFO)" : " (SCHED_OTHER)") +
+                                                          ", cpu " + (o.rt.cpu < 0 ? std::string("any") : std::to_string(o.rt.cpu)) +
+                                                          "\n" + describe(machine)));
   return 0;
 }
 
