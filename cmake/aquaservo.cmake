@@ -26,3 +26,27 @@ function(aquaservo_add_executable name)
   target_link_libraries(${name} PRIVATE aquaservo_hal_${ARG_BACKEND})
   set_property(TARGET ${name} PROPERTY AQUASERVO_BACKEND ${ARG_BACKEND})
 endfunction()
+
+# Test binaries are not part of `all`: the README's main command (`cmake
+# --build --preset host`) builds the firmware libraries and the tools only.
+# Target aquaservo_tests (build preset host-tests, used by tests/run_all.sh)
+# builds every test binary. Every target defined under dir (recursively) is
+# moved there, so a test added with add_executable or aquaservo_add_test
+# anywhere under tests/ follows without further edits.
+function(aquaservo_tests_outside_all dir)
+  if(NOT TARGET aquaservo_tests)
+    add_custom_target(aquaservo_tests)
+  endif()
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t IN LISTS targets)
+    get_target_property(type ${t} TYPE)
+    if(NOT type STREQUAL "INTERFACE_LIBRARY" AND NOT t STREQUAL "aquaservo_tests")
+      set_target_properties(${t} PROPERTIES EXCLUDE_FROM_ALL ON)
+      add_dependencies(aquaservo_tests ${t})
+    endif()
+  endforeach()
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(sub IN LISTS subdirs)
+    aquaservo_tests_outside_all(${sub})
+  endforeach()
+endfunction()

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tests/ensure_packages.sh
 cmake --preset host
-cmake --build --preset host
+cmake --build --preset host-tests  # the tools and every test binary
 cmake --preset qemu-m4f
 cmake --build --preset qemu-m4f
 cmake --preset cortex-m4f
