@@ -110,16 +110,19 @@ std::string results_markdown(const PaperRuns& runs) {
             fmt("%.2e", s.final_error_m) + " | " + fmt("%.2e", s.max_position_est_error_m) + " | " +
             fmt("%.3e", s.iae_velocity_est_m) + " | " + r.paper + " |\n";
     }
-  md += "\n## Section 6 at 1 kHz (filtered backward difference, 2 s runs)\n\n"
-        "| p_f | trajectory | p-p position 0.75-1.0 s [m] | p-p position 1.75-2.0 s [m] | paper says |\n"
+  const double* e = kEarlyWindow;
+  const double* l = kLateWindow;
+  md += "\n## Section 6 at 1 kHz (filtered backward difference, " + fmt("%g", kFilterRunTicks * 1e-3) +
+        " s runs)\n\n| p_f | trajectory | p-p position " + fmt("%.1f", e[0]) + "-" + fmt("%.1f", e[1]) +
+        " s [m] | p-p position " + fmt("%.1f", l[0]) + "-" + fmt("%.1f", l[1]) + " s [m] | paper says |\n"
         "|---|---|---|---|---|\n";
   for (int i = 0; i < 2; ++i) {
     md += std::string("| 30 rad/s | ") + names[i] + " | " +
-          fmt("%.3e", plant_sim::peak_to_peak(runs.filter30[i], 0.75, 1.0)) + " | " +
-          fmt("%.3e", plant_sim::peak_to_peak(runs.filter30[i], 1.75, 2.0)) + " | stable (Fig. 23) |\n";
+          fmt("%.3e", plant_sim::peak_to_peak(runs.filter30[i], e[0], e[1])) + " | " +
+          fmt("%.3e", plant_sim::peak_to_peak(runs.filter30[i], l[0], l[1])) + " | stable (Fig. 23) |\n";
     md += std::string("| 100 rad/s | ") + names[i] + " | " +
-          fmt("%.3e", plant_sim::peak_to_peak(runs.filter100[i], 0.75, 1.0)) + " | " +
-          fmt("%.3e", plant_sim::peak_to_peak(runs.filter100[i], 1.75, 2.0)) + " | unstable (two poles at +0.96) |\n";
+          fmt("%.3e", plant_sim::peak_to_peak(runs.filter100[i], e[0], e[1])) + " | " +
+          fmt("%.3e", plant_sim::peak_to_peak(runs.filter100[i], l[0], l[1])) + " | unstable (two poles at +0.96) |\n";
   }
   return md;
 }

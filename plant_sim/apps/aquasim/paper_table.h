@@ -20,8 +20,12 @@ struct PaperRuns {
 };
 
 /// Duration of the section-6 runs: long enough to tell convergence from a
-/// slowly growing oscillation.
-inline constexpr long kFilterRunTicks = 2000;
+/// slowly growing oscillation; the same 3 s and the same windows
+/// (kEarlyWindow, kLateWindow) as tests/sil/test_closed_loop.cc, so the
+/// table and the test bound quoted in docs/results.md agree.
+inline constexpr long kFilterRunTicks = 3000;
+inline constexpr double kEarlyWindow[2] = {1.0, 1.5};  ///< s
+inline constexpr double kLateWindow[2] = {2.5, 3.0};   ///< s
 
 /// Runs all cases with the default configuration (Kp = 2500 V/m, paper K).
 PaperRuns run_paper_cases();
