@@ -125,6 +125,18 @@ cmp -s "$work/n1.csv" "$work/n3.csv" && fail "different seeds, same noise"
 grep -q "<svg" "$work/a.svg" && grep -q "position \[m\]" "$work/a.svg" && grep -q "u \[V\]" "$work/a.svg" \
   || fail "svg lacks axes"
 
+# plot: overlays CSVs of run; bad inputs refused before any output.
+"$sim" run --scenario long --csv "$work/long.csv" >/dev/null
+"$sim" plot "$work/a.csv" "$work/long.csv" --label short --label long --svg "$work/plot.svg" >/dev/null \
+  || fail "plot failed"
+grep -q ">short</text>" "$work/plot.svg" && grep -q ">long</text>" "$work/plot.svg" || fail "plot lacks the labels"
+grep -q "position \[m\]" "$work/plot.svg" || fail "plot lacks axes"
+expect_usage_error "--svg" plot "$work/a.csv"
+expect_usage_error "CSV" plot --svg "$work/out.csv"
+expect_usage_error "--label" plot "$work/a.csv" "$work/long.csv" --label one --svg "$work/out.csv"
+expect_usage_error "header" plot "$work/summary" --svg "$work/out.csv"
+expect_usage_error "no-such.csv" plot "$work/no-such.csv" --svg "$work/out.csv"
+
 # design --json carries every documented key.
 "$sim" design --json >"$work/design.json" || fail "design --json failed"
 for key in K Ke ctrb obsv phiA Phi Gamma Kd Ld filter_loop_eigenvalues; do

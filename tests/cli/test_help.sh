@@ -34,7 +34,7 @@ check_tool() {
   "$exe" help no-such-command >/dev/null 2>&1; [ $? -eq 2 ] || fail "$tool help no-such-command did not exit 2"
 }
 
-check_tool "$sim" design run paper
+check_tool "$sim" design run paper plot
 check_tool "$bench" jitter step sim target
 rm -f /tmp/help.$$
 echo "test_help: $fails failed"

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/core/config.h"
@@ -21,10 +22,24 @@ struct PaperOptions {
   std::string out_dir;
 };
 
+/// Options of `aquasim plot`.
+struct PlotOptions {
+  std::vector<std::string> csv_paths;  ///< operands, in order
+  std::vector<std::string> labels;     ///< --label, one per CSV or none
+  std::string last_label;              ///< the --label being parsed
+  std::string svg_path;
+  std::string title;
+};
+
 /// The table of `aquasim design`.
 cli::Command design_command(DesignOptions& o);
 /// The table of `aquasim paper`.
 cli::Command paper_command(PaperOptions& o);
+/// The table of `aquasim plot`.
+cli::Command plot_command(PlotOptions& o);
+
+/// `aquasim plot CSV... --svg FILE [--label NAME]...`: runs overlaid.
+int cmd_plot(int argc, char** argv);
 
 /// `aquasim design [--json] [--pf RAD_S]`: the paper's design, computed.
 int cmd_design(int argc, char** argv);

@@ -95,6 +95,48 @@ void write_csv(std::ostream& out, const Trace& trace) {
   }
 }
 
+bool read_csv(std::istream& in, Trace& trace, std::string& why) {
+  trace.rows.clear();
+  std::string line;
+  if (!std::getline(in, line) || line != "t,r,y,x1,x2,x3,xh1,xh2,xh3,u") {
+    why = "line 1: expected the header t,r,y,x1,x2,x3,xh1,xh2,xh3,u (an aquasim run --csv file)";
+    return false;
+  }
+  for (long n = 2; std::getline(in, line); ++n) {
+    double v[10];
+    const char* at = line.data();
+    const char* end = line.data() + line.size();
+    for (int c = 0; c < 10; ++c) {
+      const char* stop = c < 9 ? static_cast<const char*>(std::memchr(at, ',', static_cast<std::size_t>(end - at))) : end;
+      std::from_chars_result r{};
+      if (stop != nullptr && kCsvFloatColumn[c]) {
+        float f = 0;
+        r = std::from_chars(at, stop, f);
+        v[c] = static_cast<double>(f);
+      } else if (stop != nullptr) {
+        r = std::from_chars(at, stop, v[c]);
+      }
+      if (stop == nullptr || r.ec != std::errc{} || r.ptr != stop || !std::isfinite(v[c])) {
+        why = "line " + std::to_string(n) + ": expected 10 finite numbers separated by commas";
+        return false;
+      }
+      at = stop + 1;
+    }
+    TraceRow row{};
+    row.t_s = v[0];
+    row.r_m = v[1];
+    row.y_m = v[2];
+    for (int i = 0; i < 3; ++i) row.x[i] = v[3 + i], row.xh[i] = v[6 + i];
+    row.u_v = v[9];
+    trace.rows.push_back(row);
+  }
+  if (trace.rows.empty()) {
+    why = "no data rows after the header";
+    return false;
+  }
+  return true;
+}
+
 void print_summary(std::ostream& out, const Summary& s) {
   char line[512];
   if (s.settled)

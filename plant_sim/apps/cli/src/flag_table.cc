@@ -182,7 +182,15 @@ std::string help_text(const Command& c) {
   std::string s = "usage: " + c.usage;
   for (const Flag& f : c.flags)
     if (f.required) s += " " + f.name + (f.value.empty() ? "" : " " + f.value);
-  s += " [flags]\n  " + c.summary + "\n\nflags:\n";
+  s += " [flags]";
+  if (c.operands.into != nullptr) s += " " + c.operands.value;
+  s += "\n  " + c.summary + "\n\n";
+  if (c.operands.into != nullptr) {
+    std::string head = "  " + c.operands.value;
+    if (head.size() < 28) head.resize(28, ' ');
+    s += head + c.operands.help + "\n\n";
+  }
+  s += "flags:\n";
   for (const Flag& f : c.flags) {
     std::string head = "  " + f.name + (f.value.empty() ? "" : " " + f.value);
     if (head.size() < 28) head.resize(28, ' ');
@@ -234,6 +242,10 @@ bool parse(const Command& c, int argc, char** argv, int first) {
       std::fputs(help_text(c).c_str(), stdout);
       return false;
     }
+    if (c.operands.into != nullptr && word.compare(0, 1, "-") != 0) {
+      c.operands.into->push_back(word);
+      continue;
+    }
     if (word.size() < 3 || word.compare(0, 2, "--") != 0)
       throw UsageError("unexpected argument '" + word + "' (flags start with --; `" + c.usage +
                        " --help` lists them)");
@@ -254,6 +266,9 @@ bool parse(const Command& c, int argc, char** argv, int first) {
   for (std::size_t i = 0; i < c.flags.size(); ++i)
     if (c.flags[i].required && !seen[i])
       throw UsageError(c.flags[i].name + " " + c.flags[i].value + " is required");
+  if (c.operands.into != nullptr && c.operands.into->size() < c.operands.min)
+    throw UsageError("expected at least " + std::to_string(c.operands.min) + " " + c.operands.value +
+                     " (`" + c.usage + " --help`)");
   refuse_shared_outputs(outputs);
   return true;
 }

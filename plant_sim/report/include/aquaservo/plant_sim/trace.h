@@ -2,7 +2,9 @@
 #pragma once
 
 #include <cstdint>
+#include <istream>
 #include <ostream>
+#include <string>
 #include <vector>
 
 namespace aquaservo::plant_sim {
@@ -61,6 +63,11 @@ inline constexpr bool kCsvFloatColumn[10] = {false, true, true, false, false, fa
 /// double column read as double, a firmware column (kCsvFloatColumn) read
 /// as float, gives back exactly the traced value.
 void write_csv(std::ostream& out, const Trace& trace);
+
+/// Reads what write_csv() wrote (header and rows, every value finite)
+/// back into trace: exactly the traced numbers (valve_code is not in the
+/// CSV and reads as 0). False with a one-line reason (naming the line) in why.
+bool read_csv(std::istream& in, Trace& trace, std::string& why);
 
 /// One-line human summary.
 void print_summary(std::ostream& out, const Summary& s);

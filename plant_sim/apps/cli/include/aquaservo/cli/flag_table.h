@@ -120,6 +120,15 @@ enum StdoutUse { kFileOnly, kStdoutAllowed };
 /// "-" itself where allowed) are refused as a likely forgotten value.
 Flag output(std::string name, std::string& target, std::string help, StdoutUse use = kFileOnly);
 
+/// Words that are not flags (input files of `aquasim plot`): collected in
+/// order into `into`; a command without operands refuses any stray word.
+struct Operands {
+  std::string value;  ///< help placeholder, e.g. "CSV..."
+  std::string help;   ///< one line
+  std::vector<std::string>* into = nullptr;
+  std::size_t min = 1;  ///< fewest accepted
+};
+
 /// A command: "tool command", a summary line, its flag table and optional
 /// notes (printed after the flags: scenarios' end points, examples).
 struct Command {
@@ -127,6 +136,7 @@ struct Command {
   std::string summary;  ///< one line
   std::vector<Flag> flags;
   std::string notes;    ///< more help text, may be empty
+  Operands operands{};  ///< none unless operands.into is set
 };
 
 /// The command's --help text: usage, summary, one block per flag with its
