@@ -125,6 +125,13 @@ cmp -s "$work/n1.csv" "$work/n3.csv" && fail "different seeds, same noise"
 grep -q "<svg" "$work/a.svg" && grep -q "position \[m\]" "$work/a.svg" && grep -q "u \[V\]" "$work/a.svg" \
   || fail "svg lacks axes"
 
+# --json: settings and summary, parseable by python3's json module when present.
+"$sim" run --scenario long --kp 2000 --json "$work/run.json" >/dev/null || fail "--json failed"
+grep -q '"kp_v_per_m": 2000' "$work/run.json" && grep -q '"settled": true' "$work/run.json" \
+  && grep -q '"command_hash": "' "$work/run.json" || fail "--json lacks keys: $(cat "$work/run.json")"
+if command -v python3 >/dev/null; then python3 -m json.tool "$work/run.json" >/dev/null || fail "--json not JSON"; fi
+expect_usage_error "--json" run --scenario short --json "$work/x.csv" --csv "$work/x.csv"
+
 # plot: overlays CSVs of run; bad inputs refused before any output.
 "$sim" run --scenario long --csv "$work/long.csv" >/dev/null
 "$sim" plot "$work/a.csv" "$work/long.csv" --label short --label long --svg "$work/plot.svg" >/dev/null \

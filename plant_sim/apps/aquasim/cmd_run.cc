@@ -1,5 +1,6 @@
 // `aquasim run`: one closed-loop scenario, summary on stdout, optional CSV
 // and SVG written only after the run completed.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -15,11 +16,48 @@ namespace aquaservo::aquasim {
 
 using namespace cli;
 
+namespace {
+
+std::string jnum(double v) { return std::isfinite(v) ? shortest(v) : std::string("null"); }
+
+// The settings and the summary figures of one run, one JSON object.
+std::string run_json(const RunOptions& o, const plant_sim::Summary& s, const plant_sim::Trace& t) {
+  const core::ControllerConfig& c = o.spec.controller;
+  const plant_sim::ConverterOptions& v = o.spec.converters;
+  char hash[24];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(plant_sim::command_hash(t)));
+  std::string j = "{\n  \"scenario\": \"";
+  j += o.spec.scenario == plant_sim::Scenario::kShort ? "short" : "long";
+  j += "\",\n  \"settings\": {\"estimator\": \"" + std::string(estimator_name(c.estimator)) +
+       "\", \"design\": \"" + (c.design == core::Design::kPaper ? "paper" : "discrete") +
+       "\", \"kp_v_per_m\": " + shortest(c.kp_v_per_m) + ", \"pf_rad_s\": " + shortest(c.pf_rad_s) +
+       ", \"observer_x0_m\": " + (c.observer_x0_given ? shortest(c.observer_x0_m) : std::string("null")) +
+       ", \"wn_scale\": " + shortest(o.spec.scales.wn) + ", \"kqa_scale\": " + shortest(o.spec.scales.kqa) +
+       ", \"delta_scale\": " + shortest(o.spec.scales.delta) + ", \"duration_s\": " + shortest(o.duration_s) +
+       ", \"adc_bits\": " + std::to_string(v.adc_bits) + ", \"dac_bits\": " + std::to_string(v.dac_bits) +
+       ", \"noise_std_m\": " + shortest(v.noise_std_m) + ", \"seed\": " + std::to_string(v.seed) +
+       ", \"target\": \"" + (!o.pil_elf.empty() ? "qemu" : !o.serial_device.empty() ? "serial" : "sil") + "\"}";
+  j += ",\n  \"summary\": {\"settled\": " + std::string(s.settled ? "true" : "false") +
+       ", \"settling_time_s\": " + (s.settled ? jnum(s.settling_time_s) : std::string("null")) +
+       ", \"overshoot_pct\": " + jnum(s.overshoot_pct) + ", \"saturation_time_s\": " + jnum(s.saturation_time_s) +
+       ", \"final_error_m\": " + jnum(s.final_error_m) +
+       ", \"max_position_est_error_m\": " + jnum(s.max_position_est_error_m) +
+       ", \"max_velocity_est_error_mps\": " + jnum(s.max_velocity_est_error_mps) +
+       ", \"iae_velocity_est_m\": " + jnum(s.iae_velocity_est_m) + ", \"activity_from_s\": " + jnum(s.activity_from_s) +
+       ", \"u_std_v\": " + jnum(s.u_std_v) + ", \"u_peak_to_peak_v\": " + jnum(s.u_peak_to_peak_v) +
+       ", \"valve_travel_v_per_s\": " + jnum(s.valve_travel_v_per_s) +
+       ", \"position_jitter_m\": " + jnum(s.position_jitter_m) + "}";
+  j += ",\n  \"rows\": " + std::to_string(t.rows.size()) + ", \"command_hash\": \"" + hash + "\"\n}\n";
+  return j;
+}
+
+}  // namespace
+
 int cmd_run(int argc, char** argv) {
   RunOptions o;
   if (!parse_run_options(argc, argv, o)) return 0;
-  // With --csv - the CSV owns stdout; the summary lines go to stderr.
-  std::ostream& report = o.csv_path == "-" ? std::cerr : std::cout;
+  // With --csv - or --json - that file owns stdout; the summary lines go to stderr.
+  std::ostream& report = o.csv_path == "-" || o.json_path == "-" ? std::cerr : std::cout;
   if (o.spec.converters.noise_std_m > 0.0)
     report << "sensor noise " << cli::shortest(o.spec.converters.noise_std_m) << " m (std), seed "
            << o.spec.converters.seed << "\n";
@@ -39,7 +77,9 @@ int cmd_run(int argc, char** argv) {
   }
 
   const double start_m = plant_sim::targets(o.spec.scenario).start_m;
-  plant_sim::print_summary(report, plant_sim::summarize(trace, start_m));
+  const plant_sim::Summary summary = plant_sim::summarize(trace, start_m);
+  plant_sim::print_summary(report, summary);
+  if (!o.json_path.empty()) write_output("--json", o.json_path, run_json(o, summary, trace));
   if (!o.csv_path.empty()) {
     std::ostringstream csv;
     plant_sim::write_csv(csv, trace);

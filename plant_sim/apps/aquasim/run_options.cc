@@ -89,6 +89,8 @@ cli::Command run_command(RunOptions& o) {
       bits("--dac-bits", conv.dac_bits, "valve DAC resolution over +-10 V"),
       cli::output("--csv", o.csv_path, "trace as CSV (t,r,y,x1..3,xh1..3,u)", cli::kStdoutAllowed),
       cli::output("--svg", o.svg_path, "figure of the run"),
+      cli::output("--json", o.json_path, "settings and summary figures as JSON (docs/design.md)",
+                  cli::kStdoutAllowed),
       cli::text("--pil", "QEMU_IMAGE.elf", o.pil_elf, "the qemu-m4f ARM ELF image",
                 "run the loop in QEMU (processor in the loop)",
                 [](const Flag& self, const std::string& v) {

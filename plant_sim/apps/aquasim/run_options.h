@@ -14,6 +14,7 @@ struct RunOptions {
   double duration_s = 0.6;    ///< --duration; spec.ticks is derived from it
   std::string csv_path;       ///< empty: no CSV; "-": stdout
   std::string svg_path;       ///< empty: no SVG
+  std::string json_path;      ///< empty: no JSON summary; "-": stdout
   std::string pil_elf;        ///< --pil: run the loop on this QEMU image
   std::string serial_device;  ///< --serial: run the loop on a board on this device
 };
