@@ -14,6 +14,7 @@ struct RunOptions {
   double duration_s = 0.6;    ///< --duration; spec.ticks is derived from it
   std::string csv_path;       ///< empty: no CSV; "-": stdout
   std::string svg_path;       ///< empty: no SVG
+  std::string json_path;      ///< empty: no JSON summary; "-": stdout
   std::string pil_elf;        ///< --pil: run the loop on this QEMU image
   std::string serial_device;  ///< --serial: run the loop on a board on this device
 };
@@ -24,6 +25,10 @@ cli::Command run_command(RunOptions& o);
 /// Parses and validates argv[1..] (argv[0] = "run") into o; false when
 /// --help was printed. Raises UsageError on the first problem.
 bool parse_run_options(int argc, char** argv, RunOptions& o);
+
+/// The settings that tell one run from another, for figure titles:
+/// "observer, paper K, Kp 2500 V/m, ideal converters, nominal plant, SIL".
+std::string run_settings(const RunOptions& o);
 
 /// Human name of an estimator ("observer", ...).
 const char* estimator_name(core::Estimator e);

@@ -23,6 +23,7 @@ NonlinearPlant::NonlinearPlant(const CylinderParams& params, double period_s, in
 }
 
 void NonlinearPlant::reset_at_rest(double position_m) {
+  blocked_ = false;
   s_ = CylinderState{};
   s_.z[0] = position_m;
   const double a1 = p_.piston_area_m2, a2 = p_.annulus_area_m2;
@@ -47,8 +48,17 @@ void NonlinearPlant::advance(double valve_v) {
       s_.z[j] += h / 6.0 * (k1.z[j] + 2.0 * k2.z[j] + 2.0 * k3.z[j] + k4.z[j]);
     s_.z[2] = std::max(s_.z[2], kMinPressurePa);
     s_.z[3] = std::max(s_.z[3], kMinPressurePa);
+    if (blocked_) {
+      s_.z[0] = blocked_at_m_;
+      s_.z[1] = 0.0;
+    }
   }
   refresh_output(valve_v);
+}
+
+void NonlinearPlant::block() {
+  blocked_ = true;
+  blocked_at_m_ = s_.z[0];
 }
 
 void NonlinearPlant::refresh_output(double valve_v) {
@@ -56,7 +66,7 @@ void NonlinearPlant::refresh_output(double valve_v) {
   cylinder_derivative(p_, s_, valve_v, &a);
   out_(0, 0) = s_.z[0];
   out_(1, 0) = s_.z[1];
-  out_(2, 0) = a;
+  out_(2, 0) = blocked_ ? 0.0 : a;
 }
 
 }  // namespace aquaservo::plant_sim

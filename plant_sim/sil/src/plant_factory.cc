@@ -13,7 +13,7 @@ std::unique_ptr<PlantModel> make_plant(const RunSpec& spec) {
   } else {
     plant = std::make_unique<Plant>(scaled(core::kNominalPlant, spec.scales), core::kControlPeriodS);
   }
-  plant->reset_at_rest(targets(spec.scenario).start_m);
+  plant->reset_at_rest(run_targets(spec).start_m);
   return plant;
 }
 

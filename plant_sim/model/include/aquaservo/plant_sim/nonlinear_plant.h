@@ -31,6 +31,10 @@ class NonlinearPlant final : public PlantModel {
   /// ODE's v' at the current state and the last applied voltage.
   const core::Vec<double, 3>& state() const override { return out_; }
 
+  /// Jams the piston where it is: position held, velocity 0; the chamber
+  /// pressures and the spool keep their dynamics.
+  void block() override;
+
   /// Full ODE state (pressures, spool), for tests and analysis.
   const CylinderState& ode_state() const { return s_; }
   /// Replaces the ODE state (tests: start from an equilibrium).
@@ -46,6 +50,8 @@ class NonlinearPlant final : public PlantModel {
   int substeps_;
   CylinderState s_{};
   core::Vec<double, 3> out_{};
+  bool blocked_ = false;
+  double blocked_at_m_ = 0.0;
 };
 
 }  // namespace aquaservo::plant_sim

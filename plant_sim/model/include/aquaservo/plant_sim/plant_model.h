@@ -16,6 +16,9 @@ class PlantModel {
   virtual void reset_at_rest(double position_m) = 0;
   /// Holds valve_v (volts) over one control period and advances the state.
   virtual void advance(double valve_v) = 0;
+  /// Blocks the piston where it is (fault injection: load jam); it stays
+  /// at rest there whatever the valve does.
+  virtual void block() = 0;
   /// True state [position m, velocity m/s, acceleration m/s^2].
   virtual const core::Vec<double, 3>& state() const = 0;
   /// Piston position, metres.

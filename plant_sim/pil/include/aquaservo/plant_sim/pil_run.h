@@ -29,6 +29,11 @@ struct PilLink {
   int connect_timeout_ms = 5000;  ///< first hello (QEMU start-up, board reset)
 };
 
+/// Link monitor timeout run_pil() configures on the target: 10 s, beyond
+/// the reply timeout, since the plant it protects is simulated on a host
+/// that may pause. A bench master keeps the 50 ms default.
+inline constexpr std::uint32_t kPilLinkTimeoutTicks = 10000;
+
 /// A connected target: QEMU (when started here), the link and the session.
 class PilTarget {
  public:
@@ -37,6 +42,8 @@ class PilTarget {
   bool open(const PilLink& link, bool icount, std::string& err);
   PilSession& session() { return *session_; }
   const protocol::HelloReply& hello() const { return hello_; }
+  /// err, plus " (QEMU exited)" when this target's QEMU is gone.
+  std::string annotate(std::string err);
 
  private:
   std::unique_ptr<QemuProcess> qemu_;
@@ -49,6 +56,7 @@ class PilTarget {
 struct PilResult {
   bool ok = false;
   std::string error;  ///< one line, set when !ok
+  bool refused = false;  ///< the request does not fit the target (usage error, exit 2); nothing ran
   Trace trace;
 };
 

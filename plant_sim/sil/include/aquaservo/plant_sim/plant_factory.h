@@ -8,7 +8,7 @@
 
 namespace aquaservo::plant_sim {
 
-/// The run's plant at rest at the scenario's start position: the linear
+/// The run's plant at rest at the run's start position (run_targets): the linear
 /// model with spec.scales, or the nonlinear cylinder (spec.cylinder when
 /// given, else nonlinear_defaults()) with the default RK4 sub-steps.
 std::unique_ptr<PlantModel> make_plant(const RunSpec& spec);

@@ -2,12 +2,16 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/model.h"
 #include "aquaservo/plant_sim/cylinder.h"
 #include "aquaservo/plant_sim/plant.h"
+#include "aquaservo/plant_sim/fault_spec.h"
 #include "aquaservo/plant_sim/sensors.h"
+#include "aquaservo/plant_sim/setpoint.h"
+#include "aquaservo/supervisor/defaults.h"
 
 namespace aquaservo::plant_sim {
 
@@ -39,6 +43,7 @@ enum class PlantKind : std::uint8_t {
 struct RunSpec {
   Scenario scenario = Scenario::kShort;
   core::ControllerConfig controller{};  ///< setpoint_m is overwritten from the scenario
+  SetpointSpec setpoint{};  ///< kScenario (default): the scenario's step
   PlantScales scales{};  ///< linear plant only
   PlantKind plant = PlantKind::kLinear;
   bool cylinder_given = false;  ///< false: nonlinear_defaults() (nonlinear plant only)
@@ -47,12 +52,39 @@ struct RunSpec {
   core::PlantParams design_plant{};  ///< plant the gains are designed for (e.g. identified)
   ConverterOptions converters{};
   std::int64_t ticks = 600;  ///< rows k = 0..ticks (0.6 s at 1 kHz)
+  /// Run the device state machine and monitors (docs/supervisor.md): the
+  /// scenario's master requests ACTIVE and sends the setpoint every tick.
+  /// false (default): the unsupervised loop, as the golden hashes pin it.
+  bool supervised = false;
+  supervisor::SupervisorConfig supervisor = supervisor::default_config();  ///< when supervised
+  std::vector<FaultSpec> faults;  ///< injections (supervised runs only)
+  std::uint64_t fault_seed = 1;   ///< noise-burst seed (logged by the caller)
+  std::int64_t return_tick = -1;  ///< supervised: from this tick the master commands the start position (-1: never)
 };
 
-/// The controller configuration the run applies (setpoint from scenario).
+/// Where the plant starts at rest and where the run's reference ends.
+constexpr StepTargets run_targets(const RunSpec& spec) {
+  const SetpointSpec& s = spec.setpoint;
+  switch (s.kind) {
+    case SetpointKind::kScenario: return targets(spec.scenario);
+    case SetpointKind::kStep: return {s.start_m, s.target_m};
+    case SetpointKind::kMove:
+      return {s.start_m, s.moves.empty() ? s.target_m : static_cast<double>(s.moves.back().target_m)};
+    case SetpointKind::kSine: return {s.start_m, s.start_m};
+    case SetpointKind::kTrajectory: break;
+  }
+  return {s.start_m, s.trajectory.empty() ? s.start_m : s.trajectory.back().r_m};
+}
+
+/// The controller configuration the run applies: the setpoint is the
+/// scenario's or the plain step's target; for a profiled or streamed
+/// reference the loop holds the start until the reference moves.
 constexpr core::ControllerConfig controller_config(const RunSpec& spec) {
   core::ControllerConfig c = spec.controller;
-  c.setpoint_m = static_cast<float>(targets(spec.scenario).setpoint_m);
+  const SetpointKind k = spec.setpoint.kind;
+  c.setpoint_m = static_cast<float>(k == SetpointKind::kScenario || k == SetpointKind::kStep
+                                        ? run_targets(spec).setpoint_m
+                                        : spec.setpoint.start_m);
   return c;
 }
 
