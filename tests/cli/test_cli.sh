@@ -144,6 +144,22 @@ expect_usage_error "--label" plot "$work/a.csv" "$work/long.csv" --label one --s
 expect_usage_error "header" plot "$work/summary" --svg "$work/out.csv"
 expect_usage_error "no-such.csv" plot "$work/no-such.csv" --svg "$work/out.csv"
 
+# The nonlinear plant and identification: bad values and inputs are usage
+# errors that leave no file; a trace identifies into a parameter file.
+expect_usage_error "--plant" run --scenario short --plant cubic --csv "$csv"
+expect_usage_error "linear only" run --scenario short --plant nonlinear --kqa-scale 1.2 --csv "$csv"
+expect_usage_error "--amplitude" identify-run --amplitude 0 --csv "$csv"
+expect_usage_error "--bit-ticks" identify-run --bit-ticks 101 --csv "$csv"
+expect_usage_error "--csv" identify --csv "$work/no-such.csv" --params-out "$csv"
+head -c 200 "$work/a.csv" >"$work/cut.csv"
+expect_usage_error "cut.csv" identify --csv "$work/cut.csv" --params-out "$csv"
+"$sim" identify-run --noise-std 5e-6 --csv "$work/ident.csv" >/dev/null || fail "identify-run failed"
+"$sim" identify --csv "$work/ident.csv" --params-out "$work/ident.params" >/dev/null || fail "identify failed"
+for key in plant.kqa_m_per_s_per_v plant.wn_rad_s plant.damping; do
+  grep -q "^$key = " "$work/ident.params" || fail "parameter file lacks $key"
+done
+"$sim" run --scenario long --plant nonlinear >/dev/null || fail "run --plant nonlinear failed"
+
 # design --json carries every documented key.
 "$sim" design --json >"$work/design.json" || fail "design --json failed"
 for key in K Ke ctrb obsv phiA Phi Gamma Kd Ld filter_loop_eigenvalues; do

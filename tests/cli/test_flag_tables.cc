@@ -171,6 +171,10 @@ int main() {
     check_command(aquaservo::aquasim::paper_command(p));
     aquaservo::aquasim::PlotOptions l;
     check_command(aquaservo::aquasim::plot_command(l));
+    aquaservo::aquasim::IdentifyRunOptions ir;
+    check_command(aquaservo::aquasim::identify_run_command(ir));
+    aquaservo::aquasim::IdentifyOptions id;
+    check_command(aquaservo::aquasim::identify_command(id));
   }
   {
     aquaservo::aquabench::JitterOptions j;
@@ -181,6 +185,8 @@ int main() {
     check_command(aquaservo::aquabench::sim_command(m));
     aquaservo::aquabench::TargetOptions t;
     check_command(aquaservo::aquabench::target_command(t));
+    aquaservo::aquabench::MonteCarloOptions mc;
+    check_command(aquaservo::aquabench::montecarlo_command(mc));
   }
   check_parse();
   return aquaservo::test::finish("test_flag_tables");

@@ -7,17 +7,28 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <vector>
 
 #include "aquaservo/cli/numbers.h"
 #include "aquaservo/cli/output.h"
 #include "aquaservo/params/field_table.h"
 #include "aquaservo/params/validate.h"
-#include "aquaservo/plant_sim/ident_trace.h"
 #include "aquaservo/plant_sim/identify_fit.h"
 #include "aquaservo/plant_sim/identify_run.h"
+#include "aquaservo/plant_sim/trace.h"
 #include "commands.h"
 
 namespace aquaservo::aquasim {
+namespace {
+
+// The two columns the fit needs.
+struct IdentData {
+  std::vector<double> y_m;
+  std::vector<double> u_v;
+  double ts_s = 0.0;
+};
+
+}  // namespace
 
 cli::Command identify_run_command(IdentifyRunOptions& o) {
   plant_sim::IdentRunSpec& s = o.spec;
@@ -88,12 +99,20 @@ int cmd_identify(int argc, char** argv) {
   IdentifyOptions o;
   if (!cli::parse(identify_command(o), argc, argv)) return 0;
   std::ifstream in(o.csv_path);
-  plant_sim::IdentData data;
+  plant_sim::Trace trace;
   std::string why;
-  if (!plant_sim::read_ident_csv(in, data, why)) throw cli::UsageError("--csv: " + o.csv_path + ": " + why);
-  if (data.y_m.size() < 100) throw cli::UsageError("--csv: " + o.csv_path + ": need at least 100 rows");
-  if (std::fabs(data.ts_s - core::kControlPeriodS) > 1e-9)
-    throw cli::UsageError("--csv: " + o.csv_path + ": rows must be 1 ms apart (the 1 kHz loop)");
+  if (!plant_sim::read_csv(in, trace, why)) throw cli::UsageError("--csv: " + o.csv_path + ": " + why);
+  if (trace.rows.size() < 100) throw cli::UsageError("--csv: " + o.csv_path + ": need at least 100 rows");
+  IdentData data;
+  data.ts_s = core::kControlPeriodS;
+  for (std::size_t k = 0; k < trace.rows.size(); ++k) {
+    // Rows one 1 ms tick apart: the fit's model is the 1 kHz loop's ZOH.
+    if (std::fabs(trace.rows[k].t_s - trace.rows[0].t_s - static_cast<double>(k) * data.ts_s) > 1e-9)
+      throw cli::UsageError("--csv: " + o.csv_path + ": line " + std::to_string(k + 2) +
+                            ": rows must be 1 ms apart (the 1 kHz loop)");
+    data.y_m.push_back(trace.rows[k].y_m);
+    data.u_v.push_back(trace.rows[k].u_v);
+  }
   const plant_sim::IdentFit f = plant_sim::identify(data.y_m, data.u_v, data.ts_s);
   if (!f.ok) throw cli::RunError("identify: " + f.error);
   std::printf("identified from %zu samples (%.3f s): rms residual %.3g m, valve offset %.4g V, %d iterations\n",
