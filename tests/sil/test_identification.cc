@@ -111,10 +111,30 @@ void test_nonlinear_plant() {
   }
 }
 
+// Root cause of the short step's slower settling: the single-rod area
+// ratio. The same cylinder with the annulus made equal to the piston area
+// (calibrated again to the paper's plant) settles within 1.5x.
+void test_area_ratio_is_the_cause() {
+  plant_sim::CylinderParams sym = plant_sim::CylinderParams{};
+  sym.annulus_area_m2 = sym.piston_area_m2;
+  sym = plant_sim::calibrate(sym, core::kNominalPlant);
+  plant_sim::RunSpec spec;
+  spec.scenario = plant_sim::Scenario::kShort;
+  spec.ticks = 1000;
+  const double lin = plant_sim::summarize(plant_sim::run_sil(spec), 0.275).settling_time_s;
+  spec.plant = plant_sim::PlantKind::kNonlinear;
+  spec.cylinder_given = true;
+  spec.cylinder = sym;
+  const double nl = plant_sim::summarize(plant_sim::run_sil(spec), 0.275).settling_time_s;
+  std::printf("short step, equal areas (A2 = A1): %.3f s (%.2fx the linear plant's)\n", nl, nl / lin);
+  CHECK(nl < 1.5 * lin);
+}
+
 }  // namespace
 
 int main() {
   test_linear_plants();
   test_nonlinear_plant();
+  test_area_ratio_is_the_cause();
   return aquaservo::test::finish("test_identification");
 }
