@@ -5,6 +5,8 @@
 
 #include "aquaservo/hal/host_sim_backend.h"
 #include "aquaservo/loop/control_loop.h"
+#include "aquaservo/plant_sim/linearise.h"
+#include "aquaservo/plant_sim/nonlinear_plant.h"
 #include "check.h"
 
 namespace {
@@ -35,6 +37,22 @@ int main() {
     core::ControllerConfig cfg;
     cfg.estimator = static_cast<core::Estimator>(e);
     CHECK(control.configure(cfg) == core::ConfigError::kOk);
+    const long before = g_allocations;
+    for (int k = 0; k < 2000; ++k) {
+      control.tick(backend.timestamp());
+      backend.advance();
+    }
+    CHECK(g_allocations == before);
+    CHECK(control.fault() == loop::Fault::kNone);
+  }
+  // The nonlinear plant is allocation-free per tick too (its parameters are
+  // calibrated once, before the counted loop).
+  {
+    plant_sim::NonlinearPlant plant(plant_sim::nonlinear_defaults(), core::kControlPeriodS);
+    plant.reset_at_rest(0.25);
+    hal::HostSimBackend backend(plant, plant_sim::ConverterOptions{});
+    loop::ControlLoop<hal::HostSimBackend> control(backend);
+    CHECK(control.configure(core::ControllerConfig{}) == core::ConfigError::kOk);
     const long before = g_allocations;
     for (int k = 0; k < 2000; ++k) {
       control.tick(backend.timestamp());

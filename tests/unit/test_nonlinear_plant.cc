@@ -91,6 +91,33 @@ void test_default_linearisation() {
   CHECK_REL(d.z[2], -p.bulk_modulus_pa / v1 * leak, 1e-9);
 }
 
+// Every spool model calibrates to the paper's plant; the second-order
+// spool at 3000 rad/s, zeta 0.7, fits the third-order model within 20 %,
+// and RK4 with 10 sub-steps stays within 0.1 um of 100 sub-steps.
+void test_spool_orders() {
+  for (int order = 0; order <= 2; ++order) {
+    CylinderParams p;
+    p.spool_order = order;
+    bool ok = false;
+    p = plant_sim::calibrate(p, core::kNominalPlant, &ok);
+    CHECK(ok);
+    const plant_sim::LinearFit f = plant_sim::linearise_mid_stroke(p);
+    CHECK_REL(f.plant.wn_rad_s, 180.0, 1e-8);
+    CHECK(f.max_rel_error < 0.2);
+    plant_sim::NonlinearPlant coarse(p, core::kControlPeriodS), fine(p, core::kControlPeriodS, 100);
+    double worst = 0.0;
+    for (int k = 0; k < 500; ++k) {
+      const double u = (k / 9) % 2 == 0 ? 2.0 : -2.0;
+      coarse.advance(u);
+      fine.advance(u);
+      worst = std::fmax(worst, std::fabs(coarse.position_m() - fine.position_m()));
+    }
+    std::printf("spool order %d: fit error %.3f, RK4 10 vs 100 sub-steps |dx| <= %.3g m\n", order,
+                f.max_rel_error, worst);
+    CHECK(worst < 1e-7);  // a +-2 V square wave: the harshest drive (60 nm for order 2)
+  }
+}
+
 // Small signal in the time domain, an independent check of the fit: from
 // the operating point (leak-free, no Coulomb term), +-0.5 V give steady
 // speeds whose mean is Kqa u and whose ratio is the unloaded single-rod
@@ -180,6 +207,7 @@ int main() {
   test_edge_flow();
   test_closed_form_linearisation();
   test_default_linearisation();
+  test_spool_orders();
   test_small_signal_step();
   test_directions_and_stops();
   test_integrator_error();
