@@ -40,7 +40,8 @@ aquaservo_add_target_test(test_stack_budget_qemu SOURCES test_stack_budget.cc LI
                           ARGS ${qemu_dir} aquaservo_on_tick 0 ${AQUASERVO_TICK_STACK_BUDGET})
 
 aquaservo_add_target_test(test_aquabench_target SOURCES test_aquabench_target.cc
-                          ARGS $<TARGET_FILE:aquabench> ${qemu_elf} ${stm32_elf} ${CMAKE_CURRENT_BINARY_DIR})
+                          ARGS $<TARGET_FILE:aquabench> ${qemu_elf} ${stm32_elf} ${CMAKE_CURRENT_BINARY_DIR}
+                               ${PROJECT_SOURCE_DIR}/docs/target.md)
 
 add_test(NAME test_aquasim_pil
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_aquasim_pil.sh $<TARGET_FILE:aquasim> ${qemu_elf})

@@ -2,10 +2,16 @@
 // the hardware states (STM32F407: 1 MiB flash, 128 KiB SRAM, 16000 core
 // cycles per 1 ms tick at 16 MHz), and bad input refused with exit 2.
 //
-// usage: test_aquabench_target AQUABENCH QEMU_IMAGE.elf BOARD_IMAGE.elf TMPDIR
+// The footprint and instruction-count tables of docs/target.md are checked
+// against this run: flash and static RAM within 3 %, tick-path stack within
+// 8 B, instructions per step within 2 % (the tolerances docs/target.md
+// states). A drifted figure fails here until the doc is updated.
+//
+// usage: test_aquabench_target AQUABENCH QEMU_IMAGE.elf BOARD_IMAGE.elf TMPDIR TARGET_MD
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -33,11 +39,43 @@ double number_after(const std::string& json, const std::string& key, std::size_t
   return std::strtod(json.c_str() + at + key.size() + 4, nullptr);
 }
 
+// The first number of a table cell, thousands separated by spaces
+// ("14 348 B of 1 MiB" -> 14348, "66.02 (66.02 ...)" -> 66.02); NAN if none.
+double cell_number(const std::string& cell) {
+  std::string digits;
+  std::size_t i = cell.find_first_of("0123456789");
+  if (i == std::string::npos) return std::strtod("nan", nullptr);
+  for (; i < cell.size(); ++i) {
+    const char c = cell[i];
+    if ((c >= '0' && c <= '9') || c == '.') digits += c;
+    else if (!(c == ' ' && i + 1 < cell.size() && cell[i + 1] >= '0' && cell[i + 1] <= '9')) break;
+  }
+  return std::strtod(digits.c_str(), nullptr);
+}
+
+// Cell `column` (1 = first after the row label) of the Markdown table row
+// of text starting with "| label"; NAN when absent.
+double doc_figure(const std::string& text, const std::string& label, int column) {
+  const std::size_t at = text.find("\n| " + label);
+  if (at == std::string::npos) return std::strtod("nan", nullptr);
+  const std::string row = text.substr(at + 1, text.find('\n', at + 1) - at - 1);
+  std::size_t from = 0;
+  for (int c = 0; c <= column; ++c) from = row.find('|', from) + 1;
+  return cell_number(row.substr(from, row.find('|', from) - from));
+}
+
+void within(const char* what, double doc, double measured, double tol) {
+  const bool ok = std::fabs(doc - measured) <= tol;
+  std::printf("docs/target.md %s: %.2f, measured %.2f (tolerance %.2f)%s\n", what, doc, measured, tol,
+              ok ? "" : "  <-- update docs/target.md");
+  CHECK(ok);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 5) {
-    std::fprintf(stderr, "usage: %s AQUABENCH QEMU_IMAGE BOARD_IMAGE TMPDIR\n", argv[0]);
+  if (argc != 6) {
+    std::fprintf(stderr, "usage: %s AQUABENCH QEMU_IMAGE BOARD_IMAGE TMPDIR TARGET_MD\n", argv[0]);
     return 2;
   }
   const std::string tool = argv[1], elf = argv[2], board = argv[3], tmp = argv[4];
@@ -77,6 +115,24 @@ int main(int argc, char** argv) {
   const double board_stack = number_after(json, "stack_reserved_bytes", b);
   CHECK(board_flash > 1000.0 && board_flash < 1024.0 * 1024.0);
   CHECK(board_ram + board_stack <= 128.0 * 1024.0);
+  const double board_tick_stack = number_after(json, "stack_bytes_tick", b);
+
+  // The documented figures (docs/target.md) against this measurement.
+  std::ifstream md_file(argv[5]);
+  std::stringstream md_text;
+  md_text << md_file.rdbuf();
+  const std::string md = md_text.str();
+  CHECK(!md.empty());
+  within("board flash", doc_figure(md, "flash (vectors", 1), board_flash, 0.03 * board_flash);
+  within("QEMU flash", doc_figure(md, "flash (vectors", 2), flash, 0.03 * flash);
+  within("board static RAM", doc_figure(md, "static RAM", 1), board_ram, 0.03 * board_ram);
+  within("QEMU static RAM", doc_figure(md, "static RAM", 2), ram, 0.03 * ram);
+  within("board tick stack", doc_figure(md, "tick path worst-case stack", 1), board_tick_stack, 8.0);
+  within("QEMU tick stack", doc_figure(md, "tick path worst-case stack", 2), stack, 8.0);
+  within("observer instructions/step", doc_figure(md, "observer (default)", 1), observer, 0.02 * observer);
+  within("measured instructions/step", doc_figure(md, "measured |", 1) , measured, 0.02 * measured);
+  within("differentiator instructions/step", doc_figure(md, "differentiator |", 1), differentiator,
+         0.02 * differentiator);
 
   // Bad input: one line naming the flag, exit 2, no output file.
   const std::string bad_json = tmp + "/aquabench_target_bad.json";
@@ -112,12 +168,9 @@ int main(int argc, char** argv) {
     CHECK(access(bad_json.c_str(), F_OK) != 0);
   }
   std::remove(text.c_str());
-  // The usage line of target lists every flag cmd_target accepts.
-  CHECK(run(tool + " help", out) == 0);
-  const std::size_t at = out.find("  target --elf");
-  CHECK(at != std::string::npos);
-  const std::string usage = at == std::string::npos ? "" : out.substr(at, out.find('\n', at) - at);
-  for (const char* flag : {"--json", "--iterations", "--build-dir", "--board-elf"})
-    CHECK(usage.find(flag) != std::string::npos);
+  // target's help lists every flag cmd_target accepts.
+  CHECK(run(tool + " target --help", out) == 0);
+  for (const char* flag : {"--elf", "--json", "--iterations", "--build-dir", "--board-elf"})
+    CHECK(out.find("\n  " + std::string(flag) + " ") != std::string::npos);
   return aquaservo::test::finish("test_aquabench_target");
 }

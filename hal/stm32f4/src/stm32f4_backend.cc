@@ -2,7 +2,6 @@
 // positions from RM0090 rev 19 (section numbers in the comments).
 #include "aquaservo/hal/stm32f4_backend.h"
 
-#include "aquaservo/app/board.h"
 #include "cortex_m.h"
 #include "stm32f407_irqs.h"
 
@@ -262,7 +261,7 @@ void Stm32f4Backend::on_conversion() {
     latched_ = {code, 0.0f, 0.0f, false};
   }
   ++ticks_;
-  app::aquaservo_on_tick();
+  ::aquaservo::hal::aquaservo_on_tick();  // board_concept.h; defined by the application
 }
 
 }  // namespace aquaservo::hal

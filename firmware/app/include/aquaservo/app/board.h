@@ -1,55 +1,19 @@
-// What a board backend provides on top of the loop's HAL (hal::Backend):
-// bring-up, the serial link to the host, the tick source and the watchdog.
-// The target application (firmware_app.h) is written against this concept
-// only; which board it runs on is chosen in CMake.
+// The board contract as the target application sees it. It is defined in
+// the HAL (aquaservo/hal/board_concept.h) so that backends can check
+// themselves against it and call the tick entry without including the
+// application; the names are re-exported here for the application.
 #pragma once
 
-#include <concepts>
-#include <cstddef>
-#include <cstdint>
-
-#include "aquaservo/hal/backend_concept.h"
-#include "aquaservo/protocol/messages.h"
+#include "aquaservo/hal/board_concept.h"
 
 namespace aquaservo::app {
 
-/// Entry point of the tick path. The application defines it; a board with
-/// its own sampling hardware calls it from the sampling interrupt, and the
-/// link calls it for every host sample. Runs in interrupt context.
-extern "C" void aquaservo_on_tick();
+/// Entry point of the tick path (defined by the application, called by a
+/// board's sampling interrupt or the link); see hal/board_concept.h.
+using hal::aquaservo_on_tick;
 
 /// A board = a loop backend plus the services the target application needs.
 template <class B>
-concept Board = hal::Backend<B> &&
-    requires(B& b, const B& cb, std::uint8_t& byte, const std::uint8_t* data, std::size_t n,
-             const hal::SensorSample& s, bool masked) {
-  /// Clocks, pins, link UART, time base. The valve enable stays off.
-  { b.init() } -> std::same_as<void>;
-  /// Non-blocking: true and one received byte, or false when none waits.
-  { b.serial_read(byte) } -> std::same_as<bool>;
-  /// Sends n bytes; blocks only while the UART drains (bounded by n).
-  { b.serial_write(data, n) } -> std::same_as<void>;
-  /// Processor-in-the-loop: the next read_sensors() returns s, and the
-  /// board's own sampling (if any) stops until reset.
-  { b.inject_sample(s) } -> std::same_as<void>;
-  /// Starts the board's own 1 kHz sampling interrupt, which calls
-  /// aquaservo_on_tick(). False when the board has no sensors of its own.
-  { b.start_hardware_ticks() } -> std::same_as<bool>;
-  /// Masks (true) or unmasks the tick interrupt around changes made from
-  /// the main context.
-  { b.mask_ticks(masked) } -> std::same_as<void>;
-  /// Starts the independent watchdog (it cannot be stopped again).
-  { b.start_watchdog() } -> std::same_as<void>;
-  /// Tick context: the timestamp() at which the running tick was due (its
-  /// sampling instant), so the loop's timing records measure the wake-up
-  /// latency from the hardware event. Link-paced ticks are due on arrival:
-  /// timestamp() itself.
-  { cb.tick_due_timestamp() } -> std::same_as<std::uint32_t>;
-  /// The valve outputs as the board holds them (registers read back on a
-  /// real board), for the host's kObserve request.
-  { cb.valve_readback() } -> std::same_as<protocol::ObserveReply>;
-  /// Which board this is, for the host's hello.
-  { cb.board_id() } -> std::same_as<protocol::BoardId>;
-};
+concept Board = hal::Board<B>;
 
 }  // namespace aquaservo::app

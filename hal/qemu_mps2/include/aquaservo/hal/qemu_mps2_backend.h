@@ -12,7 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "aquaservo/app/board.h"
+#include "aquaservo/hal/board_concept.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/protocol/messages.h"
@@ -58,7 +58,7 @@ class QemuMps2Backend {
   /// The host's ideal 31-bit bipolar valve converter.
   DacScale valve_scale() const { return kIdealDac; }
 
-  // ---- app::Board (see firmware/app/.../board.h); all main context ----
+  // ---- hal::Board (board_concept.h); all main context ----
   /// One received byte, if UART0 holds one; never blocks.
   bool serial_read(std::uint8_t& byte) {
     if ((reg(kUart0 + kUartState) & kUartRxFull) == 0) return false;
@@ -114,6 +114,6 @@ class QemuMps2Backend {
 };
 
 static_assert(Backend<QemuMps2Backend>);
-static_assert(app::Board<QemuMps2Backend>);
+static_assert(Board<QemuMps2Backend>);
 
 }  // namespace aquaservo::hal

@@ -15,7 +15,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "aquaservo/app/board.h"
+#include "aquaservo/hal/board_concept.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/stm32f4_scaling.h"
 #include "aquaservo/protocol/messages.h"
@@ -53,7 +53,7 @@ class Stm32f4Backend {
   /// DAC through the +/-10 V difference amplifier (stm32f4_scaling.h).
   DacScale valve_scale() const { return stm32f4::kValveDac; }
 
-  // ---- app::Board (see firmware/app/.../board.h); main context ----
+  // ---- hal::Board (board_concept.h); main context ----
   /// One byte from USART2 if one waits (an overrun drops a byte: the
   /// frame's CRC catches it); never blocks.
   bool serial_read(std::uint8_t& byte);
@@ -94,6 +94,6 @@ class Stm32f4Backend {
 };
 
 static_assert(Backend<Stm32f4Backend>);
-static_assert(app::Board<Stm32f4Backend>);
+static_assert(Board<Stm32f4Backend>);
 
 }  // namespace aquaservo::hal
