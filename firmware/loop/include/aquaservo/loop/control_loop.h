@@ -11,6 +11,10 @@
 #include "aquaservo/core/controller.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/motion/generator.h"
+#include "aquaservo/loop/supervisor_io.h"
+#include "aquaservo/supervisor/defaults.h"
+#include "aquaservo/supervisor/supervisor.h"
 #include "aquaservo/timing/timing_recorder.h"
 
 namespace aquaservo::loop {
@@ -24,11 +28,6 @@ enum class Fault : std::uint8_t {
   kRatesInvalid,     ///< velocity/acceleration sample NaN or beyond physical bounds
   kFaultCodes,       ///< not a fault: one past the last code (hosts check replies with it)
 };
-
-/// Physical bounds for the rate sensors: 10x the saturated piston speed
-/// (Kqa * 10 V = 0.1 m/s) and far beyond any reachable acceleration.
-inline constexpr float kMaxSensedVelocityMps = 1.0f;
-inline constexpr float kMaxSensedAccelMps2 = 1000.0f;
 
 /// Control loop bound to one HAL backend. Single-context: tick() runs in the
 /// tick interrupt (target) or the simulator's step (host); configure() and
@@ -53,22 +52,147 @@ class ControlLoop {
     const core::StepGains<float> gains = core::make_step_gains<float>(cfg);
     if (!gains.ok) return core::ConfigError::kKalmanDesign;
     controller_ = core::Controller<float>(cfg, gains);
+    generator_.hold(cfg.setpoint_m);
+    profiled_ = false;
     estimator_ = cfg.estimator;
+    setpoint_m_ = cfg.setpoint_m;
+    capture_hold_ = false;
     fault_ = Fault::kNone;
     return err;
   }
 
-  /// Moves the setpoint, metres; rejected (false) outside the stroke.
+  /// Output gate of the device state: on (the default, as the simulator
+  /// and the contract use the loop) the tick drives the valve; off, it
+  /// still reads, checks and converts the sample but holds the valve
+  /// disabled at the closed centre and does not step the controller.
+  /// Main context with ticks masked (or no tick source).
+  void set_drive(bool on) { drive_ = on; }
+  /// True while set_drive(true).
+  bool drive() const { return drive_; }
+
+  /// False: the tick still writes its valve codes but never raises the
+  /// valve enable (a real board in link mode, whose plant is on the host).
+  /// Main context with ticks masked.
+  void allow_enable(bool allowed) { enable_allowed_ = allowed; }
+
+  /// HOLD: the next tick takes its own position as the setpoint (no jump).
+  /// Main context with ticks masked.
+  void hold_here() { capture_hold_ = true; }
+
+  /// Restarts the estimators from the next sample (as after configure),
+  /// so a drive that comes back on after a pause starts from where the
+  /// axis is, not from a stale estimate. A controller that has not run yet
+  /// keeps its configured start. Main context with ticks masked.
+  void restart_estimate() { controller_.restart(); }
+
+  /// Clears a latched fault other than kNotConfigured; the next tick checks
+  /// its sample again. The drive stays as set. Main context, ticks masked.
+  void reset_fault() {
+    if (fault_ != Fault::kNotConfigured) fault_ = Fault::kNone;
+  }
+
+  /// Valve disabled at the closed centre now, from the main context (a
+  /// link timeout where no tick will come). Ticks masked or none.
+  void drive_safe_now() {
+    drive_ = false;
+    valve_code_ = dac_.zero_code;
+    backend_.write_valve(valve_code_);
+    backend_.set_valve_enabled(false);
+  }
+
+  /// Moves the setpoint, metres; rejected (false) outside the stroke. A
+  /// plain step: the paper's law, any profiled move is abandoned.
   bool set_setpoint(float r_m) {
-    if (!core::in_range(r_m, core::ConfigLimits::kMinPositionM, core::ConfigLimits::kMaxPositionM))
-      return false;
+    if (!in_stroke(r_m)) return false;
     controller_.set_setpoint(r_m);
+    generator_.hold(r_m);
+    profiled_ = false;
+    setpoint_m_ = r_m;
     return true;
   }
+
+  /// Profiled move to target_m (metres) under limits l: the generator
+  /// plans from its current reference state (from rest at the current
+  /// setpoint if no move runs) and each tick feeds its reference state and
+  /// feedforward to the controller. Rejected (false) when the target is
+  /// outside the stroke, a limit outside motion::LimitRanges, or the
+  /// running move already faster than the new limits allow. Main context,
+  /// tick masked (planning takes ~40 profile evaluations).
+  bool move_to(float target_m, const motion::Limits& l) {
+    if (!in_stroke(target_m) || !motion::valid(l)) return false;
+    const core::Reference<float>& r = generator_.reference();
+    if (!core::in_range(r.velocity_mps, -l.velocity_mps, l.velocity_mps) ||
+        !core::in_range(r.accel_mps2, -l.accel_mps2, l.accel_mps2))
+      return false;
+    generator_.move_to(target_m, l);
+    profiled_ = true;
+    setpoint_m_ = target_m;
+    return true;
+  }
+
+  /// One tick's reference state from an outside source (a host streaming a
+  /// sine or a recorded trajectory): followed with feedforward on the next
+  /// tick. Rejected (false) when the position is outside the stroke or a
+  /// rate is not finite. Ends a profiled move.
+  bool set_reference(const core::Reference<float>& ref) {
+    if (!in_stroke(ref.position_m) || !finite(ref.velocity_mps) || !finite(ref.accel_mps2) ||
+        !finite(ref.jerk_mps3))
+      return false;
+    controller_.set_reference(ref);
+    generator_.hold(ref.position_m);
+    profiled_ = false;
+    setpoint_m_ = ref.position_m;
+    return true;
+  }
+
+  /// Reference state the last tick followed (the setpoint at rest for the
+  /// paper's law).
+  core::Reference<float> reference() const { return controller_.reference(); }
+
+  /// The generator (its reference, plan and limits) for reports.
+  const motion::Generator& generator() const { return generator_; }
+
+  /// The setpoint the controller follows, metres.
+  float setpoint() const { return setpoint_m_; }
 
   /// One control period. A fault latches: valve to its closed centre and
   /// disabled until the next configure().
   void tick() { run(backend_.timestamp()); }
+
+  /// One supervised control period: the device state machine and monitors
+  /// (docs/supervisor.md) decide, from m, the sample and the last step,
+  /// whether the loop drives the valve and on which setpoint.
+  supervisor::TickOutputs tick(const MasterInputs& m) {
+    const std::uint32_t t0 = backend_.timestamp();
+    const hal::SensorSample s = backend_.read_sensors();
+    const hal::ValveReadback rb = valve_readback(backend_, valve_code_, enabled_);
+    const supervisor::PositionInput verdict = sample_verdict(s, adc_, estimator_);
+    const bool valid = verdict == supervisor::PositionInput::kValid;
+    if (valid) measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
+    const supervisor::TickOutputs out = supervisor_.step(
+        {ticks_++, fault_ != Fault::kNotConfigured, m.control_word, m.command_received,
+         m.setpoint_received, m.setpoint_m, verdict, s.position_code, measurement_.position_m,
+         last_.estimate(1, 0), estimator_ == core::Estimator::kObserver, last_.innovation_m,
+         valve_code_, rb.code, enabled_, rb.enabled, last_compute_stamps_, m.missed_in_row});
+    enabled_ = out.drive && valid;
+    valve_code_ = dac_.zero_code;
+    if (enabled_) {
+      if (out.restart_estimator) controller_.restart();
+      controller_.set_setpoint(out.setpoint_m);
+      last_ = controller_.step(measurement_);
+      valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
+    }
+    backend_.write_valve(valve_code_);
+    backend_.set_valve_enabled(enabled_);
+    last_compute_stamps_ = backend_.timestamp() - t0;
+    if (last_compute_stamps_ < period_stamps_) backend_.refresh_watchdog();
+    return out;
+  }
+
+  /// The supervisor of the supervised tick: configure() its monitors,
+  /// read its state and fault history, clear_history(). Between ticks only.
+  supervisor::Supervisor& supervisor() { return supervisor_; }
+  const supervisor::Supervisor& supervisor() const { return supervisor_; }
 
   /// One control period as tick(), also recording into timing() the
   /// wake-up latency against planned_start (backend timestamp units), the
@@ -105,14 +229,39 @@ class ControlLoop {
       return false;
     }
     measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
+    if (!drive_) {
+      valve_code_ = dac_.zero_code;
+      backend_.write_valve(valve_code_);
+      backend_.set_valve_enabled(false);
+      return finish(t0);
+    }
+    if (capture_hold_) {
+      setpoint_m_ = measurement_.position_m;
+      controller_.set_setpoint(setpoint_m_);
+      generator_.hold(setpoint_m_);
+      profiled_ = false;
+      capture_hold_ = false;
+    }
+    if (profiled_) controller_.set_reference(generator_.step());
     last_ = controller_.step(measurement_);
     valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
     backend_.write_valve(valve_code_);
-    backend_.set_valve_enabled(true);
+    backend_.set_valve_enabled(enable_allowed_);
+    return finish(t0);
+  }
+
+  // A healthy tick's end: compute time, and the watchdog only when the
+  // tick met its deadline.
+  bool finish(std::uint32_t t0) {
     last_compute_stamps_ = backend_.timestamp() - t0;
     if (last_compute_stamps_ < period_stamps_) backend_.refresh_watchdog();
     return true;
   }
+
+  static bool in_stroke(float x) {
+    return core::in_range(x, core::ConfigLimits::kMinPositionM, core::ConfigLimits::kMaxPositionM);
+  }
+  static bool finite(float x) { return core::in_range(x, -3.0e38f, 3.0e38f); }
 
   Fault check(const hal::SensorSample& s) const {
     if (!hal::code_valid(s.position_code, adc_)) return Fault::kPositionRange;
@@ -136,13 +285,23 @@ class ControlLoop {
   hal::DacScale dac_;
   std::uint32_t period_stamps_;  // one control period in backend timestamp() units
   core::Controller<float> controller_{core::ControllerConfig{}};
+  motion::Generator generator_{};
+  bool profiled_ = false;  // the generator feeds the controller each tick
   core::Estimator estimator_ = core::Estimator::kObserver;
   Fault fault_ = Fault::kNotConfigured;
+  float setpoint_m_ = 0.0f;
+  bool drive_ = true;
+  bool enable_allowed_ = true;
+  bool capture_hold_ = false;
   core::Measurement<float> measurement_{};
   core::Command<float> last_{};
   std::int32_t valve_code_ = 0;
   std::uint32_t last_compute_stamps_ = 0;  // backend timestamp() units
   timing::TimingRecorder timing_{period_stamps_};
+  supervisor::Supervisor supervisor_{supervisor::default_config(),
+                                     {adc_.metres_per_count, period_stamps_}};
+  std::uint32_t ticks_ = 0;  // supervised ticks so far
+  bool enabled_ = false;     // enable line as the supervised tick drove it
 };
 
 }  // namespace aquaservo::loop
