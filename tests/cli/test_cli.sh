@@ -144,6 +144,12 @@ expect_usage_error "--label" plot "$work/a.csv" "$work/long.csv" --label one --s
 expect_usage_error "header" plot "$work/summary" --svg "$work/out.csv"
 expect_usage_error "no-such.csv" plot "$work/no-such.csv" --svg "$work/out.csv"
 
+# Out of memory (12 MB of address space; a 60 s trace needs more): one line,
+# exit 1 (a run-time failure, not a usage error), never an abort.
+(ulimit -v 12000; "$sim" run --scenario long --duration 60 >/dev/null 2>"$work/oom.txt"; echo $? >"$work/oom.rc")
+[ "$(cat "$work/oom.rc")" -eq 1 ] && [ "$(wc -l <"$work/oom.txt")" -eq 1 ] && grep -q "out of memory" "$work/oom.txt" \
+  || fail "out of memory: exit $(cat "$work/oom.rc"): $(cat "$work/oom.txt")"
+
 # design --json carries every documented key.
 "$sim" design --json >"$work/design.json" || fail "design --json failed"
 for key in K Ke ctrb obsv phiA Phi Gamma Kd Ld filter_loop_eigenvalues; do

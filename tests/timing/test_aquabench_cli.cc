@@ -90,5 +90,15 @@ int main() {
                                          "/ct.json'", "PATH=/nonexistent");
   CHECK(m.exit_code == 2 && m.err.find("rt-tests") != std::string::npos && m.out.empty());
   CHECK(!exists(dir + "/ct.json"));
+  // Without the memory to start its thread (ulimit -v), jitter ends with
+  // one line and exit 1 (it used to abort with 134 on std::system_error).
+  const auto u = run_tool(dir, kExe, "jitter --seconds 1", "ulimit -v 12000;");
+  CHECK(u.exit_code == 1);
+  CHECK(!u.err.empty() && u.err.find('\n') == u.err.size() - 1);
+  // Every command's --help exits 0 with its flags on stdout.
+  for (const char* cmd : {"jitter", "step", "sim", "target"}) {
+    const auto h = run_tool(dir, kExe, std::string(cmd) + " --help");
+    CHECK(h.exit_code == 0 && h.out.find("--json") != std::string::npos && h.err.empty());
+  }
   return aquaservo::test::finish("test_aquabench_cli");
 }
