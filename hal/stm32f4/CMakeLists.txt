@@ -6,6 +6,7 @@ target_include_directories(aquaservo_hal_stm32f4 INTERFACE
 target_sources(aquaservo_hal_stm32f4 INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/stm32f4_backend.cc
   ${PROJECT_SOURCE_DIR}/toolchain/startup/reset.cc
+  ${PROJECT_SOURCE_DIR}/toolchain/startup/memset.cc
   ${PROJECT_SOURCE_DIR}/toolchain/startup/vectors_stm32f407.cc)
 target_link_libraries(aquaservo_hal_stm32f4 INTERFACE aquaservo_hal_facade aquaservo_app)
 target_link_options(aquaservo_hal_stm32f4 INTERFACE

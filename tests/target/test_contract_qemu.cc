@@ -25,13 +25,14 @@ class QemuBoard final : public test::BoardUnderTest {
   }
   void set_drive(bool on) override {
     protocol::DeviceStatus st{};
-    const bool ok = t_.session().control(
-        {on ? protocol::Request::kActive : protocol::Request::kDisabled, false}, st);
+    // The contract runs the unsupervised ticks (kSample): the control
+    // word's request is their valve gate.
+    const bool ok = t_.session().control(on ? supervisor::ControlWord::kRequestActive
+                                            : supervisor::ControlWord::kRequestDisabled,
+                                         st);
     if (!ok) std::fprintf(stderr, "control: %s\n", t_.session().error().c_str());
     CHECK(ok);
-    // The state the board reports is the one asked for (or a fault).
-    const auto state = static_cast<protocol::DeviceState>(st.status_word & 0xF);
-    CHECK(!on || state == protocol::DeviceState::kActive);
+    CHECK((st.status_word & protocol::kStatusLinkMode) != 0);
   }
   test::Observation observe() override {
     protocol::ObserveReply o{};
@@ -72,7 +73,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "test_contract_qemu: %s\n", err.c_str());
     return 1;
   }
-  if (!target.session().link_mode()) {
+  // The plant is simulated here: a link timeout beyond any host pause, as run_pil() sets.
+  const protocol::MonitorWire watch{supervisor::Monitor::kLinkTimeout, true,
+                                    supervisor::Reaction::kDisable, 0.0f,
+                                    plant_sim::kPilLinkTimeoutTicks};
+  if (!target.session().link_mode() || !target.session().monitor_set(watch)) {
     std::fprintf(stderr, "test_contract_qemu: %s\n", target.session().error().c_str());
     return 1;
   }

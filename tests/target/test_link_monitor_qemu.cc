@@ -1,5 +1,6 @@
-// The QEMU image's link monitor: after the host stops sending, the valve
-// no longer stays enabled at its last code. The image runs under
+// The QEMU image's link watch: after the host stops sending, the valve no
+// longer stays enabled at its last code, and it stays off until the master
+// resets. The image runs under
 // -icount shift=0, so its 25 MHz timestamp advances with the instructions
 // its main loop spins through while the host is silent; the host only
 // reads the outputs back (observe requests are not commands, so they do
@@ -30,40 +31,50 @@ int main(int argc, char** argv) {
   plant_sim::PilSession& s = target.session();
   const hal::AdcScale adc = target.hello().adc;
   const hal::DacScale dac = target.hello().dac;
-  const protocol::MonitorConfig watch{protocol::MonitorId::kLink, protocol::Reaction::kDisable,
-                                      0.0f, 20};
-  protocol::DeviceStatus st{};
+  using supervisor::DeviceState;
+  using supervisor::ControlWord;
+  const auto state = [](std::uint16_t w) {
+    return static_cast<DeviceState>(w & supervisor::StatusWord::kStateMask);
+  };
+  const protocol::MonitorWire watch{supervisor::Monitor::kLinkTimeout, true,
+                                    supervisor::Reaction::kHold, 0.0f, 20};
   CHECK(s.link_mode() && s.configure(core::ControllerConfig{}) && s.monitor_set(watch));
-  protocol::MonitorConfig back{};
-  CHECK(s.monitor_get(protocol::MonitorId::kLink, back) && back.debounce_ticks == 20);
-  CHECK(s.control({protocol::Request::kActive, false}, st));
-  CHECK((st.status_word & 0xF) == static_cast<std::uint16_t>(protocol::DeviceState::kActive));
+  protocol::MonitorWire back{};
+  CHECK(s.monitor_get(supervisor::Monitor::kLinkTimeout, back) && back.debounce_ticks == 20);
 
-  // 5 mm short of the setpoint: the first tick drives the valve at +10 V,
-  // the next ones still forward (the estimated velocity takes some back).
+  // Supervised ticks: DISABLED, HOLD, ACTIVE, then 5 mm short of the
+  // setpoint the valve is driven forward.
   const std::int32_t code = static_cast<std::int32_t>(0.275 / adc.metres_per_count);
-  protocol::CommandReply c{};
-  CHECK(s.sample(0, {code, 0.0f, 0.0f, true}, c));
-  CHECK(c.valve_code == dac.max_code);
-  for (std::uint32_t k = 1; k < 3; ++k) CHECK(s.sample(k, {code, 0.0f, 0.0f, true}, c));
-  CHECK(c.valve_code > dac.zero_code);
+  protocol::TickReply t{};
+  for (std::uint32_t k = 0; k < 4; ++k)
+    CHECK(s.tick({k, {code, 0.0f, 0.0f, true}, ControlWord::kRequestActive, true, true, 0.28f}, t));
+  CHECK(state(t.status_word) == DeviceState::kActive && t.valve_enabled);
+  CHECK(t.valve_code > dac.zero_code);
 
-  // The host goes silent (reads only). The image must drop the valve.
+  // The host goes silent (reads only: observe is not a command). The image
+  // must drop the valve without a tick from the host.
   protocol::ObserveReply o{};
   int reads = 0;
-  for (; reads < 2000; ++reads) {
+  for (; reads < 5000; ++reads) {
     CHECK(s.observe(o));
     if (!o.valve_enabled) break;
   }
   std::printf("link monitor: valve dropped after %d read-backs; code %d\n", reads, o.valve_code);
   CHECK(!o.valve_enabled && o.valve_code == dac.zero_code);
+  protocol::DeviceStatus st{};
   CHECK(s.heartbeat(st));
-  CHECK((st.status_word & 0xF) == static_cast<std::uint16_t>(protocol::DeviceState::kFaultDisabled));
-  CHECK((st.status_word & protocol::status_bits::kLinkTimeout) != 0);
-  CHECK(st.tick == 3);  // no tick ran while the host was silent: the main loop reacted
-  // Until the master resets with its request lowered, it stays off.
-  CHECK(!s.control({protocol::Request::kActive, false}, st));
-  CHECK(s.control({protocol::Request::kDisabled, true}, st));
-  CHECK((st.status_word & 0xF) == static_cast<std::uint16_t>(protocol::DeviceState::kDisabled));
+  CHECK(state(st.status_word) == DeviceState::kDisabled);
+  CHECK((st.status_word & protocol::kStatusLinkLost) != 0);
+  CHECK(st.tick == 5);  // the host's four and the one that lowered the request
+  // A master that comes back asking for ACTIVE stays off until it resets
+  // with its request lowered.
+  for (std::uint32_t k = 10; k < 14; ++k)
+    CHECK(s.tick({k, {code, 0.0f, 0.0f, true}, ControlWord::kRequestActive, true, true, 0.28f}, t));
+  CHECK(!t.valve_enabled && state(t.status_word) == DeviceState::kDisabled);
+  CHECK(s.tick({14, {code, 0.0f, 0.0f, true}, ControlWord::kRequestDisabled | ControlWord::kFaultReset,
+                true, false, 0.28f}, t));
+  CHECK((t.status_word & protocol::kStatusLinkLost) == 0);
+  CHECK(s.tick({15, {code, 0.0f, 0.0f, true}, ControlWord::kRequestActive, true, true, 0.28f}, t));
+  CHECK(t.valve_enabled && state(t.status_word) == DeviceState::kHold);
   return test::finish("test_link_monitor_qemu");
 }

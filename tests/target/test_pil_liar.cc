@@ -71,7 +71,7 @@ void serve(int fd, const Lie& lie, std::atomic<bool>& stop) {
             s.seq, lie.valve_code, {lie.estimate0, 0.0f, 0.0f}, lie.fault, 0}));
       } else if (f.type == std::uint8_t(protocol::device::kControl)) {
         send(protocol::encode(protocol::DeviceStatus{
-            static_cast<std::uint16_t>(protocol::DeviceState::kActive), 0, 0, 0.28f, 0.275f, 0}));
+            supervisor::state_bits(supervisor::DeviceState::kActive), 0, 0.28f, 0.275f, 0, 0}));
       } else {
         send(protocol::encode(
             protocol::StatusReply{static_cast<protocol::Type>(f.type), protocol::Status::kOk, 0}));

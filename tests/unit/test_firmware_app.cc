@@ -15,11 +15,8 @@
 namespace {
 
 using namespace aquaservo;
-using protocol::DeviceState;
-using protocol::Request;
 using protocol::Status;
 using protocol::Type;
-namespace sb = protocol::status_bits;
 
 // A board with a byte queue for a UART. has_sensors: like the STM32 (own
 // tick interrupt), otherwise like the QEMU board (ticks from the link).
@@ -103,19 +100,34 @@ protocol::StatusReply status_of(const protocol::Frame& f) {
   return s;
 }
 
-protocol::DeviceStatus control(FakeBoard& b, App& a, Request r, bool reset = false) {
+namespace cw = supervisor;
+using State = supervisor::DeviceState;
+constexpr std::uint16_t kActive = supervisor::ControlWord::kRequestActive;
+constexpr std::uint16_t kDisabled = supervisor::ControlWord::kRequestDisabled;
+constexpr std::uint16_t kReset = supervisor::ControlWord::kFaultReset;
+
+protocol::DeviceStatus control(FakeBoard& b, App& a, std::uint16_t word) {
   protocol::DeviceStatus d{};
-  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::ControlWord{r, reset})), d));
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Control{word})), d));
   return d;
 }
 
-DeviceState state_of(const protocol::DeviceStatus& d) {
-  return static_cast<DeviceState>(d.status_word & sb::kStateMask);
+State state_of(std::uint16_t status_word) {
+  return static_cast<State>(status_word & supervisor::StatusWord::kStateMask);
 }
 
 protocol::Wire empty(Type t) { return protocol::encode_empty(t); }
 
 const std::int32_t kCode0275 = 590558003;  // 0.275 m on the ideal ADC
+
+protocol::TickReply tick_frame(FakeBoard& b, App& a, std::uint32_t seq, std::int32_t code,
+                               std::uint16_t word, bool talking = true, float r_m = 0.28f) {
+  protocol::TickReply t{};
+  CHECK(protocol::decode(
+      exchange(b, a, protocol::encode(protocol::Tick{seq, {code, 0, 0, true}, word, talking, talking, r_m})),
+      t));
+  return t;
+}
 
 void legacy_host() {
   FakeBoard b;
@@ -136,156 +148,161 @@ void legacy_host() {
   CHECK(r.version == 1);
   const protocol::StatusReply s = status_of(r);
   CHECK(s.status == protocol::kBadVersion && s.detail == 2);
-  CHECK(a.timing().read().compute.count == 0 && a.state() == DeviceState::kInit);
+  CHECK(a.timing().read().compute.count == 0 && a.state() == State::kInit);
 }
 
+// The QEMU board's way: link mode, supervised tick frames.
 void link_board() {
   FakeBoard b;
   App a(b);
   g_app = &a;
   a.start();
   CHECK(!b.valve_enabled && b.valve_code == 0);  // the loop's constructor made it safe
-  CHECK(a.state() == DeviceState::kInit);
+  CHECK(a.state() == State::kInit);
 
   protocol::HelloReply h{};
   CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Hello{})), h));
   CHECK(h.protocol_version == protocol::kVersion && h.timestamp_hz == 16000000);
-  CHECK(h.adc.max_code == hal::kIdealAdc.max_code);
 
-  // Samples tick only in link mode, entered by its own request.
-  const protocol::Wire s1 = protocol::encode(protocol::Sample{1, {kCode0275, 0, 0, true}});
-  protocol::StatusReply s = status_of(exchange(b, a, s1));
-  CHECK(s.status == protocol::kBadState && s.detail == static_cast<std::uint8_t>(DeviceState::kInit));
+  // Ticks come from the link only in link mode, entered by its own request.
+  const protocol::Wire t1 = protocol::encode(protocol::Tick{1, {kCode0275, 0, 0, true}, kActive, true, true, 0.28f});
+  protocol::StatusReply s = status_of(exchange(b, a, t1));
+  CHECK(s.status == protocol::kBadState && s.detail == static_cast<std::uint8_t>(State::kInit));
+  s = status_of(exchange(b, a, protocol::encode(protocol::Sample{1, {kCode0275, 0, 0, true}})));
+  CHECK(s.status == protocol::kBadState);
   CHECK(a.timing().read().compute.count == 0 && !b.link_mode);
   CHECK(status_of(exchange(b, a, empty(protocol::device::kLinkMode))).status == Status::kOk);
   CHECK(b.link_mode);
 
-  // A sample before any configuration: valve stays off, fault reported.
-  // The tick is timed from the board's due timestamp: 25 counts late.
+  // Before the configuration the supervisor stays in INIT: valve off.
   b.clock = 1000;
   b.due_lag = 25;
-  protocol::CommandReply c{};
-  CHECK(protocol::decode(exchange(b, a, s1), c));
-  CHECK(c.seq == 1 && c.fault == static_cast<std::uint8_t>(loop::Fault::kNotConfigured));
-  CHECK(c.valve_code == 0 && !b.valve_enabled);
-  const timing::TimingSnapshot t = a.timing().read();
-  CHECK(t.latency.count == 1 && t.latency.min == 25 && t.latency.max == 25);
-  CHECK(t.compute.count == 1 && t.period.early.count + t.period.late.count == 0);
+  protocol::TickReply t = tick_frame(b, a, 1, kCode0275, kActive);
+  CHECK(t.seq == 1 && state_of(t.status_word) == State::kInit && !t.valve_enabled);
+  CHECK(t.valve_code == 0 && !b.valve_enabled && (t.status_word & protocol::kStatusLinkMode));
+  const timing::TimingSnapshot ts = a.timing().read();
+  CHECK(ts.latency.count == 1 && ts.latency.min == 25 && ts.latency.max == 25);
 
   core::ControllerConfig bad{};
   bad.kp_v_per_m = 0.0f;
   s = status_of(exchange(b, a, protocol::encode(bad)));
   CHECK(s.status == Status::kBadConfig && s.detail == static_cast<std::uint8_t>(core::ConfigError::kKp));
-
   core::ControllerConfig cfg{};  // observer, paper design, setpoint 0.28 m
-  s = status_of(exchange(b, a, protocol::encode(cfg)));
-  CHECK(s.status == Status::kOk && s.request == Type::kConfig);
+  CHECK(status_of(exchange(b, a, protocol::encode(cfg))).status == Status::kOk);
   CHECK(!b.watchdog);  // no hardware tick: the host's pace is not the firmware's deadline
-  CHECK(a.state() == DeviceState::kDisabled);
 
-  // Configured but DISABLED: the tick holds the valve off at the centre.
-  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{2, {kCode0275, 0, 0, true}})), c));
-  CHECK(c.fault == 0 && c.valve_code == 0 && !b.valve_enabled);
-  CHECK(status_of(exchange(b, a, protocol::encode(protocol::Setpoint{0.3f}))).status == protocol::kBadState);
-
-  // ACTIVE: the first after the configuration follows the configured setpoint.
-  protocol::DeviceStatus d = control(b, a, Request::kActive);
-  CHECK(state_of(d) == DeviceState::kActive);
-  CHECK((d.status_word & sb::kLinkMode) && (d.status_word & sb::kSetpointAck));
-  CHECK(d.setpoint_m == 0.28f);
-  // 5 mm below the setpoint: Kp e = 12.5 V, saturated to +10 V = max code.
-  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{3, {kCode0275, 0, 0, true}})), c));
-  CHECK(c.fault == 0 && b.valve_enabled);
-  CHECK(c.valve_code == hal::kIdealDac.max_code && b.valve_code == c.valve_code);
-  CHECK(c.estimate[0] == hal::counts_to_metres(kCode0275, hal::kIdealAdc));
-  CHECK(b.refreshes == 2);  // the DISABLED tick and this one met their deadline
-
-  // Observe reads the board's outputs back.
-  protocol::ObserveReply o{};
-  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Observe{})), o));
-  CHECK(o.valve_code == hal::kIdealDac.max_code && o.valve_enabled && o.watchdog_refreshes == 2);
+  // INIT -> DISABLED -> HOLD -> ACTIVE, one tick each; then the setpoint.
+  t = tick_frame(b, a, 2, kCode0275, kActive);
+  CHECK(state_of(t.status_word) == State::kDisabled && !b.valve_enabled && t.valve_code == 0);
+  t = tick_frame(b, a, 3, kCode0275, kActive);
+  CHECK(state_of(t.status_word) == State::kHold && b.valve_enabled);
+  t = tick_frame(b, a, 4, kCode0275, kActive);
+  CHECK(state_of(t.status_word) == State::kActive && t.setpoint_m == 0.28f);
+  CHECK((t.status_word & supervisor::StatusWord::kSetpointAck) != 0);
+  CHECK(t.valve_enabled && t.valve_code > hal::kIdealDac.zero_code && b.valve_code == t.valve_code);
 
   // While the valve is driven: no bench, no reconfiguration, no link-mode request.
   CHECK(status_of(exchange(b, a, protocol::encode(protocol::Bench{core::Estimator::kObserver, 100000}))).status ==
         Status::kBusy);
   CHECK(status_of(exchange(b, a, protocol::encode(cfg))).status == Status::kBusy);
   CHECK(status_of(exchange(b, a, empty(protocol::device::kLinkMode))).status == protocol::kBadState);
+  protocol::MonitorWire m{supervisor::Monitor::kLinkTimeout, true, supervisor::Reaction::kDisable, 0.0f, 200};
+  CHECK(status_of(exchange(b, a, protocol::encode(m))).status == protocol::kBadState);
 
-  // The host goes silent: the link monitor (50 ms = 800000 counts of the
-  // 16 MHz timestamp since the last sample) drops the valve at once; no
-  // tick is needed for it.
+  // The host goes silent: 50 ms (the link monitor's 50 ticks, 800000
+  // counts of the 16 MHz timestamp) after the last tick frame, the main
+  // loop runs one tick with the request lowered: valve off, centred,
+  // without a host tick; the link is latched lost.
   const std::uint32_t last_heard = b.clock;
   b.clock = last_heard + 799999;
   a.poll();
-  CHECK(b.valve_enabled && a.state() == DeviceState::kActive);
+  CHECK(b.valve_enabled && a.state() == State::kActive);
   b.clock = last_heard + 800000;
   a.poll();
   CHECK(!b.valve_enabled && b.valve_code == 0);
-  s = status_of(exchange(b, a, protocol::encode(protocol::ControlWord{Request::kActive, false})));
-  CHECK(s.status == protocol::kBadState && !b.valve_enabled);  // reset first, request lowered
-  s = status_of(exchange(b, a, protocol::encode(protocol::ControlWord{Request::kActive, true})));
-  CHECK(s.status == protocol::kBadState && s.detail == static_cast<std::uint8_t>(DeviceState::kFaultDisabled));
-  d = control(b, a, Request::kDisabled);  // lowered, but no reset: the fault stays
-  CHECK(state_of(d) == DeviceState::kFaultDisabled && (d.status_word & sb::kLinkTimeout));
-  d = control(b, a, Request::kDisabled, true);
-  CHECK(state_of(d) == DeviceState::kDisabled && !(d.status_word & sb::kLinkTimeout));
+  CHECK(a.state() == State::kDisabled && (a.status_word() & protocol::kStatusLinkLost));
+  // A master that comes back asking for ACTIVE stays off: reset first,
+  // with the request lowered.
+  for (std::uint32_t k = 5; k < 9; ++k) t = tick_frame(b, a, k, kCode0275, kActive);
+  CHECK(state_of(t.status_word) == State::kDisabled && !b.valve_enabled);
+  t = tick_frame(b, a, 9, kCode0275, kDisabled | kReset);
+  CHECK(!(t.status_word & protocol::kStatusLinkLost));
+  t = tick_frame(b, a, 10, kCode0275, kActive);
+  CHECK(state_of(t.status_word) == State::kHold && b.valve_enabled);
+  t = tick_frame(b, a, 11, kCode0275, kDisabled);
+  CHECK(state_of(t.status_word) == State::kDisabled);
 
-  // ACTIVE again starts where the axis is: setpoint = the next sample's
-  // position, estimate restarted on it, so (K1 = 0) the command is 0 V.
-  d = control(b, a, Request::kActive);
-  CHECK(state_of(d) == DeviceState::kActive && !(d.status_word & sb::kSetpointAck));
-  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{4, {kCode0275, 0, 0, true}})), c));
-  CHECK(c.valve_code == 0 && b.valve_enabled);
-  CHECK(c.estimate[0] == hal::counts_to_metres(kCode0275, hal::kIdealAdc) && c.estimate[1] == 0.0f);
-  d = control(b, a, Request::kActive);
-  CHECK(d.setpoint_m == hal::counts_to_metres(kCode0275, hal::kIdealAdc));
-  CHECK(status_of(exchange(b, a, protocol::encode(protocol::Setpoint{0.6f}))).status == Status::kBadValue);
-  CHECK(status_of(exchange(b, a, protocol::encode(protocol::Setpoint{0.276f}))).status == Status::kOk);
-  d = control(b, a, Request::kActive);
-  CHECK(d.setpoint_m == 0.276f && (d.status_word & sb::kSetpointAck));
+  // Fault history: a position code outside the converter range while
+  // driving is recorded with its tick and code; clear empties it.
+  tick_frame(b, a, 12, kCode0275, kActive);
+  tick_frame(b, a, 13, kCode0275, kActive);
+  t = tick_frame(b, a, 14, -5, kActive);
+  CHECK(t.fault_taken == supervisor::FaultCode::kPositionRange && !b.valve_enabled);
+  protocol::FaultReply fr{};
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::FaultRead{0})), fr));
+  CHECK(fr.size == 1 && fr.total == 1 && fr.code == supervisor::FaultCode::kPositionRange);
+  CHECK(fr.value == -5.0f);
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::FaultRead{3})), fr));
+  CHECK(fr.index == 3 && fr.code == supervisor::FaultCode::kNone);
+  t = tick_frame(b, a, 15, kCode0275, kDisabled);
+  t = tick_frame(b, a, 16, kCode0275, kDisabled | kReset);
+  CHECK(state_of(t.status_word) == State::kDisabled);
+  CHECK(status_of(exchange(b, a, empty(protocol::device::kFaultClear))).status == Status::kOk);
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::FaultRead{0})), fr));
+  CHECK(fr.size == 0 && fr.total == 0 && fr.code == supervisor::FaultCode::kNone);
 
-  // HOLD from ACTIVE: the next tick holds its own position.
-  d = control(b, a, Request::kHold);
-  CHECK(state_of(d) == DeviceState::kHold);
-  const std::int32_t code0277 = kCode0275 + 4294967;  // 0.277 m
-  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{5, {code0277, 0, 0, true}})), c));
-  d = control(b, a, Request::kHold);
-  CHECK(d.setpoint_m == hal::counts_to_metres(code0277, hal::kIdealAdc));
-  CHECK(status_of(exchange(b, a, protocol::encode(protocol::Setpoint{0.3f}))).status == protocol::kBadState);
-
-  // An out-of-range code latches the fault: valve off, centre code.
-  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{6, {-5, 0, 0, true}})), c));
-  CHECK(c.fault == static_cast<std::uint8_t>(loop::Fault::kPositionRange));
-  CHECK(c.valve_code == 0 && !b.valve_enabled);
-  d = control(b, a, Request::kDisabled);
-  CHECK(state_of(d) == DeviceState::kFaultDisabled && (d.status_word & sb::kLoopFault));
-  d = control(b, a, Request::kDisabled, true);  // the cause is checked again on the next tick
-  CHECK(state_of(d) == DeviceState::kDisabled);
-
-  // Link monitor configuration and read-back, validated.
-  const protocol::MonitorConfig watch{protocol::MonitorId::kLink, protocol::Reaction::kDisable, 0.0f, 200};
-  CHECK(status_of(exchange(b, a, protocol::encode(watch))).status == Status::kOk);
-  protocol::MonitorConfig back{};
-  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::MonitorGet{protocol::MonitorId::kLink})), back, true));
-  CHECK(back.debounce_ticks == 200 && back.reaction == protocol::Reaction::kDisable);
-  protocol::MonitorConfig too_short = watch;
-  too_short.debounce_ticks = 1;
-  CHECK(status_of(exchange(b, a, protocol::encode(too_short))).status == Status::kBadValue);
-  protocol::MonitorConfig other = watch;
-  other.monitor = protocol::MonitorId::kFollowing;
-  CHECK(status_of(exchange(b, a, protocol::encode(other))).status == Status::kBadValue);
+  // Monitor configuration and read-back, validated by the supervisor's rules.
+  CHECK(status_of(exchange(b, a, protocol::encode(m))).status == Status::kOk);
+  protocol::MonitorWire back{};
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::MonitorGet{supervisor::Monitor::kLinkTimeout})), back, true));
+  CHECK(back.debounce_ticks == 200 && back.reaction == supervisor::Reaction::kDisable && back.enabled);
+  protocol::MonitorWire unsafe{supervisor::Monitor::kPositionInput, true, supervisor::Reaction::kHold, 0.0f, 1};
+  s = status_of(exchange(b, a, protocol::encode(unsafe)));
+  CHECK(s.status == Status::kBadValue &&
+        s.detail == static_cast<std::uint8_t>(supervisor::SupervisorConfigError::kReaction));
 
   // Damaged, unknown and out-of-range requests each get a status.
   protocol::Wire w = protocol::encode(cfg);
   w.bytes[6] ^= 0x40;
   CHECK(status_of(exchange(b, a, w)).status == Status::kBadFrame);
   CHECK(status_of(exchange(b, a, protocol::encode_frame(0x7E, nullptr, 0))).status == Status::kUnknownType);
+  CHECK(status_of(exchange(b, a, protocol::encode(protocol::Setpoint{0.6f}))).status == Status::kBadValue);
   CHECK(status_of(exchange(b, a, protocol::encode(protocol::Bench{core::Estimator::kObserver, 0}))).status ==
         Status::kBadValue);
   // In DISABLED the bench runs.
   protocol::BenchReply br{};
   CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Bench{core::Estimator::kMeasured, 50})), br));
   CHECK(br.iterations == 50 && br.estimator == core::Estimator::kMeasured && !b.masked);
+}
+
+// The paper's unsupervised PIL ticks (kSample), link mode only.
+void unsupervised_link() {
+  FakeBoard b;
+  App a(b);
+  g_app = &a;
+  a.start();
+  CHECK(status_of(exchange(b, a, empty(protocol::device::kLinkMode))).status == Status::kOk);
+  CHECK(status_of(exchange(b, a, protocol::encode(core::ControllerConfig{}))).status == Status::kOk);
+  // Configured, no control word yet: the gate is shut.
+  protocol::CommandReply c{};
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{1, {kCode0275, 0, 0, true}})), c));
+  CHECK(c.fault == 0 && !b.valve_enabled && c.valve_code == 0);
+  control(b, a, kActive);
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{2, {kCode0275, 0, 0, true}})), c));
+  CHECK(c.fault == 0 && b.valve_enabled && c.valve_code == hal::kIdealDac.max_code);
+  CHECK(c.estimate[0] == hal::counts_to_metres(kCode0275, hal::kIdealAdc));
+  // Supervised tick frames do not mix with unsupervised ticks.
+  CHECK(status_of(exchange(b, a, protocol::encode(protocol::Tick{3, {kCode0275, 0, 0, true}, kActive, true, false, 0}))).status ==
+        protocol::kBadState);
+  // A silent host: the valve goes off after the link timeout.
+  b.clock += 800000;
+  a.poll();
+  CHECK(!b.valve_enabled && b.valve_code == 0);
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{3, {kCode0275, 0, 0, true}})), c));
+  CHECK(!b.valve_enabled && c.valve_code == 0);  // until the master asks again
+  control(b, a, kActive);
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{4, {kCode0275, 0, 0, true}})), c));
+  CHECK(b.valve_enabled);
 }
 
 void sensor_board() {
@@ -299,65 +316,67 @@ void sensor_board() {
   protocol::BenchReply br{};
   CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Bench{core::Estimator::kObserver, 10})), br));
   CHECK(status_of(exchange(b, a, protocol::encode(core::ControllerConfig{}))).status == Status::kOk);
-  CHECK(!b.masked);
-  // One sample frame neither switches the running board to link ticks nor
-  // lifts the busy guard.
+  CHECK(!b.masked && !b.watchdog);
+  // One sample or tick frame neither switches the running board to link
+  // ticks nor lifts the busy guard.
   CHECK(status_of(exchange(b, a, protocol::encode(protocol::Sample{9, {kCode0275, 0, 0, false}}))).status ==
+        protocol::kBadState);
+  CHECK(status_of(exchange(b, a, protocol::encode(protocol::Tick{9, {kCode0275, 0, 0, false}, kActive, true, false, 0}))).status ==
         protocol::kBadState);
   CHECK(b.hw_ticks && !b.link_mode);
   CHECK(status_of(exchange(b, a, protocol::encode(core::ControllerConfig{}))).status == Status::kBusy);
-  // DISABLED ticks keep the valve off and refresh nothing risky.
+  // DISABLED ticks keep the valve off; no watchdog yet.
   b.sample = {kCode0275, 0, 0, false};
   app::aquaservo_on_tick();
-  CHECK(!b.valve_enabled && !b.watchdog);
+  CHECK(!b.valve_enabled && !b.watchdog && a.state() == State::kDisabled);
   // A bench in DISABLED services the watchdog every 64 steps of each batch.
   const int services_before = b.services;
   CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Bench{core::Estimator::kObserver, 130})), br));
   CHECK(b.services - services_before == 3 + 3);  // steps 0, 64, 128 of each batch
-  // ACTIVE: the watchdog starts before the valve can first be enabled.
-  protocol::DeviceStatus d = control(b, a, Request::kActive);
-  CHECK(state_of(d) == DeviceState::kActive && b.watchdog && !b.masked);
+  // A drive request starts the watchdog before the valve can first be
+  // enabled; from then on no bench.
+  protocol::DeviceStatus d = control(b, a, kActive);
+  CHECK(b.watchdog && !b.masked && state_of(d.status_word) == State::kDisabled);
   CHECK(status_of(exchange(b, a, protocol::encode(protocol::Bench{core::Estimator::kObserver, 100000}))).status ==
         Status::kBusy);
+  app::aquaservo_on_tick();  // HOLD
+  app::aquaservo_on_tick();  // ACTIVE
+  CHECK(a.state() == State::kActive && b.valve_enabled);
   CHECK(status_of(exchange(b, a, protocol::encode(protocol::Setpoint{0.25f}))).status == Status::kOk);
-  // A hardware tick (the ADC interrupt's path) drives the valve.
   b.due_lag = 7;
   app::aquaservo_on_tick();
   CHECK(b.valve_enabled && b.valve_code == hal::kIdealDac.min_code);  // 0.25 m < 0.275 m: full reverse
-  const timing::TimingSnapshot t = a.timing().read();
-  CHECK(t.latency.count == 2 && t.latency.max == 7);  // the hardware ticks were timed too
+  CHECK(a.timing().read().latency.max == 7);  // the hardware ticks are timed
+  // Back to rest where it is, so no other monitor has a reason to trip.
+  CHECK(status_of(exchange(b, a, protocol::encode(
+            protocol::Setpoint{hal::counts_to_metres(kCode0275, hal::kIdealAdc)}))).status == Status::kOk);
 
-  // Link monitor on the board's own ticks: the 50th tick since the
-  // setpoint (the last frame) takes the reaction.
-  int ticks = 1;  // the tick above
-  while (b.valve_enabled && ticks < 100) {
+  // The supervisor's link monitor on the board's own ticks: the tick that
+  // takes the setpoint heard the master; the 50th silent one after it
+  // trips, and the HOLD reaction follows.
+  int ticks = 0;
+  while (a.state() == State::kActive && ticks < 100) {
     app::aquaservo_on_tick();
     ++ticks;
   }
-  CHECK(ticks == 50 && !b.valve_enabled && b.valve_code == 0);
-  CHECK(a.state() == DeviceState::kFaultDisabled);
+  CHECK(ticks == 1 + 50 && a.state() == State::kFaultReaction);
+  app::aquaservo_on_tick();
+  CHECK(a.state() == State::kFaultHold && b.valve_enabled);
+  CHECK(state_of(control(b, a, kDisabled).status_word) == State::kFaultHold);  // taken at the next tick
+  app::aquaservo_on_tick();
+  CHECK(a.state() == State::kFaultDisabled && !b.valve_enabled && b.valve_code == 0);
+  control(b, a, kDisabled | kReset);
+  app::aquaservo_on_tick();
+  CHECK(a.state() == State::kDisabled);
 
-  // Reaction HOLD: the axis holds where the monitor tripped, valve enabled.
-  const protocol::MonitorConfig hold{protocol::MonitorId::kLink, protocol::Reaction::kHold, 0.0f, 20};
-  CHECK(status_of(exchange(b, a, protocol::encode(hold))).status == Status::kOk);
-  CHECK(state_of(control(b, a, Request::kDisabled, true)) == DeviceState::kDisabled);
-  CHECK(state_of(control(b, a, Request::kActive)) == DeviceState::kActive);
-  CHECK(status_of(exchange(b, a, protocol::encode(protocol::Setpoint{0.25f}))).status == Status::kOk);
-  for (int i = 0; i < 25; ++i) app::aquaservo_on_tick();
-  CHECK(a.state() == DeviceState::kFaultHold && b.valve_enabled);
-  d = control(b, a, Request::kDisabled);
-  CHECK(state_of(d) == DeviceState::kFaultDisabled || state_of(d) == DeviceState::kDisabled);
-  CHECK(d.setpoint_m == hal::counts_to_metres(kCode0275, hal::kIdealAdc));  // held where it was
-  CHECK(state_of(control(b, a, Request::kDisabled, true)) == DeviceState::kDisabled);
-
-  // Link mode by request from DISABLED: the board's ticks stop, and its
+  // Link mode by request, from DISABLED: the board's ticks stop, and its
   // physical valve enable is never raised again, though the loop computes.
   CHECK(status_of(exchange(b, a, empty(protocol::device::kLinkMode))).status == Status::kOk);
   CHECK(!b.hw_ticks && b.link_mode);
-  CHECK(state_of(control(b, a, Request::kActive)) == DeviceState::kActive);
-  protocol::CommandReply c{};
-  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{10, {kCode0275, 0, 0, false}})), c));
-  CHECK(c.seq == 10 && c.fault == 0 && c.valve_code == b.valve_code && !b.valve_enabled);
+  protocol::TickReply t{};
+  for (std::uint32_t k = 0; k < 3; ++k) t = tick_frame(b, a, 20 + k, kCode0275, kActive);
+  CHECK(state_of(t.status_word) == State::kActive && t.valve_code == b.valve_code);
+  CHECK(t.valve_code != 0 && !b.valve_enabled && !t.valve_enabled);
   CHECK(b.services > 6);  // the main loop services the watchdog in link mode
   CHECK(b.enabled_without_watchdog == 0);
 }
@@ -371,6 +390,7 @@ extern "C" void aquaservo_on_tick() {
 int main() {
   legacy_host();
   link_board();
+  unsupervised_link();
   sensor_board();
   return aquaservo::test::finish("test_firmware_app");
 }

@@ -57,9 +57,9 @@ void golden_frames() {
   // The version-1 hello an old host sends, and its reframing.
   const std::uint8_t hello_v1[] = {0xA5, 0x01, 0x01, 0x00, 0x9D, 0xC8};
   CHECK(wire_equals(reframed(encode(Hello{}), kLegacyVersion), hello_v1, sizeof hello_v1));
-  // Control word ACTIVE (2), no fault reset.
-  const std::uint8_t active[] = {0xA5, 0x02, 0x11, 0x02, 0x02, 0x00, 0x9E, 0x30};
-  CHECK(wire_equals(encode(ControlWord{Request::kActive, false}), active, sizeof active));
+  // Control word ACTIVE (CiA 408 M H D = 0b0111), little-endian.
+  const std::uint8_t active[] = {0xA5, 0x02, 0x11, 0x02, 0x07, 0x00, 0x6B, 0xCF};
+  CHECK(wire_equals(encode(Control{supervisor::ControlWord::kRequestActive}), active, sizeof active));
   // seq 7, code 590558003 (0.275 m on the ideal ADC), 0 m/s, -1.5 m/s^2, rates valid.
   const std::uint8_t sample[] = {0xA5, 0x02, 0x03, 0x11, 0x07, 0x00, 0x00, 0x00, 0x33, 0x33,
                                  0x33, 0x23, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xC0, 0xBF,
@@ -124,34 +124,54 @@ void round_trips() {
 
 void device_round_trips() {
   FrameParser p;
-  Wire w = encode(DeviceStatus{0x01CF, 2, 123456, 0.28f, -0.0f, -7});
+  Wire w = encode(DeviceStatus{0x200F, 123456, 0.28f, -0.0f, -7, 3});
   CHECK(feed(p, w.bytes, w.size) == 1);
   DeviceStatus d{};
   CHECK(decode(p.frame(), d));
-  CHECK(d.status_word == 0x01CF && d.loop_fault == 2 && d.tick == 123456);
+  CHECK(d.status_word == 0x200F && d.tick == 123456 && d.history_size == 3);
   CHECK(d.setpoint_m == 0.28f && std::signbit(d.position_m) && d.valve_code == -7);
-  w = encode(MonitorConfig{MonitorId::kLink, Reaction::kHold, 1.5f, 50});
+  using supervisor::Monitor;
+  using supervisor::Reaction;
+  w = encode(MonitorWire{Monitor::kLinkTimeout, true, Reaction::kHold, 1.5f, 50});
   CHECK(feed(p, w.bytes, w.size) == 1);
-  MonitorConfig m{};
-  CHECK(decode(p.frame(), m) && m.monitor == MonitorId::kLink && m.reaction == Reaction::kHold);
-  CHECK(m.threshold == 1.5f && m.debounce_ticks == 50);
+  MonitorWire m{};
+  CHECK(decode(p.frame(), m) && m.monitor == Monitor::kLinkTimeout && m.reaction == Reaction::kHold);
+  CHECK(m.enabled && m.threshold == 1.5f && m.debounce_ticks == 50);
   CHECK(!decode(p.frame(), m, true));  // a set request is not a reply
-  // Unknown enum values never decode.
-  const std::uint8_t bad_request[] = {3, 0};
-  w = encode_frame(std::uint8_t(device::kControl), bad_request, 2);
+  w = encode(Tick{9, {123, 0.5f, -0.5f, true}, 0x000F, true, false, 0.3f});
   CHECK(feed(p, w.bytes, w.size) == 1);
-  ControlWord c{};
-  CHECK(!decode(p.frame(), c));
-  const std::uint8_t bad_reset[] = {0, 2};
-  w = encode_frame(std::uint8_t(device::kControl), bad_reset, 2);
+  Tick t{};
+  CHECK(decode(p.frame(), t) && t.seq == 9 && t.sensors.position_code == 123);
+  CHECK(t.control_word == 0x000F && t.command_received && !t.setpoint_received && t.setpoint_m == 0.3f);
+  w = encode(TickReply{9, -3, true, {1.0f, 2.0f, 3.0f}, 0.3f, 0x100F,
+                       supervisor::FaultCode::kLinkTimeout, 77});
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  TickReply tr{};
+  CHECK(decode(p.frame(), tr) && tr.valve_code == -3 && tr.valve_enabled && tr.estimate[2] == 3.0f);
+  CHECK(tr.fault_taken == supervisor::FaultCode::kLinkTimeout && tr.compute == 77);
+  w = encode(FaultReply{2, 5, 11, supervisor::FaultCode::kStrokeLimit, 4242, 0.51f});
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  FaultReply fr{};
+  CHECK(decode(p.frame(), fr) && fr.index == 2 && fr.size == 5 && fr.total == 11);
+  CHECK(fr.code == supervisor::FaultCode::kStrokeLimit && fr.tick == 4242 && fr.value == 0.51f);
+  // Values outside their enums, reserved bits and flags never decode.
+  Control c{};
+  const std::uint8_t reserved_bit[] = {0x10, 0};
+  w = encode_frame(std::uint8_t(device::kControl), reserved_bit, 2);
   CHECK(feed(p, w.bytes, w.size) == 1 && !decode(p.frame(), c));
-  const std::uint8_t bad_reaction[] = {7, 3, 0, 0, 0, 0, 50, 0, 0, 0};
+  const std::uint8_t bad_reaction[] = {8, 1, 2, 0, 0, 0, 0, 50, 0};
   w = encode_frame(std::uint8_t(device::kMonitorSet), bad_reaction, sizeof bad_reaction);
   CHECK(feed(p, w.bytes, w.size) == 1 && !decode(p.frame(), m));
-  const std::uint8_t bad_monitor[] = {0};
+  const std::uint8_t bad_monitor[] = {9};
   w = encode_frame(std::uint8_t(device::kMonitorGet), bad_monitor, 1);
   MonitorGet g{};
   CHECK(feed(p, w.bytes, w.size) == 1 && !decode(p.frame(), g));
+  const Wire tw = encode(Tick{1, {0, 0, 0, false}, 0, false, false, 0});
+  std::uint8_t payload[kMaxPayload];
+  for (std::size_t i = 0; i < tw.bytes[3]; ++i) payload[i] = tw.bytes[kHeaderBytes + i];
+  payload[19] = 4;  // flags beyond bits 0..1
+  w = encode_frame(std::uint8_t(device::kTick), payload, tw.bytes[3]);
+  CHECK(feed(p, w.bytes, w.size) == 1 && !decode(p.frame(), t));
 }
 
 void damaged_frames() {

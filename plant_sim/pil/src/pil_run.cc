@@ -51,15 +51,16 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   }
   const core::ControllerConfig cfg = controller_config(spec);
   PilSession& session = target.session();
-  // Link mode (explicit, in DISABLED), the configuration, a link monitor
-  // longer than the reply timeout (the plant is simulated here, and a
-  // loaded host may pause), then ACTIVE before the first sample, so tick 0
-  // runs the configured controller exactly as run_sil() does.
-  const protocol::MonitorConfig watch{protocol::MonitorId::kLink, protocol::Reaction::kDisable,
-                                      0.0f, kPilLinkTimeoutTicks};
+  // Link mode (explicit, in DISABLED), a link monitor longer than the
+  // reply timeout (the plant is simulated here, and a loaded host may
+  // pause), the configuration and the request that opens the unsupervised
+  // ticks' valve gate: the samples then run the configured controller from
+  // tick 0 exactly as run_sil() does.
+  const protocol::MonitorWire watch{supervisor::Monitor::kLinkTimeout, true,
+                                    supervisor::Reaction::kDisable, 0.0f, kPilLinkTimeoutTicks};
   protocol::DeviceStatus st{};
-  if (!session.link_mode() || !session.configure(cfg) || !session.monitor_set(watch) ||
-      !session.control({protocol::Request::kActive, false}, st)) {
+  if (!session.link_mode() || !session.monitor_set(watch) || !session.configure(cfg) ||
+      !session.control(supervisor::ControlWord::kRequestActive, st)) {
     result.error = session.error();
     return result;
   }
@@ -97,7 +98,7 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
     plant.advance(row.u_v);
   }
   // Leave the target's valve off rather than to its link monitor.
-  if (!session.control({protocol::Request::kDisabled, false}, st)) {
+  if (!session.control(supervisor::ControlWord::kRequestDisabled, st)) {
     result.error = session.error();
     return result;
   }

@@ -1,6 +1,7 @@
 #include "aquaservo/plant_sim/pil_session.h"
 
 #include "aquaservo/plant_sim/pil_checks.h"
+#include "aquaservo/supervisor/fault_history.h"
 
 #include <chrono>
 #include <cstdio>
@@ -18,6 +19,11 @@ const char* type_name(protocol::Type t) {
   if (t == d::kMonitorGet) return "monitor get";
   if (t == d::kStatusReply) return "device status";
   if (t == d::kMonitorReply) return "monitor reply";
+  if (t == d::kFaultRead) return "fault read";
+  if (t == d::kFaultClear) return "fault clear";
+  if (t == d::kFaultReply) return "fault reply";
+  if (t == d::kTick) return "tick";
+  if (t == d::kTickReply) return "tick reply";
   switch (t) {
     case protocol::Type::kHello: return "hello";
     case protocol::Type::kConfig: return "config";
@@ -152,11 +158,11 @@ bool PilSession::setpoint(float r_m) {
   return request_ok(protocol::encode(protocol::Setpoint{r_m}), "setpoint");
 }
 
-bool PilSession::monitor_set(const protocol::MonitorConfig& m) {
+bool PilSession::monitor_set(const protocol::MonitorWire& m) {
   return request_ok(protocol::encode(m), "monitor configuration");
 }
 
-bool PilSession::monitor_get(protocol::MonitorId id, protocol::MonitorConfig& out) {
+bool PilSession::monitor_get(supervisor::Monitor id, protocol::MonitorWire& out) {
   if (!send(protocol::encode(protocol::MonitorGet{id}))) return false;
   protocol::Frame f{};
   if (!await(protocol::device::kMonitorReply, f, timeout_ms_)) return false;
@@ -164,26 +170,65 @@ bool PilSession::monitor_get(protocol::MonitorId id, protocol::MonitorConfig& ou
   return true;
 }
 
+bool PilSession::fault_read(std::uint8_t index, protocol::FaultReply& out) {
+  if (!send(protocol::encode(protocol::FaultRead{index}))) return false;
+  protocol::Frame f{};
+  if (!await(protocol::device::kFaultReply, f, timeout_ms_)) return false;
+  if (!protocol::decode(f, out)) return fail("malformed fault history reply");
+  if (out.index != index || out.size > supervisor::FaultHistory::kDepth)
+    return fail("target sent fault history entry " + std::to_string(out.index) + " of " +
+                std::to_string(out.size) + " for entry " + std::to_string(index) +
+                "; session refused");
+  return true;
+}
+
+bool PilSession::fault_clear() {
+  return request_ok(protocol::encode_empty(protocol::device::kFaultClear), "fault history clear");
+}
+
+namespace {
+bool known_state(std::uint16_t status_word) {
+  return supervisor::valid(static_cast<supervisor::DeviceState>(
+      status_word & supervisor::StatusWord::kStateMask));
+}
+}  // namespace
+
 bool PilSession::device_reply(const protocol::Wire& w, protocol::DeviceStatus& out) {
   if (!send(w)) return false;
   protocol::Frame f{};
   if (!await(protocol::device::kStatusReply, f, timeout_ms_)) return false;
   if (!protocol::decode(f, out)) return fail("malformed device status reply");
-  const std::uint16_t state = out.status_word & protocol::status_bits::kStateMask;
-  using S = protocol::DeviceState;
-  for (S known : {S::kInit, S::kDisabled, S::kHold, S::kActive, S::kFaultDisabled, S::kFaultHold,
-                  S::kFaultReaction})
-    if (state == static_cast<std::uint16_t>(known)) return true;
-  return fail("target reports unknown device state " + std::to_string(state) +
-              "; session refused");
+  if (!known_state(out.status_word))
+    return fail("target reports unknown device state " +
+                std::to_string(out.status_word & supervisor::StatusWord::kStateMask) +
+                "; session refused");
+  return true;
 }
 
-bool PilSession::control(const protocol::ControlWord& c, protocol::DeviceStatus& out) {
-  return device_reply(protocol::encode(c), out);
+bool PilSession::control(std::uint16_t word, protocol::DeviceStatus& out) {
+  return device_reply(protocol::encode(protocol::Control{word}), out);
 }
 
 bool PilSession::heartbeat(protocol::DeviceStatus& out) {
   return device_reply(protocol::encode_empty(protocol::device::kHeartbeat), out);
+}
+
+bool PilSession::tick(const protocol::Tick& t, protocol::TickReply& out) {
+  if (!send(protocol::encode(t))) return false;
+  protocol::Frame f{};
+  if (!await(protocol::device::kTickReply, f, timeout_ms_)) return false;
+  if (!protocol::decode(f, out)) return fail("malformed tick reply");
+  if (out.seq != t.seq)
+    return fail("tick reply for tick " + std::to_string(out.seq) + " while waiting for tick " +
+                std::to_string(t.seq));
+  std::string why;
+  if (!hello_ok_) return fail("tick reply before a checked hello");
+  const protocol::CommandReply as_command{out.seq, out.valve_code,
+                                          {out.estimate[0], out.estimate[1], out.estimate[2]}, 0, 0};
+  if (!check_command(as_command, dac_, why)) return fail(why + "; session refused");
+  if (!known_state(out.status_word))
+    return fail("target reports unknown device state; session refused");
+  return true;
 }
 
 bool PilSession::sample(std::uint32_t seq, const hal::SensorSample& s,

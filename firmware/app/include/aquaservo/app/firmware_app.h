@@ -1,30 +1,31 @@
-// The target application: the control loop plus the link protocol.
+// The target application: the control loop, its supervisor and the link.
 //
 // The main context polls the serial link and answers host requests. The
 // tick runs either from the board's own sampling interrupt (a real board)
-// or once per host sample frame (processor in the loop, "link mode",
-// entered only by the master's explicit request); both enter through
-// aquaservo_on_tick(), so the tick path is one function on every board.
+// or once per host tick frame (processor in the loop, "link mode",
+// entered only by the master's explicit request from a state that does
+// not drive the valve); both enter through aquaservo_on_tick(), so the
+// tick path is one function on every board.
 //
-// Device state (protocol version 2, device_messages.h): INIT until
-// configured, then DISABLED / HOLD / ACTIVE as the master's control word
-// asks, FAULT_DISABLED / FAULT_HOLD after a fault. The valve can be
-// enabled only in HOLD and ACTIVE; configuration, link mode and the bench
-// are accepted only while it cannot. The link monitor (link_watch.h)
-// reacts to a master that goes silent in HOLD or ACTIVE.
+// Every tick is supervised (firmware/supervisor: the CiA 408 device state
+// machine and its monitors decide whether the valve is driven), except
+// the host's unsupervised kSample ticks in link mode, which reproduce the
+// paper's runs bit for bit; their valve gate is the control word's request
+// (DISABLED: off). Configuration, link mode and the bench are
+// accepted only while the valve is not driven. In link mode a silent host
+// means no ticks at all, so the main loop watches the link on timestamps.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 
 #include "aquaservo/app/bench.h"
 #include "aquaservo/app/board.h"
-#include "aquaservo/app/link_watch.h"
 #include "aquaservo/core/config.h"
 #include "aquaservo/loop/control_loop.h"
 #include "aquaservo/protocol/device_codec.h"
 #include "aquaservo/protocol/frame.h"
 #include "aquaservo/protocol/message_codec.h"
+#include "aquaservo/supervisor/supervisor.h"
 #include "aquaservo/timing/timing_recorder.h"
 
 namespace aquaservo::app {
@@ -37,56 +38,47 @@ class FirmwareApp {
   explicit FirmwareApp(B& board)
       : board_(board), loop_(board),
         stamps_per_tick_(board.timestamp_hz() / hal::kTicksPerSecond) {
-    loop_.set_drive(false);
+    loop_.set_drive(false);  // the unsupervised ticks' gate: a control word opens it
   }
 
   /// Starts the board's own tick source when it has one.
   void start() { hardware_ticks_ = board_.start_hardware_ticks(); }
 
   /// One control tick, timed into timing(). Interrupt context on a real
-  /// board. On a board with its own ticks the link monitor counts them.
+  /// board: the supervised tick with what the master sent since the last
+  /// one. In link mode: the tick the current frame asked for.
   void tick() {
-    const std::uint32_t now = ticks_.load(std::memory_order_relaxed) + 1;
-    ticks_.store(now, std::memory_order_relaxed);
-    if (hardware_ticks_ && watching() && link_.expired(now, 1)) trip_link();
-    loop_.tick(board_.tick_due_timestamp());
+    const std::uint32_t due = board_.tick_due_timestamp();
+    if (unsupervised_) {
+      loop_.tick(due);
+      return;
+    }
+    if (link_lost_) master_.control_word = supervisor::ControlWord::kRequestDisabled;
+    last_ = loop_.tick(master_, due);
+    ticked_ = true;
+    master_.command_received = false;
+    master_.setpoint_received = false;
   }
 
   /// The loop's timing records (latency from tick_due_timestamp(), period,
   /// compute), in timestamp() units. read() them from the main context.
   const timing::TimingRecorder& timing() const { return loop_.timing(); }
 
-  /// Present device state; main context.
-  protocol::DeviceState state() const {
-    using S = protocol::DeviceState;
-    const loop::Fault f = loop_.fault();
-    if (f == loop::Fault::kNotConfigured) return S::kInit;
-    if (f != loop::Fault::kNone) return S::kFaultDisabled;
-    if (link_fault_) return loop_.drive() ? S::kFaultHold : S::kFaultDisabled;
-    switch (request_) {
-      case protocol::Request::kHold: return S::kHold;
-      case protocol::Request::kActive: return S::kActive;
-      case protocol::Request::kDisabled: break;
-    }
-    return S::kDisabled;
-  }
+  /// Present device state (the supervisor's); main context.
+  supervisor::DeviceState state() const { return loop_.supervisor().state(); }
 
-  /// Status word (device_messages.h); main context.
+  /// Status word as last computed by a tick, plus the link-mode bit; main context.
   std::uint16_t status_word() const {
-    namespace sb = protocol::status_bits;
-    std::uint16_t w = static_cast<std::uint16_t>(state());
-    if (setpoint_ack_ && state() == protocol::DeviceState::kActive) w |= sb::kSetpointAck;
-    if (link_mode_) w |= sb::kLinkMode;
-    if (link_fault_) w |= sb::kLinkTimeout;
-    const loop::Fault f = loop_.fault();
-    if (f != loop::Fault::kNone && f != loop::Fault::kNotConfigured) w |= sb::kLoopFault;
+    std::uint16_t w = ticked_ ? last_.status_word : supervisor::state_bits(state());
+    if (link_mode_) w |= protocol::kStatusLinkMode;
+    if (link_lost_) w |= protocol::kStatusLinkLost;
     return w;
   }
 
   /// Drains the link: every complete frame gets exactly one reply. Main
   /// context; never blocks beyond the UART transmit of the replies. Where
-  /// the host paces the ticks, also runs the link monitor on timestamps
-  /// and services the watchdog (the valve is off there on a real board).
+  /// the host paces the ticks, also watches the link on timestamps and
+  /// services the watchdog (the valve is off there on a real board).
   void poll() {
     std::uint8_t byte = 0;
     while (board_.serial_read(byte)) {
@@ -101,22 +93,57 @@ class FirmwareApp {
     }
     if (!hardware_ticks_) {
       if (link_mode_) board_.service_watchdog();
-      if (watching() && link_.expired(board_.timestamp(), stamps_per_tick_)) {
-        // No tick will come to take a hold reaction: the valve goes off now.
-        link_fault_ = true;
-        loop_.drive_safe_now();
-      }
+      if (board_.timestamp() - last_heard_ >= link_timeout_stamps()) on_link_silence();
     }
   }
 
  private:
   using Status = protocol::Status;
   using Type = protocol::Type;
-  using Request = protocol::Request;
+  using State = supervisor::DeviceState;
 
   bool running() const { return loop_.fault() != loop::Fault::kNotConfigured; }
-  // The link monitor watches while the valve may be driven on request.
-  bool watching() const { return loop_.drive() && !link_fault_; }
+  // True while a tick could drive the valve.
+  bool driving() const {
+    return unsupervised_ ? loop_.drive() && running()
+                         : supervisor::drives_valve(state()) || state() == State::kFaultReaction;
+  }
+  std::uint8_t state_byte() const { return static_cast<std::uint8_t>(state()); }
+
+  std::uint32_t link_timeout_stamps() const {
+    const auto& mc = loop_.supervisor().config().monitors[static_cast<std::size_t>(
+        supervisor::Monitor::kLinkTimeout)];
+    return static_cast<std::uint32_t>(mc.debounce_ticks) * stamps_per_tick_;
+  }
+
+  // Link mode, host silent for the link timeout: no tick will come, not
+  // for the supervisor's link monitor and not to hold a position with. An
+  // unsupervised drive goes off at once. A supervised one gets one tick
+  // with the request lowered (the valve off, centred) and the link is
+  // latched lost: ticks keep the request lowered until the master resets
+  // (fault-reset bit with the request lowered), as after a fault. (Missed
+  // ticks are not replayed: on a frozen sample they would trip other
+  // monitors with the wrong cause.)
+  void on_link_silence() {
+    last_heard_ = board_.timestamp();  // once per timeout, not every poll
+    if (unsupervised_) {
+      if (loop_.drive()) loop_.drive_safe_now();
+      return;
+    }
+    if (!link_mode_ || !driving()) return;
+    link_lost_ = true;
+    master_.command_received = false;
+    master_.setpoint_received = false;
+    aquaservo_on_tick();
+  }
+
+  // The master's control word, as the lost link lowers it until a reset.
+  void take_control_word(std::uint16_t word) {
+    if (link_lost_ && (word & supervisor::ControlWord::kFaultReset) != 0 &&
+        supervisor::requested_state(word) == State::kDisabled)
+      link_lost_ = false;
+    master_.control_word = word;
+  }
 
   void handle(const protocol::Frame& f) {
     const Type t = static_cast<Type>(f.type);
@@ -129,11 +156,15 @@ class FirmwareApp {
       case Type::kObserve: return on_observe(f);
       default: break;
     }
-    if (t == protocol::device::kLinkMode) return on_link_mode(f);
-    if (t == protocol::device::kControl) return on_control(f);
-    if (t == protocol::device::kHeartbeat) return on_heartbeat(f);
-    if (t == protocol::device::kMonitorSet) return on_monitor_set(f);
-    if (t == protocol::device::kMonitorGet) return on_monitor_get(f);
+    namespace d = protocol::device;
+    if (t == d::kLinkMode) return on_link_mode(f);
+    if (t == d::kControl) return on_control(f);
+    if (t == d::kHeartbeat) return on_heartbeat(f);
+    if (t == d::kTick) return on_tick_frame(f);
+    if (t == d::kMonitorSet) return on_monitor_set(f);
+    if (t == d::kMonitorGet) return on_monitor_get(f);
+    if (t == d::kFaultRead) return on_fault_read(f);
+    if (t == d::kFaultClear) return on_fault_clear(f);
     reply_status(f.type, Status::kUnknownType, 0);
   }
 
@@ -149,16 +180,10 @@ class FirmwareApp {
         protocol::kLegacyVersion));
   }
 
-  // The master was heard (an accepted command, setpoint, sample or heartbeat).
+  // The master was heard: an accepted command, setpoint, tick or heartbeat.
   void heard() {
-    link_.heard(hardware_ticks_ ? ticks_.load(std::memory_order_relaxed) : board_.timestamp());
-  }
-
-  // Tick context (own ticks): the configured reaction.
-  void trip_link() {
-    link_fault_ = true;
-    if (link_.config().reaction == protocol::Reaction::kHold) loop_.hold_here();
-    else loop_.set_drive(false);
+    last_heard_ = board_.timestamp();
+    master_.command_received = true;
   }
 
   protocol::HelloReply hello_reply() const {
@@ -171,32 +196,27 @@ class FirmwareApp {
     send(protocol::encode(hello_reply()));
   }
 
-  // Only while the valve cannot be driven. A real board running its own
+  // Only while the valve is not driven. A real board running its own
   // ticks is not reconfigured at all: computing the gains takes
   // milliseconds of soft double arithmetic, longer than a tick and than
   // its watchdog's timeout.
   void on_config(const protocol::Frame& f) {
     core::ControllerConfig cfg{};
     if (!protocol::decode(f, cfg)) return reply_status(f.type, Status::kBadFrame, 0);
-    if (loop_.drive() || (hardware_ticks_ && running()))
-      return reply_status(f.type, Status::kBusy, static_cast<std::uint8_t>(state()));
+    if (driving() || (hardware_ticks_ && running()))
+      return reply_status(f.type, Status::kBusy, state_byte());
     board_.mask_ticks(true);
     const core::ConfigError err = loop_.configure(cfg);
-    if (err == core::ConfigError::kOk) {
-      fresh_config_ = true;
-      link_fault_ = false;
-      request_ = Request::kDisabled;
-    }
     board_.mask_ticks(false);
     if (err != core::ConfigError::kOk)
       return reply_status(f.type, Status::kBadConfig, static_cast<std::uint8_t>(err));
     reply_status(f.type, Status::kOk, 0);
   }
 
-  // Explicit, and only while the valve cannot be driven.
+  // Explicit, and only while the valve is not driven.
   void on_link_mode(const protocol::Frame& f) {
     if (f.length != 0) return reply_status(f.type, Status::kBadFrame, 0);
-    if (loop_.drive()) return reply_status(f.type, protocol::kBadState, static_cast<std::uint8_t>(state()));
+    if (driving()) return reply_status(f.type, protocol::kBadState, state_byte());
     if (!link_mode_) {
       board_.mask_ticks(true);
       // A board with its own sensors is a real board: its plant is on the
@@ -211,11 +231,15 @@ class FirmwareApp {
     reply_status(f.type, Status::kOk, 0);
   }
 
+  // Link mode only: the unsupervised tick of the paper's runs.
   void on_sample(const protocol::Frame& f) {
     protocol::Sample s{};
     if (!protocol::decode(f, s)) return reply_status(f.type, Status::kBadFrame, 0);
-    if (!link_mode_) return reply_status(f.type, protocol::kBadState, static_cast<std::uint8_t>(state()));
+    if (!link_mode_ || (!unsupervised_ && loop_.supervisor().state() != State::kInit &&
+                        loop_.supervisor().state() != State::kDisabled))
+      return reply_status(f.type, protocol::kBadState, state_byte());
     heard();
+    unsupervised_ = true;
     board_.inject_sample(s.sensors);
     aquaservo_on_tick();
     const core::Command<float>& c = loop_.last_command();
@@ -225,116 +249,141 @@ class FirmwareApp {
         static_cast<std::uint8_t>(loop_.fault()), loop_.last_compute()}));
   }
 
+  // Link mode only: one supervised tick with the master's side in the frame.
+  void on_tick_frame(const protocol::Frame& f) {
+    protocol::Tick t{};
+    if (!protocol::decode(f, t)) return reply_status(f.type, Status::kBadFrame, 0);
+    if (!link_mode_ || unsupervised_) return reply_status(f.type, protocol::kBadState, state_byte());
+    last_heard_ = board_.timestamp();
+    take_control_word(t.control_word);
+    master_.command_received = t.command_received;
+    master_.setpoint_received = t.setpoint_received;
+    master_.setpoint_m = t.setpoint_m;
+    board_.inject_sample(t.sensors);
+    aquaservo_on_tick();
+    const core::Command<float>& c = loop_.last_command();
+    send(protocol::encode(protocol::TickReply{
+        t.seq, loop_.last_valve_code(), loop_.valve_enabled(),
+        {c.estimate(0, 0), c.estimate(1, 0), c.estimate(2, 0)}, loop_.setpoint(),
+        status_word(), last_.fault_taken, loop_.last_compute()}));
+  }
+
+  // Taken by the next tick. The watchdog runs before the valve can first
+  // be enabled on a board with its own ticks. For the unsupervised ticks
+  // the request is the gate itself: DISABLED off, HOLD or ACTIVE on.
   void on_control(const protocol::Frame& f) {
-    protocol::ControlWord c{};
+    protocol::Control c{};
     if (!protocol::decode(f, c)) return reply_status(f.type, Status::kBadFrame, 0);
-    if (c.request == Request::kDisabled) {
-      heard();
-      board_.mask_ticks(true);
-      loop_.set_drive(false);
-      request_ = Request::kDisabled;
-      setpoint_ack_ = false;
-      if (c.fault_reset) {  // the request is lowered: a reset may be honoured
-        link_fault_ = false;
-        loop_.reset_fault();
-      }
-      board_.mask_ticks(false);
-      return send(protocol::encode(device_status()));
-    }
-    const protocol::DeviceState st = state();
-    const bool from_disabled = st == protocol::DeviceState::kDisabled;
-    const bool allowed = !c.fault_reset && (from_disabled || st == protocol::DeviceState::kHold ||
-                                            st == protocol::DeviceState::kActive);
-    // A board without sensors of its own has no tick outside link mode.
-    if (!allowed || (!hardware_ticks_ && !link_mode_))
-      return reply_status(f.type, protocol::kBadState, static_cast<std::uint8_t>(st));
-    heard();
-    if ((c.request == Request::kActive && st == protocol::DeviceState::kActive) ||
-        (c.request == Request::kHold && st == protocol::DeviceState::kHold))
-      return send(protocol::encode(device_status()));  // already there: nothing changes
-    // The watchdog runs before the valve can first be enabled.
-    if (hardware_ticks_) board_.start_watchdog();
+    const bool asks_drive = supervisor::requested_state(c.word) != State::kDisabled;
+    if (asks_drive && !hardware_ticks_ && !link_mode_)  // no tick would ever come
+      return reply_status(f.type, protocol::kBadState, state_byte());
+    if (asks_drive && hardware_ticks_) board_.start_watchdog();
     board_.mask_ticks(true);
-    // The first ACTIVE after a configuration follows the configured
-    // setpoint from the configured start; any other entry starts where the
-    // axis is (no jump): HOLD captures the position, ACTIVE from DISABLED
-    // too, ACTIVE from HOLD keeps the hold position as its setpoint.
-    const bool keep_config = fresh_config_ && c.request == Request::kActive && from_disabled;
-    if (from_disabled && !keep_config) {
-      loop_.restart_estimate();
-      loop_.hold_here();
-    }
-    if (c.request == Request::kHold) loop_.hold_here();
-    setpoint_ack_ = keep_config;
-    fresh_config_ = false;
-    request_ = c.request;
-    loop_.set_drive(true);
+    heard();
+    take_control_word(c.word);
+    loop_.set_drive(asks_drive);
     board_.mask_ticks(false);
     send(protocol::encode(device_status()));
   }
 
   void on_heartbeat(const protocol::Frame& f) {
     if (f.length != 0) return reply_status(f.type, Status::kBadFrame, 0);
+    board_.mask_ticks(true);
     heard();
+    board_.mask_ticks(false);
     send(protocol::encode(device_status()));
   }
 
-  // Accepted only in ACTIVE: HOLD holds where it is, DISABLED drives nothing.
+  // Taken by the next tick; the supervisor acknowledges it in the status
+  // word (ACTIVE and inside the soft limits) or refuses it (limit bit).
+  // Outside the stroke it is refused here already.
   void on_setpoint(const protocol::Frame& f) {
     protocol::Setpoint s{};
     if (!protocol::decode(f, s)) return reply_status(f.type, Status::kBadFrame, 0);
-    if (state() != protocol::DeviceState::kActive)
-      return reply_status(f.type, protocol::kBadState, static_cast<std::uint8_t>(state()));
+    if (!core::in_range(s.setpoint_m, core::ConfigLimits::kMinPositionM,
+                        core::ConfigLimits::kMaxPositionM))
+      return reply_status(f.type, Status::kBadValue, 0);
+    if (unsupervised_ || state() != State::kActive)
+      return reply_status(f.type, protocol::kBadState, state_byte());
     board_.mask_ticks(true);
-    const bool ok = loop_.set_setpoint(s.setpoint_m);
-    if (ok) setpoint_ack_ = true;
-    board_.mask_ticks(false);
-    if (!ok) return reply_status(f.type, Status::kBadValue, 0);
     heard();
+    master_.setpoint_received = true;
+    master_.setpoint_m = s.setpoint_m;
+    board_.mask_ticks(false);
     reply_status(f.type, Status::kOk, 0);
   }
 
   void on_monitor_set(const protocol::Frame& f) {
-    protocol::MonitorConfig m{};
+    protocol::MonitorWire m{};
     if (!protocol::decode(f, m)) return reply_status(f.type, Status::kBadFrame, 0);
-    const LinkWatchConfig cfg{m.debounce_ticks, m.reaction};
-    if (m.monitor != protocol::MonitorId::kLink || !valid(cfg))
-      return reply_status(f.type, Status::kBadValue, static_cast<std::uint8_t>(m.monitor));
+    supervisor::SupervisorConfig cfg = loop_.supervisor().config();
+    cfg.monitors[static_cast<std::size_t>(m.monitor)] = {m.enabled, m.threshold, m.debounce_ticks,
+                                                         m.reaction};
+    const supervisor::SupervisorConfigCheck chk = supervisor::validate(cfg);
+    if (chk.error != supervisor::SupervisorConfigError::kOk)
+      return reply_status(f.type, Status::kBadValue, static_cast<std::uint8_t>(chk.error));
     board_.mask_ticks(true);
-    link_.configure(cfg);
+    const bool ok = loop_.supervisor().configure(cfg);  // refused while the valve is driven
     board_.mask_ticks(false);
-    reply_status(f.type, Status::kOk, 0);
+    reply_status(f.type, ok ? Status::kOk : protocol::kBadState, ok ? 0 : state_byte());
   }
 
   void on_monitor_get(const protocol::Frame& f) {
     protocol::MonitorGet g{};
     if (!protocol::decode(f, g)) return reply_status(f.type, Status::kBadFrame, 0);
-    if (g.monitor != protocol::MonitorId::kLink)
-      return reply_status(f.type, Status::kBadValue, static_cast<std::uint8_t>(g.monitor));
-    const LinkWatchConfig& c = link_.config();
-    send(protocol::encode(protocol::MonitorConfig{g.monitor, c.reaction, 0.0f, c.timeout_ticks},
-                          true));
+    const supervisor::MonitorConfig& c =
+        loop_.supervisor().config().monitors[static_cast<std::size_t>(g.monitor)];
+    send(protocol::encode(
+        protocol::MonitorWire{g.monitor, c.enabled, c.reaction, c.threshold, c.debounce_ticks}, true));
+  }
+
+  void on_fault_read(const protocol::Frame& f) {
+    protocol::FaultRead r{};
+    if (!protocol::decode(f, r)) return reply_status(f.type, Status::kBadFrame, 0);
+    board_.mask_ticks(true);
+    const supervisor::FaultHistory& h = loop_.supervisor().history();
+    const supervisor::FaultRecord e = h.at(r.index);
+    const protocol::FaultReply reply{r.index, static_cast<std::uint8_t>(h.size()), h.total(),
+                                     e.code, e.tick, e.value};
+    board_.mask_ticks(false);
+    send(protocol::encode(reply));
+  }
+
+  void on_fault_clear(const protocol::Frame& f) {
+    if (f.length != 0) return reply_status(f.type, Status::kBadFrame, 0);
+    board_.mask_ticks(true);
+    loop_.supervisor().clear_history();
+    board_.mask_ticks(false);
+    reply_status(f.type, Status::kOk, 0);
   }
 
   protocol::DeviceStatus device_status() const {
-    return {status_word(), static_cast<std::uint8_t>(loop_.fault()),
-            ticks_.load(std::memory_order_relaxed), loop_.setpoint(),
-            loop_.last_measurement().position_m, loop_.last_valve_code()};
+    return {status_word(), loop_.supervised_ticks(), loop_.setpoint(),
+            loop_.last_measurement().position_m, loop_.last_valve_code(),
+            static_cast<std::uint8_t>(loop_.supervisor().history().size())};
   }
 
-  // The bench owns the CPU: only while the valve cannot be driven, with
-  // the tick interrupt masked so it does not count towards the steps.
+  // The bench owns the CPU: only while the valve is not driven, with the
+  // tick interrupt masked so it does not count towards the steps.
   void on_bench(const protocol::Frame& f) {
     protocol::Bench b{};
     if (!protocol::decode(f, b)) return reply_status(f.type, Status::kBadFrame, 0);
     if (!core::valid(b.estimator) || b.iterations == 0 ||
         b.iterations > protocol::kMaxBenchIterations)
       return reply_status(f.type, Status::kBadValue, 0);
-    if (loop_.drive()) return reply_status(f.type, Status::kBusy, static_cast<std::uint8_t>(state()));
+    if (driving() || master_requests_drive())
+      return reply_status(f.type, Status::kBusy, state_byte());
     board_.mask_ticks(true);
     const protocol::BenchReply r = run_bench(b, board_);
     board_.mask_ticks(false);
     send(protocol::encode(r));
+  }
+
+  // A drive request pending for the next tick counts as driving.
+  bool master_requests_drive() const {
+    return !unsupervised_ &&
+           supervisor::requested_state(master_.control_word) != State::kDisabled &&
+           state() == State::kDisabled;
   }
 
   void on_observe(const protocol::Frame& f) {
@@ -351,15 +400,15 @@ class FirmwareApp {
   B& board_;
   loop::ControlLoop<B> loop_;
   protocol::FrameParser parser_{};
-  LinkWatch link_{};
   std::uint32_t stamps_per_tick_;
-  std::atomic<std::uint32_t> ticks_{0};  // written by tick() only
-  Request request_ = Request::kDisabled;
+  loop::MasterInputs master_{supervisor::ControlWord::kRequestDisabled, false, false, 0.0f, 0};
+  supervisor::TickOutputs last_{};
+  std::uint32_t last_heard_ = 0;  // timestamp() of the master's last accepted frame
   bool hardware_ticks_ = false;
   bool link_mode_ = false;
-  bool link_fault_ = false;
-  bool fresh_config_ = false;  // no drive since the last configuration
-  bool setpoint_ack_ = false;
+  bool unsupervised_ = false;  // link mode with kSample ticks (the paper's runs)
+  bool ticked_ = false;        // last_ holds a supervised tick's outputs
+  bool link_lost_ = false;     // link mode: the host fell silent; reset to clear
 };
 
 }  // namespace aquaservo::app

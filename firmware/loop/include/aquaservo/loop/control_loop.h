@@ -53,16 +53,16 @@ class ControlLoop {
     controller_ = core::Controller<float>(cfg, gains);
     estimator_ = cfg.estimator;
     setpoint_m_ = cfg.setpoint_m;
-    capture_hold_ = false;
     fault_ = Fault::kNone;
     return err;
   }
 
-  /// Output gate of the device state: on (the default, as the simulator
-  /// and the contract use the loop) the tick drives the valve; off, it
-  /// still reads, checks and converts the sample but holds the valve
-  /// disabled at the closed centre and does not step the controller.
-  /// Main context with ticks masked (or no tick source).
+  /// Output gate of the unsupervised tick: on (the default, as the
+  /// simulator and the contract use the loop) the tick drives the valve;
+  /// off, it still reads, checks and converts the sample but holds the
+  /// valve disabled at the closed centre and does not step the controller.
+  /// (The supervised tick's gate is the device state.) Main context with
+  /// ticks masked (or no tick source).
   void set_drive(bool on) { drive_ = on; }
   /// True while set_drive(true).
   bool drive() const { return drive_; }
@@ -71,22 +71,6 @@ class ControlLoop {
   /// valve enable (a real board in link mode, whose plant is on the host).
   /// Main context with ticks masked.
   void allow_enable(bool allowed) { enable_allowed_ = allowed; }
-
-  /// HOLD: the next tick takes its own position as the setpoint (no jump).
-  /// Main context with ticks masked.
-  void hold_here() { capture_hold_ = true; }
-
-  /// Restarts the estimators from the next sample (as after configure),
-  /// so a drive that comes back on after a pause starts from where the
-  /// axis is, not from a stale estimate. A controller that has not run yet
-  /// keeps its configured start. Main context with ticks masked.
-  void restart_estimate() { controller_.restart(); }
-
-  /// Clears a latched fault other than kNotConfigured; the next tick checks
-  /// its sample again. The drive stays as set. Main context, ticks masked.
-  void reset_fault() {
-    if (fault_ != Fault::kNotConfigured) fault_ = Fault::kNone;
-  }
 
   /// Valve disabled at the closed centre now, from the main context (a
   /// link timeout where no tick will come). Ticks masked or none.
@@ -128,11 +112,13 @@ class ControlLoop {
          m.setpoint_received, m.setpoint_m, verdict, s.position_code, measurement_.position_m,
          last_.estimate(1, 0), estimator_ == core::Estimator::kObserver, last_.innovation_m,
          valve_code_, rb.code, enabled_, rb.enabled, last_compute_stamps_, m.missed_in_row});
-    enabled_ = out.drive && valid;
+    const bool drive = out.drive && valid;
+    enabled_ = drive && enable_allowed_;
     valve_code_ = dac_.zero_code;
-    if (enabled_) {
+    if (drive) {
       if (out.restart_estimator) controller_.restart();
       controller_.set_setpoint(out.setpoint_m);
+      setpoint_m_ = out.setpoint_m;
       last_ = controller_.step(measurement_);
       valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
     }
@@ -142,6 +128,19 @@ class ControlLoop {
     if (last_compute_stamps_ < period_stamps_) backend_.refresh_watchdog();
     return out;
   }
+
+  /// The supervised tick, also recording into timing() as tick(planned_start).
+  supervisor::TickOutputs tick(const MasterInputs& m, std::uint32_t planned_start) {
+    const std::uint32_t t0 = backend_.timestamp();
+    const supervisor::TickOutputs out = tick(m);
+    timing_.record(planned_start, t0, t0 + last_compute_stamps_);
+    return out;
+  }
+
+  /// Supervised ticks run so far.
+  std::uint32_t supervised_ticks() const { return ticks_; }
+  /// Enable line as the last supervised tick drove it.
+  bool valve_enabled() const { return enabled_; }
 
   /// The supervisor of the supervised tick: configure() its monitors,
   /// read its state and fault history, clear_history(). Between ticks only.
@@ -189,11 +188,6 @@ class ControlLoop {
       backend_.set_valve_enabled(false);
       return finish(t0);
     }
-    if (capture_hold_) {
-      setpoint_m_ = measurement_.position_m;
-      controller_.set_setpoint(setpoint_m_);
-      capture_hold_ = false;
-    }
     last_ = controller_.step(measurement_);
     valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
     backend_.write_valve(valve_code_);
@@ -236,7 +230,6 @@ class ControlLoop {
   float setpoint_m_ = 0.0f;
   bool drive_ = true;
   bool enable_allowed_ = true;
-  bool capture_hold_ = false;
   core::Measurement<float> measurement_{};
   core::Command<float> last_{};
   std::int32_t valve_code_ = 0;

@@ -1,99 +1,112 @@
 // Protocol version 2: the device messages a master (PLC, PC, aquasim)
 // drives an axis with: link mode, the control word and the status word,
-// heartbeat, monitor configuration. Codecs in device_codec.h. Type codes
-// 0x10..0x1F (replies | 0x80) belong to this group, so other message
-// groups (motion, parameter sets) take their own ranges without clashing.
+// heartbeat, supervised ticks, monitor configuration, fault history.
+// Codecs in device_codec.h. Type codes 0x10..0x1F (replies | 0x80) belong
+// to this group, so other message groups (motion, parameter sets) take
+// their own ranges without clashing. The words' bits are the supervisor's
+// (firmware/supervisor/.../device_state.h, CiA 408).
 #pragma once
 
 #include <cstdint>
 
+#include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/protocol/messages.h"
+#include "aquaservo/supervisor/device_state.h"
+#include "aquaservo/supervisor/fault_code.h"
 
 namespace aquaservo::protocol {
 
 /// Message types of the device group.
 namespace device {
-inline constexpr Type kLinkMode{0x10};   ///< enter processor-in-the-loop ticks; reply kStatus
-inline constexpr Type kControl{0x11};    ///< control word; reply kStatusReply
-inline constexpr Type kHeartbeat{0x12};  ///< master is alive; reply kStatusReply
-inline constexpr Type kMonitorSet{0x13}; ///< configure one monitor; reply kStatus
-inline constexpr Type kMonitorGet{0x14}; ///< read one monitor's configuration; reply kMonitorReply
+inline constexpr Type kLinkMode{0x10};    ///< enter host-paced ticks (link mode); reply kStatus
+inline constexpr Type kControl{0x11};     ///< control word; reply kStatusReply
+inline constexpr Type kHeartbeat{0x12};   ///< master is alive; reply kStatusReply
+inline constexpr Type kMonitorSet{0x13};  ///< configure one monitor; reply kStatus
+inline constexpr Type kMonitorGet{0x14};  ///< read one monitor's configuration; reply kMonitorReply
+inline constexpr Type kFaultRead{0x15};   ///< one fault history entry; reply kFaultReply
+inline constexpr Type kFaultClear{0x16};  ///< clear the fault history; reply kStatus
+inline constexpr Type kTick{0x17};        ///< link mode: one supervised tick; reply kTickReply
 inline constexpr Type kStatusReply{0x91};
 inline constexpr Type kMonitorReply{0x94};
+inline constexpr Type kFaultReply{0x95};
+inline constexpr Type kTickReply{0x97};
 }  // namespace device
 
 /// Status values added by version 2 (kStatus detail as documented).
-inline constexpr Status kBadState{7};  ///< not allowed in the present device state; detail = state
+inline constexpr Status kBadState{7};    ///< not allowed in the present device state; detail = state
 inline constexpr Status kBadVersion{8};  ///< frame of the legacy version; detail = kVersion
 
-/// Device states, after the CiA 408 fluid-power profile. The value is the
-/// profile's R/M/H/D pattern, so it is also the status word's low nibble:
-/// bit 3 R (ready: no fault), bit 2 M (motion: setpoint followed),
-/// bit 1 H (hold: loop closed), bit 0 D (device: configured).
-enum class DeviceState : std::uint8_t {
-  kInit = 0b1000,           ///< not configured; valve off
-  kDisabled = 0b1001,       ///< valve enable off, DAC at the closed centre
-  kHold = 0b1011,           ///< loop closed on the position captured at entry
-  kActive = 0b1111,         ///< loop follows the commanded setpoint
-  kFaultDisabled = 0b0001,  ///< a fault; valve off until reset
-  kFaultHold = 0b0011,      ///< a fault; holding the position where it struck
-  kFaultReaction = 0b0111,  ///< a fault's reaction is being taken
-};
+/// Status word bits the link adds above the supervisor's (bits 0..12).
+inline constexpr std::uint16_t kStatusLinkMode = 1u << 13;  ///< ticks come from host frames
+/// Link mode: the host fell silent for the link timeout; the request is
+/// held lowered until a fault reset with the request lowered.
+inline constexpr std::uint16_t kStatusLinkLost = 1u << 14;
 
-/// Status word bits above the state nibble.
-namespace status_bits {
-inline constexpr std::uint16_t kStateMask = 0x000F;     ///< DeviceState value
-inline constexpr std::uint16_t kLimitTouched = 1u << 4;  ///< a stroke limit monitor tripped
-inline constexpr std::uint16_t kFollowingError = 1u << 5;  ///< |r - y| outside its window
-inline constexpr std::uint16_t kSetpointAck = 1u << 6;  ///< the last setpoint is being followed
-inline constexpr std::uint16_t kLinkMode = 1u << 7;  ///< ticks come from host samples
-inline constexpr std::uint16_t kLinkTimeout = 1u << 8;  ///< the link monitor tripped
-inline constexpr std::uint16_t kLoopFault = 1u << 9;  ///< the loop latched a fault (see loop_fault)
-}  // namespace status_bits
-
-/// What the master asks for (control word).
-enum class Request : std::uint8_t { kDisabled = 0, kHold = 1, kActive = 2 };
-
-/// Control word: a state request, plus a fault reset that is honoured only
-/// together with Request::kDisabled (the master lowers its request first;
-/// no automatic re-enable).
-struct ControlWord {
-  Request request;
-  bool fault_reset;
+/// Control word (supervisor::ControlWord bits; reserved bits must be 0).
+struct Control {
+  std::uint16_t word;
 };
 
 /// The device's answer to a control word or heartbeat.
 struct DeviceStatus {
-  std::uint16_t status_word;  ///< state nibble and status_bits
-  std::uint8_t loop_fault;    ///< loop::Fault, 0 when none
-  std::uint32_t tick;         ///< ticks run since reset (low 32 bits)
-  float setpoint_m;           ///< setpoint the loop follows (hold position in HOLD)
+  std::uint16_t status_word;  ///< supervisor::StatusWord bits, plus kStatusLinkMode
+  std::uint32_t tick;         ///< supervised ticks run since reset (low 32 bits)
+  float setpoint_m;           ///< setpoint the loop used on the last tick
   float position_m;           ///< last converted position
   std::int32_t valve_code;    ///< last DAC code written
+  std::uint8_t history_size;  ///< entries in the fault history, 0..8
 };
 
-/// Monitors a master can configure. Only kLink is served by this image's
-/// application; the others belong to the supervisor's monitors and are
-/// refused (kBadValue) until it provides them.
-enum class MonitorId : std::uint8_t {
-  kPosition = 1, kFrozen = 2, kInnovation = 3, kFollowing = 4, kStroke = 5, kValve = 6,
-  kLink = 7, kTiming = 8,
-};
-
-/// Reaction taken when a monitor trips.
-enum class Reaction : std::uint8_t { kHold = 1, kDisable = 2 };
-
-/// One monitor's configuration (kMonitorSet, kMonitorReply).
-struct MonitorConfig {
-  MonitorId monitor;
-  Reaction reaction;
-  float threshold;               ///< monitor's unit; unused by kLink
-  std::uint32_t debounce_ticks;  ///< kLink: the timeout, ticks (1 ms)
+/// One monitor's configuration (kMonitorSet, kMonitorReply); the monitor's
+/// units are those of supervisor::SupervisorConfig.
+struct MonitorWire {
+  supervisor::Monitor monitor;
+  bool enabled;
+  supervisor::Reaction reaction;
+  float threshold;
+  std::uint16_t debounce_ticks;
 };
 
 /// kMonitorGet payload.
 struct MonitorGet {
-  MonitorId monitor;
+  supervisor::Monitor monitor;
+};
+
+/// kFaultRead payload: entry index, 0 = newest.
+struct FaultRead {
+  std::uint8_t index;
+};
+
+/// One fault history entry (kFaultReply).
+struct FaultReply {
+  std::uint8_t index;          ///< as asked
+  std::uint8_t size;           ///< entries held, 0..8 (index >= size: an empty record)
+  std::uint32_t total;         ///< faults recorded since the last clear
+  supervisor::FaultCode code;  ///< what tripped
+  std::uint32_t tick;          ///< supervised tick at which it tripped
+  float value;                 ///< the monitored value that tripped it
+};
+
+/// Link mode: one supervised tick with the master's side of it (kTick).
+struct Tick {
+  std::uint32_t seq;           ///< echoed in the reply
+  hal::SensorSample sensors;   ///< the tick's sample
+  std::uint16_t control_word;  ///< the master's control word for this tick
+  bool command_received;       ///< the master spoke since the last tick (heartbeat)
+  bool setpoint_received;      ///< setpoint_m is new
+  float setpoint_m;            ///< the master's setpoint, metres
+};
+
+/// What a supervised tick decided and wrote (kTickReply).
+struct TickReply {
+  std::uint32_t seq;
+  std::int32_t valve_code;     ///< DAC code written
+  bool valve_enabled;          ///< enable line as the loop drove it
+  float estimate[3];           ///< the controller's estimate
+  float setpoint_m;            ///< setpoint the loop used
+  std::uint16_t status_word;   ///< after the tick
+  supervisor::FaultCode fault_taken;  ///< fault that entered FAULT_REACTION this tick
+  std::uint32_t compute;       ///< tick compute time, timestamp units
 };
 
 }  // namespace aquaservo::protocol

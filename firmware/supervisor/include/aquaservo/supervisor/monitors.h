@@ -124,7 +124,10 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
   // Valve output read-back and timing: every state after INIT.
   std::int64_t diff = static_cast<std::int64_t>(in.dac_readback_code) - in.dac_written_code;
   if (diff < 0) diff = -diff;
-  judge(v, FaultCode::kDacReadback, diff > dac_tolerance_, static_cast<float>(diff));
+  // |diff| <= 2^32 - 1: through uint32, the float conversion is one VFP
+  // instruction on the target (no int64 library call on the tick path).
+  judge(v, FaultCode::kDacReadback, diff > dac_tolerance_,
+        static_cast<float>(static_cast<std::uint32_t>(diff)));
   judge(v, FaultCode::kEnableReadback, in.enable_readback != in.enable_written,
         in.enable_readback ? 1.0f : 0.0f);
   judge(v, FaultCode::kOverrun, in.compute_stamps > overrun_limit_,

@@ -32,7 +32,7 @@ struct PilLink {
 /// Link monitor timeout run_pil() configures on the target: 10 s, beyond
 /// the reply timeout, since the plant it protects is simulated on a host
 /// that may pause. A bench master keeps the 50 ms default.
-inline constexpr std::uint32_t kPilLinkTimeoutTicks = 10000;
+inline constexpr std::uint16_t kPilLinkTimeoutTicks = 10000;
 
 /// A connected target: QEMU (when started here), the link and the session.
 class PilTarget {

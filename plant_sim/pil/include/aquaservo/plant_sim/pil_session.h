@@ -34,14 +34,22 @@ class PilSession {
   bool link_mode();
   /// New setpoint, metres (the target accepts it in ACTIVE only).
   bool setpoint(float r_m);
-  /// Sends a control word; out is the device status after it.
-  bool control(const protocol::ControlWord& c, protocol::DeviceStatus& out);
+  /// Sends a control word (supervisor::ControlWord bits); out is the
+  /// device status (the word takes effect at the next tick).
+  bool control(std::uint16_t word, protocol::DeviceStatus& out);
   /// Heartbeat; out is the device status.
   bool heartbeat(protocol::DeviceStatus& out);
+  /// Link mode: one supervised tick; out is what it decided, checked
+  /// against the board's DAC.
+  bool tick(const protocol::Tick& t, protocol::TickReply& out);
   /// Configures one monitor; true when the target accepted it.
-  bool monitor_set(const protocol::MonitorConfig& m);
+  bool monitor_set(const protocol::MonitorWire& m);
   /// Reads one monitor's configuration back.
-  bool monitor_get(protocol::MonitorId id, protocol::MonitorConfig& out);
+  bool monitor_get(supervisor::Monitor id, protocol::MonitorWire& out);
+  /// Reads fault history entry index (0 = newest).
+  bool fault_read(std::uint8_t index, protocol::FaultReply& out);
+  /// Clears the target's fault history.
+  bool fault_clear();
   /// One tick: sends the sample, returns the command computed from it,
   /// checked against the board's DAC (a code outside it ends the session).
   bool sample(std::uint32_t seq, const hal::SensorSample& s, protocol::CommandReply& out);
