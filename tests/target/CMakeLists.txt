@@ -33,16 +33,16 @@ aquaservo_add_target_test(test_no_heap SOURCES test_no_heap.cc
 
 # Stack budget of the tick path. 108 bytes: the Cortex-M4F extended
 # exception frame (26 words) plus the 4-byte alignment pad the core may add.
-set(AQUASERVO_TICK_STACK_BUDGET 256 CACHE STRING "Worst-case tick-path stack budget, bytes")
-# The STM32 tick runs in the ADC interrupt on the main stack (4 KB,
-# toolchain/ld/stm32f407.ld) and carries the hardware exception frame
-# besides the supervised tick's frames (292 B measured): 512 B, one eighth
-# of the stack, leaves the main context 3.5 KB.
-set(AQUASERVO_STM32_TICK_STACK_BUDGET 512 CACHE STRING "STM32 tick-path stack budget incl. exception frame, bytes")
+# 512 bytes since the supervised tick (supervisor inputs, outputs and the
+# monitors' verdict are on the stack beside the controller step; 348 B of
+# frames on QEMU, 456 B with the exception frame on the STM32 as measured):
+# one eighth of the 4 KB main stack both images reserve
+# (toolchain/ld/*.ld), which leaves the main context 3.5 KB.
+set(AQUASERVO_TICK_STACK_BUDGET_BYTES 512 CACHE STRING "Worst-case tick-path stack budget, bytes")
 aquaservo_add_target_test(test_stack_budget_stm32f4 SOURCES test_stack_budget.cc LIBS aquaservo_pil
-                          ARGS ${stm32_dir} ADC_IRQHandler 108 ${AQUASERVO_STM32_TICK_STACK_BUDGET})
+                          ARGS ${stm32_dir} ADC_IRQHandler 108 ${AQUASERVO_TICK_STACK_BUDGET_BYTES})
 aquaservo_add_target_test(test_stack_budget_qemu SOURCES test_stack_budget.cc LIBS aquaservo_pil
-                          ARGS ${qemu_dir} aquaservo_on_tick 0 ${AQUASERVO_TICK_STACK_BUDGET})
+                          ARGS ${qemu_dir} aquaservo_on_tick 0 ${AQUASERVO_TICK_STACK_BUDGET_BYTES})
 
 aquaservo_add_target_test(test_aquabench_target SOURCES test_aquabench_target.cc
                           ARGS $<TARGET_FILE:aquabench> ${qemu_elf} ${stm32_elf} ${CMAKE_CURRENT_BINARY_DIR})
@@ -53,9 +53,9 @@ set_tests_properties(test_aquasim_pil PROPERTIES LABELS target TIMEOUT 600
                      FIXTURES_REQUIRED target_images)
 
 add_executable(test_pil_board_double test_pil_board_double.cc)
-target_include_directories(test_pil_board_double PRIVATE ${PROJECT_SOURCE_DIR}/tests
-                           ${PROJECT_SOURCE_DIR}/hal/stm32f4/include)
-target_link_libraries(test_pil_board_double PRIVATE aquaservo_pil aquaservo_app util)
+target_include_directories(test_pil_board_double PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(test_pil_board_double PRIVATE aquaservo_pil aquaservo_app
+                      aquaservo_hal_stm32f4_front_end util)
 set_target_properties(test_pil_board_double PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME test_pil_board_double COMMAND test_pil_board_double)
 set_tests_properties(test_pil_board_double PROPERTIES LABELS target TIMEOUT 300)
@@ -67,9 +67,8 @@ set_tests_properties(test_contract_qemu PROPERTIES LABELS "target;contract")
 
 # The host refuses a target that reports impossible values (a pty liar, no QEMU).
 add_executable(test_pil_liar test_pil_liar.cc)
-target_include_directories(test_pil_liar PRIVATE ${PROJECT_SOURCE_DIR}/tests
-                           ${PROJECT_SOURCE_DIR}/hal/stm32f4/include)
-target_link_libraries(test_pil_liar PRIVATE aquaservo_pil util)
+target_include_directories(test_pil_liar PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(test_pil_liar PRIVATE aquaservo_pil aquaservo_hal_stm32f4_front_end util)
 set_target_properties(test_pil_liar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME test_pil_liar COMMAND test_pil_liar)
 set_tests_properties(test_pil_liar PROPERTIES LABELS "unit;target" TIMEOUT 120)

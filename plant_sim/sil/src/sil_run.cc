@@ -11,7 +11,7 @@ namespace aquaservo::plant_sim {
 Trace run_sil(const RunSpec& spec) {
   const core::ControllerConfig cfg = controller_config(spec);
   Plant plant(scaled(core::kNominalPlant, spec.scales), core::kControlPeriodS);
-  plant.reset_at_rest(targets(spec.scenario).start_m);
+  plant.reset_at_rest(run_targets(spec).start_m);
   hal::HostSimBackend backend(plant, spec.converters);
   FaultInjector faults(spec.faults, backend.position_scale(), spec.fault_seed);
   if (spec.supervised) backend.set_faults(&faults);
@@ -23,18 +23,31 @@ Trace run_sil(const RunSpec& spec) {
   if (!spec.supervised && !spec.faults.empty())
     throw std::invalid_argument("run_sil: fault injection needs a supervised run");
 
+  const SetpointSpec& sp = spec.setpoint;
+  if (sp.kind == SetpointKind::kMove && !control.move_to(static_cast<float>(sp.target_m), sp.limits))
+    throw std::invalid_argument("run_sil: the move's target or limits do not validate");
+  std::size_t next_move = 0;
+  const bool streamed = sp.kind == SetpointKind::kSine || sp.kind == SetpointKind::kTrajectory;
+
   Trace trace;
+  trace.reference_rates = sp.kind != SetpointKind::kScenario && sp.kind != SetpointKind::kStep;
   trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);
   for (std::int64_t k = 0; k <= spec.ticks; ++k) {
     const auto x = plant.state();
+    const double t_s = static_cast<double>(k) * core::kControlPeriodS;
+    if (streamed && !control.set_reference(streamed_reference(sp, t_s)))
+      throw std::invalid_argument("run_sil: the streamed reference left the stroke");
+    for (; next_move < sp.moves.size() && sp.moves[next_move].at_tick == k; ++next_move)
+      if (!control.move_to(sp.moves[next_move].target_m, sp.limits))
+        throw std::invalid_argument("run_sil: a move of the sequence does not validate");
     TraceRow row{};
-    row.r_m = static_cast<double>(cfg.setpoint_m);
+    row.t_s = t_s;
     if (spec.supervised) {
       // The scenario's master: ACTIVE, the setpoint as heartbeat every tick.
       faults.begin_tick(k);
       const bool talking = !faults.link_silent();
       const bool back = spec.return_tick >= 0 && k >= spec.return_tick;
-      const float r_m = back ? static_cast<float>(targets(spec.scenario).start_m) : cfg.setpoint_m;
+      const float r_m = back ? static_cast<float>(run_targets(spec).start_m) : cfg.setpoint_m;
       const supervisor::TickOutputs out = control.tick(loop::MasterInputs{
           supervisor::ControlWord::kRequestActive, talking, talking, r_m, 0});
       row.r_m = static_cast<double>(out.setpoint_m);
@@ -43,9 +56,12 @@ Trace run_sil(const RunSpec& spec) {
       row.fault_taken = static_cast<std::uint8_t>(out.fault_taken);
     } else {
       control.tick();
+      const core::Reference<float> ref = control.reference();
+      row.r_m = static_cast<double>(ref.position_m);
+      row.r_v = static_cast<double>(ref.velocity_mps);
+      row.r_a = static_cast<double>(ref.accel_mps2);
     }
     const auto& cmd = control.last_command();
-    row.t_s = static_cast<double>(k) * core::kControlPeriodS;
     row.y_m = static_cast<double>(control.last_measurement().position_m);
     for (int i = 0; i < 3; ++i) {
       row.x[i] = x(i, 0);

@@ -49,15 +49,8 @@ class FirmwareApp {
   /// one. In link mode: the tick the current frame asked for.
   void tick() {
     const std::uint32_t due = board_.tick_due_timestamp();
-    if (unsupervised_) {
-      loop_.tick(due);
-      return;
-    }
-    if (link_lost_) master_.control_word = supervisor::ControlWord::kRequestDisabled;
-    last_ = loop_.tick(master_, due);
-    ticked_ = true;
-    master_.command_received = false;
-    master_.setpoint_received = false;
+    if (unsupervised_) tick_unsupervised(due);
+    else tick_supervised(due);
   }
 
   /// The loop's timing records (latency from tick_due_timestamp(), period,
@@ -101,6 +94,15 @@ class FirmwareApp {
   using Status = protocol::Status;
   using Type = protocol::Type;
   using State = supervisor::DeviceState;
+
+  void tick_unsupervised(std::uint32_t due) { loop_.tick(due); }
+  void tick_supervised(std::uint32_t due) {
+    if (link_lost_) master_.control_word = supervisor::ControlWord::kRequestDisabled;
+    last_ = loop_.tick(master_, due);
+    ticked_ = true;
+    master_.command_received = false;
+    master_.setpoint_received = false;
+  }
 
   bool running() const { return loop_.fault() != loop::Fault::kNotConfigured; }
   // True while a tick could drive the valve.

@@ -11,6 +11,7 @@
 #include "aquaservo/core/controller.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/motion/generator.h"
 #include "aquaservo/loop/supervisor_io.h"
 #include "aquaservo/supervisor/defaults.h"
 #include "aquaservo/supervisor/supervisor.h"
@@ -51,6 +52,8 @@ class ControlLoop {
     const core::StepGains<float> gains = core::make_step_gains<float>(cfg);
     if (!gains.ok) return core::ConfigError::kKalmanDesign;
     controller_ = core::Controller<float>(cfg, gains);
+    generator_.hold(cfg.setpoint_m);
+    profiled_ = false;
     estimator_ = cfg.estimator;
     setpoint_m_ = cfg.setpoint_m;
     fault_ = Fault::kNone;
@@ -81,14 +84,57 @@ class ControlLoop {
     backend_.set_valve_enabled(false);
   }
 
-  /// Moves the setpoint, metres; rejected (false) outside the stroke.
+  /// Moves the setpoint, metres; rejected (false) outside the stroke. A
+  /// plain step: the paper's law, any profiled move is abandoned.
   bool set_setpoint(float r_m) {
-    if (!core::in_range(r_m, core::ConfigLimits::kMinPositionM, core::ConfigLimits::kMaxPositionM))
-      return false;
+    if (!in_stroke(r_m)) return false;
     controller_.set_setpoint(r_m);
+    generator_.hold(r_m);
+    profiled_ = false;
     setpoint_m_ = r_m;
     return true;
   }
+
+  /// Profiled move to target_m (metres) under limits l: the generator
+  /// plans from its current reference state (from rest at the current
+  /// setpoint if no move runs) and each tick feeds its reference state and
+  /// feedforward to the controller. Rejected (false) when the target is
+  /// outside the stroke, a limit outside motion::LimitRanges, or the
+  /// running move already faster than the new limits allow. Main context,
+  /// tick masked (planning takes ~40 profile evaluations).
+  bool move_to(float target_m, const motion::Limits& l) {
+    if (!in_stroke(target_m) || !motion::valid(l)) return false;
+    const core::Reference<float>& r = generator_.reference();
+    if (!core::in_range(r.velocity_mps, -l.velocity_mps, l.velocity_mps) ||
+        !core::in_range(r.accel_mps2, -l.accel_mps2, l.accel_mps2))
+      return false;
+    generator_.move_to(target_m, l);
+    profiled_ = true;
+    setpoint_m_ = target_m;
+    return true;
+  }
+
+  /// One tick's reference state from an outside source (a host streaming a
+  /// sine or a recorded trajectory): followed with feedforward on the next
+  /// tick. Rejected (false) when the position is outside the stroke or a
+  /// rate is not finite. Ends a profiled move.
+  bool set_reference(const core::Reference<float>& ref) {
+    if (!in_stroke(ref.position_m) || !finite(ref.velocity_mps) || !finite(ref.accel_mps2) ||
+        !finite(ref.jerk_mps3))
+      return false;
+    controller_.set_reference(ref);
+    generator_.hold(ref.position_m);
+    profiled_ = false;
+    setpoint_m_ = ref.position_m;
+    return true;
+  }
+
+  /// Reference state the last tick followed (the setpoint at rest for the
+  /// paper's law).
+  core::Reference<float> reference() const { return controller_.reference(); }
+
+  /// The generator (its reference, plan and limits) for reports.
+  const motion::Generator& generator() const { return generator_; }
 
   /// The setpoint the controller follows, metres.
   float setpoint() const { return setpoint_m_; }
@@ -188,6 +234,7 @@ class ControlLoop {
       backend_.set_valve_enabled(false);
       return finish(t0);
     }
+    if (profiled_) controller_.set_reference(generator_.step());
     last_ = controller_.step(measurement_);
     valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
     backend_.write_valve(valve_code_);
@@ -202,6 +249,11 @@ class ControlLoop {
     if (last_compute_stamps_ < period_stamps_) backend_.refresh_watchdog();
     return true;
   }
+
+  static bool in_stroke(float x) {
+    return core::in_range(x, core::ConfigLimits::kMinPositionM, core::ConfigLimits::kMaxPositionM);
+  }
+  static bool finite(float x) { return core::in_range(x, -3.0e38f, 3.0e38f); }
 
   Fault check(const hal::SensorSample& s) const {
     if (!hal::code_valid(s.position_code, adc_)) return Fault::kPositionRange;
@@ -225,6 +277,8 @@ class ControlLoop {
   hal::DacScale dac_;
   std::uint32_t period_stamps_;  // one control period in backend timestamp() units
   core::Controller<float> controller_{core::ControllerConfig{}};
+  motion::Generator generator_{};
+  bool profiled_ = false;  // the generator feeds the controller each tick
   core::Estimator estimator_ = core::Estimator::kObserver;
   Fault fault_ = Fault::kNotConfigured;
   float setpoint_m_ = 0.0f;
