@@ -80,8 +80,8 @@ void test_default_linearisation() {
               "fit error %.3f over 5..300 rad/s; p1 = %.4g Pa, p2 = %.4g Pa\n",
               p.dead_volume_m3, p.kv_m3_per_s_sqrt_pa, p.viscous_n_s_per_m, f.max_rel_error,
               f.eq.state.z[2], f.eq.state.z[3]);
-  // The spool lag and the leakage's slow pressure mode are what a
-  // third-order model cannot hold: a bounded, stated misfit.
+  // The spool lag is what a third-order model cannot hold: a bounded,
+  // stated misfit.
   CHECK(f.max_rel_error < 0.15);
   const plant_sim::CylinderState d = plant_sim::cylinder_derivative(p, f.eq.state, 0.0);
   CHECK_NEAR(d.z[0], 0.0, 0.0);
