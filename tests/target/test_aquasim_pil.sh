@@ -83,8 +83,9 @@ for signal in KILL STOP; do
     # End of link reported at once, not after the 2000 ms reply timeout.
     check "[ $ms -lt 1000 ] && grep -q 'link closed' '$tmp/err.txt' && grep -q 'QEMU exited' '$tmp/err.txt'"
   else
-    # 2000 ms reply timeout, then SIGTERM + 1000 ms, then SIGKILL.
-    check "[ $ms -lt 6000 ] && grep -q 'within 2000 ms' '$tmp/err.txt'"
+    # The reply timeout (2000 ms; 5000 ms if QEMU stopped during hello),
+    # then SIGTERM + SIGCONT and at most 1000 ms before SIGKILL.
+    check "[ $ms -lt 8000 ] && grep -Eq 'within (2000|5000) ms' '$tmp/err.txt'"
   fi
 done
 

@@ -42,8 +42,14 @@ std::string json_footprint(const plant_sim::ImageFootprint& f, const plant_sim::
   return "\"flash_bytes\": " + std::to_string(f.flash_bytes) +
          ", \"ram_bytes\": " + std::to_string(f.ram_static_bytes) +
          ", \"stack_reserved_bytes\": " + std::to_string(f.stack_reserved_bytes) +
-         ", \"stack_bytes_tick\": " + std::to_string(s.bytes) +
-         ", \"stack_root\": " + json_string(s.root);
+         ", \"stack_bytes_tick\": " + (s.ok ? std::to_string(s.bytes) : std::string("null")) +
+         ", \"stack_root\": " + json_string(s.root) +
+         (s.ok ? std::string() : ", \"stack_problem\": " + json_string(s.error));
+}
+
+// "148 B from ADC_IRQHandler", or why the stack has no bound.
+std::string stack_text(const plant_sim::TickStack& s) {
+  return s.ok ? std::to_string(s.bytes) + " B from " + s.root : "not bounded (" + s.error + ")";
 }
 
 bool footprint_of(const std::string& elf, const std::string& build_dir,
@@ -53,11 +59,10 @@ bool footprint_of(const std::string& elf, const std::string& build_dir,
     std::fprintf(stderr, "aquabench target: %s\n", f.error.c_str());
     return false;
   }
+  // An unbounded tick stack is reported with the other figures (and makes
+  // the run exit 1 at the end), so the footprint and the instruction
+  // counts are still measured.
   s = plant_sim::tick_stack(build_dir);
-  if (!s.ok) {
-    std::fprintf(stderr, "aquabench target: %s\n", s.error.c_str());
-    return false;
-  }
   return true;
 }
 
@@ -138,18 +143,20 @@ int cmd_target(int argc, char** argv) {
   for (std::size_t i = 0; i < costs.size(); ++i)
     std::printf("  %-15s %7.2f instructions/step (%.2f..%.2f)\n", estimators[i].first,
                 costs[i].median, costs[i].min, costs[i].max);
-  std::printf("  image %s: flash %ld B, static RAM %ld B (+%ld B stack reserved), tick stack %ld B from %s\n",
+  std::printf("  image %s: flash %ld B, static RAM %ld B (+%ld B stack reserved), tick stack %s\n",
               o.elf.c_str(), foot.flash_bytes, foot.ram_static_bytes, foot.stack_reserved_bytes,
-              stack.bytes, stack.root.c_str());
+              stack_text(stack).c_str());
+  std::string stack_problem = stack.ok ? "" : o.elf + ": tick stack " + stack_text(stack);
 
   std::string board_json;
   if (!o.board_elf.empty()) {
     plant_sim::ImageFootprint bf;
     plant_sim::TickStack bs;
     if (!footprint_of(o.board_elf, preset_dir_of(o.board_elf), bf, bs)) return 1;
-    std::printf("  board image %s: flash %ld B, static RAM %ld B (+%ld B stack reserved), tick stack %ld B from %s\n",
+    std::printf("  board image %s: flash %ld B, static RAM %ld B (+%ld B stack reserved), tick stack %s\n",
                 o.board_elf.c_str(), bf.flash_bytes, bf.ram_static_bytes, bf.stack_reserved_bytes,
-                bs.bytes, bs.root.c_str());
+                stack_text(bs).c_str());
+    if (!bs.ok && stack_problem.empty()) stack_problem = o.board_elf + ": tick stack " + stack_text(bs);
     board_json = ",\n  \"board_image\": {" + json_footprint(bf, bs) + "}";
   }
 
@@ -166,6 +173,7 @@ int cmd_target(int argc, char** argv) {
     json += "},\n  " + json_footprint(foot, stack) + board_json + "\n}\n";
     cli::write_output("--json", o.json_path, json);
   }
+  if (!stack_problem.empty()) throw cli::RunError(stack_problem);
   return 0;
 }
 
