@@ -18,7 +18,8 @@ add_subdirectory(unit)
 add_subdirectory(sil)
 add_subdirectory(contract)
 
-add_test(NAME test_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:aquasim>)
+add_test(NAME test_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:aquasim>
+  ${PROJECT_SOURCE_DIR}/docs/paper)
 set_tests_properties(test_cli PROPERTIES LABELS "sil" TIMEOUT 300)
 # Flag tables against their own help and validation (both tools).
 aquaservo_add_test(test_flag_tables LABELS unit SOURCES cli/test_flag_tables.cc

@@ -3,6 +3,7 @@
 # and no output file; good input gives the documented CSV and JSON.
 set -u
 sim=$(realpath "$1")
+paper_doc=${2:-}  # docs/paper: must equal what `aquasim paper` writes
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fails=0
@@ -163,6 +164,10 @@ grep -q '"Ke": \[2064, 1353296, 220407744\]' "$work/design.json" || fail "Ke not
 mv "$work/new/paper" "$work/paper"
 [ "$(ls "$work/paper"/fig*.svg | wc -l)" -ge 23 ] || fail "paper wrote too few figures"
 grep -q "220407744" "$work/paper/results.md" || fail "results table lacks Ke"
+if [ -n "$paper_doc" ]; then
+  diff -rq "$work/paper" "$paper_doc" >"$work/paper.diff" \
+    || fail "docs/paper differs from aquasim paper --out (regenerate and commit it): $(head -3 "$work/paper.diff")"
+fi
 
 echo "test_cli: $fails failed"
 [ "$fails" -eq 0 ]
