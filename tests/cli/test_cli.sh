@@ -38,6 +38,25 @@ expect_usage_error "--seed" run --scenario short --seed -3 --csv "$csv"
 expect_usage_error "--adc-bits" run --scenario short --adc-bits 4 --csv "$csv"
 expect_usage_error "--estimator" run --scenario short --estimator kalman --csv "$csv"
 expect_usage_error "--bogus" run --scenario short --bogus 1 --csv "$csv"
+# Sensor and Kalman flags: ranges, and flags that do not apply to the choice.
+expect_usage_error "--sensor" run --scenario short --sensor lvdt --csv "$csv"
+expect_usage_error "--observer" run --scenario short --observer luenberger --csv "$csv"
+expect_usage_error "--observer" run --scenario short --estimator differentiator --observer kalman --csv "$csv"
+expect_usage_error "--oversampling" run --scenario short --sensor analog --oversampling 8 --csv "$csv"
+expect_usage_error "--oversampling" run --scenario short --oversampling 4 --csv "$csv"
+expect_usage_error "--adc-noise-lsb" run --scenario short --sensor analog --adc-noise-lsb 9 --csv "$csv"
+expect_usage_error "--ssi-bits" run --scenario short --sensor ssi --ssi-bits 23 --csv "$csv"
+expect_usage_error "--ssi-bits" run --scenario short --sensor analog --ssi-bits 25 --csv "$csv"
+expect_usage_error "--ssi-code" run --scenario short --sensor ssi --ssi-code bcd --csv "$csv"
+expect_usage_error "--ssi-resolution" run --scenario short --sensor ssi --ssi-resolution 1e-5 --csv "$csv"
+expect_usage_error "--ssi-latency" run --scenario short --sensor ssi --ssi-latency -1 --csv "$csv"
+expect_usage_error "--adc-bits" run --scenario short --sensor ssi --adc-bits 12 --csv "$csv"
+expect_usage_error "--design-noise-std" run --scenario short --observer kalman --design-noise-std 1 --csv "$csv"
+expect_usage_error "--design-noise-std" run --scenario short --design-noise-std 1e-5 --csv "$csv"
+expect_usage_error "--disturbance" run --scenario short --observer kalman --disturbance 0 --csv "$csv"
+expect_usage_error "--json" run --scenario short --json "$work/no/such/dir/s.json" --csv "$csv"
+expect_usage_error "--sensor" design --sensor lvdt
+expect_usage_error "--ssi-bits" design --ssi-bits 25
 expect_usage_error "--kp" run --scenario short --csv "$csv" --kp
 expect_usage_error "--csv" run --scenario short --csv "$work/no/such/dir/out.csv"
 # Not a regular file: a directory, a FIFO (stands in for a device node,
@@ -74,6 +93,19 @@ cmp -s "$work/a.csv" "$work/b.csv" || fail "two identical runs differ"
 "$sim" run --scenario short --noise-std 1e-6 --seed 8 --csv "$work/n3.csv" >/dev/null
 cmp -s "$work/n1.csv" "$work/n2.csv" || fail "same seed, different noise"
 cmp -s "$work/n1.csv" "$work/n3.csv" && fail "different seeds, same noise"
+# --json: one object with every documented key; the 5 um Kalman run's u std.
+"$sim" run --scenario short --noise-std 5e-6 --duration 1 --observer kalman --json "$work/s.json" >/dev/null \
+  || fail "json run failed"
+for key in scenario estimator observer sensor noise_std_m seed design_noise_std_m design_resolution_m \
+    disturbance_v_rt_hz duration_s settled settling_time_s overshoot_pct saturation_time_s final_error_m \
+    max_position_est_error_m max_velocity_est_error_mps iae_velocity_est_m activity_from_s u_std_v \
+    u_peak_to_peak_v valve_travel_v_per_s position_jitter_m; do
+  grep -q "\"$key\":" "$work/s.json" || fail "run JSON lacks $key"
+done
+grep -Eq '"u_std_v": 0\.01[0-9]*,' "$work/s.json" || fail "5 um Kalman u std not 0.01x V: $(cat "$work/s.json")"
+"$sim" run --scenario short --sensor ssi --observer kalman --json - 2>/dev/null | grep -q '"sensor": "ssi"' \
+  || fail "--json - did not write the object to stdout"
+
 # SVG: well-formed outline with axes labels and a legend entry.
 "$sim" run --scenario long --svg "$work/a.svg" >/dev/null || fail "svg run failed"
 grep -q "<svg" "$work/a.svg" && grep -q "position \[m\]" "$work/a.svg" && grep -q "u \[V\]" "$work/a.svg" \

@@ -1,12 +1,16 @@
 // `aquasim design`: prints every matrix of the design, computed by the same
 // constexpr routines that build the firmware's tables.
+#include <cmath>
 #include <complex>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include "aquaservo/core/config.h"
+#include "aquaservo/core/controller.h"
 #include "aquaservo/core/gains.h"
+#include "aquaservo/core/kalman.h"
+#include "aquaservo/core/noise_gain.h"
 #include "aquaservo/plant_sim/analysis.h"
 #include "aquaservo/cli/cli.h"
 #include "commands.h"
@@ -58,20 +62,58 @@ void print_poles(const char* name, const Poles& p) {
   std::printf("\n");
 }
 
+// One observer gain's figures: error poles in z and s, closed-loop noise gain.
+struct EstimatorFigures {
+  core::Vec<double, 3> l;
+  Poles z, s;
+  core::NoiseGain noise;
+};
+
+EstimatorFigures figures(const core::DesignTables& d, const core::Vec<double, 3>& l, double kp) {
+  EstimatorFigures f{l, plant_sim::eigenvalues(d.phi - l * (d.c * d.phi)), {}, {}};
+  for (const auto& z : f.z) f.s.push_back(std::log(z) / core::kControlPeriodS);
+  f.noise = core::noise_gain(d.phi, d.gamma, d.k, kp, l);
+  return f;
+}
+
+std::string json_figures(const EstimatorFigures& f) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "\"noise_gain_rms_v_per_m\": %.17g, \"noise_gain_peak_v_per_m\": %.17g",
+                f.noise.rms_v_per_m, f.noise.peak_v_per_m);
+  return "{\"L\": " + json_matrix(f.l, true) + ", \"poles_z\": " + json_poles(f.z) +
+         ", \"poles_s\": " + json_poles(f.s) + ", " + buf + "}";
+}
+
+void print_figures(const char* name, const EstimatorFigures& f) {
+  std::printf("%s: L = [%.10g, %.10g, %.10g]\n", name, f.l(0, 0), f.l(1, 0), f.l(2, 0));
+  print_poles("  eig(Phi - L C Phi) [z]", f.z);
+  print_poles("  in s (ln z / Ts) [rad/s]", f.s);
+  std::printf("  noise gain, paper K, Kp: %.4g V/m rms (%.3g V at 5 um), peak %.4g V/m per m of bounded error\n",
+              f.noise.rms_v_per_m, f.noise.rms_v_per_m * 5e-6, f.noise.peak_v_per_m);
+}
+
 }  // namespace
 
 Command design_command(DesignOptions& o) {
   using L = core::ConfigLimits;
-  return {"aquasim design", "prints every matrix and pole set of the design (sections 3-6), as the firmware's tables compute them", {
+  std::vector<Flag> flags = {
       option("--json", o.json, "print JSON instead of text"),
       number("--pf", "RAD_S", "rad/s", o.pf_rad_s, L::kMinPfRadS, L::kMaxPfRadS,
              "differentiator filter pole for the section-6 eigenvalues"),
-  }, ""};
+  };
+  for (Flag& f : sensor_flags(o.conv, o.cfg, o.sensor)) flags.push_back(std::move(f));
+  return {"aquasim design",
+          "prints every matrix and pole set of the design (sections 3-6), as the firmware's tables "
+          "compute them, and both observer gains (poles, Kalman for the given sensor)",
+          std::move(flags), ""};
 }
 
 int cmd_design(int argc, char** argv) {
   DesignOptions o;
   if (!parse(design_command(o), argc, argv)) return 0;
+  // design prints both observers: the Kalman one always, for the given sensor.
+  o.cfg.observer_gain = core::ObserverGain::kKalman;
+  finish_sensor_options(o.sensor);
   const bool json = o.json;
   const double pf = o.pf_rad_s;
   const core::ControllerConfig defaults{};
@@ -84,6 +126,11 @@ int cmd_design(int argc, char** argv) {
   const Poles z_k = plant_sim::eigenvalues(d.phi - d.gamma * d.k);
   const Poles z_obs = plant_sim::eigenvalues(d.phi - d.ld * (d.c * d.phi));
   const Poles filter = plant_sim::eigenvalues(plant_sim::filter_loop_matrix(d, pf));
+  const core::KalmanGain kg = core::design_kalman(d.a, d.b, d.phi, core::kalman_noise(o.cfg),
+                                                  core::kControlPeriodS);
+  if (!kg.ok) throw RunError("the Kalman design did not converge for this sensor");
+  const EstimatorFigures paper_obs = figures(d, d.ld, kp);
+  const EstimatorFigures kalman_obs = figures(d, kg.l, kp);
 
   if (json) {
     std::printf("{\n");
@@ -103,8 +150,16 @@ int cmd_design(int argc, char** argv) {
                 "\"observer\": %s, \"discrete_feedback_z\": %s, \"discrete_paper_k_z\": %s, \"discrete_observer_z\": %s},\n",
                 json_poles(cl_k).c_str(), json_poles(cl_kp).c_str(), json_poles(cl_obs).c_str(),
                 json_poles(z_kd).c_str(), json_poles(z_k).c_str(), json_poles(z_obs).c_str());
-    std::printf("  \"pf\": %.17g,\n  \"filter_loop_eigenvalues\": %s\n}\n", pf,
+    std::printf("  \"pf\": %.17g,\n  \"filter_loop_eigenvalues\": %s,\n", pf,
                 json_poles(filter).c_str());
+    std::printf("  \"observer_poles\": %s,\n", json_figures(paper_obs).c_str());
+    std::printf("  \"observer_kalman\": %s,\n", json_figures(kalman_obs).c_str());
+    std::printf("  \"kalman_design\": {\"sigma_m\": %.17g, \"q_m\": %.17g, \"R_m2\": %.17g, "
+                "\"disturbance_v_rt_hz\": %.17g, \"P\": %s, \"Qd\": %s, \"S_m2\": %.17g, "
+                "\"iterations\": %d, \"residual\": %.3g}\n}\n",
+                static_cast<double>(o.cfg.design_noise_std_m), static_cast<double>(o.cfg.design_resolution_m),
+                kg.r_m2, static_cast<double>(o.cfg.disturbance_v_rt_hz), json_matrix(kg.p, false).c_str(),
+                json_matrix(kg.qd, false).c_str(), kg.s_m2, kg.iterations, kg.residual);
     return 0;
   }
   std::printf("Plant: Kqa = %g m/(s V), wn = %g rad/s, delta = %g; Ts = %g s\n",
@@ -132,6 +187,14 @@ int cmd_design(int argc, char** argv) {
   print_poles("eig(Phi - Ld C Phi) [z]", z_obs);
   std::printf("section 6, p_f = %g rad/s, u = -K [x1 x4 x5]:\n", pf);
   print_poles("  eigenvalues", filter);
+  std::printf("Kalman design: sigma = %g m, q = %g m, R = sigma^2 + q^2/12 = %.6g m^2, "
+              "disturbance %g V/sqrt(Hz); %d doubling steps, residual %.2g\n",
+              static_cast<double>(o.cfg.design_noise_std_m), static_cast<double>(o.cfg.design_resolution_m),
+              kg.r_m2, static_cast<double>(o.cfg.disturbance_v_rt_hz), kg.iterations, kg.residual);
+  print_matrix("  P (a-priori covariance)", kg.p);
+  std::printf("  innovation variance S = %.6g m^2 (std %.4g m)\n", kg.s_m2, std::sqrt(kg.s_m2));
+  print_figures("observer gain, poles (paper)", paper_obs);
+  print_figures("observer gain, kalman", kalman_obs);
   return 0;
 }
 

@@ -9,6 +9,7 @@
 #include "aquaservo/plant_sim/sil_run.h"
 #include "aquaservo/plant_sim/svg.h"
 #include "commands.h"
+#include "run_json.h"
 #include "run_options.h"
 
 namespace aquaservo::aquasim {
@@ -18,11 +19,19 @@ using namespace cli;
 int cmd_run(int argc, char** argv) {
   RunOptions o;
   if (!parse_run_options(argc, argv, o)) return 0;
-  // With --csv - the CSV owns stdout; the summary lines go to stderr.
-  std::ostream& report = o.csv_path == "-" ? std::cerr : std::cout;
-  if (o.spec.converters.noise_std_m > 0.0)
-    report << "sensor noise " << cli::shortest(o.spec.converters.noise_std_m) << " m (std), seed "
-           << o.spec.converters.seed << "\n";
+  // With --csv - or --json - that output owns stdout; the summary lines go to stderr.
+  std::ostream& report = o.csv_path == "-" || o.json_path == "-" ? std::cerr : std::cout;
+  const auto& conv = o.spec.converters;
+  if (conv.noise_std_m > 0.0 || conv.adc_noise_lsb > 0.0)
+    report << "sensor noise " << cli::shortest(conv.noise_std_m) << " m (std), converter noise "
+           << cli::shortest(conv.adc_noise_lsb) << " LSB, seed " << conv.seed << "\n";
+  if (conv.sensor != plant_sim::PositionSensor::kIdeal)
+    report << "sensor " << sensor_name(conv.sensor) << "\n";
+  const auto& c = o.spec.controller;
+  if (c.estimator == core::Estimator::kObserver && c.observer_gain == core::ObserverGain::kKalman)
+    report << "kalman observer designed for sigma " << cli::shortest(c.design_noise_std_m)
+           << " m, q " << cli::shortest(c.design_resolution_m) << " m, disturbance "
+           << cli::shortest(c.disturbance_v_rt_hz) << " V/sqrt(Hz)\n";
 
   plant_sim::Trace trace;
   if (o.pil_elf.empty() && o.serial_device.empty()) {
@@ -38,7 +47,9 @@ int cmd_run(int argc, char** argv) {
   }
 
   const double start_m = plant_sim::targets(o.spec.scenario).start_m;
-  plant_sim::print_summary(report, plant_sim::summarize(trace, start_m));
+  const plant_sim::Summary summary = plant_sim::summarize(trace, start_m);
+  plant_sim::print_summary(report, summary);
+  if (!o.json_path.empty()) write_output("--json", o.json_path, summary_json(o, summary));
   if (!o.csv_path.empty()) {
     std::ostringstream csv;
     plant_sim::write_csv(csv, trace);

@@ -7,6 +7,8 @@
 
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/core/config.h"
+#include "aquaservo/plant_sim/sensors.h"
+#include "sensor_options.h"
 
 namespace aquaservo::aquasim {
 
@@ -14,6 +16,9 @@ namespace aquaservo::aquasim {
 struct DesignOptions {
   bool json = false;
   double pf_rad_s = static_cast<double>(core::ControllerConfig{}.pf_rad_s);
+  plant_sim::ConverterOptions conv;  ///< the sensor the Kalman gain is designed for
+  core::ControllerConfig cfg;        ///< Kalman design noise (filled from the sensor)
+  SensorChoice sensor;               ///< the shared sensor flags
 };
 
 /// Options of `aquasim paper`.

@@ -20,18 +20,6 @@ const char* estimator_name(core::Estimator e) {
 
 namespace {
 
-// Converter resolution: 0 = ideal, else 8..24 bits over the stroke.
-Flag bits(std::string name, int& target, std::string help) {
-  Flag f = cli::integer(std::move(name), "BITS", "bits", target, 0, 24, std::move(help));
-  f.accepts = "0 (ideal) or [8, 24]";
-  f.apply = [inner = f.apply](const Flag& self, const std::string& v) {
-    const std::optional<std::int64_t> n = cli::decimal_int(v);
-    if (n && *n > 0 && *n < 8) cli::refuse(self, v);
-    inner(self, v);
-  };
-  return f;
-}
-
 std::string scenario_notes() {
   const auto s = plant_sim::targets(plant_sim::Scenario::kShort);
   const auto l = plant_sim::targets(plant_sim::Scenario::kLong);
@@ -47,7 +35,7 @@ cli::Command run_command(RunOptions& o) {
   using L = core::ConfigLimits;
   core::ControllerConfig& c = o.spec.controller;
   plant_sim::ConverterOptions& conv = o.spec.converters;
-  return {"aquasim run", "one closed-loop run of the firmware loop against the plant model (SIL), or on a target (PIL)", {
+  std::vector<Flag> flags = {
       cli::choice("--scenario", o.spec.scenario, {"short", "long"}, "step test to run (see scenarios below)").needed(),
       cli::choice("--estimator", c.estimator, {"measured", "observer", "differentiator"},
                   "state estimate fed to the state feedback"),
@@ -64,12 +52,12 @@ cli::Command run_command(RunOptions& o) {
           .also([&c] { c.observer_x0_given = true; })
           .defaults_to("the first measured position"),
       cli::number("--duration", "S", "s", o.duration_s, 0.001, 60.0, "simulated time"),
-      cli::number("--noise-std", "M", "m", conv.noise_std_m, 0.0, 0.01, "position sensor noise, standard deviation (0 = off)"),
       cli::integer("--seed", "N", "", conv.seed, 0, UINT64_MAX, "seed of the sensor noise (logged)"),
-      bits("--adc-bits", conv.adc_bits, "position ADC resolution over the stroke"),
-      bits("--dac-bits", conv.dac_bits, "valve DAC resolution over +-10 V"),
+      converter_bits("--dac-bits", conv.dac_bits, "valve DAC resolution over +-10 V"),
       cli::output("--csv", o.csv_path, "trace as CSV (t,r,y,x1..3,xh1..3,u)", cli::kStdoutAllowed),
       cli::output("--svg", o.svg_path, "figure of the run"),
+      cli::output("--json", o.json_path, "run summary as one JSON object (keys in docs/design.md)",
+                  cli::kStdoutAllowed),
       cli::text("--pil", "QEMU_IMAGE.elf", o.pil_elf, "the qemu-m4f ARM ELF image",
                 "run the loop in QEMU (processor in the loop)",
                 [](const Flag& self, const std::string& v) {
@@ -85,13 +73,20 @@ cli::Command run_command(RunOptions& o) {
                   if (!plant_sim::check_serial_device(v, why))
                     throw cli::UsageError(self.name + ": " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
                 }),
-  }, scenario_notes()};
+  };
+  for (Flag& f : sensor_flags(conv, c, o.sensor)) flags.push_back(std::move(f));
+  return {"aquasim run",
+          "one closed-loop run of the firmware loop against the plant model (SIL), or on a target (PIL)",
+          std::move(flags), scenario_notes()};
 }
 
 bool parse_run_options(int argc, char** argv, RunOptions& o) {
   if (!cli::parse(run_command(o), argc, argv)) return false;
   if (!o.pil_elf.empty() && !o.serial_device.empty())
     throw cli::UsageError("--pil and --serial exclude each other (one target per run)");
+  if (o.csv_path == "-" && o.json_path == "-")
+    throw cli::UsageError("--json: --csv already writes to stdout");
+  finish_sensor_options(o.sensor);
   o.spec.ticks = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));
   return true;
 }

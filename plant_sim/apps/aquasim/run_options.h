@@ -5,6 +5,7 @@
 
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/plant_sim/scenario.h"
+#include "sensor_options.h"
 
 namespace aquaservo::aquasim {
 
@@ -14,6 +15,8 @@ struct RunOptions {
   double duration_s = 0.6;    ///< --duration; spec.ticks is derived from it
   std::string csv_path;       ///< empty: no CSV; "-": stdout
   std::string svg_path;       ///< empty: no SVG
+  std::string json_path;      ///< empty: no JSON summary; "-": stdout
+  SensorChoice sensor;        ///< sensor and estimator-design flags (sensor_options.h)
   std::string pil_elf;        ///< --pil: run the loop on this QEMU image
   std::string serial_device;  ///< --serial: run the loop on a board on this device
 };
