@@ -39,5 +39,25 @@ int main() {
     }
     CHECK(plant_sim::command_hash(run()) == h);  // repeatable within a process
   }
+  // The Kalman observer (issue 7): short step, 5 um of noise (seed 1), the
+  // gain designed for that sensor, 1 s.
+  {
+    const auto run = [] {
+      return test::run_case(plant_sim::Scenario::kShort, [](plant_sim::RunSpec& r) {
+        r.ticks = 1000;
+        r.converters.noise_std_m = 5e-6;
+        r.controller.observer_gain = core::ObserverGain::kKalman;
+        r.controller.design_noise_std_m = 5e-6f;
+        r.controller.design_resolution_m = static_cast<float>(plant_sim::design_resolution_m(r.converters));
+      });
+    };
+    const std::uint64_t h = plant_sim::command_hash(run());
+    constexpr std::uint64_t kKalmanGolden = 0xef05c9c8a536e14dull;
+    if (h != kKalmanGolden) {
+      std::fprintf(stderr, "short/kalman 5um: hash 0x%016" PRIx64 ", golden 0x%016" PRIx64 "\n", h, kKalmanGolden);
+      test::fail(__FILE__, __LINE__, "short/kalman 5um");
+    }
+    CHECK(plant_sim::command_hash(run()) == h);
+  }
   return test::finish("test_golden");
 }

@@ -18,6 +18,15 @@ for scenario in short long; do
   echo "$scenario: $(cat "$tmp/pil.txt")"
 done
 
+# The Kalman observer (issue 7), 5 um of noise: same CSV and summary.
+kal=(--scenario short --duration 1 --noise-std 5e-6 --seed 4 --observer kalman)
+"$aquasim" run "${kal[@]}" --csv "$tmp/sil.csv" --json "$tmp/sil.json" >"$tmp/sil.txt"
+"$aquasim" run "${kal[@]}" --pil "$elf" --csv "$tmp/pil.csv" --json "$tmp/pil.json" >"$tmp/pil.txt"
+check "cmp -s '$tmp/sil.csv' '$tmp/pil.csv'"
+check "cmp -s '$tmp/sil.txt' '$tmp/pil.txt'"
+check "cmp -s '$tmp/sil.json' '$tmp/pil.json'"
+echo "kalman 5 um: $(tail -1 "$tmp/pil.txt")"
+
 "$aquasim" run --scenario short --pil "$tmp/missing.elf" --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
 check "[ $? -eq 2 ]"
 check "[ \$(wc -l <'$tmp/err.txt') -eq 1 ] && grep -q -- '--pil' '$tmp/err.txt'"

@@ -118,6 +118,28 @@ int main(int argc, char** argv) {
     compare("long/observer x0=0.26, noise 1 um", spec, qemu, 5e-6);
   }
 
+  // The Kalman observer (issue 7): the target solves the Riccati equation
+  // itself at configure time (soft double on the M4F) and must get the
+  // same gain bits as the host, so the trace is bit-exact with SIL. 5 um
+  // of noise, gain designed for it; and a design noise the target refuses.
+  {
+    RunSpec spec = spec_for(Scenario::kShort, core::Estimator::kObserver);
+    spec.ticks = 1000;
+    spec.converters.noise_std_m = 5e-6;
+    spec.converters.seed = 3;
+    spec.controller.observer_gain = core::ObserverGain::kKalman;
+    spec.controller.design_noise_std_m = 5e-6f;
+    spec.controller.design_resolution_m = static_cast<float>(plant_sim::design_resolution_m(spec.converters));
+    std::printf("noise seed %llu\n", static_cast<unsigned long long>(spec.converters.seed));
+    compare("short/observer kalman, noise 5 um", spec, qemu, 5e-6);
+    spec.controller.design_noise_std_m = 0.5f;  // 50 cm: outside [0, 0.01] m
+    const plant_sim::PilResult r = plant_sim::run_pil(spec, qemu);
+    std::printf("design noise 0.5 m: %s\n", r.error.c_str());
+    CHECK(!r.ok);
+    CHECK(r.error.find("detail " + std::to_string(static_cast<int>(core::ConfigError::kDesignNoise))) !=
+          std::string::npos);
+  }
+
   // The target validates the configuration itself: kp = NaN is refused
   // with ConfigError::kKp (3) and no trace.
   {
