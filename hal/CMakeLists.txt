@@ -12,6 +12,33 @@ target_include_directories(aquaservo_hal_stm32f4_front_end INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/stm32f4/front_end/include)
 target_link_libraries(aquaservo_hal_stm32f4_front_end INTERFACE aquaservo_hal_facade)
 
+# Which position sensor a board image reads, and its build-time settings
+# (docs/target.md, "Position front ends"). Host builds see the same values,
+# so the host unit tests check the image's own settings.
+set(AQUASERVO_STM32_POSITION_SENSOR analog CACHE STRING "STM32F4 position front end: analog (4-20 mA) or ssi")
+set_property(CACHE AQUASERVO_STM32_POSITION_SENSOR PROPERTY STRINGS analog ssi)
+set(AQUASERVO_STM32_OVERSAMPLING 16 CACHE STRING "analog: ADC conversions summed per tick (1, 4, 16)")
+set(AQUASERVO_SSI_FRAME_BITS 25 CACHE STRING "ssi: frame bits incl. the error bit (24..26)")
+set(AQUASERVO_SSI_CODE gray CACHE STRING "ssi: position code, gray or binary")
+set(AQUASERVO_SSI_RESOLUTION_NM 1000 CACHE STRING "ssi: transducer resolution, nm per count (1000..5000)")
+set(AQUASERVO_SSI_CLOCK_KHZ 500 CACHE STRING "ssi: SPI clock, kHz (1000, 500, 250, 125)")
+if(NOT AQUASERVO_STM32_POSITION_SENSOR MATCHES "^(analog|ssi)$")
+  message(FATAL_ERROR "AQUASERVO_STM32_POSITION_SENSOR must be analog or ssi, got '${AQUASERVO_STM32_POSITION_SENSOR}'")
+endif()
+if(NOT AQUASERVO_STM32_OVERSAMPLING MATCHES "^(1|4|16)$")
+  message(FATAL_ERROR "AQUASERVO_STM32_OVERSAMPLING must be 1, 4 or 16, got '${AQUASERVO_STM32_OVERSAMPLING}'")
+endif()
+if(NOT AQUASERVO_SSI_CODE MATCHES "^(gray|binary)$")
+  message(FATAL_ERROR "AQUASERVO_SSI_CODE must be gray or binary, got '${AQUASERVO_SSI_CODE}'")
+endif()
+string(COMPARE EQUAL "${AQUASERVO_SSI_CODE}" gray aquaservo_ssi_gray)
+target_compile_definitions(aquaservo_hal_stm32f4_front_end INTERFACE
+  AQUASERVO_STM32_OVERSAMPLING=${AQUASERVO_STM32_OVERSAMPLING}
+  AQUASERVO_SSI_FRAME_BITS=${AQUASERVO_SSI_FRAME_BITS}
+  AQUASERVO_SSI_GRAY=$<BOOL:${aquaservo_ssi_gray}>
+  AQUASERVO_SSI_RESOLUTION_NM=${AQUASERVO_SSI_RESOLUTION_NM}
+  AQUASERVO_SSI_CLOCK_KHZ=${AQUASERVO_SSI_CLOCK_KHZ})
+
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(host_sim)
 else()

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The full test run: installs missing Debian packages, builds the host and
-# both Cortex-M4F presets, and runs every CTest label (unit, sil, contract,
+# the Cortex-M4F presets (QEMU, STM32 analog and SSI front ends), and runs every CTest label (unit, sil, contract,
 # timing, target). This is the README's test command and what .ci/run calls.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,4 +11,6 @@ cmake --preset qemu-m4f
 cmake --build --preset qemu-m4f
 cmake --preset cortex-m4f
 cmake --build --preset cortex-m4f
+cmake --preset cortex-m4f-ssi
+cmake --build --preset cortex-m4f-ssi
 ctest --preset host

@@ -1,10 +1,15 @@
-# STM32F407 board (RM0090 register level): timer-triggered ADC tick, DAC
+# STM32F407 board (RM0090 register level): timer-triggered position tick, DAC
 # valve command, valve-enable GPIO, IWDG, DWT cycle counter, USART2 link.
+# The position front end is AQUASERVO_STM32_POSITION_SENSOR (hal/CMakeLists.txt):
+# position_analog/ or position_ssi/, each with its stm32f4_position.h and
+# its Position_IRQHandler; exactly one is compiled into the image.
+set(position_dir ${CMAKE_CURRENT_SOURCE_DIR}/position_${AQUASERVO_STM32_POSITION_SENSOR})
 add_library(aquaservo_hal_stm32f4 INTERFACE)
 target_include_directories(aquaservo_hal_stm32f4 INTERFACE
-  ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/toolchain/startup)
+  ${CMAKE_CURRENT_SOURCE_DIR}/include ${position_dir}/include ${PROJECT_SOURCE_DIR}/toolchain/startup)
 target_sources(aquaservo_hal_stm32f4 INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/stm32f4_backend.cc
+  ${position_dir}/src/stm32f4_position.cc
   ${PROJECT_SOURCE_DIR}/toolchain/startup/reset.cc
   ${PROJECT_SOURCE_DIR}/toolchain/startup/vectors_stm32f407.cc)
 target_link_libraries(aquaservo_hal_stm32f4 INTERFACE aquaservo_hal_facade aquaservo_hal_stm32f4_front_end

@@ -29,13 +29,17 @@ aquaservo_add_target_test(test_pil SOURCES test_pil.cc LIBS aquaservo_pil ARGS $
 target_link_libraries(test_pil PRIVATE util)  # openpty()
 
 aquaservo_add_target_test(test_no_heap SOURCES test_no_heap.cc
-                          ARGS arm-none-eabi-nm ${qemu_elf} ${stm32_elf})
+                          ARGS arm-none-eabi-nm ${qemu_elf} ${stm32_elf}
+                               ${PROJECT_SOURCE_DIR}/build/cortex-m4f-ssi/bin/aquaservo_stm32f4.elf)
 
 # Stack budget of the tick path. 108 bytes: the Cortex-M4F extended
 # exception frame (26 words) plus the 4-byte alignment pad the core may add.
 set(AQUASERVO_TICK_STACK_BUDGET 256 CACHE STRING "Worst-case tick-path stack budget, bytes")
 aquaservo_add_target_test(test_stack_budget_stm32f4 SOURCES test_stack_budget.cc LIBS aquaservo_pil
-                          ARGS ${stm32_dir} ADC_IRQHandler 108 ${AQUASERVO_TICK_STACK_BUDGET})
+                          ARGS ${stm32_dir} Position_IRQHandler 108 ${AQUASERVO_TICK_STACK_BUDGET})
+aquaservo_add_target_test(test_stack_budget_stm32f4_ssi SOURCES test_stack_budget.cc LIBS aquaservo_pil
+                          ARGS ${PROJECT_SOURCE_DIR}/build/cortex-m4f-ssi Position_IRQHandler 108
+                               ${AQUASERVO_TICK_STACK_BUDGET})
 aquaservo_add_target_test(test_stack_budget_qemu SOURCES test_stack_budget.cc LIBS aquaservo_pil
                           ARGS ${qemu_dir} aquaservo_on_tick 0 ${AQUASERVO_TICK_STACK_BUDGET})
 

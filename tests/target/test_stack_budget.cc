@@ -3,7 +3,7 @@
 //
 // usage: test_stack_budget CI_DIR ROOT ENTRY_BYTES BUDGET_BYTES
 //   CI_DIR       build directory of the image (its .ci files)
-//   ROOT         entry function of the tick path (ADC_IRQHandler on the
+//   ROOT         entry function of the tick path (Position_IRQHandler on the
 //                STM32, aquaservo_on_tick on QEMU)
 //   ENTRY_BYTES  what the hardware pushes before ROOT runs (the Cortex-M4F
 //                extended exception frame, 26 words + alignment = 108)

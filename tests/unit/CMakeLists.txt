@@ -11,5 +11,6 @@ aquaservo_add_test(test_protocol LABELS unit SOURCES test_protocol.cc LIBS aquas
 aquaservo_add_test(test_firmware_app LABELS unit SOURCES test_firmware_app.cc LIBS aquaservo_app)
 aquaservo_add_test(test_stm32f4_scaling LABELS unit SOURCES test_stm32f4_scaling.cc LIBS aquaservo_hal_stm32f4_front_end)
 aquaservo_add_test(test_position_sensors LABELS unit SOURCES test_position_sensors.cc LIBS aquaservo_plant aquaservo_hal_host_sim)
+aquaservo_add_test(test_stm32f4_front_end LABELS unit SOURCES test_stm32f4_front_end.cc LIBS aquaservo_plant)
 aquaservo_add_test(test_motion LABELS unit SOURCES test_motion.cc LIBS aquaservo_motion)
 aquaservo_add_test(test_params LABELS unit SOURCES test_params.cc LIBS aquaservo_params)

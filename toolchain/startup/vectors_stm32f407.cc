@@ -1,13 +1,15 @@
 // Vector table of the STM32F407 (RM0090 table 61: 16 core exceptions and
-// 82 peripheral interrupts). Only the ADC interrupt, which runs the
-// control tick, has its own handler; every fault and unexpected interrupt
+// 82 peripheral interrupts). Only the position front end's interrupt,
+// which runs the control tick, has its own handler (Position_IRQHandler,
+// on the line kPositionIrq of the image's stm32f4_position.h: DMA2 stream
+// 0 for the analog front end, TIM2 for SSI); every fault and unexpected interrupt
 // lands in Default_Handler, which makes the valve safe and waits for the
 // independent watchdog to reset the chip.
 #include "cortex_m.h"
-#include "stm32f407_irqs.h"
+#include "aquaservo/hal/stm32f4_position.h"
 
 extern "C" char __stack_top[];
-extern "C" void ADC_IRQHandler();
+extern "C" void Position_IRQHandler();
 
 namespace {
 
@@ -16,7 +18,7 @@ constexpr unsigned kExternalIrqs = 82;
 
 constexpr cm::VectorTable<kExternalIrqs> make_table(void* sp) {
   cm::VectorTable<kExternalIrqs> t = cm::default_vectors<kExternalIrqs>(sp);
-  t.handlers[cm::irq_slot(aquaservo::stm32f407::kAdcIrq)] = ADC_IRQHandler;
+  t.handlers[cm::irq_slot(aquaservo::hal::stm32f4::kPositionIrq)] = Position_IRQHandler;
   return t;
 }
 

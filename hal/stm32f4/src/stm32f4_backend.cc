@@ -4,7 +4,6 @@
 
 #include "aquaservo/app/board.h"
 #include "cortex_m.h"
-#include "stm32f407_irqs.h"
 
 namespace aquaservo::hal {
 namespace {
@@ -17,7 +16,6 @@ constexpr std::uintptr_t kRccAhb1enr = kRcc + 0x30, kRccApb1enr = kRcc + 0x40,
                          kRccApb2enr = kRcc + 0x44;
 constexpr std::uint32_t kGpioaEn = 1u << 0, kGpiobEn = 1u << 1;
 constexpr std::uint32_t kTim2En = 1u << 0, kUsart2En = 1u << 17, kDacEn = 1u << 29;
-constexpr std::uint32_t kAdc1En = 1u << 8;
 
 // GPIO (8.4)
 constexpr std::uintptr_t kGpioa = 0x40020000, kGpiob = 0x40020400;
@@ -34,27 +32,13 @@ void set_mode(std::uintptr_t port, unsigned pin, std::uint32_t mode) {
 
 // TIM2 (18.4): 16 MHz / (PSC + 1) = 1 MHz, / (ARR + 1) = 1 kHz.
 constexpr std::uintptr_t kTim2 = 0x40000000;
-constexpr std::uintptr_t kTimCr1 = 0x00, kTimCr2 = 0x04, kTimEgr = 0x14, kTimCnt = 0x24,
+constexpr std::uintptr_t kTimCr1 = 0x00, kTimCr2 = 0x04, kTimSr = 0x10, kTimEgr = 0x14, kTimCnt = 0x24,
                          kTimPsc = 0x28, kTimArr = 0x2C;
 constexpr std::uint32_t kTimCen = 1u << 0, kTimMmsUpdate = 2u << 4, kTimUg = 1u << 0;
 // APB1 prescaler 1 (reset value, no PLL): TIM2 runs at the 16 MHz core
 // clock (6.2), PSC 15 makes one count 16 core cycles.
 constexpr std::uint32_t kTim2CountHz = 1000000;
 constexpr std::uint32_t kCyclesPerTim2Count = Stm32f4Backend::kCoreHz / kTim2CountHz;
-
-// ADC1 (13.13), common registers at +0x300.
-constexpr std::uintptr_t kAdc1 = 0x40012000;
-constexpr std::uintptr_t kAdcSr = 0x00, kAdcCr1 = 0x04, kAdcCr2 = 0x08, kAdcSmpr2 = 0x10,
-                         kAdcSqr1 = 0x2C, kAdcSqr3 = 0x34, kAdcDr = 0x4C;
-constexpr std::uintptr_t kAdcCcr = 0x40012300 + 0x04;
-constexpr std::uint32_t kAdcOvr = 1u << 5;
-constexpr std::uint32_t kAdcEocie = 1u << 5;
-constexpr std::uint32_t kAdcAdon = 1u << 0;
-constexpr std::uint32_t kAdcEocs = 1u << 10;  // EOC per conversion; enables overrun detection
-constexpr std::uint32_t kAdcExtselTim2Trgo = 6u << 24, kAdcExtenRising = 1u << 28;
-constexpr unsigned kPositionChannel = 1;  // ADC1_IN1 = PA1
-constexpr std::uint32_t kSample144Cycles = 5;  // SMPx = 101
-using stm32f407::kAdcIrq;
 
 // DAC (14.5)
 constexpr std::uintptr_t kDac = 0x40007400;
@@ -119,7 +103,6 @@ void Stm32f4Backend::init() {
   g_board = this;
   reg(kRccAhb1enr) |= kGpioaEn | kGpiobEn;
   reg(kRccApb1enr) |= kTim2En | kUsart2En | kDacEn;
-  reg(kRccApb2enr) |= kAdc1En;
   asm volatile("dsb" ::: "memory");  // clocks on before the first peripheral access
 
   // Safe state first: the valve enable is low before the pin becomes an
@@ -136,20 +119,16 @@ void Stm32f4Backend::init() {
   reg(kUsart2 + kUsartBrr) = kUsartBrr115200;
   reg(kUsart2 + kUsartCr1) = kUsartUe | kUsartTe | kUsartRe;
 
-  // ADC1: 12 bit, one conversion of IN1, started by TIM2 TRGO.
-  set_mode(kGpioa, 1, kModeAnalog);
-  reg(kAdcCcr) = 0;  // ADCPRE = PCLK2 / 2 = 8 MHz (limit 36 MHz)
-  reg(kAdc1 + kAdcSmpr2) = kSample144Cycles << (3 * kPositionChannel);
-  reg(kAdc1 + kAdcSqr1) = 0;  // L = 0: one conversion
-  reg(kAdc1 + kAdcSqr3) = kPositionChannel;
-  reg(kAdc1 + kAdcCr1) = kAdcEocie;
-  reg(kAdc1 + kAdcCr2) = kAdcAdon | kAdcEocs | kAdcExtselTim2Trgo | kAdcExtenRising;
+  // The position front end (stm32f4_position.h): ADC1 + DMA2 on TIM2 TRGO,
+  // or SPI1 read by the TIM2 update interrupt.
+  stm32f4::position_init();
 
   // TIM2: 1 kHz update event as TRGO; counting starts in start_hardware_ticks().
   reg(kTim2 + kTimPsc) = kCyclesPerTim2Count - 1;
   reg(kTim2 + kTimArr) = kTim2CountHz / kTicksPerSecond - 1;
   reg(kTim2 + kTimCr2) = kTimMmsUpdate;
   reg(kTim2 + kTimEgr) = kTimUg;  // load PSC now (it is buffered)
+  reg(kTim2 + kTimSr) = 0;        // the UG update is not a tick (SSI: no early interrupt)
   reg(kTim2 + kTimCnt) = 0;
 
   // DWT cycle counter for compute times.
@@ -157,7 +136,7 @@ void Stm32f4Backend::init() {
   reg(cortex_m::kDwtCyccnt) = 0;
   reg(cortex_m::kDwtCtrl) |= 1u << 0;  // CYCCNTENA
 
-  cortex_m::reg8(cortex_m::kNvicIpr + kAdcIrq) = 0x40;  // byte field at a non-word address
+  cortex_m::reg8(cortex_m::kNvicIpr + stm32f4::kPositionIrq) = 0x40;  // byte field at a non-word address
 }
 
 void Stm32f4Backend::write_valve(std::int32_t code) {
@@ -211,7 +190,7 @@ void Stm32f4Backend::serial_write(const std::uint8_t* data, std::size_t n) {
 void Stm32f4Backend::inject_sample(const SensorSample& s) {
   if (hardware_ticks_) {
     reg(kTim2 + kTimCr1) = 0;
-    cortex_m::nvic_disable(kAdcIrq);
+    cortex_m::nvic_disable(stm32f4::kPositionIrq);
     hardware_ticks_ = false;
   }
   // After the tick interrupt is off: a tick's refresh would break the
@@ -223,7 +202,7 @@ void Stm32f4Backend::inject_sample(const SensorSample& s) {
 }
 
 bool Stm32f4Backend::start_hardware_ticks() {
-  cortex_m::nvic_enable(kAdcIrq);
+  cortex_m::nvic_enable(stm32f4::kPositionIrq);
   reg(kTim2 + kTimCr1) = kTimCen;
   hardware_ticks_ = true;
   return true;
@@ -232,14 +211,14 @@ bool Stm32f4Backend::start_hardware_ticks() {
 void Stm32f4Backend::mask_ticks(bool masked) {
   if (!hardware_ticks_) return;
   if (masked) {
-    cortex_m::nvic_disable(kAdcIrq);
+    cortex_m::nvic_disable(stm32f4::kPositionIrq);
     return;
   }
-  // A conversion that completed while masked (configuration takes a few
-  // milliseconds) set OVR: that overrun is ours, not a late tick, so it is
-  // cleared and the next tick uses the latest conversion.
-  reg(kAdc1 + kAdcSr) = ~kAdcOvr;  // rc_w0
-  cortex_m::nvic_enable(kAdcIrq);
+  // A result that completed while masked (configuration takes a few
+  // milliseconds) is ours, not a late tick: the front end drops it and the
+  // next tick uses the latest sample.
+  stm32f4::position_clear_stale();
+  cortex_m::nvic_enable(stm32f4::kPositionIrq);
 }
 
 void Stm32f4Backend::start_watchdog() {
@@ -250,26 +229,17 @@ void Stm32f4Backend::start_watchdog() {
   watchdog_started_ = true;
 }
 
-void Stm32f4Backend::on_conversion() {
-  const std::uint32_t sr = reg(kAdc1 + kAdcSr);
-  // DR read clears EOC. An overrun means a conversion was lost (a tick
-  // ran late): the code is marked invalid so the loop faults safe.
-  const std::int32_t code = static_cast<std::int32_t>(reg(kAdc1 + kAdcDr) & 0xFFFu);
-  if ((sr & kAdcOvr) != 0) {
-    reg(kAdc1 + kAdcSr) = ~kAdcOvr;  // rc_w0
-    latched_ = {-1, 0.0f, 0.0f, false};
-  } else {
-    latched_ = {code, 0.0f, 0.0f, false};
-  }
+void Stm32f4Backend::on_position(std::int32_t code) {
+  latched_ = {code, 0.0f, 0.0f, false};
   ++ticks_;
   app::aquaservo_on_tick();
 }
 
-}  // namespace aquaservo::hal
-
-extern "C" void ADC_IRQHandler() {
-  if (aquaservo::hal::g_board != nullptr) aquaservo::hal::g_board->on_conversion();
+void position_ready(std::int32_t code) {
+  if (g_board != nullptr) g_board->on_position(code);
 }
+
+}  // namespace aquaservo::hal
 
 // Any fault or unexpected interrupt: valve disabled, DAC at its centre;
 // the watchdog (if started) then resets the chip into the same state.

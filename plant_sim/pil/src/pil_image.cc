@@ -121,9 +121,9 @@ TickStack tick_stack(const std::string& build_dir) {
     t.error = "no -fcallgraph-info (.ci) files under " + build_dir;
     return t;
   }
-  const auto irq = g.nodes.find("ADC_IRQHandler");
+  const auto irq = g.nodes.find("Position_IRQHandler");
   const bool interrupt = irq != g.nodes.end() && irq->second.bytes >= 0;
-  t.root = interrupt ? "ADC_IRQHandler" : "aquaservo_on_tick";
+  t.root = interrupt ? "Position_IRQHandler" : "aquaservo_on_tick";
   const StackDepth d = worst_case(g, t.root);
   if (!d.problems.empty()) {
     t.error = "stack of " + t.root + " not bounded: " + d.problems.front();

@@ -2,9 +2,11 @@
 //
 // Clock: the 16 MHz HSI, no PLL (the step needs a few hundred cycles of
 // the 16000 in a period; fewer clocks to configure, fewer to get wrong).
-// Tick: TIM2 update at 1 kHz is ADC1's external trigger (TRGO); ADC1
-// converts the position on IN1 (PA1) and its end-of-conversion interrupt
-// runs the loop through aquaservo_on_tick(). Valve: DAC channel 1 (PA4),
+// Tick: TIM2 update at 1 kHz; the position front end chosen at build time
+// (stm32f4_position.h) turns it into a position sample and runs the loop
+// through aquaservo_on_tick(): analog, ADC1 converts IN1 (PA1) n times on
+// TIM2 TRGO into DMA2 and the DMA's transfer-complete interrupt sums them;
+// ssi, the TIM2 update interrupt reads one SSI frame over SPI1. Valve: DAC channel 1 (PA4),
 // valve-card enable on PB0 (push-pull, external pull-down: off while the
 // pin floats at reset). IWDG: about 5 ms, started by the first successful
 // configuration, refreshed only by ticks that met their deadline; about
@@ -17,6 +19,7 @@
 
 #include "aquaservo/app/board.h"
 #include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/hal/stm32f4_position.h"
 #include "aquaservo/hal/stm32f4_scaling.h"
 #include "aquaservo/protocol/messages.h"
 
@@ -48,8 +51,9 @@ class Stm32f4Backend {
   std::uint32_t timestamp() const;
   /// 16 MHz.
   std::uint32_t timestamp_hz() const { return kCoreHz; }
-  /// 4-20 mA transducer through the front end (stm32f4_scaling.h).
-  AdcScale position_scale() const { return stm32f4::kPositionAdc; }
+  /// The image's position front end (stm32f4_position.h): summed 4-20 mA
+  /// codes, or decoded SSI counts.
+  AdcScale position_scale() const { return stm32f4::kPositionScale; }
   /// DAC through the +/-10 V difference amplifier (stm32f4_scaling.h).
   DacScale valve_scale() const { return stm32f4::kValveDac; }
 
@@ -79,9 +83,10 @@ class Stm32f4Backend {
   /// link mode: now.
   std::uint32_t tick_due_timestamp() const;
 
-  /// ADC end-of-conversion: latches the code and runs the tick. Called by
-  /// ADC_IRQHandler only (interrupt context).
-  void on_conversion();
+  /// A new position sample (a code, or kInvalidPositionCode): latches it
+  /// and runs the tick. Called through position_ready() by the front end's
+  /// Position_IRQHandler only (interrupt context).
+  void on_position(std::int32_t code);
 
  private:
   SensorSample latched_{};  // written and read in the tick context only
@@ -92,6 +97,10 @@ class Stm32f4Backend {
   bool watchdog_started_ = false;
   std::uint32_t watchdog_refreshes_ = 0;  // counts the loop's refresh calls
 };
+
+/// Tick context only: the front end's interrupt hands over one position
+/// sample (code or kInvalidPositionCode) and the board runs its tick.
+void position_ready(std::int32_t code);
 
 static_assert(Backend<Stm32f4Backend>);
 static_assert(app::Board<Stm32f4Backend>);

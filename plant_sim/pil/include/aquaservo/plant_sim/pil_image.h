@@ -36,7 +36,7 @@ ImageFootprint read_footprint(const std::string& elf_path);
 struct TickStack {
   bool ok = false;
   std::string error;
-  std::string root;   ///< ADC_IRQHandler (a board's interrupt) or aquaservo_on_tick
+  std::string root;   ///< Position_IRQHandler (a board's tick interrupt) or aquaservo_on_tick
   long bytes = 0;     ///< frames + kExceptionFrameBytes when entered by interrupt
   std::vector<std::string> path;
 };

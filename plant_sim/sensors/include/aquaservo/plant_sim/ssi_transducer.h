@@ -8,12 +8,14 @@
 
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/hal/ssi_frame.h"
+#include "aquaservo/hal/stm32f4_front_end_settings.h"
 
 namespace aquaservo::plant_sim {
 
 /// Distance from the transducer's count 0 to the stroke's start (its null
-/// zone), metres: count 0, a data line stuck low, lies outside the stroke.
-inline constexpr double kSsiZeroOffsetM = 0.025;
+/// zone), metres, as the board's SSI front end is built for: count 0, a
+/// data line stuck low, lies outside the stroke.
+inline constexpr double kSsiZeroOffsetM = hal::stm32f4::kSsiZeroOffsetM;
 /// Measuring length beyond the stroke's end, metres. Outside
 /// [-kSsiZeroOffsetM, 0.5 + kSsiOverTravelM] the magnet is lost: the
 /// transducer sets its error bit and sends count 0.
