@@ -9,6 +9,7 @@
 #include "aquaservo/plant_sim/sil_run.h"
 #include "aquaservo/cli/cli.h"
 #include "commands.h"
+#include "noise_study.h"
 #include "paper_table.h"
 
 namespace aquaservo::aquasim {
@@ -34,7 +35,7 @@ std::vector<Panel> join(std::vector<Panel> a, const std::vector<Panel>& b) {
 }  // namespace
 
 Command paper_command(PaperOptions& o) {
-  return {"aquasim paper", "regenerates every simulated figure of the paper (Figs. 1-23) and results.md", {
+  return {"aquasim paper", "regenerates every simulated figure of the paper (Figs. 1-23), the noise study (fig24) and results.md", {
       text("--out", "DIR", o.out_dir, "a directory (created with its parents if missing)",
            "where the SVG figures and results.md are written").needed(),
   }, ""};
@@ -106,7 +107,11 @@ int cmd_paper(int argc, char** argv) {
           join(plant_sim::response_panels(runs.filter30[0]), plant_sim::response_panels(runs.filter30[1])));
   out.add("fig23b_filter_100.svg", "Section 6 (i): position with a 100 rad/s filter (1 kHz differentiator)",
           join(plant_sim::response_panels(runs.filter100[0]), plant_sim::response_panels(runs.filter100[1])));
-  out.files.emplace_back("results.md", results_markdown(runs));
+  const NoiseStudy noise = run_noise_study();
+  out.add("fig24_noise.svg",
+          "Beyond the paper: valve activity and settling vs position noise, paper observer vs Kalman",
+          noise_panels(noise));
+  out.files.emplace_back("results.md", results_markdown(runs) + "\n" + noise_markdown(noise));
 
   for (const auto& [name, content] : out.files) write_output("--out", dir + "/" + name, content);
   std::printf("wrote %zu files to %s\n", out.files.size(), dir.c_str());
