@@ -1,5 +1,6 @@
 // `aquasim run`: one closed-loop scenario, summary on stdout, optional CSV
 // and SVG written only after the run completed.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -9,17 +10,79 @@
 #include "aquaservo/plant_sim/sil_run.h"
 #include "aquaservo/plant_sim/svg.h"
 #include "commands.h"
-#include "run_json.h"
 #include "run_options.h"
 
 namespace aquaservo::aquasim {
 
 using namespace cli;
 
+namespace {
+
+std::string jnum(double v) { return std::isfinite(v) ? shortest(v) : std::string("null"); }
+
+bool kalman_observer(const core::ControllerConfig& c) {
+  return c.estimator == core::Estimator::kObserver && c.observer_gain == core::ObserverGain::kKalman;
+}
+
+// The sensor and observer-gain settings (issue 7), appended to "settings".
+std::string sensor_json(const RunOptions& o) {
+  const core::ControllerConfig& c = o.spec.controller;
+  const plant_sim::ConverterOptions& v = o.spec.converters;
+  const bool kalman = kalman_observer(c);
+  const bool analog = v.sensor == plant_sim::PositionSensor::kAnalog;
+  const bool ssi = v.sensor == plant_sim::PositionSensor::kSsi;
+  const std::string null = "null";
+  return ", \"sensor\": \"" + std::string(sensor_name(v.sensor)) + "\", \"oversampling\": " +
+         (analog ? std::to_string(v.oversampling) : null) + ", \"adc_noise_lsb\": " +
+         (analog ? shortest(v.adc_noise_lsb) : null) + ", \"ssi_bits\": " +
+         (ssi ? std::to_string(v.ssi_frame_bits) : null) + ", \"ssi_code\": " +
+         (ssi ? std::string(v.ssi_gray ? "\"gray\"" : "\"binary\"") : null) + ", \"ssi_resolution_m\": " +
+         (ssi ? shortest(v.ssi_resolution_m) : null) + ", \"ssi_latency_us\": " +
+         (ssi ? shortest(v.ssi_latency_us) : null) + ", \"observer\": \"" +
+         observer_gain_name(c.observer_gain) + "\", \"design_noise_std_m\": " +
+         (kalman ? shortest(c.design_noise_std_m) : null) + ", \"design_resolution_m\": " +
+         (kalman ? shortest(c.design_resolution_m) : null) + ", \"disturbance_v_rt_hz\": " +
+         (kalman ? shortest(c.disturbance_v_rt_hz) : null);
+}
+
+// The settings and the summary figures of one run, one JSON object.
+std::string run_json(const RunOptions& o, const plant_sim::Summary& s, const plant_sim::Trace& t) {
+  const core::ControllerConfig& c = o.spec.controller;
+  const plant_sim::ConverterOptions& v = o.spec.converters;
+  char hash[24];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(plant_sim::command_hash(t)));
+  std::string j = "{\n  \"scenario\": \"";
+  j += o.spec.scenario == plant_sim::Scenario::kShort ? "short" : "long";
+  j += "\",\n  \"settings\": {\"estimator\": \"" + std::string(estimator_name(c.estimator)) +
+       "\", \"design\": \"" + (c.design == core::Design::kPaper ? "paper" : "discrete") +
+       "\", \"kp_v_per_m\": " + shortest(c.kp_v_per_m) + ", \"pf_rad_s\": " + shortest(c.pf_rad_s) +
+       ", \"observer_x0_m\": " + (c.observer_x0_given ? shortest(c.observer_x0_m) : std::string("null")) +
+       ", \"wn_scale\": " + shortest(o.spec.scales.wn) + ", \"kqa_scale\": " + shortest(o.spec.scales.kqa) +
+       ", \"delta_scale\": " + shortest(o.spec.scales.delta) + ", \"duration_s\": " + shortest(o.duration_s) +
+       ", \"adc_bits\": " + std::to_string(v.adc_bits) + ", \"dac_bits\": " + std::to_string(v.dac_bits) +
+       ", \"noise_std_m\": " + shortest(v.noise_std_m) + ", \"seed\": " + std::to_string(v.seed) +
+       ", \"target\": \"" + (!o.pil_elf.empty() ? "qemu" : !o.serial_device.empty() ? "serial" : "sil") + "\"" +
+       sensor_json(o) + "}";
+  j += ",\n  \"summary\": {\"settled\": " + std::string(s.settled ? "true" : "false") +
+       ", \"settling_time_s\": " + (s.settled ? jnum(s.settling_time_s) : std::string("null")) +
+       ", \"overshoot_pct\": " + jnum(s.overshoot_pct) + ", \"saturation_time_s\": " + jnum(s.saturation_time_s) +
+       ", \"final_error_m\": " + jnum(s.final_error_m) +
+       ", \"max_position_est_error_m\": " + jnum(s.max_position_est_error_m) +
+       ", \"max_velocity_est_error_mps\": " + jnum(s.max_velocity_est_error_mps) +
+       ", \"iae_velocity_est_m\": " + jnum(s.iae_velocity_est_m) + ", \"activity_from_s\": " + jnum(s.activity_from_s) +
+       ", \"u_std_v\": " + jnum(s.u_std_v) + ", \"u_peak_to_peak_v\": " + jnum(s.u_peak_to_peak_v) +
+       ", \"valve_travel_v_per_s\": " + jnum(s.valve_travel_v_per_s) +
+       ", \"position_jitter_m\": " + jnum(s.position_jitter_m) + "}";
+  j += ",\n  \"rows\": " + std::to_string(t.rows.size()) + ", \"command_hash\": \"" + hash + "\"\n}\n";
+  return j;
+}
+
+}  // namespace
+
 int cmd_run(int argc, char** argv) {
   RunOptions o;
   if (!parse_run_options(argc, argv, o)) return 0;
-  // With --csv - or --json - that output owns stdout; the summary lines go to stderr.
+  // With --csv - or --json - that file owns stdout; the summary lines go to stderr.
   std::ostream& report = o.csv_path == "-" || o.json_path == "-" ? std::cerr : std::cout;
   const auto& conv = o.spec.converters;
   if (conv.noise_std_m > 0.0 || conv.adc_noise_lsb > 0.0)
@@ -27,11 +90,11 @@ int cmd_run(int argc, char** argv) {
            << cli::shortest(conv.adc_noise_lsb) << " LSB, seed " << conv.seed << "\n";
   if (conv.sensor != plant_sim::PositionSensor::kIdeal)
     report << "sensor " << sensor_name(conv.sensor) << "\n";
-  const auto& c = o.spec.controller;
-  if (c.estimator == core::Estimator::kObserver && c.observer_gain == core::ObserverGain::kKalman)
-    report << "kalman observer designed for sigma " << cli::shortest(c.design_noise_std_m)
-           << " m, q " << cli::shortest(c.design_resolution_m) << " m, disturbance "
-           << cli::shortest(c.disturbance_v_rt_hz) << " V/sqrt(Hz)\n";
+  const auto& cfg = o.spec.controller;
+  if (kalman_observer(cfg))
+    report << "kalman observer designed for sigma " << cli::shortest(cfg.design_noise_std_m)
+           << " m, q " << cli::shortest(cfg.design_resolution_m) << " m, disturbance "
+           << cli::shortest(cfg.disturbance_v_rt_hz) << " V/sqrt(Hz)\n";
 
   plant_sim::Trace trace;
   if (o.pil_elf.empty() && o.serial_device.empty()) {
@@ -42,6 +105,7 @@ int cmd_run(int argc, char** argv) {
                                                     : plant_sim::PilLink::Kind::kQemu,
                                   o.pil_elf.empty() ? o.serial_device : o.pil_elf};
     plant_sim::PilResult pil = plant_sim::run_pil(o.spec, link);
+    if (!pil.ok && pil.refused) throw UsageError(pil.error);
     if (!pil.ok) throw RunError(pil.error);
     trace = std::move(pil.trace);
   }
@@ -49,7 +113,7 @@ int cmd_run(int argc, char** argv) {
   const double start_m = plant_sim::targets(o.spec.scenario).start_m;
   const plant_sim::Summary summary = plant_sim::summarize(trace, start_m);
   plant_sim::print_summary(report, summary);
-  if (!o.json_path.empty()) write_output("--json", o.json_path, summary_json(o, summary));
+  if (!o.json_path.empty()) write_output("--json", o.json_path, run_json(o, summary, trace));
   if (!o.csv_path.empty()) {
     std::ostringstream csv;
     plant_sim::write_csv(csv, trace);
@@ -60,10 +124,10 @@ int cmd_run(int argc, char** argv) {
     std::vector<plant_sim::Panel> panels = plant_sim::response_panels(trace);
     for (auto& p : plant_sim::state_panels(trace, std::string("estimate (") + est + ")"))
       panels.push_back(p);
-    const std::string title = std::string(o.spec.scenario == plant_sim::Scenario::kShort
-                                              ? "Short trajectory 0.275 -> 0.280 m"
-                                              : "Long trajectory 0.250 -> 0.280 m") +
-                              ", estimator: " + est;
+    const plant_sim::StepTargets tg = plant_sim::targets(o.spec.scenario);
+    const std::string title = std::string(o.spec.scenario == plant_sim::Scenario::kShort ? "Short" : "Long") +
+                              " trajectory " + shortest(tg.start_m) + " -> " + shortest(tg.setpoint_m) +
+                              " m\n" + run_settings(o);
     write_output("--svg", o.svg_path, plant_sim::render_svg(title, panels));
   }
   return 0;
