@@ -209,8 +209,9 @@ void test_selection_and_validation() {
   cfg.observer_gain = core::ObserverGain::kKalman;
   cfg.design_noise_std_m = 5e-6f;
   CHECK(core::validate(cfg) == core::ConfigError::kOk);
-  const auto g1 = core::make_step_gains<float>(cfg);
-  CHECK(g1.ok);
+  bool ok = false;
+  const auto g1 = core::make_step_gains<float>(cfg, core::kDesign, kTs, &ok);
+  CHECK(ok);
   CHECK(g1.observer.l(0, 0) == static_cast<float>(kCompiled.l(0, 0)));
   using E = core::ConfigError;
   auto with = [](auto f) {

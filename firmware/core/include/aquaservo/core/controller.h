@@ -38,7 +38,6 @@ struct StepGains {
   T limit_v;                                ///< valve-card saturation
   CurrentObserver<T> observer;              ///< section 5 estimator with its gains
   FilteredDifferentiator<T> differentiator; ///< section 6 estimator with its gains
-  bool ok = true;                           ///< false: the Kalman design did not converge
   FeedforwardGains<T> feedforward;          ///< model inverse of the design's plant
 };
 
@@ -50,10 +49,12 @@ constexpr KalmanNoise kalman_noise(const ControllerConfig& cfg) {
 
 /// Builds the step gains for a validated configuration from design tables.
 /// Runs at configure time (it calls exp_scalar in double), never per tick.
+/// design_ok (optional) is set false when the Kalman design did not
+/// converge (the gains are then unusable); the loop refuses such a config.
 template <class T>
 constexpr StepGains<T> make_step_gains(const ControllerConfig& cfg,
                                        const DesignTables& d = kDesign,
-                                       double ts_s = kControlPeriodS) {
+                                       double ts_s = kControlPeriodS, bool* design_ok = nullptr) {
   StepGains<T> g{};
   g.k = cast<T>(cfg.design == Design::kDiscrete ? d.kd : d.k);
   g.kp_v_per_m = scalar_from<T>(static_cast<double>(cfg.kp_v_per_m));
@@ -63,7 +64,7 @@ constexpr StepGains<T> make_step_gains(const ControllerConfig& cfg,
   if (cfg.observer_gain == ObserverGain::kKalman) {
     const KalmanGain kg = design_kalman(d.a, d.b, d.phi, kalman_noise(cfg), ts_s);
     g.observer.l = cast<T>(kg.l);
-    g.ok = kg.ok;
+    if (design_ok != nullptr) *design_ok = kg.ok;
   } else {
     g.observer.l = cast<T>(d.ld);
   }

@@ -49,8 +49,10 @@ class ControlLoop {
   core::ConfigError configure(const core::ControllerConfig& cfg) {
     const core::ConfigError err = core::validate(cfg);
     if (err != core::ConfigError::kOk) return err;
-    const core::StepGains<float> gains = core::make_step_gains<float>(cfg);
-    if (!gains.ok) return core::ConfigError::kKalmanDesign;
+    bool design_ok = true;
+    const core::StepGains<float> gains =
+        core::make_step_gains<float>(cfg, core::kDesign, core::kControlPeriodS, &design_ok);
+    if (!design_ok) return core::ConfigError::kKalmanDesign;
     controller_ = core::Controller<float>(cfg, gains);
     generator_.hold(cfg.setpoint_m);
     profiled_ = false;
