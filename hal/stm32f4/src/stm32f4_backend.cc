@@ -2,7 +2,6 @@
 // positions from RM0090 rev 19 (section numbers in the comments).
 #include "aquaservo/hal/stm32f4_backend.h"
 
-#include "aquaservo/app/board.h"
 #include "cortex_m.h"
 
 namespace aquaservo::hal {
@@ -233,7 +232,7 @@ void Stm32f4Backend::start_watchdog() {
 void Stm32f4Backend::on_position(std::int32_t code) {
   latched_ = {code, 0.0f, 0.0f, false};
   ++ticks_;
-  app::aquaservo_on_tick();
+  ::aquaservo::hal::aquaservo_on_tick();  // board_concept.h; defined by the application
 }
 
 void position_ready(std::int32_t code) {
