@@ -12,6 +12,7 @@
 #include "aquaservo/plant_sim/sil_run.h"
 #include "aquaservo/cli/cli.h"
 #include "commands.h"
+#include "noise_study.h"
 #include "paper_table.h"
 
 namespace aquaservo::aquasim {
@@ -157,7 +158,11 @@ int cmd_paper(int argc, char** argv) {
   out.add("fig23b_filter_100.svg",
           "Section 6 (i): 30 rad/s filter (left, stable) vs 100 rad/s filter (right, unstable), 1 kHz",
           compare, 2);
-  out.files.emplace_back("results.md", results_markdown(runs));
+  const NoiseStudy noise = run_noise_study();
+  out.add("fig24_noise.svg",
+          "Beyond the paper: valve activity and settling vs position noise, paper observer vs Kalman",
+          noise_panels(noise));
+  out.files.emplace_back("results.md", results_markdown(runs) + "\n" + noise_markdown(noise));
 
   for (const auto& [name, content] : out.files) write_output("--out", dir + "/" + name, content);
   std::printf("wrote %zu files to %s\n", out.files.size(), dir.c_str());
