@@ -22,7 +22,7 @@ struct CylinderParams {
   double stroke_m = 0.5;            ///< L: piston travel, 0 = retracted end stop
   double piston_area_m2 = 1.9635e-3;  ///< A1: 50 mm bore
   double annulus_area_m2 = 1.3477e-3; ///< A2: 50 mm bore, 28 mm rod
-  double dead_volume_m3 = 2.0e-5;   ///< V01 = V02: ports and hoses of each chamber
+  double dead_volume_m3 = 2.0e-5;   ///< V01 = V02: ports and hoses (start value; calibrated)
   double mass_kg = 850.0;           ///< moving mass (Makinen's rig, the paper's m)
   // Fluid.
   double bulk_modulus_pa = 2.2e9;   ///< beta: tap water at 20 C
@@ -32,7 +32,7 @@ struct CylinderParams {
   double tank_pa = 0.0;             ///< pt: gauge
   // Valve.
   double input_limit_v = 10.0;      ///< card voltage for full spool opening
-  double kv_m3_per_s_sqrt_pa = 7.0e-8;  ///< Kv of the A-side edges (P->A, A->T)
+  double kv_m3_per_s_sqrt_pa = 7.0e-8;  ///< Kv of the A-side edges (P->A, A->T) (start; calibrated)
   double kv_ratio = -1.0;           ///< B-side Kv / A-side Kv; < 0: A2/A1 (matched valve)
   double overlap = 0.0;             ///< per-edge overlap, fraction of full opening (0: critical centre)
   double dp_laminar_pa = 1.0e5;     ///< below this |dp| the edge flow turns laminar (smooths sqrt)
@@ -40,7 +40,7 @@ struct CylinderParams {
   double spool_bandwidth_rad_s = 3000.0;  ///< 1/tau (order 1) or w_v (order 2)
   double spool_damping = 0.7;       ///< z_v (order 2 only)
   // Friction and end stops.
-  double viscous_n_s_per_m = 2.0e4; ///< b
+  double viscous_n_s_per_m = 2.0e4; ///< b (start value; calibrated)
   double coulomb_n = 100.0;         ///< Fc
   double coulomb_velocity_mps = 1.0e-3;  ///< v_s: tanh smoothing of sign(v)
   double stop_stiffness_n_per_m = 5.0e8;  ///< end-stop contact spring
