@@ -11,3 +11,4 @@ aquaservo_add_test(test_firmware_app LABELS unit SOURCES test_firmware_app.cc LI
 aquaservo_add_test(test_stm32f4_scaling LABELS unit SOURCES test_stm32f4_scaling.cc LIBS aquaservo_hal_facade)
 target_include_directories(test_stm32f4_scaling PRIVATE ${PROJECT_SOURCE_DIR}/hal/stm32f4/include)
 aquaservo_add_test(test_supervisor LABELS unit SOURCES test_supervisor.cc LIBS aquaservo_supervisor)
+aquaservo_add_test(test_stability LABELS unit SOURCES test_stability.cc LIBS aquaservo_plant)

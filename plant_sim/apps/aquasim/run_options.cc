@@ -1,6 +1,9 @@
 #include "run_options.h"
 
 #include <cmath>
+#include <cstdio>
+
+#include "aquaservo/core/stability.h"
 
 #include "aquaservo/plant_sim/pil_image.h"
 #include "aquaservo/plant_sim/pil_link.h"
@@ -87,6 +90,14 @@ RunOptions parse_run_options(int argc, char** argv) {
   if (!o.pil_elf.empty() && !o.serial_device.empty())
     throw UsageError("--pil and --serial exclude each other (one target per run)");
   o.spec.ticks = static_cast<std::int64_t>(std::llround(duration_s / core::kControlPeriodS));
+  if (core::validate_design(c) == core::ConfigError::kUnstable) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "--kp/--pf/--design/--estimator: the nominal closed loop is unstable at 1 kHz "
+                  "(largest |eigenvalue| %.5f >= 1); lower --kp",
+                  std::sqrt(core::spectral_radius_sq(c)));
+    throw UsageError(buf);
+  }
   return o;
 }
 

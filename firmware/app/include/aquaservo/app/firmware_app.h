@@ -12,6 +12,7 @@
 #include "aquaservo/app/bench.h"
 #include "aquaservo/app/board.h"
 #include "aquaservo/core/config.h"
+#include "aquaservo/core/stability.h"
 #include "aquaservo/loop/control_loop.h"
 #include "aquaservo/protocol/frame.h"
 #include "aquaservo/protocol/message_codec.h"
@@ -82,7 +83,8 @@ class FirmwareApp {
     if (!protocol::decode(f, cfg)) return reply_status(f.type, Status::kBadFrame, 0);
     if (hardware_ticks_ && running()) return reply_status(f.type, Status::kBusy, 0);
     board_.mask_ticks(true);
-    const core::ConfigError err = loop_.configure(cfg);
+    core::ConfigError err = core::validate_design(cfg);  // range, then nominal stability
+    if (err == core::ConfigError::kOk) err = loop_.configure(cfg);
     board_.mask_ticks(false);
     if (err != core::ConfigError::kOk)
       return reply_status(f.type, Status::kBadConfig, static_cast<std::uint8_t>(err));

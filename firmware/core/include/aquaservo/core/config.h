@@ -57,6 +57,7 @@ enum class ConfigError : std::uint8_t {
   kPf,          ///< p_f outside [kMinPfRadS, kMaxPfRadS] or NaN
   kSetpoint,    ///< setpoint outside the stroke or NaN
   kObserverX0,  ///< given observer start outside the stroke or NaN
+  kUnstable,    ///< fields in range, but the nominal closed loop is not stable at 1 kHz (stability.h)
 };
 
 /// True when lo <= x <= hi; false for NaN, which fails every comparison.
