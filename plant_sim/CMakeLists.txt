@@ -5,28 +5,34 @@
 #   faults/   fault injection (--fault) and the fault campaign
 #   report/   a run's trace, its analysis, SVG figures, atomic output files
 #   sil/      software in the loop: scenarios and the lockstep runner
+#   setpoint/ setpoint sources: steps, profiled moves, sine, recorded trajectories
 #   pil/      processor in the loop: target link, protocol session, images
 #   realtime/ pacing the loop against the host clock
 #   apps/     aquasim, aquabench and their shared flag parsing
 add_library(aquaservo_plant STATIC sensors/src/noise.cc sensors/src/sensors.cc
+            sensors/src/analog_transmitter.cc sensors/src/ssi_transducer.cc
             faults/src/fault_spec.cc faults/src/fault_injector.cc)
 target_include_directories(aquaservo_plant PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/model/include ${CMAKE_CURRENT_SOURCE_DIR}/sensors/include
   ${CMAKE_CURRENT_SOURCE_DIR}/faults/include)
-target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade)
+target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade
+                      aquaservo_hal_stm32f4_front_end)
 
 add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
-            report/src/svg.cc report/src/figures.cc report/src/output_file.cc)
+            report/src/svg.cc report/src/figures.cc report/src/output_file.cc
+            report/src/valve_activity.cc)
 target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
 
-add_library(aquaservo_sim STATIC sil/src/sil_run.cc faults/src/fault_campaign.cc)
-target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include)
+add_library(aquaservo_sim STATIC sil/src/sil_run.cc setpoint/src/setpoint.cc faults/src/fault_campaign.cc)
+target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include
+                           ${CMAKE_CURRENT_SOURCE_DIR}/setpoint/include)
+target_link_libraries(aquaservo_sim PUBLIC aquaservo_motion)
 target_link_libraries(aquaservo_sim PUBLIC aquaservo_analysis aquaservo_hal_host_sim)
 
 # Processor-in-the-loop harness: target link, protocol session, run_pil().
 add_library(aquaservo_pil STATIC pil/src/pil_link.cc pil/src/pil_session.cc pil/src/pil_run.cc
-            pil/src/pil_callgraph.cc pil/src/pil_image.cc)
+            pil/src/pil_callgraph.cc pil/src/pil_image.cc pil/src/pil_checks.cc)
 target_include_directories(aquaservo_pil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pil/include)
 target_link_libraries(aquaservo_pil PUBLIC aquaservo_sim aquaservo_protocol)
 

@@ -16,10 +16,13 @@ namespace aquaservo::aquasim {
 using namespace cli;
 
 int cmd_run(int argc, char** argv) {
-  const RunOptions o = parse_run_options(argc, argv);
+  RunOptions o;
+  if (!parse_run_options(argc, argv, o)) return 0;
+  // With --csv - the CSV owns stdout; the summary lines go to stderr.
+  std::ostream& report = o.csv_path == "-" ? std::cerr : std::cout;
   if (o.spec.converters.noise_std_m > 0.0)
-    std::printf("sensor noise %.3g m (std), seed %llu\n", o.spec.converters.noise_std_m,
-                static_cast<unsigned long long>(o.spec.converters.seed));
+    report << "sensor noise " << cli::shortest(o.spec.converters.noise_std_m) << " m (std), seed "
+           << o.spec.converters.seed << "\n";
 
   plant_sim::Trace trace;
   if (o.pil_elf.empty() && o.serial_device.empty()) {
@@ -30,15 +33,13 @@ int cmd_run(int argc, char** argv) {
                                                     : plant_sim::PilLink::Kind::kQemu,
                                   o.pil_elf.empty() ? o.serial_device : o.pil_elf};
     plant_sim::PilResult pil = plant_sim::run_pil(o.spec, link);
-    if (!pil.ok) {
-      std::fprintf(stderr, "aquasim run: %s\n", pil.error.c_str());
-      return 1;
-    }
+    if (!pil.ok && pil.refused) throw UsageError(pil.error);
+    if (!pil.ok) throw RunError(pil.error);
     trace = std::move(pil.trace);
   }
 
   const double start_m = plant_sim::targets(o.spec.scenario).start_m;
-  plant_sim::print_summary(std::cout, plant_sim::summarize(trace, start_m));
+  plant_sim::print_summary(report, plant_sim::summarize(trace, start_m));
   if (!o.csv_path.empty()) {
     std::ostringstream csv;
     plant_sim::write_csv(csv, trace);
@@ -49,10 +50,10 @@ int cmd_run(int argc, char** argv) {
     std::vector<plant_sim::Panel> panels = plant_sim::response_panels(trace);
     for (auto& p : plant_sim::state_panels(trace, std::string("estimate (") + est + ")"))
       panels.push_back(p);
-    const std::string title = std::string(o.spec.scenario == plant_sim::Scenario::kShort
-                                              ? "Short trajectory 0.275 -> 0.280 m"
-                                              : "Long trajectory 0.250 -> 0.280 m") +
-                              ", estimator: " + est;
+    const plant_sim::StepTargets tg = plant_sim::targets(o.spec.scenario);
+    const std::string title = std::string(o.spec.scenario == plant_sim::Scenario::kShort ? "Short" : "Long") +
+                              " trajectory " + shortest(tg.start_m) + " -> " + shortest(tg.setpoint_m) +
+                              " m\n" + run_settings(o);
     write_output("--svg", o.svg_path, plant_sim::render_svg(title, panels));
   }
   return 0;
