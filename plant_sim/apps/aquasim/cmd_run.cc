@@ -4,6 +4,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/plant_sim/figures.h"
 #include "aquaservo/plant_sim/pil_run.h"
 #include "aquaservo/plant_sim/sil_run.h"
@@ -40,6 +41,7 @@ int cmd_run(int argc, char** argv) {
 
   const double start_m = plant_sim::targets(o.spec.scenario).start_m;
   plant_sim::print_summary(report, plant_sim::summarize(trace, start_m));
+  if (o.spec.supervised) plant_sim::print_supervision(report, trace);
   if (!o.csv_path.empty()) {
     std::ostringstream csv;
     plant_sim::write_csv(csv, trace);

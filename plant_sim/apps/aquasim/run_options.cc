@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "aquaservo/core/stability.h"
+#include "aquaservo/plant_sim/fault_spec.h"
 
 #include "aquaservo/plant_sim/pil_image.h"
 #include "aquaservo/plant_sim/pil_link.h"
@@ -54,6 +55,32 @@ Flag bits(std::string name, int& target, std::string help) {
   return f;
 }
 
+// --fault KIND@T_S[:PARAM], repeatable: one injection each; implies --supervise.
+Flag fault_flag(RunOptions& o) {
+  std::string kinds;
+  for (plant_sim::FaultKind k : plant_sim::kAllFaultKinds) {
+    if (!kinds.empty()) kinds += '|';
+    kinds += plant_sim::fault_name(k);
+  }
+  Flag f;
+  f.name = "--fault";
+  f.value = "KIND@T_S[:PARAM]";
+  f.fallback = "none";
+  f.accepts = "KIND@T_S[:PARAM], KIND " + kinds + ", T_S in [0, 60] s";
+  f.help = "inject a fault at T_S seconds (repeatable; implies --supervise; PARAM: offset m, "
+           "noise-burst std m, overrun s)";
+  f.kind = cli::Kind::kText;
+  f.apply = [&o](const Flag& self, const std::string& v) {
+    std::string why;
+    const std::optional<plant_sim::FaultSpec> spec = plant_sim::parse_fault(v, 60.0, why);
+    if (!spec) throw cli::UsageError(why + ", got '" + v + "'");
+    (void)self;
+    o.spec.faults.push_back(*spec);
+    o.spec.supervised = true;
+  };
+  return std::move(f).repeats();
+}
+
 std::string scenario_notes() {
   const auto s = plant_sim::targets(plant_sim::Scenario::kShort);
   const auto l = plant_sim::targets(plant_sim::Scenario::kLong);
@@ -90,6 +117,9 @@ cli::Command run_command(RunOptions& o) {
       cli::integer("--seed", "N", "", conv.seed, 0, UINT64_MAX, "seed of the sensor noise (logged)"),
       bits("--adc-bits", conv.adc_bits, "position ADC resolution over the stroke"),
       bits("--dac-bits", conv.dac_bits, "valve DAC resolution over +-10 V"),
+      cli::option("--supervise", o.spec.supervised,
+                  "run the device state machine and monitors (docs/supervisor.md); the master requests ACTIVE"),
+      fault_flag(o),
       cli::output("--csv", o.csv_path, "trace as CSV (t,r,y,x1..3,xh1..3,u)", cli::kStdoutAllowed),
       cli::output("--svg", o.svg_path, "figure of the run"),
       cli::text("--pil", "QEMU_IMAGE.elf", o.pil_elf, "the qemu-m4f ARM ELF image",
@@ -115,6 +145,8 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
   if (!o.pil_elf.empty() && !o.serial_device.empty())
     throw cli::UsageError("--pil and --serial exclude each other (one target per run)");
   o.spec.ticks = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));
+  if (o.spec.supervised && (!o.pil_elf.empty() || !o.serial_device.empty()))
+    throw cli::UsageError("--fault/--supervise: supervised runs are host (SIL) only so far, not with --pil/--serial");
   const core::ControllerConfig& c = o.spec.controller;
   if (core::validate_design(c) == core::ConfigError::kUnstable) {
     char buf[200];

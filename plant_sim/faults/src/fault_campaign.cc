@@ -20,7 +20,29 @@ constexpr double kObservableCommandV = 2.0;
 
 const char* scenario_name(Scenario s) { return s == Scenario::kShort ? "short" : "long"; }
 
-const char* state_name(std::uint8_t s) {
+}  // namespace
+
+const char* fault_code_name(std::uint8_t code) {
+  static constexpr const char* kNames[] = {
+      "none",          "position-range", "position-live-zero", "position-ssi-error", "rates-invalid",
+      "sensor-frozen", "innovation",     "following-error",    "stroke-limit",       "dac-readback",
+      "enable-readback", "overrun",      "missed-ticks",       "link-timeout"};
+  return code < std::size(kNames) ? kNames[code] : "?";
+}
+
+void print_supervision(std::ostream& out, const Trace& trace) {
+  out << "supervisor:";
+  int taken = 0;
+  for (std::size_t k = 0; k < trace.rows.size(); ++k) {
+    if (trace.rows[k].fault_taken == 0) continue;
+    out << (taken++ ? ", " : " ") << fault_code_name(trace.rows[k].fault_taken) << " at tick " << k;
+  }
+  if (taken == 0) out << " no fault";
+  out << "; state at the end "
+      << device_state_name(trace.rows.empty() ? 0 : trace.rows.back().state) << "\n";
+}
+
+const char* device_state_name(std::uint8_t s) {
   switch (static_cast<supervisor::DeviceState>(s)) {
     case supervisor::DeviceState::kInit: return "INIT";
     case supervisor::DeviceState::kDisabled: return "DISABLED";
@@ -32,6 +54,8 @@ const char* state_name(std::uint8_t s) {
   }
   return "?";
 }
+
+namespace {
 
 // The supervisor configuration for a sensor with noise std dev noise_m.
 supervisor::SupervisorConfig config_for_noise(double noise_m) {
@@ -132,7 +156,7 @@ void write_campaign_markdown(std::ostream& out, const std::vector<FaultOutcome>&
     out << "| " << fault_name(o.kind) << " | " << scenario_name(o.scenario) << " | " << o.t_s
         << " | " << (o.observable_tick - o.inject_tick) << " | " << (o.detected ? "yes" : "**no**") << " | " << o.latency_ticks << " | "
         << int(o.fault_code) << " | " << (o.reaction == 0 ? "HOLD" : "DISABLE") << " | "
-        << state_name(o.final_state) << " | " << std::fixed << std::setprecision(3)
+        << device_state_name(o.final_state) << " | " << std::fixed << std::setprecision(3)
         << o.max_excursion_m * 1e3 << std::defaultfloat << " | "
         << (o.inside_stroke ? "yes" : "**no**") << " |\n";
   }
@@ -148,7 +172,7 @@ void write_campaign_json(std::ostream& out, const std::vector<FaultOutcome>& r) 
         << ", \"detected\": " << (o.detected ? "true" : "false")
         << ", \"latency_ticks\": " << o.latency_ticks << ", \"fault_code\": " << int(o.fault_code)
         << ", \"reaction\": \"" << (o.reaction == 0 ? "hold" : "disable") << "\""
-        << ", \"state\": \"" << state_name(o.final_state) << "\""
+        << ", \"state\": \"" << device_state_name(o.final_state) << "\""
         << ", \"false_alarm_before\": " << (o.early_alarm ? "true" : "false")
         << ", \"max_excursion_m\": " << std::setprecision(9) << o.max_excursion_m
         << std::defaultfloat << ", \"inside_stroke\": " << (o.inside_stroke ? "true" : "false")

@@ -52,6 +52,16 @@ struct FaultOutcome {
   bool inside_stroke;            ///< x1 stayed in [0, 0.5] m for the whole run
 };
 
+/// Name of a supervisor::DeviceState wire value ("FAULT_DISABLED").
+const char* device_state_name(std::uint8_t state);
+
+/// Name of a supervisor::FaultCode wire value ("position-range").
+const char* fault_code_name(std::uint8_t code);
+
+/// One line for a supervised run: every fault taken (tick, code) and the
+/// state at the end.
+void print_supervision(std::ostream& out, const Trace& trace);
+
 /// The spec of one campaign run (what `aquasim run --fault` would do).
 RunSpec campaign_spec(FaultKind k, Scenario s, double t_s);
 
