@@ -169,6 +169,8 @@ int main() {
     check_command(aquaservo::aquasim::design_command(d));
     aquaservo::aquasim::PaperOptions p;
     check_command(aquaservo::aquasim::paper_command(p));
+    aquaservo::aquasim::FaultsOptions fo;
+    check_command(aquaservo::aquasim::faults_command(fo));
   }
   {
     aquaservo::aquabench::JitterOptions j;

@@ -21,6 +21,17 @@ struct PaperOptions {
   std::string out_dir;
 };
 
+/// Options of `aquasim faults`.
+struct FaultsOptions {
+  std::string out_dir;
+};
+
+/// The table of `aquasim faults`.
+cli::Command faults_command(FaultsOptions& o);
+
+/// `aquasim faults --out DIR`: the fault campaign, its table and figure.
+int cmd_faults(int argc, char** argv);
+
 /// The table of `aquasim design`.
 cli::Command design_command(DesignOptions& o);
 /// The table of `aquasim paper`.

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
       "aquasim", "host simulator: the firmware control loop against the plant model",
       {{"design", "print the design's matrices and poles", cmd_design},
        {"run", "one closed-loop run (SIL, or PIL with --pil/--serial)", cmd_run},
-       {"paper", "regenerate the paper's figures and results table", cmd_paper}},
+       {"paper", "regenerate the paper's figures and results table", cmd_paper},
+       {"faults", "the fault campaign: every injected fault, its detection and reaction", cmd_faults}},
       argc, argv);
 }
