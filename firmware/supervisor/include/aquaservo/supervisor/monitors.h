@@ -21,33 +21,32 @@ inline constexpr float kTickS = 0.001f;
 /// CUSUM at any sane level, and an inf or NaN innovation counts as the cap.
 inline constexpr float kInnovationCap = 1.0e6f;
 
-/// What the monitors found this tick.
+/// What the monitors found this tick: bit masks of fault_bit() codes.
 struct Verdict {
-  std::uint32_t tripped_mask = 0;  ///< fault_bit() of faults whose debounce has tripped
+  std::uint32_t tripped_mask = 0;  ///< faults whose debounce has tripped
   std::uint32_t disable_mask = 0;  ///< the tripped faults whose reaction is DISABLE
   std::uint32_t cause_mask = 0;    ///< faults violating this tick (cause present)
   bool limit_touched = false;      ///< at or beyond a soft stroke limit
   bool following_window = false;   ///< following error outside its window this tick
-  std::array<float, kMaxFaultCode + 1> value{};  ///< monitored value, per fault code
 
   /// Lowest-numbered tripped fault not in latched (kNone if none).
   constexpr FaultCode first_new(std::uint32_t latched) const {
     const std::uint32_t m = tripped_mask & ~latched;
-    for (std::uint8_t c = 1; c <= kMaxFaultCode; ++c)
-      if (m & (std::uint32_t{1} << c)) return static_cast<FaultCode>(c);
-    return FaultCode::kNone;
+    return m == 0 ? FaultCode::kNone : static_cast<FaultCode>(__builtin_ctz(m));
   }
-  /// The value that tripped fault c.
-  constexpr float value_of(FaultCode c) const { return value[static_cast<std::uint8_t>(c)]; }
 };
 
 /// The monitor bank with its debounce counters and integrator states.
+/// Cost: a fault-free tick evaluates each monitor's comparison into one
+/// violation mask and touches no counter (all are 0); counters, values and
+/// masks are updated only for monitors that violate or have not yet decayed.
 class Monitors {
  public:
   /// cfg must have passed validate().
   constexpr Monitors(const SupervisorConfig& cfg, const Platform& p) : platform_(p) { configure(cfg); }
 
-  /// Takes a new validated configuration; precomputes the per-tick limits.
+  /// Takes a new validated configuration; precomputes the per-tick limits
+  /// and per-fault debounce tops and reaction masks.
   constexpr void configure(const SupervisorConfig& cfg) {
     cfg_ = cfg;
     const auto& m = cfg.monitors;
@@ -55,15 +54,36 @@ class Monitors {
     overrun_limit_ = static_cast<std::uint32_t>(
         m[idx(Monitor::kOverrun)].threshold * static_cast<float>(platform_.period_stamps));
     dac_tolerance_ = static_cast<std::int64_t>(m[idx(Monitor::kValveOutput)].threshold);
+    missed_limit_ = static_cast<std::uint32_t>(m[idx(Monitor::kMissedTicks)].threshold);
+    frozen_m_ = m[idx(Monitor::kFrozenSensor)].threshold;
+    cusum_h_ = m[idx(Monitor::kInnovation)].threshold;
+    window_m_ = m[idx(Monitor::kFollowingError)].threshold;
+    stroke_lo_m_ = cfg.soft_min_m - m[idx(Monitor::kStrokeLimit)].threshold;
+    stroke_hi_m_ = cfg.soft_max_m + m[idx(Monitor::kStrokeLimit)].threshold;
     tube_step_m_ = cfg.following_speed_mps * kTickS;
     noise_check_ = platform_.position_lsb_m > 0.0f && cfg.sensor_noise_m >= 2.0f * platform_.position_lsb_m;
+    enabled_mask_ = 0;
+    disable_cfg_mask_ = 0;
+    for (std::uint8_t c = 1; c <= kMaxFaultCode; ++c) {
+      const MonitorConfig& mc = m[idx(monitor_of(static_cast<FaultCode>(c)))];
+      top_[c] = static_cast<std::uint16_t>(2u * mc.debounce_ticks);
+      if (mc.enabled) enabled_mask_ |= std::uint32_t{1} << c;
+      if (mc.reaction == Reaction::kDisable) disable_cfg_mask_ |= std::uint32_t{1} << c;
+    }
+    link_top_ = m[idx(Monitor::kLinkTimeout)].debounce_ticks;
     for (auto& c : counters_) c.clear();
+    live_mask_ = 0;
+    tripped_ = 0;
     cusum_ = 0.0f;
     travel_m_ = 0.0f;
   }
 
   /// Evaluates every monitor that applies in state s.
   constexpr Verdict evaluate(const TickInputs& in, DeviceState s);
+
+  /// The monitored value at the last violating tick of fault c, in the
+  /// monitor's unit (what the fault history records).
+  constexpr float value_of(FaultCode c) const { return value_[static_cast<std::size_t>(c)]; }
 
   /// Remembers this tick's outcome for the next: the setpoint followed, the
   /// position code, whether the valve was driven.
@@ -77,27 +97,32 @@ class Monitors {
 
  private:
   static constexpr std::size_t idx(Monitor m) { return static_cast<std::size_t>(m); }
-  static constexpr std::size_t idx(FaultCode c) { return static_cast<std::size_t>(c); }
+  static constexpr std::uint32_t bit(FaultCode c) { return fault_bit(c); }
 
-  // Debounces violation of fault c with its monitor's settings into v.
-  constexpr void judge(Verdict& v, FaultCode c, bool violating, float value) {
-    const MonitorConfig& mc = cfg_.monitors[idx(monitor_of(c))];
-    if (!mc.enabled) return;
-    const std::uint32_t bit = fault_bit(c);
-    if (violating) v.cause_mask |= bit;
-    v.value[idx(c)] = value;
-    if (counters_[idx(c)].update(violating, mc.debounce_ticks)) {
-      v.tripped_mask |= bit;
-      if (mc.reaction == Reaction::kDisable) v.disable_mask |= bit;
-    }
-  }
+  // Motion-monitor bits: their counters restart whenever they do not apply.
+  static constexpr std::uint32_t kMotionMask =
+      fault_bit(FaultCode::kSensorFrozen) | fault_bit(FaultCode::kInnovation) |
+      fault_bit(FaultCode::kFollowingError) | fault_bit(FaultCode::kStrokeLimit);
 
   SupervisorConfig cfg_{};
   Platform platform_;
   std::array<Persistence, kMaxFaultCode + 1> counters_{};
+  std::array<std::uint16_t, kMaxFaultCode + 1> top_{};
+  std::array<float, kMaxFaultCode + 1> value_{};
+  std::uint32_t enabled_mask_ = 0;      // monitors switched on
+  std::uint32_t disable_cfg_mask_ = 0;  // faults whose reaction is DISABLE
+  std::uint32_t live_mask_ = 0;         // counters above 0
+  std::uint32_t tripped_ = 0;           // counters at their top
+  std::uint16_t link_top_ = 0;
   float inv_sigma2_ = 1.0f;
   std::uint32_t overrun_limit_ = 0;
   std::int64_t dac_tolerance_ = 0;
+  std::uint32_t missed_limit_ = 0;
+  float frozen_m_ = 0.0f;
+  float cusum_h_ = 0.0f;
+  float window_m_ = 0.0f;
+  float stroke_lo_m_ = 0.0f;
+  float stroke_hi_m_ = 0.0f;
   float tube_step_m_ = 0.0f;
   bool noise_check_ = false;
   // Integrator states.
@@ -113,37 +138,53 @@ class Monitors {
 
 constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
   Verdict v{};
+  std::uint32_t viol = 0;
   const bool valid = in.position_input == PositionInput::kValid;
   const float y = in.position_m;
 
   // Position input: every state after INIT.
-  for (FaultCode c : {FaultCode::kPositionRange, FaultCode::kPositionLiveZero,
-                      FaultCode::kPositionSsiError, FaultCode::kRatesInvalid})
-    judge(v, c, fault_code(in.position_input) == c, static_cast<float>(in.position_code));
-
+  if (!valid) {
+    const FaultCode c = fault_code(in.position_input);
+    viol |= bit(c);
+    value_[static_cast<std::size_t>(c)] = static_cast<float>(in.position_code);
+  }
   // Valve output read-back and timing: every state after INIT.
-  std::int64_t diff = static_cast<std::int64_t>(in.dac_readback_code) - in.dac_written_code;
-  if (diff < 0) diff = -diff;
-  judge(v, FaultCode::kDacReadback, diff > dac_tolerance_, static_cast<float>(diff));
-  judge(v, FaultCode::kEnableReadback, in.enable_readback != in.enable_written,
-        in.enable_readback ? 1.0f : 0.0f);
-  judge(v, FaultCode::kOverrun, in.compute_stamps > overrun_limit_,
-        static_cast<float>(in.compute_stamps));
-  judge(v, FaultCode::kMissedTicks,
-        static_cast<float>(in.missed_in_row) >= cfg_.monitors[idx(Monitor::kMissedTicks)].threshold,
-        static_cast<float>(in.missed_in_row));
+  if (in.dac_readback_code != in.dac_written_code) {
+    std::int64_t diff = static_cast<std::int64_t>(in.dac_readback_code) - in.dac_written_code;
+    if (diff < 0) diff = -diff;
+    if (diff > dac_tolerance_) {
+      viol |= bit(FaultCode::kDacReadback);
+      value_[static_cast<std::size_t>(FaultCode::kDacReadback)] = static_cast<float>(diff);
+    }
+  }
+  if (in.enable_readback != in.enable_written) {
+    viol |= bit(FaultCode::kEnableReadback);
+    value_[static_cast<std::size_t>(FaultCode::kEnableReadback)] = in.enable_readback ? 1.0f : 0.0f;
+  }
+  if (in.compute_stamps > overrun_limit_) {
+    viol |= bit(FaultCode::kOverrun);
+    value_[static_cast<std::size_t>(FaultCode::kOverrun)] = static_cast<float>(in.compute_stamps);
+  }
+  if (in.missed_in_row >= missed_limit_) {
+    viol |= bit(FaultCode::kMissedTicks);
+    value_[static_cast<std::size_t>(FaultCode::kMissedTicks)] = static_cast<float>(in.missed_in_row);
+  }
 
   // Motion monitors: only while the loop drove the valve last tick and the
-  // sample is usable; their counters restart whenever they do not apply.
+  // sample is usable.
   if (drove_ && valid) {
     // Frozen sensor: the code has not changed while the estimate travelled,
     // or (with a noisy sensor) has not changed at all.
-    const bool same = have_code_ && in.position_code == last_code_;
-    const float speed = in.velocity_est_mps < 0.0f ? -in.velocity_est_mps : in.velocity_est_mps;
-    travel_m_ = same ? travel_m_ + speed * kTickS : 0.0f;
-    judge(v, FaultCode::kSensorFrozen,
-          same && (noise_check_ || travel_m_ > cfg_.monitors[idx(Monitor::kFrozenSensor)].threshold),
-          travel_m_);
+    if (have_code_ && in.position_code == last_code_) {
+      const float speed = in.velocity_est_mps < 0.0f ? -in.velocity_est_mps : in.velocity_est_mps;
+      travel_m_ += speed * kTickS;
+      if (noise_check_ || travel_m_ > frozen_m_) {
+        viol |= bit(FaultCode::kSensorFrozen);
+        value_[static_cast<std::size_t>(FaultCode::kSensorFrozen)] = travel_m_;
+      }
+    } else {
+      travel_m_ = 0.0f;
+    }
 
     // Innovation: CUSUM of the normalised innovation squared.
     if (in.innovation_valid) {
@@ -151,55 +192,82 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
       if (!(z < kInnovationCap)) z = kInnovationCap;
       cusum_ += z - cfg_.innovation_drift;
       if (cusum_ < 0.0f) cusum_ = 0.0f;
-      judge(v, FaultCode::kInnovation, cusum_ > cfg_.monitors[idx(Monitor::kInnovation)].threshold,
-            cusum_);
+      if (cusum_ > cusum_h_) {
+        viol |= bit(FaultCode::kInnovation);
+        value_[static_cast<std::size_t>(FaultCode::kInnovation)] = cusum_;
+      }
     }
 
     // Following error: y must lie within the window of the segment between
     // the tube reference (moving toward r at the slowest speed the loop is
-    // allowed) and r itself.
-    // The reference ratchets to the best progress so far: it never lags
-    // behind a position already reached, so a jam in mid-travel is seen
-    // after window / speed, not after the slow reference catches up.
+    // allowed) and r itself. The reference ratchets to the best progress so
+    // far: it never lags behind a position already reached, so a jam in
+    // mid-travel is seen after window / speed.
     const float r = setpoint_m_;
+    float lo = r, hi = r;
     if (tube_m_ < r) {
       if (y > tube_m_) tube_m_ = y < r ? y : r;
       tube_m_ = (tube_m_ + tube_step_m_ < r) ? tube_m_ + tube_step_m_ : r;
+      lo = tube_m_;
     } else if (tube_m_ > r) {
       if (y < tube_m_) tube_m_ = y > r ? y : r;
       tube_m_ = (tube_m_ - tube_step_m_ > r) ? tube_m_ - tube_step_m_ : r;
+      hi = tube_m_;
     }
-    const float lo = tube_m_ < r ? tube_m_ : r;
-    const float hi = tube_m_ < r ? r : tube_m_;
     const float dev = y < lo ? lo - y : (y > hi ? y - hi : 0.0f);
-    v.following_window = dev > cfg_.monitors[idx(Monitor::kFollowingError)].threshold;
-    judge(v, FaultCode::kFollowingError, v.following_window, dev);
+    if (dev > window_m_) {
+      v.following_window = true;
+      viol |= bit(FaultCode::kFollowingError);
+      value_[static_cast<std::size_t>(FaultCode::kFollowingError)] = dev;
+    }
 
     // Stroke: beyond a soft limit by more than the tolerance.
-    const float tol = cfg_.monitors[idx(Monitor::kStrokeLimit)].threshold;
     v.limit_touched = y <= cfg_.soft_min_m || y >= cfg_.soft_max_m;
-    judge(v, FaultCode::kStrokeLimit, y < cfg_.soft_min_m - tol || y > cfg_.soft_max_m + tol, y);
-  } else {
+    if (y < stroke_lo_m_ || y > stroke_hi_m_) {
+      viol |= bit(FaultCode::kStrokeLimit);
+      value_[static_cast<std::size_t>(FaultCode::kStrokeLimit)] = y;
+    }
+  } else if ((live_mask_ & kMotionMask) != 0 || travel_m_ != 0.0f || cusum_ != 0.0f) {
     for (FaultCode c : {FaultCode::kSensorFrozen, FaultCode::kInnovation,
                         FaultCode::kFollowingError, FaultCode::kStrokeLimit})
-      counters_[idx(c)].clear();
+      counters_[static_cast<std::size_t>(c)].clear();
+    live_mask_ &= ~kMotionMask;
+    tripped_ &= ~kMotionMask;
     travel_m_ = 0.0f;
     cusum_ = 0.0f;
+  }
+
+  // Debounce: only counters that violate or have not decayed yet.
+  viol &= enabled_mask_;
+  std::uint32_t active = (viol | live_mask_) & ~bit(FaultCode::kLinkTimeout);
+  while (active != 0) {
+    const int c = __builtin_ctz(active);
+    active &= active - 1;
+    const std::uint32_t b = std::uint32_t{1} << c;
+    Persistence& p = counters_[static_cast<std::size_t>(c)];
+    const bool trip = p.update((viol & b) != 0, static_cast<std::uint16_t>(top_[static_cast<std::size_t>(c)] / 2));
+    live_mask_ = p.count != 0 ? (live_mask_ | b) : (live_mask_ & ~b);
+    tripped_ = trip ? (tripped_ | b) : (tripped_ & ~b);
   }
 
   // Link: only in ACTIVE; any valid command restarts the count.
   if (s == DeviceState::kActive) {
     link_silent_ = in.command_received ? 0 : link_silent_ + 1;
-    const MonitorConfig& mc = cfg_.monitors[idx(Monitor::kLinkTimeout)];
-    if (mc.enabled && link_silent_ >= mc.debounce_ticks) {
-      v.cause_mask |= fault_bit(FaultCode::kLinkTimeout);
-      v.tripped_mask |= fault_bit(FaultCode::kLinkTimeout);
-      if (mc.reaction == Reaction::kDisable) v.disable_mask |= fault_bit(FaultCode::kLinkTimeout);
-      v.value[idx(FaultCode::kLinkTimeout)] = static_cast<float>(link_silent_);
+    if ((enabled_mask_ & bit(FaultCode::kLinkTimeout)) != 0 && link_silent_ >= link_top_) {
+      viol |= bit(FaultCode::kLinkTimeout);
+      tripped_ |= bit(FaultCode::kLinkTimeout);
+      value_[static_cast<std::size_t>(FaultCode::kLinkTimeout)] = static_cast<float>(link_silent_);
+    } else {
+      tripped_ &= ~bit(FaultCode::kLinkTimeout);
     }
   } else {
     link_silent_ = 0;
+    tripped_ &= ~bit(FaultCode::kLinkTimeout);
   }
+
+  v.cause_mask = viol;
+  v.tripped_mask = tripped_;
+  v.disable_mask = tripped_ & disable_cfg_mask_;
   return v;
 }
 

@@ -89,8 +89,8 @@ constexpr TickOutputs Supervisor::step(const TickInputs& in) {
 
   if (v.tripped_mask & ~latched_) {
     // A new fault: record it, take the worst reaction of what tripped.
-    history_.push({v.first_new(latched_), in.tick, v.value_of(v.first_new(latched_))});
     out.fault_taken = v.first_new(latched_);
+    history_.push({out.fault_taken, in.tick, monitors_.value_of(out.fault_taken)});
     const bool disable = (v.disable_mask & ~latched_) != 0 || !drives_valve(state_) ||
                          state_ == S::kFaultDisabled;
     latched_ |= v.tripped_mask;
