@@ -25,7 +25,8 @@ add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
 target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
 
-add_library(aquaservo_sim STATIC sil/src/sil_run.cc setpoint/src/setpoint.cc faults/src/fault_campaign.cc)
+add_library(aquaservo_sim STATIC sil/src/sil_run.cc setpoint/src/setpoint.cc
+            faults/src/fault_campaign.cc)
 target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include
                            ${CMAKE_CURRENT_SOURCE_DIR}/setpoint/include)
 target_link_libraries(aquaservo_sim PUBLIC aquaservo_motion)

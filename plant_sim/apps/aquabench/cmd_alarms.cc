@@ -1,19 +1,24 @@
 // aquabench alarms: the no-false-alarm sweep of issue 8. 10,000 seeded
 // fault-free supervised runs (seeds 1..10000: short or long step, wn and
 // Kqa +-20 %, delta +-50 %, sensor noise 0..10 um, drawn uniformly); a
-// progress line on stderr, the summary on stdout. Flags wait for the CLI
-// flag table; the command takes none yet.
+// progress line on stderr, the summary on stdout.
 #include <chrono>
 #include <cstdio>
 
 #include "aquaservo/cli/cli.h"
+#include "aquaservo/cli/flag_table.h"
 #include "aquaservo/plant_sim/fault_campaign.h"
 #include "commands.h"
 
 namespace aquaservo::aquabench {
 
 int cmd_alarms(int argc, char** argv) {
-  if (argc > 1) throw cli::UsageError(std::string("takes no flags yet, got ") + argv[1]);
+  const cli::Command cmd{"aquabench alarms",
+                         "no-false-alarm sweep: 10,000 seeded fault-free supervised runs "
+                         "(docs/supervisor.md)",
+                         {},
+                         ""};
+  if (!cli::parse(cmd, argc, argv)) return 0;
   constexpr std::uint64_t kRuns = 10000, kFirstSeed = 1;
   const auto t0 = std::chrono::steady_clock::now();  // benchmark wall time, not firmware time
   const plant_sim::FalseAlarmSummary s =

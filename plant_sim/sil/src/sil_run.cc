@@ -37,8 +37,13 @@ Trace run_sil(const RunSpec& spec) {
   for (std::int64_t k = 0; k <= spec.ticks; ++k) {
     const auto x = plant.state();
     const double t_s = static_cast<double>(k) * core::kControlPeriodS;
+    if (streamed && !control.set_reference(streamed_reference(sp, t_s)))
+      throw std::invalid_argument("run_sil: the streamed reference left the stroke");
+    for (; next_move < sp.moves.size() && sp.moves[next_move].at_tick == k; ++next_move)
+      if (!control.move_to(sp.moves[next_move].target_m, sp.limits))
+        throw std::invalid_argument("run_sil: a move of the sequence does not validate");
     TraceRow row{};
-    double supervised_r_m = 0.0;
+    row.t_s = t_s;
     if (spec.supervised) {
       // The scenario's master: ACTIVE, the setpoint as heartbeat every tick.
       faults.begin_tick(k);
@@ -47,25 +52,18 @@ Trace run_sil(const RunSpec& spec) {
       const float r_m = back ? static_cast<float>(run_targets(spec).start_m) : cfg.setpoint_m;
       const supervisor::TickOutputs out = control.tick(loop::MasterInputs{
           supervisor::ControlWord::kRequestActive, talking, talking, r_m, 0});
-      supervised_r_m = static_cast<double>(out.setpoint_m);
+      row.r_m = static_cast<double>(out.setpoint_m);
       row.state = static_cast<std::uint8_t>(out.state);
       row.status_word = out.status_word;
       row.fault_taken = static_cast<std::uint8_t>(out.fault_taken);
     } else {
-      if (streamed && !control.set_reference(streamed_reference(sp, t_s)))
-        throw std::invalid_argument("run_sil: the streamed reference left the stroke");
-      for (; next_move < sp.moves.size() && sp.moves[next_move].at_tick == k; ++next_move)
-        if (!control.move_to(sp.moves[next_move].target_m, sp.limits))
-          throw std::invalid_argument("run_sil: a move of the sequence does not validate");
       control.tick();
+      const core::Reference<float> ref = control.reference();
+      row.r_m = static_cast<double>(ref.position_m);
+      row.r_v = static_cast<double>(ref.velocity_mps);
+      row.r_a = static_cast<double>(ref.accel_mps2);
     }
     const auto& cmd = control.last_command();
-    row.t_s = t_s;
-    const core::Reference<float> ref = control.reference();
-    row.r_m = static_cast<double>(ref.position_m);
-    row.r_v = static_cast<double>(ref.velocity_mps);
-    row.r_a = static_cast<double>(ref.accel_mps2);
-    if (spec.supervised) row.r_m = supervised_r_m;  // what the supervisor had the loop follow
     row.y_m = static_cast<double>(control.last_measurement().position_m);
     for (int i = 0; i < 3; ++i) {
       row.x[i] = x(i, 0);

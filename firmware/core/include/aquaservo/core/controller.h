@@ -92,9 +92,12 @@ class Controller {
       : Controller(cfg, make_step_gains<T>(cfg)) {}
 
   /// Re-primes the estimator at the next sample, as at the first one (the
-  /// supervisor's "start from the present position"; --observer-x0 applies
-  /// to the first start only).
+  /// supervisor's "start from the present position"). --observer-x0
+  /// applies to the first start only: before the first step this does
+  /// nothing, so a restart requested at the first drive keeps it. Not
+  /// interrupt-safe against step().
   constexpr void restart() {
+    if (!started_) return;
     started_ = false;
     x0_given_ = false;
   }
