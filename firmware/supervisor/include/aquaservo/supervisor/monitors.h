@@ -154,7 +154,10 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
     if (diff < 0) diff = -diff;
     if (diff > dac_tolerance_) {
       viol |= bit(FaultCode::kDacReadback);
-      value_[static_cast<std::size_t>(FaultCode::kDacReadback)] = static_cast<float>(diff);
+      // |diff| <= 2^32 - 1: through uint32, the float conversion is one VFP
+      // instruction on the target (no int64 library call on the tick path).
+      value_[static_cast<std::size_t>(FaultCode::kDacReadback)] =
+          static_cast<float>(static_cast<std::uint32_t>(diff));
     }
   }
   if (in.enable_readback != in.enable_written) {
