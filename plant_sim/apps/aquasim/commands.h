@@ -45,6 +45,16 @@ struct IdentifyOptions {
 cli::Command identify_run_command(IdentifyRunOptions& o);
 /// The table of `aquasim identify`.
 cli::Command identify_command(IdentifyOptions& o);
+/// Options of `aquasim faults`.
+struct FaultsOptions {
+  std::string out_dir;
+};
+
+/// The table of `aquasim faults`.
+cli::Command faults_command(FaultsOptions& o);
+
+/// `aquasim faults --out DIR`: the fault campaign, its table and figure.
+int cmd_faults(int argc, char** argv);
 
 /// Options of `aquasim plot`.
 struct PlotOptions {

@@ -30,6 +30,8 @@ Trace run_sil(const RunSpec& spec) {
     throw std::invalid_argument("run_sil: fault injection needs a supervised run");
 
   const SetpointSpec& sp = spec.setpoint;
+  if (spec.supervised && sp.kind != SetpointKind::kScenario && sp.kind != SetpointKind::kStep)
+    throw std::invalid_argument("run_sil: a supervised run follows a step setpoint only");
   if (sp.kind == SetpointKind::kMove && !control.move_to(static_cast<float>(sp.target_m), sp.limits))
     throw std::invalid_argument("run_sil: the move's target or limits do not validate");
   std::size_t next_move = 0;
