@@ -24,7 +24,9 @@ kal=(--scenario short --duration 1 --noise-std 5e-6 --seed 4 --observer kalman)
 "$aquasim" run "${kal[@]}" --pil "$elf" --csv "$tmp/pil.csv" --json "$tmp/pil.json" >"$tmp/pil.txt"
 check "cmp -s '$tmp/sil.csv' '$tmp/pil.csv'"
 check "cmp -s '$tmp/sil.txt' '$tmp/pil.txt'"
-check "cmp -s '$tmp/sil.json' '$tmp/pil.json'"
+# The summaries and command hashes agree; the settings differ in "target" only.
+check "diff <(grep -v '\"settings\"' '$tmp/sil.json') <(grep -v '\"settings\"' '$tmp/pil.json') >/dev/null"
+check "grep -q '\"target\": \"qemu\"' '$tmp/pil.json'"
 echo "kalman 5 um: $(tail -1 "$tmp/pil.txt")"
 
 "$aquasim" run --scenario short --pil "$tmp/missing.elf" --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
