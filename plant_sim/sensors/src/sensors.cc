@@ -69,7 +69,7 @@ std::int32_t SensorModel::position_code(double y_m) {
   return static_cast<std::int32_t>(code < lo ? lo : (code > hi ? hi : code));
 }
 
-hal::SensorSample SensorModel::sample(const Plant& plant) {
+hal::SensorSample SensorModel::sample(const PlantModel& plant) {
   double y_m = plant.position_m();
   if (noise_std_m_ > 0.0) y_m += noise_std_m_ * noise_.normal();
   const auto& x = plant.state();

@@ -2,21 +2,27 @@
 
 #include <stdexcept>
 
+#include "aquaservo/core/gains.h"
 #include "aquaservo/hal/host_sim_backend.h"
 #include "aquaservo/loop/control_loop.h"
+#include "aquaservo/plant_sim/plant_factory.h"
 #include "aquaservo/plant_sim/fault_injector.h"
 
 namespace aquaservo::plant_sim {
 
 Trace run_sil(const RunSpec& spec) {
   const core::ControllerConfig cfg = controller_config(spec);
-  Plant plant(scaled(core::kNominalPlant, spec.scales), core::kControlPeriodS);
-  plant.reset_at_rest(run_targets(spec).start_m);
+  const std::unique_ptr<PlantModel> owned = make_plant(spec);
+  PlantModel& plant = *owned;
   hal::HostSimBackend backend(plant, spec.converters);
   FaultInjector faults(spec.faults, backend.position_scale(), spec.fault_seed);
   if (spec.supervised) backend.set_faults(&faults);
   loop::ControlLoop<hal::HostSimBackend> control(backend);
-  if (control.configure(cfg) != core::ConfigError::kOk)
+  const core::DesignTables design =
+      spec.design_plant_given ? core::make_design(spec.design_plant, core::kControlPeriodS)
+                              : core::kDesign;
+  if (!design.ok) throw std::invalid_argument("run_sil: the design for the given plant failed");
+  if (control.configure(cfg, design) != core::ConfigError::kOk)
     throw std::invalid_argument("run_sil: the run's controller configuration does not validate");
   if (spec.supervised && !control.supervisor().configure(spec.supervisor))
     throw std::invalid_argument("run_sil: the run's supervisor configuration does not validate");
