@@ -3,10 +3,18 @@
 # backend), target (cross-compiled images under QEMU), timing (deterministic
 # timing-record checks).
 
+# The unit and fuzz tests as one target: what the host-asan preset builds
+# (CMakePresets.json), so the sanitizer run compiles only what it runs.
+add_custom_target(aquaservo_unit_tests)
+
 # aquaservo_add_test(<name> LABELS <label>... SOURCES <src>... [LIBS <lib>...])
+
 function(aquaservo_add_test name)
   cmake_parse_arguments(ARG "" "" "LABELS;SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  if("unit" IN_LIST ARG_LABELS OR "fuzz" IN_LIST ARG_LABELS)
+    add_dependencies(aquaservo_unit_tests ${name})
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

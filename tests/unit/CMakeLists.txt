@@ -14,3 +14,5 @@ aquaservo_add_test(test_position_sensors LABELS unit SOURCES test_position_senso
 aquaservo_add_test(test_motion LABELS unit SOURCES test_motion.cc LIBS aquaservo_motion)
 aquaservo_add_test(test_params LABELS unit SOURCES test_params.cc LIBS aquaservo_params)
 aquaservo_add_test(test_supervisor LABELS unit SOURCES test_supervisor.cc LIBS aquaservo_supervisor)
+# Fuzz: >= 1e6 random and mutated frames through the application (label fuzz).
+aquaservo_add_test(test_fuzz_frames LABELS fuzz SOURCES test_fuzz_frames.cc LIBS aquaservo_app)

@@ -68,6 +68,12 @@ class FirmwareApp {
     return w;
   }
 
+  /// The loop (setpoint, supervisor configuration and state, outputs), for
+  /// status and tests; main context.
+  const loop::ControlLoop<B>& loop() const { return loop_; }
+  /// What the next supervised tick will be told the master sent; main context.
+  const loop::MasterInputs& master() const { return master_; }
+
   /// Drains the link: every complete frame gets exactly one reply. Main
   /// context; never blocks beyond the UART transmit of the replies. Where
   /// the host paces the ticks, also watches the link on timestamps and

@@ -1,0 +1,70 @@
+// A board double for the target application (firmware/app) on the host:
+// a byte queue for a UART, the valve outputs as plain fields, counters for
+// the watchdog. Shared by test_firmware_app and test_fuzz_frames.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "aquaservo/app/board.h"
+#include "aquaservo/hal/converters.h"
+#include "check.h"
+
+namespace aquaservo::test {
+
+// A board with a byte queue for a UART. has_sensors: like the STM32 (own
+// tick interrupt), otherwise like the QEMU board (ticks from the link).
+struct FakeBoard {
+  bool has_sensors = false;
+  std::vector<std::uint8_t> rx, tx;
+  std::size_t rx_pos = 0;
+  hal::SensorSample sample{};
+  std::int32_t valve_code = -1;
+  bool valve_enabled = true;  // must be driven off by the loop before anything else
+  bool hw_ticks = false, watchdog = false, masked = false, link_mode = false;
+  int refreshes = 0, services = 0;
+  int enabled_without_watchdog = 0;  // valve raised on a sensor board before its watchdog ran
+  std::uint32_t clock = 0;
+  std::uint32_t due_lag = 0;  // how long ago the running tick was due
+
+  void init() {}
+  hal::SensorSample read_sensors() { return sample; }
+  void write_valve(std::int32_t c) { valve_code = c; }
+  void set_valve_enabled(bool on) {
+    if (on && has_sensors && !watchdog) ++enabled_without_watchdog;
+    valve_enabled = on;
+  }
+  void refresh_watchdog() { ++refreshes; }
+  hal::Tick now_ticks() const { return 0; }
+  std::uint32_t timestamp() const { return clock; }
+  std::uint32_t timestamp_hz() const { return 16000000; }
+  hal::AdcScale position_scale() const { return hal::kIdealAdc; }
+  hal::DacScale valve_scale() const { return hal::kIdealDac; }
+  bool serial_read(std::uint8_t& b) {
+    if (rx_pos == rx.size()) return false;
+    b = rx[rx_pos++];
+    return true;
+  }
+  void serial_write(const std::uint8_t* d, std::size_t n) { tx.insert(tx.end(), d, d + n); }
+  bool enter_link_mode() {
+    hw_ticks = false;
+    link_mode = true;
+    return true;
+  }
+  void inject_sample(const hal::SensorSample& s) {
+    CHECK(link_mode);
+    sample = s;
+  }
+  void service_watchdog() { ++services; }
+  bool start_hardware_ticks() { return hw_ticks = has_sensors; }
+  void mask_ticks(bool m) { masked = m; }
+  void start_watchdog() { watchdog = true; }
+  std::uint32_t tick_due_timestamp() const { return clock - due_lag; }
+  protocol::ObserveReply valve_readback() const {
+    return {valve_code, valve_enabled, static_cast<std::uint32_t>(refreshes)};
+  }
+  protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
+};
+static_assert(app::Board<FakeBoard>);
+
+}  // namespace aquaservo::test
