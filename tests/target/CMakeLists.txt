@@ -76,3 +76,9 @@ set_tests_properties(test_pil_liar PROPERTIES LABELS "unit;target" TIMEOUT 120)
 # After the host stops sending, the QEMU image drops its valve (link monitor).
 aquaservo_add_target_test(test_link_monitor_qemu SOURCES test_link_monitor_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
+
+# aquasim board: the bench commands against the QEMU image.
+add_test(NAME test_aquasim_board
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_aquasim_board.sh $<TARGET_FILE:aquasim> ${qemu_elf})
+set_tests_properties(test_aquasim_board PROPERTIES LABELS target TIMEOUT 120
+                     FIXTURES_REQUIRED target_images)

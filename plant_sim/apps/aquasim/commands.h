@@ -47,6 +47,12 @@ int cmd_design(int argc, char** argv);
 /// `aquasim run --scenario short|long [...]`: one closed-loop run.
 int cmd_run(int argc, char** argv);
 
+/// The table of `aquasim board`.
+cli::Command board_command(std::vector<std::string>& actions, std::string& serial, std::string& pil,
+                           float& setpoint_m, double& seconds, int& link_timeout_ms);
+/// `aquasim board ACTION... --serial DEV|--pil IMAGE`: drive a board over the link.
+int cmd_board(int argc, char** argv);
+
 /// `aquasim paper --out DIR`: every simulated figure plus the results table.
 int cmd_paper(int argc, char** argv);
 

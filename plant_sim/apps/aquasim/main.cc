@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
       {{"design", "print the design's matrices and poles", cmd_design},
        {"run", "one closed-loop run (SIL, or PIL with --pil/--serial)", cmd_run},
        {"paper", "regenerate the paper's figures and results table", cmd_paper},
-       {"plot", "overlay runs written by run --csv in one SVG", cmd_plot}},
+       {"plot", "overlay runs written by run --csv in one SVG", cmd_plot},
+       {"board", "drive a board over the link: status, faults, enable/hold/disable, move", cmd_board}},
       argc, argv);
 }

@@ -1,0 +1,162 @@
+// `aquasim board ACTION... (--serial DEVICE | --pil IMAGE)`: what a person
+// at the bench needs to drive a board over the link (protocol version 2):
+// read its status and fault history, enable / hold / disable, reset a
+// fault, move to a setpoint, keep the link alive. Actions run in the order
+// given, in one session; the first refusal ends the command (exit 1).
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "aquaservo/cli/cli.h"
+#include "aquaservo/plant_sim/pil_image.h"
+#include "aquaservo/plant_sim/pil_link.h"
+#include "aquaservo/plant_sim/pil_run.h"
+#include "commands.h"
+
+namespace aquaservo::aquasim {
+
+using namespace cli;
+namespace {
+
+struct BoardOptions {
+  std::vector<std::string> actions;
+  std::string serial_device, pil_elf;
+  float setpoint_m = 0.25f;
+  double seconds = 1.0;
+  int link_timeout_ms = 0;  // 0: leave the board's
+};
+
+const char* kActions[] = {"status", "faults", "clear-faults", "enable", "hold",
+                          "disable", "reset", "move", "wait"};
+
+const char* state_name(std::uint16_t status_word) {
+  using S = supervisor::DeviceState;
+  switch (static_cast<S>(status_word & supervisor::StatusWord::kStateMask)) {
+    case S::kInit: return "INIT";
+    case S::kDisabled: return "DISABLED";
+    case S::kHold: return "HOLD";
+    case S::kActive: return "ACTIVE";
+    case S::kFaultDisabled: return "FAULT_DISABLED";
+    case S::kFaultHold: return "FAULT_HOLD";
+    case S::kFaultReaction: return "FAULT_REACTION";
+  }
+  return "?";
+}
+
+void print_status(const protocol::DeviceStatus& s) {
+  std::printf("state %s, status word 0x%04x, tick %u, setpoint %.6f m, position %.6f m, valve code %d, %u faults held\n",
+              state_name(s.status_word), s.status_word, s.tick, static_cast<double>(s.setpoint_m),
+              static_cast<double>(s.position_m), s.valve_code, s.history_size);
+}
+
+}  // namespace
+
+Command board_command(std::vector<std::string>& actions, std::string& serial, std::string& pil,
+                      float& setpoint_m, double& seconds, int& link_timeout_ms) {
+  return {"aquasim board", "drive a board over the link: status, faults, enable/hold/disable, move", {
+      text("--serial", "DEVICE", serial, "a serial device", "the board on this serial device",
+           [](const Flag& self, const std::string& v) {
+             std::string why;
+             if (!plant_sim::check_serial_device(v, why))
+               throw UsageError(self.name + ": " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
+           }),
+      text("--pil", "QEMU_IMAGE.elf", pil, "the qemu-m4f ARM ELF image", "the QEMU image instead of a board",
+           [](const Flag& self, const std::string& v) {
+             std::string why;
+             if (!plant_sim::check_arm_elf(v, why)) throw UsageError(self.name + ": " + why);
+           }),
+      number("--setpoint", "METRES", "m", setpoint_m, 0.0, 0.5, "target of the move action (stroke 0..0.5 m)"),
+      number("--seconds", "S", "s", seconds, 0.0, 3600.0, "how long the wait action keeps the link alive (heartbeat every 10 ms)"),
+      integer("--link-timeout-ms", "MS", "ms", link_timeout_ms, 0, 10000,
+              "set the board's link monitor first (0: leave it; 2..10000 ms)"),
+  },
+  "actions, in order: status (state, status word, position), faults (the fault history),\n"
+  "clear-faults, enable (ACTIVE), hold (HOLD), disable (DISABLED), reset (fault reset with\n"
+  "the request lowered), move (setpoint --setpoint, ACTIVE only), wait (heartbeat for --seconds).\n"
+  "A control word takes effect at the board's next tick. Without heartbeats the board's link\n"
+  "monitor takes its reaction after its timeout (default 50 ms): use wait, or --link-timeout-ms.\n"
+  "With --pil the QEMU image has no ticks of its own (its ticks come from a PIL run), so\n"
+  "enable/hold are refused there; status, faults and the monitor settings answer.\n",
+  {"ACTION...", "status | faults | clear-faults | enable | hold | disable | reset | move | wait", &actions, 1}};
+}
+
+int cmd_board(int argc, char** argv) {
+  BoardOptions o;
+  if (!parse(board_command(o.actions, o.serial_device, o.pil_elf, o.setpoint_m, o.seconds,
+                           o.link_timeout_ms),
+             argc, argv))
+    return 0;
+  if (o.serial_device.empty() == o.pil_elf.empty())
+    throw UsageError("give exactly one of --serial DEVICE and --pil IMAGE");
+  if (o.link_timeout_ms == 1) throw UsageError("--link-timeout-ms: expected 0 or [2, 10000] ms, got '1'");
+  for (const std::string& a : o.actions) {
+    bool known = false;
+    for (const char* k : kActions) known = known || a == k;
+    if (!known)
+      throw UsageError("unknown action '" + a +
+                       "' (expected status|faults|clear-faults|enable|hold|disable|reset|move|wait)");
+  }
+  plant_sim::PilLink link;
+  link.kind = o.pil_elf.empty() ? plant_sim::PilLink::Kind::kSerial : plant_sim::PilLink::Kind::kQemu;
+  link.path = o.pil_elf.empty() ? o.serial_device : o.pil_elf;
+  plant_sim::PilTarget target;
+  std::string err;
+  if (!target.open(link, false, err)) {
+    std::fprintf(stderr, "aquasim board: %s\n", err.c_str());
+    return 1;
+  }
+  plant_sim::PilSession& s = target.session();
+  auto fail = [&](const char* action) {
+    std::fprintf(stderr, "aquasim board %s: %s\n", action, s.error().c_str());
+    return 1;
+  };
+  if (o.link_timeout_ms > 0) {
+    const protocol::MonitorWire m{supervisor::Monitor::kLinkTimeout, true, supervisor::Reaction::kHold,
+                                  0.0f, static_cast<std::uint16_t>(o.link_timeout_ms)};
+    if (!s.monitor_set(m)) return fail("--link-timeout-ms");
+  }
+  using CW = supervisor::ControlWord;
+  protocol::DeviceStatus st{};
+  for (const std::string& a : o.actions) {
+    const char* name = a.c_str();
+    if (a == "status") {
+      if (!s.heartbeat(st)) return fail(name);
+      print_status(st);
+    } else if (a == "faults") {
+      protocol::FaultReply f{};
+      if (!s.fault_read(0, f)) return fail(name);
+      std::printf("fault history: %u held, %u since the last clear\n", f.size, f.total);
+      for (std::uint8_t i = 0; i < f.size; ++i) {
+        if (i > 0 && !s.fault_read(i, f)) return fail(name);
+        std::printf("  %u: code %u at tick %u, value %.9g\n", i, static_cast<unsigned>(f.code), f.tick,
+                    static_cast<double>(f.value));
+      }
+    } else if (a == "clear-faults") {
+      if (!s.fault_clear()) return fail(name);
+      std::printf("fault history cleared\n");
+    } else if (a == "enable" || a == "hold" || a == "disable" || a == "reset") {
+      const std::uint16_t w = a == "enable" ? CW::kRequestActive
+                              : a == "hold" ? CW::kRequestHold
+                              : a == "disable" ? CW::kRequestDisabled
+                                               : static_cast<std::uint16_t>(CW::kRequestDisabled | CW::kFaultReset);
+      if (!s.control(w, st)) return fail(name);
+      std::printf("%s requested; ", name);
+      print_status(st);
+    } else if (a == "move") {
+      if (!s.setpoint(o.setpoint_m)) return fail(name);
+      std::printf("setpoint %.6f m accepted\n", static_cast<double>(o.setpoint_m));
+    } else {  // wait: heartbeats (host wall time: this is the bench master, not firmware)
+      const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.seconds);
+      while (std::chrono::steady_clock::now() < end) {
+        if (!s.heartbeat(st)) return fail(name);
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      print_status(st);
+    }
+  }
+  return 0;
+}
+
+}  // namespace aquaservo::aquasim
