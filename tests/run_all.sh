@@ -12,3 +12,9 @@ cmake --build --preset qemu-m4f
 cmake --preset cortex-m4f
 cmake --build --preset cortex-m4f
 ctest --preset host
+# The unit and fuzz tests again under AddressSanitizer + UndefinedBehaviorSanitizer
+# (build/host-asan, only the aquaservo_unit_tests target: about 6 CPU-minutes
+# to build on this machine, 9 s to run).
+cmake --preset host-asan
+cmake --build --preset host-asan
+ctest --preset host-asan

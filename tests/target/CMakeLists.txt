@@ -82,3 +82,7 @@ add_test(NAME test_aquasim_board
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_aquasim_board.sh $<TARGET_FILE:aquasim> ${qemu_elf})
 set_tests_properties(test_aquasim_board PROPERTIES LABELS target TIMEOUT 120
                      FIXTURES_REQUIRED target_images)
+
+# What the supervisor costs per tick on the Cortex-M4F (QEMU -icount).
+aquaservo_add_target_test(test_supervisor_cost_qemu SOURCES test_supervisor_cost_qemu.cc LIBS aquaservo_pil
+                          ARGS ${qemu_elf})
