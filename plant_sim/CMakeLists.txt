@@ -10,6 +10,7 @@
 #   realtime/ pacing the loop against the host clock
 #   apps/     aquasim, aquabench and their shared flag parsing
 add_library(aquaservo_plant STATIC sensors/src/noise.cc sensors/src/sensors.cc
+            model/src/cylinder.cc model/src/nonlinear_plant.cc model/src/linearise.cc
             sensors/src/analog_transmitter.cc sensors/src/ssi_transducer.cc
             faults/src/fault_spec.cc faults/src/fault_injector.cc)
 target_include_directories(aquaservo_plant PUBLIC
@@ -24,7 +25,7 @@ add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
 target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
 
-add_library(aquaservo_sim STATIC sil/src/sil_run.cc setpoint/src/setpoint.cc
+add_library(aquaservo_sim STATIC sil/src/sil_run.cc sil/src/plant_factory.cc setpoint/src/setpoint.cc
             faults/src/fault_campaign.cc)
 target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include
                            ${CMAKE_CURRENT_SOURCE_DIR}/setpoint/include)
@@ -42,3 +43,13 @@ add_subdirectory(apps/aquasim)
 
 add_subdirectory(realtime)
 add_subdirectory(apps/aquabench)
+
+# Plant identification: the SIL experiment and the fit of Kqa, wn, delta.
+add_library(aquaservo_ident_host STATIC ident/src/identify_run.cc ident/src/identify_fit.cc)
+target_include_directories(aquaservo_ident_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ident/include)
+target_link_libraries(aquaservo_ident_host PUBLIC aquaservo_sim aquaservo_ident)
+
+# Monte Carlo over nonlinear plants (aquabench montecarlo).
+add_library(aquaservo_montecarlo STATIC montecarlo/src/montecarlo.cc)
+target_include_directories(aquaservo_montecarlo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/montecarlo/include)
+target_link_libraries(aquaservo_montecarlo PUBLIC aquaservo_sim)

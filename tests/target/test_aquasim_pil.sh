@@ -18,6 +18,15 @@ for scenario in short long; do
   echo "$scenario: $(cat "$tmp/pil.txt")"
 done
 
+# The Kalman observer (issue 7), 5 um of noise: same CSV and summary.
+kal=(--scenario short --duration 1 --noise-std 5e-6 --seed 4 --observer kalman)
+"$aquasim" run "${kal[@]}" --csv "$tmp/sil.csv" --json "$tmp/sil.json" >"$tmp/sil.txt"
+"$aquasim" run "${kal[@]}" --pil "$elf" --csv "$tmp/pil.csv" --json "$tmp/pil.json" >"$tmp/pil.txt"
+check "cmp -s '$tmp/sil.csv' '$tmp/pil.csv'"
+check "cmp -s '$tmp/sil.txt' '$tmp/pil.txt'"
+check "cmp -s '$tmp/sil.json' '$tmp/pil.json'"
+echo "kalman 5 um: $(tail -1 "$tmp/pil.txt")"
+
 "$aquasim" run --scenario short --pil "$tmp/missing.elf" --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
 check "[ $? -eq 2 ]"
 check "[ \$(wc -l <'$tmp/err.txt') -eq 1 ] && grep -q -- '--pil' '$tmp/err.txt'"
@@ -83,8 +92,9 @@ for signal in KILL STOP; do
     # End of link reported at once, not after the 2000 ms reply timeout.
     check "[ $ms -lt 1000 ] && grep -q 'link closed' '$tmp/err.txt' && grep -q 'QEMU exited' '$tmp/err.txt'"
   else
-    # 2000 ms reply timeout, then SIGTERM + 1000 ms, then SIGKILL.
-    check "[ $ms -lt 6000 ] && grep -q 'within 2000 ms' '$tmp/err.txt'"
+    # The reply timeout (2000 ms; 5000 ms if QEMU stopped during hello),
+    # then SIGTERM + SIGCONT and at most 1000 ms before SIGKILL.
+    check "[ $ms -lt 8000 ] && grep -Eq 'within (2000|5000) ms' '$tmp/err.txt'"
   fi
 done
 

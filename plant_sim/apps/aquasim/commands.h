@@ -8,6 +8,9 @@
 
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/core/config.h"
+#include "aquaservo/plant_sim/identify_run.h"
+#include "aquaservo/plant_sim/sensors.h"
+#include "sensor_options.h"
 
 namespace aquaservo::aquasim {
 
@@ -15,12 +18,33 @@ namespace aquaservo::aquasim {
 struct DesignOptions {
   bool json = false;
   double pf_rad_s = static_cast<double>(core::ControllerConfig{}.pf_rad_s);
+  plant_sim::ConverterOptions conv;  ///< the sensor the Kalman gain is designed for
+  core::ControllerConfig cfg;        ///< Kalman design noise (filled from the sensor)
+  SensorChoice sensor;               ///< the shared sensor flags
 };
 
 /// Options of `aquasim paper`.
 struct PaperOptions {
   std::string out_dir;
 };
+
+/// Options of `aquasim identify-run`.
+struct IdentifyRunOptions {
+  plant_sim::IdentRunSpec spec;
+  double duration_s = 2.0;
+  std::string csv_path;
+};
+
+/// Options of `aquasim identify`.
+struct IdentifyOptions {
+  std::string csv_path;
+  std::string params_path;  ///< empty: no parameter file
+};
+
+/// The table of `aquasim identify-run`.
+cli::Command identify_run_command(IdentifyRunOptions& o);
+/// The table of `aquasim identify`.
+cli::Command identify_command(IdentifyOptions& o);
 
 /// Options of `aquasim plot`.
 struct PlotOptions {
@@ -52,6 +76,11 @@ cli::Command board_command(std::vector<std::string>& actions, std::string& seria
                            float& setpoint_m, double& seconds, int& link_timeout_ms);
 /// `aquasim board ACTION... --serial DEV|--pil IMAGE`: drive a board over the link.
 int cmd_board(int argc, char** argv);
+/// `aquasim identify-run --csv FILE [...]`: the identification experiment in SIL.
+int cmd_identify_run(int argc, char** argv);
+
+/// `aquasim identify --csv TRACE.csv [--params-out FILE]`: fit Kqa, wn, delta.
+int cmd_identify(int argc, char** argv);
 
 /// `aquasim paper --out DIR`: every simulated figure plus the results table.
 int cmd_paper(int argc, char** argv);
