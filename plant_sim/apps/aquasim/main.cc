@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
        {"identify-run", "the plant-identification experiment in SIL, as a trace CSV", cmd_identify_run},
        {"identify", "fit Kqa, wn, delta to an identification trace", cmd_identify},
        {"faults", "the fault campaign: every injected fault, its detection and reaction", cmd_faults},
-       {"plot", "overlay runs written by run --csv in one SVG", cmd_plot}},
+       {"plot", "overlay runs written by run --csv in one SVG", cmd_plot},
+       {"board", "drive a board over the link: status, faults, enable/hold/disable, move", cmd_board}},
       argc, argv);
 }
