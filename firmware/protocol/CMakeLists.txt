@@ -2,4 +2,4 @@
 # the target images and into the host's processor-in-the-loop harness.
 add_library(aquaservo_protocol INTERFACE)
 target_include_directories(aquaservo_protocol INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(aquaservo_protocol INTERFACE aquaservo_core aquaservo_hal_facade)
+target_link_libraries(aquaservo_protocol INTERFACE aquaservo_core aquaservo_motion aquaservo_hal_facade)

@@ -25,9 +25,33 @@ constexpr Golden kGolden[] = {
     {"long/differentiator", plant_sim::Scenario::kLong, core::Estimator::kDifferentiator, 0xef7130b06bc34c83ull},
 };
 
+// Profiled moves (generator + feedforward), added with them: the paper's
+// scenarios above are unchanged by the feature.
+struct GoldenMove {
+  const char* name;
+  double start_m, target_m;
+  std::uint64_t hash;
+};
+
+constexpr GoldenMove kGoldenMoves[] = {
+    {"short move/observer", 0.275, 0.280, 0xde3f3a4942cc3e0eull},
+    {"long move/observer", 0.250, 0.280, 0x1aad0e05c83bdcc2ull},
+};
+
 }  // namespace
 
 int main() {
+  for (const GoldenMove& g : kGoldenMoves) {
+    plant_sim::RunSpec spec;
+    spec.setpoint.kind = plant_sim::SetpointKind::kMove;
+    spec.setpoint.start_m = g.start_m;
+    spec.setpoint.target_m = g.target_m;
+    const std::uint64_t h = plant_sim::command_hash(plant_sim::run_sil(spec));
+    if (h != g.hash) {
+      std::fprintf(stderr, "%s: hash 0x%016" PRIx64 ", golden 0x%016" PRIx64 "\n", g.name, h, g.hash);
+      test::fail(__FILE__, __LINE__, g.name);
+    }
+  }
   for (const Golden& g : kGolden) {
     const auto run = [&] {
       return test::run_case(g.scenario, [&](plant_sim::RunSpec& r) { r.controller.estimator = g.estimator; });

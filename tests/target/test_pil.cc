@@ -33,7 +33,7 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 // final_error_bound_m: how close to the setpoint the run must end (the
 // noisy run ends within a few noise standard deviations).
 void compare(const char* what, const RunSpec& spec, const PilLink& link,
-             double final_error_bound_m = 1e-6) {
+             double final_error_bound_m = 1e-6, bool saturates = true) {
   const plant_sim::Trace sil = plant_sim::run_sil(spec);
   const plant_sim::PilResult pil = plant_sim::run_pil(spec, link);
   if (!pil.ok) std::fprintf(stderr, "%s: %s\n", what, pil.error.c_str());
@@ -46,7 +46,8 @@ void compare(const char* what, const RunSpec& spec, const PilLink& link,
     const auto& a = sil.rows[k];
     const auto& b = pil.trace.rows[k];
     const bool code_same = a.valve_code == b.valve_code && same_bits(a.u_v, b.u_v);
-    bool bits_same = same_bits(a.y_m, b.y_m);
+    bool bits_same = same_bits(a.y_m, b.y_m) && same_bits(a.r_m, b.r_m) &&
+                     same_bits(a.r_v, b.r_v) && same_bits(a.r_a, b.r_a);
     for (int i = 0; i < 3; ++i)
       bits_same = bits_same && same_bits(a.xh[i], b.xh[i]) && same_bits(a.x[i], b.x[i]);
     if (!code_same) ++code_diffs;
@@ -63,12 +64,13 @@ void compare(const char* what, const RunSpec& spec, const PilLink& link,
   CHECK(code_diffs == 0);
   CHECK(bit_diffs == 0);
   // A real closed loop ran: the step settled onto the setpoint.
-  const double start = plant_sim::targets(spec.scenario).start_m;
+  const double start = plant_sim::run_targets(spec).start_m;
   const plant_sim::Summary s = plant_sim::summarize(pil.trace, start);
   CHECK(s.settled);
   std::printf("  settling %.4f s, final error %.3e m\n", s.settling_time_s, s.final_error_m);
   CHECK(std::fabs(s.final_error_m) < final_error_bound_m);
-  CHECK(s.saturation_time_s > 0.0);  // both steps saturate the valve, as in the paper
+  // Both steps saturate the valve, as in the paper; the profiled moves do not.
+  CHECK(saturates ? s.saturation_time_s > 0.0 : s.saturation_time_s == 0.0);
 }
 
 RunSpec spec_for(Scenario s, core::Estimator e) {
@@ -116,6 +118,36 @@ int main(int argc, char** argv) {
     spec.converters.seed = 7;
     std::printf("noise seed %llu\n", static_cast<unsigned long long>(spec.converters.seed));
     compare("long/observer x0=0.26, noise 1 um", spec, qemu, 5e-6);
+  }
+
+  // Profiled moves: the generator and the feedforward run on the target;
+  // the trace, reference columns included, is the SIL run's bit for bit.
+  for (const double start : {0.275, 0.250}) {
+    RunSpec spec = spec_for(Scenario::kShort, core::Estimator::kObserver);
+    spec.setpoint.kind = plant_sim::SetpointKind::kMove;
+    spec.setpoint.start_m = start;
+    spec.setpoint.target_m = 0.28;
+    compare(start > 0.26 ? "short move, profile + feedforward" : "long move, profile + feedforward",
+            spec, qemu, 1e-5, false);
+  }
+  {
+    RunSpec spec = spec_for(Scenario::kShort, core::Estimator::kObserver);
+    spec.setpoint.kind = plant_sim::SetpointKind::kMove;
+    spec.setpoint.start_m = 0.25;
+    spec.setpoint.target_m = 0.30;
+    spec.setpoint.moves = {{200, 0.26f}, {450, 0.29f}};
+    spec.ticks = 1000;
+    compare("sequence 0.25 -> 0.30/0.26/0.29 (re-targeted on the target)", spec, qemu, 1e-5, false);
+  }
+  // The target validates a move itself: a jerk limit of NaN is refused.
+  {
+    RunSpec spec = spec_for(Scenario::kShort, core::Estimator::kObserver);
+    spec.setpoint.kind = plant_sim::SetpointKind::kMove;
+    spec.setpoint.limits.jerk_mps3 = std::nanf("");
+    const plant_sim::PilResult r = plant_sim::run_pil(spec, qemu);
+    std::printf("NaN jerk limit: %s\n", r.error.c_str());
+    CHECK(!r.ok);
+    CHECK(r.error.find("rejected the move") != std::string::npos);
   }
 
   // The target validates the configuration itself: kp = NaN is refused

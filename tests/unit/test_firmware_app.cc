@@ -151,6 +151,30 @@ void link_board() {
   protocol::BenchReply br{};
   CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Bench{core::Estimator::kMeasured, 50})), br));
   CHECK(br.iterations == 50 && br.estimator == core::Estimator::kMeasured && !b.masked);
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::BenchMotion{{core::Estimator::kObserver, 50}})), br));
+  CHECK(br.iterations == 50 && !b.masked);
+  CHECK(status_of(exchange(b, a, protocol::encode(protocol::BenchMotion{{core::Estimator::kObserver, 0}}))).status ==
+        Status::kBadValue);
+
+  // Move-to: validated on the target (stroke, limit ranges), then the
+  // loop follows the profile: the first tick's command is the feedforward
+  // of the first reference state, far below the step's saturated 10 V.
+  const motion::Limits lim = motion::default_limits();
+  CHECK(status_of(exchange(b, a, protocol::encode(protocol::MoveTo{0.6f, lim}))).status == Status::kBadValue);
+  CHECK(status_of(exchange(b, a, protocol::encode(protocol::MoveTo{0.28f, {lim.velocity_mps, 0.0f, lim.jerk_mps3}})))
+            .status == Status::kBadValue);
+  CHECK(status_of(exchange(b, a, protocol::encode(cfg))).status == Status::kOk);  // clears the fault
+  cfg.setpoint_m = hal::counts_to_metres(kCode0275, hal::kIdealAdc);
+  CHECK(status_of(exchange(b, a, protocol::encode(cfg))).status == Status::kOk);  // at rest at 0.275 m
+  s = status_of(exchange(b, a, protocol::encode(protocol::MoveTo{0.28f, lim})));
+  CHECK(s.status == Status::kOk && s.request == protocol::kMoveToType && !b.masked);
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{4, {kCode0275, 0, 0, true}})), c));
+  // Tick 1 of the plan: j = 1620 m/s^3 for 1 ms; the tick-averaged
+  // feedforward is 1620 (1/324 + 0.1e-3/1.8 + 1e-6/0.06) = 5.09 V (+ the
+  // feedback on the 0.27 um reference offset, 0.7 mV).
+  const double u = hal::counts_to_volts(c.valve_code, hal::kIdealDac);
+  std::printf("first profiled tick: fault %u, %.4f V\n", unsigned(c.fault), u);
+  CHECK(c.fault == 0 && u > 4.9 && u < 5.3);
 }
 
 void sensor_board() {

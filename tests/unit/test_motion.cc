@@ -99,10 +99,11 @@ void rest_to_rest(std::uint64_t seed, int moves) {
     const double rel = std::fabs(g.plan().duration_s - t_opt) / t_opt;
     if (rel > worst_rel) worst_rel = rel;
     if (rel > 2e-4 && std::fabs(g.plan().duration_s - t_opt) > 1e-6) ++wrong_duration;
-    // Ticks to arrival: the first tick at or after the optimal end.
+    // Steps to arrival: tick 0 is the start itself, the target arrives on
+    // the first tick at or after the optimal end.
     const double n = t_opt / kTs;
     const double frac = n - std::floor(n);
-    if (frac > 1e-3 && frac < 1.0 - 1e-3 && ticks != static_cast<int>(std::ceil(n))) ++wrong_ticks;
+    if (frac > 1e-3 && frac < 1.0 - 1e-3 && ticks != static_cast<int>(std::ceil(n)) + 1) ++wrong_ticks;
   }
   std::printf("rest-to-rest: seed %llu, %d moves, worst relative duration error %.3g\n",
               static_cast<unsigned long long>(seed), moves, worst_rel);
@@ -185,8 +186,9 @@ void reverse_mid_move() {
   }
   CHECK(w.violations == 0);
   CHECK(g.reference().position_m == here);
-  // Stopping from 0.09 m/s: v Ta = 0.09 * 0.015556 / 2 = 0.70 mm beyond.
-  CHECK_NEAR(furthest - here, 0.5 * 0.09 * 0.0155556, 2e-5);
+  // The plan starts one tick (0.09 mm) ahead, then stops from 0.09 m/s
+  // over v Ta / 2 = 0.09 * 0.015556 / 2 = 0.70 mm.
+  CHECK_NEAR(furthest - here, 0.09e-3 + 0.5 * 0.09 * 0.0155556, 2e-5);
 }
 
 void sqrt_matches() {

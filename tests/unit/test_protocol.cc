@@ -9,6 +9,7 @@
 #include "aquaservo/protocol/crc16.h"
 #include "aquaservo/protocol/frame.h"
 #include "aquaservo/protocol/message_codec.h"
+#include "aquaservo/protocol/motion_codec.h"
 #include "check.h"
 
 namespace {
@@ -106,6 +107,23 @@ void round_trips() {
   BenchReply bb{};
   CHECK(decode(p.frame(), bb));
   CHECK(bb.elapsed == 13797 && bb.baseline == 7251 && bb.timestamp_hz == 25000000);
+
+  // Move-to: target and three limits, bits intact (a NaN limit reaches the
+  // target's validation); 16 payload bytes, type 0x20.
+  w = encode(MoveTo{0.28f, {0.09f, nan, 1620.0f}});
+  CHECK(w.size > 16);
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  CHECK(p.frame().type == 0x20 && p.frame().length == 16);
+  MoveTo mb{};
+  CHECK(decode(p.frame(), mb));
+  CHECK(mb.target_m == 0.28f && mb.limits.velocity_mps == 0.09f && mb.limits.jerk_mps3 == 1620.0f);
+  CHECK(std::memcmp(&mb.limits.accel_mps2, &nan, 4) == 0);
+  BenchMotion bm{};
+  CHECK(!decode(p.frame(), bm));  // a move is not a bench
+  w = encode(BenchMotion{{core::Estimator::kObserver, 777}});
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  CHECK(decode(p.frame(), bm) && bm.bench.iterations == 777 && p.frame().type == 0x21);
+  CHECK(!decode(p.frame(), mb));
 }
 
 void damaged_frames() {

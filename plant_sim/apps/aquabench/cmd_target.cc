@@ -2,7 +2,10 @@
 // steps through an out-of-line call and N empty calls of the same shape,
 // timed with the board's 25 MHz timer; under -icount shift=0 QEMU advances
 // virtual time by exactly 1 ns per instruction, so (steps - empty) in ns
-// divided by N is instructions per step, call overhead cancelled.
+// divided by N is instructions per step, call overhead cancelled. The
+// profiled step (generator + feedforward, as the loop runs it during a
+// move) is timed the same way; its added cost is the difference to the
+// plain step of the same estimator.
 #include "cmd_target.h"
 
 #include <unistd.h>
@@ -132,29 +135,41 @@ int cmd_target(int argc, char** argv) {
       {"observer", core::Estimator::kObserver},
       {"measured", core::Estimator::kMeasured},
       {"differentiator", core::Estimator::kDifferentiator}};
-  std::vector<Cost> costs;
-  for (const auto& [name, e] : estimators) {
+  // Median (min..max) instructions per step over kBatches batches; false
+  // (error printed) when the link fails.
+  const auto measure = [&](core::Estimator e, bool profiled, Cost& out) {
     std::vector<double> per_step;
     for (int b = 0; b < kBatches; ++b) {
       protocol::BenchReply r{};
-      if (!target.session().bench(e, o.iterations, r, 60000)) {
+      const bool ok = profiled ? target.session().bench_motion(e, o.iterations, r, 60000)
+                               : target.session().bench(e, o.iterations, r, 60000);
+      if (!ok) {
         std::fprintf(stderr, "aquabench target: %s\n", target.session().error().c_str());
-        return 1;
+        return false;
       }
       const double ns_per_count = 1e9 / static_cast<double>(r.timestamp_hz);
       per_step.push_back(static_cast<double>(r.elapsed - r.baseline) * ns_per_count /
                          static_cast<double>(r.iterations));
     }
     std::sort(per_step.begin(), per_step.end());
-    costs.push_back({per_step[per_step.size() / 2], per_step.front(), per_step.back()});
-  }
+    out = {per_step[per_step.size() / 2], per_step.front(), per_step.back()};
+    return true;
+  };
+  std::vector<Cost> costs(3), profiled(3);
+  for (std::size_t i = 0; i < 3; ++i)
+    if (!measure(estimators[i].second, false, costs[i]) ||
+        !measure(estimators[i].second, true, profiled[i]))
+      return 1;
 
   std::printf("target: QEMU mps2-an386 (Cortex-M4F), -icount shift=0: 1 instruction per virtual ns\n");
   std::printf("  %u steps per batch, median of %d batches (min..max); empty-call baseline subtracted\n",
               o.iterations, kBatches);
   for (std::size_t i = 0; i < costs.size(); ++i)
-    std::printf("  %-15s %7.2f instructions/step (%.2f..%.2f)\n", estimators[i].first,
-                costs[i].median, costs[i].min, costs[i].max);
+    std::printf("  %-15s %7.2f instructions/step (%.2f..%.2f); profiled move %7.2f (%.2f..%.2f), "
+                "generator + feedforward add %.2f\n",
+                estimators[i].first, costs[i].median, costs[i].min, costs[i].max,
+                profiled[i].median, profiled[i].min, profiled[i].max,
+                profiled[i].median - costs[i].median);
   std::printf("  image %s: flash %ld B, static RAM %ld B (+%ld B stack reserved), tick stack %ld B from %s\n",
               o.elf.c_str(), foot.flash_bytes, foot.ram_static_bytes, foot.stack_reserved_bytes,
               stack.bytes, stack.root.c_str());
@@ -180,6 +195,13 @@ int cmd_target(int argc, char** argv) {
     json += "},\n  \"instructions_per_step_spread\": {";
     for (std::size_t i = 0; i < costs.size(); ++i)
       json += std::string(i ? ", " : "") + "\"" + estimators[i].first + "\": " + json_cost_spread(costs[i]);
+    json += "},\n  \"instructions_per_profiled_step\": {";
+    for (std::size_t i = 0; i < costs.size(); ++i)
+      json += std::string(i ? ", " : "") + "\"" + estimators[i].first + "\": " + json_number(profiled[i].median);
+    json += "},\n  \"motion_added_instructions\": {";
+    for (std::size_t i = 0; i < costs.size(); ++i)
+      json += std::string(i ? ", " : "") + "\"" + estimators[i].first +
+              "\": " + json_number(profiled[i].median - costs[i].median);
     json += "},\n  " + json_footprint(foot, stack) + board_json + "\n}\n";
     cli::write_output("--json", o.json_path, json);
   }

@@ -4,6 +4,7 @@
 
 #include "aquaservo/core/model.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/motion/generator.h"
 #include "aquaservo/plant_sim/pil_image.h"
 #include "aquaservo/plant_sim/sensors.h"
 
@@ -49,15 +50,35 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
         "(leave both at 0 to use the board's)";
     return result;
   }
+  const SetpointSpec& sp = spec.setpoint;
+  if (sp.kind == SetpointKind::kSine || sp.kind == SetpointKind::kTrajectory) {
+    result.error = "--sine and --trajectory stream the reference from the host: SIL only (no --pil/--serial)";
+    return result;
+  }
   const core::ControllerConfig cfg = controller_config(spec);
   PilSession& session = target.session();
   if (!session.configure(cfg)) {
     result.error = session.error();
     return result;
   }
+  // The target runs the generator; this copy of the same code, fed the
+  // same moves, gives the trace its reference column (it does not cross
+  // the link). The CSV then equals the SIL run's byte for byte.
+  motion::Generator reference(cfg.setpoint_m);
+  const auto start_move = [&](float target_m) {
+    if (!session.move_to({target_m, sp.limits})) return false;
+    reference.move_to(target_m, sp.limits);
+    return true;
+  };
+  if (sp.kind == SetpointKind::kMove && !start_move(static_cast<float>(sp.target_m))) {
+    result.error = session.error();
+    return result;
+  }
+  std::size_t next_move = 0;
+  result.trace.reference_rates = sp.kind == SetpointKind::kMove;
 
   Plant plant(scaled(core::kNominalPlant, spec.scales), core::kControlPeriodS);
-  plant.reset_at_rest(targets(spec.scenario).start_m);
+  plant.reset_at_rest(run_targets(spec).start_m);
   // When the board reports the converters this run simulates (the QEMU
   // board and the defaults), the plant is sampled exactly as in run_sil().
   // A real board on --serial reports its own scaling; with --adc-bits and
@@ -68,6 +89,11 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   for (std::int64_t k = 0; k <= spec.ticks; ++k) {
     const auto x = plant.state();
     const hal::SensorSample s = sensors.sample(plant);
+    for (; next_move < sp.moves.size() && sp.moves[next_move].at_tick == k; ++next_move)
+      if (!start_move(sp.moves[next_move].target_m)) {
+        result.error = session.error() + " (tick " + std::to_string(k) + ")";
+        return result;
+      }
     protocol::CommandReply c{};
     if (!session.sample(static_cast<std::uint32_t>(k), s, c)) {
       result.error = session.error() + " (tick " + std::to_string(k) + ")";
@@ -75,7 +101,11 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
     }
     TraceRow row{};
     row.t_s = static_cast<double>(k) * core::kControlPeriodS;
-    row.r_m = static_cast<double>(cfg.setpoint_m);
+    core::Reference<float> ref{cfg.setpoint_m, 0.0f, 0.0f, 0.0f};
+    if (sp.kind == SetpointKind::kMove) ref = reference.step();
+    row.r_m = static_cast<double>(ref.position_m);
+    row.r_v = static_cast<double>(ref.velocity_mps);
+    row.r_a = static_cast<double>(ref.accel_mps2);
     row.y_m = static_cast<double>(hal::counts_to_metres(s.position_code, adc));
     for (int i = 0; i < 3; ++i) {
       row.x[i] = x(i, 0);

@@ -21,6 +21,8 @@ const char* type_name(protocol::Type t) {
     case protocol::Type::kCommand: return "command";
     case protocol::Type::kBenchReply: return "bench reply";
   }
+  if (t == protocol::kMoveToType) return "move-to";
+  if (t == protocol::kBenchMotionType) return "motion bench";
   return "unknown";
 }
 
@@ -102,19 +104,27 @@ bool PilSession::hello(protocol::HelloReply& out, int connect_ms) {
   return fail("target did not answer hello within " + std::to_string(connect_ms) + " ms");
 }
 
-bool PilSession::configure(const core::ControllerConfig& cfg) {
-  if (!send(protocol::encode(cfg))) return false;
+bool PilSession::expect_ok(const protocol::Wire& w, const char* what) {
+  if (!send(w)) return false;
   protocol::Frame f{};
   if (!await(protocol::Type::kStatus, f, timeout_ms_)) return false;
   protocol::StatusReply st{};
-  if (!protocol::decode(f, st)) return fail("malformed status reply to config");
+  if (!protocol::decode(f, st)) return fail(std::string("malformed status reply to ") + what);
   if (st.status != protocol::Status::kOk) {
     char line[160];
-    std::snprintf(line, sizeof line, "target rejected the configuration: %s (detail %u)",
+    std::snprintf(line, sizeof line, "target rejected the %s: %s (detail %u)", what,
                   status_name(st.status), static_cast<unsigned>(st.detail));
     return fail(line);
   }
   return true;
+}
+
+bool PilSession::configure(const core::ControllerConfig& cfg) {
+  return expect_ok(protocol::encode(cfg), "configuration");
+}
+
+bool PilSession::move_to(const protocol::MoveTo& m) {
+  return expect_ok(protocol::encode(m), "move");
 }
 
 bool PilSession::sample(std::uint32_t seq, const hal::SensorSample& s,
@@ -139,7 +149,17 @@ bool PilSession::observe(protocol::ObserveReply& out) {
 
 bool PilSession::bench(core::Estimator e, std::uint32_t iterations, protocol::BenchReply& out,
                        int timeout_ms) {
-  if (!send(protocol::encode(protocol::Bench{e, iterations}))) return false;
+  return bench_request(protocol::encode(protocol::Bench{e, iterations}), out, timeout_ms);
+}
+
+bool PilSession::bench_motion(core::Estimator e, std::uint32_t iterations,
+                              protocol::BenchReply& out, int timeout_ms) {
+  return bench_request(protocol::encode(protocol::BenchMotion{{e, iterations}}), out, timeout_ms);
+}
+
+bool PilSession::bench_request(const protocol::Wire& w, protocol::BenchReply& out,
+                               int timeout_ms) {
+  if (!send(w)) return false;
   protocol::Frame f{};
   if (!await(protocol::Type::kBenchReply, f, timeout_ms)) return false;
   if (!protocol::decode(f, out)) return fail("malformed bench reply");

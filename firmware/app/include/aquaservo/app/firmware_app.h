@@ -15,6 +15,7 @@
 #include "aquaservo/loop/control_loop.h"
 #include "aquaservo/protocol/frame.h"
 #include "aquaservo/protocol/message_codec.h"
+#include "aquaservo/protocol/motion_codec.h"
 #include "aquaservo/timing/timing_recorder.h"
 
 namespace aquaservo::app {
@@ -57,6 +58,9 @@ class FirmwareApp {
   bool running() const { return loop_.fault() != loop::Fault::kNotConfigured; }
 
   void handle(const protocol::Frame& f) {
+    // The motion messages have their own codec (motion_codec.h), outside Type.
+    if (f.type == std::uint8_t(protocol::kMoveToType)) return on_move_to(f);
+    if (f.type == std::uint8_t(protocol::kBenchMotionType)) return on_bench_motion(f);
     switch (static_cast<Type>(f.type)) {
       case Type::kHello: return on_hello(f);
       case Type::kConfig: return on_config(f);
@@ -112,17 +116,40 @@ class FirmwareApp {
     reply_status(f.type, ok ? Status::kOk : Status::kBadValue, 0);
   }
 
-  // The bench owns the CPU: refused while a real board drives the valve,
-  // and the tick interrupt is masked so it does not count towards the steps.
+  // Planning takes ~40 profile evaluations: done here, in the main
+  // context, with the tick masked so it never sees half a plan.
+  void on_move_to(const protocol::Frame& f) {
+    protocol::MoveTo m{};
+    if (!protocol::decode(f, m)) return reply_status(f.type, Status::kBadFrame, 0);
+    board_.mask_ticks(true);
+    const bool ok = loop_.move_to(m.target_m, m.limits);
+    board_.mask_ticks(false);
+    reply_status(f.type, ok ? Status::kOk : Status::kBadValue, 0);
+  }
+
   void on_bench(const protocol::Frame& f) {
     protocol::Bench b{};
     if (!protocol::decode(f, b)) return reply_status(f.type, Status::kBadFrame, 0);
+    bench(f.type, b, [this](const protocol::Bench& req) { return run_bench(req, board_); });
+  }
+
+  void on_bench_motion(const protocol::Frame& f) {
+    protocol::BenchMotion b{};
+    if (!protocol::decode(f, b)) return reply_status(f.type, Status::kBadFrame, 0);
+    bench(f.type, b.bench,
+          [this](const protocol::Bench& req) { return run_bench_motion(req, board_); });
+  }
+
+  // The bench owns the CPU: refused while a real board drives the valve,
+  // and the tick interrupt is masked so it does not count towards the steps.
+  template <class Run>
+  void bench(std::uint8_t type, const protocol::Bench& b, Run run) {
     if (!core::valid(b.estimator) || b.iterations == 0 ||
         b.iterations > protocol::kMaxBenchIterations)
-      return reply_status(f.type, Status::kBadValue, 0);
-    if (hardware_ticks_ && running()) return reply_status(f.type, Status::kBusy, 0);
+      return reply_status(type, Status::kBadValue, 0);
+    if (hardware_ticks_ && running()) return reply_status(type, Status::kBusy, 0);
     board_.mask_ticks(true);
-    const protocol::BenchReply r = run_bench(b, board_);
+    const protocol::BenchReply r = run(b);
     board_.mask_ticks(false);
     send(protocol::encode(r));
   }

@@ -77,36 +77,31 @@ class Controller {
       : Controller(cfg, make_step_gains<T>(cfg)) {}
 
   /// New setpoint in metres; validated by the caller against the stroke.
-  /// Back to the paper's law (no reference rates, no feedforward).
-  constexpr void set_setpoint(T r_m) {
-    setpoint_m_ = r_m;
-    following_ = false;
+  constexpr void set_setpoint(T r_m) { setpoint_m_ = r_m; }
+
+  /// One control period of the paper's law: estimate, feedback, saturate.
+  /// O(1); one branch on the estimator, one for the first sample, two
+  /// compares to saturate.
+  constexpr Command<T> step(const Measurement<T>& m) { return run<false>(m, nullptr); }
+
+  /// One control period following the reference state ref (position
+  /// validated by the caller): the same estimate, the law on the error
+  /// state xh - [r, v, a], plus the feedforward of (v, a, j). The setpoint
+  /// is not used or changed.
+  constexpr Command<T> step(const Measurement<T>& m, const Reference<T>& ref) {
+    return run<true>(m, &ref);
   }
 
-  /// Reference state for the next step (position validated by the caller):
-  /// the law follows [r, v, a] and adds the feedforward of (v, a, j).
-  constexpr void set_reference(const Reference<T>& ref) {
-    setpoint_m_ = ref.position_m;
-    ref_ = ref;
-    following_ = true;
-  }
-
-  /// The reference the last (or next) step follows: the setpoint at rest,
-  /// or the last set_reference().
-  constexpr Reference<T> reference() const {
-    return following_ ? ref_ : Reference<T>{setpoint_m_, T(0), T(0), T(0)};
-  }
-
-  /// One control period: estimate, feedback, saturate. O(1); one branch on
-  /// the estimator, one for the first sample, two compares to saturate.
-  constexpr Command<T> step(const Measurement<T>& m) {
+ private:
+  template <bool kFollow>
+  constexpr Command<T> run(const Measurement<T>& m, const Reference<T>* ref) {
     const T y = m.position_m;
     if (!started_) start(y);
     Vec<T, 3> xh;
     switch (estimator_) {
       case Estimator::kObserver: {
         xh = g_.observer.correct(y);
-        const T u = law(y, xh);
+        const T u = law<kFollow>(y, xh, ref);
         g_.observer.predict(xh, u);  // after u: it adds nothing to the output latency
         return {u, xh};
       }
@@ -119,24 +114,27 @@ class Controller {
         xh(2, 0) = m.accel_mps2;
         break;
     }
-    return {law(y, xh), xh};
+    return {law<kFollow>(y, xh, ref), xh};
   }
 
- private:
   // u = sat(Kp (r - y) - K xh), the law of section 4 with v = Kp e; or,
   // following a reference, the same law on the error state xh - xr plus
   // the feedforward: on the model the error then obeys the paper's closed
   // loop with no input, so it stays at zero.
-  constexpr T law(T y_m, const Vec<T, 3>& xh) const {
-    if (following_) {
-      const T fb = g_.k(0, 0) * (xh(0, 0) - ref_.position_m) +
-                   g_.k(0, 1) * (xh(1, 0) - ref_.velocity_mps) +
-                   g_.k(0, 2) * (xh(2, 0) - ref_.accel_mps2);
-      return saturate(g_.kp_v_per_m * (setpoint_m_ - y_m) - fb + feedforward_v(g_.feedforward, ref_),
+  template <bool kFollow>
+  constexpr T law(T y_m, const Vec<T, 3>& xh, const Reference<T>* ref) const {
+    if constexpr (kFollow) {
+      const T fb = g_.k(0, 0) * (xh(0, 0) - ref->position_m) +
+                   g_.k(0, 1) * (xh(1, 0) - ref->velocity_mps) +
+                   g_.k(0, 2) * (xh(2, 0) - ref->accel_mps2);
+      return saturate(g_.kp_v_per_m * (ref->position_m - y_m) - fb +
+                          feedforward_v(g_.feedforward, *ref),
                       g_.limit_v);
+    } else {
+      (void)ref;
+      const T feedback = g_.k(0, 0) * xh(0, 0) + g_.k(0, 1) * xh(1, 0) + g_.k(0, 2) * xh(2, 0);
+      return saturate(g_.kp_v_per_m * (setpoint_m_ - y_m) - feedback, g_.limit_v);
     }
-    const T feedback = g_.k(0, 0) * xh(0, 0) + g_.k(0, 1) * xh(1, 0) + g_.k(0, 2) * xh(2, 0);
-    return saturate(g_.kp_v_per_m * (setpoint_m_ - y_m) - feedback, g_.limit_v);
   }
 
   constexpr void start(T y_m) {
@@ -151,8 +149,6 @@ class Controller {
   bool x0_given_;
   T x0_m_;
   bool started_ = false;
-  bool following_ = false;  // set_reference() given since the last set_setpoint()
-  Reference<T> ref_{};
 };
 
 }  // namespace aquaservo::core

@@ -25,7 +25,7 @@ struct Reference {
   T position_m;      ///< r
   T velocity_mps;    ///< dr/dt
   T accel_mps2;      ///< d2r/dt2
-  T jerk_mps3;       ///< d3r/dt3 (piecewise constant for an S-curve)
+  T jerk_mps3;       ///< d3r/dt3 over the tick: mean jerk over [t_k, t_k + Ts) (motion::Generator)
 };
 
 /// Coefficients of the tick-averaged u_ff in the step's scalar type, volts

@@ -52,7 +52,8 @@ class ControlLoop {
     if (err != core::ConfigError::kOk) return err;
     controller_ = core::Controller<float>(cfg);
     generator_.hold(cfg.setpoint_m);
-    profiled_ = false;
+    streamed_ = {cfg.setpoint_m, 0.0f, 0.0f, 0.0f};
+    mode_ = Mode::kSetpoint;
     estimator_ = cfg.estimator;
     fault_ = Fault::kNone;
     return err;
@@ -64,25 +65,27 @@ class ControlLoop {
     if (!in_stroke(r_m)) return false;
     controller_.set_setpoint(r_m);
     generator_.hold(r_m);
-    profiled_ = false;
+    streamed_ = {r_m, 0.0f, 0.0f, 0.0f};
+    mode_ = Mode::kSetpoint;
     return true;
   }
 
   /// Profiled move to target_m (metres) under limits l: the generator
   /// plans from its current reference state (from rest at the current
-  /// setpoint if no move runs) and each tick feeds its reference state and
+  /// setpoint or last streamed position if no move runs) and each tick feeds its reference state and
   /// feedforward to the controller. Rejected (false) when the target is
   /// outside the stroke, a limit outside motion::LimitRanges, or the
   /// running move already faster than the new limits allow. Main context,
   /// tick masked (planning takes ~40 profile evaluations).
   bool move_to(float target_m, const motion::Limits& l) {
     if (!in_stroke(target_m) || !motion::valid(l)) return false;
+    if (mode_ != Mode::kProfiled) generator_.hold(streamed_.position_m);
     const core::Reference<float>& r = generator_.reference();
     if (!core::in_range(r.velocity_mps, -l.velocity_mps, l.velocity_mps) ||
         !core::in_range(r.accel_mps2, -l.accel_mps2, l.accel_mps2))
       return false;
     generator_.move_to(target_m, l);
-    profiled_ = true;
+    mode_ = Mode::kProfiled;
     return true;
   }
 
@@ -94,15 +97,16 @@ class ControlLoop {
     if (!in_stroke(ref.position_m) || !finite(ref.velocity_mps) || !finite(ref.accel_mps2) ||
         !finite(ref.jerk_mps3))
       return false;
-    controller_.set_reference(ref);
-    generator_.hold(ref.position_m);
-    profiled_ = false;
+    streamed_ = ref;
+    mode_ = Mode::kStreamed;
     return true;
   }
 
   /// Reference state the last tick followed (the setpoint at rest for the
   /// paper's law).
-  core::Reference<float> reference() const { return controller_.reference(); }
+  const core::Reference<float>& reference() const {
+    return mode_ == Mode::kProfiled ? generator_.reference() : streamed_;
+  }
 
   /// The generator (its reference, plan and limits) for reports.
   const motion::Generator& generator() const { return generator_; }
@@ -146,8 +150,11 @@ class ControlLoop {
       return false;
     }
     measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
-    if (profiled_) controller_.set_reference(generator_.step());
-    last_ = controller_.step(measurement_);
+    switch (mode_) {
+      case Mode::kSetpoint: last_ = controller_.step(measurement_); break;
+      case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step()); break;
+      case Mode::kStreamed: last_ = controller_.step(measurement_, streamed_); break;
+    }
     valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
     backend_.write_valve(valve_code_);
     backend_.set_valve_enabled(true);
@@ -183,8 +190,12 @@ class ControlLoop {
   hal::DacScale dac_;
   std::uint32_t period_stamps_;  // one control period in backend timestamp() units
   core::Controller<float> controller_{core::ControllerConfig{}};
+  // What the controller follows: its setpoint (the paper's law), the
+  // generator's reference, or the last streamed reference.
+  enum class Mode : std::uint8_t { kSetpoint, kProfiled, kStreamed };
+  Mode mode_ = Mode::kSetpoint;
   motion::Generator generator_{};
-  bool profiled_ = false;  // the generator feeds the controller each tick
+  core::Reference<float> streamed_{};  // kStreamed: the reference; kSetpoint: the setpoint at rest
   core::Estimator estimator_ = core::Estimator::kObserver;
   Fault fault_ = Fault::kNotConfigured;
   core::Measurement<float> measurement_{};

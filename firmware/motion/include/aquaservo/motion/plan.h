@@ -34,6 +34,7 @@ namespace aquaservo::motion {
 /// from an integer difference (no loss of float precision late in a move).
 struct Segment {
   std::int32_t start_tick;  ///< first tick (since the plan's origin) in this segment or later
+  std::int32_t end_tick;    ///< start_tick of the next segment (the plan's end_tick for the last)
   float offset_s;  ///< start_tick Ts minus the segment's start time, in [0, Ts)
   float p_m;       ///< position at the segment's start
   float v_mps;     ///< velocity at start_s
@@ -178,7 +179,7 @@ constexpr Plan plan_move(float p0, float v0, float a0, float target, const Limit
     if (p.duration_s > 0.0f) {
       const Piece real{p.duration_s, s * p.jerk_mps3};
       const std::int32_t tick = tick_at_or_after(t);
-      plan.seg[n++] = {tick, static_cast<float>(static_cast<double>(tick) * kPlanTickS - t),
+      plan.seg[n++] = {tick, 0, static_cast<float>(static_cast<double>(tick) * kPlanTickS - t),
                        p0 + k.d_m, k.v_mps, k.a_mps2, real.jerk_mps3};
       k = detail::advance(k, real);
       t += static_cast<double>(p.duration_s);
@@ -189,6 +190,8 @@ constexpr Plan plan_move(float p0, float v0, float a0, float target, const Limit
   }
   plan.count = n;
   plan.end_tick = tick_at_or_after(t);
+  for (std::int32_t i = 0; i < n; ++i)
+    plan.seg[i].end_tick = i + 1 < n ? plan.seg[i + 1].start_tick : plan.end_tick;
   plan.duration_s = static_cast<float>(t);
   return plan;
 }

@@ -11,6 +11,7 @@
 #include "aquaservo/plant_sim/pil_link.h"
 #include "aquaservo/protocol/frame.h"
 #include "aquaservo/protocol/message_codec.h"
+#include "aquaservo/protocol/motion_codec.h"
 
 namespace aquaservo::plant_sim {
 
@@ -29,6 +30,11 @@ class PilSession {
   bool configure(const core::ControllerConfig& cfg);
   /// One tick: sends the sample, returns the command computed from it.
   bool sample(std::uint32_t seq, const hal::SensorSample& s, protocol::CommandReply& out);
+  /// Starts a profiled move on the target; true when it accepted it.
+  bool move_to(const protocol::MoveTo& m);
+  /// Times `iterations` profiled steps (generator + feedforward) on the target.
+  bool bench_motion(core::Estimator e, std::uint32_t iterations, protocol::BenchReply& out,
+                    int timeout_ms);
   /// Reads back the board's valve outputs (code, enable line, refreshes).
   bool observe(protocol::ObserveReply& out);
   /// Times `iterations` control steps of one estimator on the target.
@@ -44,6 +50,10 @@ class PilSession {
   // dropped, a kStatus refusal ends the wait with an error.
   bool await(protocol::Type want, protocol::Frame& out, int timeout_ms);
   bool fail(std::string why);
+  // Sends w and expects a kStatus kOk reply; what names the request.
+  bool expect_ok(const protocol::Wire& w, const char* what);
+  // Sends w and awaits a bench reply.
+  bool bench_request(const protocol::Wire& w, protocol::BenchReply& out, int timeout_ms);
 
   SerialLink& link_;
   int timeout_ms_;
