@@ -1,10 +1,12 @@
 #include "aquaservo/plant_sim/trace.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 
 #include "aquaservo/core/model.h"
+#include "aquaservo/plant_sim/valve_activity.h"
 
 namespace aquaservo::plant_sim {
 
@@ -39,6 +41,12 @@ Summary summarize(const Trace& trace, double start_m) {
   s.settling_time_s = s.settled ? trace.rows[first_inside].t_s : NAN;
   s.overshoot_pct = step > 0.0 ? 100.0 * peak / step : 0.0;
   s.final_error_m = r - trace.rows.back().x[0];
+  const ValveActivity a = valve_activity(trace, activity_window_start(trace, s));
+  s.activity_from_s = a.from_s;
+  s.u_std_v = a.u_std_v;
+  s.u_peak_to_peak_v = a.u_peak_to_peak_v;
+  s.valve_travel_v_per_s = a.travel_v_per_s;
+  s.position_jitter_m = a.position_jitter_m;
   return s;
 }
 
@@ -59,18 +67,39 @@ double peak_to_peak(const Trace& trace, double from_s, double to_s) {
   return hi - lo;
 }
 
+namespace {
+
+// Appends the shortest text that reads back as exactly v (std::to_chars).
+// A firmware value (a float widened to double) is written as the shortest
+// text of the float: "0.28", not "0.2800000011920929"; read back as float
+// and widened it is the same double again.
+char* put(char* at, char* end, double v, bool firmware_float) {
+  const auto r = firmware_float ? std::to_chars(at, end, static_cast<float>(v))
+                                : std::to_chars(at, end, v);
+  return r.ptr;
+}
+
+}  // namespace
+
 void write_csv(std::ostream& out, const Trace& trace) {
   out << (trace.reference_rates ? "t,r,y,x1,x2,x3,xh1,xh2,xh3,u,rv,ra\n"
                                  : "t,r,y,x1,x2,x3,xh1,xh2,xh3,u\n");
   char line[640];
   for (const TraceRow& w : trace.rows) {
-    int n = std::snprintf(line, sizeof line,
-                          "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", w.t_s,
-                          w.r_m, w.y_m, w.x[0], w.x[1], w.x[2], w.xh[0], w.xh[1], w.xh[2], w.u_v);
-    if (trace.reference_rates)
-      n += std::snprintf(line + n, sizeof line - static_cast<std::size_t>(n), ",%.17g,%.17g",
-                         w.r_v, w.r_a);
-    out << line << '\n';
+    const double v[10] = {w.t_s, w.r_m, w.y_m, w.x[0], w.x[1], w.x[2], w.xh[0], w.xh[1], w.xh[2], w.u_v};
+    char* at = line;
+    for (int i = 0; i < 10; ++i) {
+      if (i) *at++ = ',';
+      at = put(at, line + sizeof line, v[i], kCsvFloatColumn[i]);
+    }
+    if (trace.reference_rates) {
+      *at++ = ',';
+      at = put(at, line + sizeof line, w.r_v, true);
+      *at++ = ',';
+      at = put(at, line + sizeof line, w.r_a, true);
+    }
+    *at++ = '\n';
+    out.write(line, at - line);
   }
 }
 
@@ -83,9 +112,15 @@ void print_summary(std::ostream& out, const Summary& s) {
   out << line;
   std::snprintf(line, sizeof line,
                 " overshoot=%.3f %% saturation=%.4f s final_error=%.3e m "
-                "max_est_error=%.3e m, %.3e m/s\n",
+                "max_est_error=%.3e m, %.3e m/s",
                 s.overshoot_pct, s.saturation_time_s, s.final_error_m,
                 s.max_position_est_error_m, s.max_velocity_est_error_mps);
+  out << line;
+  std::snprintf(line, sizeof line,
+                " | after %.4f s: u_std=%.3e V u_pp=%.3e V valve_travel=%.3e V/s "
+                "position_jitter=%.3e m\n",
+                s.activity_from_s, s.u_std_v, s.u_peak_to_peak_v, s.valve_travel_v_per_s,
+                s.position_jitter_m);
   out << line;
 }
 

@@ -25,10 +25,13 @@ class PilSession {
   PilSession(SerialLink& link, int reply_timeout_ms) : link_(link), timeout_ms_(reply_timeout_ms) {}
 
   /// Repeats hello every 250 ms until the target answers or connect_ms pass.
+  /// The reply is checked (pil_checks.h): a target that reports impossible
+  /// scalings is refused, and sample()/observe() fail until a hello passed.
   bool hello(protocol::HelloReply& out, int connect_ms);
   /// Sends the configuration; true when the target validated and applied it.
   bool configure(const core::ControllerConfig& cfg);
-  /// One tick: sends the sample, returns the command computed from it.
+  /// One tick: sends the sample, returns the command computed from it,
+  /// checked against the board's DAC (a code outside it ends the session).
   bool sample(std::uint32_t seq, const hal::SensorSample& s, protocol::CommandReply& out);
   /// Starts a profiled move on the target; true when it accepted it.
   bool move_to(const protocol::MoveTo& m);
@@ -59,6 +62,8 @@ class PilSession {
   int timeout_ms_;
   protocol::FrameParser parser_{};
   std::string error_;
+  hal::DacScale dac_{};    // the checked hello's DAC, for checking replies
+  bool hello_ok_ = false;  // a hello passed check_hello()
 };
 
 /// Text for a status code, for error messages.

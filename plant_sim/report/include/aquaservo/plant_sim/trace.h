@@ -36,6 +36,12 @@ struct Summary {
   double max_position_est_error_m; ///< max |x1 - xh1|
   double max_velocity_est_error_mps;  ///< max |x2 - xh2|
   double iae_velocity_est_m;       ///< integral of |x2 - xh2| dt (metres)
+  // Valve activity after settling (valve_activity.h, activity_window_start()).
+  double activity_from_s;          ///< window start: later of settling time and half the run
+  double u_std_v;                  ///< std of u in the window, V
+  double u_peak_to_peak_v;         ///< peak-to-peak of u in the window, V
+  double valve_travel_v_per_s;     ///< sum |du| per second in the window, V/s
+  double position_jitter_m;        ///< std of x1 in the window, m
   double max_following_error_m;    ///< max |r(t_k) - x1| over the run (r moving or not)
 };
 
@@ -50,9 +56,16 @@ double max_tracking_error(const Trace& trace, double from_s, double to_s);
 /// residual oscillation.
 double peak_to_peak(const Trace& trace, double from_s, double to_s);
 
-/// Writes the header t,r,y,x1,x2,x3,xh1,xh2,xh3,u (then rv,ra when
-/// trace.reference_rates) and one row per tick,
-/// every value with 17 significant digits (round-trips exactly).
+/// Columns of the CSV that hold firmware values (floats, widened): r, y,
+/// xh1..xh3. The others (t, x1..x3, u) are host doubles.
+inline constexpr bool kCsvFloatColumn[10] = {false, true, true, false, false, false,
+                                             true, true, true, false};
+
+/// Writes the header t,r,y,x1,x2,x3,xh1,xh2,xh3,u (then rv,ra, firmware
+/// floats, when trace.reference_rates) and one row per tick,
+/// each value as the shortest text that round-trips (std::to_chars): a
+/// double column read as double, a firmware column (kCsvFloatColumn) read
+/// as float, gives back exactly the traced value.
 void write_csv(std::ostream& out, const Trace& trace);
 
 /// One-line human summary.
