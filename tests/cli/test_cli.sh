@@ -40,6 +40,39 @@ expect_usage_error "--estimator" run --scenario short --estimator kalman --csv "
 expect_usage_error "--bogus" run --scenario short --bogus 1 --csv "$csv"
 expect_usage_error "--kp" run --scenario short --csv "$csv" --kp
 expect_usage_error "--csv" run --scenario short --csv "$work/no/such/dir/out.csv"
+# Setpoint sources: moves, sines and recorded trajectories are validated
+# like every other flag; a bad trajectory file names its line.
+expect_usage_error "--scenario" run --scenario short --target 0.3 --csv "$csv"
+expect_usage_error "--target" run --target 0.7 --csv "$csv"
+expect_usage_error "--profile" run --target 0.3 --profile trapezoid --csv "$csv"
+expect_usage_error "--max-velocity" run --target 0.3 --max-velocity 0 --csv "$csv"
+expect_usage_error "--max-jerk" run --target 0.3 --max-jerk nan --csv "$csv"
+expect_usage_error "--then" run --target 0.3 --then 0.2 --csv "$csv"
+expect_usage_error "--then" run --target 0.3 --then 0.7:0.26 --duration 0.6 --csv "$csv"
+expect_usage_error "--sine" run --sine 0.01 --csv "$csv"
+expect_usage_error "--sine" run --sine 0.01:0 --csv "$csv"
+expect_usage_error "--trajectory" run --trajectory "$work/missing.csv" --csv "$csv"
+printf 't,r\n0,0.25\n0.1,0.26\n0.1,0.27\n' >"$work/t_mono.csv"
+expect_usage_error "t_mono.csv:4" run --trajectory "$work/t_mono.csv" --csv "$csv"
+printf '0,0.25\n0.1,0.6\n' >"$work/t_stroke.csv"
+expect_usage_error "t_stroke.csv:2" run --trajectory "$work/t_stroke.csv" --csv "$csv"
+printf '0,0.25\n0.1,nan\n' >"$work/t_nan.csv"
+expect_usage_error "t_nan.csv:2" run --trajectory "$work/t_nan.csv" --csv "$csv"
+printf '0,0.25,1\n' >"$work/t_cols.csv"
+expect_usage_error "t_cols.csv:1" run --trajectory "$work/t_cols.csv" --csv "$csv"
+: >"$work/t_empty.csv"
+expect_usage_error "no rows" run --trajectory "$work/t_empty.csv" --csv "$csv"
+# Good sources: a move's CSV adds rv,ra after the paper's columns and ends
+# exactly on the target; a step keeps the paper's columns.
+"$sim" run --start 0.25 --target 0.3 --then 0.3:0.27 --duration 1 --csv "$csv" >/dev/null || fail "move refused"
+[ "$(head -1 "$csv")" = "t,r,y,x1,x2,x3,xh1,xh2,xh3,u,rv,ra" ] || fail "move CSV header: $(head -1 "$csv")"
+[ "$(tail -1 "$csv" | cut -d, -f2)" = "0.27" ] || fail "move does not end on 0.27f: $(tail -1 "$csv" | cut -d, -f2)"
+"$sim" run --start 0.25 --target 0.3 --profile step --csv "$csv" >/dev/null || fail "step refused"
+[ "$(head -1 "$csv")" = "t,r,y,x1,x2,x3,xh1,xh2,xh3,u" ] || fail "step CSV header: $(head -1 "$csv")"
+"$sim" run --start 0.25 --sine 0.01:1 --duration 0.2 --csv "$csv" >/dev/null || fail "sine refused"
+printf 't,r\n0,0.25\n0.2,0.26\n0.4,0.26\n' >"$work/t_ok.csv"
+"$sim" run --trajectory "$work/t_ok.csv" --duration 0.5 --csv "$csv" >/dev/null || fail "trajectory refused"
+[ "$(sed -n 102p "$csv" | cut -d, -f2)" = "0.255" ] || fail "trajectory r at 0.1 s: $(sed -n 102p "$csv" | cut -d, -f2)"
 # Not a regular file: a directory, a FIFO (stands in for a device node,
 # which the rename would replace), a symlink, and an empty path. The error
 # comes before the run, so nothing is printed on stdout.

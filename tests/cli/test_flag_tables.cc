@@ -154,7 +154,29 @@ void check_parse() {
   CHECK(run({"run", "--scenario", "short", "--csv", "--help"}, e) == -1 && contains(e, "--csv"));
   CHECK(run({"run", "--scenario", "short", "--bogus"}, e) == -1 && contains(e, "unknown flag '--bogus'"));
   CHECK(run({"run", "--scenario", "short", "--kp", "1", "--kp", "2"}, e) == -1 && contains(e, "more than once"));
-  CHECK(run({"run", "--kp", "1"}, e) == -1 && contains(e, "--scenario"));
+  // A setpoint source is required: checked after the table, with the
+  // whole line known (--scenario, --target, --sine or --trajectory).
+  const auto run_full = [](std::vector<std::string> words, std::string& error) {
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    aquaservo::aquasim::RunOptions opts;
+    try {
+      return aquaservo::aquasim::parse_run_options(static_cast<int>(argv.size()), argv.data(), opts) ? 1 : 0;
+    } catch (const cli::UsageError& ex) {
+      error = ex.what();
+      return -1;
+    }
+  };
+  CHECK(run_full({"run", "--kp", "1"}, e) == -1 && contains(e, "--scenario"));
+  CHECK(run_full({"run", "--scenario", "short", "--target", "0.3"}, e) == -1 && contains(e, "exactly one"));
+  CHECK(run_full({"run", "--scenario", "short", "--then", "0.1:0.3"}, e) == -1 && contains(e, "--then"));
+  CHECK(run_full({"run", "--target", "0.3", "--then", "0.2:0.3", "--then", "0.1:0.2"}, e) == -1 &&
+        contains(e, "increasing"));
+  CHECK(run_full({"run", "--target", "0.3", "--profile", "step", "--max-jerk", "100"}, e) == -1 &&
+        contains(e, "--max-jerk"));
+  CHECK(run_full({"run", "--sine", "0.3:1"}, e) == -1 && contains(e, "--sine"));
+  CHECK(run_full({"run", "--start", "0.45", "--sine", "0.1:1"}, e) == -1 && contains(e, "stroke"));
+  CHECK(run_full({"run", "--start", "0.25", "--target", "0.3", "--then", "0.3:0.26"}, e) == 1);
   CHECK(run({"run", "--scenario", "short", "--csv", "-", "--svg", "-"}, e) == -1 && contains(e, "--svg"));
   CHECK(run({"run", "--scenario", "short", "stray"}, e) == -1 && contains(e, "stray"));
 }

@@ -38,8 +38,11 @@ int cmd_run(int argc, char** argv) {
     trace = std::move(pil.trace);
   }
 
-  const double start_m = plant_sim::targets(o.spec.scenario).start_m;
-  plant_sim::print_summary(report, plant_sim::summarize(trace, start_m));
+  const plant_sim::StepTargets tg = plant_sim::run_targets(o.spec);
+  const plant_sim::Summary summary = plant_sim::summarize(trace, tg.start_m);
+  plant_sim::print_summary(report, summary);
+  if (trace.reference_rates)
+    report << "peak following error " << cli::shortest(summary.max_following_error_m) << " m\n";
   if (!o.csv_path.empty()) {
     std::ostringstream csv;
     plant_sim::write_csv(csv, trace);
@@ -50,9 +53,15 @@ int cmd_run(int argc, char** argv) {
     std::vector<plant_sim::Panel> panels = plant_sim::response_panels(trace);
     for (auto& p : plant_sim::state_panels(trace, std::string("estimate (") + est + ")"))
       panels.push_back(p);
-    const plant_sim::StepTargets tg = plant_sim::targets(o.spec.scenario);
-    const std::string title = std::string(o.spec.scenario == plant_sim::Scenario::kShort ? "Short" : "Long") +
-                              " trajectory " + shortest(tg.start_m) + " -> " + shortest(tg.setpoint_m) +
+    const plant_sim::SetpointKind kind = o.spec.setpoint.kind;
+    const std::string what =
+        kind == plant_sim::SetpointKind::kScenario
+            ? std::string(o.spec.scenario == plant_sim::Scenario::kShort ? "Short" : "Long") + " trajectory"
+        : kind == plant_sim::SetpointKind::kStep ? std::string("Step")
+        : kind == plant_sim::SetpointKind::kMove ? std::string("S-curve move + feedforward")
+        : kind == plant_sim::SetpointKind::kSine ? std::string("Sine")
+                                                 : std::string("Recorded trajectory");
+    const std::string title = what + " " + shortest(tg.start_m) + " -> " + shortest(tg.setpoint_m) +
                               " m\n" + run_settings(o);
     write_output("--svg", o.svg_path, plant_sim::render_svg(title, panels));
   }

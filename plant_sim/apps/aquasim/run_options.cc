@@ -4,6 +4,7 @@
 
 #include "aquaservo/plant_sim/pil_image.h"
 #include "aquaservo/plant_sim/pil_link.h"
+#include "setpoint_flags.h"
 
 namespace aquaservo::aquasim {
 
@@ -57,7 +58,8 @@ std::string scenario_notes() {
   return "scenarios (the plant starts at rest at the start position, setpoint from t = 0):\n"
          "  short  " + cli::shortest(s.start_m) + " m -> " + cli::shortest(s.setpoint_m) + " m\n"
          "  long   " + cli::shortest(l.start_m) + " m -> " + cli::shortest(l.setpoint_m) + " m\n"
-         "stdout: one summary line; --csv/--svg are written only after the run completed.";
+         "stdout: one summary line; --csv/--svg are written only after the run completed.\n" +
+         std::string(setpoint_notes());
 }
 
 }  // namespace
@@ -66,8 +68,9 @@ cli::Command run_command(RunOptions& o) {
   using L = core::ConfigLimits;
   core::ControllerConfig& c = o.spec.controller;
   plant_sim::ConverterOptions& conv = o.spec.converters;
-  return {"aquasim run", "one closed-loop run of the firmware loop against the plant model (SIL), or on a target (PIL)", {
-      cli::choice("--scenario", o.spec.scenario, {"short", "long"}, "step test to run (see scenarios below)").needed(),
+  cli::Command cmd{"aquasim run", "one closed-loop run of the firmware loop against the plant model (SIL), or on a target (PIL)", {
+      cli::choice("--scenario", o.spec.scenario, {"short", "long"}, "step test to run (see scenarios below)")
+          .also([&o] { o.scenario_given = true; }),
       cli::choice("--estimator", c.estimator, {"measured", "observer", "differentiator"},
                   "state estimate fed to the state feedback"),
       cli::choice("--design", c.design, {"paper", "discrete"},
@@ -105,6 +108,8 @@ cli::Command run_command(RunOptions& o) {
                     throw cli::UsageError(self.name + ": " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
                 }),
   }, scenario_notes()};
+  for (cli::Flag& f : setpoint_flags(o)) cmd.flags.push_back(std::move(f));
+  return cmd;
 }
 
 bool parse_run_options(int argc, char** argv, RunOptions& o) {
@@ -112,6 +117,10 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
   if (!o.pil_elf.empty() && !o.serial_device.empty())
     throw cli::UsageError("--pil and --serial exclude each other (one target per run)");
   o.spec.ticks = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));
+  finish_setpoint(o);
+  if ((!o.pil_elf.empty() || !o.serial_device.empty()) &&
+      (o.sine_given || !o.trajectory_path.empty()))
+    throw cli::UsageError("--sine/--trajectory stream the reference from the host: SIL only (no --pil/--serial)");
   return true;
 }
 

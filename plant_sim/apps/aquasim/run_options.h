@@ -2,6 +2,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/plant_sim/scenario.h"
@@ -16,6 +18,15 @@ struct RunOptions {
   std::string svg_path;       ///< empty: no SVG
   std::string pil_elf;        ///< --pil: run the loop on this QEMU image
   std::string serial_device;  ///< --serial: run the loop on a board on this device
+  // Setpoint sources (setpoint_flags.cc): which were given, and the values
+  // checked only once the whole line is known.
+  bool scenario_given = false;
+  bool start_given = false;
+  bool target_given = false;
+  bool sine_given = false;
+  bool profile_step = false;                  ///< --profile step
+  std::vector<std::pair<double, float>> then; ///< --then T_S:M, in order given
+  std::string trajectory_path;                ///< --trajectory FILE
 };
 
 /// The table of `aquasim run`, bound to o (defaults shown are o's values).

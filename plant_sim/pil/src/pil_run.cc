@@ -80,6 +80,7 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   const SetpointSpec& sp = spec.setpoint;
   if (sp.kind == SetpointKind::kSine || sp.kind == SetpointKind::kTrajectory) {
     result.error = "--sine and --trajectory stream the reference from the host: SIL only (no --pil/--serial)";
+    result.refused = true;
     return result;
   }
   const core::ControllerConfig cfg = controller_config(spec);
