@@ -1,6 +1,6 @@
 # aquasim: commands in a library (their flag tables are tested directly,
 # tests/cli/test_flag_tables.cc), main.cc is only the tool shell.
-add_library(aquasim_commands STATIC cmd_design.cc cmd_run.cc cmd_paper.cc run_options.cc setpoint_flags.cc
+add_library(aquasim_commands STATIC cmd_design.cc cmd_run.cc cmd_paper.cc paper_motion.cc run_options.cc setpoint_flags.cc
             paper_table.cc)
 target_include_directories(aquasim_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(aquasim_commands PUBLIC aquaservo_cli aquaservo_sim aquaservo_analysis aquaservo_pil

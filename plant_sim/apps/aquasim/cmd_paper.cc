@@ -12,6 +12,7 @@
 #include "aquaservo/plant_sim/sil_run.h"
 #include "aquaservo/cli/cli.h"
 #include "commands.h"
+#include "paper_motion.h"
 #include "paper_table.h"
 
 namespace aquaservo::aquasim {
@@ -45,7 +46,7 @@ std::vector<Panel> join(std::vector<Panel> a, const std::vector<Panel>& b) {
 }  // namespace
 
 Command paper_command(PaperOptions& o) {
-  return {"aquasim paper", "regenerates every simulated figure of the paper (Figs. 1-23) and results.md", {
+  return {"aquasim paper", "regenerates every simulated figure of the paper (Figs. 1-23), Fig. 24 (profiled moves) and results.md", {
       text("--out", "DIR", o.out_dir, "a directory (created with its parents if missing)",
            "where the SVG figures and results.md are written").needed(),
   }, ""};
@@ -157,7 +158,12 @@ int cmd_paper(int argc, char** argv) {
   out.add("fig23b_filter_100.svg",
           "Section 6 (i): 30 rad/s filter (left, stable) vs 100 rad/s filter (right, unstable), 1 kHz",
           compare, 2);
-  out.files.emplace_back("results.md", results_markdown(runs));
+  // Beyond the paper: step law vs S-curve profile + feedforward.
+  const MotionRuns moves = run_motion_cases();
+  out.add("fig24_moves_step_vs_profile.svg",
+          "Fig. 24 (beyond the paper): step law vs S-curve profile + model feedforward",
+          motion_panels(moves), 2);
+  out.files.emplace_back("results.md", results_markdown(runs) + motion_markdown(moves));
 
   for (const auto& [name, content] : out.files) write_output("--out", dir + "/" + name, content);
   std::printf("wrote %zu files to %s\n", out.files.size(), dir.c_str());
