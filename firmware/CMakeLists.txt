@@ -13,7 +13,7 @@ target_link_libraries(aquaservo_loop INTERFACE aquaservo_core aquaservo_hal_faca
 add_library(aquaservo_timing INTERFACE)
 target_include_directories(aquaservo_timing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/timing/include)
 target_compile_features(aquaservo_timing INTERFACE cxx_std_20)
-target_link_libraries(aquaservo_loop INTERFACE aquaservo_timing)
+target_link_libraries(aquaservo_loop INTERFACE aquaservo_timing aquaservo_supervisor)
 
 # Motion profiles: jerk-limited trajectory generator (pure, header-only).
 add_library(aquaservo_motion INTERFACE)
@@ -33,3 +33,4 @@ target_compile_features(aquaservo_supervisor INTERFACE cxx_std_20)
 add_library(aquaservo_params INTERFACE)
 target_include_directories(aquaservo_params INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/params/include)
 target_link_libraries(aquaservo_params INTERFACE aquaservo_core)
+target_link_libraries(aquaservo_supervisor INTERFACE aquaservo_core)

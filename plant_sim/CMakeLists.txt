@@ -2,6 +2,7 @@
 # and src/:
 #   model/    the plant the firmware is proven against
 #   sensors/  converters between plant and firmware (ADC, DAC, noise)
+#   faults/   fault injection (--fault) and the fault campaign
 #   report/   a run's trace, its analysis, SVG figures, atomic output files
 #   sil/      software in the loop: scenarios and the lockstep runner
 #   setpoint/ setpoint sources: steps, profiled moves, sine, recorded trajectories
@@ -9,9 +10,11 @@
 #   realtime/ pacing the loop against the host clock
 #   apps/     aquasim, aquabench and their shared flag parsing
 add_library(aquaservo_plant STATIC sensors/src/noise.cc sensors/src/sensors.cc
-            sensors/src/analog_transmitter.cc sensors/src/ssi_transducer.cc)
+            sensors/src/analog_transmitter.cc sensors/src/ssi_transducer.cc
+            faults/src/fault_spec.cc faults/src/fault_injector.cc)
 target_include_directories(aquaservo_plant PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR}/model/include ${CMAKE_CURRENT_SOURCE_DIR}/sensors/include)
+  ${CMAKE_CURRENT_SOURCE_DIR}/model/include ${CMAKE_CURRENT_SOURCE_DIR}/sensors/include
+  ${CMAKE_CURRENT_SOURCE_DIR}/faults/include)
 target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade
                       aquaservo_hal_stm32f4_front_end)
 
@@ -21,7 +24,8 @@ add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
 target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
 
-add_library(aquaservo_sim STATIC sil/src/sil_run.cc setpoint/src/setpoint.cc)
+add_library(aquaservo_sim STATIC sil/src/sil_run.cc setpoint/src/setpoint.cc
+            faults/src/fault_campaign.cc)
 target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include
                            ${CMAKE_CURRENT_SOURCE_DIR}/setpoint/include)
 target_link_libraries(aquaservo_sim PUBLIC aquaservo_motion)

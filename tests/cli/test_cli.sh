@@ -158,6 +158,25 @@ cmp -s "$work/n1.csv" "$work/n3.csv" && fail "different seeds, same noise"
 grep -q "<svg" "$work/a.svg" && grep -q "position \[m\]" "$work/a.svg" && grep -q "u \[V\]" "$work/a.svg" \
   || fail "svg lacks axes"
 
+# --json: settings and summary, parseable by python3's json module when present.
+"$sim" run --scenario long --kp 2000 --json "$work/run.json" >/dev/null || fail "--json failed"
+grep -q '"kp_v_per_m": 2000' "$work/run.json" && grep -q '"settled": true' "$work/run.json" \
+  && grep -q '"command_hash": "' "$work/run.json" || fail "--json lacks keys: $(cat "$work/run.json")"
+if command -v python3 >/dev/null; then python3 -m json.tool "$work/run.json" >/dev/null || fail "--json not JSON"; fi
+expect_usage_error "--json" run --scenario short --json "$work/x.csv" --csv "$work/x.csv"
+
+# plot: overlays CSVs of run; bad inputs refused before any output.
+"$sim" run --scenario long --csv "$work/long.csv" >/dev/null
+"$sim" plot "$work/a.csv" "$work/long.csv" --label short --label long --svg "$work/plot.svg" >/dev/null \
+  || fail "plot failed"
+grep -q ">short</text>" "$work/plot.svg" && grep -q ">long</text>" "$work/plot.svg" || fail "plot lacks the labels"
+grep -q "position \[m\]" "$work/plot.svg" || fail "plot lacks axes"
+expect_usage_error "--svg" plot "$work/a.csv"
+expect_usage_error "CSV" plot --svg "$work/out.csv"
+expect_usage_error "--label" plot "$work/a.csv" "$work/long.csv" --label one --svg "$work/out.csv"
+expect_usage_error "header" plot "$work/summary" --svg "$work/out.csv"
+expect_usage_error "no-such.csv" plot "$work/no-such.csv" --svg "$work/out.csv"
+
 # design --json carries every documented key.
 "$sim" design --json >"$work/design.json" || fail "design --json failed"
 for key in K Ke ctrb obsv phiA Phi Gamma Kd Ld filter_loop_eigenvalues; do

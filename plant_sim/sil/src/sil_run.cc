@@ -4,6 +4,7 @@
 
 #include "aquaservo/hal/host_sim_backend.h"
 #include "aquaservo/loop/control_loop.h"
+#include "aquaservo/plant_sim/fault_injector.h"
 
 namespace aquaservo::plant_sim {
 
@@ -12,9 +13,15 @@ Trace run_sil(const RunSpec& spec) {
   Plant plant(scaled(core::kNominalPlant, spec.scales), core::kControlPeriodS);
   plant.reset_at_rest(run_targets(spec).start_m);
   hal::HostSimBackend backend(plant, spec.converters);
+  FaultInjector faults(spec.faults, backend.position_scale(), spec.fault_seed);
+  if (spec.supervised) backend.set_faults(&faults);
   loop::ControlLoop<hal::HostSimBackend> control(backend);
   if (control.configure(cfg) != core::ConfigError::kOk)
     throw std::invalid_argument("run_sil: the run's controller configuration does not validate");
+  if (spec.supervised && !control.supervisor().configure(spec.supervisor))
+    throw std::invalid_argument("run_sil: the run's supervisor configuration does not validate");
+  if (!spec.supervised && !spec.faults.empty())
+    throw std::invalid_argument("run_sil: fault injection needs a supervised run");
 
   const SetpointSpec& sp = spec.setpoint;
   if (sp.kind == SetpointKind::kMove && !control.move_to(static_cast<float>(sp.target_m), sp.limits))
@@ -33,14 +40,28 @@ Trace run_sil(const RunSpec& spec) {
     for (; next_move < sp.moves.size() && sp.moves[next_move].at_tick == k; ++next_move)
       if (!control.move_to(sp.moves[next_move].target_m, sp.limits))
         throw std::invalid_argument("run_sil: a move of the sequence does not validate");
-    control.tick();
-    const auto& cmd = control.last_command();
     TraceRow row{};
     row.t_s = t_s;
-    const core::Reference<float> ref = control.reference();
-    row.r_m = static_cast<double>(ref.position_m);
-    row.r_v = static_cast<double>(ref.velocity_mps);
-    row.r_a = static_cast<double>(ref.accel_mps2);
+    if (spec.supervised) {
+      // The scenario's master: ACTIVE, the setpoint as heartbeat every tick.
+      faults.begin_tick(k);
+      const bool talking = !faults.link_silent();
+      const bool back = spec.return_tick >= 0 && k >= spec.return_tick;
+      const float r_m = back ? static_cast<float>(run_targets(spec).start_m) : cfg.setpoint_m;
+      const supervisor::TickOutputs out = control.tick(loop::MasterInputs{
+          supervisor::ControlWord::kRequestActive, talking, talking, r_m, 0});
+      row.r_m = static_cast<double>(out.setpoint_m);
+      row.state = static_cast<std::uint8_t>(out.state);
+      row.status_word = out.status_word;
+      row.fault_taken = static_cast<std::uint8_t>(out.fault_taken);
+    } else {
+      control.tick();
+      const core::Reference<float> ref = control.reference();
+      row.r_m = static_cast<double>(ref.position_m);
+      row.r_v = static_cast<double>(ref.velocity_mps);
+      row.r_a = static_cast<double>(ref.accel_mps2);
+    }
+    const auto& cmd = control.last_command();
     row.y_m = static_cast<double>(control.last_measurement().position_m);
     for (int i = 0; i < 3; ++i) {
       row.x[i] = x(i, 0);

@@ -46,10 +46,19 @@ namespace aquaservo::app {
   return {m.position_m, {}};
 }
 
+/// Batch steps between two service_watchdog() calls: 64 steps of at most
+/// a few hundred cycles are well under a millisecond on a 16 MHz core,
+/// against the IWDG's 3.4 ms shortest timeout. Both batches call it alike,
+/// so its cost cancels in the difference.
+inline constexpr std::uint32_t kBenchStepsPerWatchdogService = 64;
+
 /// Times `iterations` calls of step(args..., m) and of empty(args..., m)
-/// with clock(); returns the reply for req.
+/// with board.timestamp(), servicing the board's watchdog every
+/// kBenchStepsPerWatchdogService steps (a started watchdog cannot be
+/// stopped, and the bench masks the ticks that would refresh it); returns
+/// the reply for req.
 template <class Clock, class Step, class Empty, class... Args>
-protocol::BenchReply time_batches(const protocol::Bench& req, const Clock& clock, Step step,
+protocol::BenchReply time_batches(const protocol::Bench& req, Clock& clock, Step step,
                                   Empty empty, Args&... args) {
   volatile float sink = 0.0f;
   core::Measurement<float> m{0.275f, 0.0f, 0.0f};
@@ -57,21 +66,23 @@ protocol::BenchReply time_batches(const protocol::Bench& req, const Clock& clock
   for (std::uint32_t i = 0; i < req.iterations; ++i) {
     m.position_m = 0.275f + 1e-6f * static_cast<float>(i & 1023u);
     sink = step(args..., m).valve_v;
+    if (i % kBenchStepsPerWatchdogService == 0) clock.service_watchdog();
   }
   const std::uint32_t t1 = clock.timestamp();
   for (std::uint32_t i = 0; i < req.iterations; ++i) {
     m.position_m = 0.275f + 1e-6f * static_cast<float>(i & 1023u);
     sink = empty(args..., m).valve_v;
+    if (i % kBenchStepsPerWatchdogService == 0) clock.service_watchdog();
   }
   const std::uint32_t t2 = clock.timestamp();
   (void)sink;
   return {req.estimator, req.iterations, t1 - t0, t2 - t1, clock.timestamp_hz()};
 }
 
-/// Runs both batches with clock() (the board's timestamp) and returns the
-/// reply. req must carry a validated estimator and 1..kMaxBenchIterations.
+/// Runs both batches of the paper's step and returns the reply. req must
+/// carry a validated estimator and 1..kMaxBenchIterations.
 template <class Clock>
-protocol::BenchReply run_bench(const protocol::Bench& req, const Clock& clock) {
+protocol::BenchReply run_bench(const protocol::Bench& req, Clock& clock) {
   core::ControllerConfig cfg{};
   cfg.estimator = req.estimator;
   core::Controller<float> ctrl(cfg);
@@ -81,7 +92,7 @@ protocol::BenchReply run_bench(const protocol::Bench& req, const Clock& clock) {
 /// The same for the profiled step: a move slow enough (1 mm/s over the
 /// stroke, 500 s) that every timed step evaluates a segment, as mid-move.
 template <class Clock>
-protocol::BenchReply run_bench_motion(const protocol::Bench& req, const Clock& clock) {
+protocol::BenchReply run_bench_motion(const protocol::Bench& req, Clock& clock) {
   core::ControllerConfig cfg{};
   cfg.estimator = req.estimator;
   core::Controller<float> ctrl(cfg);

@@ -2,7 +2,9 @@
 #pragma once
 
 #include <cstdint>
+#include <istream>
 #include <ostream>
+#include <string>
 #include <vector>
 
 namespace aquaservo::plant_sim {
@@ -18,6 +20,10 @@ struct TraceRow {
   std::int32_t valve_code;  ///< DAC code written by the firmware
   double r_v;         ///< reference velocity at t_k (0 for a step)
   double r_a;         ///< reference acceleration at t_k (0 for a step)
+  // Supervised runs only (0 otherwise); not in the CSV.
+  std::uint8_t state;        ///< supervisor::DeviceState after the tick
+  std::uint16_t status_word; ///< supervisor status word
+  std::uint8_t fault_taken;  ///< supervisor::FaultCode that entered FAULT_REACTION, 0 if none
 };
 
 /// Rows k = 0..N of one run.
@@ -67,6 +73,11 @@ inline constexpr bool kCsvFloatColumn[10] = {false, true, true, false, false, fa
 /// double column read as double, a firmware column (kCsvFloatColumn) read
 /// as float, gives back exactly the traced value.
 void write_csv(std::ostream& out, const Trace& trace);
+
+/// Reads what write_csv() wrote (header and rows, every value finite)
+/// back into trace: exactly the traced numbers (valve_code is not in the
+/// CSV and reads as 0). False with a one-line reason (naming the line) in why.
+bool read_csv(std::istream& in, Trace& trace, std::string& why);
 
 /// One-line human summary.
 void print_summary(std::ostream& out, const Summary& s);
