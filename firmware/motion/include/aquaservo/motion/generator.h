@@ -31,9 +31,10 @@ class Generator {
   }
 
   /// Stops where it is told: rest at position_m, no plan (a plain setpoint).
+  /// O(1) and without a block copy (the loop may call it from the tick);
+  /// the old plan stays in place unused.
   constexpr void hold(float position_m) {
     ref_ = {position_m, 0.0f, 0.0f, 0.0f};
-    plan_ = Plan{};
     plan_.target_m = position_m;
     moving_ = false;
   }
