@@ -5,6 +5,7 @@
 // (a sample switching a running board to link mode, a sample before the
 // configuration leaving the watchdog off, a bench while the valve is
 // driven, a silent host leaving the valve on).
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -200,6 +201,24 @@ void link_board() {
   CHECK(state_of(t.status_word) == State::kActive && t.setpoint_m == 0.28f);
   CHECK((t.status_word & supervisor::StatusWord::kSetpointAck) != 0);
   CHECK(t.valve_enabled && t.valve_code > hal::kIdealDac.zero_code && b.valve_code == t.valve_code);
+  CHECK(t.valve_code == hal::kIdealDac.max_code);  // the paper's law: 5 mm x 2500 V/m, saturated
+
+  // Supervised move-to (ACTIVE): while the supervisor drives on its target
+  // the loop follows the profile, far from saturation; a tick on another
+  // setpoint ends it (the paper's law again: 5 mm below, saturated low).
+  const motion::Limits lim = motion::default_limits();
+  CHECK(status_of(exchange(b, a, protocol::encode(protocol::MoveTo{0.7f, lim}))).status == Status::kBadValue);
+  CHECK(status_of(exchange(b, a, protocol::encode(protocol::MoveTo{0.28f, lim}))).status == Status::kOk);
+  t = tick_frame(b, a, 5, kCode0275, kActive, true, 0.28f);
+  const double u_move = hal::counts_to_volts(t.valve_code, hal::kIdealDac);
+  std::printf("supervised move-to, first tick: %.3f V\n", u_move);
+  // 5.09 V of feedforward plus the feedback on the observer's state after
+  // two saturated ticks: below the card's limit, where the step law is.
+  CHECK(state_of(t.status_word) == State::kActive && u_move > 4.9 && u_move < 9.9);
+  t = tick_frame(b, a, 6, kCode0275, kActive, true, 0.27f);
+  CHECK(t.setpoint_m == 0.27f && t.valve_code == hal::kIdealDac.min_code);
+  t = tick_frame(b, a, 7, kCode0275, kActive, true, 0.28f);  // the profile does not come back
+  CHECK(t.valve_code == hal::kIdealDac.max_code);
 
   // While the valve is driven: no bench, no reconfiguration, no link-mode request.
   CHECK(status_of(exchange(b, a, protocol::encode(protocol::Bench{core::Estimator::kObserver, 100000}))).status ==
@@ -277,26 +296,6 @@ void link_board() {
   CHECK(br.iterations == 50 && !b.masked);
   CHECK(status_of(exchange(b, a, protocol::encode(protocol::BenchMotion{{core::Estimator::kObserver, 0}}))).status ==
         Status::kBadValue);
-
-  // Move-to: validated on the target (stroke, limit ranges), then the
-  // loop follows the profile: the first tick's command is the feedforward
-  // of the first reference state, far below the step's saturated 10 V.
-  const motion::Limits lim = motion::default_limits();
-  CHECK(status_of(exchange(b, a, protocol::encode(protocol::MoveTo{0.6f, lim}))).status == Status::kBadValue);
-  CHECK(status_of(exchange(b, a, protocol::encode(protocol::MoveTo{0.28f, {lim.velocity_mps, 0.0f, lim.jerk_mps3}})))
-            .status == Status::kBadValue);
-  CHECK(status_of(exchange(b, a, protocol::encode(cfg))).status == Status::kOk);  // clears the fault
-  cfg.setpoint_m = hal::counts_to_metres(kCode0275, hal::kIdealAdc);
-  CHECK(status_of(exchange(b, a, protocol::encode(cfg))).status == Status::kOk);  // at rest at 0.275 m
-  s = status_of(exchange(b, a, protocol::encode(protocol::MoveTo{0.28f, lim})));
-  CHECK(s.status == Status::kOk && s.request == protocol::kMoveToType && !b.masked);
-  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{4, {kCode0275, 0, 0, true}})), c));
-  // Tick 1 of the plan: j = 1620 m/s^3 for 1 ms; the tick-averaged
-  // feedforward is 1620 (1/324 + 0.1e-3/1.8 + 1e-6/0.06) = 5.09 V (+ the
-  // feedback on the 0.27 um reference offset, 0.7 mV).
-  const double u = hal::counts_to_volts(c.valve_code, hal::kIdealDac);
-  std::printf("first profiled tick: fault %u, %.4f V\n", unsigned(c.fault), u);
-  CHECK(c.fault == 0 && u > 4.9 && u < 5.3);
 }
 
 // The paper's unsupervised PIL ticks (kSample), link mode only.
@@ -327,6 +326,27 @@ void unsupervised_link() {
   control(b, a, kActive);
   CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{4, {kCode0275, 0, 0, true}})), c));
   CHECK(b.valve_enabled);
+
+  // Unsupervised move-to: validated on the target (stroke, limit ranges),
+  // then the loop follows the profile. Reconfigured at rest at 0.275 m, the
+  // first tick's command is the feedforward of the first reference state:
+  // j = 1620 m/s^3 held 1 ms, tick-averaged 1620 (1/324 + 0.1e-3/1.8 +
+  // 1e-6/0.06) = 5.09 V, far below the step's saturated 10 V.
+  const motion::Limits lim = motion::default_limits();
+  CHECK(status_of(exchange(b, a, protocol::encode(protocol::MoveTo{0.6f, lim}))).status == Status::kBadValue);
+  CHECK(status_of(exchange(b, a, protocol::encode(protocol::MoveTo{0.28f, {lim.velocity_mps, 0.0f, lim.jerk_mps3}})))
+            .status == Status::kBadValue);
+  control(b, a, kDisabled);
+  core::ControllerConfig cfg{};
+  cfg.setpoint_m = hal::counts_to_metres(kCode0275, hal::kIdealAdc);
+  CHECK(status_of(exchange(b, a, protocol::encode(cfg))).status == Status::kOk);
+  const protocol::StatusReply s = status_of(exchange(b, a, protocol::encode(protocol::MoveTo{0.28f, lim})));
+  CHECK(s.status == Status::kOk && s.request == protocol::kMoveToType && !b.masked);
+  control(b, a, kActive);
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Sample{5, {kCode0275, 0, 0, true}})), c));
+  const double u = hal::counts_to_volts(c.valve_code, hal::kIdealDac);
+  std::printf("unsupervised move-to, first tick: fault %u, %.4f V\n", unsigned(c.fault), u);
+  CHECK(c.fault == 0 && b.valve_enabled && u > 4.9 && u < 5.3);
 }
 
 void sensor_board() {
