@@ -164,6 +164,9 @@ grep -q "<svg" "$work/a.svg" && grep -q "position \[m\]" "$work/a.svg" && grep -
 grep -q '"kp_v_per_m": 2000' "$work/run.json" && grep -q '"settled": true' "$work/run.json" \
   && grep -q '"command_hash": "' "$work/run.json" || fail "--json lacks keys: $(cat "$work/run.json")"
 if command -v python3 >/dev/null; then python3 -m json.tool "$work/run.json" >/dev/null || fail "--json not JSON"; fi
+"$sim" run --start 0.25 --target 0.3 --json "$work/move.json" >/dev/null || fail "move --json failed"
+grep -q '"scenario": null' "$work/move.json" && grep -q '"kind": "move", "start_m": 0.25, "target_m": 0.3' "$work/move.json" \
+  && grep -q '"max_following_error_m": ' "$work/move.json" || fail "move --json: $(head -3 "$work/move.json")"
 expect_usage_error "--json" run --scenario short --json "$work/x.csv" --csv "$work/x.csv"
 
 # plot: overlays CSVs of run; bad inputs refused before any output.

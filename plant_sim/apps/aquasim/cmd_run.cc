@@ -26,9 +26,15 @@ std::string run_json(const RunOptions& o, const plant_sim::Summary& s, const pla
   const plant_sim::ConverterOptions& v = o.spec.converters;
   char hash[24];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(plant_sim::command_hash(t)));
-  std::string j = "{\n  \"scenario\": \"";
-  j += o.spec.scenario == plant_sim::Scenario::kShort ? "short" : "long";
-  j += "\",\n  \"settings\": {\"estimator\": \"" + std::string(estimator_name(c.estimator)) +
+  static const char* const kKinds[] = {"scenario", "step", "move", "sine", "trajectory"};
+  const plant_sim::SetpointKind kind = o.spec.setpoint.kind;
+  const plant_sim::StepTargets tg = plant_sim::run_targets(o.spec);
+  std::string j = "{\n  \"scenario\": ";
+  j += kind != plant_sim::SetpointKind::kScenario ? std::string("null")
+       : o.spec.scenario == plant_sim::Scenario::kShort ? std::string("\"short\"") : std::string("\"long\"");
+  j += ",\n  \"setpoint\": {\"kind\": \"" + std::string(kKinds[static_cast<int>(kind)]) +
+       "\", \"start_m\": " + shortest(tg.start_m) + ", \"target_m\": " + shortest(tg.setpoint_m) + "}";
+  j += ",\n  \"settings\": {\"estimator\": \"" + std::string(estimator_name(c.estimator)) +
        "\", \"design\": \"" + (c.design == core::Design::kPaper ? "paper" : "discrete") +
        "\", \"kp_v_per_m\": " + shortest(c.kp_v_per_m) + ", \"pf_rad_s\": " + shortest(c.pf_rad_s) +
        ", \"observer_x0_m\": " + (c.observer_x0_given ? shortest(c.observer_x0_m) : std::string("null")) +
@@ -46,7 +52,8 @@ std::string run_json(const RunOptions& o, const plant_sim::Summary& s, const pla
        ", \"iae_velocity_est_m\": " + jnum(s.iae_velocity_est_m) + ", \"activity_from_s\": " + jnum(s.activity_from_s) +
        ", \"u_std_v\": " + jnum(s.u_std_v) + ", \"u_peak_to_peak_v\": " + jnum(s.u_peak_to_peak_v) +
        ", \"valve_travel_v_per_s\": " + jnum(s.valve_travel_v_per_s) +
-       ", \"position_jitter_m\": " + jnum(s.position_jitter_m) + "}";
+       ", \"position_jitter_m\": " + jnum(s.position_jitter_m) +
+       ", \"max_following_error_m\": " + jnum(s.max_following_error_m) + "}";
   j += ",\n  \"rows\": " + std::to_string(t.rows.size()) + ", \"command_hash\": \"" + hash + "\"\n}\n";
   return j;
 }
