@@ -97,7 +97,7 @@ constexpr Kin advance(Kin k, Piece p) {
 /// Time-optimal change from (v0, a0) to (v1, 0) under amax, jmax: jerk
 /// s*jmax to the peak acceleration s*ap, hold, jerk -s*jmax to zero.
 /// |a0| <= amax is assumed (the generator's own state).
-constexpr void velocity_change(float v0, float a0, float v1, float amax, float jmax,
+[[gnu::noinline]] constexpr void velocity_change(float v0, float a0, float v1, float amax, float jmax,
                                Piece out[3]) {
   const float a0_abs = a0 < 0.0f ? -a0 : a0;
   // Velocity reached by bringing a straight to zero: decides the direction.
@@ -118,7 +118,7 @@ constexpr void velocity_change(float v0, float a0, float v1, float amax, float j
 }
 
 /// Displacement, in the mirrored frame, of the plan with peak vp (no cruise).
-constexpr float two_change_distance(float v0, float a0, float vp, const Limits& l) {
+[[gnu::noinline]] constexpr float two_change_distance(float v0, float a0, float vp, const Limits& l) {
   Piece pc[6];
   velocity_change(v0, a0, vp, l.accel_mps2, l.jerk_mps3, pc);
   velocity_change(vp, 0.0f, 0.0f, l.accel_mps2, l.jerk_mps3, pc + 3);
@@ -129,11 +129,13 @@ constexpr float two_change_distance(float v0, float a0, float vp, const Limits& 
 
 }  // namespace detail
 
+/// Out of line (noinline): planning is rare and its bisection would
+/// otherwise be unrolled into every caller's flash.
 /// Plans from state (p0, v0, a0) to rest at target under limits l (which
 /// must be valid(); the state must satisfy |v0| <= l.velocity_mps and
 /// |a0| <= l.accel_mps2, true of any state the generator produced). Bisection
 /// for the peak: ~40 evaluations, main context only.
-constexpr Plan plan_move(float p0, float v0, float a0, float target, const Limits& l) {
+[[gnu::noinline]] constexpr Plan plan_move(float p0, float v0, float a0, float target, const Limits& l) {
   using detail::Piece;
   Plan plan{};
   plan.target_m = target;
