@@ -30,6 +30,11 @@ expect_usage_error "--kp" run --scenario short --kp -5 --csv "$csv"
 expect_usage_error "--kp" run --scenario short --kp nan --csv "$csv"
 expect_usage_error "--kp" run --scenario short --kp 1e9 --csv "$csv"
 expect_usage_error "--pf" run --scenario short --pf inf --csv "$csv"
+expect_usage_error "unstable" run --scenario short --kp 30000 --design discrete --csv "$csv"
+expect_usage_error "--fault" run --scenario short --fault bogus@0.1 --csv "$csv"
+expect_usage_error "--fault" run --scenario short --fault offset@0.1:5 --csv "$csv"
+expect_usage_error "--fault" run --scenario short --fault stuck@-1 --csv "$csv"
+expect_usage_error "--fault" run --scenario short --fault stuck@0.1:3 --csv "$csv"
 expect_usage_error "--duration" run --scenario short --duration 0 --csv "$csv"
 expect_usage_error "--duration" run --scenario short --duration 1e6 --csv "$csv"
 expect_usage_error "--wn-scale" run --scenario short --wn-scale 0 --csv "$csv"
@@ -39,6 +44,25 @@ expect_usage_error "--seed" run --scenario short --seed -3 --csv "$csv"
 expect_usage_error "--adc-bits" run --scenario short --adc-bits 4 --csv "$csv"
 expect_usage_error "--estimator" run --scenario short --estimator kalman --csv "$csv"
 expect_usage_error "--bogus" run --scenario short --bogus 1 --csv "$csv"
+# Sensor and Kalman flags: ranges, and flags that do not apply to the choice.
+expect_usage_error "--sensor" run --scenario short --sensor lvdt --csv "$csv"
+expect_usage_error "--observer" run --scenario short --observer luenberger --csv "$csv"
+expect_usage_error "--observer" run --scenario short --estimator differentiator --observer kalman --csv "$csv"
+expect_usage_error "--oversampling" run --scenario short --sensor analog --oversampling 8 --csv "$csv"
+expect_usage_error "--oversampling" run --scenario short --oversampling 4 --csv "$csv"
+expect_usage_error "--adc-noise-lsb" run --scenario short --sensor analog --adc-noise-lsb 9 --csv "$csv"
+expect_usage_error "--ssi-bits" run --scenario short --sensor ssi --ssi-bits 23 --csv "$csv"
+expect_usage_error "--ssi-bits" run --scenario short --sensor analog --ssi-bits 25 --csv "$csv"
+expect_usage_error "--ssi-code" run --scenario short --sensor ssi --ssi-code bcd --csv "$csv"
+expect_usage_error "--ssi-resolution" run --scenario short --sensor ssi --ssi-resolution 1e-5 --csv "$csv"
+expect_usage_error "--ssi-latency" run --scenario short --sensor ssi --ssi-latency -1 --csv "$csv"
+expect_usage_error "--adc-bits" run --scenario short --sensor ssi --adc-bits 12 --csv "$csv"
+expect_usage_error "--design-noise-std" run --scenario short --observer kalman --design-noise-std 1 --csv "$csv"
+expect_usage_error "--design-noise-std" run --scenario short --design-noise-std 1e-5 --csv "$csv"
+expect_usage_error "--disturbance" run --scenario short --observer kalman --disturbance 0 --csv "$csv"
+expect_usage_error "--json" run --scenario short --json "$work/no/such/dir/s.json" --csv "$csv"
+expect_usage_error "--sensor" design --sensor lvdt
+expect_usage_error "--ssi-bits" design --ssi-bits 25
 expect_usage_error "--kp" run --scenario short --csv "$csv" --kp
 expect_usage_error "--csv" run --scenario short --csv "$work/no/such/dir/out.csv"
 # Setpoint sources: moves, sines and recorded trajectories are validated
@@ -154,6 +178,19 @@ grep -q "settling(2%)=" "$work/stderr.txt" || fail "--csv -: no summary on stder
 "$sim" run --scenario short --noise-std 1e-6 --seed 8 --csv "$work/n3.csv" >/dev/null
 cmp -s "$work/n1.csv" "$work/n2.csv" || fail "same seed, different noise"
 cmp -s "$work/n1.csv" "$work/n3.csv" && fail "different seeds, same noise"
+# --json: one object with every documented key; the 5 um Kalman run's u std.
+"$sim" run --scenario short --noise-std 5e-6 --duration 1 --observer kalman --json "$work/s.json" >/dev/null \
+  || fail "json run failed"
+for key in scenario estimator observer sensor noise_std_m seed design_noise_std_m design_resolution_m \
+    disturbance_v_rt_hz duration_s settled settling_time_s overshoot_pct saturation_time_s final_error_m \
+    max_position_est_error_m max_velocity_est_error_mps iae_velocity_est_m activity_from_s u_std_v \
+    u_peak_to_peak_v valve_travel_v_per_s position_jitter_m; do
+  grep -q "\"$key\":" "$work/s.json" || fail "run JSON lacks $key"
+done
+grep -Eq '"u_std_v": 0\.01[0-9]*,' "$work/s.json" || fail "5 um Kalman u std not 0.01x V: $(cat "$work/s.json")"
+"$sim" run --scenario short --sensor ssi --observer kalman --json - 2>/dev/null | grep -q '"sensor": "ssi"' \
+  || fail "--json - did not write the object to stdout"
+
 # SVG: well-formed outline with axes labels and a legend entry.
 "$sim" run --scenario long --svg "$work/a.svg" >/dev/null || fail "svg run failed"
 grep -q "<svg" "$work/a.svg" && grep -q "position \[m\]" "$work/a.svg" && grep -q "u \[V\]" "$work/a.svg" \

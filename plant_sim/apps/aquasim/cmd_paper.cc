@@ -13,6 +13,7 @@
 #include "aquaservo/cli/cli.h"
 #include "commands.h"
 #include "paper_motion.h"
+#include "noise_study.h"
 #include "paper_table.h"
 
 namespace aquaservo::aquasim {
@@ -158,12 +159,16 @@ int cmd_paper(int argc, char** argv) {
   out.add("fig23b_filter_100.svg",
           "Section 6 (i): 30 rad/s filter (left, stable) vs 100 rad/s filter (right, unstable), 1 kHz",
           compare, 2);
+  const NoiseStudy noise = run_noise_study();
+  out.add("fig24_noise.svg",
+          "Beyond the paper: valve activity and settling vs position noise, paper observer vs Kalman",
+          noise_panels(noise));
   // Beyond the paper: step law vs S-curve profile + feedforward.
   const MotionRuns moves = run_motion_cases();
-  out.add("fig24_moves_step_vs_profile.svg",
-          "Fig. 24 (beyond the paper): step law vs S-curve profile + model feedforward",
+  out.add("fig25_moves_step_vs_profile.svg",
+          "Fig. 25 (beyond the paper): step law vs S-curve profile + model feedforward",
           motion_panels(moves), 2);
-  out.files.emplace_back("results.md", results_markdown(runs) + motion_markdown(moves));
+  out.files.emplace_back("results.md", results_markdown(runs) + "\n" + noise_markdown(noise) + motion_markdown(moves));
 
   for (const auto& [name, content] : out.files) write_output("--out", dir + "/" + name, content);
   std::printf("wrote %zu files to %s\n", out.files.size(), dir.c_str());

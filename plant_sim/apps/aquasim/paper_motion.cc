@@ -109,7 +109,7 @@ std::string motion_markdown(const MotionRuns& m) {
       "S-curve profile at the default limits (v " + f("%.3g", l.velocity_mps) + " m/s, a " +
       f("%.3g", l.accel_mps2) + " m/s^2, j " + f("%.4g", l.jerk_mps3) +
       " m/s^3) with the model-inverse feedforward, against the paper's step law; nominal plant, "
-      "observer, Kp = 2500 V/m. Figure: fig24_moves_step_vs_profile.svg.\n\n"
+      "observer, Kp = 2500 V/m. Figure: fig25_moves_step_vs_profile.svg.\n\n"
       "| move | law | 2 % settling | overshoot | saturation | peak following error r(t) - x1 |\n"
       "|---|---|---|---|---|---|\n";
   const char* names[2] = {"short 0.275 -> 0.28 m", "long 0.25 -> 0.28 m"};

@@ -21,6 +21,7 @@
 #include "aquaservo/app/bench.h"
 #include "aquaservo/app/board.h"
 #include "aquaservo/core/config.h"
+#include "aquaservo/core/stability.h"
 #include "aquaservo/loop/control_loop.h"
 #include "aquaservo/protocol/device_codec.h"
 #include "aquaservo/protocol/frame.h"
@@ -212,7 +213,8 @@ class FirmwareApp {
     if (driving() || (hardware_ticks_ && running()))
       return reply_status(f.type, Status::kBusy, state_byte());
     board_.mask_ticks(true);
-    const core::ConfigError err = loop_.configure(cfg);
+    core::ConfigError err = core::validate_design(cfg);  // range, then nominal stability
+    if (err == core::ConfigError::kOk) err = loop_.configure(cfg);
     board_.mask_ticks(false);
     if (err != core::ConfigError::kOk)
       return reply_status(f.type, Status::kBadConfig, static_cast<std::uint8_t>(err));

@@ -77,6 +77,7 @@ enum class ConfigError : std::uint8_t {
   kDesignNoise,   ///< Kalman sigma or q outside [0, kMaxDesignNoiseM], or R too small
   kDisturbance,   ///< Kalman process noise outside its range
   kKalmanDesign,  ///< the Riccati solution did not converge (configure() only)
+  kUnstable,    ///< fields in range, but the nominal closed loop is not stable at 1 kHz (stability.h)
 };
 
 /// True when lo <= x <= hi; false for NaN, which fails every comparison.

@@ -55,8 +55,10 @@ class ControlLoop {
   core::ConfigError configure(const core::ControllerConfig& cfg, const core::DesignTables& design) {
     const core::ConfigError err = core::validate(cfg);
     if (err != core::ConfigError::kOk) return err;
-    const core::StepGains<float> gains = core::make_step_gains<float>(cfg, design);
-    if (!gains.ok) return core::ConfigError::kKalmanDesign;
+    bool design_ok = true;
+    const core::StepGains<float> gains =
+        core::make_step_gains<float>(cfg, design, core::kControlPeriodS, &design_ok);
+    if (!design_ok) return core::ConfigError::kKalmanDesign;
     controller_ = core::Controller<float>(cfg, gains);
     set_mode_setpoint(cfg.setpoint_m);
     estimator_ = cfg.estimator;
