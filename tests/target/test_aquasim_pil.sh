@@ -18,6 +18,16 @@ for scenario in short long; do
   echo "$scenario: $(cat "$tmp/pil.txt")"
 done
 
+# A profiled move re-targeted mid-way: generator and feedforward on the
+# target, the same CSV (reference columns included) as on the host.
+"$aquasim" run --start 0.25 --target 0.3 --then 0.2:0.26 --duration 0.8 --csv "$tmp/sil.csv" >"$tmp/sil.txt"
+"$aquasim" run --start 0.25 --target 0.3 --then 0.2:0.26 --duration 0.8 --pil "$elf" --csv "$tmp/pil.csv" >"$tmp/pil.txt"
+check "cmp -s '$tmp/sil.csv' '$tmp/pil.csv'"
+check "cmp -s '$tmp/sil.txt' '$tmp/pil.txt'"
+echo "move: $(head -1 "$tmp/pil.txt")"
+# A streamed reference cannot cross the link: refused, exit 2, no CSV.
+"$aquasim" run --sine 0.01:1 --pil "$elf" --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
+check "[ $? -eq 2 ] && grep -q 'SIL only' '$tmp/err.txt' && [ ! -e '$tmp/bad.csv' ]"
 # The Kalman observer (issue 7), 5 um of noise: same CSV and summary.
 kal=(--scenario short --duration 1 --noise-std 5e-6 --seed 4 --observer kalman)
 "$aquasim" run "${kal[@]}" --csv "$tmp/sil.csv" --json "$tmp/sil.json" >"$tmp/sil.txt"

@@ -12,6 +12,7 @@
 #include "aquaservo/plant_sim/sil_run.h"
 #include "aquaservo/cli/cli.h"
 #include "commands.h"
+#include "paper_motion.h"
 #include "noise_study.h"
 #include "paper_table.h"
 
@@ -46,7 +47,7 @@ std::vector<Panel> join(std::vector<Panel> a, const std::vector<Panel>& b) {
 }  // namespace
 
 Command paper_command(PaperOptions& o) {
-  return {"aquasim paper", "regenerates every simulated figure of the paper (Figs. 1-23) and results.md", {
+  return {"aquasim paper", "regenerates every simulated figure of the paper (Figs. 1-23), Fig. 24 (profiled moves) and results.md", {
       text("--out", "DIR", o.out_dir, "a directory (created with its parents if missing)",
            "where the SVG figures and results.md are written").needed(),
   }, ""};
@@ -162,7 +163,12 @@ int cmd_paper(int argc, char** argv) {
   out.add("fig24_noise.svg",
           "Beyond the paper: valve activity and settling vs position noise, paper observer vs Kalman",
           noise_panels(noise));
-  out.files.emplace_back("results.md", results_markdown(runs) + "\n" + noise_markdown(noise));
+  // Beyond the paper: step law vs S-curve profile + feedforward.
+  const MotionRuns moves = run_motion_cases();
+  out.add("fig25_moves_step_vs_profile.svg",
+          "Fig. 25 (beyond the paper): step law vs S-curve profile + model feedforward",
+          motion_panels(moves), 2);
+  out.files.emplace_back("results.md", results_markdown(runs) + "\n" + noise_markdown(noise) + motion_markdown(moves));
 
   for (const auto& [name, content] : out.files) write_output("--out", dir + "/" + name, content);
   std::printf("wrote %zu files to %s\n", out.files.size(), dir.c_str());

@@ -52,9 +52,15 @@ std::string run_json(const RunOptions& o, const plant_sim::Summary& s, const pla
   const plant_sim::ConverterOptions& v = o.spec.converters;
   char hash[24];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(plant_sim::command_hash(t)));
-  std::string j = "{\n  \"scenario\": \"";
-  j += o.spec.scenario == plant_sim::Scenario::kShort ? "short" : "long";
-  j += "\",\n  \"settings\": {\"estimator\": \"" + std::string(estimator_name(c.estimator)) +
+  static const char* const kKinds[] = {"scenario", "step", "move", "sine", "trajectory"};
+  const plant_sim::SetpointKind kind = o.spec.setpoint.kind;
+  const plant_sim::StepTargets tg = plant_sim::run_targets(o.spec);
+  std::string j = "{\n  \"scenario\": ";
+  j += kind != plant_sim::SetpointKind::kScenario ? std::string("null")
+       : o.spec.scenario == plant_sim::Scenario::kShort ? std::string("\"short\"") : std::string("\"long\"");
+  j += ",\n  \"setpoint\": {\"kind\": \"" + std::string(kKinds[static_cast<int>(kind)]) +
+       "\", \"start_m\": " + shortest(tg.start_m) + ", \"target_m\": " + shortest(tg.setpoint_m) + "}";
+  j += ",\n  \"settings\": {\"estimator\": \"" + std::string(estimator_name(c.estimator)) +
        "\", \"design\": \"" + (c.design == core::Design::kPaper ? "paper" : "discrete") +
        "\", \"kp_v_per_m\": " + shortest(c.kp_v_per_m) + ", \"pf_rad_s\": " + shortest(c.pf_rad_s) +
        ", \"observer_x0_m\": " + (c.observer_x0_given ? shortest(c.observer_x0_m) : std::string("null")) +
@@ -73,7 +79,8 @@ std::string run_json(const RunOptions& o, const plant_sim::Summary& s, const pla
        ", \"iae_velocity_est_m\": " + jnum(s.iae_velocity_est_m) + ", \"activity_from_s\": " + jnum(s.activity_from_s) +
        ", \"u_std_v\": " + jnum(s.u_std_v) + ", \"u_peak_to_peak_v\": " + jnum(s.u_peak_to_peak_v) +
        ", \"valve_travel_v_per_s\": " + jnum(s.valve_travel_v_per_s) +
-       ", \"position_jitter_m\": " + jnum(s.position_jitter_m) + "}";
+       ", \"position_jitter_m\": " + jnum(s.position_jitter_m) +
+       ", \"max_following_error_m\": " + jnum(s.max_following_error_m) + "}";
   j += ",\n  \"rows\": " + std::to_string(t.rows.size()) + ", \"command_hash\": \"" + hash + "\"\n}\n";
   return j;
 }
@@ -111,9 +118,11 @@ int cmd_run(int argc, char** argv) {
     trace = std::move(pil.trace);
   }
 
-  const double start_m = plant_sim::targets(o.spec.scenario).start_m;
-  const plant_sim::Summary summary = plant_sim::summarize(trace, start_m);
+  const plant_sim::StepTargets tg = plant_sim::run_targets(o.spec);
+  const plant_sim::Summary summary = plant_sim::summarize(trace, tg.start_m);
   plant_sim::print_summary(report, summary);
+  if (trace.reference_rates)
+    report << "peak following error " << cli::shortest(summary.max_following_error_m) << " m\n";
   if (!o.json_path.empty()) write_output("--json", o.json_path, run_json(o, summary, trace));
   if (o.spec.supervised) plant_sim::print_supervision(report, trace);
   if (!o.csv_path.empty()) {
@@ -126,9 +135,15 @@ int cmd_run(int argc, char** argv) {
     std::vector<plant_sim::Panel> panels = plant_sim::response_panels(trace);
     for (auto& p : plant_sim::state_panels(trace, std::string("estimate (") + est + ")"))
       panels.push_back(p);
-    const plant_sim::StepTargets tg = plant_sim::targets(o.spec.scenario);
-    const std::string title = std::string(o.spec.scenario == plant_sim::Scenario::kShort ? "Short" : "Long") +
-                              " trajectory " + shortest(tg.start_m) + " -> " + shortest(tg.setpoint_m) +
+    const plant_sim::SetpointKind kind = o.spec.setpoint.kind;
+    const std::string what =
+        kind == plant_sim::SetpointKind::kScenario
+            ? std::string(o.spec.scenario == plant_sim::Scenario::kShort ? "Short" : "Long") + " trajectory"
+        : kind == plant_sim::SetpointKind::kStep ? std::string("Step")
+        : kind == plant_sim::SetpointKind::kMove ? std::string("S-curve move + feedforward")
+        : kind == plant_sim::SetpointKind::kSine ? std::string("Sine")
+                                                 : std::string("Recorded trajectory");
+    const std::string title = what + " " + shortest(tg.start_m) + " -> " + shortest(tg.setpoint_m) +
                               " m\n" + run_settings(o);
     write_output("--svg", o.svg_path, plant_sim::render_svg(title, panels));
   }

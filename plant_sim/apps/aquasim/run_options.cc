@@ -8,6 +8,7 @@
 
 #include "aquaservo/plant_sim/pil_image.h"
 #include "aquaservo/plant_sim/pil_link.h"
+#include "setpoint_flags.h"
 
 namespace aquaservo::aquasim {
 
@@ -78,7 +79,8 @@ std::string scenario_notes() {
   return "scenarios (the plant starts at rest at the start position, setpoint from t = 0):\n"
          "  short  " + cli::shortest(s.start_m) + " m -> " + cli::shortest(s.setpoint_m) + " m\n"
          "  long   " + cli::shortest(l.start_m) + " m -> " + cli::shortest(l.setpoint_m) + " m\n"
-         "stdout: one summary line; --csv/--svg are written only after the run completed.";
+         "stdout: one summary line; --csv/--svg are written only after the run completed.\n" +
+         std::string(setpoint_notes());
 }
 
 }  // namespace
@@ -88,7 +90,8 @@ cli::Command run_command(RunOptions& o) {
   core::ControllerConfig& c = o.spec.controller;
   plant_sim::ConverterOptions& conv = o.spec.converters;
   std::vector<Flag> flags = {
-      cli::choice("--scenario", o.spec.scenario, {"short", "long"}, "step test to run (see scenarios below)").needed(),
+      cli::choice("--scenario", o.spec.scenario, {"short", "long"}, "step test to run (see scenarios below)")
+          .also([&o] { o.scenario_given = true; }),
       cli::choice("--estimator", c.estimator, {"measured", "observer", "differentiator"},
                   "state estimate fed to the state feedback"),
       cli::choice("--design", c.design, {"paper", "discrete"},
@@ -132,6 +135,7 @@ cli::Command run_command(RunOptions& o) {
                 }),
   };
   for (Flag& f : sensor_flags(conv, c, o.sensor)) flags.push_back(std::move(f));
+  for (Flag& f : setpoint_flags(o)) flags.push_back(std::move(f));
   return {"aquasim run",
           "one closed-loop run of the firmware loop against the plant model (SIL), or on a target (PIL)",
           std::move(flags), scenario_notes()};
@@ -148,6 +152,10 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
     throw cli::UsageError("--json: --csv already writes to stdout");
   finish_sensor_options(o.sensor);
   o.spec.ticks = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));
+  finish_setpoint(o);
+  if ((!o.pil_elf.empty() || !o.serial_device.empty()) &&
+      (o.sine_given || !o.trajectory_path.empty()))
+    throw cli::UsageError("--sine/--trajectory stream the reference from the host: SIL only (no --pil/--serial)");
   if (o.spec.supervised && (!o.pil_elf.empty() || !o.serial_device.empty()))
     throw cli::UsageError("--fault/--supervise: supervised runs are host (SIL) only so far, not with --pil/--serial");
   const core::ControllerConfig& c = o.spec.controller;

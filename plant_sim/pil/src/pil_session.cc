@@ -37,6 +37,8 @@ const char* type_name(protocol::Type t) {
     case protocol::Type::kCommand: return "command";
     case protocol::Type::kBenchReply: return "bench reply";
   }
+  if (t == protocol::kMoveToType) return "move-to";
+  if (t == protocol::kBenchMotionType) return "motion bench";
   return "unknown";
 }
 
@@ -150,6 +152,10 @@ bool PilSession::configure(const core::ControllerConfig& cfg) {
   return request_ok(protocol::encode(cfg), "configuration");
 }
 
+bool PilSession::move_to(const protocol::MoveTo& m) {
+  return request_ok(protocol::encode(m), "move");
+}
+
 bool PilSession::link_mode() {
   return request_ok(protocol::encode_empty(protocol::device::kLinkMode), "link mode request");
 }
@@ -259,7 +265,17 @@ bool PilSession::observe(protocol::ObserveReply& out) {
 
 bool PilSession::bench(core::Estimator e, std::uint32_t iterations, protocol::BenchReply& out,
                        int timeout_ms) {
-  if (!send(protocol::encode(protocol::Bench{e, iterations}))) return false;
+  return bench_request(protocol::encode(protocol::Bench{e, iterations}), out, timeout_ms);
+}
+
+bool PilSession::bench_motion(core::Estimator e, std::uint32_t iterations,
+                              protocol::BenchReply& out, int timeout_ms) {
+  return bench_request(protocol::encode(protocol::BenchMotion{{e, iterations}}), out, timeout_ms);
+}
+
+bool PilSession::bench_request(const protocol::Wire& w, protocol::BenchReply& out,
+                               int timeout_ms) {
+  if (!send(w)) return false;
   protocol::Frame f{};
   if (!await(protocol::Type::kBenchReply, f, timeout_ms)) return false;
   if (!protocol::decode(f, out)) return fail("malformed bench reply");

@@ -26,6 +26,7 @@
 #include "aquaservo/protocol/device_codec.h"
 #include "aquaservo/protocol/frame.h"
 #include "aquaservo/protocol/message_codec.h"
+#include "aquaservo/protocol/motion_codec.h"
 #include "aquaservo/supervisor/supervisor.h"
 #include "aquaservo/timing/timing_recorder.h"
 
@@ -166,6 +167,9 @@ class FirmwareApp {
       default: break;
     }
     namespace d = protocol::device;
+    // The motion messages have their own codec (motion_codec.h), outside Type.
+    if (t == protocol::kMoveToType) return on_move_to(f);
+    if (t == protocol::kBenchMotionType) return on_bench_motion(f);
     if (t == d::kLinkMode) return on_link_mode(f);
     if (t == d::kControl) return on_control(f);
     if (t == d::kHeartbeat) return on_heartbeat(f);
@@ -323,6 +327,32 @@ class FirmwareApp {
     reply_status(f.type, Status::kOk, 0);
   }
 
+  // The setpoint's profiled form. Unsupervised (link-mode kSample ticks,
+  // before or during them, as the paper's runs): the loop plans and follows
+  // the move. Supervised: in ACTIVE only, like the setpoint; the target is
+  // the master's setpoint the supervisor checks and acknowledges, and the
+  // loop follows the profile while the supervisor drives on that target.
+  // Planning takes ~40 profile evaluations: done here, in the main
+  // context, with the tick masked so it never sees half a plan.
+  void on_move_to(const protocol::Frame& f) {
+    protocol::MoveTo m{};
+    if (!protocol::decode(f, m)) return reply_status(f.type, Status::kBadFrame, 0);
+    const bool unsupervised =
+        link_mode_ && (unsupervised_ || loop_.supervisor().state() == State::kInit ||
+                       loop_.supervisor().state() == State::kDisabled);
+    if (!unsupervised && state() != State::kActive)
+      return reply_status(f.type, protocol::kBadState, state_byte());
+    board_.mask_ticks(true);
+    const bool ok = loop_.move_to(m.target_m, m.limits);
+    if (ok && !unsupervised) {
+      heard();
+      master_.setpoint_received = true;
+      master_.setpoint_m = m.target_m;
+    }
+    board_.mask_ticks(false);
+    reply_status(f.type, ok ? Status::kOk : Status::kBadValue, 0);
+  }
+
   void on_monitor_set(const protocol::Frame& f) {
     protocol::MonitorWire m{};
     if (!protocol::decode(f, m)) return reply_status(f.type, Status::kBadFrame, 0);
@@ -378,13 +408,27 @@ class FirmwareApp {
   void on_bench(const protocol::Frame& f) {
     protocol::Bench b{};
     if (!protocol::decode(f, b)) return reply_status(f.type, Status::kBadFrame, 0);
+    bench(f.type, b, [this](const protocol::Bench& req) { return run_bench(req, board_); });
+  }
+
+  void on_bench_motion(const protocol::Frame& f) {
+    protocol::BenchMotion b{};
+    if (!protocol::decode(f, b)) return reply_status(f.type, Status::kBadFrame, 0);
+    bench(f.type, b.bench,
+          [this](const protocol::Bench& req) { return run_bench_motion(req, board_); });
+  }
+
+  // The bench owns the CPU: only while the valve cannot be driven, with
+  // the tick interrupt masked so it does not count towards the steps.
+  template <class Run>
+  void bench(std::uint8_t type, const protocol::Bench& b, Run run) {
     if (!core::valid(b.estimator) || b.iterations == 0 ||
         b.iterations > protocol::kMaxBenchIterations)
-      return reply_status(f.type, Status::kBadValue, 0);
+      return reply_status(type, Status::kBadValue, 0);
     if (driving() || master_requests_drive())
-      return reply_status(f.type, Status::kBusy, state_byte());
+      return reply_status(type, Status::kBusy, state_byte());
     board_.mask_ticks(true);
-    const protocol::BenchReply r = run_bench(b, board_);
+    const protocol::BenchReply r = run(b);
     board_.mask_ticks(false);
     send(protocol::encode(r));
   }

@@ -58,8 +58,7 @@ class ControlLoop {
     const core::StepGains<float> gains = core::make_step_gains<float>(cfg, design);
     if (!gains.ok) return core::ConfigError::kKalmanDesign;
     controller_ = core::Controller<float>(cfg, gains);
-    generator_.hold(cfg.setpoint_m);
-    profiled_ = false;
+    set_mode_setpoint(cfg.setpoint_m);
     estimator_ = cfg.estimator;
     setpoint_m_ = cfg.setpoint_m;
     fault_ = Fault::kNone;
@@ -95,27 +94,27 @@ class ControlLoop {
   bool set_setpoint(float r_m) {
     if (!in_stroke(r_m)) return false;
     controller_.set_setpoint(r_m);
-    generator_.hold(r_m);
-    profiled_ = false;
+    set_mode_setpoint(r_m);
     setpoint_m_ = r_m;
     return true;
   }
 
   /// Profiled move to target_m (metres) under limits l: the generator
   /// plans from its current reference state (from rest at the current
-  /// setpoint if no move runs) and each tick feeds its reference state and
-  /// feedforward to the controller. Rejected (false) when the target is
+  /// setpoint, or the last streamed position, if no move runs) and each
+  /// tick feeds its reference state and feedforward to the controller. Rejected (false) when the target is
   /// outside the stroke, a limit outside motion::LimitRanges, or the
   /// running move already faster than the new limits allow. Main context,
   /// tick masked (planning takes ~40 profile evaluations).
   bool move_to(float target_m, const motion::Limits& l) {
     if (!in_stroke(target_m) || !motion::valid(l)) return false;
+    if (mode_ != Mode::kProfiled) generator_.hold(streamed_.position_m);
     const core::Reference<float>& r = generator_.reference();
     if (!core::in_range(r.velocity_mps, -l.velocity_mps, l.velocity_mps) ||
         !core::in_range(r.accel_mps2, -l.accel_mps2, l.accel_mps2))
       return false;
     generator_.move_to(target_m, l);
-    profiled_ = true;
+    mode_ = Mode::kProfiled;
     setpoint_m_ = target_m;
     return true;
   }
@@ -128,16 +127,17 @@ class ControlLoop {
     if (!in_stroke(ref.position_m) || !finite(ref.velocity_mps) || !finite(ref.accel_mps2) ||
         !finite(ref.jerk_mps3))
       return false;
-    controller_.set_reference(ref);
-    generator_.hold(ref.position_m);
-    profiled_ = false;
+    streamed_ = ref;
+    mode_ = Mode::kStreamed;
     setpoint_m_ = ref.position_m;
     return true;
   }
 
   /// Reference state the last tick followed (the setpoint at rest for the
   /// paper's law).
-  core::Reference<float> reference() const { return controller_.reference(); }
+  const core::Reference<float>& reference() const {
+    return mode_ == Mode::kProfiled ? generator_.reference() : streamed_;
+  }
 
   /// The generator (its reference, plan and limits) for reports.
   const motion::Generator& generator() const { return generator_; }
@@ -169,9 +169,15 @@ class ControlLoop {
     valve_code_ = dac_.zero_code;
     if (drive) {
       if (out.restart_estimator) controller_.restart();
-      controller_.set_setpoint(out.setpoint_m);
       setpoint_m_ = out.setpoint_m;
-      last_ = controller_.step(measurement_);
+      if (mode_ == Mode::kProfiled && out.setpoint_m == generator_.plan().target_m) {
+        // A move_to() whose target the supervisor drives on: follow it.
+        last_ = controller_.step(measurement_, generator_.step());
+      } else {
+        if (mode_ != Mode::kSetpoint) set_mode_setpoint(out.setpoint_m);  // HOLD, a new setpoint
+        controller_.set_setpoint(out.setpoint_m);
+        last_ = controller_.step(measurement_);
+      }
       valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
     }
     backend_.write_valve(valve_code_);
@@ -240,8 +246,11 @@ class ControlLoop {
       backend_.set_valve_enabled(false);
       return finish(t0);
     }
-    if (profiled_) controller_.set_reference(generator_.step());
-    last_ = controller_.step(measurement_);
+    switch (mode_) {
+      case Mode::kSetpoint: last_ = controller_.step(measurement_); break;
+      case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step()); break;
+      case Mode::kStreamed: last_ = controller_.step(measurement_, streamed_); break;
+    }
     valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
     backend_.write_valve(valve_code_);
     backend_.set_valve_enabled(enable_allowed_);
@@ -254,6 +263,13 @@ class ControlLoop {
     last_compute_stamps_ = backend_.timestamp() - t0;
     if (last_compute_stamps_ < period_stamps_) backend_.refresh_watchdog();
     return true;
+  }
+
+  // Back to the plain law on setpoint r_m: the generator rests there.
+  void set_mode_setpoint(float r_m) {
+    generator_.hold(r_m);
+    streamed_ = {r_m, 0.0f, 0.0f, 0.0f};
+    mode_ = Mode::kSetpoint;
   }
 
   static bool in_stroke(float x) {
@@ -283,8 +299,12 @@ class ControlLoop {
   hal::DacScale dac_;
   std::uint32_t period_stamps_;  // one control period in backend timestamp() units
   core::Controller<float> controller_{core::ControllerConfig{}};
+  // What the controller follows: its setpoint (the paper's law), the
+  // generator's reference, or the last streamed reference.
+  enum class Mode : std::uint8_t { kSetpoint, kProfiled, kStreamed };
+  Mode mode_ = Mode::kSetpoint;
   motion::Generator generator_{};
-  bool profiled_ = false;  // the generator feeds the controller each tick
+  core::Reference<float> streamed_{};  // kStreamed: the reference; kSetpoint: the setpoint at rest
   core::Estimator estimator_ = core::Estimator::kObserver;
   Fault fault_ = Fault::kNotConfigured;
   float setpoint_m_ = 0.0f;

@@ -34,6 +34,7 @@ namespace aquaservo::motion {
 /// from an integer difference (no loss of float precision late in a move).
 struct Segment {
   std::int32_t start_tick;  ///< first tick (since the plan's origin) in this segment or later
+  std::int32_t end_tick;    ///< start_tick of the next segment (the plan's end_tick for the last)
   float offset_s;  ///< start_tick Ts minus the segment's start time, in [0, Ts)
   float p_m;       ///< position at the segment's start
   float v_mps;     ///< velocity at start_s
@@ -96,7 +97,7 @@ constexpr Kin advance(Kin k, Piece p) {
 /// Time-optimal change from (v0, a0) to (v1, 0) under amax, jmax: jerk
 /// s*jmax to the peak acceleration s*ap, hold, jerk -s*jmax to zero.
 /// |a0| <= amax is assumed (the generator's own state).
-constexpr void velocity_change(float v0, float a0, float v1, float amax, float jmax,
+[[gnu::noinline]] constexpr void velocity_change(float v0, float a0, float v1, float amax, float jmax,
                                Piece out[3]) {
   const float a0_abs = a0 < 0.0f ? -a0 : a0;
   // Velocity reached by bringing a straight to zero: decides the direction.
@@ -117,7 +118,7 @@ constexpr void velocity_change(float v0, float a0, float v1, float amax, float j
 }
 
 /// Displacement, in the mirrored frame, of the plan with peak vp (no cruise).
-constexpr float two_change_distance(float v0, float a0, float vp, const Limits& l) {
+[[gnu::noinline]] constexpr float two_change_distance(float v0, float a0, float vp, const Limits& l) {
   Piece pc[6];
   velocity_change(v0, a0, vp, l.accel_mps2, l.jerk_mps3, pc);
   velocity_change(vp, 0.0f, 0.0f, l.accel_mps2, l.jerk_mps3, pc + 3);
@@ -128,11 +129,13 @@ constexpr float two_change_distance(float v0, float a0, float vp, const Limits& 
 
 }  // namespace detail
 
+/// Out of line (noinline): planning is rare and its bisection would
+/// otherwise be unrolled into every caller's flash.
 /// Plans from state (p0, v0, a0) to rest at target under limits l (which
 /// must be valid(); the state must satisfy |v0| <= l.velocity_mps and
 /// |a0| <= l.accel_mps2, true of any state the generator produced). Bisection
 /// for the peak: ~40 evaluations, main context only.
-constexpr Plan plan_move(float p0, float v0, float a0, float target, const Limits& l) {
+[[gnu::noinline]] constexpr Plan plan_move(float p0, float v0, float a0, float target, const Limits& l) {
   using detail::Piece;
   Plan plan{};
   plan.target_m = target;
@@ -178,7 +181,7 @@ constexpr Plan plan_move(float p0, float v0, float a0, float target, const Limit
     if (p.duration_s > 0.0f) {
       const Piece real{p.duration_s, s * p.jerk_mps3};
       const std::int32_t tick = tick_at_or_after(t);
-      plan.seg[n++] = {tick, static_cast<float>(static_cast<double>(tick) * kPlanTickS - t),
+      plan.seg[n++] = {tick, 0, static_cast<float>(static_cast<double>(tick) * kPlanTickS - t),
                        p0 + k.d_m, k.v_mps, k.a_mps2, real.jerk_mps3};
       k = detail::advance(k, real);
       t += static_cast<double>(p.duration_s);
@@ -189,6 +192,8 @@ constexpr Plan plan_move(float p0, float v0, float a0, float target, const Limit
   }
   plan.count = n;
   plan.end_tick = tick_at_or_after(t);
+  for (std::int32_t i = 0; i < n; ++i)
+    plan.seg[i].end_tick = i + 1 < n ? plan.seg[i + 1].start_tick : plan.end_tick;
   plan.duration_s = static_cast<float>(t);
   return plan;
 }
