@@ -123,11 +123,11 @@ void round_trips() {
   CHECK(bb.elapsed == 13797 && bb.baseline == 7251 && bb.timestamp_hz == 25000000);
 
   // Move-to: target and three limits, bits intact (a NaN limit reaches the
-  // target's validation); 16 payload bytes, type 0x20.
+  // target's validation); 16 payload bytes, type 0x30.
   w = encode(MoveTo{0.28f, {0.09f, nan, 1620.0f}});
   CHECK(w.size > 16);
   CHECK(feed(p, w.bytes, w.size) == 1);
-  CHECK(p.frame().type == 0x20 && p.frame().length == 16);
+  CHECK(p.frame().type == 0x30 && p.frame().length == 16);
   MoveTo mb{};
   CHECK(decode(p.frame(), mb));
   CHECK(mb.target_m == 0.28f && mb.limits.velocity_mps == 0.09f && mb.limits.jerk_mps3 == 1620.0f);
@@ -136,7 +136,7 @@ void round_trips() {
   CHECK(!decode(p.frame(), bm));  // a move is not a bench
   w = encode(BenchMotion{{core::Estimator::kObserver, 777}});
   CHECK(feed(p, w.bytes, w.size) == 1);
-  CHECK(decode(p.frame(), bm) && bm.bench.iterations == 777 && p.frame().type == 0x21);
+  CHECK(decode(p.frame(), bm) && bm.bench.iterations == 777 && p.frame().type == 0x31);
   CHECK(!decode(p.frame(), mb));
 }
 

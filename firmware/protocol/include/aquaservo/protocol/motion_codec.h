@@ -1,6 +1,7 @@
 // The link's "move to" request (a profiled move with its limits) and the
 // bench of the generator + feedforward step: two message types of their
-// own, so the rest of the protocol (messages.h, message_codec.h) is
+// own (group 0x30..0x3F; 0x10.. is the device group, 0x20.. the parameter
+// group), so the rest of the protocol (messages.h, message_codec.h) is
 // unchanged. Pure, constexpr; decoders check the layout only, the loop
 // validates the values (ControlLoop::move_to).
 #pragma once
@@ -13,10 +14,10 @@ namespace aquaservo::protocol {
 /// Host -> target: profiled move; reply kStatus (kOk, or kBadValue when
 /// the target or a limit is out of range or the running move is faster
 /// than the new limits allow).
-inline constexpr Type kMoveToType = static_cast<Type>(0x20);
+inline constexpr Type kMoveToType = static_cast<Type>(0x30);
 /// Host -> target: time `iterations` generator + feedforward steps; the
 /// payload of Bench, reply kBenchReply.
-inline constexpr Type kBenchMotionType = static_cast<Type>(0x21);
+inline constexpr Type kBenchMotionType = static_cast<Type>(0x31);
 
 /// A profiled move to target_m under limits (SI units).
 struct MoveTo {
