@@ -5,6 +5,7 @@
 #   report/   a run's trace, its analysis, SVG figures, atomic output files
 #   sil/      software in the loop: scenarios and the lockstep runner
 #   pil/      processor in the loop: target link, protocol session, images
+#   params/   parameter files: text <-> the firmware's parameter set
 #   realtime/ pacing the loop against the host clock
 #   apps/     aquasim, aquabench and their shared flag parsing
 add_library(aquaservo_plant STATIC sensors/src/noise.cc sensors/src/sensors.cc)
@@ -13,9 +14,15 @@ target_include_directories(aquaservo_plant PUBLIC
 target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade)
 
 add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
-            report/src/svg.cc report/src/figures.cc report/src/output_file.cc)
+            report/src/svg.cc report/src/figures.cc report/src/output_file.cc
+            report/src/loop_margins.cc)
 target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
-target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant)
+target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant aquaservo_params)
+
+# Parameter files: text <-> params::ParamSet, checked by the shared validation.
+add_library(aquaservo_paramfile STATIC params/src/param_file.cc)
+target_include_directories(aquaservo_paramfile PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/params/include)
+target_link_libraries(aquaservo_paramfile PUBLIC aquaservo_params)
 
 add_library(aquaservo_sim STATIC sil/src/sil_run.cc)
 target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include)

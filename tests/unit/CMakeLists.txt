@@ -11,3 +11,4 @@ aquaservo_add_test(test_firmware_app LABELS unit SOURCES test_firmware_app.cc LI
 aquaservo_add_test(test_stm32f4_scaling LABELS unit SOURCES test_stm32f4_scaling.cc LIBS aquaservo_hal_facade)
 target_include_directories(test_stm32f4_scaling PRIVATE ${PROJECT_SOURCE_DIR}/hal/stm32f4/include)
 aquaservo_add_test(test_params LABELS unit SOURCES test_params.cc LIBS aquaservo_params)
+aquaservo_add_test(test_design_check LABELS unit SOURCES test_design_check.cc LIBS aquaservo_analysis)

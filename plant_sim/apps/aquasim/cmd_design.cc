@@ -1,15 +1,21 @@
-// `aquasim design`: prints every matrix of the design, computed by the same
-// constexpr routines that build the firmware's tables.
+// `aquasim design`: runs the firmware's design check (check_design, the
+// same constexpr code the target runs) on a parameter set and prints every
+// matrix and gain, the closed-loop poles (continuous and discrete), the
+// noise gain and the stability margins. A design that cannot work is
+// refused with the reason (one line on stderr, exit 2) after the report.
+#include <algorithm>
+#include <cmath>
 #include <complex>
 #include <cstdio>
 #include <string>
 #include <vector>
 
-#include "aquaservo/core/config.h"
-#include "aquaservo/core/gains.h"
-#include "aquaservo/plant_sim/analysis.h"
 #include "aquaservo/cli/cli.h"
+#include "aquaservo/params/design_check.h"
+#include "aquaservo/plant_sim/analysis.h"
+#include "aquaservo/plant_sim/loop_margins.h"
 #include "commands.h"
+#include "design_flags.h"
 
 namespace aquaservo::aquasim {
 
@@ -17,6 +23,23 @@ using namespace cli;
 namespace {
 
 using Poles = std::vector<std::complex<double>>;
+
+template <std::size_t N>
+Poles to_poles(const core::Roots<N>& r) {
+  Poles p;
+  for (const auto& z : r.z) p.emplace_back(z.re, z.im);
+  std::sort(p.begin(), p.end(), [](auto a, auto b) {
+    return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
+  });
+  return p;
+}
+
+// Equivalent continuous poles s = ln(z) / Ts of discrete ones.
+Poles to_s(const Poles& z, double ts) {
+  Poles s;
+  for (const auto& v : z) s.push_back(std::log(v) / ts);
+  return s;
+}
 
 template <std::size_t R, std::size_t C>
 std::string json_matrix(const core::Mat<double, R, C>& m, bool flat) {
@@ -52,39 +75,71 @@ void print_matrix(const char* name, const core::Mat<double, R, C>& m) {
   }
 }
 
-void print_poles(const char* name, const Poles& p) {
-  std::printf("%s:", name);
+void print_poles(const std::string& name, const Poles& p) {
+  std::printf("%s:", name.c_str());
   for (const auto& z : p) std::printf("  %.6g%+.6gj", z.real(), z.imag());
   std::printf("\n");
+}
+
+double max_abs(const Poles& p) {
+  double m = 0.0;
+  for (const auto& z : p) m = std::max(m, std::abs(z));
+  return m;
 }
 
 }  // namespace
 
 int cmd_design(int argc, char** argv) {
   bool json = false;
-  const core::ControllerConfig defaults{};
-  double pf = static_cast<double>(defaults.pf_rad_s);
+  ParamFlags pf_flags;
+  PlantScaleFlags scales;
   Args args(argc, argv, 2);
   std::string f;
   while (args.next_flag(f)) {
     if (f == "--json") json = true;
-    else if (f == "--pf") pf = parse_number(f, args.value(f), core::ConfigLimits::kMinPfRadS,
-                                            core::ConfigLimits::kMaxPfRadS, "rad/s");
+    else if (pf_flags.take(f, args) || scales.take(f, args)) continue;
     else throw UsageError("design: unknown flag '" + f + "'");
   }
-  const core::DesignTables& d = core::kDesign;
-  const double kp = static_cast<double>(defaults.kp_v_per_m);
+  params::ParamSet set = pf_flags.resolve();
+  set.plant_wn_rad_s *= scales.wn;
+  set.plant_kqa_m_per_s_per_v *= scales.kqa;
+  set.plant_damping *= scales.delta;
+  const double ts = core::kControlPeriodS;
+  const params::DesignCheck chk = params::check_design(set, ts);
+  if (chk.code == params::DesignCode::kInvalidSet)
+    throw UsageError(std::string(params::kFields[chk.param.field].key) + ": " +
+                     params::describe(chk.param.code) + " (after --wn-scale/--kqa-scale/--delta-scale)");
+  if (chk.code == params::DesignCode::kPoleBeyondNyquist)
+    throw UsageError(std::string("design refused: ") + params::describe(chk.code));
+
+  const core::DesignTables& d = chk.tables;
+  const double kp = set.design_kp_v_per_m;
+  const double pf = set.design_differentiator_bandwidth_rad_s;
   const Poles cl_k = plant_sim::eigenvalues(d.a - d.b * d.k);
-  const Poles cl_kp = plant_sim::eigenvalues(plant_sim::state_loop_matrix(d, kp));
-  const Poles cl_obs = plant_sim::eigenvalues(d.a - d.ke * d.c);
+  const Poles cl_kp = to_poles(chk.loop_s);
+  const Poles cl_obs = to_poles(chk.observer_s);
   const Poles z_kd = plant_sim::eigenvalues(d.phi - d.gamma * d.kd);
   const Poles z_k = plant_sim::eigenvalues(d.phi - d.gamma * d.k);
-  const Poles z_obs = plant_sim::eigenvalues(d.phi - d.ld * (d.c * d.phi));
+  const Poles z_loop = to_poles(chk.loop_z);
+  const Poles z_obs = to_poles(chk.observer_z);
+  const Poles z_diff = to_poles(chk.differentiator_z);
   const Poles filter = plant_sim::eigenvalues(plant_sim::filter_loop_matrix(d, pf));
+  const bool ok = chk.ok();
+  plant_sim::LoopMargins margins{};
+  plant_sim::NoiseGain noise{};
+  if (ok) {
+    margins = plant_sim::loop_margins(chk, ts);
+    noise = plant_sim::noise_gain(chk, ts);
+  }
+  const char* est = params::kEstimatorNames[set.design_estimator];
+  const char* fbk = params::kFeedbackNames[set.design_feedback];
+  const double b = 1.0 - core::filter_pole(pf, ts);
 
   if (json) {
     std::printf("{\n");
-    std::printf("  \"Ts\": %.17g,\n", core::kControlPeriodS);
+    std::printf("  \"Ts\": %.17g,\n", ts);
+    std::printf("  \"plant\": {\"kqa_m_per_s_per_v\": %.17g, \"wn_rad_s\": %.17g, \"damping\": %.17g},\n",
+                set.plant_kqa_m_per_s_per_v, set.plant_wn_rad_s, set.plant_damping);
     std::printf("  \"A\": %s,\n  \"B\": %s,\n  \"C\": %s,\n", json_matrix(d.a, false).c_str(),
                 json_matrix(d.b, true).c_str(), json_matrix(d.c, true).c_str());
     std::printf("  \"ctrb\": %s,\n  \"phiA\": %s,\n  \"K\": %s,\n", json_matrix(d.ctrb, false).c_str(),
@@ -95,40 +150,96 @@ int cmd_design(int argc, char** argv) {
                 json_matrix(d.gamma, true).c_str());
     std::printf("  \"Kd\": %s,\n  \"Ld\": %s,\n", json_matrix(d.kd, true).c_str(),
                 json_matrix(d.ld, true).c_str());
+    std::printf("  \"design\": \"%s\",\n  \"estimator\": \"%s\",\n  \"K_used\": %s,\n", fbk, est,
+                json_matrix(chk.k_used, true).c_str());
     std::printf("  \"kp_v_per_m\": %.17g,\n", kp);
+    std::printf("  \"differentiator_b\": %.17g,\n  \"differentiator_gain_per_s\": %.17g,\n", b, b / ts);
     std::printf("  \"closed_loop_poles\": {\"state_feedback\": %s, \"state_feedback_with_kp\": %s, "
-                "\"observer\": %s, \"discrete_feedback_z\": %s, \"discrete_paper_k_z\": %s, \"discrete_observer_z\": %s},\n",
+                "\"observer\": %s, \"discrete_feedback_z\": %s, \"discrete_paper_k_z\": %s, "
+                "\"discrete_observer_z\": %s, \"discrete_loop_z\": %s, \"discrete_differentiator_loop_z\": %s},\n",
                 json_poles(cl_k).c_str(), json_poles(cl_kp).c_str(), json_poles(cl_obs).c_str(),
-                json_poles(z_kd).c_str(), json_poles(z_k).c_str(), json_poles(z_obs).c_str());
+                json_poles(z_kd).c_str(), json_poles(z_k).c_str(), json_poles(z_obs).c_str(),
+                json_poles(z_loop).c_str(), json_poles(z_diff).c_str());
+    if (ok) {
+      std::printf("  \"noise_gain\": {\"valve_v_per_m\": %.17g, \"position_m_per_m\": %.17g},\n",
+                  noise.valve_v_per_m, noise.position_m_per_m);
+      std::printf("  \"margins\": {\"gain_margin\": %.17g, \"gain_margin_db\": %.17g, "
+                  "\"phase_crossover_rad_s\": %.17g, \"phase_margin_deg\": %.17g, "
+                  "\"gain_crossover_rad_s\": %.17g},\n",
+                  margins.has_gain_margin ? margins.gain_margin : -1.0,
+                  margins.has_gain_margin ? 20.0 * std::log10(margins.gain_margin) : -1.0,
+                  margins.phase_crossover_rad_s, margins.phase_margin_deg,
+                  margins.gain_crossover_rad_s);
+    }
+    std::printf("  \"verdict\": \"%s\",\n", params::describe(chk.code));
     std::printf("  \"pf\": %.17g,\n  \"filter_loop_eigenvalues\": %s\n}\n", pf,
                 json_poles(filter).c_str());
-    return 0;
+  } else {
+    std::printf("Plant: Kqa = %g m/(s V), wn = %g rad/s, delta = %g; Ts = %g s\n",
+                set.plant_kqa_m_per_s_per_v, set.plant_wn_rad_s, set.plant_damping, ts);
+    std::printf("Design: %s feedback, poles %g, %g, %g rad/s; %s estimator; Kp = %g V/m\n", fbk,
+                set.design_feedback_pole1_rad_s, set.design_feedback_pole2_rad_s,
+                set.design_feedback_pole3_rad_s, est, kp);
+    print_matrix("A (eq. 3)", d.a);
+    print_matrix("B (eq. 3)", d.b);
+    print_matrix("C", d.c);
+    print_matrix("controllability M (eq. 4)", d.ctrb);
+    char name[160];
+    std::snprintf(name, sizeof name, "phi(A) for poles %g, %g, %g (eq. 8)",
+                  set.design_feedback_pole1_rad_s, set.design_feedback_pole2_rad_s,
+                  set.design_feedback_pole3_rad_s);
+    print_matrix(name, d.phi_a);
+    print_matrix("K (eq. 9)", d.k);
+    print_matrix("observability O (eq. 13)", d.obsv);
+    std::snprintf(name, sizeof name, "Ke for poles %g, %g, %g (eq. 14)",
+                  set.design_observer_pole1_rad_s, set.design_observer_pole2_rad_s,
+                  set.design_observer_pole3_rad_s);
+    print_matrix(name, d.ke);
+    print_matrix("Phi = e^(A Ts)", d.phi);
+    print_matrix("Gamma", d.gamma);
+    print_matrix("Kd (discrete feedback, poles e^(mu Ts))", d.kd);
+    print_matrix("Ld (current-form observer, poles e^(mu Ts))", d.ld);
+    std::printf("Gains the loop applies: K = [%.10g, %.10g, %.10g] (%s), Kp = %g V/m, "
+                "differentiator b = %.10g, b/Ts = %.10g 1/s, valve limit %g V, sign %+g\n",
+                chk.k_used(0, 0), chk.k_used(0, 1), chk.k_used(0, 2), fbk, kp, b, b / ts,
+                set.valve_supply_limit_v, set.valve_sign);
+    print_poles("eig(A - B K)", cl_k);
+    char with_kp[64];
+    std::snprintf(with_kp, sizeof with_kp, "eig(A - B (K + Kp C)), Kp = %g V/m", kp);
+    print_poles(with_kp, cl_kp);
+    print_poles("eig(A - Ke C)", cl_obs);
+    print_poles("eig(Phi - Gamma Kd) [z]", z_kd);
+    print_poles("eig(Phi - Gamma K), paper K sampled [z]", z_k);
+    print_poles("eig(Phi - Ld C Phi) [z]", z_obs);
+    print_poles(std::string("discrete loop eig(Phi - Gamma (K + Kp C)), ") + fbk + " K [z]", z_loop);
+    print_poles("  as s = ln(z)/Ts [rad/s]", to_s(z_loop, ts));
+    print_poles("  observer error as s = ln(z)/Ts [rad/s]", to_s(z_obs, ts));
+    print_poles("discrete loop with the filtered differentiator [z]", z_diff);
+    std::printf("largest |z|: loop %.6f, observer %.6f, differentiator loop %.6f\n", max_abs(z_loop),
+                max_abs(z_obs), max_abs(z_diff));
+    std::printf("section 6, p_f = %g rad/s, u = -K [x1 x4 x5]:\n", pf);
+    print_poles("  eigenvalues", filter);
+    if (ok) {
+      std::printf("noise gain (%s): %.6g V rms per m rms of position noise, piston %.6g m rms per m rms",
+                  est, noise.valve_v_per_m, noise.position_m_per_m);
+      if (set.sensor_noise_std_m > 0)
+        std::printf("; at sensor.noise_std_m = %g m: %.4g V rms", set.sensor_noise_std_m,
+                    noise.valve_v_per_m * set.sensor_noise_std_m);
+      std::printf("\n");
+      if (margins.has_gain_margin)
+        std::printf("gain margin: %.4g (%.2f dB) at %.5g rad/s\n", margins.gain_margin,
+                    20.0 * std::log10(margins.gain_margin), margins.phase_crossover_rad_s);
+      else
+        std::printf("gain margin: none below Nyquist (no -180 deg crossing with |L| < 1)\n");
+      if (margins.has_phase_margin)
+        std::printf("phase margin: %.2f deg at %.5g rad/s\n", margins.phase_margin_deg,
+                    margins.gain_crossover_rad_s);
+      else
+        std::printf("phase margin: no gain crossover below Nyquist\n");
+    }
+    std::printf("verdict: %s\n", params::describe(chk.code));
   }
-  std::printf("Plant: Kqa = %g m/(s V), wn = %g rad/s, delta = %g; Ts = %g s\n",
-              core::kNominalPlant.kqa_mps_per_v, core::kNominalPlant.wn_rad_s,
-              core::kNominalPlant.delta, core::kControlPeriodS);
-  print_matrix("A (eq. 3)", d.a);
-  print_matrix("B (eq. 3)", d.b);
-  print_matrix("C", d.c);
-  print_matrix("controllability M (eq. 4)", d.ctrb);
-  print_matrix("phi(A) for poles -100, -300, 0 (eq. 8)", d.phi_a);
-  print_matrix("K (eq. 9)", d.k);
-  print_matrix("observability O (eq. 13)", d.obsv);
-  print_matrix("Ke for poles -600, -700, -800 (eq. 14)", d.ke);
-  print_matrix("Phi = e^(A Ts)", d.phi);
-  print_matrix("Gamma", d.gamma);
-  print_matrix("Kd (discrete feedback, poles e^(mu Ts))", d.kd);
-  print_matrix("Ld (current-form observer, poles e^(mu Ts))", d.ld);
-  print_poles("eig(A - B K)", cl_k);
-  char with_kp[64];
-  std::snprintf(with_kp, sizeof with_kp, "eig(A - B (K + Kp C)), Kp = %g V/m", kp);
-  print_poles(with_kp, cl_kp);
-  print_poles("eig(A - Ke C)", cl_obs);
-  print_poles("eig(Phi - Gamma Kd) [z]", z_kd);
-  print_poles("eig(Phi - Gamma K), paper K sampled [z]", z_k);
-  print_poles("eig(Phi - Ld C Phi) [z]", z_obs);
-  std::printf("section 6, p_f = %g rad/s, u = -K [x1 x4 x5]:\n", pf);
-  print_poles("  eigenvalues", filter);
+  if (!ok) throw UsageError(std::string("design refused: ") + params::describe(chk.code));
   return 0;
 }
 

@@ -4,8 +4,12 @@
 
 namespace aquaservo::aquasim {
 
-/// `aquasim design [--json] [--pf RAD_S]`: the paper's design, computed.
+/// `aquasim design [--params FILE] [--json] [--kp ..] [--pf ..] [--wn-scale ..] ...`:
+/// the design of a parameter set, checked; exit 2 when it is refused.
 int cmd_design(int argc, char** argv);
+
+/// `aquasim params [--params FILE] [--out FILE] [--reference]`: a parameter file.
+int cmd_params(int argc, char** argv);
 
 /// `aquasim run --scenario short|long [...]`: one closed-loop run.
 int cmd_run(int argc, char** argv);

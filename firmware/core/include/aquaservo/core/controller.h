@@ -35,16 +35,18 @@ struct StepGains {
   FilteredDifferentiator<T> differentiator; ///< section 6 estimator with its gains
 };
 
-/// Builds the step gains for a validated configuration from design tables.
-/// Runs at configure time (it calls exp_scalar in double), never per tick.
+/// Builds the step gains for a validated configuration from design tables,
+/// saturating at limit_v volts. Runs at configure time (it calls exp_scalar
+/// in double), never per tick.
 template <class T>
 constexpr StepGains<T> make_step_gains(const ControllerConfig& cfg,
                                        const DesignTables& d = kDesign,
-                                       double ts_s = kControlPeriodS) {
+                                       double ts_s = kControlPeriodS,
+                                       double limit_v = kSupplyLimitV) {
   StepGains<T> g{};
   g.k = cast<T>(cfg.design == Design::kDiscrete ? d.kd : d.k);
   g.kp_v_per_m = scalar_from<T>(static_cast<double>(cfg.kp_v_per_m));
-  g.limit_v = scalar_from<T>(kSupplyLimitV);
+  g.limit_v = scalar_from<T>(limit_v);
   g.observer.phi = cast<T>(d.phi);
   g.observer.gamma = cast<T>(d.gamma);
   g.observer.l = cast<T>(d.ld);

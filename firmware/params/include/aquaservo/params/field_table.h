@@ -40,7 +40,7 @@ struct Field {
   Choices choices;                     ///< names for kChoice
 };
 
-inline constexpr const char* kSensorKindNames[] = {"analog", "digital"};
+inline constexpr const char* kSensorKindNames[] = {"board", "analog", "digital"};
 inline constexpr const char* kFeedbackNames[] = {"paper", "discrete"};
 inline constexpr const char* kEstimatorNames[] = {"measured", "observer", "differentiator"};
 
@@ -85,11 +85,11 @@ inline constexpr Field kFields[] = {
     real("limits.soft_max_m", "m", -2.0, 2.0, &ParamSet::soft_max_m,
          "highest accepted setpoint (inside the stroke, above limits.soft_min_m)"),
     choice("sensor.kind", &ParamSet::sensor_kind, kSensorKindNames,
-           "analog (ADC) or digital (encoder counts)"),
+           "board: the board's converter scaling; analog (ADC) or digital (encoder): the two keys below"),
     real("sensor.m_per_count", "m", 1e-10, 1e-3, &ParamSet::sensor_m_per_count,
-         "position per sensor count"),
+         "position per sensor count (analog, digital)"),
     real("sensor.offset_m", "m", -2.0, 2.0, &ParamSet::sensor_offset_m,
-         "position at sensor count 0"),
+         "position at sensor count 0 (analog, digital)"),
     real("sensor.noise_std_m", "m", 0.0, 0.01, &ParamSet::sensor_noise_std_m,
          "expected position noise, one standard deviation"),
     real("valve.supply_limit_v", "V", 0.1, 10.0, &ParamSet::valve_supply_limit_v,

@@ -14,8 +14,9 @@ namespace aquaservo::params {
 
 /// How the position sensor reports the piston position.
 enum class SensorKind : std::uint8_t {
-  kAnalog = 0,   ///< potentiometer/LVDT through an ADC: offset + code x scale
-  kDigital = 1,  ///< absolute digital encoder (counts): offset + count x scale
+  kBoard = 0,    ///< the board's own converter scaling (hal position_scale()); default
+  kAnalog = 1,   ///< potentiometer/LVDT through the ADC: sensor.offset_m + code x sensor.m_per_count
+  kDigital = 2,  ///< absolute digital encoder: sensor.offset_m + count x sensor.m_per_count
 };
 
 /// Which state-feedback gain the loop applies (core::Design, same values).
@@ -48,8 +49,8 @@ struct ParamSet {
   double soft_max_m = 0.5;         ///< highest commanded position
 
   // position sensor
-  std::uint8_t sensor_kind = 0;                     ///< SensorKind: analog (ADC) or digital
-  double sensor_m_per_count = 0.5 / 1073741824.0;   ///< scale; the host's ideal 30-bit ADC
+  std::uint8_t sensor_kind = 0;                     ///< SensorKind: board, analog or digital
+  double sensor_m_per_count = 0.5 / 1073741824.0;   ///< scale (analog/digital); 0.5 m over 2^30
   double sensor_offset_m = 0.0;                     ///< position at code 0
   double sensor_noise_std_m = 0.0;                  ///< expected white noise, 1 sigma
 

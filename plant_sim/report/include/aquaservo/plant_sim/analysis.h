@@ -9,24 +9,16 @@
 
 #include "aquaservo/core/gains.h"
 #include "aquaservo/core/linalg.h"
+#include "aquaservo/core/roots.h"
 
 namespace aquaservo::plant_sim {
 
-/// Characteristic polynomial det(lambda I - M), monic, highest power first
-/// (Faddeev-LeVerrier; exact in exact arithmetic, fine for N <= 6).
+/// Characteristic polynomial det(lambda I - M), monic, highest power first:
+/// the firmware's constexpr core::char_poly (Faddeev-LeVerrier) as a vector.
 template <std::size_t N>
 std::vector<double> char_poly(const core::Mat<double, N, N>& m) {
-  std::vector<double> c(N + 1, 0.0);
-  c[0] = 1.0;
-  core::Mat<double, N, N> mk{};
-  for (std::size_t k = 1; k <= N; ++k) {
-    mk = m * mk + c[k - 1] * core::identity<double, N>();
-    const auto amk = m * mk;
-    double tr = 0.0;
-    for (std::size_t i = 0; i < N; ++i) tr += amk(i, i);
-    c[k] = -tr / static_cast<double>(k);
-  }
-  return c;
+  const auto c = core::char_poly(m);
+  return std::vector<double>(&c.a[0][0], &c.a[0][0] + N + 1);
 }
 
 /// Roots of a polynomial (highest power first) by Aberth-Ehrlich iteration
@@ -36,7 +28,7 @@ std::vector<std::complex<double>> poly_roots(const std::vector<double>& coeffs);
 /// Eigenvalues of a square matrix, sorted by descending real part.
 template <std::size_t N>
 std::vector<std::complex<double>> eigenvalues(const core::Mat<double, N, N>& m) {
-  return poly_roots(char_poly(m));
+  return poly_roots(plant_sim::char_poly(m));
 }
 
 /// Section 6's 5-state system: plant plus filtered-derivative velocity x4
