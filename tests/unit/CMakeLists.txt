@@ -12,3 +12,4 @@ aquaservo_add_test(test_stm32f4_scaling LABELS unit SOURCES test_stm32f4_scaling
 target_include_directories(test_stm32f4_scaling PRIVATE ${PROJECT_SOURCE_DIR}/hal/stm32f4/include)
 aquaservo_add_test(test_params LABELS unit SOURCES test_params.cc LIBS aquaservo_params)
 aquaservo_add_test(test_design_check LABELS unit SOURCES test_design_check.cc LIBS aquaservo_analysis)
+aquaservo_add_test(test_param_file LABELS unit SOURCES test_param_file.cc LIBS aquaservo_paramfile)
