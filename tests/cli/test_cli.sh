@@ -93,5 +93,30 @@ mv "$work/new/paper" "$work/paper"
 [ "$(ls "$work/paper"/fig*.svg | wc -l)" -ge 23 ] || fail "paper wrote too few figures"
 grep -q "220407744" "$work/paper/results.md" || fail "results table lacks Ke"
 
+# Parameter files: the defaults written by `aquasim params` give the
+# identical design; flags override the file; bad files and refused designs
+# are one line, exit 2.
+"$sim" params --out "$work/p.txt" || fail "params --out failed"
+"$sim" params | cmp -s - "$work/p.txt" || fail "params stdout and --out differ"
+grep -q '^plant.kqa_m_per_s_per_v = 0.01$' "$work/p.txt" && grep -q '^plant.wn_rad_s = 180$' "$work/p.txt" \
+  && grep -q '^plant.damping = 0.1$' "$work/p.txt" || fail "pinned plant keys missing"
+"$sim" design --json >"$work/d0.json"
+"$sim" design --params "$work/p.txt" --json >"$work/d1.json" || fail "design --params failed"
+cmp -s "$work/d0.json" "$work/d1.json" || fail "design from the default file differs from the built-in design"
+sed 's/^design.kp_v_per_m = .*/design.kp_v_per_m = 4000/' "$work/p.txt" >"$work/p4000.txt"
+"$sim" design --params "$work/p4000.txt" --json | grep -q '"kp_v_per_m": 4000,' || fail "file Kp not used"
+"$sim" design --kp 5000 --params "$work/p4000.txt" --json | grep -q '"kp_v_per_m": 5000,' || fail "--kp does not override the file"
+"$sim" design --wn-scale 1.2 --json | grep -q '"wn_rad_s": 216' || fail "--wn-scale not applied"
+printf 'plant.wn_rad_s = 180\nplant.bogus = 1\n' >"$work/bad1.txt"
+expect_usage_error "bad1.txt:2: unknown key 'plant.bogus'" design --params "$work/bad1.txt"
+printf 'plant.wn_rad_s = 180\nplant.wn_rad_s = 190\n' >"$work/bad2.txt"
+expect_usage_error "bad2.txt:2: duplicate key" design --params "$work/bad2.txt"
+printf '# c\nplant.damping = 7\n' >"$work/bad3.txt"
+expect_usage_error "bad3.txt:2: plant.damping = '7'.*accepted: 0.005 to 2" run --scenario short --params "$work/bad3.txt" --csv "$csv"
+expect_usage_error "--params" design --params "$work/no-such-file.txt"
+expect_usage_error "design refused: the closed loop with the filtered differentiator" design --estimator differentiator --pf 100
+expect_usage_error "design refused: a feedback or observer pole lies beyond the Nyquist" design --params <(sed 's/^design.observer_pole3_rad_s = .*/design.observer_pole3_rad_s = -5000/' "$work/p.txt")
+expect_usage_error "--kp" design --kp 0
+
 echo "test_cli: $fails failed"
 [ "$fails" -eq 0 ]

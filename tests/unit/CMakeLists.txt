@@ -2,6 +2,7 @@
 aquaservo_add_test(test_design LABELS unit SOURCES test_design.cc LIBS aquaservo_analysis)
 aquaservo_add_test(test_plant LABELS unit SOURCES test_plant.cc LIBS aquaservo_plant)
 aquaservo_add_test(test_estimators LABELS unit SOURCES test_estimators.cc LIBS aquaservo_core)
+aquaservo_add_test(test_kalman LABELS unit SOURCES test_kalman.cc LIBS aquaservo_analysis)
 aquaservo_add_test(test_converters LABELS unit SOURCES test_converters.cc LIBS aquaservo_plant)
 aquaservo_add_test(test_no_alloc LABELS unit SOURCES test_no_alloc.cc LIBS aquaservo_plant aquaservo_hal_host_sim)
 # The replaced operator delete frees what the replaced operator new took.
@@ -10,6 +11,7 @@ aquaservo_add_test(test_protocol LABELS unit SOURCES test_protocol.cc LIBS aquas
 aquaservo_add_test(test_firmware_app LABELS unit SOURCES test_firmware_app.cc LIBS aquaservo_app)
 aquaservo_add_test(test_stm32f4_scaling LABELS unit SOURCES test_stm32f4_scaling.cc LIBS aquaservo_hal_facade)
 target_include_directories(test_stm32f4_scaling PRIVATE ${PROJECT_SOURCE_DIR}/hal/stm32f4/include)
+aquaservo_add_test(test_motion LABELS unit SOURCES test_motion.cc LIBS aquaservo_motion)
 aquaservo_add_test(test_params LABELS unit SOURCES test_params.cc LIBS aquaservo_params)
 aquaservo_add_test(test_design_check LABELS unit SOURCES test_design_check.cc LIBS aquaservo_analysis)
 aquaservo_add_test(test_param_file LABELS unit SOURCES test_param_file.cc LIBS aquaservo_paramfile)

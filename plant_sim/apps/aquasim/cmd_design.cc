@@ -15,7 +15,6 @@
 #include "aquaservo/plant_sim/analysis.h"
 #include "aquaservo/plant_sim/loop_margins.h"
 #include "commands.h"
-#include "design_flags.h"
 
 namespace aquaservo::aquasim {
 
@@ -89,21 +88,38 @@ double max_abs(const Poles& p) {
 
 }  // namespace
 
+Command design_command(DesignOptions& o) {
+  return {"aquasim design",
+          "designs and checks the controller for a parameter set (the firmware's own design code): "
+          "every matrix and gain, closed-loop poles (continuous and discrete), noise gain, "
+          "stability margins; refuses a design that cannot work at 1 kHz (exit 2)", {
+      params_flag(o.params),
+      option("--json", o.json, "print JSON instead of text"),
+      field_flag("--kp", "V_PER_M", "design.kp_v_per_m", o.params, "outer-loop position gain Kp"),
+      field_flag("--pf", "RAD_S", "design.differentiator_bandwidth_rad_s", o.params,
+                 "differentiator filter pole (section 6)"),
+      field_flag("--design", "", "design.feedback", o.params,
+                 "gains: the paper's continuous K, or the discrete pole placement Kd"),
+      field_flag("--estimator", "", "design.estimator", o.params,
+                 "state estimate the checked loop uses"),
+      number("--wn-scale", "S", "x wn", o.wn_scale, 0.5, 2.0,
+             "design for a natural frequency this multiple of the set's plant.wn_rad_s"),
+      number("--kqa-scale", "S", "x Kqa", o.kqa_scale, 0.5, 2.0,
+             "design for a velocity gain this multiple of the set's plant.kqa_m_per_s_per_v"),
+      number("--delta-scale", "S", "x delta", o.delta_scale, 0.1, 10.0,
+             "design for a damping ratio this multiple of the set's plant.damping"),
+  }, "The field flags override the --params file whatever their order. A refused design prints\n"
+     "its report, then one line 'design refused: <reason>' on stderr, exit 2."};
+}
+
 int cmd_design(int argc, char** argv) {
-  bool json = false;
-  ParamFlags pf_flags;
-  PlantScaleFlags scales;
-  Args args(argc, argv, 2);
-  std::string f;
-  while (args.next_flag(f)) {
-    if (f == "--json") json = true;
-    else if (pf_flags.take(f, args) || scales.take(f, args)) continue;
-    else throw UsageError("design: unknown flag '" + f + "'");
-  }
-  params::ParamSet set = pf_flags.resolve();
-  set.plant_wn_rad_s *= scales.wn;
-  set.plant_kqa_m_per_s_per_v *= scales.kqa;
-  set.plant_damping *= scales.delta;
+  DesignOptions o;
+  if (!parse(design_command(o), argc, argv)) return 0;
+  const bool json = o.json;
+  params::ParamSet set = o.params.resolve();
+  set.plant_wn_rad_s *= o.wn_scale;
+  set.plant_kqa_m_per_s_per_v *= o.kqa_scale;
+  set.plant_damping *= o.delta_scale;
   const double ts = core::kControlPeriodS;
   const params::DesignCheck chk = params::check_design(set, ts);
   if (chk.code == params::DesignCode::kInvalidSet)

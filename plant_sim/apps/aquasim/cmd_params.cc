@@ -7,29 +7,34 @@
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/plant_sim/param_file.h"
 #include "commands.h"
-#include "design_flags.h"
 
 namespace aquaservo::aquasim {
 
 using namespace cli;
 
+Command params_command(ParamsOptions& o) {
+  return {"aquasim params",
+          "prints a parameter file: the compiled-in defaults, or --params FILE with the field "
+          "flags applied; --reference prints the field table (key, unit, range, default) as Markdown", {
+      params_flag(o.params),
+      field_flag("--kp", "V_PER_M", "design.kp_v_per_m", o.params, "outer-loop position gain Kp"),
+      field_flag("--pf", "RAD_S", "design.differentiator_bandwidth_rad_s", o.params,
+                 "differentiator filter pole (section 6)"),
+      field_flag("--design", "", "design.feedback", o.params,
+                 "gains: the paper's continuous K, or the discrete pole placement Kd"),
+      field_flag("--estimator", "", "design.estimator", o.params, "state estimate the loop uses"),
+      option("--reference", o.reference, "print the field reference table instead of a file"),
+      output("--out", o.out, "write the file here instead of stdout"),
+  }, ""};
+}
+
 int cmd_params(int argc, char** argv) {
-  ParamFlags flags;
-  bool reference = false;
-  std::string out;
-  Args args(argc, argv, 2);
-  std::string f;
-  while (args.next_flag(f)) {
-    if (f == "--reference") reference = true;
-    else if (f == "--out") {
-      out = args.value(f);
-      require_creatable(f, out);
-    } else if (!flags.take(f, args)) throw UsageError("params: unknown flag '" + f + "'");
-  }
-  const std::string text =
-      reference ? plant_sim::param_reference_markdown() : plant_sim::format_param_file(flags.resolve());
-  if (out.empty()) std::fputs(text.c_str(), stdout);
-  else write_output("--out", out, text);
+  ParamsOptions o;
+  if (!parse(params_command(o), argc, argv)) return 0;
+  const std::string text = o.reference ? plant_sim::param_reference_markdown()
+                                       : plant_sim::format_param_file(o.params.resolve());
+  if (o.out.empty()) std::fputs(text.c_str(), stdout);
+  else write_output("--out", o.out, text);
   return 0;
 }
 

@@ -1,11 +1,46 @@
-// aquasim's subcommands; each parses its own flags (see cli.h) and returns
-// the process exit code.
+// aquasim's commands; each has a flag table (built bound to its options,
+// see aquaservo/cli/flag_table.h) and a run function that gets argv[0] =
+// the command's name and returns the exit code.
 #pragma once
+
+#include <string>
+
+#include "aquaservo/cli/cli.h"
+#include "aquaservo/core/config.h"
+#include "design_flags.h"
 
 namespace aquaservo::aquasim {
 
-/// `aquasim design [--params FILE] [--json] [--kp ..] [--pf ..] [--wn-scale ..] ...`:
-/// the design of a parameter set, checked; exit 2 when it is refused.
+/// Options of `aquasim design`.
+struct DesignOptions {
+  bool json = false;
+  ParamFlags params;          ///< --params and the field flags
+  double wn_scale = 1.0;      ///< multiplies plant.wn_rad_s
+  double kqa_scale = 1.0;     ///< multiplies plant.kqa_m_per_s_per_v
+  double delta_scale = 1.0;   ///< multiplies plant.damping
+};
+
+/// Options of `aquasim params`.
+struct ParamsOptions {
+  ParamFlags params;      ///< --params and the field flags
+  bool reference = false; ///< print the field reference (Markdown) instead
+  std::string out;        ///< --out; empty: stdout
+};
+
+/// Options of `aquasim paper`.
+struct PaperOptions {
+  std::string out_dir;
+};
+
+/// The table of `aquasim design`.
+cli::Command design_command(DesignOptions& o);
+/// The table of `aquasim params`.
+cli::Command params_command(ParamsOptions& o);
+/// The table of `aquasim paper`.
+cli::Command paper_command(PaperOptions& o);
+
+/// `aquasim design [--params FILE] [--json] [--kp ..] [--wn-scale ..] ...`: the
+/// design of a parameter set, checked; exit 2 when it is refused.
 int cmd_design(int argc, char** argv);
 
 /// `aquasim params [--params FILE] [--out FILE] [--reference]`: a parameter file.

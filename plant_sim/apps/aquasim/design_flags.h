@@ -1,10 +1,11 @@
-// The flags that choose a parameter set for `aquasim design` and
-// `aquasim run`: --params FILE, then the individual flags, which override
-// the file whatever their order on the command line.
+// The flags that choose a parameter set: --params FILE plus flags bound to
+// single fields (--kp, --pf, --design, --estimator), which override the
+// file whatever their order on the command line. Each field flag takes
+// its range from the parameter field table, so the flag, the file and the
+// target accept exactly the same values.
 #pragma once
 
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "aquaservo/cli/cli.h"
@@ -12,30 +13,25 @@
 
 namespace aquaservo::aquasim {
 
-/// A --params file and the field overrides given by other flags.
+/// A --params file and the fields other flags set. Build the flags with
+/// params_flag() / field_flag() bound to one instance, parse, then resolve().
 struct ParamFlags {
-  std::string file;                                 ///< --params; empty: the defaults
-  std::vector<std::pair<std::size_t, double>> set;  ///< (field index, checked value)
+  std::string file;                 ///< --params; empty: the compiled-in defaults
+  params::ParamSet from_file{};     ///< the file's set, read once when the flag is parsed
+  params::ParamSet flagged{};       ///< values the field flags wrote
+  std::vector<std::size_t> given;   ///< indices of the fields a flag set
 
-  /// Handles flag f if it is --params or a field flag (--kp, --pf, --design,
-  /// --estimator); false when f is none of them. Values are range-checked
-  /// against the field table now; raises cli::UsageError.
-  bool take(const std::string& f, cli::Args& args);
-
-  /// Records a checked value for the field with this key.
-  void override_field(const char* key, double v);
-
-  /// The file (or the defaults) with the overrides applied, validated by
-  /// the shared code; raises cli::UsageError with the file's one-line error.
+  /// The file (or the defaults) with the flagged fields applied, validated
+  /// by the shared code; raises cli::UsageError with the one-line error.
   params::ParamSet resolve() const;
 };
 
-/// Multiplies the set's plant parameters (design --wn-scale etc.); the
-/// result is validated by resolve()'s caller through check_design().
-struct PlantScaleFlags {
-  double wn = 1.0, kqa = 1.0, delta = 1.0;
-  /// Handles --wn-scale, --kqa-scale, --delta-scale; false for another flag.
-  bool take(const std::string& f, cli::Args& args);
-};
+/// `--params FILE`: a parameter file (aquasim params writes one).
+cli::Flag params_flag(ParamFlags& p);
+
+/// A flag setting the field with this key, with the field's range, unit
+/// and (for choices) names.
+cli::Flag field_flag(std::string name, std::string value, const char* key, ParamFlags& p,
+                     std::string help);
 
 }  // namespace aquaservo::aquasim

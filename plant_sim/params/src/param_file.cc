@@ -1,13 +1,11 @@
 #include "aquaservo/plant_sim/param_file.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
+#include <optional>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
+#include "aquaservo/cli/numbers.h"
 #include "aquaservo/params/field_table.h"
 #include "aquaservo/params/validate.h"
 
@@ -27,24 +25,6 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b + 1);
 }
 
-// The shortest rendering that reads back to exactly v: plain decimals for
-// 1e-4 <= |v| < 1e15 (180, 0.01, -2500), else %g exponent form.
-std::string shortest(double v) {
-  char buf[64];
-  const double a = std::fabs(v);
-  if (v == 0.0 || (a >= 1e-4 && a < 1e15)) {
-    for (int decimals = 0; decimals <= 20; ++decimals) {
-      std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-      if (std::strtod(buf, nullptr) == v) return buf;
-    }
-  }
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
-
 // Text -> value in the field's encoding; false when it is not a value of
 // that kind at all (range is checked by the shared code afterwards).
 bool parse_value(const Field& f, const std::string& text, double& out) {
@@ -56,11 +36,12 @@ bool parse_value(const Field& f, const std::string& text, double& out) {
       }
     return false;
   }
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(text.c_str(), &end);
-  return end != text.c_str() && *end == '\0' && errno != ERANGE;
+  // A sign may be written +1; every other number is a plain decimal.
+  const std::string t = f.kind == Kind::kSign && text.size() > 1 && text[0] == '+' ? text.substr(1) : text;
+  const std::optional<double> v = cli::decimal(t);
+  if (!v) return false;
+  out = *v;
+  return true;
 }
 
 }  // namespace
@@ -79,7 +60,7 @@ std::string accepted_range(std::size_t i) {
     case Kind::kSign: return "-1 or +1";
     case Kind::kReal: break;
   }
-  std::string s = shortest(f.min) + " to " + shortest(f.max);
+  std::string s = cli::shortest(f.min) + " to " + cli::shortest(f.max);
   if (std::string(f.unit) != "-") s += std::string(" ") + f.unit;
   return s;
 }
@@ -92,7 +73,7 @@ std::string format_value(const params::ParamSet& p, std::size_t i) {
     case Kind::kSign: return v > 0 ? "+1" : "-1";
     case Kind::kReal: break;
   }
-  return shortest(v);
+  return cli::shortest(v);
 }
 
 ParamFileResult parse_param_text(const std::string& text, const std::string& name) {

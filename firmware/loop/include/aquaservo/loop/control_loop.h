@@ -22,12 +22,25 @@ enum class Fault : std::uint8_t {
   kPositionRange,    ///< ADC code outside the converter's valid range
   kRatesMissing,     ///< measured estimator on a backend without rate sensors
   kRatesInvalid,     ///< velocity/acceleration sample NaN or beyond physical bounds
+  kFaultCodes,       ///< not a fault: one past the last code (hosts check replies with it)
 };
 
 /// Physical bounds for the rate sensors: 10x the saturated piston speed
 /// (Kqa * 10 V = 0.1 m/s) and far beyond any reachable acceleration.
 inline constexpr float kMaxSensedVelocityMps = 1.0f;
 inline constexpr float kMaxSensedAccelMps2 = 1000.0f;
+
+/// How one axis is mounted, from its parameter set: where setpoints may go,
+/// how the valve is wired and, optionally, the position sensor's own
+/// scaling instead of the board's. The defaults are the compiled-in axis.
+struct Axis {
+  float setpoint_min_m = core::ConfigLimits::kMinPositionM;  ///< lowest accepted setpoint
+  float setpoint_max_m = core::ConfigLimits::kMaxPositionM;  ///< highest accepted setpoint
+  float valve_sign = 1.0f;  ///< +1, or -1 for a valve wired reversed (applied at the output)
+  bool sensor_scale_given = false;  ///< true: position = sensor_offset_m + code x sensor_m_per_count
+  float sensor_m_per_count = 0.0f;  ///< sensor scale when given
+  float sensor_offset_m = 0.0f;     ///< sensor offset when given
+};
 
 /// Control loop bound to one HAL backend. Single-context: tick() runs in the
 /// tick interrupt (target) or the simulator's step (host); configure() and
@@ -49,15 +62,35 @@ class ControlLoop {
   core::ConfigError configure(const core::ControllerConfig& cfg) {
     const core::ConfigError err = core::validate(cfg);
     if (err != core::ConfigError::kOk) return err;
-    controller_ = core::Controller<float>(cfg);
+    const core::StepGains<float> gains = core::make_step_gains<float>(cfg);
+    if (!gains.ok) return core::ConfigError::kKalmanDesign;
+    return configure(cfg, gains, Axis{});
+  }
+
+  /// As configure(cfg) with gains designed elsewhere (a checked parameter
+  /// set, params::check_design) and that set's axis. cfg's positions are
+  /// checked against the axis's setpoint range.
+  core::ConfigError configure(const core::ControllerConfig& cfg, const core::StepGains<float>& gains,
+                              const Axis& axis) {
+    const core::ConfigError err = core::validate(cfg, axis.setpoint_min_m, axis.setpoint_max_m);
+    if (err != core::ConfigError::kOk) return err;
+    if (!gains.ok) return core::ConfigError::kKalmanDesign;
+    controller_ = core::Controller<float>(cfg, gains);
     estimator_ = cfg.estimator;
+    axis_ = axis;
+    adc_ = backend_.position_scale();
+    if (axis.sensor_scale_given) {
+      adc_.metres_per_count = axis.sensor_m_per_count;
+      adc_.offset_m = axis.sensor_offset_m;
+    }
     fault_ = Fault::kNone;
     return err;
   }
 
-  /// Moves the setpoint, metres; rejected (false) outside the stroke.
+  /// Moves the setpoint, metres; rejected (false) outside the axis's
+  /// setpoint range (the stroke by default).
   bool set_setpoint(float r_m) {
-    if (!core::in_range(r_m, core::ConfigLimits::kMinPositionM, core::ConfigLimits::kMaxPositionM))
+    if (!core::in_range(r_m, axis_.setpoint_min_m, axis_.setpoint_max_m))
       return false;
     controller_.set_setpoint(r_m);
     return true;
@@ -103,7 +136,8 @@ class ControlLoop {
     }
     measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
     last_ = controller_.step(measurement_);
-    valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
+    // The sign is exact (x 1 or x -1): with the default +1 no bit changes.
+    valve_code_ = hal::volts_to_counts(axis_.valve_sign * last_.valve_v, dac_);
     backend_.write_valve(valve_code_);
     backend_.set_valve_enabled(true);
     last_compute_stamps_ = backend_.timestamp() - t0;
@@ -134,6 +168,7 @@ class ControlLoop {
   std::uint32_t period_stamps_;  // one control period in backend timestamp() units
   core::Controller<float> controller_{core::ControllerConfig{}};
   core::Estimator estimator_ = core::Estimator::kObserver;
+  Axis axis_{};
   Fault fault_ = Fault::kNotConfigured;
   core::Measurement<float> measurement_{};
   core::Command<float> last_{};

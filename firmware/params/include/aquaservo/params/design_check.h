@@ -22,6 +22,7 @@
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/controller.h"
 #include "aquaservo/core/gains.h"
+#include "aquaservo/core/kalman.h"
 #include "aquaservo/core/roots.h"
 #include "aquaservo/params/validate.h"
 
@@ -37,6 +38,7 @@ enum class DesignCode : std::uint8_t {
   kLoopUnstable = 5,        ///< eig(Phi - Gamma (K + Kp C)) on/outside the unit circle
   kObserverUnstable = 6,    ///< eig(Phi - Ld C Phi) on/outside the unit circle
   kDifferentiatorUnstable = 7,  ///< the 5-state differentiator loop is not stable
+  kKalmanFailed = 8,        ///< the Riccati equation of the Kalman gain did not converge
 };
 
 /// One line for each code.
@@ -55,6 +57,8 @@ constexpr const char* describe(DesignCode c) {
       return "the observer error Phi - Ld C Phi is not stable at 1 kHz (|z| >= 1)";
     case DesignCode::kDifferentiatorUnstable:
       return "the closed loop with the filtered differentiator is not stable at 1 kHz (|z| >= 1)";
+    case DesignCode::kKalmanFailed:
+      return "the Kalman gain's Riccati equation did not converge for these noise levels";
   }
   return "unknown design error";
 }
@@ -140,6 +144,10 @@ constexpr DesignCheck check_design(const ParamSet& p, double ts_s = core::kContr
   r.config.kp_v_per_m = static_cast<float>(p.design_kp_v_per_m);
   r.config.pf_rad_s = static_cast<float>(p.design_differentiator_bandwidth_rad_s);
   r.config.setpoint_m = static_cast<float>(0.5 * (p.soft_min_m + p.soft_max_m));
+  r.config.observer_gain = static_cast<core::ObserverGain>(p.design_observer_gain);
+  r.config.design_noise_std_m = static_cast<float>(p.design_kalman_noise_std_m);
+  r.config.design_resolution_m = static_cast<float>(p.design_kalman_resolution_m);
+  r.config.disturbance_v_rt_hz = static_cast<float>(p.design_kalman_disturbance_v_rt_hz);
 
   if (!core::inverse(core::ctrb(d.phi, d.gamma)).ok || !core::inverse(d.ctrb).ok) {
     r.code = DesignCode::kUncontrollable;
@@ -148,6 +156,20 @@ constexpr DesignCheck check_design(const ParamSet& p, double ts_s = core::kContr
   if (!core::inverse(core::obsv(d.phi, d.c * d.phi)).ok || !core::inverse(d.obsv).ok) {
     r.code = DesignCode::kUnobservable;
     return r;
+  }
+  if (r.config.observer_gain == core::ObserverGain::kKalman) {
+    // The Kalman gain replaces the pole-placement Ld everywhere downstream
+    // (observer check, margins, noise gain, the step's gains).
+    const core::KalmanGain kg = core::design_kalman(
+        d.a, d.b, d.phi,
+        {p.design_kalman_noise_std_m, p.design_kalman_resolution_m,
+         p.design_kalman_disturbance_v_rt_hz},
+        ts_s);
+    if (!kg.ok) {
+      r.code = DesignCode::kKalmanFailed;
+      return r;
+    }
+    r.tables.ld = kg.l;
   }
   const double kp = p.design_kp_v_per_m;
   r.k_used = r.config.design == core::Design::kDiscrete ? d.kd : d.k;
@@ -183,7 +205,10 @@ constexpr DesignCheck check_design(const ParamSet& p, double ts_s = core::kContr
 template <class T>
 constexpr core::StepGains<T> step_gains(const DesignCheck& c, const ParamSet& p,
                                         double ts_s = core::kControlPeriodS) {
-  return core::make_step_gains<T>(c.config, c.tables, ts_s, p.valve_supply_limit_v);
+  // tables.ld already holds the observer gain in use (Kalman or poles).
+  core::ControllerConfig cfg = c.config;
+  cfg.observer_gain = core::ObserverGain::kPoles;
+  return core::make_step_gains<T>(cfg, c.tables, ts_s, p.valve_supply_limit_v);
 }
 
 }  // namespace aquaservo::params

@@ -43,6 +43,7 @@ struct Field {
 inline constexpr const char* kSensorKindNames[] = {"board", "analog", "digital"};
 inline constexpr const char* kFeedbackNames[] = {"paper", "discrete"};
 inline constexpr const char* kEstimatorNames[] = {"measured", "observer", "differentiator"};
+inline constexpr const char* kObserverGainNames[] = {"poles", "kalman"};
 
 /// Builds a kReal entry.
 constexpr Field real(const char* key, const char* unit, double lo, double hi,
@@ -118,6 +119,15 @@ inline constexpr Field kFields[] = {
     real("design.differentiator_bandwidth_rad_s", "rad/s", 1.0, 3000.0,
          &ParamSet::design_differentiator_bandwidth_rad_s,
          "filtered-differentiator bandwidth p_f (below Nyquist, 3141 rad/s)"),
+    choice("design.observer_gain", &ParamSet::design_observer_gain, kObserverGainNames,
+           "observer gain: the observer poles above, or the steady-state Kalman gain"),
+    real("design.kalman_noise_std_m", "m", 0.0, 0.01, &ParamSet::design_kalman_noise_std_m,
+         "Kalman: position noise sigma designed for"),
+    real("design.kalman_resolution_m", "m", 0.0, 0.01, &ParamSet::design_kalman_resolution_m,
+         "Kalman: converter step q designed for (R = sigma^2 + q^2/12 >= (1 nm)^2)"),
+    real("design.kalman_disturbance_v_rt_hz", "V/sqrt(Hz)", 1e-6, 10.0,
+         &ParamSet::design_kalman_disturbance_v_rt_hz,
+         "Kalman: process noise, an equivalent valve-input disturbance density"),
 };
 
 /// Number of fields.

@@ -69,6 +69,10 @@ struct ParamSet {
   double design_observer_pole2_rad_s = -700.0;
   double design_observer_pole3_rad_s = -800.0;
   double design_differentiator_bandwidth_rad_s = 30.0;  ///< section 6 filter p_f
+  std::uint8_t design_observer_gain = 0;       ///< core::ObserverGain: poles or kalman
+  double design_kalman_noise_std_m = 0.0;      ///< Kalman: sensor noise sigma designed for
+  double design_kalman_resolution_m = 0.0;     ///< Kalman: converter step q designed for
+  double design_kalman_disturbance_v_rt_hz = 1e-3;  ///< Kalman: process noise density
 
   // Monitor and motion settings (issues 8 and 10) are added here, each
   // with one entry in kFields.

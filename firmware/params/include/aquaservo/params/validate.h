@@ -27,6 +27,7 @@ enum class ParamCode : std::uint8_t {
   kStrokeOrder = 5,   ///< stroke.min_m >= stroke.max_m
   kSoftLimits = 6,    ///< soft limits not ordered inside the stroke
   kUnknownField = 7,  ///< field index beyond the table (link)
+  kKalmanNoise = 8,   ///< Kalman measurement variance below (1 nm)^2
 };
 
 /// Outcome of a check: a code and, for field errors, the field's index.
@@ -49,6 +50,8 @@ constexpr const char* describe(ParamCode c) {
     case ParamCode::kSoftLimits:
       return "need stroke.min_m <= limits.soft_min_m < limits.soft_max_m <= stroke.max_m";
     case ParamCode::kUnknownField: return "no such field";
+    case ParamCode::kKalmanNoise:
+      return "Kalman gain needs kalman_noise_std_m^2 + kalman_resolution_m^2/12 >= (1 nm)^2";
   }
   return "unknown error";
 }
@@ -91,6 +94,10 @@ constexpr ParamError validate(const ParamSet& p) {
   if (!(p.stroke_min_m <= p.soft_min_m && p.soft_min_m < p.soft_max_m &&
         p.soft_max_m <= p.stroke_max_m))
     return {ParamCode::kSoftLimits, static_cast<std::uint8_t>(find_field("limits.soft_min_m"))};
+  if (p.design_observer_gain == 1 &&
+      !(p.design_kalman_noise_std_m * p.design_kalman_noise_std_m +
+            p.design_kalman_resolution_m * p.design_kalman_resolution_m / 12.0 >= 1e-18))
+    return {ParamCode::kKalmanNoise, static_cast<std::uint8_t>(find_field("design.kalman_noise_std_m"))};
   return {};
 }
 

@@ -2,8 +2,10 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
 #include "aquaservo/core/config.h"
+#include "aquaservo/params/param_set.h"
 #include "aquaservo/plant_sim/plant.h"
 #include "aquaservo/plant_sim/sensors.h"
 
@@ -34,6 +36,11 @@ struct RunSpec {
   PlantScales scales{};
   ConverterOptions converters{};
   std::int64_t ticks = 600;  ///< rows k = 0..ticks (0.6 s at 1 kHz)
+  /// A parameter set (aquasim run --params): the controller is designed and
+  /// checked from it (params::check_design), the simulated plant is its
+  /// plant times `scales`, its valve limit, sign and soft limits apply.
+  /// Empty: the compiled-in design and the paper's plant.
+  std::optional<params::ParamSet> axis;
 };
 
 /// The controller configuration the run applies (setpoint from scenario).
