@@ -117,6 +117,17 @@ expect_usage_error "--params" design --params "$work/no-such-file.txt"
 expect_usage_error "design refused: the closed loop with the filtered differentiator" design --estimator differentiator --pf 100
 expect_usage_error "design refused: a feedback or observer pole lies beyond the Nyquist" design --params <(sed 's/^design.observer_pole3_rad_s = .*/design.observer_pole3_rad_s = -5000/' "$work/p.txt")
 expect_usage_error "--kp" design --kp 0
+# A run from the default file is the run without it, byte for byte; a
+# valve wired reversed (sign -1 in the file, the simulated plant reversed
+# to match) gives the same positions.
+"$sim" run --scenario long --csv "$work/r0.csv" >/dev/null
+"$sim" run --scenario long --params "$work/p.txt" --csv "$work/r1.csv" >/dev/null || fail "run --params failed"
+cmp -s "$work/r0.csv" "$work/r1.csv" || fail "run from the default file differs from the default run"
+sed 's/^valve.sign = .*/valve.sign = -1/' "$work/p.txt" >"$work/rev.txt"
+"$sim" run --scenario long --params "$work/rev.txt" --csv "$work/r2.csv" >/dev/null || fail "run reversed failed"
+cut -d, -f1-9 "$work/r0.csv" | cmp -s - <(cut -d, -f1-9 "$work/r2.csv") || fail "reversed valve changes the motion"
+sed 's/^limits.soft_max_m = .*/limits.soft_max_m = 0.27/' "$work/p.txt" >"$work/soft.txt"
+expect_usage_error "soft_max_m" run --scenario long --params "$work/soft.txt" --csv "$csv"
 
 echo "test_cli: $fails failed"
 [ "$fails" -eq 0 ]

@@ -15,3 +15,4 @@ aquaservo_add_test(test_motion LABELS unit SOURCES test_motion.cc LIBS aquaservo
 aquaservo_add_test(test_params LABELS unit SOURCES test_params.cc LIBS aquaservo_params)
 aquaservo_add_test(test_design_check LABELS unit SOURCES test_design_check.cc LIBS aquaservo_analysis)
 aquaservo_add_test(test_param_file LABELS unit SOURCES test_param_file.cc LIBS aquaservo_paramfile)
+aquaservo_add_test(test_param_storage LABELS unit SOURCES test_param_storage.cc LIBS aquaservo_params)
