@@ -2,7 +2,7 @@
 # cross presets; the board is AQUASERVO_TARGET_BACKEND (stm32f4|qemu_mps2).
 add_library(aquaservo_app INTERFACE)
 target_include_directories(aquaservo_app INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(aquaservo_app INTERFACE aquaservo_loop aquaservo_protocol)
+target_link_libraries(aquaservo_app INTERFACE aquaservo_loop aquaservo_protocol aquaservo_params)
 
 if(CMAKE_CROSSCOMPILING)
   if(NOT AQUASERVO_TARGET_BACKEND)

@@ -68,3 +68,7 @@ target_link_libraries(test_pil_liar PRIVATE aquaservo_pil util)
 set_target_properties(test_pil_liar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME test_pil_liar COMMAND test_pil_liar)
 set_tests_properties(test_pil_liar PROPERTIES LABELS "unit;target" TIMEOUT 120)
+
+# The parameter set over the link on the QEMU image (emulated flash).
+aquaservo_add_target_test(test_params_qemu SOURCES test_params_qemu.cc LIBS aquaservo_pil aquaservo_params
+                          ARGS ${qemu_elf})

@@ -3,11 +3,13 @@
 
 #include "aquaservo/app/firmware_app.h"
 #include "aquaservo/hal/backend.h"
+#include "aquaservo/hal/param_flash.h"
 
 namespace {
 
 using Board = aquaservo::hal::SelectedBackend;
-using App = aquaservo::app::FirmwareApp<Board>;
+// The board's parameter flash: STM32F4 sectors 10/11, or QEMU's emulated region.
+using App = aquaservo::app::FirmwareApp<Board, aquaservo::hal::SelectedParamFlash>;
 
 // Set once in main() before any tick source starts; read by the tick path.
 App* g_app = nullptr;

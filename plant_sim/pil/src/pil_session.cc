@@ -138,6 +138,27 @@ bool PilSession::sample(std::uint32_t seq, const hal::SensorSample& s,
   return true;
 }
 
+bool PilSession::param_set(std::uint8_t field, double value, protocol::ParamReply& out) {
+  if (!send(protocol::encode(protocol::ParamSetRequest{field, value}))) return false;
+  protocol::Frame f{};
+  if (!await(static_cast<protocol::Type>(protocol::ParamType::kReply), f, timeout_ms_)) return false;
+  return protocol::decode(f, out) || fail("malformed parameter reply");
+}
+
+bool PilSession::param_command(protocol::ParamOp op, protocol::ParamReply& out, int timeout_ms) {
+  if (!send(protocol::encode(protocol::ParamCommandRequest{op}))) return false;
+  protocol::Frame f{};
+  if (!await(static_cast<protocol::Type>(protocol::ParamType::kReply), f, timeout_ms)) return false;
+  return protocol::decode(f, out) || fail("malformed parameter reply");
+}
+
+bool PilSession::param_get(std::uint8_t field, protocol::ParamValue& out) {
+  if (!send(protocol::encode(protocol::ParamGetRequest{field}))) return false;
+  protocol::Frame f{};
+  if (!await(static_cast<protocol::Type>(protocol::ParamType::kValue), f, timeout_ms_)) return false;
+  return protocol::decode(f, out) || fail("malformed parameter value");
+}
+
 bool PilSession::observe(protocol::ObserveReply& out) {
   if (!send(protocol::encode(protocol::Observe{}))) return false;
   protocol::Frame f{};

@@ -11,6 +11,7 @@
 
 #include "aquaservo/app/bench.h"
 #include "aquaservo/app/board.h"
+#include "aquaservo/app/param_service.h"
 #include "aquaservo/core/config.h"
 #include "aquaservo/loop/control_loop.h"
 #include "aquaservo/protocol/frame.h"
@@ -20,11 +21,16 @@
 namespace aquaservo::app {
 
 /// Firmware application bound to one board. One instance per image.
-template <Board B>
+template <Board B, params::FlashDriver F = NoParamFlash>
 class FirmwareApp {
  public:
   /// Binds to the board; call after board.init(). The valve stays disabled.
-  explicit FirmwareApp(B& board) : board_(board), loop_(board) {}
+  /// The parameter set boots from the flash (newest valid copy, else the
+  /// defaults); the loop is armed only by a host request.
+  explicit FirmwareApp(B& board) : board_(board), loop_(board), params_(flash_) {}
+
+  /// The parameter service (active set, its source), for tests and the shell.
+  const ParamService<F>& params() const { return params_; }
 
   /// Starts the board's own tick source when it has one.
   void start() { hardware_ticks_ = board_.start_hardware_ticks(); }
@@ -57,6 +63,7 @@ class FirmwareApp {
   bool running() const { return loop_.fault() != loop::Fault::kNotConfigured; }
 
   void handle(const protocol::Frame& f) {
+    if (ParamService<F>::handles(f.type)) return on_param(f);
     switch (static_cast<Type>(f.type)) {
       case Type::kHello: return on_hello(f);
       case Type::kConfig: return on_config(f);
@@ -127,6 +134,20 @@ class FirmwareApp {
     send(protocol::encode(r));
   }
 
+  // DISABLED: the loop holds the valve disabled (not configured yet, or a
+  // latched fault). Only then may the board spend milliseconds designing.
+  void on_param(const protocol::Frame& f) {
+    const bool disabled = loop_.fault() != loop::Fault::kNone;
+    const bool may_stall = disabled || !hardware_ticks_;
+    send(params_.handle(f, disabled, may_stall, [this](const params::Applied& a) {
+      board_.mask_ticks(true);
+      const core::ConfigError err = loop_.configure(a.config, a.gains, a.axis);
+      board_.mask_ticks(false);
+      if (err == core::ConfigError::kOk && hardware_ticks_) board_.start_watchdog();
+      return err == core::ConfigError::kOk;
+    }));
+  }
+
   void on_observe(const protocol::Frame& f) {
     if (f.length != 0) return reply_status(f.type, Status::kBadFrame, 0);
     send(protocol::encode(board_.valve_readback()));
@@ -140,6 +161,8 @@ class FirmwareApp {
 
   B& board_;
   loop::ControlLoop<B> loop_;
+  F flash_{};
+  ParamService<F> params_;
   protocol::FrameParser parser_{};
   bool hardware_ticks_ = false;
 };

@@ -19,12 +19,11 @@ struct Applied {
   loop::Axis axis{};                ///< soft limits, valve sign, sensor scaling
 };
 
-/// Designs and checks p; run-time fields of `run` (setpoint, observer
-/// start) are kept, the design fields come from p. Configure time only:
-/// a few milliseconds of double arithmetic on a Cortex-M4F.
-constexpr Applied apply(const ParamSet& p, const core::ControllerConfig& run = {}) {
-  Applied a{};
-  a.check = check_design(p);
+/// Designs and checks p into a (in place: the target keeps it static);
+/// run-time fields of `run` (setpoint, observer start) are kept, the design
+/// fields come from p. Configure time only: milliseconds on a Cortex-M4F.
+constexpr void apply(const ParamSet& p, const core::ControllerConfig& run, Applied& a) {
+  check_design(p, a.check);
   a.config = run;
   a.config.estimator = a.check.config.estimator;
   a.config.design = a.check.config.design;
@@ -34,7 +33,7 @@ constexpr Applied apply(const ParamSet& p, const core::ControllerConfig& run = {
   a.config.design_noise_std_m = a.check.config.design_noise_std_m;
   a.config.design_resolution_m = a.check.config.design_resolution_m;
   a.config.disturbance_v_rt_hz = a.check.config.disturbance_v_rt_hz;
-  if (!a.check.ok()) return a;
+  if (!a.check.ok()) return;
   a.gains = step_gains<float>(a.check, p);
   a.axis.setpoint_min_m = static_cast<float>(p.soft_min_m);
   a.axis.setpoint_max_m = static_cast<float>(p.soft_max_m);
@@ -42,6 +41,12 @@ constexpr Applied apply(const ParamSet& p, const core::ControllerConfig& run = {
   a.axis.sensor_scale_given = sensor_kind(p) != SensorKind::kBoard;
   a.axis.sensor_m_per_count = static_cast<float>(p.sensor_m_per_count);
   a.axis.sensor_offset_m = static_cast<float>(p.sensor_offset_m);
+}
+
+/// apply() returning its result (host).
+constexpr Applied apply(const ParamSet& p, const core::ControllerConfig& run = {}) {
+  Applied a{};
+  apply(p, run, a);
   return a;
 }
 

@@ -117,14 +117,15 @@ constexpr core::PlantParams plant_of(const ParamSet& p) {
   return {p.plant_kqa_m_per_s_per_v, p.plant_wn_rad_s, p.plant_damping};
 }
 
-/// Runs the design for p at period ts_s and checks it. Pure, constexpr, no
-/// heap; design time only (about 10^5 floating-point operations).
-constexpr DesignCheck check_design(const ParamSet& p, double ts_s = core::kControlPeriodS) {
-  DesignCheck r{};
+/// Runs the design for p at period ts_s and checks it into r (in place, so
+/// a target keeps the ~2 kB result in static storage, off its stack).
+/// Pure, constexpr, no heap; design time only (about 10^5 flops).
+constexpr void check_design(const ParamSet& p, DesignCheck& r, double ts_s = core::kControlPeriodS) {
+  r = DesignCheck{};
   r.param = validate(p);
   if (!r.param.ok()) {
     r.code = DesignCode::kInvalidSet;
-    return r;
+    return;
   }
   const double fb[3] = {p.design_feedback_pole1_rad_s, p.design_feedback_pole2_rad_s,
                         p.design_feedback_pole3_rad_s};
@@ -134,7 +135,7 @@ constexpr DesignCheck check_design(const ParamSet& p, double ts_s = core::kContr
   for (int i = 0; i < 3; ++i)
     if (-fb[i] >= nyquist || -ob[i] >= nyquist) {
       r.code = DesignCode::kPoleBeyondNyquist;
-      return r;
+      return;
     }
   r.plant = plant_of(p);
   r.tables = core::make_design(r.plant, ts_s, fb, ob);
@@ -151,11 +152,11 @@ constexpr DesignCheck check_design(const ParamSet& p, double ts_s = core::kContr
 
   if (!core::inverse(core::ctrb(d.phi, d.gamma)).ok || !core::inverse(d.ctrb).ok) {
     r.code = DesignCode::kUncontrollable;
-    return r;
+    return;
   }
   if (!core::inverse(core::obsv(d.phi, d.c * d.phi)).ok || !core::inverse(d.obsv).ok) {
     r.code = DesignCode::kUnobservable;
-    return r;
+    return;
   }
   if (r.config.observer_gain == core::ObserverGain::kKalman) {
     // The Kalman gain replaces the pole-placement Ld everywhere downstream
@@ -167,7 +168,7 @@ constexpr DesignCheck check_design(const ParamSet& p, double ts_s = core::kContr
         ts_s);
     if (!kg.ok) {
       r.code = DesignCode::kKalmanFailed;
-      return r;
+      return;
     }
     r.tables.ld = kg.l;
   }
@@ -197,6 +198,13 @@ constexpr DesignCheck check_design(const ParamSet& p, double ts_s = core::kContr
       if (!diff_stable) r.code = DesignCode::kDifferentiatorUnstable;
       break;
   }
+  return;
+}
+
+/// check_design() returning its result (host, tests, constant expressions).
+constexpr DesignCheck check_design(const ParamSet& p, double ts_s = core::kControlPeriodS) {
+  DesignCheck r{};
+  check_design(p, r, ts_s);
   return r;
 }
 

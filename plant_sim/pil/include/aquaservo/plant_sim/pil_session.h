@@ -11,6 +11,7 @@
 #include "aquaservo/plant_sim/pil_link.h"
 #include "aquaservo/protocol/frame.h"
 #include "aquaservo/protocol/message_codec.h"
+#include "aquaservo/protocol/param_codec.h"
 
 namespace aquaservo::plant_sim {
 
@@ -37,6 +38,13 @@ class PilSession {
   /// Times `iterations` control steps of one estimator on the target.
   bool bench(core::Estimator e, std::uint32_t iterations, protocol::BenchReply& out,
              int timeout_ms);
+
+  /// Stages one parameter field on the target; out is the target's verdict.
+  bool param_set(std::uint8_t field, double value, protocol::ParamReply& out);
+  /// Acts on the target's parameter set (apply, store, load, revert, defaults).
+  bool param_command(protocol::ParamOp op, protocol::ParamReply& out, int timeout_ms);
+  /// Reads one parameter field back (staged and active value, source).
+  bool param_get(std::uint8_t field, protocol::ParamValue& out);
 
   /// Reason of the last failure.
   const std::string& error() const { return error_; }
