@@ -2,7 +2,7 @@
 # aquasim's command line: bad input gets one line on stderr, exit code 2
 # and no output file; good input gives the documented CSV and JSON.
 set -u
-sim="$1"
+sim=$(realpath "$1")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fails=0
@@ -18,7 +18,7 @@ expect_usage_error() {
   [ "$(wc -l <"$work/stderr")" -eq 1 ] || fail "'$*' printed $(wc -l <"$work/stderr") stderr lines"
   grep -q -- "$needle" "$work/stderr" || fail "'$*' error does not name $needle: $(cat "$work/stderr")"
   [ ! -e "$work/out.csv" ] || fail "'$*' left an output file"
-  ls "$work" | grep -q '\.tmp\.' && fail "'$*' left a temporary file"
+  ls -A "$work" | grep -q '^\.aquaservo\..*\.tmp$' && fail "'$*' left a temporary file"
 }
 
 csv="$work/out.csv"
@@ -53,21 +53,67 @@ for bad in "$work/adir" "$work/afifo" "$work/link.csv" ""; do
 done
 [ -d "$work/adir" ] && [ -p "$work/afifo" ] && [ -L "$work/link.csv" ] || fail "a refused path was replaced"
 rm -rf "$work/adir" "$work/afifo" "$work/link.csv" "$work/real.csv"
+# Name lengths: 255 characters (NAME_MAX) work, the temporary name does not
+# lengthen them; 256 are refused before the run. A read-only (mode 444)
+# file is refused, not replaced.
+name255=$(printf 'a%.0s' $(seq 1 251)).csv
+"$sim" run --scenario short --duration 0.01 --csv "$work/$name255" >/dev/null || fail "255-character name refused"
+[ -s "$work/$name255" ] || fail "255-character name not written"
+rm -f "$work/$name255"
+expect_usage_error "--csv" run --scenario short --csv "$work/x$name255"
+echo keep >"$work/ro.csv" && chmod 444 "$work/ro.csv"
+expect_usage_error "--csv" run --scenario short --csv "$work/ro.csv"
+[ "$(cat "$work/ro.csv")" = keep ] || fail "a mode-444 file was replaced"
+rm -f "$work/ro.csv"
+# Sticky directory (like /tmp): another user's file there cannot be renamed
+# over, so it is refused before the run. Needs root to play two users.
+if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null; then
+  chmod 711 "$work" && mkdir -m 1777 "$work/sticky" && echo theirs >"$work/sticky/theirs.csv" &&
+    chmod 666 "$work/sticky/theirs.csv"
+  as_nobody() { setpriv --reuid=65534 --regid=65534 --clear-groups "$sim" "$@"; }
+  as_nobody run --scenario short --csv "$work/sticky/theirs.csv" >"$work/stdout" 2>"$work/stderr"
+  [ $? -eq 2 ] && grep -q "sticky" "$work/stderr" && [ ! -s "$work/stdout" ] \
+    || fail "sticky directory: $(cat "$work/stderr")"
+  [ "$(cat "$work/sticky/theirs.csv")" = theirs ] || fail "another user's file was replaced"
+  as_nobody run --scenario short --duration 0.01 --csv "$work/sticky/mine.csv" >/dev/null \
+    || fail "sticky directory: a new file was refused"
+  rm -rf "$work/sticky"
+fi
 expect_usage_error "--pf" design --pf 0
 touch "$work/plain"
 expect_usage_error "--out" paper --out "$work/plain/sub"
 expect_usage_error "--out" paper --out "$work/plain"
 rm -f "$work/plain"
 expect_usage_error "unknown command" simulate
+# Plain decimal numbers only: no blanks, hex or other strtod extras.
+expect_usage_error "--seed" run --scenario short --seed " -1" --csv "$csv"
+expect_usage_error "--duration" run --scenario short --duration 0x10 --csv "$csv"
+expect_usage_error "--duration" run --scenario short --duration " 0.5" --csv "$csv"
+expect_usage_error "--duration" run --scenario short --duration "$(printf '\t1')" --csv "$csv"
+expect_usage_error "--kp" run --scenario short --kp 2500 --kp 100 --csv "$csv"
+# Help is a flag, never a value: --csv -h / --csv --help are refused, no file.
+cd "$work"
+expect_usage_error "--csv" run --scenario short --csv -h
+expect_usage_error "--csv" run --scenario short --csv --help
+cd - >/dev/null
+[ ! -e "$work/-h" ] && [ ! -e "$work/--help" ] || fail "--csv -h wrote a file"
+# One file for two outputs is refused (the SVG would overwrite the CSV).
+expect_usage_error "--svg" run --scenario short --csv "$csv" --svg "$csv"
+expect_usage_error "--svg" run --scenario short --csv "$csv" --svg "$work/./out.csv"
 
-# A good run: header, 601 rows for 0.6 s, 17 significant digits, repeatable.
+# A good run: header, 601 rows for 0.6 s, shortest round-trip numbers, repeatable.
 "$sim" run --scenario short --csv "$work/a.csv" >"$work/summary" || fail "good run failed"
 grep -q "settling(2%)=" "$work/summary" || fail "no summary line"
 [ "$(head -1 "$work/a.csv")" = "t,r,y,x1,x2,x3,xh1,xh2,xh3,u" ] || fail "bad CSV header"
 [ "$(wc -l <"$work/a.csv")" -eq 602 ] || fail "expected 601 data rows"
-sed -n 3p "$work/a.csv" | grep -Eq '^0\.001,0\.2800000011920929,' || fail "row k=1 not t=0.001, r=0.28f to 17 digits"
+sed -n 3p "$work/a.csv" | grep -Eq '^0\.001,0\.28,' || fail "row k=1 not t=0.001, r=0.28f as the shortest float text"
 "$sim" run --scenario short --csv "$work/b.csv" >/dev/null
 cmp -s "$work/a.csv" "$work/b.csv" || fail "two identical runs differ"
+# --csv - : the CSV on stdout, the summary on stderr.
+"$sim" run --scenario short --csv - >"$work/stdout.csv" 2>"$work/stderr.txt" || fail "--csv - failed"
+cmp -s "$work/a.csv" "$work/stdout.csv" || fail "--csv - differs from --csv FILE"
+grep -q "settling(2%)=" "$work/stderr.txt" || fail "--csv -: no summary on stderr"
+[ ! -e "$work/-" ] && [ ! -e ./- ] || fail "--csv - wrote a file named -"
 # Seeded noise: same seed, same file; another seed, another file.
 "$sim" run --scenario short --noise-std 1e-6 --seed 7 --csv "$work/n1.csv" | grep -q "seed 7" || fail "seed not logged"
 "$sim" run --scenario short --noise-std 1e-6 --seed 7 --csv "$work/n2.csv" >/dev/null
@@ -78,6 +124,31 @@ cmp -s "$work/n1.csv" "$work/n3.csv" && fail "different seeds, same noise"
 "$sim" run --scenario long --svg "$work/a.svg" >/dev/null || fail "svg run failed"
 grep -q "<svg" "$work/a.svg" && grep -q "position \[m\]" "$work/a.svg" && grep -q "u \[V\]" "$work/a.svg" \
   || fail "svg lacks axes"
+
+# --json: settings and summary, parseable by python3's json module when present.
+"$sim" run --scenario long --kp 2000 --json "$work/run.json" >/dev/null || fail "--json failed"
+grep -q '"kp_v_per_m": 2000' "$work/run.json" && grep -q '"settled": true' "$work/run.json" \
+  && grep -q '"command_hash": "' "$work/run.json" || fail "--json lacks keys: $(cat "$work/run.json")"
+if command -v python3 >/dev/null; then python3 -m json.tool "$work/run.json" >/dev/null || fail "--json not JSON"; fi
+expect_usage_error "--json" run --scenario short --json "$work/x.csv" --csv "$work/x.csv"
+
+# plot: overlays CSVs of run; bad inputs refused before any output.
+"$sim" run --scenario long --csv "$work/long.csv" >/dev/null
+"$sim" plot "$work/a.csv" "$work/long.csv" --label short --label long --svg "$work/plot.svg" >/dev/null \
+  || fail "plot failed"
+grep -q ">short</text>" "$work/plot.svg" && grep -q ">long</text>" "$work/plot.svg" || fail "plot lacks the labels"
+grep -q "position \[m\]" "$work/plot.svg" || fail "plot lacks axes"
+expect_usage_error "--svg" plot "$work/a.csv"
+expect_usage_error "CSV" plot --svg "$work/out.csv"
+expect_usage_error "--label" plot "$work/a.csv" "$work/long.csv" --label one --svg "$work/out.csv"
+expect_usage_error "header" plot "$work/summary" --svg "$work/out.csv"
+expect_usage_error "no-such.csv" plot "$work/no-such.csv" --svg "$work/out.csv"
+
+# Out of memory (12 MB of address space; a 60 s trace needs more): one line,
+# exit 1 (a run-time failure, not a usage error), never an abort.
+(ulimit -v 12000; "$sim" run --scenario long --duration 60 >/dev/null 2>"$work/oom.txt"; echo $? >"$work/oom.rc")
+[ "$(cat "$work/oom.rc")" -eq 1 ] && [ "$(wc -l <"$work/oom.txt")" -eq 1 ] && grep -q "out of memory" "$work/oom.txt" \
+  || fail "out of memory: exit $(cat "$work/oom.rc"): $(cat "$work/oom.txt")"
 
 # design --json carries every documented key.
 "$sim" design --json >"$work/design.json" || fail "design --json failed"

@@ -171,6 +171,8 @@ int main() {
     check_command(aquaservo::aquasim::paper_command(p));
     aquaservo::aquasim::ParamsOptions q;
     check_command(aquaservo::aquasim::params_command(q));
+    aquaservo::aquasim::PlotOptions l;
+    check_command(aquaservo::aquasim::plot_command(l));
   }
   {
     aquaservo::aquabench::JitterOptions j;

@@ -77,16 +77,27 @@ int main(int argc, char** argv) {
   CHECK(v.active == 3000.0 && v.staged == 3000.0 && v.seq == 2);
   CHECK(ok(s.param_get(field("plant.wn_rad_s"), v)) && v.active == 190.0);
 
-  // Apply in DISABLED (not configured yet): accepted, the loop runs on it.
+  // Apply in DISABLED: accepted; the loop runs on the board-designed gains
+  // once the master asks for ACTIVE (link mode first, as run_pil does).
+  CHECK(ok(s.link_mode()));
   CHECK(ok(s.param_command(ParamOp::kApply, r, 5000)) && r.outcome == ParamOutcome::kOk);
+  // A link monitor far longer than this test's pauses, as run_pil sets it.
+  CHECK(ok(s.monitor_set({protocol::MonitorId::kLink, protocol::Reaction::kDisable, 0.0f,
+                          plant_sim::kPilLinkTimeoutTicks})));
+  protocol::DeviceStatus st{};
+  CHECK(ok(s.control({protocol::Request::kActive, false}, st)));
   hal::SensorSample sample{};
   protocol::CommandReply c{};
-  sample.position_code = 0;
+  sample.position_code = 1 << 29;  // mid-scale of the ideal 30-bit ADC: 0.25 m
   CHECK(ok(s.sample(1, sample, c)));
   CHECK(c.fault == 0);
-  // Running now: a second apply is refused (gains only in DISABLED).
+  // ACTIVE: apply and store are refused (gains and flash only in DISABLED).
   CHECK(ok(s.param_command(ParamOp::kApply, r, 5000)) && r.outcome == ParamOutcome::kNotDisabled);
+  CHECK(ok(s.param_command(ParamOp::kStore, r, 5000)) && r.outcome == ParamOutcome::kNotDisabled);
+  // Back to DISABLED: allowed again.
+  CHECK(ok(s.control({protocol::Request::kDisabled, false}, st)));
+  CHECK(ok(s.param_command(ParamOp::kApply, r, 5000)) && r.outcome == ParamOutcome::kOk);
   std::printf("QEMU: defaults at boot, range and design refusals, two stores (seq 1 slot 0, seq 2 "
-              "slot 1), load back, apply in DISABLED, refused while running\n");
+              "slot 1), load back, apply in DISABLED, apply/store refused in ACTIVE, allowed again in DISABLED\n");
   return test::finish("test_params_qemu");
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/core/config.h"
@@ -32,12 +33,26 @@ struct PaperOptions {
   std::string out_dir;
 };
 
+/// Options of `aquasim plot`.
+struct PlotOptions {
+  std::vector<std::string> csv_paths;  ///< operands, in order
+  std::vector<std::string> labels;     ///< --label, one per CSV or none
+  std::string last_label;              ///< the --label being parsed
+  std::string svg_path;
+  std::string title;
+};
+
 /// The table of `aquasim design`.
 cli::Command design_command(DesignOptions& o);
 /// The table of `aquasim params`.
 cli::Command params_command(ParamsOptions& o);
 /// The table of `aquasim paper`.
 cli::Command paper_command(PaperOptions& o);
+/// The table of `aquasim plot`.
+cli::Command plot_command(PlotOptions& o);
+
+/// `aquasim plot CSV... --svg FILE [--label NAME]...`: runs overlaid.
+int cmd_plot(int argc, char** argv);
 
 /// `aquasim design [--params FILE] [--json] [--kp ..] [--wn-scale ..] ...`: the
 /// design of a parameter set, checked; exit 2 when it is refused.

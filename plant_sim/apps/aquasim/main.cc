@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
       {{"design", "design and check a parameter set: gains, poles, noise gain, margins", cmd_design},
        {"params", "print a parameter file (the defaults, or --params FILE with overrides)", cmd_params},
        {"run", "one closed-loop run (SIL, or PIL with --pil/--serial)", cmd_run},
-       {"paper", "regenerate the paper's figures and results table", cmd_paper}},
+       {"paper", "regenerate the paper's figures and results table", cmd_paper},
+       {"plot", "overlay runs written by run --csv in one SVG", cmd_plot}},
       argc, argv);
 }

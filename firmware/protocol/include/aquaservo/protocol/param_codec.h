@@ -4,13 +4,15 @@
 // header so the rest of the protocol is untouched; the values carried are
 // validated on the target by the shared parameter code.
 //
-//   kParamSet     0x10  {u8 field, f64 value}        -> kParamReply
-//   kParamCommand 0x11  {u8 op}                      -> kParamReply
-//   kParamGet     0x12  {u8 field}                   -> kParamValue
-//   kParamReply   0x90  {u8 request, u8 outcome, u8 detail, u8 field, u8 source, u32 seq}
-//   kParamValue   0x92  {u8 field, f64 staged, f64 active, u8 source, u32 seq}
+//   kParamSet     0x20  {u8 field, f64 value}        -> kParamReply
+//   kParamCommand 0x21  {u8 op}                      -> kParamReply
+//   kParamGet     0x22  {u8 field}                   -> kParamValue
+//   kParamReply   0xA0  {u8 request, u8 outcome, u8 detail, u8 field, u8 source, u32 seq}
+//   kParamValue   0xA2  {u8 field, f64 staged, f64 active, u8 source, u32 seq}
 //
 // f64 travels as its IEEE-754 bits, low 32-bit word first (little-endian).
+// Types 0x20..0x2F (replies | 0x80) belong to this group, as 0x10..0x1F
+// belong to the device messages (device_messages.h).
 #pragma once
 
 #include <bit>
@@ -22,13 +24,13 @@
 namespace aquaservo::protocol {
 
 /// Message types of the parameter messages (outside messages.h's Type so
-/// the two can evolve independently; the values do not collide).
+/// the two can evolve independently; 0x20..0x2F collide with no other group).
 enum class ParamType : std::uint8_t {
-  kSet = 0x10,
-  kCommand = 0x11,
-  kGet = 0x12,
-  kReply = 0x90,
-  kValue = 0x92,
+  kSet = 0x20,
+  kCommand = 0x21,
+  kGet = 0x22,
+  kReply = 0xA0,
+  kValue = 0xA2,
 };
 
 /// What a kParamCommand asks for.
