@@ -200,5 +200,10 @@ cut -d, -f1-9 "$work/r0.csv" | cmp -s - <(cut -d, -f1-9 "$work/r2.csv") || fail 
 sed 's/^limits.soft_max_m = .*/limits.soft_max_m = 0.27/' "$work/p.txt" >"$work/soft.txt"
 expect_usage_error "soft_max_m" run --scenario long --params "$work/soft.txt" --csv "$csv"
 
+# The commissioning guide's reference table is the generated one.
+doc="$(dirname "$0")/../../docs/commissioning.md"
+sed -n '/^<!-- BEGIN aquasim params --reference -->$/,/^<!-- END aquasim params --reference -->$/p' "$doc" \
+  | sed '1d;$d' | cmp -s - <("$sim" params --reference) || fail "docs/commissioning.md reference table is stale"
+
 echo "test_cli: $fails failed"
 [ "$fails" -eq 0 ]

@@ -8,6 +8,7 @@
 #include <complex>
 #include <vector>
 
+#include "aquaservo/core/noise_gain.h"
 #include "aquaservo/params/design_check.h"
 #include "aquaservo/plant_sim/analysis.h"
 #include "aquaservo/plant_sim/loop_margins.h"
@@ -223,6 +224,8 @@ void test_noise_gain() {
   }
   const auto g = plant_sim::noise_gain(c, kTs);
   CHECK_REL(g.valve_v_per_m, std::sqrt(sum_u2), 1e-4);
+  // ... and against core::noise_gain (issue 7's time-domain analysis).
+  CHECK_REL(g.valve_v_per_m, core::noise_gain(t.phi, t.gamma, c.k_used, kp, t.ld).rms_v_per_m, 1e-4);
   CHECK_REL(g.position_m_per_m, std::sqrt(sum_x2), 1e-3);
   std::printf("noise gain %.6g V/m (impulse response %.6g), position %.6g (%.6g)\n",
               g.valve_v_per_m, std::sqrt(sum_u2), g.position_m_per_m, std::sqrt(sum_x2));

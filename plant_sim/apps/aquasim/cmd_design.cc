@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "aquaservo/cli/cli.h"
+#include "aquaservo/core/noise_gain.h"
 #include "aquaservo/params/design_check.h"
 #include "aquaservo/plant_sim/analysis.h"
 #include "aquaservo/plant_sim/loop_margins.h"
@@ -242,6 +243,13 @@ int cmd_design(int argc, char** argv) {
         std::printf("; at sensor.noise_std_m = %g m: %.4g V rms", set.sensor_noise_std_m,
                     noise.valve_v_per_m * set.sensor_noise_std_m);
       std::printf("\n");
+      if (chk.config.estimator == core::Estimator::kObserver) {
+        // The time-domain noise gain of core/noise_gain.h (issue 7), the same
+        // loop: rms agrees with the frequency-domain figure above.
+        const core::NoiseGain ng = core::noise_gain(d.phi, d.gamma, chk.k_used, kp, d.ld);
+        std::printf("noise gain (impulse response, core::noise_gain): %.6g V rms per m rms, "
+                    "peak %.6g V per m of bounded error\n", ng.rms_v_per_m, ng.peak_v_per_m);
+      }
       if (margins.has_gain_margin)
         std::printf("gain margin: %.4g (%.2f dB) at %.5g rad/s\n", margins.gain_margin,
                     20.0 * std::log10(margins.gain_margin), margins.phase_crossover_rad_s);

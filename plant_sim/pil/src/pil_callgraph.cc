@@ -69,9 +69,21 @@ int CallGraph::load_dir(const std::string& dir) {
 
 namespace {
 
+// Library routines the compiler calls for aggregate copies/zeroing, which
+// have no .su entry: newlib's Thumb-2 memset (arm-none-eabi 12.2) is a leaf
+// that pushes {r4, r5, lr}, 12 bytes (read from its disassembly).
+long library_leaf_bytes(const std::string& name) { return name == "memset" ? 12 : -1; }
+
 StackDepth search(const CallGraph& g, const std::string& name, std::set<std::string>& on_path) {
   StackDepth d;
   const auto it = g.nodes.find(name);
+  const long leaf = library_leaf_bytes(name);
+  if (leaf >= 0 && (it == g.nodes.end() || it->second.bytes < 0) &&
+      (it == g.nodes.end() || it->second.callees.empty())) {
+    d.bytes = leaf;
+    d.path = {name + " (library leaf)"};
+    return d;
+  }
   if (it == g.nodes.end() || it->second.bytes < 0) {
     d.problems.push_back("no stack size for " + name);
     d.path = {name};

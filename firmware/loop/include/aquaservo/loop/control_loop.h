@@ -318,7 +318,6 @@ class ControlLoop {
   motion::Generator generator_{};
   bool profiled_ = false;  // the generator feeds the controller each tick
   core::Estimator estimator_ = core::Estimator::kObserver;
-  Axis axis_{};
   Fault fault_ = Fault::kNotConfigured;
   float setpoint_m_ = 0.0f;
   bool drive_ = true;
@@ -333,6 +332,7 @@ class ControlLoop {
                                      {adc_.metres_per_count, period_stamps_}};
   std::uint32_t ticks_ = 0;  // supervised ticks so far
   bool enabled_ = false;     // enable line as the supervised tick drove it
+  Axis axis_{};              // soft limits, valve sign, sensor scaling (parameter set)
 };
 
 }  // namespace aquaservo::loop
