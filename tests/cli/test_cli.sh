@@ -3,6 +3,7 @@
 # and no output file; good input gives the documented CSV and JSON.
 set -u
 sim=$(realpath "$1")
+paper_doc=${2:-}  # docs/paper: must equal what `aquasim paper` writes
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fails=0
@@ -144,6 +145,22 @@ expect_usage_error "--label" plot "$work/a.csv" "$work/long.csv" --label one --s
 expect_usage_error "header" plot "$work/summary" --svg "$work/out.csv"
 expect_usage_error "no-such.csv" plot "$work/no-such.csv" --svg "$work/out.csv"
 
+# The nonlinear plant and identification: bad values and inputs are usage
+# errors that leave no file; a trace identifies into a parameter file.
+expect_usage_error "--plant" run --scenario short --plant cubic --csv "$csv"
+expect_usage_error "linear only" run --scenario short --plant nonlinear --kqa-scale 1.2 --csv "$csv"
+expect_usage_error "--amplitude" identify-run --amplitude 0 --csv "$csv"
+expect_usage_error "--bit-ticks" identify-run --bit-ticks 101 --csv "$csv"
+expect_usage_error "--csv" identify --csv "$work/no-such.csv" --params-out "$csv"
+head -c 200 "$work/a.csv" >"$work/cut.csv"
+expect_usage_error "cut.csv" identify --csv "$work/cut.csv" --params-out "$csv"
+"$sim" identify-run --noise-std 5e-6 --csv "$work/ident.csv" >/dev/null || fail "identify-run failed"
+"$sim" identify --csv "$work/ident.csv" --params-out "$work/ident.params" >/dev/null || fail "identify failed"
+for key in plant.kqa_m_per_s_per_v plant.wn_rad_s plant.damping; do
+  grep -q "^$key = " "$work/ident.params" || fail "parameter file lacks $key"
+done
+"$sim" run --scenario long --plant nonlinear >/dev/null || fail "run --plant nonlinear failed"
+
 # Out of memory (12 MB of address space; a 60 s trace needs more): one line,
 # exit 1 (a run-time failure, not a usage error), never an abort.
 (ulimit -v 12000; "$sim" run --scenario long --duration 60 >/dev/null 2>"$work/oom.txt"; echo $? >"$work/oom.rc")
@@ -163,6 +180,10 @@ grep -q '"Ke": \[2064, 1353296, 220407744\]' "$work/design.json" || fail "Ke not
 mv "$work/new/paper" "$work/paper"
 [ "$(ls "$work/paper"/fig*.svg | wc -l)" -ge 23 ] || fail "paper wrote too few figures"
 grep -q "220407744" "$work/paper/results.md" || fail "results table lacks Ke"
+if [ -n "$paper_doc" ]; then
+  diff -rq "$work/paper" "$paper_doc" >"$work/paper.diff" \
+    || fail "docs/paper differs from aquasim paper --out (regenerate and commit it): $(head -3 "$work/paper.diff")"
+fi
 
 # Parameter files: the defaults written by `aquasim params` give the
 # identical design; flags override the file; bad files and refused designs

@@ -82,10 +82,11 @@ int main(int argc, char** argv) {
   CHECK(ok(s.link_mode()));
   CHECK(ok(s.param_command(ParamOp::kApply, r, 5000)) && r.outcome == ParamOutcome::kOk);
   // A link monitor far longer than this test's pauses, as run_pil sets it.
-  CHECK(ok(s.monitor_set({protocol::MonitorId::kLink, protocol::Reaction::kDisable, 0.0f,
-                          plant_sim::kPilLinkTimeoutTicks})));
+  const protocol::MonitorWire watch{supervisor::Monitor::kLinkTimeout, true,
+                                    supervisor::Reaction::kDisable, 0.0f, plant_sim::kPilLinkTimeoutTicks};
+  CHECK(ok(s.monitor_set(watch)));
   protocol::DeviceStatus st{};
-  CHECK(ok(s.control({protocol::Request::kActive, false}, st)));
+  CHECK(ok(s.control(supervisor::ControlWord::kRequestActive, st)));
   hal::SensorSample sample{};
   protocol::CommandReply c{};
   sample.position_code = 1 << 29;  // mid-scale of the ideal 30-bit ADC: 0.25 m
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
   CHECK(ok(s.param_command(ParamOp::kApply, r, 5000)) && r.outcome == ParamOutcome::kNotDisabled);
   CHECK(ok(s.param_command(ParamOp::kStore, r, 5000)) && r.outcome == ParamOutcome::kNotDisabled);
   // Back to DISABLED: allowed again.
-  CHECK(ok(s.control({protocol::Request::kDisabled, false}, st)));
+  CHECK(ok(s.control(supervisor::ControlWord::kRequestDisabled, st)));
   CHECK(ok(s.param_command(ParamOp::kApply, r, 5000)) && r.outcome == ParamOutcome::kOk);
   std::printf("QEMU: defaults at boot, range and design refusals, two stores (seq 1 slot 0, seq 2 "
               "slot 1), load back, apply in DISABLED, apply/store refused in ACTIVE, allowed again in DISABLED\n");

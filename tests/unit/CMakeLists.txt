@@ -17,3 +17,5 @@ aquaservo_add_test(test_design_check LABELS unit SOURCES test_design_check.cc LI
 aquaservo_add_test(test_param_file LABELS unit SOURCES test_param_file.cc LIBS aquaservo_paramfile)
 aquaservo_add_test(test_param_storage LABELS unit SOURCES test_param_storage.cc LIBS aquaservo_params)
 aquaservo_add_test(test_supervisor LABELS unit SOURCES test_supervisor.cc LIBS aquaservo_supervisor)
+aquaservo_add_test(test_nonlinear_plant LABELS unit SOURCES test_nonlinear_plant.cc LIBS aquaservo_plant)
+aquaservo_add_test(test_ident_experiment LABELS unit SOURCES test_ident_experiment.cc LIBS aquaservo_ident aquaservo_analysis)

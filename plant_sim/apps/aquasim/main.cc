@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
        {"params", "print a parameter file (the defaults, or --params FILE with overrides)", cmd_params},
        {"run", "one closed-loop run (SIL, or PIL with --pil/--serial)", cmd_run},
        {"paper", "regenerate the paper's figures and results table", cmd_paper},
+       {"identify-run", "the plant-identification experiment in SIL, as a trace CSV", cmd_identify_run},
+       {"identify", "fit Kqa, wn, delta to an identification trace", cmd_identify},
        {"plot", "overlay runs written by run --csv in one SVG", cmd_plot}},
       argc, argv);
 }

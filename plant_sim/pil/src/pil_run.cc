@@ -8,6 +8,7 @@
 #include "aquaservo/core/model.h"
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/plant_sim/pil_image.h"
+#include "aquaservo/plant_sim/plant_factory.h"
 #include "aquaservo/plant_sim/sensors.h"
 
 namespace aquaservo::plant_sim {
@@ -78,21 +79,22 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   }
   const core::ControllerConfig cfg = controller_config(spec);
   PilSession& session = target.session();
-  // Link mode (explicit, in DISABLED), the configuration, a link monitor
-  // longer than the reply timeout (the plant is simulated here, and a
-  // loaded host may pause), then ACTIVE before the first sample, so tick 0
-  // runs the configured controller exactly as run_sil() does.
-  const protocol::MonitorConfig watch{protocol::MonitorId::kLink, protocol::Reaction::kDisable,
-                                      0.0f, kPilLinkTimeoutTicks};
+  // Link mode (explicit, in DISABLED), a link monitor longer than the
+  // reply timeout (the plant is simulated here, and a loaded host may
+  // pause), the configuration and the request that opens the unsupervised
+  // ticks' valve gate: the samples then run the configured controller from
+  // tick 0 exactly as run_sil() does.
+  const protocol::MonitorWire watch{supervisor::Monitor::kLinkTimeout, true,
+                                    supervisor::Reaction::kDisable, 0.0f, kPilLinkTimeoutTicks};
   protocol::DeviceStatus st{};
-  if (!session.link_mode() || !session.configure(cfg) || !session.monitor_set(watch) ||
-      !session.control({protocol::Request::kActive, false}, st)) {
+  if (!session.link_mode() || !session.monitor_set(watch) || !session.configure(cfg) ||
+      !session.control(supervisor::ControlWord::kRequestActive, st)) {
     result.error = target.annotate(session.error());
     return result;
   }
 
-  Plant plant(scaled(core::kNominalPlant, spec.scales), core::kControlPeriodS);
-  plant.reset_at_rest(targets(spec.scenario).start_m);
+  const std::unique_ptr<PlantModel> owned = make_plant(spec);
+  PlantModel& plant = *owned;
   // When the board reports the converters this run simulates (the QEMU
   // board and the defaults), the plant is sampled exactly as in run_sil().
   // A real board on --serial reports its own scaling; with --adc-bits and
@@ -124,8 +126,8 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
     plant.advance(row.u_v);
   }
   // Leave the target's valve off rather than to its link monitor.
-  if (!session.control({protocol::Request::kDisabled, false}, st)) {
-    result.error = session.error();
+  if (!session.control(supervisor::ControlWord::kRequestDisabled, st)) {
+    result.error = target.annotate(session.error());
     return result;
   }
   result.ok = true;

@@ -2,24 +2,19 @@
 
 #include <stdexcept>
 
+#include "aquaservo/core/gains.h"
 #include "aquaservo/hal/host_sim_backend.h"
 #include "aquaservo/loop/control_loop.h"
 #include "aquaservo/params/axis.h"
+#include "aquaservo/plant_sim/plant_factory.h"
 #include "aquaservo/plant_sim/fault_injector.h"
 
 namespace aquaservo::plant_sim {
 
 Trace run_sil(const RunSpec& spec) {
   const core::ControllerConfig cfg = controller_config(spec);
-  // With a parameter set, the simulated plant is the set's (a valve wired
-  // reversed is a plant with the opposite gain sign).
-  core::PlantParams nominal = core::kNominalPlant;
-  if (spec.axis) {
-    nominal = params::plant_of(*spec.axis);
-    nominal.kqa_mps_per_v *= spec.axis->valve_sign;
-  }
-  Plant plant(scaled(nominal, spec.scales), core::kControlPeriodS);
-  plant.reset_at_rest(run_targets(spec).start_m);
+  const std::unique_ptr<PlantModel> owned = make_plant(spec);
+  PlantModel& plant = *owned;
   hal::HostSimBackend backend(plant, spec.converters);
   FaultInjector faults(spec.faults, backend.position_scale(), spec.fault_seed);
   if (spec.supervised) backend.set_faults(&faults);
@@ -34,7 +29,11 @@ Trace run_sil(const RunSpec& spec) {
     axis.sensor_scale_given = false;
     err = control.configure(a.config, a.gains, axis);
   } else {
-    err = control.configure(cfg);
+    const core::DesignTables design =
+        spec.design_plant_given ? core::make_design(spec.design_plant, core::kControlPeriodS)
+                                : core::kDesign;
+    if (!design.ok) throw std::invalid_argument("run_sil: the design for the given plant failed");
+    err = control.configure(cfg, design);
   }
   if (err != core::ConfigError::kOk)
     throw std::invalid_argument("run_sil: the run's controller configuration does not validate");
