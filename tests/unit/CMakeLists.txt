@@ -11,6 +11,7 @@ aquaservo_add_test(test_protocol LABELS unit SOURCES test_protocol.cc LIBS aquas
 aquaservo_add_test(test_firmware_app LABELS unit SOURCES test_firmware_app.cc LIBS aquaservo_app)
 aquaservo_add_test(test_stm32f4_scaling LABELS unit SOURCES test_stm32f4_scaling.cc LIBS aquaservo_hal_stm32f4_front_end)
 aquaservo_add_test(test_position_sensors LABELS unit SOURCES test_position_sensors.cc LIBS aquaservo_plant aquaservo_hal_host_sim)
+aquaservo_add_test(test_stm32f4_front_end LABELS unit SOURCES test_stm32f4_front_end.cc LIBS aquaservo_plant)
 aquaservo_add_test(test_motion LABELS unit SOURCES test_motion.cc LIBS aquaservo_motion)
 aquaservo_add_test(test_params LABELS unit SOURCES test_params.cc LIBS aquaservo_params)
 aquaservo_add_test(test_design_check LABELS unit SOURCES test_design_check.cc LIBS aquaservo_analysis)
@@ -19,3 +20,4 @@ aquaservo_add_test(test_param_storage LABELS unit SOURCES test_param_storage.cc 
 aquaservo_add_test(test_supervisor LABELS unit SOURCES test_supervisor.cc LIBS aquaservo_supervisor)
 aquaservo_add_test(test_nonlinear_plant LABELS unit SOURCES test_nonlinear_plant.cc LIBS aquaservo_plant)
 aquaservo_add_test(test_ident_experiment LABELS unit SOURCES test_ident_experiment.cc LIBS aquaservo_ident aquaservo_analysis)
+aquaservo_add_test(test_stability LABELS unit SOURCES test_stability.cc LIBS aquaservo_plant)

@@ -3,6 +3,10 @@
 // matrix and gain, the closed-loop poles (continuous and discrete), the
 // noise gain and the stability margins. A design that cannot work is
 // refused with the reason (one line on stderr, exit 2) after the report.
+// It also prints both observer gains the firmware can run (the paper's
+// poles and the Kalman gain for the sensor given by the shared sensor
+// flags): L, error poles in z and s, core::noise_gain, and the Kalman
+// design (R, P, S, iterations, residual).
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -11,6 +15,7 @@
 #include <vector>
 
 #include "aquaservo/cli/cli.h"
+#include "aquaservo/core/kalman.h"
 #include "aquaservo/core/noise_gain.h"
 #include "aquaservo/params/design_check.h"
 #include "aquaservo/plant_sim/analysis.h"
@@ -87,13 +92,43 @@ double max_abs(const Poles& p) {
   return m;
 }
 
+// One observer gain's figures: error poles in z and s, closed-loop noise gain
+// (core::noise_gain, with the gains the checked loop applies).
+struct EstimatorFigures {
+  core::Vec<double, 3> l;
+  Poles z, s;
+  core::NoiseGain noise;
+};
+
+EstimatorFigures figures(const core::DesignTables& d, const core::Mat<double, 1, 3>& k,
+                         const core::Vec<double, 3>& l, double kp, double ts) {
+  EstimatorFigures f{l, plant_sim::eigenvalues(d.phi - l * (d.c * d.phi)), {}, {}};
+  f.s = to_s(f.z, ts);
+  f.noise = core::noise_gain(d.phi, d.gamma, k, kp, l);
+  return f;
+}
+
+std::string json_figures(const EstimatorFigures& f) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "\"noise_gain_rms_v_per_m\": %.17g, \"noise_gain_peak_v_per_m\": %.17g",
+                f.noise.rms_v_per_m, f.noise.peak_v_per_m);
+  return "{\"L\": " + json_matrix(f.l, true) + ", \"poles_z\": " + json_poles(f.z) +
+         ", \"poles_s\": " + json_poles(f.s) + ", " + buf + "}";
+}
+
+void print_figures(const char* name, const EstimatorFigures& f, const char* fbk) {
+  std::printf("%s: L = [%.10g, %.10g, %.10g]\n", name, f.l(0, 0), f.l(1, 0), f.l(2, 0));
+  print_poles("  eig(Phi - L C Phi) [z]", f.z);
+  print_poles("  in s (ln z / Ts) [rad/s]", f.s);
+  std::printf("  noise gain (core::noise_gain), %s K, Kp: %.4g V/m rms (%.3g V at 5 um), "
+              "peak %.4g V/m per m of bounded error\n",
+              fbk, f.noise.rms_v_per_m, f.noise.rms_v_per_m * 5e-6, f.noise.peak_v_per_m);
+}
+
 }  // namespace
 
 Command design_command(DesignOptions& o) {
-  return {"aquasim design",
-          "designs and checks the controller for a parameter set (the firmware's own design code): "
-          "every matrix and gain, closed-loop poles (continuous and discrete), noise gain, "
-          "stability margins; refuses a design that cannot work at 1 kHz (exit 2)", {
+  std::vector<Flag> flags = {
       params_flag(o.params),
       option("--json", o.json, "print JSON instead of text"),
       field_flag("--kp", "V_PER_M", "design.kp_v_per_m", o.params, "outer-loop position gain Kp"),
@@ -109,13 +144,24 @@ Command design_command(DesignOptions& o) {
              "design for a velocity gain this multiple of the set's plant.kqa_m_per_s_per_v"),
       number("--delta-scale", "S", "x delta", o.delta_scale, 0.1, 10.0,
              "design for a damping ratio this multiple of the set's plant.damping"),
-  }, "The field flags override the --params file whatever their order. A refused design prints\n"
+  };
+  for (Flag& f : sensor_flags(o.conv, o.cfg, o.sensor)) flags.push_back(std::move(f));
+  return {"aquasim design",
+          "designs and checks the controller for a parameter set (the firmware's own design code): "
+          "every matrix and gain, closed-loop poles (continuous and discrete), noise gain, "
+          "stability margins, and both observer gains (poles, Kalman for the given sensor); "
+          "refuses a design that cannot work at 1 kHz (exit 2)",
+          std::move(flags),
+          "The field flags override the --params file whatever their order. A refused design prints\n"
      "its report, then one line 'design refused: <reason>' on stderr, exit 2."};
 }
 
 int cmd_design(int argc, char** argv) {
   DesignOptions o;
   if (!parse(design_command(o), argc, argv)) return 0;
+  // design prints both observers: the Kalman one always, for the given sensor.
+  o.cfg.observer_gain = core::ObserverGain::kKalman;
+  finish_sensor_options(o.sensor);
   const bool json = o.json;
   params::ParamSet set = o.params.resolve();
   set.plant_wn_rad_s *= o.wn_scale;
@@ -151,6 +197,11 @@ int cmd_design(int argc, char** argv) {
   const char* est = params::kEstimatorNames[set.design_estimator];
   const char* fbk = params::kFeedbackNames[set.design_feedback];
   const double b = 1.0 - core::filter_pole(pf, ts);
+  // The Kalman gain for the sensor of the shared flags, on this set's plant.
+  const core::KalmanGain kg = core::design_kalman(d.a, d.b, d.phi, core::kalman_noise(o.cfg), ts);
+  if (!kg.ok) throw RunError("the Kalman design did not converge for this sensor");
+  const EstimatorFigures paper_obs = figures(d, chk.k_used, d.ld, kp, ts);
+  const EstimatorFigures kalman_obs = figures(d, chk.k_used, kg.l, kp, ts);
 
   if (json) {
     std::printf("{\n");
@@ -189,8 +240,16 @@ int cmd_design(int argc, char** argv) {
                   margins.gain_crossover_rad_s);
     }
     std::printf("  \"verdict\": \"%s\",\n", params::describe(chk.code));
-    std::printf("  \"pf\": %.17g,\n  \"filter_loop_eigenvalues\": %s\n}\n", pf,
+    std::printf("  \"pf\": %.17g,\n  \"filter_loop_eigenvalues\": %s,\n", pf,
                 json_poles(filter).c_str());
+    std::printf("  \"observer_poles\": %s,\n", json_figures(paper_obs).c_str());
+    std::printf("  \"observer_kalman\": %s,\n", json_figures(kalman_obs).c_str());
+    std::printf("  \"kalman_design\": {\"sigma_m\": %.17g, \"q_m\": %.17g, \"R_m2\": %.17g, "
+                "\"disturbance_v_rt_hz\": %.17g, \"P\": %s, \"Qd\": %s, \"S_m2\": %.17g, "
+                "\"iterations\": %d, \"residual\": %.3g}\n}\n",
+                static_cast<double>(o.cfg.design_noise_std_m), static_cast<double>(o.cfg.design_resolution_m),
+                kg.r_m2, static_cast<double>(o.cfg.disturbance_v_rt_hz), json_matrix(kg.p, false).c_str(),
+                json_matrix(kg.qd, false).c_str(), kg.s_m2, kg.iterations, kg.residual);
   } else {
     std::printf("Plant: Kqa = %g m/(s V), wn = %g rad/s, delta = %g; Ts = %g s\n",
                 set.plant_kqa_m_per_s_per_v, set.plant_wn_rad_s, set.plant_damping, ts);
@@ -243,13 +302,6 @@ int cmd_design(int argc, char** argv) {
         std::printf("; at sensor.noise_std_m = %g m: %.4g V rms", set.sensor_noise_std_m,
                     noise.valve_v_per_m * set.sensor_noise_std_m);
       std::printf("\n");
-      if (chk.config.estimator == core::Estimator::kObserver) {
-        // The time-domain noise gain of core/noise_gain.h (issue 7), the same
-        // loop: rms agrees with the frequency-domain figure above.
-        const core::NoiseGain ng = core::noise_gain(d.phi, d.gamma, chk.k_used, kp, d.ld);
-        std::printf("noise gain (impulse response, core::noise_gain): %.6g V rms per m rms, "
-                    "peak %.6g V per m of bounded error\n", ng.rms_v_per_m, ng.peak_v_per_m);
-      }
       if (margins.has_gain_margin)
         std::printf("gain margin: %.4g (%.2f dB) at %.5g rad/s\n", margins.gain_margin,
                     20.0 * std::log10(margins.gain_margin), margins.phase_crossover_rad_s);
@@ -261,6 +313,16 @@ int cmd_design(int argc, char** argv) {
       else
         std::printf("phase margin: no gain crossover below Nyquist\n");
     }
+    std::printf("Kalman design: sigma = %g m, q = %g m, R = sigma^2 + q^2/12 = %.6g m^2, "
+                "disturbance %g V/sqrt(Hz); %d doubling steps, residual %.2g\n",
+                static_cast<double>(o.cfg.design_noise_std_m), static_cast<double>(o.cfg.design_resolution_m),
+                kg.r_m2, static_cast<double>(o.cfg.disturbance_v_rt_hz), kg.iterations, kg.residual);
+    print_matrix("  P (a-priori covariance)", kg.p);
+    std::printf("  innovation variance S = %.6g m^2 (std %.4g m)\n", kg.s_m2, std::sqrt(kg.s_m2));
+    // core::noise_gain (time domain, impulse response) of each observer; for
+    // the paper's poles its rms agrees with the frequency-domain figure above.
+    print_figures("observer gain, poles (paper)", paper_obs, fbk);
+    print_figures("observer gain, kalman", kalman_obs, fbk);
     std::printf("verdict: %s\n", params::describe(chk.code));
   }
   if (!ok) throw UsageError(std::string("design refused: ") + params::describe(chk.code));

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/plant_sim/figures.h"
 #include "aquaservo/plant_sim/pil_run.h"
 #include "aquaservo/plant_sim/sil_run.h"
@@ -19,6 +20,31 @@ using namespace cli;
 namespace {
 
 std::string jnum(double v) { return std::isfinite(v) ? shortest(v) : std::string("null"); }
+
+bool kalman_observer(const core::ControllerConfig& c) {
+  return c.estimator == core::Estimator::kObserver && c.observer_gain == core::ObserverGain::kKalman;
+}
+
+// The sensor and observer-gain settings (issue 7), appended to "settings".
+std::string sensor_json(const RunOptions& o) {
+  const core::ControllerConfig& c = o.spec.controller;
+  const plant_sim::ConverterOptions& v = o.spec.converters;
+  const bool kalman = kalman_observer(c);
+  const bool analog = v.sensor == plant_sim::PositionSensor::kAnalog;
+  const bool ssi = v.sensor == plant_sim::PositionSensor::kSsi;
+  const std::string null = "null";
+  return ", \"sensor\": \"" + std::string(sensor_name(v.sensor)) + "\", \"oversampling\": " +
+         (analog ? std::to_string(v.oversampling) : null) + ", \"adc_noise_lsb\": " +
+         (analog ? shortest(v.adc_noise_lsb) : null) + ", \"ssi_bits\": " +
+         (ssi ? std::to_string(v.ssi_frame_bits) : null) + ", \"ssi_code\": " +
+         (ssi ? std::string(v.ssi_gray ? "\"gray\"" : "\"binary\"") : null) + ", \"ssi_resolution_m\": " +
+         (ssi ? shortest(v.ssi_resolution_m) : null) + ", \"ssi_latency_us\": " +
+         (ssi ? shortest(v.ssi_latency_us) : null) + ", \"observer\": \"" +
+         observer_gain_name(c.observer_gain) + "\", \"design_noise_std_m\": " +
+         (kalman ? shortest(c.design_noise_std_m) : null) + ", \"design_resolution_m\": " +
+         (kalman ? shortest(c.design_resolution_m) : null) + ", \"disturbance_v_rt_hz\": " +
+         (kalman ? shortest(c.disturbance_v_rt_hz) : null);
+}
 
 // The settings and the summary figures of one run, one JSON object.
 std::string run_json(const RunOptions& o, const plant_sim::Summary& s, const plant_sim::Trace& t) {
@@ -36,7 +62,8 @@ std::string run_json(const RunOptions& o, const plant_sim::Summary& s, const pla
        ", \"delta_scale\": " + shortest(o.spec.scales.delta) + ", \"duration_s\": " + shortest(o.duration_s) +
        ", \"adc_bits\": " + std::to_string(v.adc_bits) + ", \"dac_bits\": " + std::to_string(v.dac_bits) +
        ", \"noise_std_m\": " + shortest(v.noise_std_m) + ", \"seed\": " + std::to_string(v.seed) +
-       ", \"target\": \"" + (!o.pil_elf.empty() ? "qemu" : !o.serial_device.empty() ? "serial" : "sil") + "\"}";
+       ", \"target\": \"" + (!o.pil_elf.empty() ? "qemu" : !o.serial_device.empty() ? "serial" : "sil") + "\"" +
+       sensor_json(o) + "}";
   j += ",\n  \"summary\": {\"settled\": " + std::string(s.settled ? "true" : "false") +
        ", \"settling_time_s\": " + (s.settled ? jnum(s.settling_time_s) : std::string("null")) +
        ", \"overshoot_pct\": " + jnum(s.overshoot_pct) + ", \"saturation_time_s\": " + jnum(s.saturation_time_s) +
@@ -58,9 +85,17 @@ int cmd_run(int argc, char** argv) {
   if (!parse_run_options(argc, argv, o)) return 0;
   // With --csv - or --json - that file owns stdout; the summary lines go to stderr.
   std::ostream& report = o.csv_path == "-" || o.json_path == "-" ? std::cerr : std::cout;
-  if (o.spec.converters.noise_std_m > 0.0)
-    report << "sensor noise " << cli::shortest(o.spec.converters.noise_std_m) << " m (std), seed "
-           << o.spec.converters.seed << "\n";
+  const auto& conv = o.spec.converters;
+  if (conv.noise_std_m > 0.0 || conv.adc_noise_lsb > 0.0)
+    report << "sensor noise " << cli::shortest(conv.noise_std_m) << " m (std), converter noise "
+           << cli::shortest(conv.adc_noise_lsb) << " LSB, seed " << conv.seed << "\n";
+  if (conv.sensor != plant_sim::PositionSensor::kIdeal)
+    report << "sensor " << sensor_name(conv.sensor) << "\n";
+  const auto& cfg = o.spec.controller;
+  if (kalman_observer(cfg))
+    report << "kalman observer designed for sigma " << cli::shortest(cfg.design_noise_std_m)
+           << " m, q " << cli::shortest(cfg.design_resolution_m) << " m, disturbance "
+           << cli::shortest(cfg.disturbance_v_rt_hz) << " V/sqrt(Hz)\n";
 
   plant_sim::Trace trace;
   if (o.pil_elf.empty() && o.serial_device.empty()) {
@@ -80,6 +115,7 @@ int cmd_run(int argc, char** argv) {
   const plant_sim::Summary summary = plant_sim::summarize(trace, start_m);
   plant_sim::print_summary(report, summary);
   if (!o.json_path.empty()) write_output("--json", o.json_path, run_json(o, summary, trace));
+  if (o.spec.supervised) plant_sim::print_supervision(report, trace);
   if (!o.csv_path.empty()) {
     std::ostringstream csv;
     plant_sim::write_csv(csv, trace);

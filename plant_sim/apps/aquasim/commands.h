@@ -10,6 +10,8 @@
 #include "aquaservo/core/config.h"
 #include "design_flags.h"
 #include "aquaservo/plant_sim/identify_run.h"
+#include "aquaservo/plant_sim/sensors.h"
+#include "sensor_options.h"
 
 namespace aquaservo::aquasim {
 
@@ -20,6 +22,9 @@ struct DesignOptions {
   double wn_scale = 1.0;      ///< multiplies plant.wn_rad_s
   double kqa_scale = 1.0;     ///< multiplies plant.kqa_m_per_s_per_v
   double delta_scale = 1.0;   ///< multiplies plant.damping
+  plant_sim::ConverterOptions conv;  ///< the sensor the Kalman gain is designed for
+  core::ControllerConfig cfg;        ///< Kalman design noise (filled from the sensor)
+  SensorChoice sensor;               ///< the shared sensor flags
 };
 
 /// Options of `aquasim params`.
@@ -51,6 +56,16 @@ struct IdentifyOptions {
 cli::Command identify_run_command(IdentifyRunOptions& o);
 /// The table of `aquasim identify`.
 cli::Command identify_command(IdentifyOptions& o);
+/// Options of `aquasim faults`.
+struct FaultsOptions {
+  std::string out_dir;
+};
+
+/// The table of `aquasim faults`.
+cli::Command faults_command(FaultsOptions& o);
+
+/// `aquasim faults --out DIR`: the fault campaign, its table and figure.
+int cmd_faults(int argc, char** argv);
 
 /// Options of `aquasim plot`.
 struct PlotOptions {

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
        {"paper", "regenerate the paper's figures and results table", cmd_paper},
        {"identify-run", "the plant-identification experiment in SIL, as a trace CSV", cmd_identify_run},
        {"identify", "fit Kqa, wn, delta to an identification trace", cmd_identify},
+       {"faults", "the fault campaign: every injected fault, its detection and reaction", cmd_faults},
        {"plot", "overlay runs written by run --csv in one SVG", cmd_plot}},
       argc, argv);
 }

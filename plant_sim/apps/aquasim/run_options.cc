@@ -3,6 +3,10 @@
 #include "aquaservo/params/design_check.h"
 
 #include <cmath>
+#include <cstdio>
+
+#include "aquaservo/core/stability.h"
+#include "aquaservo/plant_sim/fault_spec.h"
 
 #include "aquaservo/plant_sim/pil_image.h"
 #include "aquaservo/plant_sim/pil_link.h"
@@ -33,6 +37,9 @@ std::string run_settings(const RunOptions& o) {
   s += v.adc_bits == 0 && v.dac_bits == 0 ? std::string(", ideal converters")
                                           : ", ADC " + bits(v.adc_bits) + ", DAC " + bits(v.dac_bits);
   if (v.noise_std_m > 0) s += ", noise " + cli::shortest(v.noise_std_m) + " m (seed " + std::to_string(v.seed) + ")";
+  if (v.sensor != plant_sim::PositionSensor::kIdeal) s += std::string(", sensor ") + sensor_name(v.sensor);
+  if (c.estimator == core::Estimator::kObserver && c.observer_gain == core::ObserverGain::kKalman)
+    s += ", Kalman gain for " + cli::shortest(c.design_noise_std_m) + " m";
   if (p.wn == 1.0 && p.kqa == 1.0 && p.delta == 1.0) s += ", nominal plant";
   else s += ", plant wn x" + cli::shortest(p.wn) + " Kqa x" + cli::shortest(p.kqa) + " delta x" + cli::shortest(p.delta);
   s += !o.pil_elf.empty() ? ", PIL (QEMU)" : !o.serial_device.empty() ? ", PIL (board)" : ", SIL";
@@ -41,16 +48,30 @@ std::string run_settings(const RunOptions& o) {
 
 namespace {
 
-// Converter resolution: 0 = ideal, else 8..24 bits over the stroke.
-Flag bits(std::string name, int& target, std::string help) {
-  Flag f = cli::integer(std::move(name), "BITS", "bits", target, 0, 24, std::move(help));
-  f.accepts = "0 (ideal) or [8, 24]";
-  f.apply = [inner = f.apply](const Flag& self, const std::string& v) {
-    const std::optional<std::int64_t> n = cli::decimal_int(v);
-    if (n && *n > 0 && *n < 8) cli::refuse(self, v);
-    inner(self, v);
+// --fault KIND@T_S[:PARAM], repeatable: one injection each; implies --supervise.
+Flag fault_flag(RunOptions& o) {
+  std::string kinds;
+  for (plant_sim::FaultKind k : plant_sim::kAllFaultKinds) {
+    if (!kinds.empty()) kinds += '|';
+    kinds += plant_sim::fault_name(k);
+  }
+  Flag f;
+  f.name = "--fault";
+  f.value = "KIND@T_S[:PARAM]";
+  f.fallback = "none";
+  f.accepts = "KIND@T_S[:PARAM], KIND " + kinds + ", T_S in [0, 60] s";
+  f.help = "inject a fault at T_S seconds (repeatable; implies --supervise; PARAM: offset m, "
+           "noise-burst std m, overrun s)";
+  f.kind = cli::Kind::kText;
+  f.apply = [&o](const Flag& self, const std::string& v) {
+    std::string why;
+    const std::optional<plant_sim::FaultSpec> spec = plant_sim::parse_fault(v, 60.0, why);
+    if (!spec) throw cli::UsageError(why + ", got '" + v + "'");
+    (void)self;
+    o.spec.faults.push_back(*spec);
+    o.spec.supervised = true;
   };
-  return f;
+  return std::move(f).repeats();
 }
 
 std::string scenario_notes() {
@@ -68,7 +89,7 @@ cli::Command run_command(RunOptions& o) {
   using L = core::ConfigLimits;
   core::ControllerConfig& c = o.spec.controller;
   plant_sim::ConverterOptions& conv = o.spec.converters;
-  return {"aquasim run", "one closed-loop run of the firmware loop against the plant model (SIL), or on a target (PIL)", {
+  std::vector<Flag> flags = {
       cli::choice("--scenario", o.spec.scenario, {"short", "long"}, "step test to run (see scenarios below)").needed(),
       params_flag(o.params),
       field_flag("--estimator", "", "design.estimator", o.params,
@@ -88,11 +109,11 @@ cli::Command run_command(RunOptions& o) {
           .also([&c] { c.observer_x0_given = true; })
           .defaults_to("the first measured position"),
       cli::number("--duration", "S", "s", o.duration_s, 0.001, 60.0, "simulated time"),
-      cli::number("--noise-std", "M", "m", conv.noise_std_m, 0.0, 0.01, "position sensor noise, standard deviation (0 = off)")
-          .also([&o] { o.noise_given = true; }),
       cli::integer("--seed", "N", "", conv.seed, 0, UINT64_MAX, "seed of the sensor noise (logged)"),
-      bits("--adc-bits", conv.adc_bits, "position ADC resolution over the stroke"),
-      bits("--dac-bits", conv.dac_bits, "valve DAC resolution over +-10 V"),
+      converter_bits("--dac-bits", conv.dac_bits, "valve DAC resolution over +-10 V"),
+      cli::option("--supervise", o.spec.supervised,
+                  "run the device state machine and monitors (docs/supervisor.md); the master requests ACTIVE"),
+      fault_flag(o),
       cli::output("--csv", o.csv_path, "trace as CSV (t,r,y,x1..3,xh1..3,u)", cli::kStdoutAllowed),
       cli::output("--svg", o.svg_path, "figure of the run"),
       cli::output("--json", o.json_path, "settings and summary figures as JSON (docs/design.md)",
@@ -112,7 +133,15 @@ cli::Command run_command(RunOptions& o) {
                   if (!plant_sim::check_serial_device(v, why))
                     throw cli::UsageError(self.name + ": " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
                 }),
-  }, scenario_notes()};
+  };
+  for (Flag& f : sensor_flags(conv, c, o.sensor)) {
+    // --params' sensor.noise_std_m is the default; an explicit --noise-std wins.
+    if (f.name == "--noise-std") f = std::move(f).also([&o] { o.noise_given = true; });
+    flags.push_back(std::move(f));
+  }
+  return {"aquasim run",
+          "one closed-loop run of the firmware loop against the plant model (SIL), or on a target (PIL)",
+          std::move(flags), scenario_notes()};
 }
 
 bool parse_run_options(int argc, char** argv, RunOptions& o) {
@@ -122,6 +151,8 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
     throw cli::UsageError("--wn-scale, --kqa-scale and --delta-scale apply to --plant linear only");
   if (!o.pil_elf.empty() && !o.serial_device.empty())
     throw cli::UsageError("--pil and --serial exclude each other (one target per run)");
+  if (o.csv_path == "-" && o.json_path == "-")
+    throw cli::UsageError("--json: --csv already writes to stdout");
   o.spec.ticks = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));
   // The controller flags are fields of the parameter set; without --params
   // the run keeps the compiled-in design (every paper result unchanged).
@@ -139,6 +170,19 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
       throw cli::UsageError("--params: the scenario's positions lie outside limits.soft_min_m..soft_max_m");
     if (!o.noise_given) o.spec.converters.noise_std_m = set.sensor_noise_std_m;
     o.spec.axis = set;
+  }
+  // After the parameter set: the sensor checks need the estimator, and the
+  // Kalman design noise follows the set's sensor noise.
+  finish_sensor_options(o.sensor);
+  if (o.spec.supervised && (!o.pil_elf.empty() || !o.serial_device.empty()))
+    throw cli::UsageError("--fault/--supervise: supervised runs are host (SIL) only so far, not with --pil/--serial");
+  if (core::validate_design(c) == core::ConfigError::kUnstable) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "--kp/--pf/--design/--estimator: the nominal closed loop is unstable at 1 kHz "
+                  "(largest |eigenvalue| %.5f >= 1); lower --kp",
+                  std::sqrt(core::spectral_radius_sq(c)));
+    throw cli::UsageError(buf);
   }
   return true;
 }
