@@ -32,7 +32,7 @@ target_compile_features(aquaservo_supervisor INTERFACE cxx_std_20)
 # record and storage. Header-only, no heap, the same code on host and target.
 add_library(aquaservo_params INTERFACE)
 target_include_directories(aquaservo_params INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/params/include)
-target_link_libraries(aquaservo_params INTERFACE aquaservo_core)
+target_link_libraries(aquaservo_params INTERFACE aquaservo_core aquaservo_loop)
 target_link_libraries(aquaservo_supervisor INTERFACE aquaservo_core)
 
 # Plant identification on the target: PRBS excitation and the low-gain

@@ -258,5 +258,46 @@ if [ -n "$paper_doc" ]; then
     || fail "docs/paper differs from aquasim paper --out (regenerate and commit it): $(head -3 "$work/paper.diff")"
 fi
 
+# Parameter files: the defaults written by `aquasim params` give the
+# identical design; flags override the file; bad files and refused designs
+# are one line, exit 2.
+"$sim" params --out "$work/p.txt" || fail "params --out failed"
+"$sim" params | cmp -s - "$work/p.txt" || fail "params stdout and --out differ"
+grep -q '^plant.kqa_m_per_s_per_v = 0.01$' "$work/p.txt" && grep -q '^plant.wn_rad_s = 180$' "$work/p.txt" \
+  && grep -q '^plant.damping = 0.1$' "$work/p.txt" || fail "pinned plant keys missing"
+"$sim" design --json >"$work/d0.json"
+"$sim" design --params "$work/p.txt" --json >"$work/d1.json" || fail "design --params failed"
+cmp -s "$work/d0.json" "$work/d1.json" || fail "design from the default file differs from the built-in design"
+sed 's/^design.kp_v_per_m = .*/design.kp_v_per_m = 4000/' "$work/p.txt" >"$work/p4000.txt"
+"$sim" design --params "$work/p4000.txt" --json | grep -q '"kp_v_per_m": 4000,' || fail "file Kp not used"
+"$sim" design --kp 5000 --params "$work/p4000.txt" --json | grep -q '"kp_v_per_m": 5000,' || fail "--kp does not override the file"
+"$sim" design --wn-scale 1.2 --json | grep -q '"wn_rad_s": 216' || fail "--wn-scale not applied"
+printf 'plant.wn_rad_s = 180\nplant.bogus = 1\n' >"$work/bad1.txt"
+expect_usage_error "bad1.txt:2: unknown key 'plant.bogus'" design --params "$work/bad1.txt"
+printf 'plant.wn_rad_s = 180\nplant.wn_rad_s = 190\n' >"$work/bad2.txt"
+expect_usage_error "bad2.txt:2: duplicate key" design --params "$work/bad2.txt"
+printf '# c\nplant.damping = 7\n' >"$work/bad3.txt"
+expect_usage_error "bad3.txt:2: plant.damping = '7'.*accepted: 0.005 to 2" run --scenario short --params "$work/bad3.txt" --csv "$csv"
+expect_usage_error "--params" design --params "$work/no-such-file.txt"
+expect_usage_error "design refused: the closed loop with the filtered differentiator" design --estimator differentiator --pf 100
+expect_usage_error "design refused: a feedback or observer pole lies beyond the Nyquist" design --params <(sed 's/^design.observer_pole3_rad_s = .*/design.observer_pole3_rad_s = -5000/' "$work/p.txt")
+expect_usage_error "--kp" design --kp 0
+# A run from the default file is the run without it, byte for byte; a
+# valve wired reversed (sign -1 in the file, the simulated plant reversed
+# to match) gives the same positions.
+"$sim" run --scenario long --csv "$work/r0.csv" >/dev/null
+"$sim" run --scenario long --params "$work/p.txt" --csv "$work/r1.csv" >/dev/null || fail "run --params failed"
+cmp -s "$work/r0.csv" "$work/r1.csv" || fail "run from the default file differs from the default run"
+sed 's/^valve.sign = .*/valve.sign = -1/' "$work/p.txt" >"$work/rev.txt"
+"$sim" run --scenario long --params "$work/rev.txt" --csv "$work/r2.csv" >/dev/null || fail "run reversed failed"
+cut -d, -f1-9 "$work/r0.csv" | cmp -s - <(cut -d, -f1-9 "$work/r2.csv") || fail "reversed valve changes the motion"
+sed 's/^limits.soft_max_m = .*/limits.soft_max_m = 0.27/' "$work/p.txt" >"$work/soft.txt"
+expect_usage_error "soft_max_m" run --scenario long --params "$work/soft.txt" --csv "$csv"
+
+# The commissioning guide's reference table is the generated one.
+doc="$(dirname "$0")/../../docs/commissioning.md"
+sed -n '/^<!-- BEGIN aquasim params --reference -->$/,/^<!-- END aquasim params --reference -->$/p' "$doc" \
+  | sed '1d;$d' | cmp -s - <("$sim" params --reference) || fail "docs/commissioning.md reference table is stale"
+
 echo "test_cli: $fails failed"
 [ "$fails" -eq 0 ]

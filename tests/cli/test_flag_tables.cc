@@ -148,7 +148,7 @@ void check_parse() {
   };
   std::string e;
   CHECK(run({"run", "--scenario", "long", "--kp", "1000"}, e) == 1);
-  CHECK(o.spec.controller.kp_v_per_m == 1000.0f);
+  CHECK(o.params.resolve().design_kp_v_per_m == 1000.0);  // --kp is a parameter-set field flag
   CHECK(run({"run", "--scenario", "short", "--help"}, e) == 0);
   CHECK(run({"run", "-h", "--bogus"}, e) == 0);
   CHECK(run({"run", "--scenario", "short", "--csv", "--help"}, e) == -1 && contains(e, "--csv"));
@@ -191,6 +191,8 @@ int main() {
     check_command(aquaservo::aquasim::design_command(d));
     aquaservo::aquasim::PaperOptions p;
     check_command(aquaservo::aquasim::paper_command(p));
+    aquaservo::aquasim::ParamsOptions q;
+    check_command(aquaservo::aquasim::params_command(q));
     aquaservo::aquasim::FaultsOptions fo;
     check_command(aquaservo::aquasim::faults_command(fo));
     aquaservo::aquasim::PlotOptions l;

@@ -78,6 +78,10 @@ set_target_properties(test_pil_liar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_
 add_test(NAME test_pil_liar COMMAND test_pil_liar)
 set_tests_properties(test_pil_liar PROPERTIES LABELS "unit;target" TIMEOUT 120)
 
+# The parameter set over the link on the QEMU image (emulated flash).
+aquaservo_add_target_test(test_params_qemu SOURCES test_params_qemu.cc LIBS aquaservo_pil aquaservo_params
+                          ARGS ${qemu_elf})
+
 # After the host stops sending, the QEMU image drops its valve (link monitor).
 aquaservo_add_target_test(test_link_monitor_qemu SOURCES test_link_monitor_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})

@@ -8,6 +8,7 @@
 
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/core/config.h"
+#include "design_flags.h"
 #include "aquaservo/plant_sim/identify_run.h"
 #include "aquaservo/plant_sim/sensors.h"
 #include "sensor_options.h"
@@ -17,10 +18,20 @@ namespace aquaservo::aquasim {
 /// Options of `aquasim design`.
 struct DesignOptions {
   bool json = false;
-  double pf_rad_s = static_cast<double>(core::ControllerConfig{}.pf_rad_s);
+  ParamFlags params;          ///< --params and the field flags
+  double wn_scale = 1.0;      ///< multiplies plant.wn_rad_s
+  double kqa_scale = 1.0;     ///< multiplies plant.kqa_m_per_s_per_v
+  double delta_scale = 1.0;   ///< multiplies plant.damping
   plant_sim::ConverterOptions conv;  ///< the sensor the Kalman gain is designed for
   core::ControllerConfig cfg;        ///< Kalman design noise (filled from the sensor)
   SensorChoice sensor;               ///< the shared sensor flags
+};
+
+/// Options of `aquasim params`.
+struct ParamsOptions {
+  ParamFlags params;      ///< --params and the field flags
+  bool reference = false; ///< print the field reference (Markdown) instead
+  std::string out;        ///< --out; empty: stdout
 };
 
 /// Options of `aquasim paper`.
@@ -67,6 +78,8 @@ struct PlotOptions {
 
 /// The table of `aquasim design`.
 cli::Command design_command(DesignOptions& o);
+/// The table of `aquasim params`.
+cli::Command params_command(ParamsOptions& o);
 /// The table of `aquasim paper`.
 cli::Command paper_command(PaperOptions& o);
 /// The table of `aquasim plot`.
@@ -75,8 +88,12 @@ cli::Command plot_command(PlotOptions& o);
 /// `aquasim plot CSV... --svg FILE [--label NAME]...`: runs overlaid.
 int cmd_plot(int argc, char** argv);
 
-/// `aquasim design [--json] [--pf RAD_S]`: the paper's design, computed.
+/// `aquasim design [--params FILE] [--json] [--kp ..] [--wn-scale ..] ...`: the
+/// design of a parameter set, checked; exit 2 when it is refused.
 int cmd_design(int argc, char** argv);
+
+/// `aquasim params [--params FILE] [--out FILE] [--reference]`: a parameter file.
+int cmd_params(int argc, char** argv);
 
 /// `aquasim run --scenario short|long [...]`: one closed-loop run.
 int cmd_run(int argc, char** argv);

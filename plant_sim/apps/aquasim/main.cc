@@ -7,7 +7,8 @@ int main(int argc, char** argv) {
   using namespace aquaservo::aquasim;
   return aquaservo::cli::run_tool(
       "aquasim", "host simulator: the firmware control loop against the plant model",
-      {{"design", "print the design's matrices and poles", cmd_design},
+      {{"design", "design and check a parameter set: gains, poles, noise gain, margins", cmd_design},
+       {"params", "print a parameter file (the defaults, or --params FILE with overrides)", cmd_params},
        {"run", "one closed-loop run (SIL, or PIL with --pil/--serial)", cmd_run},
        {"paper", "regenerate the paper's figures and results table", cmd_paper},
        {"identify-run", "the plant-identification experiment in SIL, as a trace CSV", cmd_identify_run},

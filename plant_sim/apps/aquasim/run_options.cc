@@ -1,5 +1,7 @@
 #include "run_options.h"
 
+#include "aquaservo/params/design_check.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -92,13 +94,14 @@ cli::Command run_command(RunOptions& o) {
   std::vector<Flag> flags = {
       cli::choice("--scenario", o.spec.scenario, {"short", "long"}, "step test to run (see scenarios below)")
           .also([&o] { o.scenario_given = true; }),
-      cli::choice("--estimator", c.estimator, {"measured", "observer", "differentiator"},
-                  "state estimate fed to the state feedback"),
-      cli::choice("--design", c.design, {"paper", "discrete"},
-                  "gains: the paper's continuous K, or the discrete pole placement Kd"),
-      cli::number("--kp", "V_PER_M", "V/m", c.kp_v_per_m, L::kMinKpVPerM, L::kMaxKpVPerM, "outer-loop position gain Kp"),
-      cli::number("--pf", "RAD_S", "rad/s", c.pf_rad_s, L::kMinPfRadS, L::kMaxPfRadS,
-                  "filter pole of the differentiator estimator"),
+      params_flag(o.params),
+      field_flag("--estimator", "", "design.estimator", o.params,
+                 "state estimate fed to the state feedback"),
+      field_flag("--design", "", "design.feedback", o.params,
+                 "gains: the paper's continuous K, or the discrete pole placement Kd"),
+      field_flag("--kp", "V_PER_M", "design.kp_v_per_m", o.params, "outer-loop position gain Kp"),
+      field_flag("--pf", "RAD_S", "design.differentiator_bandwidth_rad_s", o.params,
+                 "filter pole of the differentiator estimator"),
       cli::choice("--plant", o.spec.plant, {"linear", "nonlinear"},
                   "plant model: the paper's linear G(s), or the valve-cylinder model (docs/nonlinear_model.md)"),
       cli::number("--wn-scale", "S", "x wn", o.spec.scales.wn, 0.5, 2.0, "linear plant: natural frequency as a multiple of the model's"),
@@ -134,7 +137,11 @@ cli::Command run_command(RunOptions& o) {
                     throw cli::UsageError(self.name + ": " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
                 }),
   };
-  for (Flag& f : sensor_flags(conv, c, o.sensor)) flags.push_back(std::move(f));
+  for (Flag& f : sensor_flags(conv, c, o.sensor)) {
+    // --params' sensor.noise_std_m is the default; an explicit --noise-std wins.
+    if (f.name == "--noise-std") f = std::move(f).also([&o] { o.noise_given = true; });
+    flags.push_back(std::move(f));
+  }
   for (Flag& f : setpoint_flags(o)) flags.push_back(std::move(f));
   return {"aquasim run",
           "one closed-loop run of the firmware loop against the plant model (SIL), or on a target (PIL)",
@@ -150,15 +157,34 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
     throw cli::UsageError("--pil and --serial exclude each other (one target per run)");
   if (o.csv_path == "-" && o.json_path == "-")
     throw cli::UsageError("--json: --csv already writes to stdout");
-  finish_sensor_options(o.sensor);
   o.spec.ticks = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));
   finish_setpoint(o);
   if ((!o.pil_elf.empty() || !o.serial_device.empty()) &&
       (o.sine_given || !o.trajectory_path.empty()))
     throw cli::UsageError("--sine/--trajectory stream the reference from the host: SIL only (no --pil/--serial)");
+  // The controller flags are fields of the parameter set; without --params
+  // the run keeps the compiled-in design (every paper result unchanged).
+  const params::ParamSet set = o.params.resolve();
+  core::ControllerConfig& c = o.spec.controller;
+  c.estimator = static_cast<core::Estimator>(set.design_estimator);
+  c.design = static_cast<core::Design>(set.design_feedback);
+  c.kp_v_per_m = static_cast<float>(set.design_kp_v_per_m);
+  c.pf_rad_s = static_cast<float>(set.design_differentiator_bandwidth_rad_s);
+  if (!o.params.file.empty()) {
+    const params::DesignCheck chk = params::check_design(set);
+    if (!chk.ok()) throw cli::UsageError(std::string("--params: design refused: ") + params::describe(chk.code));
+    const plant_sim::StepTargets t = plant_sim::run_targets(o.spec);
+    const auto inside = [&set](double x) { return x >= set.soft_min_m && x <= set.soft_max_m; };
+    if (!inside(t.start_m) || !inside(t.setpoint_m))
+      throw cli::UsageError("--params: the run's start or target lies outside limits.soft_min_m..soft_max_m");
+    if (!o.noise_given) o.spec.converters.noise_std_m = set.sensor_noise_std_m;
+    o.spec.axis = set;
+  }
+  // After the parameter set: the sensor checks need the estimator, and the
+  // Kalman design noise follows the set's sensor noise.
+  finish_sensor_options(o.sensor);
   if (o.spec.supervised && (!o.pil_elf.empty() || !o.serial_device.empty()))
     throw cli::UsageError("--fault/--supervise: supervised runs are host (SIL) only so far, not with --pil/--serial");
-  const core::ControllerConfig& c = o.spec.controller;
   if (core::validate_design(c) == core::ConfigError::kUnstable) {
     char buf[200];
     std::snprintf(buf, sizeof buf,

@@ -7,6 +7,7 @@
 
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/plant_sim/scenario.h"
+#include "design_flags.h"
 #include "sensor_options.h"
 
 namespace aquaservo::aquasim {
@@ -30,6 +31,8 @@ struct RunOptions {
   bool profile_step = false;                  ///< --profile step
   std::vector<std::pair<double, float>> then; ///< --then T_S:M, in order given
   std::string trajectory_path;                ///< --trajectory FILE
+  ParamFlags params;          ///< --params and the controller flags bound to its fields
+  bool noise_given = false;   ///< --noise-std given (overrides sensor.noise_std_m)
 };
 
 /// The table of `aquasim run`, bound to o (defaults shown are o's values).

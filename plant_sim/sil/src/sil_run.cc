@@ -5,6 +5,7 @@
 #include "aquaservo/core/gains.h"
 #include "aquaservo/hal/host_sim_backend.h"
 #include "aquaservo/loop/control_loop.h"
+#include "aquaservo/params/axis.h"
 #include "aquaservo/plant_sim/plant_factory.h"
 #include "aquaservo/plant_sim/fault_injector.h"
 
@@ -18,11 +19,23 @@ Trace run_sil(const RunSpec& spec) {
   FaultInjector faults(spec.faults, backend.position_scale(), spec.fault_seed);
   if (spec.supervised) backend.set_faults(&faults);
   loop::ControlLoop<hal::HostSimBackend> control(backend);
-  const core::DesignTables design =
-      spec.design_plant_given ? core::make_design(spec.design_plant, core::kControlPeriodS)
-                              : core::kDesign;
-  if (!design.ok) throw std::invalid_argument("run_sil: the design for the given plant failed");
-  if (control.configure(cfg, design) != core::ConfigError::kOk)
+  core::ConfigError err = core::ConfigError::kOk;
+  if (spec.axis) {
+    const params::Applied a = params::apply(*spec.axis, cfg);
+    if (!a.check.ok())
+      throw std::invalid_argument(std::string("run_sil: design refused: ") + params::describe(a.check.code));
+    // The simulator's converter stands in for the sensor: its scale, not the set's.
+    loop::Axis axis = a.axis;
+    axis.sensor_scale_given = false;
+    err = control.configure(a.config, a.gains, axis);
+  } else {
+    const core::DesignTables design =
+        spec.design_plant_given ? core::make_design(spec.design_plant, core::kControlPeriodS)
+                                : core::kDesign;
+    if (!design.ok) throw std::invalid_argument("run_sil: the design for the given plant failed");
+    err = control.configure(cfg, design);
+  }
+  if (err != core::ConfigError::kOk)
     throw std::invalid_argument("run_sil: the run's controller configuration does not validate");
   if (spec.supervised && !control.supervisor().configure(spec.supervisor))
     throw std::invalid_argument("run_sil: the run's supervisor configuration does not validate");

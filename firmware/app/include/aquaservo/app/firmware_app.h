@@ -20,6 +20,7 @@
 
 #include "aquaservo/app/bench.h"
 #include "aquaservo/app/board.h"
+#include "aquaservo/app/param_service.h"
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/stability.h"
 #include "aquaservo/loop/control_loop.h"
@@ -33,15 +34,21 @@
 namespace aquaservo::app {
 
 /// Firmware application bound to one board. One instance per image.
-template <Board B>
+template <Board B, params::FlashDriver F = NoParamFlash>
 class FirmwareApp {
  public:
   /// Binds to the board; call after board.init(). The valve stays disabled.
+  /// The parameter set boots from the flash (newest valid copy, else the
+  /// defaults; params().source() says which); the loop is configured from
+  /// it only by a host request (parameter command apply).
   explicit FirmwareApp(B& board)
       : board_(board), loop_(board),
-        stamps_per_tick_(board.timestamp_hz() / hal::kTicksPerSecond) {
+        stamps_per_tick_(board.timestamp_hz() / hal::kTicksPerSecond), params_(flash_) {
     loop_.set_drive(false);  // the unsupervised ticks' gate: a control word opens it
   }
+
+  /// The parameter service (active set, its source), for tests and the shell.
+  const ParamService<F>& params() const { return params_; }
 
   /// Starts the board's own tick source when it has one.
   void start() { hardware_ticks_ = board_.start_hardware_ticks(); }
@@ -156,6 +163,7 @@ class FirmwareApp {
   }
 
   void handle(const protocol::Frame& f) {
+    if (ParamService<F>::handles(f.type)) return on_param(f);
     const Type t = static_cast<Type>(f.type);
     switch (t) {
       case Type::kHello: return on_hello(f);
@@ -440,6 +448,21 @@ class FirmwareApp {
            state() == State::kDisabled;
   }
 
+  // Parameter requests. Gains are designed on the board only where
+  // on_config() may configure: the valve is not driven, no drive request
+  // is pending, and no board-timed tick runs a configured loop. A store
+  // only needs the valve off: the flash erase stalls the CPU.
+  void on_param(const protocol::Frame& f) {
+    const bool off = !driving() && !master_requests_drive();
+    const bool may_design = off && !(hardware_ticks_ && running());
+    send(params_.handle(f, may_design, off, [this](const params::Applied& a) {
+      board_.mask_ticks(true);
+      const core::ConfigError err = loop_.configure(a.config, a.gains, a.axis);
+      board_.mask_ticks(false);
+      return err == core::ConfigError::kOk;
+    }));
+  }
+
   void on_observe(const protocol::Frame& f) {
     if (f.length != 0) return reply_status(f.type, Status::kBadFrame, 0);
     send(protocol::encode(board_.valve_readback()));
@@ -453,6 +476,7 @@ class FirmwareApp {
 
   B& board_;
   loop::ControlLoop<B> loop_;
+  F flash_{};
   protocol::FrameParser parser_{};
   std::uint32_t stamps_per_tick_;
   loop::MasterInputs master_{supervisor::ControlWord::kRequestDisabled, false, false, 0.0f, 0};
@@ -463,6 +487,7 @@ class FirmwareApp {
   bool unsupervised_ = false;  // link mode with kSample ticks (the paper's runs)
   bool ticked_ = false;        // last_ holds a supervised tick's outputs
   bool link_lost_ = false;     // link mode: the host fell silent; reset to clear
+  ParamService<F> params_;     // after flash_: it boots from it
 };
 
 }  // namespace aquaservo::app

@@ -83,16 +83,19 @@ enum class ConfigError : std::uint8_t {
 /// True when lo <= x <= hi; false for NaN, which fails every comparison.
 constexpr bool in_range(float x, float lo, float hi) { return x >= lo && x <= hi; }
 
-/// Checks every field; pure, interrupt-safe.
-constexpr ConfigError validate(const ControllerConfig& c) {
+/// Checks every field, positions against [min_position_m, max_position_m]
+/// (the stroke by default; a parameter set passes its soft limits); pure,
+/// interrupt-safe.
+constexpr ConfigError validate(const ControllerConfig& c,
+                               float min_position_m = ConfigLimits::kMinPositionM,
+                               float max_position_m = ConfigLimits::kMaxPositionM) {
   using L = ConfigLimits;
   if (!valid(c.estimator)) return ConfigError::kEstimator;
   if (static_cast<std::uint8_t>(c.design) > 1) return ConfigError::kDesign;
   if (!in_range(c.kp_v_per_m, L::kMinKpVPerM, L::kMaxKpVPerM)) return ConfigError::kKp;
   if (!in_range(c.pf_rad_s, L::kMinPfRadS, L::kMaxPfRadS)) return ConfigError::kPf;
-  if (!in_range(c.setpoint_m, L::kMinPositionM, L::kMaxPositionM)) return ConfigError::kSetpoint;
-  if (c.observer_x0_given &&
-      !in_range(c.observer_x0_m, L::kMinPositionM, L::kMaxPositionM))
+  if (!in_range(c.setpoint_m, min_position_m, max_position_m)) return ConfigError::kSetpoint;
+  if (c.observer_x0_given && !in_range(c.observer_x0_m, min_position_m, max_position_m))
     return ConfigError::kObserverX0;
   if (static_cast<std::uint8_t>(c.observer_gain) > 1) return ConfigError::kObserverGain;
   if (c.observer_gain == ObserverGain::kKalman) {

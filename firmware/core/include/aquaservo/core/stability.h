@@ -10,6 +10,7 @@
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/gains.h"
 #include "aquaservo/core/linalg.h"
+#include "aquaservo/core/roots.h"  // core::Complex, shared with the design check
 
 namespace aquaservo::core {
 
@@ -114,12 +115,6 @@ constexpr bool schur_stable(const double (&c)[N + 1]) {
   }
   return true;
 }
-
-/// A complex number for the root finder.
-struct Complex {
-  double re = 0.0;  ///< real part
-  double im = 0.0;  ///< imaginary part
-};
 
 /// Roots of the monic polynomial sum c[i] z^i (c[N] = 1) by Durand-Kerner
 /// (Weierstrass) iteration, 500 rounds; for reporting eigenvalues.

@@ -29,6 +29,18 @@ enum class Fault : std::uint8_t {
   kFaultCodes,       ///< not a fault: one past the last code (hosts check replies with it)
 };
 
+/// How one axis is mounted, from its parameter set: where setpoints may go,
+/// how the valve is wired and, optionally, the position sensor's own
+/// scaling instead of the board's. The defaults are the compiled-in axis.
+struct Axis {
+  float setpoint_min_m = core::ConfigLimits::kMinPositionM;  ///< lowest accepted setpoint
+  float setpoint_max_m = core::ConfigLimits::kMaxPositionM;  ///< highest accepted setpoint
+  float valve_sign = 1.0f;  ///< +1, or -1 for a valve wired reversed (applied at the output)
+  bool sensor_scale_given = false;  ///< true: position = sensor_offset_m + code x sensor_m_per_count
+  float sensor_m_per_count = 0.0f;  ///< sensor scale when given
+  float sensor_offset_m = 0.0f;     ///< sensor offset when given
+};
+
 /// Control loop bound to one HAL backend. Single-context: tick() runs in the
 /// tick interrupt (target) or the simulator's step (host); configure() and
 /// set_setpoint() must not preempt it.
@@ -57,6 +69,23 @@ class ControlLoop {
     if (err != core::ConfigError::kOk) return err;
     const core::StepGains<float> gains = core::make_step_gains<float>(cfg, design);
     if (!gains.ok) return core::ConfigError::kKalmanDesign;
+    return configure(cfg, gains, Axis{});
+  }
+
+  /// As configure(cfg) with gains designed elsewhere (a checked parameter
+  /// set, params::check_design) and that set's axis. cfg's positions are
+  /// checked against the axis's setpoint range.
+  core::ConfigError configure(const core::ControllerConfig& cfg, const core::StepGains<float>& gains,
+                              const Axis& axis) {
+    const core::ConfigError err = core::validate(cfg, axis.setpoint_min_m, axis.setpoint_max_m);
+    if (err != core::ConfigError::kOk) return err;
+    if (!gains.ok) return core::ConfigError::kKalmanDesign;
+    axis_ = axis;
+    adc_ = backend_.position_scale();
+    if (axis.sensor_scale_given) {
+      adc_.metres_per_count = axis.sensor_m_per_count;
+      adc_.offset_m = axis.sensor_offset_m;
+    }
     controller_ = core::Controller<float>(cfg, gains);
     set_mode_setpoint(cfg.setpoint_m);
     estimator_ = cfg.estimator;
@@ -178,7 +207,7 @@ class ControlLoop {
         controller_.set_setpoint(out.setpoint_m);
         last_ = controller_.step(measurement_);
       }
-      valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
+      valve_code_ = hal::volts_to_counts(axis_.valve_sign * last_.valve_v, dac_);
     }
     backend_.write_valve(valve_code_);
     backend_.set_valve_enabled(enabled_);
@@ -251,7 +280,8 @@ class ControlLoop {
       case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step()); break;
       case Mode::kStreamed: last_ = controller_.step(measurement_, streamed_); break;
     }
-    valve_code_ = hal::volts_to_counts(last_.valve_v, dac_);
+    // The sign is exact (x 1 or x -1): with the default +1 no bit changes.
+    valve_code_ = hal::volts_to_counts(axis_.valve_sign * last_.valve_v, dac_);
     backend_.write_valve(valve_code_);
     backend_.set_valve_enabled(enable_allowed_);
     return finish(t0);
@@ -272,9 +302,9 @@ class ControlLoop {
     mode_ = Mode::kSetpoint;
   }
 
-  static bool in_stroke(float x) {
-    return core::in_range(x, core::ConfigLimits::kMinPositionM, core::ConfigLimits::kMaxPositionM);
-  }
+  // Inside the axis's setpoint range (the stroke unless a parameter set
+  // gave soft limits).
+  bool in_stroke(float x) const { return core::in_range(x, axis_.setpoint_min_m, axis_.setpoint_max_m); }
   static bool finite(float x) { return core::in_range(x, -3.0e38f, 3.0e38f); }
 
   Fault check(const hal::SensorSample& s) const {
@@ -319,6 +349,7 @@ class ControlLoop {
                                      {adc_.metres_per_count, period_stamps_}};
   std::uint32_t ticks_ = 0;  // supervised ticks so far
   bool enabled_ = false;     // enable line as the supervised tick drove it
+  Axis axis_{};              // soft limits, valve sign, sensor scaling (parameter set)
 };
 
 }  // namespace aquaservo::loop

@@ -40,9 +40,10 @@ struct Field {
   Choices choices;                     ///< names for kChoice
 };
 
-inline constexpr const char* kSensorKindNames[] = {"analog", "digital"};
+inline constexpr const char* kSensorKindNames[] = {"board", "analog", "digital"};
 inline constexpr const char* kFeedbackNames[] = {"paper", "discrete"};
 inline constexpr const char* kEstimatorNames[] = {"measured", "observer", "differentiator"};
+inline constexpr const char* kObserverGainNames[] = {"poles", "kalman"};
 
 /// Builds a kReal entry.
 constexpr Field real(const char* key, const char* unit, double lo, double hi,
@@ -85,11 +86,11 @@ inline constexpr Field kFields[] = {
     real("limits.soft_max_m", "m", -2.0, 2.0, &ParamSet::soft_max_m,
          "highest accepted setpoint (inside the stroke, above limits.soft_min_m)"),
     choice("sensor.kind", &ParamSet::sensor_kind, kSensorKindNames,
-           "analog (ADC) or digital (encoder counts)"),
+           "board: the board's converter scaling; analog (ADC) or digital (encoder): the two keys below"),
     real("sensor.m_per_count", "m", 1e-10, 1e-3, &ParamSet::sensor_m_per_count,
-         "position per sensor count"),
+         "position per sensor count (analog, digital)"),
     real("sensor.offset_m", "m", -2.0, 2.0, &ParamSet::sensor_offset_m,
-         "position at sensor count 0"),
+         "position at sensor count 0 (analog, digital)"),
     real("sensor.noise_std_m", "m", 0.0, 0.01, &ParamSet::sensor_noise_std_m,
          "expected position noise, one standard deviation"),
     real("valve.supply_limit_v", "V", 0.1, 10.0, &ParamSet::valve_supply_limit_v,
@@ -118,6 +119,15 @@ inline constexpr Field kFields[] = {
     real("design.differentiator_bandwidth_rad_s", "rad/s", 1.0, 3000.0,
          &ParamSet::design_differentiator_bandwidth_rad_s,
          "filtered-differentiator bandwidth p_f (below Nyquist, 3141 rad/s)"),
+    choice("design.observer_gain", &ParamSet::design_observer_gain, kObserverGainNames,
+           "observer gain: the observer poles above, or the steady-state Kalman gain"),
+    real("design.kalman_noise_std_m", "m", 0.0, 0.01, &ParamSet::design_kalman_noise_std_m,
+         "Kalman: position noise sigma designed for"),
+    real("design.kalman_resolution_m", "m", 0.0, 0.01, &ParamSet::design_kalman_resolution_m,
+         "Kalman: converter step q designed for (R = sigma^2 + q^2/12 >= (1 nm)^2)"),
+    real("design.kalman_disturbance_v_rt_hz", "V/sqrt(Hz)", 1e-6, 10.0,
+         &ParamSet::design_kalman_disturbance_v_rt_hz,
+         "Kalman: process noise, an equivalent valve-input disturbance density"),
 };
 
 /// Number of fields.

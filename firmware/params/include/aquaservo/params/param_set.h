@@ -14,8 +14,9 @@ namespace aquaservo::params {
 
 /// How the position sensor reports the piston position.
 enum class SensorKind : std::uint8_t {
-  kAnalog = 0,   ///< potentiometer/LVDT through an ADC: offset + code x scale
-  kDigital = 1,  ///< absolute digital encoder (counts): offset + count x scale
+  kBoard = 0,    ///< the board's own converter scaling (hal position_scale()); default
+  kAnalog = 1,   ///< potentiometer/LVDT through the ADC: sensor.offset_m + code x sensor.m_per_count
+  kDigital = 2,  ///< absolute digital encoder: sensor.offset_m + count x sensor.m_per_count
 };
 
 /// Which state-feedback gain the loop applies (core::Design, same values).
@@ -48,8 +49,8 @@ struct ParamSet {
   double soft_max_m = 0.5;         ///< highest commanded position
 
   // position sensor
-  std::uint8_t sensor_kind = 0;                     ///< SensorKind: analog (ADC) or digital
-  double sensor_m_per_count = 0.5 / 1073741824.0;   ///< scale; the host's ideal 30-bit ADC
+  std::uint8_t sensor_kind = 0;                     ///< SensorKind: board, analog or digital
+  double sensor_m_per_count = 0.5 / 1073741824.0;   ///< scale (analog/digital); 0.5 m over 2^30
   double sensor_offset_m = 0.0;                     ///< position at code 0
   double sensor_noise_std_m = 0.0;                  ///< expected white noise, 1 sigma
 
@@ -68,6 +69,10 @@ struct ParamSet {
   double design_observer_pole2_rad_s = -700.0;
   double design_observer_pole3_rad_s = -800.0;
   double design_differentiator_bandwidth_rad_s = 30.0;  ///< section 6 filter p_f
+  std::uint8_t design_observer_gain = 0;       ///< core::ObserverGain: poles or kalman
+  double design_kalman_noise_std_m = 0.0;      ///< Kalman: sensor noise sigma designed for
+  double design_kalman_resolution_m = 0.0;     ///< Kalman: converter step q designed for
+  double design_kalman_disturbance_v_rt_hz = 1e-3;  ///< Kalman: process noise density
 
   // Monitor and motion settings (issues 8 and 10) are added here, each
   // with one entry in kFields.

@@ -2,9 +2,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "aquaservo/core/config.h"
+#include "aquaservo/params/param_set.h"
 #include "aquaservo/core/model.h"
 #include "aquaservo/plant_sim/cylinder.h"
 #include "aquaservo/plant_sim/plant.h"
@@ -52,6 +54,11 @@ struct RunSpec {
   core::PlantParams design_plant{};  ///< plant the gains are designed for (e.g. identified)
   ConverterOptions converters{};
   std::int64_t ticks = 600;  ///< rows k = 0..ticks (0.6 s at 1 kHz)
+  /// A parameter set (aquasim run --params): the controller is designed and
+  /// checked from it (params::check_design), the simulated plant is its
+  /// plant times `scales`, its valve limit, sign and soft limits apply.
+  /// Empty: the compiled-in design and the paper's plant.
+  std::optional<params::ParamSet> axis;
   /// Run the device state machine and monitors (docs/supervisor.md): the
   /// scenario's master requests ACTIVE and sends the setpoint every tick.
   /// false (default): the unsupervised loop, as the golden hashes pin it.
