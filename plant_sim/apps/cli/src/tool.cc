@@ -41,8 +41,10 @@ int run_tool(const char* tool, const char* summary, const std::vector<ToolComman
     int sub_argc = argc - 1;
     char** sub_argv = argv + 1;
     if (name == "--help" || name == "-h" || name == "help") {
-      if (name != "help" || argc == 2) {
-        if (argc > 2) throw UsageError("'" + name + "' takes no further arguments");
+      const bool help_of_help = name == "help" && argc == 3 &&
+                                (std::string(argv[2]) == "--help" || std::string(argv[2]) == "-h");
+      if (name != "help" || argc == 2 || help_of_help) {
+        if (argc > 2 && !help_of_help) throw UsageError("'" + name + "' takes no further arguments");
         overview(tool, summary, commands);
         return 0;
       }
