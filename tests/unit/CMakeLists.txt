@@ -17,5 +17,6 @@ aquaservo_add_test(test_params LABELS unit SOURCES test_params.cc LIBS aquaservo
 aquaservo_add_test(test_supervisor LABELS unit SOURCES test_supervisor.cc LIBS aquaservo_supervisor)
 aquaservo_add_test(test_nonlinear_plant LABELS unit SOURCES test_nonlinear_plant.cc LIBS aquaservo_plant)
 aquaservo_add_test(test_ident_experiment LABELS unit SOURCES test_ident_experiment.cc LIBS aquaservo_ident aquaservo_analysis)
+aquaservo_add_test(test_stability LABELS unit SOURCES test_stability.cc LIBS aquaservo_plant)
 # Fuzz: >= 1e6 random and mutated frames through the application (label fuzz).
 aquaservo_add_test(test_fuzz_frames LABELS fuzz SOURCES test_fuzz_frames.cc LIBS aquaservo_app)

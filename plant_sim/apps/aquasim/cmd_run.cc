@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/plant_sim/figures.h"
 #include "aquaservo/plant_sim/pil_run.h"
 #include "aquaservo/plant_sim/sil_run.h"
@@ -114,6 +115,7 @@ int cmd_run(int argc, char** argv) {
   const plant_sim::Summary summary = plant_sim::summarize(trace, start_m);
   plant_sim::print_summary(report, summary);
   if (!o.json_path.empty()) write_output("--json", o.json_path, run_json(o, summary, trace));
+  if (o.spec.supervised) plant_sim::print_supervision(report, trace);
   if (!o.csv_path.empty()) {
     std::ostringstream csv;
     plant_sim::write_csv(csv, trace);
