@@ -72,7 +72,7 @@ void check_command(const cli::Command& c) {
     CHECK(f.name.size() > 2 && f.name.compare(0, 2, "--") == 0);
     for (std::size_t j = i + 1; j < c.flags.size(); ++j) CHECK(c.flags[j].name != f.name);
     CHECK(!f.help.empty() && f.apply);
-    // The flag's block in the help: its name and placeholder, help line,
+    // The flag's block in the help: its name and value name, help line,
     // accepted values with unit, and the default (or "required").
     const std::size_t at = help.find("\n  " + f.name + (f.value.empty() ? "" : " " + f.value));
     CHECK(at != std::string::npos);

@@ -14,7 +14,7 @@ namespace aquaservo::plant_sim {
 struct ParamFileResult {
   params::ParamSet params{};  ///< the set read (defaults for keys not given)
   bool ok = false;            ///< false: error holds the one-line reason
-  std::string error;          ///< "NAME:LINE: ..." naming the key and its accepted range
+  std::string error;          ///< "NAME:LINE: <reason>" naming the key and its accepted range
 };
 
 /// Parses text (named `name` in messages). Keys not given keep their

@@ -38,7 +38,7 @@ using Apply = std::function<void(const Flag& self, const std::string& value)>;
 /// One entry of a command's table.
 struct Flag {
   std::string name;      ///< "--kp"
-  std::string value;     ///< help placeholder ("V_PER_M"); empty: a switch, takes no value
+  std::string value;     ///< name of the value in help ("V_PER_M"); empty for a switch (no value)
   std::string unit;      ///< "V/m", "s", "" when none
   std::string fallback;  ///< the default as shown in help ("2500", "off", "none")
   std::string accepts;   ///< accepted values as shown in help and errors ("[0, 30000]")
@@ -123,7 +123,7 @@ Flag output(std::string name, std::string& target, std::string help, StdoutUse u
 /// Words that are not flags (input files of `aquasim plot`): collected in
 /// order into `into`; a command without operands refuses any stray word.
 struct Operands {
-  std::string value;  ///< help placeholder, e.g. "CSV..."
+  std::string value;  ///< name of the words in help ("CSV..." reads: one or more CSV files)
   std::string help;   ///< one line
   std::vector<std::string>* into = nullptr;
   std::size_t min = 1;  ///< fewest accepted
