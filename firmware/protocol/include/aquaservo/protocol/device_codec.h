@@ -66,10 +66,7 @@ constexpr Wire encode(const FaultReply& f) {
 constexpr Wire encode(const Tick& t) {
   return pack(device::kTick, [&](Writer& w) {
     w.u32(t.seq);
-    w.i32(t.sensors.position_code);
-    w.f32(t.sensors.velocity_mps);
-    w.f32(t.sensors.accel_mps2);
-    w.u8(t.sensors.rates_valid ? 1 : 0);
+    put_sensors(w, t.sensors);
     w.u16(t.control_word);
     w.u8(static_cast<std::uint8_t>((t.command_received ? 1 : 0) | (t.setpoint_received ? 2 : 0)));
     w.f32(t.setpoint_m);
@@ -168,17 +165,13 @@ constexpr bool decode(const Frame& f, Tick& out) {
   if (f.type != static_cast<std::uint8_t>(device::kTick)) return false;
   Reader r(f.payload, f.length);
   out.seq = r.u32();
-  out.sensors.position_code = r.i32();
-  out.sensors.velocity_mps = r.f32();
-  out.sensors.accel_mps2 = r.f32();
-  const std::uint8_t valid = r.u8();
-  out.sensors.rates_valid = valid != 0;
+  const bool sensors_ok = get_sensors(r, out.sensors);
   out.control_word = r.u16();
   const std::uint8_t flags = r.u8();
   out.command_received = (flags & 1u) != 0;
   out.setpoint_received = (flags & 2u) != 0;
   out.setpoint_m = r.f32();
-  return r.done() && valid <= 1 && flags <= 3 &&
+  return r.done() && sensors_ok && flags <= 3 &&
          (out.control_word & ~supervisor::ControlWord::kDefinedMask) == 0;
 }
 

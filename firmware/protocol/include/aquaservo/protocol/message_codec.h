@@ -42,14 +42,31 @@ constexpr Wire encode(const core::ControllerConfig& c) {
   });
 }
 
+/// Writes one tick's sensor block (position code, rates, rates flag): the
+/// layout a Sample and a supervised Tick share. Pure, interrupt-safe.
+constexpr void put_sensors(Writer& w, const hal::SensorSample& s) {
+  w.i32(s.position_code);
+  w.f32(s.velocity_mps);
+  w.f32(s.accel_mps2);
+  w.u8(s.rates_valid ? 1 : 0);
+}
+
+/// Reads the block put_sensors() writes; false when the rates flag is not
+/// 0/1 (the caller still checks the frame's length). Pure, interrupt-safe.
+constexpr bool get_sensors(Reader& r, hal::SensorSample& s) {
+  s.position_code = r.i32();
+  s.velocity_mps = r.f32();
+  s.accel_mps2 = r.f32();
+  const std::uint8_t valid = r.u8();
+  s.rates_valid = valid != 0;
+  return valid <= 1;
+}
+
 /// Frames a Sample message; pure, interrupt-safe.
 constexpr Wire encode(const Sample& s) {
   return pack(Type::kSample, [&](Writer& w) {
     w.u32(s.seq);
-    w.i32(s.sensors.position_code);
-    w.f32(s.sensors.velocity_mps);
-    w.f32(s.sensors.accel_mps2);
-    w.u8(s.sensors.rates_valid ? 1 : 0);
+    put_sensors(w, s.sensors);
   });
 }
 
@@ -156,12 +173,8 @@ constexpr bool decode(const Frame& f, Sample& out) {
   if (f.type != std::uint8_t(Type::kSample)) return false;
   Reader r(f.payload, f.length);
   out.seq = r.u32();
-  out.sensors.position_code = r.i32();
-  out.sensors.velocity_mps = r.f32();
-  out.sensors.accel_mps2 = r.f32();
-  const std::uint8_t valid = r.u8();
-  out.sensors.rates_valid = valid != 0;
-  return r.done() && valid <= 1;
+  const bool sensors_ok = get_sensors(r, out.sensors);
+  return r.done() && sensors_ok;
 }
 
 /// Decodes a Setpoint payload; false for another type or a wrong length.
