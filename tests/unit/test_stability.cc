@@ -64,12 +64,9 @@ int main() {
     d.design = core::Design::kDiscrete;
     d.estimator = core::Estimator::kMeasured;
     d.kp_v_per_m = 1.0f;
-    double p[core::kLoopOrder + 1]{};
-    core::char_poly<core::kLoopOrder>(core::closed_loop_matrix(d), p);
-    core::Complex z[core::kLoopOrder]{};
-    core::poly_roots<core::kLoopOrder>(p, z);
+    const auto roots = core::eig(core::closed_loop_matrix(d));
     bool f100 = false, f300 = false;
-    for (const auto& e : z) {
+    for (const auto& e : roots.z) {
       if (std::fabs(e.im) < 1e-6 && std::fabs(e.re - std::exp(-0.1)) < 1e-4) f100 = true;
       if (std::fabs(e.im) < 1e-6 && std::fabs(e.re - std::exp(-0.3)) < 1e-4) f300 = true;
     }

@@ -82,23 +82,6 @@ constexpr Mat<double, kLoopOrder, kLoopOrder> closed_loop_matrix(
   return m;
 }
 
-/// Characteristic polynomial det(zI - M) = sum c[i] z^i, c[N] = 1
-/// (Faddeev-LeVerrier).
-template <int N>
-constexpr void char_poly(const Mat<double, N, N>& a, double (&c)[N + 1]) {
-  Mat<double, N, N> mk{};
-  c[N] = 1.0;
-  for (int k = 1; k <= N; ++k) {
-    Mat<double, N, N> next = a * mk;
-    for (int i = 0; i < N; ++i) next(i, i) += c[N - k + 1];
-    mk = next;
-    const Mat<double, N, N> am = a * mk;
-    double tr = 0.0;
-    for (int i = 0; i < N; ++i) tr += am(i, i);
-    c[N - k] = -tr / k;
-  }
-}
-
 /// Schur-Cohn: true when every root of sum c[i] z^i (degree N, c[N] != 0)
 /// lies strictly inside the unit circle. Each step needs |c0| < |cN| and
 /// recurses on (cN p(z) - c0 p*(z)) / z.
@@ -116,55 +99,21 @@ constexpr bool schur_stable(const double (&c)[N + 1]) {
   return true;
 }
 
-/// Roots of the monic polynomial sum c[i] z^i (c[N] = 1) by Durand-Kerner
-/// (Weierstrass) iteration, 500 rounds; for reporting eigenvalues.
-template <int N>
-constexpr void poly_roots(const double (&c)[N + 1], Complex (&z)[N]) {
-  Complex seed{0.4, 0.9};  // not a root of unity, not real: the usual start
-  Complex p{1.0, 0.0};
-  for (int i = 0; i < N; ++i) {
-    z[i] = p;
-    p = {p.re * seed.re - p.im * seed.im, p.re * seed.im + p.im * seed.re};
-  }
-  for (int it = 0; it < 500; ++it) {
-    for (int i = 0; i < N; ++i) {
-      // num = p(z_i) by Horner; den = prod (z_i - z_j).
-      Complex num{1.0, 0.0};
-      for (int k = N - 1; k >= 0; --k)
-        num = {num.re * z[i].re - num.im * z[i].im + c[k], num.re * z[i].im + num.im * z[i].re};
-      Complex den{1.0, 0.0};
-      for (int j = 0; j < N; ++j) {
-        if (j == i) continue;
-        const Complex d{z[i].re - z[j].re, z[i].im - z[j].im};
-        den = {den.re * d.re - den.im * d.im, den.re * d.im + den.im * d.re};
-      }
-      const double mag = den.re * den.re + den.im * den.im;
-      if (mag == 0.0) continue;
-      const Complex q{(num.re * den.re + num.im * den.im) / mag,
-                      (num.im * den.re - num.re * den.im) / mag};
-      z[i] = {z[i].re - q.re, z[i].im - q.im};
-    }
-  }
-}
-
-/// Largest |eigenvalue|^2 of the nominal closed loop (reporting).
+/// Largest |eigenvalue|^2 of the nominal closed loop (reporting), by the
+/// project's one eigenvalue routine (roots.h).
 constexpr double spectral_radius_sq(const ControllerConfig& cfg) {
-  double c[kLoopOrder + 1]{};
-  char_poly<kLoopOrder>(closed_loop_matrix(cfg), c);
-  Complex z[kLoopOrder]{};
-  poly_roots<kLoopOrder>(c, z);
-  double r = 0.0;
-  for (const Complex& e : z)
-    if (e.re * e.re + e.im * e.im > r) r = e.re * e.re + e.im * e.im;
-  return r;
+  return max_norm2(eig(closed_loop_matrix(cfg)));
 }
 
 /// True when the nominal closed loop of cfg is asymptotically stable at
 /// 1 kHz (Schur-Cohn on its characteristic polynomial). cfg's fields must
 /// already be in range.
 constexpr bool nominal_loop_stable(const ControllerConfig& cfg) {
+  // roots.h gives [1, c1, ..., cN] highest power first; Schur-Cohn takes
+  // sum c[i] z^i, lowest first.
+  const auto hi_first = char_poly(closed_loop_matrix(cfg));
   double c[kLoopOrder + 1]{};
-  char_poly<kLoopOrder>(closed_loop_matrix(cfg), c);
+  for (int i = 0; i <= kLoopOrder; ++i) c[i] = hi_first(0, static_cast<std::size_t>(kLoopOrder - i));
   return schur_stable<kLoopOrder>(c);
 }
 
