@@ -185,30 +185,53 @@ class ControlLoop {
     const std::uint32_t t0 = backend_.timestamp();
     const hal::SensorSample s = backend_.read_sensors();
     const hal::ValveReadback rb = valve_readback(backend_, valve_code_, enabled_);
-    const supervisor::PositionInput verdict = sample_verdict(s, adc_, estimator_);
-    const bool valid = verdict == supervisor::PositionInput::kValid;
+    // The supervisor's inputs live in the loop and are updated in place
+    // (no 80-byte temporary per tick); the estimator, valve and move
+    // fields still hold what the previous tick left there.
+    supervisor::TickInputs& in = sup_in_;
+    in.tick = ticks_++;
+    in.configured = fault_ != Fault::kNotConfigured;
+    in.control_word = m.control_word;
+    in.command_received = m.command_received;
+    in.setpoint_received = m.setpoint_received;
+    in.setpoint_m = m.setpoint_m;
+    in.position_input = sample_verdict(s, adc_, estimator_);
+    in.position_code = s.position_code;
+    const bool valid = in.position_input == supervisor::PositionInput::kValid;
     if (valid) measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
-    const supervisor::TickOutputs out = supervisor_.step(
-        {ticks_++, fault_ != Fault::kNotConfigured, m.control_word, m.command_received,
-         m.setpoint_received, m.setpoint_m, verdict, s.position_code, measurement_.position_m,
-         last_.estimate(1, 0), estimator_ == core::Estimator::kObserver, last_.innovation_m,
-         valve_code_, rb.code, enabled_, rb.enabled, last_compute_stamps_, m.missed_in_row});
+    in.position_m = measurement_.position_m;
+    in.dac_readback_code = rb.code;
+    in.enable_readback = rb.enabled;
+    in.compute_stamps = last_compute_stamps_;
+    in.missed_in_row = m.missed_in_row;
+    const supervisor::TickOutputs out = supervisor_.step(in);
     const bool drive = out.drive && valid;
     enabled_ = drive && enable_allowed_;
     valve_code_ = dac_.zero_code;
+    in.valve_v = 0.0f;
+    in.move_running = false;
     if (drive) {
       if (out.restart_estimator) controller_.restart();
       setpoint_m_ = out.setpoint_m;
       if (mode_ == Mode::kProfiled && out.setpoint_m == generator_.plan().target_m) {
-        // A move_to() whose target the supervisor drives on: follow it.
+        // A move_to() whose target the supervisor drives on: follow it,
+        // and let the following-error monitor compare against r(t).
         last_ = controller_.step(measurement_, generator_.step());
+        in.move_running = true;
+        in.move_reference_m = generator_.reference().position_m;
       } else {
         if (mode_ != Mode::kSetpoint) set_mode_setpoint(out.setpoint_m);  // HOLD, a new setpoint
         controller_.set_setpoint(out.setpoint_m);
         last_ = controller_.step(measurement_);
       }
+      in.valve_v = last_.valve_v;
+      in.velocity_est_mps = last_.estimate(1, 0);
+      in.innovation_m = last_.innovation_m;
       valve_code_ = hal::volts_to_counts(axis_.valve_sign * last_.valve_v, dac_);
     }
+    in.innovation_valid = estimator_ == core::Estimator::kObserver;
+    in.dac_written_code = valve_code_;
+    in.enable_written = enabled_;
     backend_.write_valve(valve_code_);
     backend_.set_valve_enabled(enabled_);
     last_compute_stamps_ = backend_.timestamp() - t0;
@@ -347,6 +370,7 @@ class ControlLoop {
   timing::TimingRecorder timing_{period_stamps_};
   supervisor::Supervisor supervisor_{supervisor::default_config(),
                                      {adc_.metres_per_count, period_stamps_}};
+  supervisor::TickInputs sup_in_{};  // the supervisor's inputs, updated in place each tick
   std::uint32_t ticks_ = 0;  // supervised ticks so far
   bool enabled_ = false;     // enable line as the supervised tick drove it
   Axis axis_{};              // soft limits, valve sign, sensor scaling (parameter set)

@@ -43,6 +43,11 @@ struct TickInputs {
   std::int32_t dac_readback_code = 0;  ///< code the converter reports
   bool enable_written = false;         ///< enable line as driven
   bool enable_readback = false;        ///< enable acknowledge as read back
+  // Loop output of the previous tick.
+  float valve_v = 0.0f;              ///< valve command the controller gave, volts, before the axis's
+                                     ///< wiring sign (0 when the loop did not drive)
+  bool move_running = false;         ///< the loop followed a profiled move's reference
+  float move_reference_m = 0.0f;     ///< that reference r(t), metres; meaningful only when move_running
   // Timing of the previous tick.
   std::uint32_t compute_stamps = 0;  ///< compute time, timestamp units
   std::uint32_t missed_in_row = 0;   ///< ticks missed in a row before this one
