@@ -15,9 +15,10 @@ arm-none-eabi-g++ -std=c++20 -O3 -g --param=sra-max-scalarization-size-Ospeed=32
   -I"$root/toolchain/startup" -nostartfiles -specs=nano.specs -L"$root/toolchain/ld" \
   -T"$root/toolchain/ld/mps2_an386.ld" "$root/tests/target/supervisor_cost.cc" \
   "$root/toolchain/startup/reset.cc" "$root/toolchain/startup/vectors_mps2_an386.cc" -o "$work/sc.elf"
-timeout 20 qemu-system-arm -M mps2-an386 -nographic -kernel "$work/sc.elf" -singlestep \
-  -d exec,nochain -D "$work/exec.log" -monitor none -serial none >/dev/null 2>&1 || true
-python3 - "$work" <<'PY'
+timeout 60 qemu-system-arm -M mps2-an386 -nographic -kernel "$work/sc.elf" -singlestep \
+  -semihosting-config enable=on,target=native -d exec,nochain -D "$work/exec.log" \
+  -monitor none -serial none >/dev/null 2>&1 || true
+python3 - "$work" "${1:-0}" <<'PY'
 import re, subprocess, sys
 work = sys.argv[1]
 nm = subprocess.run(['arm-none-eabi-nm', work + '/sc.elf'], capture_output=True, text=True).stdout
@@ -29,8 +30,25 @@ with open(work + '/exec.log') as f:
         m = re.search(r'Trace [^\[]*\[[0-9a-f]+/([0-9a-f]+)/', line)
         if m:
             pcs.append(int(m.group(1), 16))
-            if pcs[-1] == end:
-                break
-b = pcs.index(begin)
-print("instructions from mark_begin to mark_end (one step + ~15 of harness):", len(pcs) - 1 - b)
+# Instructions strictly between entering mark_begin and entering mark_end,
+# less mark_begin's own body (bx lr) and the call of mark_end: what remains
+# is sup_step() with its call and the store of its result.
+names = ["quiet ACTIVE tick", "quiet DISABLED tick", "ACTIVE tick, step under way", "fault tick (open wire)"]
+counts, i = [], 0
+while len(counts) < len(names):
+    b = pcs.index(begin, i)
+    e = pcs.index(end, b)
+    counts.append(e - b - 2)
+    i = e
+import os
+if os.environ.get("DUMP"):
+    b = pcs.index(begin); e = pcs.index(end, b)
+    open("/tmp/supcost_pcs.txt", "w").write("\n".join("%x" % p for p in pcs[b:e + 1]))
+    subprocess.run(["cp", work + "/sc.elf", "/tmp/supcost_sc.elf"])
+for n, c in zip(names, counts):
+    print(f"{n}: {c} instructions")
+limit = int(sys.argv[2]) if len(sys.argv) > 2 else 0
+if limit and counts[0] > limit:
+    print(f"FAIL: the quiet ACTIVE tick takes {counts[0]} > {limit} instructions")
+    sys.exit(1)
 PY

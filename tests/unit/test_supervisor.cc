@@ -180,5 +180,69 @@ int main() {
                 innovation_variance_ratio(), mc);
     CHECK(aquaservo::test::near(mc, innovation_variance_ratio(), 0.03 * innovation_variance_ratio()));
   }
+  // The quiet path (step()) against the full evaluation (step_full()) on
+  // a seeded random walk of inputs that keeps most ticks quiet and now and
+  // then perturbs one input: every output and the history must agree.
+  {
+    SupervisorConfig qc = default_config();
+    qc.innovation_sigma_m = 1.5e-5f;
+    Supervisor quick(qc, Platform{1e-6f, 1000}), full(qc, Platform{1e-6f, 1000});
+    std::uint64_t st = 99;
+    auto rnd = [&st](std::uint32_t n) {
+      st = st * 6364136223846793005ull + 1442695040888963407ull;
+      return static_cast<std::uint32_t>((st >> 33) % n);
+    };
+    TickInputs q = healthy(0, ControlWord::kRequestActive, 0.25f);
+    int quiet_ticks = 0, mismatches = 0;
+    for (std::uint32_t t = 0; t < 200000; ++t) {
+      q.tick = t;
+      q.position_code = static_cast<std::int32_t>(t % 7);
+      q.position_m = 0.25f + 1e-6f * static_cast<float>(rnd(5));
+      q.innovation_m = 1e-6f * static_cast<float>(static_cast<int>(rnd(9)) - 4);
+      q.setpoint_received = rnd(2) == 0;
+      q.setpoint_m = 0.25f;
+      q.position_input = PositionInput::kValid;
+      q.dac_readback_code = q.dac_written_code;
+      q.enable_readback = q.enable_written;
+      q.command_received = true;
+      q.compute_stamps = 10;
+      q.missed_in_row = 0;
+      q.move_running = false;
+      switch (rnd(400)) {  // rare perturbations, each a different monitor or transition
+        case 0: q.position_input = PositionInput::kRange; break;
+        case 1: q.dac_readback_code += 1; break;
+        case 2: q.enable_readback = !q.enable_written; break;
+        case 3: q.compute_stamps = 5000; break;
+        case 4: q.missed_in_row = 5; break;
+        case 5: q.command_received = false; break;
+        case 6: q.innovation_m = 1e-3f; break;
+        case 7: q.position_m = 0.26f; break;
+        case 8: q.setpoint_m = 0.2502f; break;
+        case 9: q.setpoint_m = 0.6f; break;
+        case 10: q.control_word = ControlWord::kRequestHold; break;
+        case 11: q.control_word = ControlWord::kRequestActive; break;
+        case 12: q.control_word = ControlWord::kRequestDisabled | ControlWord::kFaultReset; break;
+        case 13: q.control_word = ControlWord::kRequestDisabled; break;
+        case 14: q.position_code = 3; q.velocity_est_mps = 1.0f; break;
+        case 15: q.innovation_m = 0.0f / 0.0f; break;
+        default: break;
+      }
+      const TickOutputs a = quick.step(q);
+      const TickOutputs b = full.step_full(q);
+      const bool same = a.state == b.state && a.status_word == b.status_word && a.drive == b.drive &&
+                        a.restart_estimator == b.restart_estimator && a.setpoint_m == b.setpoint_m &&
+                        a.fault_taken == b.fault_taken && a.cause_mask == b.cause_mask;
+      if (!same) ++mismatches;
+      if (a.state == DeviceState::kActive && a.status_word == b.status_word) ++quiet_ticks;
+      q.dac_written_code = static_cast<std::int32_t>(rnd(3));
+      q.enable_written = a.drive;
+    }
+    CHECK(quick.history().total() == full.history().total());
+    std::printf("quiet path vs full evaluation: %d mismatches in 200000 ticks (%d ACTIVE), %u faults\n",
+                mismatches, quiet_ticks, full.history().total());
+    CHECK(mismatches == 0);
+    CHECK(full.history().total() > 10);  // the perturbations did trip faults
+    CHECK(quiet_ticks > 1000);
+  }
   return aquaservo::test::finish("test_supervisor");
 }

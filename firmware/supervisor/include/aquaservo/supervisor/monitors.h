@@ -61,6 +61,13 @@ class Monitors {
     stroke_lo_m_ = cfg.soft_min_m - m[idx(Monitor::kStrokeLimit)].threshold;
     stroke_hi_m_ = cfg.soft_max_m + m[idx(Monitor::kStrokeLimit)].threshold;
     tube_step_m_ = cfg.following_speed_mps * kTickS;
+    // nu^2 below this keeps z = nu^2 / sigma^2 under the drift (1e-5 spare
+    // for rounding); compute times below 2^overrun_shift_ are below the
+    // overrun limit.
+    quiet_nu2_m2_ = cfg.innovation_drift / inv_sigma2_ * (1.0f - 1e-5f);
+    overrun_shift_ = 0;
+    while (overrun_shift_ < 31 && (std::uint64_t{2} << overrun_shift_) - 1u <= overrun_limit_) ++overrun_shift_;
+    quiet_window_m_ = -1.0f;
     noise_check_ = platform_.position_lsb_m > 0.0f && cfg.sensor_noise_m >= 2.0f * platform_.position_lsb_m;
     enabled_mask_ = 0;
     disable_cfg_mask_ = 0;
@@ -81,6 +88,60 @@ class Monitors {
   /// Evaluates every monitor that applies in state s.
   constexpr Verdict evaluate(const TickInputs& in, DeviceState s);
 
+  /// The quiet tick: true when every monitor is clean this tick and would
+  /// stay at rest, having done what evaluate() and commit() do on such a
+  /// tick (the frozen sensor's travel, the code, where an undriven axis
+  /// is); false, with nothing changed, when evaluate() must run. Only
+  /// valid after at_rest() held at the end of the previous tick; need_command:
+  /// the link monitor counts (ACTIVE). Every test is conservative: it may
+  /// send a clean tick to evaluate(), never a violating one past it.
+  constexpr bool quiet(const TickInputs& in, std::uint8_t need_command) {
+    // The digital checks folded into one word, one branch for all: a
+    // read-back mismatch, an unusable sample, a profiled move, any missed
+    // tick (the limit is >= 1), a compute time of 2^overrun_shift_ or more
+    // (<= the overrun limit), ACTIVE without a command.
+    const std::uint32_t odd =
+        static_cast<std::uint32_t>(in.dac_readback_code ^ in.dac_written_code) |
+        static_cast<std::uint32_t>(in.enable_readback ^ in.enable_written) |
+        static_cast<std::uint32_t>(in.position_input) | static_cast<std::uint32_t>(in.move_running) |
+        in.missed_in_row | (in.compute_stamps >> overrun_shift_) |
+        static_cast<std::uint32_t>(need_command & ~static_cast<std::uint32_t>(in.command_received));
+    if (odd != 0) return false;
+    const float y = in.position_m;
+    if (!drove_) {  // motion monitors off: only remember where the axis is
+      setpoint_m_ = y;
+      tube_m_ = y;
+      last_code_ = in.position_code;
+      return true;
+    }
+    // Tube at rest on r: the window around r; quiet_window_m_ is negative
+    // when r lies so close to a soft limit that the stroke monitor could see
+    // something inside the window (then every driven tick is evaluated).
+    const float e = y - setpoint_m_;
+    if (!(__builtin_fabsf(e) <= quiet_window_m_)) return false;
+    // The CUSUM stays at 0 (also false for NaN and inf; an estimator
+    // without innovation passes 0).
+    if (!(in.innovation_m * in.innovation_m <= quiet_nu2_m2_)) return false;
+    float travel = 0.0f;
+    if (in.position_code == last_code_) {
+      if (noise_check_) return false;
+      const float speed = in.velocity_est_mps < 0.0f ? -in.velocity_est_mps : in.velocity_est_mps;
+      travel = travel_m_ + speed * kTickS;
+      if (travel > frozen_m_) return false;
+    }
+    travel_m_ = travel;
+    last_code_ = in.position_code;
+    return true;
+  }
+
+  /// True when nothing is pending for the next tick: no counter above 0,
+  /// no fault tripped, the CUSUM and the link count at 0, the code known,
+  /// and (driven) the tube reference at rest on the setpoint.
+  constexpr bool at_rest() const {
+    return (live_mask_ | tripped_ | link_silent_) == 0 && cusum_ == 0.0f && have_code_ &&
+           (!drove_ || tube_m_ == setpoint_m_);
+  }
+
   /// The monitored value at the last violating tick of fault c, in the
   /// monitor's unit (what the fault history records).
   constexpr float value_of(FaultCode c) const { return value_[static_cast<std::size_t>(c)]; }
@@ -90,6 +151,12 @@ class Monitors {
   constexpr void commit(float setpoint_m, const TickInputs& in, bool drive) {
     setpoint_m_ = setpoint_m;
     if (!drive) tube_m_ = in.position_m;
+    // The quiet window: |y - r| within it keeps y strictly inside the soft
+    // limits (1 um spare for rounding), else no driven tick is quiet.
+    quiet_window_m_ = setpoint_m - window_m_ - 1e-6f > cfg_.soft_min_m &&
+                              setpoint_m + window_m_ + 1e-6f < cfg_.soft_max_m
+                          ? window_m_
+                          : -1.0f;
     last_code_ = in.position_code;
     have_code_ = in.position_input == PositionInput::kValid;
     drove_ = drive;
@@ -125,6 +192,9 @@ class Monitors {
   float stroke_hi_m_ = 0.0f;
   float tube_step_m_ = 0.0f;
   bool noise_check_ = false;
+  float quiet_window_m_ = -1.0f;  // quiet(): |y - r| bound, negative: never quiet while driven
+  float quiet_nu2_m2_ = 0.0f;     // quiet(): innovation^2 bound
+  std::uint32_t overrun_shift_ = 0;  // quiet(): compute >> shift == 0 is no overrun
   // Integrator states.
   float cusum_ = 0.0f;       // innovation CUSUM
   float travel_m_ = 0.0f;    // estimated travel since the code last changed

@@ -3,6 +3,7 @@
 // no libm, no clock. One instance belongs to one loop.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 
 #include "aquaservo/supervisor/device_state.h"
@@ -33,8 +34,25 @@ class Supervisor {
     return true;
   }
 
-  /// One tick: monitors, then transitions, then the output decision.
-  constexpr TickOutputs step(const TickInputs& in);
+  /// One tick: monitors, then transitions, then the output decision. A
+  /// quiet tick (docs/supervisor.md, "Cost per tick": settled state, the
+  /// same control word and setpoint, every monitor clean and at rest) is
+  /// decided by Monitors::quiet()'s few compares and returns the previous
+  /// decision; any other tick runs the full evaluation (full_step()). The
+  /// reference stays valid until the next step().
+  const TickOutputs& step(const TickInputs& in) {
+    if (in.control_word == quiet_key_ &&
+        (!in.setpoint_received || std::uint64_t{std::bit_cast<std::uint32_t>(in.setpoint_m)} == seen_setpoint_bits_) &&
+        monitors_.quiet(in, quiet_need_command_)) {
+      if (!out_.drive) out_.setpoint_m = in.position_m;  // not driven: the setpoint is where the axis is
+      return out_;
+    }
+    return full_step(in);
+  }
+
+  /// The full evaluation of one tick, never the quiet path: the reference
+  /// step() must agree with (tests compare the two on random ticks).
+  const TickOutputs& step_full(const TickInputs& in) { return full_step(in); }
 
   /// Present state.
   constexpr DeviceState state() const { return state_; }
@@ -47,6 +65,7 @@ class Supervisor {
 
  private:
   constexpr void enter(DeviceState s, float y_m);
+  const TickOutputs& full_step(const TickInputs& in);
 
   SupervisorConfig cfg_;
   Monitors monitors_;
@@ -60,7 +79,26 @@ class Supervisor {
   bool ack_ = false;                        // last setpoint received was accepted
   bool refused_ = false;                    // last setpoint received was outside the soft limits
   bool drove_ = false;                      // the previous tick drove the valve
+  TickOutputs out_{};                       // the last decision (step() returns it)
+  // Quiet ticks: the control word with which the next tick may reuse out_
+  // (0x10000, never a word, when the last tick left something pending),
+  // the bits of the setpoint the last full step processed (2^32, no float,
+  // if none), whether the link monitor counts.
+  std::uint32_t quiet_key_ = 0x10000u;
+  std::uint64_t seen_setpoint_bits_ = std::uint64_t{1} << 32;
+  std::uint8_t quiet_need_command_ = 0;
 };
+
+/// True when, with the same control word and no monitor verdict, state s
+/// would make no transition (a reset acts on an edge: a changed word).
+constexpr bool settled(DeviceState s, DeviceState req) {
+  switch (s) {
+    case DeviceState::kActive: case DeviceState::kHold: case DeviceState::kDisabled: return s == req;
+    case DeviceState::kFaultHold: return req != DeviceState::kDisabled;
+    case DeviceState::kFaultDisabled: return true;
+    default: return false;  // INIT waits for the configuration, FAULT_REACTION lasts one tick
+  }
+}
 
 constexpr void Supervisor::enter(DeviceState s, float y_m) {
   if (s == DeviceState::kHold) hold_m_ = y_m;
@@ -71,7 +109,8 @@ constexpr void Supervisor::enter(DeviceState s, float y_m) {
   state_ = s;
 }
 
-constexpr TickOutputs Supervisor::step(const TickInputs& in) {
+// Out of line: the quiet path of step() then needs no register saves.
+[[gnu::noinline]] inline const TickOutputs& Supervisor::full_step(const TickInputs& in) {
   using S = DeviceState;
   const bool valid_y = in.position_input == PositionInput::kValid;
   const float y = valid_y ? in.position_m : hold_m_;
@@ -82,7 +121,8 @@ constexpr TickOutputs Supervisor::step(const TickInputs& in) {
 
   // Monitors run on the state this tick starts in.
   const Verdict v = state_ == S::kInit ? Verdict{} : monitors_.evaluate(in, state_);
-  TickOutputs out{};
+  TickOutputs& out = out_;
+  out.fault_taken = FaultCode::kNone;
 
   if (state_ == S::kFaultReaction)  // one tick, then the reaction's fault state
     state_ = reaction_ == Reaction::kHold ? S::kFaultHold : S::kFaultDisabled;
@@ -139,6 +179,8 @@ constexpr TickOutputs Supervisor::step(const TickInputs& in) {
     refused_ = !inside;
     if (ack_) active_m_ = in.setpoint_m;
   }
+  seen_setpoint_bits_ = in.setpoint_received ? std::uint64_t{std::bit_cast<std::uint32_t>(in.setpoint_m)}
+                                             : std::uint64_t{1} << 32;
 
   out.state = state_;
   out.drive = drives_valve(state_) ||
@@ -154,6 +196,11 @@ constexpr TickOutputs Supervisor::step(const TickInputs& in) {
   if (ack_) sw |= StatusWord::kSetpointAck;
   out.status_word = sw;
   monitors_.commit(out.setpoint_m, in, out.drive);
+  const bool quiet = settled(state_, req) && v.cause_mask == 0 && !v.limit_touched &&
+                     !v.following_window && out.fault_taken == FaultCode::kNone &&
+                     !out.restart_estimator && monitors_.at_rest();
+  quiet_key_ = quiet ? in.control_word : 0x10000u;
+  quiet_need_command_ = state_ == S::kActive ? 1 : 0;
   return out;
 }
 
