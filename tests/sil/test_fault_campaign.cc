@@ -2,11 +2,10 @@
 // configured reaction is taken, the position stays inside the stroke, and
 // the detection latencies meet the issue's numbers: <= 2 ticks for
 // open-wire, <= 5 ms for valve read-back and overrun, <= 20 ms for stuck and
-// offset, within the 50 ms link timeout for link-loss. valve-sign does NOT
-// meet the issue's 20 ms in every run (innovation or following error,
-// measured 15..70 ticks from the tick the valve is asked for >= 2 V): its
-// bound here is 100 ticks, and docs/supervisor.md says so; load-jam (no
-// number in the issue) measured 2..60, bound 100. Latencies count from the
+// offset and valve-sign (the valve-direction monitor, from the tick the
+// valve is first asked for >= 2 V), within the 50 ms link timeout for
+// link-loss; load-jam (no number in the issue) measured 2..60, bound 100.
+// Latencies count from the
 // tick the fault is observable (evaluate_fault_run). No fault is taken
 // before its injection.
 #include <cstdio>
@@ -25,10 +24,10 @@ std::int64_t latency_bound(FaultKind k) {
   switch (k) {
     case FaultKind::kOpenWire: return 2;
     case FaultKind::kValveStuck: case FaultKind::kOverrun: return 5;
-    case FaultKind::kStuck: case FaultKind::kOffset: return 20;
+    case FaultKind::kStuck: case FaultKind::kOffset: case FaultKind::kValveSign: return 20;
     case FaultKind::kNoiseBurst: return 20;
     case FaultKind::kLinkLoss: return 50;
-    default: return 100;  // valve-sign (misses the issue's 20 ms) and load-jam (no number in the issue)
+    default: return 100;  // load-jam: no number in the issue
   }
 }
 

@@ -180,7 +180,7 @@ void device_round_trips() {
   const std::uint8_t bad_reaction[] = {8, 1, 2, 0, 0, 0, 0, 50, 0};
   w = encode_frame(std::uint8_t(device::kMonitorSet), bad_reaction, sizeof bad_reaction);
   CHECK(feed(p, w.bytes, w.size) == 1 && !decode(p.frame(), m));
-  const std::uint8_t bad_monitor[] = {9};
+  const std::uint8_t bad_monitor[] = {static_cast<std::uint8_t>(supervisor::kMonitorCount)};  // one past the last
   w = encode_frame(std::uint8_t(device::kMonitorGet), bad_monitor, 1);
   MonitorGet g{};
   CHECK(feed(p, w.bytes, w.size) == 1 && !decode(p.frame(), g));

@@ -26,7 +26,7 @@ const char* fault_code_name(std::uint8_t code) {
   static constexpr const char* kNames[] = {
       "none",          "position-range", "position-live-zero", "position-ssi-error", "rates-invalid",
       "sensor-frozen", "innovation",     "following-error",    "stroke-limit",       "dac-readback",
-      "enable-readback", "overrun",      "missed-ticks",       "link-timeout"};
+      "enable-readback", "overrun",      "missed-ticks",       "link-timeout",       "valve-direction"};
   return code < std::size(kNames) ? kNames[code] : "?";
 }
 

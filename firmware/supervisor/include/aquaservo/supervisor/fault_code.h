@@ -24,6 +24,7 @@ enum class Monitor : std::uint8_t {
   kOverrun,            ///< a tick's compute time exceeded its period
   kMissedTicks,        ///< ticks missed in a row
   kLinkTimeout,        ///< ACTIVE and no valid command or heartbeat
+  kValveDirection,     ///< the axis moves against a sustained valve command (reversed valve)
   kCount,              ///< number of monitors (not a monitor)
 };
 
@@ -47,10 +48,11 @@ enum class FaultCode : std::uint8_t {
   kOverrun = 11,          ///< tick compute time exceeded the period
   kMissedTicks = 12,      ///< N ticks missed in a row
   kLinkTimeout = 13,      ///< no valid command or heartbeat in ACTIVE
+  kValveDirection = 14,   ///< travel against a sustained valve command beyond the threshold
 };
 
 /// Highest defined fault code.
-inline constexpr std::uint8_t kMaxFaultCode = 13;
+inline constexpr std::uint8_t kMaxFaultCode = 14;
 
 /// Bit of a fault code in a 32-bit fault mask (bit 0 unused).
 constexpr std::uint32_t fault_bit(FaultCode c) {
@@ -68,6 +70,7 @@ constexpr Monitor monitor_of(FaultCode c) {
     case FaultCode::kOverrun: return Monitor::kOverrun;
     case FaultCode::kMissedTicks: return Monitor::kMissedTicks;
     case FaultCode::kLinkTimeout: return Monitor::kLinkTimeout;
+    case FaultCode::kValveDirection: return Monitor::kValveDirection;
     default: return Monitor::kPositionInput;
   }
 }

@@ -37,6 +37,7 @@ struct SupervisorConfig {
   ///   kOverrun        compute time as a fraction of the period (1: the period)
   ///   kMissedTicks    ticks missed in a row that count as a violation
   ///   kLinkTimeout    unused (0); debounce_ticks is the timeout
+  ///   kValveDirection metres travelled against a sustained valve command (CUSUM level)
   std::array<MonitorConfig, kMonitorCount> monitors{};
   float soft_min_m = 0.0f;              ///< lower soft stroke limit, metres
   float soft_max_m = 0.5f;              ///< upper soft stroke limit, metres
@@ -84,6 +85,7 @@ struct SupervisorLimits {
       100.0f,    // overrun, fraction of the period
       10000.0f,  // missed ticks in a row
       0.0f,      // link: unused
+      0.05f,     // valve direction: travel against the command, m
   };
 };
 
@@ -94,7 +96,7 @@ constexpr bool within(float x, float lo, float hi) { return x >= lo && x <= hi; 
 /// position and a valve that follows its command.
 constexpr bool hold_forbidden(Monitor m) {
   return m == Monitor::kPositionInput || m == Monitor::kFrozenSensor ||
-         m == Monitor::kInnovation || m == Monitor::kValveOutput;
+         m == Monitor::kInnovation || m == Monitor::kValveOutput || m == Monitor::kValveDirection;
 }
 
 /// Checks every field; pure, interrupt-safe.

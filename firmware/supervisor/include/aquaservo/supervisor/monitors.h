@@ -21,6 +21,14 @@ inline constexpr float kTickS = 0.001f;
 /// CUSUM at any sane level, and an inf or NaN innovation counts as the cap.
 inline constexpr float kInnovationCap = 1.0e6f;
 
+/// Valve-direction monitor: the command counts once it has kept one sign
+/// at |u| >= kDirectionMinV for kDirectionRunTicks ticks in a row. 1 V
+/// moves a nominal piston 10 um per tick, the sensor noise's size (10 um at
+/// most); 6 ticks cover the valve's lag 1/wn = 5.6 ms, after which a
+/// correct valve moves the piston the command's way (docs/supervisor.md).
+inline constexpr float kDirectionMinV = 1.0f;
+inline constexpr std::uint8_t kDirectionRunTicks = 6;
+
 /// What the monitors found this tick: bit masks of fault_bit() codes.
 struct Verdict {
   std::uint32_t tripped_mask = 0;  ///< faults whose debounce has tripped
@@ -58,6 +66,7 @@ class Monitors {
     frozen_m_ = m[idx(Monitor::kFrozenSensor)].threshold;
     cusum_h_ = m[idx(Monitor::kInnovation)].threshold;
     window_m_ = m[idx(Monitor::kFollowingError)].threshold;
+    direction_h_m_ = m[idx(Monitor::kValveDirection)].threshold;
     stroke_lo_m_ = cfg.soft_min_m - m[idx(Monitor::kStrokeLimit)].threshold;
     stroke_hi_m_ = cfg.soft_max_m + m[idx(Monitor::kStrokeLimit)].threshold;
     tube_step_m_ = cfg.following_speed_mps * kTickS;
@@ -83,6 +92,8 @@ class Monitors {
     tripped_ = 0;
     cusum_ = 0.0f;
     travel_m_ = 0.0f;
+    direction_run_ = 0;
+    direction_m_ = 0.0f;
   }
 
   /// Evaluates every monitor that applies in state s.
@@ -122,6 +133,9 @@ class Monitors {
     // The CUSUM stays at 0 (also false for NaN and inf; an estimator
     // without innovation passes 0).
     if (!(in.innovation_m * in.innovation_m <= quiet_nu2_m2_)) return false;
+    // A command of kDirectionMinV or more starts (or continues) a run of
+    // the valve-direction monitor.
+    if (!(__builtin_fabsf(in.valve_v) < kDirectionMinV)) return false;
     float travel = 0.0f;
     if (in.position_code == last_code_) {
       if (noise_check_) return false;
@@ -138,7 +152,7 @@ class Monitors {
   /// no fault tripped, the CUSUM and the link count at 0, the code known,
   /// and (driven) the tube reference at rest on the setpoint.
   constexpr bool at_rest() const {
-    return (live_mask_ | tripped_ | link_silent_) == 0 && cusum_ == 0.0f && have_code_ &&
+    return (live_mask_ | tripped_ | link_silent_ | direction_run_) == 0 && cusum_ == 0.0f && have_code_ &&
            (!drove_ || tube_m_ == setpoint_m_);
   }
 
@@ -160,6 +174,7 @@ class Monitors {
     last_code_ = in.position_code;
     have_code_ = in.position_input == PositionInput::kValid;
     drove_ = drive;
+    y_prev_m_ = in.position_m;
   }
 
  private:
@@ -169,7 +184,8 @@ class Monitors {
   // Motion-monitor bits: their counters restart whenever they do not apply.
   static constexpr std::uint32_t kMotionMask =
       fault_bit(FaultCode::kSensorFrozen) | fault_bit(FaultCode::kInnovation) |
-      fault_bit(FaultCode::kFollowingError) | fault_bit(FaultCode::kStrokeLimit);
+      fault_bit(FaultCode::kFollowingError) | fault_bit(FaultCode::kStrokeLimit) |
+      fault_bit(FaultCode::kValveDirection);
 
   SupervisorConfig cfg_{};
   Platform platform_;
@@ -191,6 +207,7 @@ class Monitors {
   float stroke_lo_m_ = 0.0f;
   float stroke_hi_m_ = 0.0f;
   float tube_step_m_ = 0.0f;
+  float direction_h_m_ = 0.0f;
   bool noise_check_ = false;
   float quiet_window_m_ = -1.0f;  // quiet(): |y - r| bound, negative: never quiet while driven
   float quiet_nu2_m2_ = 0.0f;     // quiet(): innovation^2 bound
@@ -204,6 +221,10 @@ class Monitors {
   bool have_code_ = false;
   bool drove_ = false;
   std::uint32_t link_silent_ = 0;  // ticks in ACTIVE without a valid command
+  std::uint32_t direction_run_ = 0;  // ticks the command kept one sign at >= kDirectionMinV (capped)
+  bool direction_up_ = false;        // that sign: true positive
+  float direction_m_ = 0.0f;         // CUSUM of the travel against the command, metres
+  float y_prev_m_ = 0.0f;            // position of the previous tick (full evaluations only)
 };
 
 constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
@@ -294,20 +315,56 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
       value_[static_cast<std::size_t>(FaultCode::kFollowingError)] = dev;
     }
 
+    // Valve direction: with a correct valve, once the command has kept one
+    // sign for kDirectionRunTicks ticks the piston moves that way; the
+    // CUSUM adds up the travel against it (noise adds and cancels: its
+    // sum telescopes) and trips past the threshold. A reversed valve
+    // turns the loop into positive feedback and the piston runs away from
+    // the command at once. y_prev_m_ is the previous tick's position: the
+    // run needs every tick before it evaluated in full (|u| above
+    // kDirectionMinV is never quiet).
+    {
+      const float u = in.valve_v;
+      const bool big = __builtin_fabsf(u) >= kDirectionMinV;
+      const bool up = u > 0.0f;
+      if (!big) {
+        direction_run_ = 0;
+      } else if (direction_run_ != 0 && up == direction_up_) {
+        if (direction_run_ < kDirectionRunTicks) ++direction_run_;
+      } else {
+        direction_run_ = 1;
+        direction_up_ = up;
+      }
+      if (direction_run_ >= kDirectionRunTicks) {
+        const float dy = y - y_prev_m_;
+        direction_m_ += up ? -dy : dy;
+        if (direction_m_ < 0.0f) direction_m_ = 0.0f;
+        if (direction_m_ > direction_h_m_) {
+          viol |= bit(FaultCode::kValveDirection);
+          value_[static_cast<std::size_t>(FaultCode::kValveDirection)] = direction_m_;
+        }
+      } else {
+        direction_m_ = 0.0f;
+      }
+    }
+
     // Stroke: beyond a soft limit by more than the tolerance.
     v.limit_touched = y <= cfg_.soft_min_m || y >= cfg_.soft_max_m;
     if (y < stroke_lo_m_ || y > stroke_hi_m_) {
       viol |= bit(FaultCode::kStrokeLimit);
       value_[static_cast<std::size_t>(FaultCode::kStrokeLimit)] = y;
     }
-  } else if ((live_mask_ & kMotionMask) != 0 || travel_m_ != 0.0f || cusum_ != 0.0f) {
-    for (FaultCode c : {FaultCode::kSensorFrozen, FaultCode::kInnovation,
-                        FaultCode::kFollowingError, FaultCode::kStrokeLimit})
+  } else if ((live_mask_ & kMotionMask) != 0 || travel_m_ != 0.0f || cusum_ != 0.0f ||
+             direction_run_ != 0) {
+    for (FaultCode c : {FaultCode::kSensorFrozen, FaultCode::kInnovation, FaultCode::kFollowingError,
+                        FaultCode::kStrokeLimit, FaultCode::kValveDirection})
       counters_[static_cast<std::size_t>(c)].clear();
     live_mask_ &= ~kMotionMask;
     tripped_ &= ~kMotionMask;
     travel_m_ = 0.0f;
     cusum_ = 0.0f;
+    direction_run_ = 0;
+    direction_m_ = 0.0f;
   }
 
   // Debounce: only counters that violate or have not decayed yet.
