@@ -217,7 +217,7 @@ class ControlLoop {
         // A move_to() whose target the supervisor drives on: follow it,
         // and let the following-error monitor compare against r(t).
         last_ = controller_.step(measurement_, generator_.step());
-        in.move_running = true;
+        in.move_running = generator_.moving();  // at rest on the target: the setpoint again
         in.move_reference_m = generator_.reference().position_m;
       } else {
         if (mode_ != Mode::kSetpoint) set_mode_setpoint(out.setpoint_m);  // HOLD, a new setpoint

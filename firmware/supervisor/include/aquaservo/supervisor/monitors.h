@@ -297,7 +297,10 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
     // allowed) and r itself. The reference ratchets to the best progress so
     // far: it never lags behind a position already reached, so a jam in
     // mid-travel is seen after window / speed.
-    const float r = setpoint_m_;
+    // During a profiled move r is the profile's reference r(t), not its
+    // target: y must lie between the tube and r(t), so running ahead of
+    // the profile by more than the window trips too.
+    const float r = in.move_running ? in.move_reference_m : setpoint_m_;
     float lo = r, hi = r;
     if (tube_m_ < r) {
       if (y > tube_m_) tube_m_ = y < r ? y : r;
