@@ -30,7 +30,8 @@ struct SensorSample {
 
 /// Read-back of the valve outputs: the code the DAC actually outputs and the
 /// valve card's enable acknowledge. Optional: a backend that has them
-/// provides `ValveReadback valve_readback() const`; the loop shell checks
+/// provides `ValveReadback valve_readback() const` (or `output_readback()`
+/// where valve_readback() is the board's observe reply); the loop shell checks
 /// them against what it wrote (supervisor valve-output monitor) and, on a
 /// backend without them, monitors nothing there.
 struct ValveReadback {

@@ -21,6 +21,7 @@
 #include "aquaservo/app/bench.h"
 #include "aquaservo/app/board.h"
 #include "aquaservo/app/param_service.h"
+#include "aquaservo/app/plant_side.h"
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/stability.h"
 #include "aquaservo/loop/control_loop.h"
@@ -186,6 +187,8 @@ class FirmwareApp {
     if (t == d::kMonitorGet) return on_monitor_get(f);
     if (t == d::kFaultRead) return on_fault_read(f);
     if (t == d::kFaultClear) return on_fault_clear(f);
+    if (t == protocol::kPlantSideType)
+      return send(protocol::encode(take_plant_side(board_, f, link_mode_ && !unsupervised_)));
     reply_status(f.type, Status::kUnknownType, 0);
   }
 
@@ -286,7 +289,7 @@ class FirmwareApp {
     const core::Command<float>& c = loop_.last_command();
     send(protocol::encode(protocol::TickReply{
         t.seq, loop_.last_valve_code(), loop_.valve_enabled(),
-        {c.estimate(0, 0), c.estimate(1, 0), c.estimate(2, 0)}, loop_.setpoint(),
+        {c.estimate(0, 0), c.estimate(1, 0), c.estimate(2, 0)}, last_.setpoint_m,
         status_word(), last_.fault_taken, loop_.last_compute()}));
   }
 

@@ -27,6 +27,8 @@ template <class B>
 hal::ValveReadback valve_readback(const B& b, std::int32_t written, bool enabled) {
   if constexpr (requires { { b.valve_readback() } -> std::same_as<hal::ValveReadback>; })
     return b.valve_readback();
+  else if constexpr (requires { { b.output_readback() } -> std::same_as<hal::ValveReadback>; })
+    return b.output_readback();  // a board whose observe reply has another shape (QEMU)
   else
     return {written, enabled};
 }

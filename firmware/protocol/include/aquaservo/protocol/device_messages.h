@@ -103,7 +103,7 @@ struct TickReply {
   std::int32_t valve_code;     ///< DAC code written
   bool valve_enabled;          ///< enable line as the loop drove it
   float estimate[3];           ///< the controller's estimate
-  float setpoint_m;            ///< setpoint the loop used
+  float setpoint_m;            ///< the supervisor's setpoint: what the loop followed, the position where it did not drive
   std::uint16_t status_word;   ///< after the tick
   supervisor::FaultCode fault_taken;  ///< fault that entered FAULT_REACTION this tick
   std::uint32_t compute;       ///< tick compute time, timestamp units

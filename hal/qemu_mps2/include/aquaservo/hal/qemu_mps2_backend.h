@@ -16,6 +16,7 @@
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/protocol/messages.h"
+#include "aquaservo/protocol/plant_side_codec.h"
 #include "cortex_m.h"
 
 namespace aquaservo::hal {
@@ -39,8 +40,18 @@ class QemuMps2Backend {
   }
 
   // ---- hal::Backend (see backend_concept.h); all main context ----
-  /// The sample the last link frame delivered.
-  SensorSample read_sensors() { return sample_; }
+  /// The sample the last link frame delivered. Under an injected compute
+  /// stall (PIL overrun) it first spins for the stall, so the loop's
+  /// compute time includes it as the host-sim backend's timestamp does.
+  SensorSample read_sensors() {
+    if (stall_stamps_ != 0) {
+      const std::uint32_t t0 = timestamp();
+      while (timestamp() - t0 < stall_stamps_) {
+      }
+      stall_stamps_ = 0;
+    }
+    return sample_;
+  }
   /// Holds the DAC code for the reply frame (the host applies it).
   void write_valve(std::int32_t code) { valve_code_ = code; }
   /// Records the enable line; the host models it from the reply's fault.
@@ -77,10 +88,25 @@ class QemuMps2Backend {
   bool enter_link_mode() { return true; }
   /// No watchdog: nothing to service.
   void service_watchdog() {}
-  /// Stores the host's sample for the coming tick.
+  /// Stores the host's sample for the coming tick, with the plant side
+  /// inject_plant_side() gave for it (none otherwise).
   void inject_sample(const SensorSample& s) {
     sample_ = s;
     ++ticks_;
+    plant_ = next_plant_;
+    next_plant_ = {};
+    // Rounded up: the stall is at least what the host asked for.
+    stall_stamps_ = static_cast<std::uint32_t>(
+        (static_cast<std::uint64_t>(plant_.stall_ns) * kSysclkHz + 999999999u) / 1000000000u);
+  }
+  /// Link mode, supervised ticks (PIL fault injection): what the DAC
+  /// output reads back as and the compute stall of the next tick; the
+  /// converters are simulated on the host, as the position sensor is.
+  void inject_plant_side(const protocol::PlantSide& p) { next_plant_ = p; }
+  /// The valve outputs as the supervisor reads them back: what the loop
+  /// wrote, or the DAC output the host reported for this tick.
+  ValveReadback output_readback() const {
+    return {plant_.readback_given ? plant_.readback_code : valve_code_, valve_enabled_};
   }
   /// No sensors of its own: every tick comes from a host sample.
   bool start_hardware_ticks() { return false; }
@@ -115,6 +141,9 @@ class QemuMps2Backend {
   bool valve_enabled_ = false;
   Tick ticks_ = 0;
   std::uint32_t watchdog_refreshes_ = 0;
+  protocol::PlantSide plant_{};       // this tick's plant side
+  protocol::PlantSide next_plant_{};  // for the next inject_sample()
+  std::uint32_t stall_stamps_ = 0;    // compute stall still to spin, timestamp units
 };
 
 static_assert(Backend<QemuMps2Backend>);

@@ -1,0 +1,56 @@
+// The plant side of the next supervised tick, for processor-in-the-loop
+// fault injection (group 0x60..0x6F; 0x10.. is the device group, 0x20..
+// the parameter group, 0x30.. motion). In a PIL run the converters' outputs
+// and the tick's timing are simulated on the host, like the position
+// sensor: the host says what the DAC output reads back as (a valve-stuck
+// fault freezes it) and how long the tick's compute is stalled (an overrun
+// fault), so the target's supervisor sees what the host-sim backend's
+// read-back and timestamp show in a SIL run. Only a board without a plant
+// of its own (the QEMU image) accepts it, only in link mode with
+// supervised ticks; it applies to the next tick frame only. Pure,
+// constexpr; decoders check the layout, the application the values.
+#pragma once
+
+#include <cstdint>
+
+#include "aquaservo/protocol/message_codec.h"
+
+namespace aquaservo::protocol {
+
+/// Host -> target: PlantSide for the next tick frame; reply kStatus (kOk;
+/// kBadValue for a stall above kMaxPlantStallNs; kBadState outside
+/// supervised link mode; kUnknownType on a board with a plant of its own).
+inline constexpr Type kPlantSideType = static_cast<Type>(0x60);
+
+/// Longest compute stall a PlantSide may ask for, ns (100 periods).
+inline constexpr std::uint32_t kMaxPlantStallNs = 100000000u;
+
+/// The next tick's plant side.
+struct PlantSide {
+  bool readback_given;            ///< true: the DAC output reads back as readback_code
+  std::int32_t readback_code;     ///< DAC output code the converter shows (valve-stuck)
+  std::uint32_t stall_ns;         ///< extra compute time of the tick, ns (overrun), 0: none
+};
+
+/// Frames a PlantSide message; pure, interrupt-safe.
+constexpr Wire encode(const PlantSide& p) {
+  return pack(kPlantSideType, [&](Writer& w) {
+    w.u8(p.readback_given ? 1 : 0);
+    w.i32(p.readback_code);
+    w.u32(p.stall_ns);
+  });
+}
+
+/// Decodes a PlantSide payload; false for another type, a wrong length or
+/// a flag byte other than 0/1.
+constexpr bool decode(const Frame& f, PlantSide& out) {
+  if (f.type != std::uint8_t(kPlantSideType)) return false;
+  Reader r(f.payload, f.length);
+  const std::uint8_t given = r.u8();
+  out.readback_given = given == 1;
+  out.readback_code = r.i32();
+  out.stall_ns = r.u32();
+  return r.done() && given <= 1;
+}
+
+}  // namespace aquaservo::protocol
