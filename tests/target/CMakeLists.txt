@@ -95,3 +95,8 @@ set_tests_properties(test_aquasim_board PROPERTIES LABELS target TIMEOUT 120
 # What the supervisor costs per tick on the Cortex-M4F (QEMU -icount).
 aquaservo_add_target_test(test_supervisor_cost_qemu SOURCES test_supervisor_cost_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
+
+# Supervised PIL: the state machine and every fault kind over the link,
+# byte-identical to the host run (QEMU -icount).
+aquaservo_add_target_test(test_pil_supervised SOURCES test_pil_supervised.cc LIBS aquaservo_pil
+                          ARGS ${qemu_elf})

@@ -183,8 +183,6 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
   // After the parameter set: the sensor checks need the estimator, and the
   // Kalman design noise follows the set's sensor noise.
   finish_sensor_options(o.sensor);
-  if (o.spec.supervised && (!o.pil_elf.empty() || !o.serial_device.empty()))
-    throw cli::UsageError("--fault/--supervise: supervised runs are host (SIL) only so far, not with --pil/--serial");
   if (core::validate_design(c) == core::ConfigError::kUnstable) {
     char buf[200];
     std::snprintf(buf, sizeof buf,

@@ -9,6 +9,7 @@
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/motion/generator.h"
 #include "aquaservo/plant_sim/pil_image.h"
+#include "aquaservo/plant_sim/pil_supervised.h"
 #include "aquaservo/plant_sim/plant_factory.h"
 #include "aquaservo/plant_sim/sensors.h"
 
@@ -65,7 +66,10 @@ std::string describe(const hal::AdcScale& adc, const hal::DacScale& dac) {
 PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   PilResult result;
   PilTarget target;
-  if (!target.open(link, false, result.error)) return result;
+  // Supervised: under -icount shift=0 the target's compute time is its
+  // instruction count, not the host's scheduling, so the overrun monitor
+  // sees what a host-sim run sees (far below the period, or the injected stall).
+  if (!target.open(link, spec.supervised, result.error)) return result;
 
   const hal::AdcScale& adc = target.hello().adc;
   const hal::DacScale& dac = target.hello().dac;
@@ -83,6 +87,14 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
     result.error = "--sine and --trajectory stream the reference from the host: SIL only (no --pil/--serial)";
     result.refused = true;
     return result;
+  }
+  if (spec.supervised) {
+    result.error = supervised_pil_refusal(spec, target.hello());
+    if (!result.error.empty()) {
+      result.refused = true;
+      return result;
+    }
+    return run_pil_supervised(spec, target);
   }
   const core::ControllerConfig cfg = controller_config(spec);
   PilSession& session = target.session();

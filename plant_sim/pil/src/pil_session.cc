@@ -38,6 +38,7 @@ const char* type_name(protocol::Type t) {
     case protocol::Type::kBenchReply: return "bench reply";
   }
   if (t == protocol::kMoveToType) return "move-to";
+  if (t == protocol::kPlantSideType) return "plant side";
   if (t == protocol::kBenchMotionType) return "motion bench";
   return "unknown";
 }
@@ -162,6 +163,10 @@ bool PilSession::link_mode() {
 
 bool PilSession::setpoint(float r_m) {
   return request_ok(protocol::encode(protocol::Setpoint{r_m}), "setpoint");
+}
+
+bool PilSession::plant_side(const protocol::PlantSide& p) {
+  return request_ok(protocol::encode(p), "plant side");
 }
 
 bool PilSession::monitor_set(const protocol::MonitorWire& m) {

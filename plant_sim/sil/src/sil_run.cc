@@ -8,6 +8,7 @@
 #include "aquaservo/params/axis.h"
 #include "aquaservo/plant_sim/plant_factory.h"
 #include "aquaservo/plant_sim/fault_injector.h"
+#include "aquaservo/plant_sim/scenario_master.h"
 
 namespace aquaservo::plant_sim {
 
@@ -66,11 +67,7 @@ Trace run_sil(const RunSpec& spec) {
     if (spec.supervised) {
       // The scenario's master: ACTIVE, the setpoint as heartbeat every tick.
       faults.begin_tick(k);
-      const bool talking = !faults.link_silent();
-      const bool back = spec.return_tick >= 0 && k >= spec.return_tick;
-      const float r_m = back ? static_cast<float>(run_targets(spec).start_m) : cfg.setpoint_m;
-      const supervisor::TickOutputs out = control.tick(loop::MasterInputs{
-          supervisor::ControlWord::kRequestActive, talking, talking, r_m, 0});
+      const supervisor::TickOutputs out = control.tick(scenario_master(spec, faults, k));
       row.r_m = static_cast<double>(out.setpoint_m);
       row.state = static_cast<std::uint8_t>(out.state);
       row.status_word = out.status_word;

@@ -14,6 +14,7 @@
 #include "aquaservo/protocol/message_codec.h"
 #include "aquaservo/protocol/motion_codec.h"
 #include "aquaservo/protocol/param_codec.h"
+#include "aquaservo/protocol/plant_side_codec.h"
 
 namespace aquaservo::plant_sim {
 
@@ -44,6 +45,9 @@ class PilSession {
   /// Link mode: one supervised tick; out is what it decided, checked
   /// against the board's DAC.
   bool tick(const protocol::Tick& t, protocol::TickReply& out);
+  /// The plant side of the next tick (DAC read-back, compute stall): PIL
+  /// fault injection; true when the target accepted it.
+  bool plant_side(const protocol::PlantSide& p);
   /// Configures one monitor; true when the target accepted it.
   bool monitor_set(const protocol::MonitorWire& m);
   /// Reads one monitor's configuration back.

@@ -41,6 +41,15 @@ enum class PlantKind : std::uint8_t {
   kNonlinear,  ///< the valve-cylinder model of docs/nonlinear_model.md
 };
 
+/// One step of a scripted master (supervised runs, scenario_master.h):
+/// from tick from_tick on, the master sends control_word and setpoint_m
+/// every tick (a fault reset is a step with the bit followed by one without).
+struct MasterStep {
+  std::int64_t from_tick;     ///< first tick of the step
+  std::uint16_t control_word; ///< supervisor::ControlWord bits
+  float setpoint_m;           ///< setpoint sent with it, metres
+};
+
 /// Everything that defines one closed-loop run.
 struct RunSpec {
   Scenario scenario = Scenario::kShort;
@@ -67,6 +76,9 @@ struct RunSpec {
   std::vector<FaultSpec> faults;  ///< injections (supervised runs only)
   std::uint64_t fault_seed = 1;   ///< noise-burst seed (logged by the caller)
   std::int64_t return_tick = -1;  ///< supervised: from this tick the master commands the start position (-1: never)
+  /// Supervised: the master's script, steps in increasing from_tick; empty
+  /// (default): it requests ACTIVE on the run's setpoint from tick 0.
+  std::vector<MasterStep> master_script;
 };
 
 /// Where the plant starts at rest and where the run's reference ends.

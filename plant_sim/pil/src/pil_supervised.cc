@@ -1,0 +1,128 @@
+#include "aquaservo/plant_sim/pil_supervised.h"
+
+#include <cstdint>
+#include <string>
+
+#include "aquaservo/core/model.h"
+#include "aquaservo/hal/converters.h"
+#include "aquaservo/loop/supervisor_io.h"
+#include "aquaservo/plant_sim/fault_injector.h"
+#include "aquaservo/plant_sim/plant_factory.h"
+#include "aquaservo/plant_sim/scenario_master.h"
+#include "aquaservo/plant_sim/sensors.h"
+#include "aquaservo/supervisor/defaults.h"
+
+namespace aquaservo::plant_sim {
+
+namespace {
+
+// The supervisor-wide settings (not per monitor) have no link message: the
+// target keeps its defaults.
+bool wide_settings_default(const supervisor::SupervisorConfig& c) {
+  const supervisor::SupervisorConfig d = supervisor::default_config();
+  return c.soft_min_m == d.soft_min_m && c.soft_max_m == d.soft_max_m &&
+         c.following_speed_mps == d.following_speed_mps &&
+         c.innovation_sigma_m == d.innovation_sigma_m && c.innovation_drift == d.innovation_drift &&
+         c.sensor_noise_m == d.sensor_noise_m;
+}
+
+}  // namespace
+
+std::string supervised_pil_refusal(const RunSpec& spec, const protocol::HelloReply& hello) {
+  if (hello.board != protocol::BoardId::kQemuMps2An386)
+    return "--fault/--supervise with a target: the QEMU image only (a real board in link mode "
+           "never enables its valve and reads back its own converters)";
+  if (spec.axis || spec.design_plant_given)
+    return "--fault/--supervise with a target: the compiled-in design only (no --params)";
+  const SetpointKind k = spec.setpoint.kind;
+  if (k != SetpointKind::kScenario && k != SetpointKind::kStep)
+    return "--fault/--supervise: a supervised run follows a step setpoint only";
+  if (!wide_settings_default(spec.supervisor))
+    return "--fault/--supervise with a target: the link sets the monitors only; soft limits, "
+           "innovation scale and sensor noise stay the target's defaults";
+  return "";
+}
+
+PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
+  PilResult result;
+  PilSession& session = target.session();
+  const hal::AdcScale adc = target.hello().adc;
+  const hal::DacScale dac = target.hello().dac;
+  const core::ControllerConfig cfg = controller_config(spec);
+  const auto failed = [&](std::string why) {
+    result.error = target.annotate(std::move(why));
+    return result;
+  };
+  // As run_sil(): the controller, then the monitors (all of them, the link
+  // timeout included: the link-loss fault is the master falling silent
+  // in the tick frames, which the target's own link monitor must catch).
+  if (!session.link_mode() || !session.configure(cfg)) return failed(session.error());
+  for (std::size_t i = 0; i < supervisor::kMonitorCount; ++i) {
+    const supervisor::MonitorConfig& m = spec.supervisor.monitors[i];
+    if (!session.monitor_set({static_cast<supervisor::Monitor>(i), m.enabled, m.reaction,
+                              m.threshold, m.debounce_ticks}))
+      return failed(session.error());
+  }
+
+  const std::unique_ptr<PlantModel> owned = make_plant(spec);
+  PlantModel& plant = *owned;
+  SensorModel sensors(spec.converters);
+  FaultInjector faults(spec.faults, adc, spec.fault_seed);
+  // The loop's constructor writes the closed centre once (host-sim: the
+  // injector sees that write first).
+  std::int32_t written = dac.zero_code;
+  std::int32_t output = faults.dac_output(written);
+  float y_m = 0.0f;  // the loop's last valid measurement (zero before one)
+
+  result.trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);
+  for (std::int64_t k = 0; k <= spec.ticks; ++k) {
+    const auto x = plant.state();
+    faults.begin_tick(k);
+    const hal::SensorSample s = faults.sensor(sensors.sample(plant));
+    const std::string at = " (tick " + std::to_string(k) + ")";
+    // What a healthy board shows needs no message: the read-back equals
+    // the code written, the compute time is the target's own.
+    const auto stall_ns = static_cast<std::uint64_t>(faults.compute_stall_s() * 1e9);
+    if (output != written || stall_ns != 0) {
+      if (stall_ns > protocol::kMaxPlantStallNs)
+        return failed("--fault overrun: a stall above 0.1 s cannot be sent to the target" + at);
+      if (!session.plant_side({output != written, output, static_cast<std::uint32_t>(stall_ns)}))
+        return failed(session.error() + at);
+    }
+    const loop::MasterInputs m = scenario_master(spec, faults, k);
+    protocol::TickReply r{};
+    if (!session.tick({static_cast<std::uint32_t>(k), s, m.control_word, m.command_received,
+                       m.setpoint_received, m.setpoint_m},
+                      r))
+      return failed(session.error() + at);
+    if ((r.status_word & protocol::kStatusLinkLost) != 0)
+      return failed("the target's link watch fired: this host paused beyond the link timeout" + at);
+
+    TraceRow row{};
+    row.t_s = static_cast<double>(k) * core::kControlPeriodS;
+    row.r_m = static_cast<double>(r.setpoint_m);
+    row.status_word = static_cast<std::uint16_t>(r.status_word & ~protocol::kStatusLinkMode);
+    row.state = static_cast<std::uint8_t>(r.status_word & supervisor::StatusWord::kStateMask);
+    row.fault_taken = static_cast<std::uint8_t>(r.fault_taken);
+    if (loop::sample_verdict(s, adc, cfg.estimator) == supervisor::PositionInput::kValid)
+      y_m = hal::counts_to_metres(s.position_code, adc);
+    row.y_m = static_cast<double>(y_m);
+    for (int i = 0; i < 3; ++i) {
+      row.x[i] = x(i, 0);
+      row.xh[i] = static_cast<double>(r.estimate[i]);
+    }
+    written = r.valve_code;
+    output = faults.dac_output(written);
+    row.u_v = r.valve_enabled ? faults.valve_volts(hal::counts_to_volts(output, dac)) : 0.0;
+    row.valve_code = written;
+    result.trace.rows.push_back(row);
+    if (faults.jammed()) plant.block();
+    plant.advance(row.u_v);
+  }
+  protocol::DeviceStatus st{};
+  if (!session.control(supervisor::ControlWord::kRequestDisabled, st)) return failed(session.error());
+  result.ok = true;
+  return result;
+}
+
+}  // namespace aquaservo::plant_sim

@@ -1,0 +1,39 @@
+// The master of a supervised run (aquasim run --supervise / --fault): what
+// it sends the device each tick. run_sil() hands it to the loop in-process,
+// run_pil() puts it in the tick frame, so both paths drive the supervisor
+// with the same inputs.
+#pragma once
+
+#include <cstdint>
+
+#include "aquaservo/loop/supervisor_io.h"
+#include "aquaservo/plant_sim/fault_injector.h"
+#include "aquaservo/plant_sim/scenario.h"
+#include "aquaservo/supervisor/device_state.h"
+
+namespace aquaservo::plant_sim {
+
+/// The scenario's master at tick k: requests ACTIVE and sends the setpoint
+/// as its heartbeat every tick (the start position from spec.return_tick
+/// on), or follows spec.master_script; nothing is received once an
+/// injected link-loss is active (faults.begin_tick(k) already called). Pure.
+inline loop::MasterInputs scenario_master(const RunSpec& spec, const FaultInjector& faults,
+                                          std::int64_t k) {
+  const bool talking = !faults.link_silent();
+  const MasterStep* step = nullptr;
+  for (const MasterStep& s : spec.master_script)
+    if (s.from_tick <= k) step = &s;
+  if (!spec.master_script.empty()) {
+    // Before the script's first step the master asks for nothing (DISABLED).
+    const MasterStep none{0, supervisor::ControlWord::kRequestDisabled,
+                          controller_config(spec).setpoint_m};
+    const MasterStep& s = step != nullptr ? *step : none;
+    return loop::MasterInputs{s.control_word, talking, talking, s.setpoint_m, 0};
+  }
+  const bool back = spec.return_tick >= 0 && k >= spec.return_tick;
+  const float r_m = back ? static_cast<float>(run_targets(spec).start_m)
+                         : controller_config(spec).setpoint_m;
+  return loop::MasterInputs{supervisor::ControlWord::kRequestActive, talking, talking, r_m, 0};
+}
+
+}  // namespace aquaservo::plant_sim
