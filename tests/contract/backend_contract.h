@@ -7,10 +7,13 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 #include "aquaservo/core/config.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/supervisor/device_state.h"
+#include "aquaservo/supervisor/fault_code.h"
 #include "check.h"
 
 namespace aquaservo::test {
@@ -142,6 +145,85 @@ inline void run_backend_contract(BoardUnderTest& board) {
   n = board.tick(hal::SensorSample{code_of(0.279, adc), std::nanf(""), 0.0f, true});
   CHECK(!n.valve_enabled);
   CHECK(n.valve_code == dac.zero_code);
+}
+
+/// What a supervised tick decided and drove.
+struct SupervisedObservation {
+  std::int32_t valve_code;           ///< DAC code written
+  bool valve_enabled;                ///< enable line driven
+  supervisor::DeviceState state;     ///< after the tick
+  supervisor::FaultCode fault_taken; ///< fault that entered FAULT_REACTION, kNone if none
+};
+
+/// A board running supervised ticks (device state machine and monitors,
+/// default monitor settings), for the valve read-back clauses.
+class SupervisedBoardUnderTest {
+ public:
+  virtual ~SupervisedBoardUnderTest() = default;
+  virtual hal::AdcScale position_scale() = 0;
+  virtual hal::DacScale valve_scale() = 0;
+  /// Configures the controller; true when accepted. State DISABLED after
+  /// the next tick.
+  virtual bool configure(const core::ControllerConfig& cfg) = 0;
+  /// One supervised tick: the sample, the master's control word (sent
+  /// with a heartbeat and setpoint r_m). dac_readback: the code the DAC
+  /// output reads back as during this tick instead of the code the last
+  /// tick wrote (nullopt: the converter follows). After the tick the
+  /// adapter checks what the board's own read-back registers show.
+  virtual SupervisedObservation tick(const hal::SensorSample& s, std::uint16_t control_word,
+                                     float r_m, std::optional<std::int32_t> dac_readback) = 0;
+};
+
+/// The valve outputs' read-back as the supervisor uses it: an enable and a
+/// DAC that follow what was written never raise a fault (on, off, centred,
+/// saturated), and a DAC read-back one count off what was written trips
+/// the DAC read-back fault (threshold 0 counts) in that tick, with the
+/// valve off and centred at once, whether the axis is driven or DISABLED.
+inline void run_readback_contract(SupervisedBoardUnderTest& board) {
+  using S = supervisor::DeviceState;
+  using F = supervisor::FaultCode;
+  using W = supervisor::ControlWord;
+  const hal::AdcScale adc = board.position_scale();
+  const hal::DacScale dac = board.valve_scale();
+  const auto sample = [&](double pos_m) { return hal::SensorSample{code_of(pos_m, adc), 0.0f, 0.0f, true}; };
+  const float r = 0.28f;
+  core::ControllerConfig cfg;
+  CHECK(board.configure(cfg));
+
+  // R1. DISABLED: off and centred, the centre read back, no fault.
+  SupervisedObservation o = board.tick(sample(0.28), W::kRequestDisabled, r, std::nullopt);
+  CHECK(o.state == S::kDisabled && !o.valve_enabled && o.valve_code == dac.zero_code);
+  CHECK(o.fault_taken == F::kNone);
+
+  // R2. Enabled and driven, then a setpoint 20 mm ahead (Kp e = 50 V,
+  //     saturated): the read-back follows the enable going on and the
+  //     DAC's +10 V code, no fault.
+  o = board.tick(sample(0.28), W::kRequestActive, r, std::nullopt);
+  CHECK(o.state == S::kHold && o.valve_enabled && o.fault_taken == F::kNone);
+  for (int i = 0; i < 3; ++i) {
+    o = board.tick(sample(0.28), W::kRequestActive, 0.30f, std::nullopt);
+    CHECK(o.state == S::kActive && o.valve_enabled && o.fault_taken == F::kNone);
+  }
+  CHECK(o.valve_code == hal::volts_to_counts(10.0f, dac));
+
+  // R3. The DAC output reads back one count below what was written: the
+  //     DAC read-back fault, the valve off and centred in the same tick.
+  o = board.tick(sample(0.28), W::kRequestActive, 0.30f, o.valve_code - 1);
+  CHECK(o.fault_taken == F::kDacReadback);
+  CHECK(o.state == S::kFaultReaction && !o.valve_enabled && o.valve_code == dac.zero_code);
+  o = board.tick(sample(0.28), W::kRequestActive, 0.30f, std::nullopt);
+  CHECK(o.state == S::kFaultDisabled && !o.valve_enabled && o.valve_code == dac.zero_code);
+
+  // R4. The read-back agrees again (the cause is gone): a reset with the
+  //     request lowered is accepted, DISABLED.
+  o = board.tick(sample(0.28), W::kRequestDisabled | W::kFaultReset, r, std::nullopt);
+  CHECK(o.state == S::kDisabled && o.fault_taken == F::kNone);
+
+  // R5. In DISABLED too: the centre code read back one count high trips it.
+  o = board.tick(sample(0.28), W::kRequestDisabled, r, dac.zero_code + 1);
+  CHECK(o.fault_taken == F::kDacReadback && !o.valve_enabled);
+  o = board.tick(sample(0.28), W::kRequestDisabled, r, std::nullopt);
+  CHECK(o.state == S::kFaultDisabled);
 }
 
 }  // namespace aquaservo::test

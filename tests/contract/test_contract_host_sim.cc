@@ -41,6 +41,39 @@ class HostSimBoard final : public test::BoardUnderTest {
   loop::ControlLoop<hal::HostSimBackend> loop_;
 };
 
+// Supervised ticks on the host double; the read-back seam is the
+// backend's override_next_readback().
+class HostSimSupervisedBoard final : public test::SupervisedBoardUnderTest {
+ public:
+  HostSimSupervisedBoard()
+      : plant_(core::kNominalPlant, core::kControlPeriodS), backend_(plant_, {}), loop_(backend_) {
+    plant_.reset_at_rest(0.28);
+  }
+  hal::AdcScale position_scale() override { return backend_.position_scale(); }
+  hal::DacScale valve_scale() override { return backend_.valve_scale(); }
+  bool configure(const core::ControllerConfig& cfg) override {
+    return loop_.configure(cfg) == core::ConfigError::kOk;
+  }
+  test::SupervisedObservation tick(const hal::SensorSample& s, std::uint16_t word, float r_m,
+                                   std::optional<std::int32_t> readback) override {
+    backend_.override_next_sample(s);
+    if (readback) backend_.override_next_readback(*readback);
+    const supervisor::TickOutputs out = loop_.tick(loop::MasterInputs{word, true, true, r_m, 0});
+    // Read-back registers of a healthy converter: what was written.
+    const hal::ValveReadback rb = backend_.valve_readback();
+    CHECK(readback.has_value() || (rb.code == backend_.valve_code() && rb.enabled == backend_.valve_enabled()));
+    const test::SupervisedObservation o{backend_.valve_code(), backend_.valve_enabled(), out.state,
+                                        out.fault_taken};
+    backend_.advance();
+    return o;
+  }
+
+ private:
+  plant_sim::Plant plant_;
+  hal::HostSimBackend backend_;
+  loop::ControlLoop<hal::HostSimBackend> loop_;
+};
+
 }  // namespace
 
 int main() {
@@ -51,5 +84,7 @@ int main() {
   twelve.dac_bits = 12;
   HostSimBoard coarse{twelve};
   test::run_backend_contract(coarse);
+  HostSimSupervisedBoard supervised;
+  test::run_readback_contract(supervised);
   return test::finish("test_contract_host_sim");
 }

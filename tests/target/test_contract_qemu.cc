@@ -58,6 +58,37 @@ class QemuBoard final : public test::BoardUnderTest {
   std::uint32_t seq_ = 0;
 };
 
+// Supervised tick frames on a second image (the first ran unsupervised
+// samples, which it keeps for its session); the read-back seam is the
+// plant-side request, and the board's own registers are read back with an
+// observe request after every tick.
+class QemuSupervisedBoard final : public test::SupervisedBoardUnderTest {
+ public:
+  explicit QemuSupervisedBoard(plant_sim::PilTarget& t) : t_(t) {}
+  hal::AdcScale position_scale() override { return t_.hello().adc; }
+  hal::DacScale valve_scale() override { return t_.hello().dac; }
+  bool configure(const core::ControllerConfig& cfg) override { return t_.session().configure(cfg); }
+  test::SupervisedObservation tick(const hal::SensorSample& s, std::uint16_t word, float r_m,
+                                   std::optional<std::int32_t> readback) override {
+    plant_sim::PilSession& session = t_.session();
+    if (readback) CHECK(session.plant_side({true, *readback, 0}));
+    protocol::TickReply r{};
+    const bool ok = session.tick({seq_++, s, word, true, true, r_m}, r);
+    if (!ok) std::fprintf(stderr, "tick: %s\n", session.error().c_str());
+    CHECK(ok);
+    protocol::ObserveReply o{};
+    CHECK(session.observe(o));
+    CHECK(o.valve_code == r.valve_code && o.valve_enabled == r.valve_enabled);
+    return {r.valve_code, r.valve_enabled,
+            static_cast<supervisor::DeviceState>(r.status_word & supervisor::StatusWord::kStateMask),
+            r.fault_taken};
+  }
+
+ private:
+  plant_sim::PilTarget& t_;
+  std::uint32_t seq_ = 0;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,5 +114,17 @@ int main(int argc, char** argv) {
   }
   QemuBoard board(target);
   test::run_backend_contract(board);
+
+  plant_sim::PilTarget supervised_target;
+  if (!supervised_target.open(link, false, err)) {
+    std::fprintf(stderr, "test_contract_qemu: %s\n", err.c_str());
+    return 1;
+  }
+  if (!supervised_target.session().link_mode() || !supervised_target.session().monitor_set(watch)) {
+    std::fprintf(stderr, "test_contract_qemu: %s\n", supervised_target.session().error().c_str());
+    return 1;
+  }
+  QemuSupervisedBoard supervised(supervised_target);
+  test::run_readback_contract(supervised);
   return test::finish("test_contract_qemu");
 }

@@ -82,12 +82,15 @@ class HostSimBackend {
     plant_.advance(applied_volts());
     ++tick_;
     in_tick_ = false;
+    readback_pending_ = false;
   }
 
   /// What the converter outputs and the enable acknowledge, as a board's
   /// read-back registers report them (the DAC output differs from the
   /// written code only under an injected valve-stuck fault).
-  ValveReadback valve_readback() const { return {output_code_, enabled_}; }
+  ValveReadback valve_readback() const {
+    return {readback_pending_ ? readback_override_ : output_code_, enabled_};
+  }
 
   /// Injects faults (not owned; nullptr: none). The driver calls
   /// faults->begin_tick() before each tick. Set before the loop runs.
@@ -99,6 +102,14 @@ class HostSimBackend {
   void override_next_sample(const SensorSample& sample) {
     override_ = sample;
     override_pending_ = true;
+  }
+
+  /// Makes the DAC read-back of the next tick (until advance()) show code
+  /// instead of the converter's output: the contract tests' seam for a
+  /// read-back that disagrees with what was written.
+  void override_next_readback(std::int32_t code) {
+    readback_override_ = code;
+    readback_pending_ = true;
   }
 
   /// Enable-line state, for contract tests.
@@ -118,6 +129,8 @@ class HostSimBackend {
   bool in_tick_ = false;  // between read_sensors() and advance()
   plant_sim::FaultInjector* faults_ = nullptr;
   bool override_pending_ = false;
+  bool readback_pending_ = false;  // override_next_readback() until advance()
+  std::int32_t readback_override_ = 0;
   SensorSample override_{};
   Tick tick_ = 0;
   std::uint64_t watchdog_refreshes_ = 0;
