@@ -21,6 +21,11 @@ target_include_directories(aquaservo_motion INTERFACE ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(aquaservo_motion INTERFACE aquaservo_core)
 target_link_libraries(aquaservo_loop INTERFACE aquaservo_motion)
 
+# Trace capture ring (issue 8 telemetry): pure, header-only, no heap.
+add_library(aquaservo_trace INTERFACE)
+target_include_directories(aquaservo_trace INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/trace/include)
+target_compile_features(aquaservo_trace INTERFACE cxx_std_20)
+
 # Host <-> target link frames (processor in the loop, board link).
 add_subdirectory(protocol)
 

@@ -23,3 +23,4 @@ aquaservo_add_test(test_ident_experiment LABELS unit SOURCES test_ident_experime
 aquaservo_add_test(test_stability LABELS unit SOURCES test_stability.cc LIBS aquaservo_plant)
 # Fuzz: >= 1e6 random and mutated frames through the application (label fuzz).
 aquaservo_add_test(test_fuzz_frames LABELS fuzz SOURCES test_fuzz_frames.cc LIBS aquaservo_app)
+aquaservo_add_test(test_trace_capture LABELS unit SOURCES test_trace_capture.cc LIBS aquaservo_app)

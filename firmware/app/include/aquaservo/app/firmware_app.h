@@ -21,6 +21,7 @@
 #include "aquaservo/app/bench.h"
 #include "aquaservo/app/board.h"
 #include "aquaservo/app/param_service.h"
+#include "aquaservo/app/telemetry_service.h"
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/stability.h"
 #include "aquaservo/loop/control_loop.h"
@@ -82,6 +83,8 @@ class FirmwareApp {
   const loop::ControlLoop<B>& loop() const { return loop_; }
   /// What the next supervised tick will be told the master sent; main context.
   const loop::MasterInputs& master() const { return master_; }
+  /// Trace capture and timing download (for tests); main context.
+  const TelemetryService& telemetry() const { return telemetry_; }
 
   /// Drains the link: every complete frame gets exactly one reply. Main
   /// context; never blocks beyond the UART transmit of the replies. Where
@@ -115,6 +118,7 @@ class FirmwareApp {
     if (link_lost_) master_.control_word = supervisor::ControlWord::kRequestDisabled;
     last_ = loop_.tick(master_, due);
     ticked_ = true;
+    telemetry_.record(loop_, last_, status_word());
     master_.command_received = false;
     master_.setpoint_received = false;
   }
@@ -164,6 +168,7 @@ class FirmwareApp {
 
   void handle(const protocol::Frame& f) {
     if (ParamService<F>::handles(f.type)) return on_param(f);
+    if (TelemetryService::handles(f.type)) return telemetry_.handle(f, board_, loop_.timing());
     const Type t = static_cast<Type>(f.type);
     switch (t) {
       case Type::kHello: return on_hello(f);
@@ -488,6 +493,7 @@ class FirmwareApp {
   bool ticked_ = false;        // last_ holds a supervised tick's outputs
   bool link_lost_ = false;     // link mode: the host fell silent; reset to clear
   ParamService<F> params_;     // after flash_: it boots from it
+  TelemetryService telemetry_{};  // trace capture, timing download
 };
 
 }  // namespace aquaservo::app
