@@ -41,7 +41,8 @@ target_link_libraries(aquaservo_sim PUBLIC aquaservo_analysis aquaservo_hal_host
 
 # Processor-in-the-loop harness: target link, protocol session, run_pil().
 add_library(aquaservo_pil STATIC pil/src/pil_link.cc pil/src/pil_session.cc pil/src/pil_run.cc
-            pil/src/pil_callgraph.cc pil/src/pil_image.cc pil/src/pil_checks.cc)
+            pil/src/pil_callgraph.cc pil/src/pil_image.cc pil/src/pil_checks.cc
+            pil/src/telemetry_client.cc)
 target_include_directories(aquaservo_pil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pil/include)
 target_link_libraries(aquaservo_pil PUBLIC aquaservo_sim aquaservo_protocol)
 

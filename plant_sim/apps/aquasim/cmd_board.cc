@@ -13,6 +13,7 @@
 #include "aquaservo/plant_sim/pil_image.h"
 #include "aquaservo/plant_sim/pil_link.h"
 #include "aquaservo/plant_sim/pil_run.h"
+#include "aquaservo/trace/trace_ring.h"
 #include "commands.h"
 
 namespace aquaservo::aquasim {
@@ -20,16 +21,8 @@ namespace aquaservo::aquasim {
 using namespace cli;
 namespace {
 
-struct BoardOptions {
-  std::vector<std::string> actions;
-  std::string serial_device, pil_elf;
-  float setpoint_m = 0.25f;
-  double seconds = 1.0;
-  int link_timeout_ms = 0;  // 0: leave the board's
-};
-
-const char* kActions[] = {"status", "faults", "clear-faults", "enable", "hold",
-                          "disable", "reset", "move", "wait"};
+const char* kActions[] = {"status", "faults", "clear-faults", "enable", "hold", "disable", "reset",
+                          "move", "wait", "trace-arm", "trace-trigger", "trace-download", "timing"};
 
 const char* state_name(std::uint16_t status_word) {
   using S = supervisor::DeviceState;
@@ -53,24 +46,31 @@ void print_status(const protocol::DeviceStatus& s) {
 
 }  // namespace
 
-Command board_command(std::vector<std::string>& actions, std::string& serial, std::string& pil,
-                      float& setpoint_m, double& seconds, int& link_timeout_ms) {
-  return {"aquasim board", "drive a board over the link: status, faults, enable/hold/disable, move", {
-      text("--serial", "DEVICE", serial, "a serial device", "the board on this serial device",
+Command board_command(BoardOptions& o) {
+  return {"aquasim board", "drive a board over the link: status, faults, enable/hold/disable, move, trace, timing", {
+      text("--serial", "DEVICE", o.serial_device, "a serial device", "the board on this serial device",
            [](const Flag& self, const std::string& v) {
              std::string why;
              if (!plant_sim::check_serial_device(v, why))
                throw UsageError(self.name + ": " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
            }),
-      text("--pil", "QEMU_IMAGE.elf", pil, "the qemu-m4f ARM ELF image", "the QEMU image instead of a board",
+      text("--pil", "QEMU_IMAGE.elf", o.pil_elf, "the qemu-m4f ARM ELF image", "the QEMU image instead of a board",
            [](const Flag& self, const std::string& v) {
              std::string why;
              if (!plant_sim::check_arm_elf(v, why)) throw UsageError(self.name + ": " + why);
            }),
-      number("--setpoint", "METRES", "m", setpoint_m, 0.0, 0.5, "target of the move action (stroke 0..0.5 m)"),
-      number("--seconds", "S", "s", seconds, 0.0, 3600.0, "how long the wait action keeps the link alive (heartbeat every 10 ms)"),
-      integer("--link-timeout-ms", "MS", "ms", link_timeout_ms, 0, 10000,
+      number("--setpoint", "METRES", "m", o.setpoint_m, 0.0, 0.5, "target of the move action (stroke 0..0.5 m)"),
+      number("--seconds", "S", "s", o.seconds, 0.0, 3600.0, "how long the wait action keeps the link alive (heartbeat every 10 ms)"),
+      integer("--link-timeout-ms", "MS", "ms", o.link_timeout_ms, 0, 10000,
               "set the board's link monitor first (0: leave it; 2..10000 ms)"),
+      integer("--post-ticks", "TICKS", "ticks", o.post_ticks, 0, static_cast<int>(trace::kTargetDepth) - 1,
+              "trace-arm: ticks recorded after the trigger tick (the ring holds 512: the rest before it)"),
+      choice("--trigger", o.trigger, {"fault", "command"},
+             "trace-arm: fault = a fault entering FAULT_REACTION or trace-trigger freezes the capture; command = only trace-trigger"),
+      number("--freeze-wait", "S", "s", o.freeze_wait_s, 0.0, 3600.0,
+             "trace-download: how long to wait for the capture to freeze (heartbeats meanwhile)"),
+      output("--csv", o.csv_path, "trace-download: the capture as the CSV `aquasim run --csv` writes"),
+      output("--json", o.json_path, "timing: the timing records as JSON (without it: printed only)"),
   },
   "actions, in order: status (state, status word, position), faults (the fault history),\n"
   "clear-faults, enable (ACTIVE), hold (HOLD), disable (DISABLED), reset (fault reset with\n"
@@ -78,16 +78,17 @@ Command board_command(std::vector<std::string>& actions, std::string& serial, st
   "A control word takes effect at the board's next tick. Without heartbeats the board's link\n"
   "monitor takes its reaction after its timeout (default 50 ms): use wait, or --link-timeout-ms.\n"
   "With --pil the QEMU image has no ticks of its own (its ticks come from a PIL run), so\n"
-  "enable/hold are refused there; status, faults and the monitor settings answer.\n",
-  {"ACTION...", "status | faults | clear-faults | enable | hold | disable | reset | move | wait", &actions, 1}};
+  "enable/hold are refused there; status, faults and the monitor settings answer.\n"
+  "Telemetry: trace-arm (--post-ticks, --trigger), trace-trigger, trace-download (waits up to\n"
+  "--freeze-wait for the capture to freeze, writes --csv; x1..x3 there are y, xh2, xh3: a board\n"
+  "does not know the plant's true state), timing (latency, period, compute; --json).\n",
+  {"ACTION...", "status | faults | clear-faults | enable | hold | disable | reset | move | wait | trace-arm | "
+                "trace-trigger | trace-download | timing", &o.actions, 1}};
 }
 
 int cmd_board(int argc, char** argv) {
   BoardOptions o;
-  if (!parse(board_command(o.actions, o.serial_device, o.pil_elf, o.setpoint_m, o.seconds,
-                           o.link_timeout_ms),
-             argc, argv))
-    return 0;
+  if (!parse(board_command(o), argc, argv)) return 0;
   if (o.serial_device.empty() == o.pil_elf.empty())
     throw UsageError("give exactly one of --serial DEVICE and --pil IMAGE");
   if (o.link_timeout_ms == 1) throw UsageError("--link-timeout-ms: expected 0 or [2, 10000] ms, got '1'");
@@ -96,8 +97,17 @@ int cmd_board(int argc, char** argv) {
     for (const char* k : kActions) known = known || a == k;
     if (!known)
       throw UsageError("unknown action '" + a +
-                       "' (expected status|faults|clear-faults|enable|hold|disable|reset|move|wait)");
+                       "' (expected status|faults|clear-faults|enable|hold|disable|reset|move|wait|"
+                       "trace-arm|trace-trigger|trace-download|timing)");
   }
+  bool downloads = false, timing = false;
+  for (const std::string& a : o.actions) {
+    downloads = downloads || a == "trace-download";
+    timing = timing || a == "timing";
+  }
+  if (downloads && o.csv_path.empty()) throw UsageError("trace-download: give --csv FILE");
+  if (!downloads && !o.csv_path.empty()) throw UsageError("--csv: only with the trace-download action");
+  if (!timing && !o.json_path.empty()) throw UsageError("--json: only with the timing action");
   plant_sim::PilLink link;
   link.kind = o.pil_elf.empty() ? plant_sim::PilLink::Kind::kSerial : plant_sim::PilLink::Kind::kQemu;
   link.path = o.pil_elf.empty() ? o.serial_device : o.pil_elf;
@@ -121,6 +131,9 @@ int cmd_board(int argc, char** argv) {
   protocol::DeviceStatus st{};
   for (const std::string& a : o.actions) {
     const char* name = a.c_str();
+    const int t = board_telemetry_action(a, s, target.hello(), o);
+    if (t > 0) return 1;
+    if (t == 0) continue;
     if (a == "status") {
       if (!s.heartbeat(st)) return fail(name);
       print_status(st);

@@ -10,6 +10,7 @@
 #include "aquaservo/core/config.h"
 #include "design_flags.h"
 #include "aquaservo/plant_sim/identify_run.h"
+#include "aquaservo/plant_sim/pil_session.h"
 #include "aquaservo/plant_sim/sensors.h"
 #include "sensor_options.h"
 
@@ -98,9 +99,29 @@ int cmd_params(int argc, char** argv);
 /// `aquasim run --scenario short|long [...]`: one closed-loop run.
 int cmd_run(int argc, char** argv);
 
+/// Options of `aquasim board`.
+struct BoardOptions {
+  std::vector<std::string> actions;
+  std::string serial_device, pil_elf;
+  float setpoint_m = 0.25f;
+  double seconds = 1.0;
+  int link_timeout_ms = 0;  ///< 0: leave the board's
+  // Telemetry actions (board_telemetry.cc).
+  int post_ticks = 128;        ///< trace-arm: ticks recorded after the trigger tick
+  int trigger = 0;             ///< trace-arm: 0 fault (a fault or trace-trigger), 1 command only
+  double freeze_wait_s = 2.0;  ///< trace-download: how long to wait for the capture to freeze
+  std::string csv_path;        ///< trace-download: the CSV
+  std::string json_path;       ///< timing: the JSON (empty: print only)
+};
+
 /// The table of `aquasim board`.
-cli::Command board_command(std::vector<std::string>& actions, std::string& serial, std::string& pil,
-                           float& setpoint_m, double& seconds, int& link_timeout_ms);
+cli::Command board_command(BoardOptions& o);
+
+/// Runs one telemetry action of `aquasim board` (trace-arm, trace-trigger,
+/// trace-download, timing) on an open session: 0 done, 1 refused or
+/// failed (the reason printed), -1 not a telemetry action.
+int board_telemetry_action(const std::string& action, plant_sim::PilSession& s,
+                           const protocol::HelloReply& hello, const BoardOptions& o);
 /// `aquasim board ACTION... --serial DEV|--pil IMAGE`: drive a board over the link.
 int cmd_board(int argc, char** argv);
 /// `aquasim identify-run --csv FILE [...]`: the identification experiment in SIL.

@@ -1,6 +1,7 @@
 #include "aquaservo/plant_sim/pil_session.h"
 
 #include "aquaservo/plant_sim/pil_checks.h"
+#include "aquaservo/protocol/telemetry_messages.h"
 #include "aquaservo/supervisor/fault_history.h"
 
 #include <chrono>
@@ -24,6 +25,14 @@ const char* type_name(protocol::Type t) {
   if (t == d::kFaultReply) return "fault reply";
   if (t == d::kTick) return "tick";
   if (t == d::kTickReply) return "tick reply";
+  namespace tl = protocol::telemetry;
+  if (t == tl::kTraceArm) return "trace arm";
+  if (t == tl::kTraceTrigger) return "trace trigger";
+  if (t == tl::kTraceInfo || t == tl::kTraceInfoReply) return "trace info";
+  if (t == tl::kTraceRead) return "trace read";
+  if (t == tl::kTraceRecord) return "trace record";
+  if (t == tl::kTimingSnapshot || t == tl::kTimingSummary) return "timing snapshot";
+  if (t == tl::kTimingRead || t == tl::kTimingBins) return "timing bins";
   switch (t) {
     case protocol::Type::kHello: return "hello";
     case protocol::Type::kConfig: return "config";

@@ -17,10 +17,8 @@
 
 namespace aquaservo::app {
 
-/// Ticks the target's trace capture holds: 512 ticks = 0.512 s at 1 kHz,
-/// 36 B each = 18 KiB of RAM (docs/supervisor.md, "Trace capture", for
-/// the RAM budget of both images).
-inline constexpr std::size_t kTraceDepth = 512;
+/// Ticks the target's trace capture holds (trace::kTargetDepth).
+inline constexpr std::size_t kTraceDepth = trace::kTargetDepth;
 
 /// Trace capture and timing download for one FirmwareApp. record() runs in
 /// the tick; handle() in the main context (it masks the tick where it

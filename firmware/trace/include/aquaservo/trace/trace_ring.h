@@ -39,6 +39,11 @@ inline constexpr std::uint8_t kFlagTrigger = 1u << 1;
 /// Every flag bit defined (a reader refuses others).
 inline constexpr std::uint8_t kFlagsDefined = kFlagEnabled | kFlagTrigger;
 
+/// Ticks the target images' capture holds: 512 = 0.512 s at 1 kHz, 36 B
+/// each = 18 KiB of RAM (docs/supervisor.md, "Trace capture": the RAM of
+/// both images).
+inline constexpr std::size_t kTargetDepth = 512;
+
 /// Where a capture is. Wire values (telemetry messages): never renumber.
 enum class Phase : std::uint8_t {
   kIdle = 0,       ///< not armed, nothing held

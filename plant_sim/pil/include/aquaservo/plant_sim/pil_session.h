@@ -76,6 +76,18 @@ class PilSession {
   /// Reason of the last failure.
   const std::string& error() const { return error_; }
 
+  /// For the clients of other message groups (telemetry_client.h): send
+  /// one frame; await a frame of type want (a kStatus refusal fails it);
+  /// send and expect kStatus kOk; record a failure. Errors as above.
+  bool send_frame(const protocol::Wire& w) { return send(w); }
+  bool await_frame(protocol::Type want, protocol::Frame& out, int timeout_ms) {
+    return await(want, out, timeout_ms);
+  }
+  bool request_status(const protocol::Wire& w, const char* what) { return request_ok(w, what); }
+  bool refuse(std::string why) { return fail(std::move(why)); }
+  /// The bound of each reply, ms.
+  int reply_timeout_ms() const { return timeout_ms_; }
+
  private:
   bool send(const protocol::Wire& w);
   // Sends w and expects a kStatus kOk; what names the request in errors.
