@@ -95,3 +95,7 @@ set_tests_properties(test_aquasim_board PROPERTIES LABELS target TIMEOUT 120
 # What the supervisor costs per tick on the Cortex-M4F (QEMU -icount).
 aquaservo_add_target_test(test_supervisor_cost_qemu SOURCES test_supervisor_cost_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
+
+# Trace capture and timing download over the link (telemetry group).
+aquaservo_add_target_test(test_trace_qemu SOURCES test_trace_qemu.cc LIBS aquaservo_pil
+                          ARGS ${qemu_elf})
