@@ -6,7 +6,10 @@
 // word, the setpoint, the supervisor configuration, the master inputs
 // pending for the next tick and the valve outputs are exactly as before.
 // Frames the application accepted (a valid control word, setpoint, tick,
-// configuration ...) may change them; the snapshot is then retaken.
+// configuration, trace arm or trigger ...) may change them; the snapshot
+// is then retaken. The telemetry group (trace capture, timing download)
+// is in the generator too: its refused frames must not arm, trigger or
+// change the capture either.
 //
 // usage: test_fuzz_frames [FRAMES_PER_SITUATION [SEED]]   (default 350000, seed 1)
 #include <cstdio>
@@ -46,11 +49,19 @@ struct Snapshot {
   std::int32_t valve_code;
   bool valve_enabled;
   bool hw_ticks, link_mode, watchdog;
+  // Telemetry: the capture's number, phase, records held, trigger source.
+  std::uint16_t capture;
+  trace::Phase phase;
+  std::size_t trace_size;
+  std::size_t post_ticks;
+  bool on_fault;
 };
 
 Snapshot take(const App& a, const FakeBoard& b) {
+  const app::TelemetryService& t = a.telemetry();
   return {a.state(), a.status_word(), a.loop().setpoint(), a.loop().supervisor().config(),
-          a.master(), b.valve_code, b.valve_enabled, b.hw_ticks, b.link_mode, b.watchdog};
+          a.master(), b.valve_code, b.valve_enabled, b.hw_ticks, b.link_mode, b.watchdog,
+          t.capture(), t.ring().phase(), t.ring().size(), t.ring().post_ticks(), t.ring().on_fault()};
 }
 
 bool same(const supervisor::SupervisorConfig& x, const supervisor::SupervisorConfig& y) {
@@ -74,14 +85,17 @@ bool same(const Snapshot& x, const Snapshot& y) {
          x.master.setpoint_received == y.master.setpoint_received &&
          std::memcmp(&x.master.setpoint_m, &y.master.setpoint_m, 4) == 0 &&
          x.valve_code == y.valve_code && x.valve_enabled == y.valve_enabled &&
-         x.hw_ticks == y.hw_ticks && x.link_mode == y.link_mode && x.watchdog == y.watchdog;
+         x.hw_ticks == y.hw_ticks && x.link_mode == y.link_mode && x.watchdog == y.watchdog &&
+         x.capture == y.capture && x.phase == y.phase && x.trace_size == y.trace_size &&
+         x.post_ticks == y.post_ticks && x.on_fault == y.on_fault;
 }
 
 const std::int32_t kCode0275 = 590558003;  // 0.275 m on the ideal ADC
 
 // Valid frames of every request type: the seeds mutations start from.
 protocol::Wire seed_frame(Rng& r) {
-  switch (r.below(14)) {
+  namespace tl = protocol::telemetry;
+  switch (r.below(20)) {
     case 0: return protocol::encode(protocol::Hello{});
     case 1: return protocol::encode(core::ControllerConfig{});
     case 2: return protocol::encode(protocol::Sample{r.below(1000), {kCode0275, 0.0f, 0.0f, true}});
@@ -97,6 +111,18 @@ protocol::Wire seed_frame(Rng& r) {
     case 10: return protocol::encode(protocol::MonitorGet{supervisor::Monitor::kOverrun});
     case 11: return protocol::encode(protocol::FaultRead{0});
     case 12: return protocol::encode_empty(protocol::device::kFaultClear);
+    case 13: return protocol::encode(protocol::TraceArm{static_cast<std::uint16_t>(r.below(600)), r.below(2) != 0});
+    case 14: return protocol::encode_telemetry(tl::kTraceTrigger);
+    case 15: return protocol::encode_telemetry(tl::kTraceInfo);
+    case 16:
+      return protocol::encode(protocol::TraceRead{static_cast<std::uint16_t>(r.below(3)),
+                                                  static_cast<std::uint16_t>(r.below(520)),
+                                                  static_cast<std::uint8_t>(r.below(18))});
+    case 17: return protocol::encode_telemetry(tl::kTimingSnapshot);
+    case 18:
+      return protocol::encode(protocol::TimingRead{static_cast<std::uint16_t>(r.below(3)),
+                                                   static_cast<protocol::TimingHistogram>(r.below(4)),
+                                                   static_cast<std::uint16_t>(r.below(900))});
     default:
       return protocol::encode(protocol::Tick{r.below(1000), {kCode0275, 0.0f, 0.0f, true},
                                              supervisor::ControlWord::kRequestActive, true, true,
@@ -119,8 +145,11 @@ protocol::Wire fuzz_frame(Rng& r) {
     std::uint8_t p[protocol::kMaxPayload];
     const std::size_t n = r.below(protocol::kMaxPayload + 1);
     for (std::size_t i = 0; i < n; ++i) p[i] = static_cast<std::uint8_t>(r.next());
-    const std::uint8_t type = r.below(2) ? static_cast<std::uint8_t>(r.next())
-                                         : static_cast<std::uint8_t>(0x01 + r.below(0x17));
+    // Any type, a known request type (device group), or one of the telemetry group.
+    const std::uint32_t pick = r.below(3);
+    const std::uint8_t type = pick == 0   ? static_cast<std::uint8_t>(r.next())
+                              : pick == 1 ? static_cast<std::uint8_t>(0x01 + r.below(0x17))
+                                          : static_cast<std::uint8_t>(0x50 + r.below(0x10));
     return protocol::encode_frame(type, p, n);
   }
   w = seed_frame(r);
@@ -164,13 +193,15 @@ Replies classify(const FakeBoard& b) {
                t == protocol::Type::kCommand) {
       out.accepted = true;  // control word, heartbeat, a tick
     }
-    // hello, observe, bench, monitor and fault read-backs only read.
+    // hello, observe, bench, monitor and fault read-backs, trace info and
+    // records, timing snapshots and bins only read.
   }
   return out;
 }
 
 struct Counts {
   long frames = 0, refused = 0, accepted = 0, changed_after_refusal = 0;
+  long telemetry = 0, telemetry_accepted = 0;  // frames of the telemetry group (0x50..0x5F)
 };
 
 // Runs n fuzz frames against app a on board b; situation is re-entered
@@ -189,6 +220,9 @@ void fuzz(const char* name, FakeBoard& b, App& a, Rng& r, long n, Restore restor
     // pair is then judged by its reply like any other frame.
     const Replies rep = classify(b);
     ++c.frames;
+    const bool tele = w.size > 3 && w.bytes[0] == protocol::kSync && protocol::telemetry::is_request(w.bytes[2]);
+    c.telemetry += tele ? 1 : 0;
+    c.telemetry_accepted += tele && rep.accepted ? 1 : 0;
     if (rep.accepted) {
       ++c.accepted;
       restore();
@@ -288,8 +322,10 @@ int main(int argc, char** argv) {
   }
   std::printf("%ld frames: %ld refused or read-only, %ld accepted; %ld refusals changed the device\n",
               c.frames, c.refused, c.accepted, c.changed_after_refusal);
+  std::printf("telemetry group: %ld frames, %ld accepted (arm, trigger)\n", c.telemetry, c.telemetry_accepted);
   CHECK(c.frames >= 3 * n);
   CHECK(c.changed_after_refusal == 0);
   CHECK(c.accepted > 0 && c.refused > c.accepted);  // the generator reaches both sides
+  CHECK(c.telemetry_accepted > 0 && c.telemetry > 10 * c.telemetry_accepted);
   return test::finish("test_fuzz_frames");
 }
