@@ -52,7 +52,8 @@ add_subdirectory(realtime)
 add_subdirectory(apps/aquabench)
 
 # Plant identification: the SIL experiment and the fit of Kqa, wn, delta.
-add_library(aquaservo_ident_host STATIC ident/src/identify_run.cc ident/src/identify_fit.cc)
+add_library(aquaservo_ident_host STATIC ident/src/identify_run.cc ident/src/identify_fit.cc
+  ident/src/identify_segments.cc)
 target_include_directories(aquaservo_ident_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ident/include)
 target_link_libraries(aquaservo_ident_host PUBLIC aquaservo_sim aquaservo_ident)
 

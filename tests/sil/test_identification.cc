@@ -17,13 +17,24 @@ using namespace aquaservo;
 
 namespace {
 
-plant_sim::IdentFit identify_plant(plant_sim::IdentRunSpec spec, std::uint64_t seed) {
+// The quick experiment for a friction-free plant: 2 s, 1 V PRBS, one
+// bias level (docs/identification.md).
+plant_sim::IdentRunSpec quick(plant_sim::IdentRunSpec spec) {
+  spec.ident.amplitude_v = 1.0f;
+  spec.ident.bias_v = 1.0f;
+  spec.ident.bias_level_ratio = 1.0f;
+  spec.ident.duration_ticks = 2000;
+  return spec;
+}
+
+plant_sim::IdentFit identify_plant(plant_sim::IdentRunSpec spec, std::uint64_t seed,
+                                   double max_travel_m = 0.02) {
   spec.converters.noise_std_m = 5e-6;
   spec.converters.seed = seed;
   ident::IdentState state{};
   const plant_sim::Trace t = plant_sim::run_identification(spec, &state);
   CHECK(state == ident::IdentState::kDone);
-  CHECK(t.rows.size() == 2001);  // 2000 driven ticks: 2 s at 1 kHz
+  CHECK(t.rows.size() == spec.ident.duration_ticks + 1u);  // one row per driven tick, and t = 0
   std::vector<double> y, u;
   double lo = 1.0, hi = 0.0;
   for (const plant_sim::TraceRow& r : t.rows) {
@@ -33,7 +44,7 @@ plant_sim::IdentFit identify_plant(plant_sim::IdentRunSpec spec, std::uint64_t s
     hi = std::fmax(hi, r.x[0]);
   }
   CHECK(lo > spec.ident.soft_min_m && hi < spec.ident.soft_max_m);
-  CHECK(hi - lo < 0.02);  // a small experiment: under 2 cm of travel
+  CHECK(hi - lo < max_travel_m);  // a small experiment
   return plant_sim::identify(y, u, core::kControlPeriodS);
 }
 
@@ -45,8 +56,11 @@ void check_within(const plant_sim::IdentFit& f, const core::PlantParams& truth, 
 }
 
 void test_linear_plants() {
+  // The default (friction-proof) experiment on the linear plant: 20 s;
+  // no friction, no opening-dependent damping to find: still within 1 %.
+  check_within(identify_plant({}, 3, 0.05), core::kNominalPlant, 0.01);
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    const plant_sim::IdentFit f = identify_plant({}, seed);
+    const plant_sim::IdentFit f = identify_plant(quick({}), seed);
     check_within(f, core::kNominalPlant, 0.01);
     // The stated 1-sigma is honest: the error is within 4 sigma.
     CHECK(std::fabs(f.plant.delta - 0.1) < 4.0 * f.std_dev.delta);
@@ -61,28 +75,45 @@ void test_linear_plants() {
   for (const plant_sim::PlantScales& s : cases) {
     plant_sim::IdentRunSpec spec;
     spec.scales = s;
-    check_within(identify_plant(spec, 9), plant_sim::scaled(core::kNominalPlant, s), 0.01);
+    check_within(identify_plant(quick(spec), 9), plant_sim::scaled(core::kNominalPlant, s), 0.01);
   }
 }
 
 void test_nonlinear_plant() {
   plant_sim::IdentRunSpec spec;
   spec.plant = plant_sim::PlantKind::kNonlinear;
-  const plant_sim::IdentFit f = identify_plant(spec, 1);
   const core::PlantParams lin = plant_sim::linearise_mid_stroke(plant_sim::nonlinear_defaults()).plant;
-  std::printf("nonlinear, seed 1: Kqa %.6g (%+.1f %%), wn %.6g (%+.1f %%), delta %.6g (%+.1f %%) "
-              "against the mid-stroke linearisation\n",
-              f.plant.kqa_mps_per_v, 100 * (f.plant.kqa_mps_per_v / lin.kqa_mps_per_v - 1),
-              f.plant.wn_rad_s, 100 * (f.plant.wn_rad_s / lin.wn_rad_s - 1), f.plant.delta,
-              100 * (f.plant.delta / lin.delta - 1));
-  CHECK(f.ok);
-  CHECK_REL(f.plant.kqa_mps_per_v, lin.kqa_mps_per_v, 0.10);
-  CHECK_REL(f.plant.wn_rad_s, lin.wn_rad_s, 0.10);
-  // The damping is NOT within 10 %: the valve's flow-pressure coefficient
-  // at the openings the experiment uses and the Coulomb friction add
-  // damping the null linearisation lacks (docs/commissioning.md). The
-  // identified value lies between the null value and 1.35x it.
-  CHECK(f.plant.delta > lin.delta && f.plant.delta < 1.35 * lin.delta);
+  plant_sim::IdentFit f;
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    // The default experiment (20 s, two bias levels), 5 um noise; the
+    // piston drifts out (the single-rod gain is higher extending) but
+    // stays far inside the soft limits.
+    f = identify_plant(spec, seed, 0.06);
+    std::printf("nonlinear, seed %d: Kqa %.6g (%+.1f %%), wn %.6g (%+.1f %%), delta %.6g (%+.1f %% +- %.1f %%) "
+                "against the mid-stroke linearisation; %zu segments, kappa %.4f /V\n",
+                static_cast<int>(seed), f.plant.kqa_mps_per_v,
+                100 * (f.plant.kqa_mps_per_v / lin.kqa_mps_per_v - 1), f.plant.wn_rad_s,
+                100 * (f.plant.wn_rad_s / lin.wn_rad_s - 1), f.plant.delta,
+                100 * (f.plant.delta / lin.delta - 1), 100 * f.std_dev.delta / lin.delta, f.segments,
+                f.kappa_per_v);
+    CHECK(f.ok);
+    CHECK_REL(f.plant.kqa_mps_per_v, lin.kqa_mps_per_v, 0.10);
+    CHECK_REL(f.plant.wn_rad_s, lin.wn_rad_s, 0.10);
+    CHECK_REL(f.plant.delta, lin.delta, 0.10);
+    // The two bias levels were seen and the opening's damping is positive
+    // (a sharp-edged valve's flow-pressure coefficient grows with x_v).
+    CHECK(f.segments >= 30 && f.kappa_per_v > 0.0);
+    // The single-rod cylinder is faster extending: sqrt(A1/A2) = 1.21 unloaded.
+    CHECK(f.kqa_extend > 1.1 * f.kqa_retract && f.kqa_extend < 1.3 * f.kqa_retract);
+  }
+  // The quick 2 s experiment reverses the piston at almost every PRBS bit
+  // (no sliding segment: one linear model for the whole record) and meets
+  // the valve at 1-2 V: its damping is far above the null's.
+  {
+    plant_sim::IdentRunSpec q = quick(spec);
+    const plant_sim::IdentFit old = identify_plant(q, 1);
+    CHECK(old.segments == 1 && old.plant.delta > 1.1 * lin.delta);
+  }
 
   // Gains designed from the identified parameters, on the nonlinear plant,
   // against the linear plant with the nominal design.

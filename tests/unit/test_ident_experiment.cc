@@ -70,7 +70,7 @@ void test_hold_gain_stable_over_ranges() {
 
 void test_stops() {
   ident::IdentConfig c;
-  c.duration_ticks = 10;
+  c.duration_ticks = 10;  // inside the first bias half-period: one level
   CHECK(ident::valid(c));
   ident::IdentExperiment e(c);
   for (int k = 0; k < 10; ++k) {
@@ -81,6 +81,26 @@ void test_stops() {
   }
   const ident::IdentOutput done = e.step(c.hold_m);
   CHECK(done.state == ident::IdentState::kDone && done.valve_v == 0.0f);
+
+  // The bias: +b, -b, +r b, -r b, then again, each half-period long.
+  ident::IdentConfig lv;
+  lv.amplitude_v = 0.01f;
+  lv.bias_half_ticks = 3;
+  lv.duration_ticks = 24;
+  ident::IdentExperiment le(lv);
+  const float want[8] = {lv.bias_v, -lv.bias_v, lv.bias_v * lv.bias_level_ratio,
+                         -lv.bias_v * lv.bias_level_ratio, lv.bias_v, -lv.bias_v,
+                         lv.bias_v * lv.bias_level_ratio, -lv.bias_v * lv.bias_level_ratio};
+  for (int k = 0; k < 24; ++k) {
+    const float v = le.step(lv.hold_m).valve_v;
+    CHECK(std::fabs(v - want[k / 3]) <= lv.amplitude_v * 1.0001f);
+  }
+  CHECK(lv.bias_level_ratio > 1.0f);  // the default has two levels
+  ident::IdentConfig two = ident::IdentConfig{};
+  two.bias_level_ratio = 0.5f;
+  CHECK(!ident::valid(two));
+  two.bias_level_ratio = 20.0f;
+  CHECK(!ident::valid(two));
 
   ident::IdentExperiment s(ident::IdentConfig{});
   CHECK(s.step(0.25f).state == ident::IdentState::kRunning);

@@ -43,6 +43,7 @@ cli::Command identify_run_command(IdentifyRunOptions& o) {
       cli::number("--amplitude", "V", "V", c.amplitude_v, 0.01, 5.0, "PRBS amplitude"),
       cli::integer("--bit-ticks", "N", "ticks", c.bit_ticks, 1u, 100u, "PRBS bit length"),
       cli::number("--bias", "V", "V", c.bias_v, 0.0, 5.0, "sliding bias, alternating sign (keeps the piston moving through friction)"),
+      cli::number("--bias-ratio", "R", "x bias", c.bias_level_ratio, 1.0, 10.0, "every second bias period runs at this multiple of --bias (1: one level)"),
       cli::integer("--bias-half-ticks", "N", "ticks", c.bias_half_ticks, 1u, 60000u, "ticks per half-period of the bias"),
       cli::number("--hold", "M", "m", c.hold_m, 0.1, 0.4, "start and hold position"),
       cli::number("--noise-std", "M", "m", s.converters.noise_std_m, 0.0, 0.01, "position sensor noise, standard deviation (0 = off)"),
@@ -61,8 +62,8 @@ int cmd_identify_run(int argc, char** argv) {
   if (o.spec.plant == plant_sim::PlantKind::kNonlinear && (sc.wn != 1.0 || sc.kqa != 1.0 || sc.delta != 1.0))
     throw cli::UsageError("--wn-scale, --kqa-scale and --delta-scale apply to --plant linear only");
   o.spec.ident.duration_ticks = static_cast<std::uint32_t>(std::llround(o.duration_s / core::kControlPeriodS));
-  if (o.spec.ident.amplitude_v + o.spec.ident.bias_v > o.spec.ident.limit_v)
-    throw cli::UsageError("--amplitude plus --bias must not exceed the 10 V valve range");
+  if (o.spec.ident.amplitude_v + o.spec.ident.bias_v * o.spec.ident.bias_level_ratio > o.spec.ident.limit_v)
+    throw cli::UsageError("--amplitude plus --bias times --bias-ratio must not exceed the 10 V valve range");
   std::ostream& report = o.csv_path == "-" ? std::cerr : std::cout;
   if (o.spec.converters.noise_std_m > 0.0)
     report << "sensor noise " << cli::shortest(o.spec.converters.noise_std_m) << " m (std), seed "
@@ -120,6 +121,10 @@ int cmd_identify(int argc, char** argv) {
   std::printf("  Kqa   = %.6g +- %.2g m/(s V)\n", f.plant.kqa_mps_per_v, f.std_dev.kqa_mps_per_v);
   std::printf("  wn    = %.6g +- %.2g rad/s\n", f.plant.wn_rad_s, f.std_dev.wn_rad_s);
   std::printf("  delta = %.6g +- %.2g\n", f.plant.delta, f.std_dev.delta);
+  std::printf("  %zu sliding segment%s, %zu samples fitted; extending %.6g, retracting %.6g m/(s V); "
+              "damping per volt of opening %.4g, friction as valve volts %.4g\n",
+              f.segments, f.segments == 1 ? "" : "s", f.samples_fitted, f.kqa_extend, f.kqa_retract,
+              f.kappa_per_v, f.friction_offset_v);
   // Only values the parameter set accepts are written.
   const double values[3] = {f.plant.kqa_mps_per_v, f.plant.wn_rad_s, f.plant.delta};
   const char* const keys[3] = {"plant.kqa_m_per_s_per_v", "plant.wn_rad_s", "plant.damping"};

@@ -42,7 +42,7 @@ struct PaperOptions {
 /// Options of `aquasim identify-run`.
 struct IdentifyRunOptions {
   plant_sim::IdentRunSpec spec;
-  double duration_s = 2.0;
+  double duration_s = spec.ident.duration_ticks * 1e-3;  ///< --duration (the experiment's default)
   std::string csv_path;
 };
 

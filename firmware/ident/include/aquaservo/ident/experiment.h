@@ -42,11 +42,20 @@ enum class IdentState : std::uint8_t {
 /// Settings of one experiment; validated by valid() before use.
 struct IdentConfig {
   float hold_m = 0.25f;            ///< position held (start of the experiment), m
-  float amplitude_v = 1.0f;        ///< PRBS amplitude, volts
-  float bias_v = 1.0f;             ///< sliding bias: +bias, -bias, ... volts (0: none)
+  // Defaults (docs/identification.md): a PRBS of a fifth of the bias, so
+  // the piston never reverses inside a bias half-period and Coulomb
+  // friction stays a constant force there; two bias levels (0.8 and
+  // 1.6 V) and 20 s, so the fit can tell the opening's damping from the
+  // null's through 5 um sensor noise.
+  float amplitude_v = 0.16f;       ///< PRBS amplitude, volts
+  float bias_v = 0.8f;             ///< sliding bias: +bias, -bias, ... volts (0: none)
   std::uint32_t bias_half_ticks = 500;  ///< ticks per bias half-period
+  /// Every second bias period runs at bias_v x this (1: one level). Two
+  /// levels let the fit separate the damping the valve's opening adds
+  /// (its flow-pressure coefficient) from the damping at the null.
+  float bias_level_ratio = 2.0f;
   std::uint32_t bit_ticks = 8;     ///< PRBS bit length, ticks (energy up to ~55 Hz)
-  std::uint32_t duration_ticks = 2000;  ///< experiment length, ticks (2 s at 1 kHz)
+  std::uint32_t duration_ticks = 20000;  ///< experiment length, ticks (20 s at 1 kHz)
   float soft_min_m = 0.05f;        ///< stop below this position, m
   float soft_max_m = 0.45f;        ///< stop above this position, m
   float limit_v = 10.0f;           ///< valve saturation, volts
@@ -57,7 +66,8 @@ struct IdentConfig {
 /// in (0, limit], 1..100 ticks per bit, 1..60000 ticks. Pure.
 constexpr bool valid(const IdentConfig& c) {
   return c.soft_min_m < c.soft_max_m && c.hold_m > c.soft_min_m && c.hold_m < c.soft_max_m &&
-         c.amplitude_v > 0.0f && c.limit_v > 0.0f && c.amplitude_v + c.bias_v <= c.limit_v && c.bias_v >= 0.0f && c.bias_half_ticks >= 1 &&
+         c.amplitude_v > 0.0f && c.limit_v > 0.0f && c.amplitude_v + c.bias_v * c.bias_level_ratio <= c.limit_v && c.bias_v >= 0.0f &&
+         c.bias_half_ticks >= 1 && c.bias_level_ratio >= 1.0f && c.bias_level_ratio <= 10.0f &&
          c.limit_v <= 10.0f && c.bit_ticks >= 1 && c.bit_ticks <= 100 &&
          c.duration_ticks >= 1 && c.duration_ticks <= 60000;
 }
@@ -84,7 +94,9 @@ class IdentExperiment {
         state_ = IdentState::kDone;
     }
     if (state_ != IdentState::kRunning) return {0.0f, state_};
-    const float bias = ((tick_ / c_.bias_half_ticks) % 2u) == 0u ? c_.bias_v : -c_.bias_v;
+    const std::uint32_t half = tick_ / c_.bias_half_ticks;
+    const float level = (half / 2u) % 2u == 0u ? c_.bias_v : c_.bias_v * c_.bias_level_ratio;
+    const float bias = half % 2u == 0u ? level : -level;
     float u = kHoldKpVPerM * (c_.hold_m - position_m) + bias + prbs_.step();
     u = u > c_.limit_v ? c_.limit_v : (u < -c_.limit_v ? -c_.limit_v : u);
     ++tick_;
