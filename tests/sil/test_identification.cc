@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "aquaservo/params/param_set.h"
 #include "aquaservo/plant_sim/identify_fit.h"
 #include "aquaservo/plant_sim/identify_run.h"
 #include "aquaservo/plant_sim/linearise.h"
@@ -116,29 +117,43 @@ void test_nonlinear_plant() {
   }
 
   // Gains designed from the identified parameters, on the nonlinear plant,
-  // against the linear plant with the nominal design.
+  // against the linear plant with the nominal design: the parameter set
+  // `aquasim identify --params-out` writes (plant keys and the measured
+  // extend/retract gain ratio, which the loop compensates at its output).
+  params::ParamSet set{};
+  set.plant_kqa_m_per_s_per_v = f.plant.kqa_mps_per_v;
+  set.plant_wn_rad_s = f.plant.wn_rad_s;
+  set.plant_damping = f.plant.delta;
+  set.valve_extend_retract_ratio = f.kqa_extend / f.kqa_retract;
   for (plant_sim::Scenario sc : {plant_sim::Scenario::kShort, plant_sim::Scenario::kLong}) {
     plant_sim::RunSpec lin_spec;
     lin_spec.scenario = sc;
     lin_spec.ticks = 1000;
     plant_sim::RunSpec nl_spec = lin_spec;
     nl_spec.plant = plant_sim::PlantKind::kNonlinear;
-    nl_spec.design_plant_given = true;
-    nl_spec.design_plant = f.plant;
+    nl_spec.axis = set;
+    plant_sim::RunSpec raw_spec = nl_spec;  // the same gains, no direction compensation
+    raw_spec.axis->valve_extend_retract_ratio = 1.0;
     const double start = plant_sim::targets(sc).start_m;
     const plant_sim::Summary a = plant_sim::summarize(plant_sim::run_sil(lin_spec), start);
     const plant_sim::Trace nt = plant_sim::run_sil(nl_spec);
     const plant_sim::Summary b = plant_sim::summarize(nt, start);
-    std::printf("%s step: linear plant %.3f s, nonlinear plant with identified design %.3f s (%.2fx), "
-                "overshoot %.2f %%\n",
-                sc == plant_sim::Scenario::kShort ? "short" : "long", a.settling_time_s,
-                b.settling_time_s, b.settling_time_s / a.settling_time_s, b.overshoot_pct);
+    const plant_sim::Summary raw = plant_sim::summarize(plant_sim::run_sil(raw_spec), start);
+    const char* name = sc == plant_sim::Scenario::kShort ? "short" : "long";
+    std::printf("%s step: linear plant %.3f s, nonlinear plant with the identified set %.3f s (%.2fx, "
+                "overshoot %.2f %%); without the direction compensation %.3f s (%.2fx)\n",
+                name, a.settling_time_s, b.settling_time_s, b.settling_time_s / a.settling_time_s,
+                b.overshoot_pct, raw.settling_time_s, raw.settling_time_s / a.settling_time_s);
     CHECK(a.settled && b.settled);
+    // Issue 9: within 1.5x of the linear plant's 2 % settling time.
+    CHECK(b.settling_time_s <= 1.5 * a.settling_time_s);
     // No sustained oscillation: the last 0.3 s move less than 10 um.
     CHECK(plant_sim::peak_to_peak(nt, 0.7, 1.01) < 1e-5);
-    if (sc == plant_sim::Scenario::kLong) CHECK(b.settling_time_s < 1.5 * a.settling_time_s);
-    // Short step: 1.94x (single-rod asymmetry, see docs); bounded, not within 1.5x.
-    if (sc == plant_sim::Scenario::kShort) CHECK(b.settling_time_s < 2.2 * a.settling_time_s);
+    // Still in the band at the end; the P outer loop leaves a standing
+    // error (leakage and friction), well inside the short step's 0.1 mm.
+    CHECK(std::fabs(b.final_error_m) < 5e-5);
+    // The compensation is what closes the gap on the short step.
+    if (sc == plant_sim::Scenario::kShort) CHECK(raw.settling_time_s > 1.5 * a.settling_time_s);
   }
 }
 

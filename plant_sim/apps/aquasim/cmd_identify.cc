@@ -126,13 +126,19 @@ int cmd_identify(int argc, char** argv) {
               f.segments, f.segments == 1 ? "" : "s", f.samples_fitted, f.kqa_extend, f.kqa_retract,
               f.kappa_per_v, f.friction_offset_v);
   // Only values the parameter set accepts are written.
-  const double values[3] = {f.plant.kqa_mps_per_v, f.plant.wn_rad_s, f.plant.delta};
-  const char* const keys[3] = {"plant.kqa_m_per_s_per_v", "plant.wn_rad_s", "plant.damping"};
+  // The direction ratio only when both directions were fitted (a trace
+  // with sliding segments both ways); else the file leaves it at 1.
+  const bool both = f.kqa_extend > 0.0 && f.kqa_retract > 0.0;
+  const int count = both ? 4 : 3;
+  const double values[4] = {f.plant.kqa_mps_per_v, f.plant.wn_rad_s, f.plant.delta,
+                            both ? f.kqa_extend / f.kqa_retract : 1.0};
+  const char* const keys[4] = {"plant.kqa_m_per_s_per_v", "plant.wn_rad_s", "plant.damping",
+                               "valve.extend_retract_ratio"};
   std::ostringstream file;
   file << "# aquaservo parameter set: plant identified by aquasim identify from " << o.csv_path << "\n"
        << "# " << data.y_m.size() << " samples; 1-sigma: Kqa " << cli::shortest(f.std_dev.kqa_mps_per_v)
        << ", wn " << cli::shortest(f.std_dev.wn_rad_s) << ", delta " << cli::shortest(f.std_dev.delta) << "\n";
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < count; ++i) {
     const params::Field& field = ident::field(keys[i]);
     if (params::check_value(field, values[i]) != params::ParamCode::kOk)
       throw cli::RunError(std::string("identify: ") + field.key + " = " + cli::shortest(values[i]) +

@@ -36,6 +36,11 @@ struct Axis {
   float setpoint_min_m = core::ConfigLimits::kMinPositionM;  ///< lowest accepted setpoint
   float setpoint_max_m = core::ConfigLimits::kMaxPositionM;  ///< highest accepted setpoint
   float valve_sign = 1.0f;  ///< +1, or -1 for a valve wired reversed (applied at the output)
+  /// Direction compensation of a single-rod cylinder's flow gain, applied
+  /// at the output before the sign: u > 0 (extend) x valve_extend_scale,
+  /// u < 0 x valve_retract_scale. 1 and 1 (the default) change no bit.
+  float valve_extend_scale = 1.0f;
+  float valve_retract_scale = 1.0f;  ///< see valve_extend_scale
   bool sensor_scale_given = false;  ///< true: position = sensor_offset_m + code x sensor_m_per_count
   float sensor_m_per_count = 0.0f;  ///< sensor scale when given
   float sensor_offset_m = 0.0f;     ///< sensor offset when given
@@ -207,7 +212,7 @@ class ControlLoop {
         controller_.set_setpoint(out.setpoint_m);
         last_ = controller_.step(measurement_);
       }
-      valve_code_ = hal::volts_to_counts(axis_.valve_sign * last_.valve_v, dac_);
+      valve_code_ = hal::volts_to_counts(valve_out(last_.valve_v), dac_);
     }
     backend_.write_valve(valve_code_);
     backend_.set_valve_enabled(enabled_);
@@ -281,10 +286,16 @@ class ControlLoop {
       case Mode::kStreamed: last_ = controller_.step(measurement_, streamed_); break;
     }
     // The sign is exact (x 1 or x -1): with the default +1 no bit changes.
-    valve_code_ = hal::volts_to_counts(axis_.valve_sign * last_.valve_v, dac_);
+    valve_code_ = hal::volts_to_counts(valve_out(last_.valve_v), dac_);
     backend_.write_valve(valve_code_);
     backend_.set_valve_enabled(enable_allowed_);
     return finish(t0);
+  }
+
+  // The controller's command as the valve gets it: the direction
+  // compensation (exact x 1 by default), then the wiring sign (x 1 or x -1).
+  float valve_out(float u_v) const {
+    return axis_.valve_sign * (u_v * (u_v > 0.0f ? axis_.valve_extend_scale : axis_.valve_retract_scale));
   }
 
   // A healthy tick's end: compute time, and the watchdog only when the

@@ -38,6 +38,11 @@ constexpr void apply(const ParamSet& p, const core::ControllerConfig& run, Appli
   a.axis.setpoint_min_m = static_cast<float>(p.soft_min_m);
   a.axis.setpoint_max_m = static_cast<float>(p.soft_max_m);
   a.axis.valve_sign = static_cast<float>(p.valve_sign);
+  // Extending the plant's gain is 2r/(1+r) Kqa, retracting 2/(1+r) Kqa
+  // (Kqa their mean, as identified): scale each direction back to Kqa.
+  const double r = p.valve_extend_retract_ratio;
+  a.axis.valve_extend_scale = static_cast<float>((1.0 + r) / (2.0 * r));
+  a.axis.valve_retract_scale = static_cast<float>((1.0 + r) / 2.0);
   a.axis.sensor_scale_given = sensor_kind(p) != SensorKind::kBoard;
   a.axis.sensor_m_per_count = static_cast<float>(p.sensor_m_per_count);
   a.axis.sensor_offset_m = static_cast<float>(p.sensor_offset_m);

@@ -97,6 +97,9 @@ inline constexpr Field kFields[] = {
          "valve command saturation (the card accepts +/-10 V)"),
     sign("valve.sign", &ParamSet::valve_sign,
          "+1: positive volts extend the piston; -1: valve wired reversed"),
+    real("valve.extend_retract_ratio", "-", 0.5, 2.0, &ParamSet::valve_extend_retract_ratio,
+         "flow gain extending / retracting (single rod: about sqrt(A1/A2)); the loop evens it out "
+         "by scaling the valve command by direction (1: off)"),
     choice("design.feedback", &ParamSet::design_feedback, kFeedbackNames,
            "paper: continuous K on the sampled loop; discrete: K placed at z = e^(s Ts)"),
     choice("design.estimator", &ParamSet::design_estimator, kEstimatorNames,

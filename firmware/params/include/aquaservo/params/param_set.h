@@ -57,6 +57,7 @@ struct ParamSet {
   // valve
   double valve_supply_limit_v = 10.0;  ///< command saturation, volts
   double valve_sign = 1.0;             ///< +1: positive volts extend; -1: wired reversed
+  double valve_extend_retract_ratio = 1.0;  ///< flow gain extending / retracting (1: no compensation)
 
   // design
   std::uint8_t design_feedback = 0;   ///< FeedbackDesign: paper or discrete K
