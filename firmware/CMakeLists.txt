@@ -40,3 +40,5 @@ target_link_libraries(aquaservo_supervisor INTERFACE aquaservo_core)
 add_library(aquaservo_ident INTERFACE)
 target_include_directories(aquaservo_ident INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/ident/include)
 target_link_libraries(aquaservo_ident INTERFACE aquaservo_params)
+# The loop runs the experiment in place of the controller (set_experiment).
+target_link_libraries(aquaservo_loop INTERFACE aquaservo_ident)

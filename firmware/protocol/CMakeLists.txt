@@ -3,4 +3,5 @@
 add_library(aquaservo_protocol INTERFACE)
 target_include_directories(aquaservo_protocol INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(aquaservo_protocol INTERFACE aquaservo_core aquaservo_motion aquaservo_hal_facade
-                      aquaservo_supervisor)
+                      aquaservo_supervisor
+                      aquaservo_ident)  # ident_codec.h carries ident::IdentConfig

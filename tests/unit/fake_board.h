@@ -8,6 +8,9 @@
 
 #include "aquaservo/app/board.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/protocol/frame.h"
+#include "aquaservo/protocol/messages.h"
+#include "aquaservo/protocol/message_codec.h"
 #include "check.h"
 
 namespace aquaservo::test {
@@ -66,5 +69,32 @@ struct FakeBoard {
   protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
 };
 static_assert(app::Board<FakeBoard>);
+
+/// Sends one wire to application a over board b (one poll) and returns
+/// the single reply frame it sent; checks there was exactly one.
+template <class App>
+protocol::Frame exchange(FakeBoard& b, App& a, const protocol::Wire& w) {
+  b.rx.assign(w.bytes, w.bytes + w.size);
+  b.rx_pos = 0;
+  b.tx.clear();
+  a.poll();
+  protocol::FrameParser p;
+  int frames = 0;
+  protocol::Frame f{};
+  for (std::uint8_t byte : b.tx)
+    if (p.push(byte) == protocol::ParseResult::kFrame) {
+      f = p.frame();
+      ++frames;
+    }
+  CHECK(frames == 1);
+  return f;
+}
+
+/// The status reply in f (checked to be one).
+inline protocol::StatusReply status_of(const protocol::Frame& f) {
+  protocol::StatusReply s{};
+  CHECK(protocol::decode(f, s));
+  return s;
+}
 
 }  // namespace aquaservo::test

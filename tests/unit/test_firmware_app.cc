@@ -25,29 +25,8 @@ using test::FakeBoard;
 using App = app::FirmwareApp<FakeBoard>;
 App* g_app = nullptr;
 
-// Sends one wire to the app and returns the single reply frame.
-protocol::Frame exchange(FakeBoard& b, App& a, const protocol::Wire& w) {
-  b.rx.assign(w.bytes, w.bytes + w.size);
-  b.rx_pos = 0;
-  b.tx.clear();
-  a.poll();
-  protocol::FrameParser p;
-  int frames = 0;
-  protocol::Frame f{};
-  for (std::uint8_t byte : b.tx)
-    if (p.push(byte) == protocol::ParseResult::kFrame) {
-      f = p.frame();
-      ++frames;
-    }
-  CHECK(frames == 1);
-  return f;
-}
-
-protocol::StatusReply status_of(const protocol::Frame& f) {
-  protocol::StatusReply s{};
-  CHECK(protocol::decode(f, s));
-  return s;
-}
+using test::exchange;
+using test::status_of;
 
 namespace cw = supervisor;
 using State = supervisor::DeviceState;

@@ -1,7 +1,7 @@
 // Fuzz test of the target application's link (firmware/app) over the host
 // board double: a seeded generator of random and mutated frames (no
-// external package) sends >= 1e6 frames through FirmwareApp::poll() in
-// three device situations, and after every frame that the application
+// external package) sends >= 1.4e6 frames through FirmwareApp::poll() in
+// four device situations, and after every frame that the application
 // refused, or that only reads, checks that the device state, the status
 // word, the setpoint, the supervisor configuration, the master inputs
 // pending for the next tick and the valve outputs are exactly as before.
@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 
 #include "aquaservo/app/firmware_app.h"
 #include "check.h"
@@ -46,11 +47,13 @@ struct Snapshot {
   std::int32_t valve_code;
   bool valve_enabled;
   bool hw_ticks, link_mode, watchdog;
+  protocol::IdentPhase ident;  // the identification experiment's phase
 };
 
 Snapshot take(const App& a, const FakeBoard& b) {
   return {a.state(), a.status_word(), a.loop().setpoint(), a.loop().supervisor().config(),
-          a.master(), b.valve_code, b.valve_enabled, b.hw_ticks, b.link_mode, b.watchdog};
+          a.master(), b.valve_code, b.valve_enabled, b.hw_ticks, b.link_mode, b.watchdog,
+          a.ident().phase()};
 }
 
 bool same(const supervisor::SupervisorConfig& x, const supervisor::SupervisorConfig& y) {
@@ -74,14 +77,15 @@ bool same(const Snapshot& x, const Snapshot& y) {
          x.master.setpoint_received == y.master.setpoint_received &&
          std::memcmp(&x.master.setpoint_m, &y.master.setpoint_m, 4) == 0 &&
          x.valve_code == y.valve_code && x.valve_enabled == y.valve_enabled &&
-         x.hw_ticks == y.hw_ticks && x.link_mode == y.link_mode && x.watchdog == y.watchdog;
+         x.hw_ticks == y.hw_ticks && x.link_mode == y.link_mode && x.watchdog == y.watchdog &&
+         x.ident == y.ident;
 }
 
 const std::int32_t kCode0275 = 590558003;  // 0.275 m on the ideal ADC
 
 // Valid frames of every request type: the seeds mutations start from.
 protocol::Wire seed_frame(Rng& r) {
-  switch (r.below(14)) {
+  switch (r.below(17)) {
     case 0: return protocol::encode(protocol::Hello{});
     case 1: return protocol::encode(core::ControllerConfig{});
     case 2: return protocol::encode(protocol::Sample{r.below(1000), {kCode0275, 0.0f, 0.0f, true}});
@@ -97,6 +101,9 @@ protocol::Wire seed_frame(Rng& r) {
     case 10: return protocol::encode(protocol::MonitorGet{supervisor::Monitor::kOverrun});
     case 11: return protocol::encode(protocol::FaultRead{0});
     case 12: return protocol::encode_empty(protocol::device::kFaultClear);
+    case 13: return protocol::encode(protocol::IdentStart{ident::IdentConfig{}});
+    case 14: return protocol::encode_empty(protocol::ident_msg::kAbort);
+    case 15: return protocol::encode_empty(protocol::ident_msg::kGet);
     default:
       return protocol::encode(protocol::Tick{r.below(1000), {kCode0275, 0.0f, 0.0f, true},
                                              supervisor::ControlWord::kRequestActive, true, true,
@@ -119,8 +126,11 @@ protocol::Wire fuzz_frame(Rng& r) {
     std::uint8_t p[protocol::kMaxPayload];
     const std::size_t n = r.below(protocol::kMaxPayload + 1);
     for (std::size_t i = 0; i < n; ++i) p[i] = static_cast<std::uint8_t>(r.next());
-    const std::uint8_t type = r.below(2) ? static_cast<std::uint8_t>(r.next())
-                                         : static_cast<std::uint8_t>(0x01 + r.below(0x17));
+    // A random byte, a device-group type, or an identification type.
+    const std::uint32_t pick = r.below(4);
+    const std::uint8_t type = pick < 2 ? static_cast<std::uint8_t>(r.next())
+                              : pick == 2 ? static_cast<std::uint8_t>(0x01 + r.below(0x17))
+                                          : static_cast<std::uint8_t>(0x40 + r.below(3));
     return protocol::encode_frame(type, p, n);
   }
   w = seed_frame(r);
@@ -171,6 +181,7 @@ Replies classify(const FakeBoard& b) {
 
 struct Counts {
   long frames = 0, refused = 0, accepted = 0, changed_after_refusal = 0;
+  long ident_armed = 0, ident_ran = 0;  // fuzz frames that armed / ran an identification
 };
 
 // Runs n fuzz frames against app a on board b; situation is re-entered
@@ -191,6 +202,9 @@ void fuzz(const char* name, FakeBoard& b, App& a, Rng& r, long n, Restore restor
     ++c.frames;
     if (rep.accepted) {
       ++c.accepted;
+      const protocol::IdentPhase p = a.ident().phase();
+      if (p != before.ident && p == protocol::IdentPhase::kArmed) ++c.ident_armed;
+      if (p != before.ident && p == protocol::IdentPhase::kRunning) ++c.ident_ran;
       restore();
       before = take(a, b);
       continue;
@@ -277,7 +291,42 @@ int main(int argc, char** argv) {
     fuzz("board ACTIVE", b, a, r, n, [&] { resync(b, a); }, c);
     CHECK(b.hw_ticks);  // no frame ever switched it to link ticks
   }
-  // 3. A fresh board (INIT): nothing configured, nothing driven.
+  // 3. A link-mode board in DISABLED at 0.275 m, configured: where an
+  // identification start is accepted (and a valid one is, then aborted).
+  // An accepted sample frame makes the board unsupervised for good (the
+  // paper's PIL ticks); the board is then made anew.
+  {
+    FakeBoard b;
+    std::optional<App> a;
+    auto to_disabled = [&] {
+      const auto tick = [&](std::uint32_t k, std::uint16_t word) {
+        return exchange(b, *a, protocol::encode(protocol::Tick{k, {kCode0275, 0, 0, true}, word, true, false, 0.28f}));
+      };
+      if (!a || tick(0, supervisor::ControlWord::kRequestDisabled).type != std::uint8_t(protocol::device::kTickReply)) {
+        b = FakeBoard{};
+        a.emplace(b);
+        g_app = &*a;
+        a->start();
+      }
+      // An armed experiment stays armed for the fuzz frames to run it.
+      if (a->state() != State::kDisabled || a->ident().phase() != protocol::IdentPhase::kArmed)
+        exchange(b, *a, protocol::encode_empty(protocol::ident_msg::kAbort));
+      exchange(b, *a, protocol::encode_empty(protocol::device::kLinkMode));
+      exchange(b, *a, protocol::encode(core::ControllerConfig{}));
+      for (std::uint32_t k = 0; k < 8 && (a->state() != State::kDisabled || a->ident().lowering()); ++k)
+        tick(k, supervisor::ControlWord::kRequestDisabled | (k % 2 == 0 ? supervisor::ControlWord::kFaultReset : 0));
+      resync(b, *a);
+    };
+    to_disabled();
+    CHECK(a->state() == State::kDisabled && !b.valve_enabled);
+    CHECK(exchange(b, *a, protocol::encode(protocol::IdentStart{ident::IdentConfig{}})).type == 0x80);
+    CHECK(a->ident().phase() == protocol::IdentPhase::kArmed);
+    CHECK(exchange(b, *a, protocol::encode_empty(protocol::ident_msg::kAbort)).type == 0x80);
+    to_disabled();
+    CHECK(a->ident().phase() == protocol::IdentPhase::kAborted);
+    fuzz("link DISABLED", b, *a, r, n, to_disabled, c);
+  }
+  // 4. A fresh board (INIT): nothing configured, nothing driven.
   {
     FakeBoard b;
     b.has_sensors = true;
@@ -288,8 +337,10 @@ int main(int argc, char** argv) {
   }
   std::printf("%ld frames: %ld refused or read-only, %ld accepted; %ld refusals changed the device\n",
               c.frames, c.refused, c.accepted, c.changed_after_refusal);
-  CHECK(c.frames >= 3 * n);
+  CHECK(c.frames >= 4 * n);
   CHECK(c.changed_after_refusal == 0);
+  std::printf("identification: %ld starts accepted, %ld runs driven by fuzz frames\n", c.ident_armed, c.ident_ran);
+  CHECK(c.ident_armed > 0 && c.ident_ran > 0);
   CHECK(c.accepted > 0 && c.refused > c.accepted);  // the generator reaches both sides
   return test::finish("test_fuzz_frames");
 }

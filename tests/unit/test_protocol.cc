@@ -9,6 +9,7 @@
 #include "aquaservo/protocol/crc16.h"
 #include "aquaservo/protocol/frame.h"
 #include "aquaservo/protocol/device_codec.h"
+#include "aquaservo/protocol/ident_codec.h"
 #include "aquaservo/protocol/message_codec.h"
 #include "aquaservo/protocol/motion_codec.h"
 #include "check.h"
@@ -140,6 +141,34 @@ void round_trips() {
   CHECK(!decode(p.frame(), mb));
 }
 
+// Identification group: a start with every field distinct (a NaN amplitude
+// reaches the board's check intact), 40 payload bytes, type 0x40; the reply.
+void ident_round_trips() {
+  FrameParser p;
+  const float nan = std::nanf("");
+  ident::IdentConfig c{0.27f, nan, 0.75f, 333, 9, 4321, 0.06f, 0.44f, 8.5f, 77};
+  Wire w = encode(IdentStart{c});
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  CHECK(p.frame().type == 0x40 && p.frame().length == 40 && w.size == 46);
+  IdentStart s{};
+  CHECK(decode(p.frame(), s));
+  const ident::IdentConfig& d = s.config;
+  CHECK(d.hold_m == 0.27f && std::memcmp(&d.amplitude_v, &nan, 4) == 0 && d.bias_v == 0.75f);
+  CHECK(d.bias_half_ticks == 333 && d.bit_ticks == 9 && d.duration_ticks == 4321);
+  CHECK(d.soft_min_m == 0.06f && d.soft_max_m == 0.44f && d.limit_v == 8.5f && d.seed == 77);
+  IdentReply r{};
+  CHECK(!decode(p.frame(), r));
+  w = encode(IdentReply{IdentPhase::kFault, 1999, 2000, 8});
+  CHECK(feed(p, w.bytes, w.size) == 1);
+  CHECK(p.frame().type == 0xC2 && decode(p.frame(), r) && !decode(p.frame(), s));
+  CHECK(r.phase == IdentPhase::kFault && r.ticks == 1999 && r.duration_ticks == 2000 && r.fault == 8);
+  // One byte short or long: refused by the decoder.
+  const Frame f = p.frame();
+  Frame g = f;
+  g.length = static_cast<std::uint8_t>(f.length - 1);
+  CHECK(!decode(g, r));
+}
+
 void device_round_trips() {
   FrameParser p;
   Wire w = encode(DeviceStatus{0x200F, 123456, 0.28f, -0.0f, -7, 3});
@@ -256,6 +285,7 @@ int main() {
   golden_frames();
   round_trips();
   device_round_trips();
+  ident_round_trips();
   damaged_frames();
   return aquaservo::test::finish("test_protocol");
 }

@@ -20,6 +20,7 @@
 
 #include "aquaservo/app/bench.h"
 #include "aquaservo/app/board.h"
+#include "aquaservo/app/ident_service.h"
 #include "aquaservo/app/param_service.h"
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/stability.h"
@@ -49,6 +50,9 @@ class FirmwareApp {
 
   /// The parameter service (active set, its source), for tests and the shell.
   const ParamService<F>& params() const { return params_; }
+
+  /// The identification experiment service (its phase), for tests.
+  const IdentService<loop::ControlLoop<B>>& ident() const { return ident_; }
 
   /// Starts the board's own tick source when it has one.
   void start() { hardware_ticks_ = board_.start_hardware_ticks(); }
@@ -99,6 +103,11 @@ class FirmwareApp {
         reply_status(0, Status::kBadFrame, static_cast<std::uint8_t>(r));
       }
     }
+    if (ident_.restore_due()) {
+      board_.mask_ticks(true);
+      ident_.restore(loop_);
+      board_.mask_ticks(false);
+    }
     if (!hardware_ticks_) {
       if (link_mode_) board_.service_watchdog();
       if (board_.timestamp() - last_heard_ >= link_timeout_stamps()) on_link_silence();
@@ -113,7 +122,8 @@ class FirmwareApp {
   void tick_unsupervised(std::uint32_t due) { loop_.tick(due); }
   void tick_supervised(std::uint32_t due) {
     if (link_lost_) master_.control_word = supervisor::ControlWord::kRequestDisabled;
-    last_ = loop_.tick(master_, due);
+    last_ = loop_.tick(ident_.before_tick(master_, loop_), due);
+    ident_.after_tick(last_, loop_);
     ticked_ = true;
     master_.command_received = false;
     master_.setpoint_received = false;
@@ -164,6 +174,7 @@ class FirmwareApp {
 
   void handle(const protocol::Frame& f) {
     if (ParamService<F>::handles(f.type)) return on_param(f);
+    if (IdentService<loop::ControlLoop<B>>::handles(f.type)) return on_ident(f);
     const Type t = static_cast<Type>(f.type);
     switch (t) {
       case Type::kHello: return on_hello(f);
@@ -463,6 +474,15 @@ class FirmwareApp {
     }));
   }
 
+  // Identification: a start only where a drive request would be taken by
+  // supervised ticks, never while one is pending or the link is lost.
+  void on_ident(const protocol::Frame& f) {
+    board_.mask_ticks(true);
+    const protocol::Wire w = ident_.handle(f, loop_, !unsupervised_ && !link_lost_ && !master_requests_drive());
+    board_.mask_ticks(false);
+    send(w);
+  }
+
   void on_observe(const protocol::Frame& f) {
     if (f.length != 0) return reply_status(f.type, Status::kBadFrame, 0);
     send(protocol::encode(board_.valve_readback()));
@@ -488,6 +508,7 @@ class FirmwareApp {
   bool ticked_ = false;        // last_ holds a supervised tick's outputs
   bool link_lost_ = false;     // link mode: the host fell silent; reset to clear
   ParamService<F> params_;     // after flash_: it boots from it
+  IdentService<loop::ControlLoop<B>> ident_{};  // the identification experiment
 };
 
 }  // namespace aquaservo::app

@@ -93,6 +93,8 @@ class IdentExperiment {
 
   /// Ticks driven so far.
   constexpr std::uint32_t ticks() const { return tick_; }
+  /// Running, or why it stopped (as the last step() returned).
+  constexpr IdentState state() const { return state_; }
 
  private:
   IdentConfig c_;

@@ -11,6 +11,7 @@
 #include "aquaservo/core/controller.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/ident/experiment.h"
 #include "aquaservo/motion/generator.h"
 #include "aquaservo/loop/supervisor_io.h"
 #include "aquaservo/supervisor/defaults.h"
@@ -196,8 +197,16 @@ class ControlLoop {
     const bool drive = out.drive && valid;
     enabled_ = drive && enable_allowed_;
     valve_code_ = dac_.zero_code;
-    if (drive) {
-      if (out.restart_estimator) controller_.restart();
+    if (drive && experiment_ != nullptr && !supervisor::is_fault(out.state)) {
+      // The identification experiment stands in for the controller
+      // (HOLD/ACTIVE only; a fault reaction is the controller's again).
+      valve_code_ = hal::volts_to_counts(
+          axis_.valve_sign * experiment_->step(measurement_.position_m).valve_v, dac_);
+      experiment_drove_ = true;
+    } else if (drive) {
+      // After the experiment the estimator's state is stale: re-prime it.
+      if (out.restart_estimator || experiment_drove_) controller_.restart();
+      experiment_drove_ = false;
       setpoint_m_ = out.setpoint_m;
       if (mode_ == Mode::kProfiled && out.setpoint_m == generator_.plan().target_m) {
         // A move_to() whose target the supervisor drives on: follow it.
@@ -222,6 +231,18 @@ class ControlLoop {
     const supervisor::TickOutputs out = tick(m);
     timing_.record(planned_start, t0, t0 + last_compute_stamps_);
     return out;
+  }
+
+  /// The identification experiment (app::IdentService) in place of the
+  /// controller: while set, a supervised tick whose supervisor drives the
+  /// valve in HOLD or ACTIVE writes e's step on the measured position
+  /// (times the valve sign) instead of the controller's. The estimator is
+  /// not stepped meanwhile: its last command is cleared, so the monitors
+  /// see no estimated velocity and no innovation. nullptr ends it. Main
+  /// context with ticks masked, or from the tick context between ticks.
+  void set_experiment(ident::IdentExperiment* e) {
+    experiment_ = e;
+    if (e != nullptr) last_ = core::Command<float>{};
   }
 
   /// Supervised ticks run so far.
@@ -350,6 +371,8 @@ class ControlLoop {
   std::uint32_t ticks_ = 0;  // supervised ticks so far
   bool enabled_ = false;     // enable line as the supervised tick drove it
   Axis axis_{};              // soft limits, valve sign, sensor scaling (parameter set)
+  ident::IdentExperiment* experiment_ = nullptr;  // set_experiment(): drives instead of the controller
+  bool experiment_drove_ = false;                 // the last driving tick was the experiment's
 };
 
 }  // namespace aquaservo::loop
