@@ -11,6 +11,7 @@
 #include "aquaservo/core/controller.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/ident/experiment.h"
 #include "aquaservo/motion/generator.h"
 #include "aquaservo/loop/supervisor_io.h"
 #include "aquaservo/supervisor/defaults.h"
@@ -215,8 +216,21 @@ class ControlLoop {
     valve_code_ = dac_.zero_code;
     in.valve_v = 0.0f;
     in.move_running = false;
-    if (drive) {
-      if (out.restart_estimator) controller_.restart();
+    if (drive && experiment_ != nullptr && !supervisor::is_fault(out.state)) {
+      // The identification experiment stands in for the controller
+      // (HOLD/ACTIVE only; a fault reaction is the controller's again).
+      // No estimator runs: the monitors get its command (the valve
+      // direction is checked on it too) and no velocity or innovation.
+      const float u_v = experiment_->step(measurement_.position_m).valve_v;
+      valve_code_ = hal::volts_to_counts(axis_.valve_sign * u_v, dac_);
+      experiment_drove_ = true;
+      in.valve_v = u_v;
+      in.velocity_est_mps = 0.0f;
+      in.innovation_m = 0.0f;
+    } else if (drive) {
+      // After the experiment the estimator's state is stale: re-prime it.
+      if (out.restart_estimator || experiment_drove_) controller_.restart();
+      experiment_drove_ = false;
       setpoint_m_ = out.setpoint_m;
       if (mode_ == Mode::kProfiled && out.setpoint_m == generator_.plan().target_m) {
         // A move_to() whose target the supervisor drives on: follow it,
@@ -234,7 +248,7 @@ class ControlLoop {
       in.innovation_m = last_.innovation_m;
       valve_code_ = hal::volts_to_counts(valve_out(last_.valve_v), dac_);
     }
-    in.innovation_valid = estimator_ == core::Estimator::kObserver;
+    in.innovation_valid = !experiment_drove_ && estimator_ == core::Estimator::kObserver;
     in.dac_written_code = valve_code_;
     in.enable_written = enabled_;
     backend_.write_valve(valve_code_);
@@ -250,6 +264,18 @@ class ControlLoop {
     const supervisor::TickOutputs out = tick(m);
     timing_.record(planned_start, t0, t0 + last_compute_stamps_);
     return out;
+  }
+
+  /// The identification experiment (app::IdentService) in place of the
+  /// controller: while set, a supervised tick whose supervisor drives the
+  /// valve in HOLD or ACTIVE writes e's step on the measured position
+  /// (times the valve sign) instead of the controller's. The estimator is
+  /// not stepped meanwhile: its last command is cleared, so the monitors
+  /// see no estimated velocity and no innovation. nullptr ends it. Main
+  /// context with ticks masked, or from the tick context between ticks.
+  void set_experiment(ident::IdentExperiment* e) {
+    experiment_ = e;
+    if (e != nullptr) last_ = core::Command<float>{};
   }
 
   /// Supervised ticks run so far.
@@ -385,6 +411,8 @@ class ControlLoop {
   std::uint32_t ticks_ = 0;  // supervised ticks so far
   bool enabled_ = false;     // enable line as the supervised tick drove it
   Axis axis_{};              // soft limits, valve sign, sensor scaling (parameter set)
+  ident::IdentExperiment* experiment_ = nullptr;  // set_experiment(): drives instead of the controller
+  bool experiment_drove_ = false;                 // the last driving tick was the experiment's
 };
 
 }  // namespace aquaservo::loop
