@@ -9,6 +9,7 @@ aquaservo_add_test(test_no_alloc LABELS unit SOURCES test_no_alloc.cc LIBS aquas
 target_compile_options(test_no_alloc PRIVATE -Wno-mismatched-new-delete)
 aquaservo_add_test(test_protocol LABELS unit SOURCES test_protocol.cc LIBS aquaservo_protocol)
 aquaservo_add_test(test_firmware_app LABELS unit SOURCES test_firmware_app.cc LIBS aquaservo_app)
+aquaservo_add_test(test_ident_service LABELS unit SOURCES test_ident_service.cc LIBS aquaservo_app)
 aquaservo_add_test(test_stm32f4_scaling LABELS unit SOURCES test_stm32f4_scaling.cc LIBS aquaservo_hal_stm32f4_front_end)
 aquaservo_add_test(test_position_sensors LABELS unit SOURCES test_position_sensors.cc LIBS aquaservo_plant aquaservo_hal_host_sim)
 aquaservo_add_test(test_stm32f4_front_end LABELS unit SOURCES test_stm32f4_front_end.cc LIBS aquaservo_plant)
@@ -23,3 +24,4 @@ aquaservo_add_test(test_ident_experiment LABELS unit SOURCES test_ident_experime
 aquaservo_add_test(test_stability LABELS unit SOURCES test_stability.cc LIBS aquaservo_plant)
 # Fuzz: >= 1e6 random and mutated frames through the application (label fuzz).
 aquaservo_add_test(test_fuzz_frames LABELS fuzz SOURCES test_fuzz_frames.cc LIBS aquaservo_app)
+aquaservo_add_test(test_trace_capture LABELS unit SOURCES test_trace_capture.cc LIBS aquaservo_app)

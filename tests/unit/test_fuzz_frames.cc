@@ -1,17 +1,21 @@
 // Fuzz test of the target application's link (firmware/app) over the host
 // board double: a seeded generator of random and mutated frames (no
-// external package) sends >= 1e6 frames through FirmwareApp::poll() in
-// three device situations, and after every frame that the application
+// external package) sends >= 1.4e6 frames through FirmwareApp::poll() in
+// four device situations, and after every frame that the application
 // refused, or that only reads, checks that the device state, the status
 // word, the setpoint, the supervisor configuration, the master inputs
 // pending for the next tick and the valve outputs are exactly as before.
 // Frames the application accepted (a valid control word, setpoint, tick,
-// configuration ...) may change them; the snapshot is then retaken.
+// configuration, trace arm or trigger ...) may change them; the snapshot
+// is then retaken. The telemetry group (trace capture, timing download)
+// is in the generator too: its refused frames must not arm, trigger or
+// change the capture either.
 //
 // usage: test_fuzz_frames [FRAMES_PER_SITUATION [SEED]]   (default 350000, seed 1)
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 
 #include "aquaservo/app/firmware_app.h"
 #include "check.h"
@@ -46,11 +50,21 @@ struct Snapshot {
   std::int32_t valve_code;
   bool valve_enabled;
   bool hw_ticks, link_mode, watchdog;
+  // Telemetry: the capture's number, phase, records held, trigger source.
+  std::uint16_t capture;
+  trace::Phase phase;
+  std::size_t trace_size;
+  std::size_t post_ticks;
+  bool on_fault;
+  protocol::IdentPhase ident;  // the identification experiment's phase
 };
 
 Snapshot take(const App& a, const FakeBoard& b) {
+  const app::TelemetryService& t = a.telemetry();
   return {a.state(), a.status_word(), a.loop().setpoint(), a.loop().supervisor().config(),
-          a.master(), b.valve_code, b.valve_enabled, b.hw_ticks, b.link_mode, b.watchdog};
+          a.master(), b.valve_code, b.valve_enabled, b.hw_ticks, b.link_mode, b.watchdog,
+          t.capture(), t.ring().phase(), t.ring().size(), t.ring().post_ticks(), t.ring().on_fault(),
+          a.ident().phase()};
 }
 
 bool same(const supervisor::SupervisorConfig& x, const supervisor::SupervisorConfig& y) {
@@ -74,14 +88,17 @@ bool same(const Snapshot& x, const Snapshot& y) {
          x.master.setpoint_received == y.master.setpoint_received &&
          std::memcmp(&x.master.setpoint_m, &y.master.setpoint_m, 4) == 0 &&
          x.valve_code == y.valve_code && x.valve_enabled == y.valve_enabled &&
-         x.hw_ticks == y.hw_ticks && x.link_mode == y.link_mode && x.watchdog == y.watchdog;
+         x.hw_ticks == y.hw_ticks && x.link_mode == y.link_mode && x.watchdog == y.watchdog &&
+         x.capture == y.capture && x.phase == y.phase && x.trace_size == y.trace_size &&
+         x.post_ticks == y.post_ticks && x.on_fault == y.on_fault && x.ident == y.ident;
 }
 
 const std::int32_t kCode0275 = 590558003;  // 0.275 m on the ideal ADC
 
 // Valid frames of every request type: the seeds mutations start from.
 protocol::Wire seed_frame(Rng& r) {
-  switch (r.below(14)) {
+  namespace tl = protocol::telemetry;
+  switch (r.below(23)) {
     case 0: return protocol::encode(protocol::Hello{});
     case 1: return protocol::encode(core::ControllerConfig{});
     case 2: return protocol::encode(protocol::Sample{r.below(1000), {kCode0275, 0.0f, 0.0f, true}});
@@ -97,6 +114,21 @@ protocol::Wire seed_frame(Rng& r) {
     case 10: return protocol::encode(protocol::MonitorGet{supervisor::Monitor::kOverrun});
     case 11: return protocol::encode(protocol::FaultRead{0});
     case 12: return protocol::encode_empty(protocol::device::kFaultClear);
+    case 13: return protocol::encode(protocol::TraceArm{static_cast<std::uint16_t>(r.below(600)), r.below(2) != 0});
+    case 14: return protocol::encode_telemetry(tl::kTraceTrigger);
+    case 15: return protocol::encode_telemetry(tl::kTraceInfo);
+    case 16:
+      return protocol::encode(protocol::TraceRead{static_cast<std::uint16_t>(r.below(3)),
+                                                  static_cast<std::uint16_t>(r.below(520)),
+                                                  static_cast<std::uint8_t>(r.below(18))});
+    case 17: return protocol::encode_telemetry(tl::kTimingSnapshot);
+    case 18:
+      return protocol::encode(protocol::TimingRead{static_cast<std::uint16_t>(r.below(3)),
+                                                   static_cast<protocol::TimingHistogram>(r.below(4)),
+                                                   static_cast<std::uint16_t>(r.below(900))});
+    case 19: return protocol::encode(protocol::IdentStart{ident::IdentConfig{}});
+    case 20: return protocol::encode_empty(protocol::ident_msg::kAbort);
+    case 21: return protocol::encode_empty(protocol::ident_msg::kGet);
     default:
       return protocol::encode(protocol::Tick{r.below(1000), {kCode0275, 0.0f, 0.0f, true},
                                              supervisor::ControlWord::kRequestActive, true, true,
@@ -119,8 +151,12 @@ protocol::Wire fuzz_frame(Rng& r) {
     std::uint8_t p[protocol::kMaxPayload];
     const std::size_t n = r.below(protocol::kMaxPayload + 1);
     for (std::size_t i = 0; i < n; ++i) p[i] = static_cast<std::uint8_t>(r.next());
-    const std::uint8_t type = r.below(2) ? static_cast<std::uint8_t>(r.next())
-                                         : static_cast<std::uint8_t>(0x01 + r.below(0x17));
+    // A random byte, a device-group type, a telemetry type or an identification type.
+    const std::uint32_t pick = r.below(5);
+    const std::uint8_t type = pick < 2    ? static_cast<std::uint8_t>(r.next())
+                              : pick == 2 ? static_cast<std::uint8_t>(0x01 + r.below(0x17))
+                              : pick == 3 ? static_cast<std::uint8_t>(0x50 + r.below(0x10))
+                                          : static_cast<std::uint8_t>(0x40 + r.below(3));
     return protocol::encode_frame(type, p, n);
   }
   w = seed_frame(r);
@@ -164,13 +200,16 @@ Replies classify(const FakeBoard& b) {
                t == protocol::Type::kCommand) {
       out.accepted = true;  // control word, heartbeat, a tick
     }
-    // hello, observe, bench, monitor and fault read-backs only read.
+    // hello, observe, bench, monitor and fault read-backs, trace info and
+    // records, timing snapshots and bins only read.
   }
   return out;
 }
 
 struct Counts {
   long frames = 0, refused = 0, accepted = 0, changed_after_refusal = 0;
+  long telemetry = 0, telemetry_accepted = 0;  // frames of the telemetry group (0x50..0x5F)
+  long ident_armed = 0, ident_ran = 0;  // fuzz frames that armed / ran an identification
 };
 
 // Runs n fuzz frames against app a on board b; situation is re-entered
@@ -189,8 +228,14 @@ void fuzz(const char* name, FakeBoard& b, App& a, Rng& r, long n, Restore restor
     // pair is then judged by its reply like any other frame.
     const Replies rep = classify(b);
     ++c.frames;
+    const bool tele = w.size > 3 && w.bytes[0] == protocol::kSync && protocol::telemetry::is_request(w.bytes[2]);
+    c.telemetry += tele ? 1 : 0;
+    c.telemetry_accepted += tele && rep.accepted ? 1 : 0;
     if (rep.accepted) {
       ++c.accepted;
+      const protocol::IdentPhase p = a.ident().phase();
+      if (p != before.ident && p == protocol::IdentPhase::kArmed) ++c.ident_armed;
+      if (p != before.ident && p == protocol::IdentPhase::kRunning) ++c.ident_ran;
       restore();
       before = take(a, b);
       continue;
@@ -277,7 +322,42 @@ int main(int argc, char** argv) {
     fuzz("board ACTIVE", b, a, r, n, [&] { resync(b, a); }, c);
     CHECK(b.hw_ticks);  // no frame ever switched it to link ticks
   }
-  // 3. A fresh board (INIT): nothing configured, nothing driven.
+  // 3. A link-mode board in DISABLED at 0.275 m, configured: where an
+  // identification start is accepted (and a valid one is, then aborted).
+  // An accepted sample frame makes the board unsupervised for good (the
+  // paper's PIL ticks); the board is then made anew.
+  {
+    FakeBoard b;
+    std::optional<App> a;
+    auto to_disabled = [&] {
+      const auto tick = [&](std::uint32_t k, std::uint16_t word) {
+        return exchange(b, *a, protocol::encode(protocol::Tick{k, {kCode0275, 0, 0, true}, word, true, false, 0.28f}));
+      };
+      if (!a || tick(0, supervisor::ControlWord::kRequestDisabled).type != std::uint8_t(protocol::device::kTickReply)) {
+        b = FakeBoard{};
+        a.emplace(b);
+        g_app = &*a;
+        a->start();
+      }
+      // An armed experiment stays armed for the fuzz frames to run it.
+      if (a->state() != State::kDisabled || a->ident().phase() != protocol::IdentPhase::kArmed)
+        exchange(b, *a, protocol::encode_empty(protocol::ident_msg::kAbort));
+      exchange(b, *a, protocol::encode_empty(protocol::device::kLinkMode));
+      exchange(b, *a, protocol::encode(core::ControllerConfig{}));
+      for (std::uint32_t k = 0; k < 8 && (a->state() != State::kDisabled || a->ident().lowering()); ++k)
+        tick(k, supervisor::ControlWord::kRequestDisabled | (k % 2 == 0 ? supervisor::ControlWord::kFaultReset : 0));
+      resync(b, *a);
+    };
+    to_disabled();
+    CHECK(a->state() == State::kDisabled && !b.valve_enabled);
+    CHECK(exchange(b, *a, protocol::encode(protocol::IdentStart{ident::IdentConfig{}})).type == 0x80);
+    CHECK(a->ident().phase() == protocol::IdentPhase::kArmed);
+    CHECK(exchange(b, *a, protocol::encode_empty(protocol::ident_msg::kAbort)).type == 0x80);
+    to_disabled();
+    CHECK(a->ident().phase() == protocol::IdentPhase::kAborted);
+    fuzz("link DISABLED", b, *a, r, n, to_disabled, c);
+  }
+  // 4. A fresh board (INIT): nothing configured, nothing driven.
   {
     FakeBoard b;
     b.has_sensors = true;
@@ -288,8 +368,12 @@ int main(int argc, char** argv) {
   }
   std::printf("%ld frames: %ld refused or read-only, %ld accepted; %ld refusals changed the device\n",
               c.frames, c.refused, c.accepted, c.changed_after_refusal);
-  CHECK(c.frames >= 3 * n);
+  std::printf("telemetry group: %ld frames, %ld accepted (arm, trigger)\n", c.telemetry, c.telemetry_accepted);
+  CHECK(c.frames >= 4 * n);
   CHECK(c.changed_after_refusal == 0);
+  std::printf("identification: %ld starts accepted, %ld runs driven by fuzz frames\n", c.ident_armed, c.ident_ran);
+  CHECK(c.ident_armed > 0 && c.ident_ran > 0);
   CHECK(c.accepted > 0 && c.refused > c.accepted);  // the generator reaches both sides
+  CHECK(c.telemetry_accepted > 0 && c.telemetry > 10 * c.telemetry_accepted);
   return test::finish("test_fuzz_frames");
 }
