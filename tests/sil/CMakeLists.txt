@@ -8,5 +8,6 @@ aquaservo_add_test(test_motion_sil LABELS sil SOURCES test_motion_sil.cc LIBS aq
 aquaservo_add_test(test_fault_campaign LABELS sil SOURCES test_fault_campaign.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_no_false_alarm LABELS sil SOURCES test_no_false_alarm.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_supervised_move LABELS sil SOURCES test_supervised_move.cc LIBS aquaservo_sim)
+aquaservo_add_test(test_innovation_kalman LABELS sil SOURCES test_innovation_kalman.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_identification LABELS sil SOURCES test_identification.cc LIBS aquaservo_ident_host)
 aquaservo_add_test(test_montecarlo LABELS sil SOURCES test_montecarlo.cc LIBS aquaservo_montecarlo)

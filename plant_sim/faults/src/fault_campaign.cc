@@ -55,18 +55,14 @@ const char* device_state_name(std::uint8_t s) {
   return "?";
 }
 
-namespace {
-
-// The supervisor configuration for a sensor with noise std dev noise_m.
-supervisor::SupervisorConfig config_for_noise(double noise_m) {
+supervisor::SupervisorConfig supervisor_config_for(const core::ControllerConfig& controller, double noise_m) {
   supervisor::SupervisorConfig c = supervisor::default_config();
   c.sensor_noise_m = static_cast<float>(noise_m);
   c.innovation_sigma_m = static_cast<float>(
-      supervisor::innovation_sigma_m(noise_m, supervisor::kInnovationModelFloorM));
+      supervisor::innovation_sigma_for(controller, noise_m, supervisor::kInnovationModelFloorM,
+                                       supervisor::kKalmanInnovationModelFloorM));
   return c;
 }
-
-}  // namespace
 
 RunSpec campaign_spec(FaultKind k, Scenario s, double t_s) {
   RunSpec spec{};
@@ -74,7 +70,7 @@ RunSpec campaign_spec(FaultKind k, Scenario s, double t_s) {
   spec.supervised = true;
   spec.converters.noise_std_m = kCampaignNoiseM;
   spec.converters.seed = 1;
-  spec.supervisor = config_for_noise(kCampaignNoiseM);
+  spec.supervisor = supervisor_config_for(spec.controller, kCampaignNoiseM);
   spec.faults = {FaultSpec{k, t_s, default_param(k)}};
   spec.ticks = kCampaignTicks;
   spec.return_tick = kCampaignReturnTick;
@@ -192,7 +188,7 @@ RunSpec false_alarm_spec(std::uint64_t seed) {
   spec.converters.noise_std_m = noise_m;
   spec.converters.seed = seed;
   spec.supervised = true;
-  spec.supervisor = config_for_noise(noise_m);
+  spec.supervisor = supervisor_config_for(spec.controller, noise_m);
   spec.ticks = 600;
   return spec;
 }

@@ -40,6 +40,7 @@ struct StepGains {
   FilteredDifferentiator<T> differentiator; ///< section 6 estimator with its gains
   bool ok = true;                           ///< false: the Kalman design did not converge
   FeedforwardGains<T> feedforward;          ///< model inverse of the design's plant
+  double innovation_var_m2 = 0.0;           ///< Kalman: the design's innovation variance S, m^2 (0: pole placement)
 };
 
 /// The Kalman noise model a validated configuration asks for.
@@ -66,6 +67,7 @@ constexpr StepGains<T> make_step_gains(const ControllerConfig& cfg,
     const KalmanGain kg = design_kalman(d.a, d.b, d.phi, kalman_noise(cfg), ts_s);
     g.observer.l = cast<T>(kg.l);
     g.ok = kg.ok;
+    g.innovation_var_m2 = kg.s_m2;
   } else {
     g.observer.l = cast<T>(d.ld);
   }

@@ -15,6 +15,7 @@
 #include "aquaservo/motion/generator.h"
 #include "aquaservo/loop/supervisor_io.h"
 #include "aquaservo/supervisor/defaults.h"
+#include "aquaservo/supervisor/innovation_bound.h"
 #include "aquaservo/supervisor/supervisor.h"
 #include "aquaservo/timing/timing_recorder.h"
 
@@ -93,6 +94,14 @@ class ControlLoop {
       adc_.offset_m = axis.sensor_offset_m;
     }
     controller_ = core::Controller<float>(cfg, gains);
+    if (gains.innovation_var_m2 > 0.0) {
+      // Kalman observer: the innovation monitor normalises by the design's
+      // own innovation variance S (docs/supervisor.md, "Innovation").
+      supervisor::SupervisorConfig sc = supervisor_.config();
+      sc.innovation_sigma_m = static_cast<float>(
+          supervisor::kalman_innovation_sigma_m(gains.innovation_var_m2, supervisor::kKalmanInnovationModelFloorM));
+      supervisor_.configure(sc);  // refused only while the valve is driven, where no configure() comes
+    }
     set_mode_setpoint(cfg.setpoint_m);
     estimator_ = cfg.estimator;
     setpoint_m_ = cfg.setpoint_m;

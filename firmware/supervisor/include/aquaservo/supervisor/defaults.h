@@ -12,6 +12,13 @@ namespace aquaservo::supervisor {
 /// delta +-50 %) produces without any noise (docs/supervisor.md).
 inline constexpr double kInnovationModelFloorM = 15.0e-6;
 
+/// The same floor for the Kalman observer, metres. Its gain is far lower
+/// than the pole-placement observer's, so model error leaves a larger
+/// innovation: at most 678 um over seeds 1-3000 of the fault-free sweep
+/// with the filter designed for each run's noise (1-10 um, default
+/// disturbance). The CUSUM grows only beyond |nu| = 2 sigma >= 700 um.
+inline constexpr double kKalmanInnovationModelFloorM = 350.0e-6;
+
 /// The configuration a device starts with.
 constexpr SupervisorConfig default_config() {
   SupervisorConfig c{};

@@ -12,6 +12,7 @@
 #include "aquaservo/plant_sim/fault_spec.h"
 #include "aquaservo/plant_sim/scenario.h"
 #include "aquaservo/plant_sim/trace.h"
+#include "aquaservo/supervisor/monitor_config.h"
 
 namespace aquaservo::plant_sim {
 
@@ -61,6 +62,12 @@ const char* fault_code_name(std::uint8_t code);
 /// One line for a supervised run: every fault taken (tick, code) and the
 /// state at the end.
 void print_supervision(std::ostream& out, const Trace& trace);
+
+/// The default monitors for a sensor of noise std dev noise_m behind the
+/// controller configuration controller: the innovation scale of its
+/// observer (the Kalman design's S, or the pole-placement observer's S
+/// for noise_m), with the model-error floor.
+supervisor::SupervisorConfig supervisor_config_for(const core::ControllerConfig& controller, double noise_m);
 
 /// The spec of one campaign run (what `aquasim run --fault` would do).
 RunSpec campaign_spec(FaultKind k, Scenario s, double t_s);
