@@ -5,7 +5,8 @@
 //   2 the same with the DISABLED state (valve not driven);
 //   3 an ACTIVE tick during a step move (the tube reference moving): the
 //     full evaluation;
-//   4 a tick taking a fault (open wire): the slowest path.
+//   4 a tick taking a fault (open wire): the slowest path;
+//   5 an empty call of the same shape, the baseline subtracted from 1-4.
 // tests/target/supervisor_cost.sh builds it and counts under QEMU; the
 // image ends itself with a semihosting exit after the last marker.
 #include "aquaservo/supervisor/defaults.h"
@@ -14,6 +15,8 @@ using namespace aquaservo::supervisor;
 extern "C" [[gnu::noinline, gnu::used]] void mark_begin() { asm volatile(""); }
 extern "C" [[gnu::noinline, gnu::used]] void mark_end() { asm volatile(""); }
 [[gnu::noinline]] std::uint16_t sup_step(Supervisor& s, const TickInputs& in) { return s.step(in).status_word; }
+// The baseline: the same call and result, no work (aquabench's method).
+[[gnu::noinline]] std::uint16_t sup_empty(Supervisor& s, const TickInputs&) { return s.state() == DeviceState::kInit ? 0 : 1; }
 volatile std::uint16_t g_sink;
 
 namespace {
@@ -31,6 +34,12 @@ void live(TickInputs& in, std::uint32_t k, float y) {
 void measured(Supervisor& s, const TickInputs& in) {
   mark_begin();
   g_sink = sup_step(s, in);
+  mark_end();
+}
+
+void baseline(Supervisor& s, const TickInputs& in) {
+  mark_begin();
+  g_sink = sup_empty(s, in);
   mark_end();
 }
 
@@ -74,5 +83,6 @@ int main() {
   in.position_input = PositionInput::kRange;
   in.position_code = -5;
   measured(sup, in);
+  baseline(sup, in);  // 5: the empty call
   exit_qemu();
 }

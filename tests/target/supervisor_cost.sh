@@ -3,8 +3,10 @@
 # "Cost per tick"): builds tests/target/supervisor_cost.cc into a bare-metal
 # mps2-an386 image with the target's flags, runs it under QEMU one
 # instruction per translation block with the exec log, and counts the
-# instructions executed between mark_begin() and mark_end(). Needs
-# arm-none-eabi-g++, qemu-system-arm, python3. Usage: bash tests/target/supervisor_cost.sh
+# instructions executed between mark_begin() and mark_end(), less those of
+# an empty call of the same shape. Needs arm-none-eabi-g++,
+# qemu-system-arm, python3. Usage: bash tests/target/supervisor_cost.sh [LIMIT]
+# (exit 1 when the quiet ACTIVE tick takes more than LIMIT instructions).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 work="$(mktemp -d)"
@@ -33,7 +35,7 @@ with open(work + '/exec.log') as f:
 # Instructions strictly between entering mark_begin and entering mark_end,
 # less mark_begin's own body (bx lr) and the call of mark_end: what remains
 # is sup_step() with its call and the store of its result.
-names = ["quiet ACTIVE tick", "quiet DISABLED tick", "ACTIVE tick, step under way", "fault tick (open wire)"]
+names = ["quiet ACTIVE tick", "quiet DISABLED tick", "ACTIVE tick, step under way", "fault tick (open wire)", "baseline"]
 counts, i = [], 0
 while len(counts) < len(names):
     b = pcs.index(begin, i)
@@ -45,10 +47,12 @@ if os.environ.get("DUMP"):
     b = pcs.index(begin); e = pcs.index(end, b)
     open("/tmp/supcost_pcs.txt", "w").write("\n".join("%x" % p for p in pcs[b:e + 1]))
     subprocess.run(["cp", work + "/sc.elf", "/tmp/supcost_sc.elf"])
-for n, c in zip(names, counts):
-    print(f"{n}: {c} instructions")
+base = counts[-1]
+print(f"Supervisor::step on the Cortex-M4F, instructions (empty-call baseline of {base} subtracted):")
+for n, c in zip(names[:-1], counts[:-1]):
+    print(f"  {n}: {c - base}")
 limit = int(sys.argv[2]) if len(sys.argv) > 2 else 0
-if limit and counts[0] > limit:
-    print(f"FAIL: the quiet ACTIVE tick takes {counts[0]} > {limit} instructions")
+if limit and counts[0] - base > limit:
+    print(f"FAIL: the quiet ACTIVE tick takes {counts[0] - base} > {limit} instructions")
     sys.exit(1)
 PY

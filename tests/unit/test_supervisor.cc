@@ -193,7 +193,7 @@ int main() {
       return static_cast<std::uint32_t>((st >> 33) % n);
     };
     TickInputs q = healthy(0, ControlWord::kRequestActive, 0.25f);
-    int quiet_ticks = 0, mismatches = 0;
+    int quiet_ticks = 0, mismatches = 0;  // quiet_ticks: ticks in ACTIVE
     for (std::uint32_t t = 0; t < 200000; ++t) {
       q.tick = t;
       q.position_code = static_cast<std::int32_t>(t % 7);
@@ -208,7 +208,17 @@ int main() {
       q.compute_stamps = 10;
       q.missed_in_row = 0;
       q.move_running = false;
-      switch (rnd(400)) {  // rare perturbations, each a different monitor or transition
+      // The master: ACTIVE; after a fault it lowers its request, resets and
+      // asks for ACTIVE again (a few ticks each).
+      if (is_fault(quick.state())) {
+        const std::uint32_t phase = t % 8;
+        q.control_word = phase < 3 ? ControlWord::kRequestDisabled
+                                   : (phase < 5 ? ControlWord::kRequestDisabled | ControlWord::kFaultReset
+                                                : ControlWord::kRequestDisabled);
+      } else if (t % 16 == 0) {
+        q.control_word = ControlWord::kRequestActive;
+      }
+      switch (rnd(1500)) {  // rare perturbations, each a different monitor or transition
         case 0: q.position_input = PositionInput::kRange; break;
         case 1: q.dac_readback_code += 1; break;
         case 2: q.enable_readback = !q.enable_written; break;
@@ -233,7 +243,7 @@ int main() {
                         a.restart_estimator == b.restart_estimator && a.setpoint_m == b.setpoint_m &&
                         a.fault_taken == b.fault_taken && a.cause_mask == b.cause_mask;
       if (!same) ++mismatches;
-      if (a.state == DeviceState::kActive && a.status_word == b.status_word) ++quiet_ticks;
+      if (a.state == DeviceState::kActive) ++quiet_ticks;
       q.dac_written_code = static_cast<std::int32_t>(rnd(3));
       q.enable_written = a.drive;
     }
@@ -242,7 +252,7 @@ int main() {
                 mismatches, quiet_ticks, full.history().total());
     CHECK(mismatches == 0);
     CHECK(full.history().total() > 10);  // the perturbations did trip faults
-    CHECK(quiet_ticks > 1000);
+    CHECK(quiet_ticks > 100000);  // mostly ACTIVE: the quiet path carries most ticks
   }
   return aquaservo::test::finish("test_supervisor");
 }

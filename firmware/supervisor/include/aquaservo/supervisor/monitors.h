@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstdint>
 
 #include "aquaservo/supervisor/device_state.h"
@@ -28,6 +29,24 @@ inline constexpr float kInnovationCap = 1.0e6f;
 /// correct valve moves the piston the command's way (docs/supervisor.md).
 inline constexpr float kDirectionMinV = 1.0f;
 inline constexpr std::uint8_t kDirectionRunTicks = 6;
+
+/// A float's magnitude as ordered bits: the sign shifted out, so for two
+/// finite floats |a| <= |b| exactly when magnitude_bits(a) <=
+/// magnitude_bits(b); inf and NaN compare above every finite value. Two
+/// integer instructions where a float compare takes four.
+constexpr std::uint32_t magnitude_bits(float x) { return std::bit_cast<std::uint32_t>(x) << 1; }
+
+/// magnitude_bits(kDirectionMinV).
+inline constexpr std::uint32_t kDirectionMinBits = magnitude_bits(kDirectionMinV);
+
+/// Square root from below for configure time (Newton, no libm): x >= 0.
+constexpr float sqrt_below(float x) {
+  if (!(x > 0.0f)) return 0.0f;
+  float r = x > 1.0f ? x : 1.0f;
+  for (int i = 0; i < 64; ++i) r = 0.5f * (r + x / r);
+  while (r * r > x) r *= (1.0f - 1e-6f);
+  return r;
+}
 
 /// What the monitors found this tick: bit masks of fault_bit() codes.
 struct Verdict {
@@ -73,10 +92,11 @@ class Monitors {
     // nu^2 below this keeps z = nu^2 / sigma^2 under the drift (1e-5 spare
     // for rounding); compute times below 2^overrun_shift_ are below the
     // overrun limit.
-    quiet_nu2_m2_ = cfg.innovation_drift / inv_sigma2_ * (1.0f - 1e-5f);
+    quiet_nu_bits_ = magnitude_bits(sqrt_below(cfg.innovation_drift / inv_sigma2_) * (1.0f - 1e-4f));
     overrun_shift_ = 0;
     while (overrun_shift_ < 31 && (std::uint64_t{2} << overrun_shift_) - 1u <= overrun_limit_) ++overrun_shift_;
-    quiet_window_m_ = -1.0f;
+    quiet_lo_bits_ = kNoWindowBits;
+    quiet_span_bits_ = 0;
     noise_check_ = platform_.position_lsb_m > 0.0f && cfg.sensor_noise_m >= 2.0f * platform_.position_lsb_m;
     enabled_mask_ = 0;
     disable_cfg_mask_ = 0;
@@ -106,36 +126,37 @@ class Monitors {
   /// valid after at_rest() held at the end of the previous tick; need_command:
   /// the link monitor counts (ACTIVE). Every test is conservative: it may
   /// send a clean tick to evaluate(), never a violating one past it.
-  constexpr bool quiet(const TickInputs& in, std::uint8_t need_command) {
+  constexpr bool quiet(const TickInputs& in, float& undriven_setpoint_m) {
     // The digital checks folded into one word, one branch for all: a
     // read-back mismatch, an unusable sample, a profiled move, any missed
     // tick (the limit is >= 1), a compute time of 2^overrun_shift_ or more
-    // (<= the overrun limit), ACTIVE without a command.
+    // (<= the overrun limit).
     const std::uint32_t odd =
         static_cast<std::uint32_t>(in.dac_readback_code ^ in.dac_written_code) |
         static_cast<std::uint32_t>(in.enable_readback ^ in.enable_written) |
         static_cast<std::uint32_t>(in.position_input) | static_cast<std::uint32_t>(in.move_running) |
-        in.missed_in_row | (in.compute_stamps >> overrun_shift_) |
-        static_cast<std::uint32_t>(need_command & ~static_cast<std::uint32_t>(in.command_received));
+        in.missed_in_row | (in.compute_stamps >> overrun_shift_);
     if (odd != 0) return false;
     const float y = in.position_m;
     if (!drove_) {  // motion monitors off: only remember where the axis is
       setpoint_m_ = y;
       tube_m_ = y;
       last_code_ = in.position_code;
+      undriven_setpoint_m = y;  // the supervisor's setpoint of an undriven axis
       return true;
     }
-    // Tube at rest on r: the window around r; quiet_window_m_ is negative
-    // when r lies so close to a soft limit that the stroke monitor could see
-    // something inside the window (then every driven tick is evaluated).
-    const float e = y - setpoint_m_;
-    if (!(__builtin_fabsf(e) <= quiet_window_m_)) return false;
+    // Tube at rest on r: y inside 0.999 of the window around r, as bits
+    // (positive floats order as their bits; a negative y, inf or NaN falls
+    // outside). Empty (a NaN pattern, for which the full evaluation finds
+    // nothing either) when r lies so close to a soft limit that the stroke
+    // monitor could see something inside the window.
+    if (std::bit_cast<std::uint32_t>(y) - quiet_lo_bits_ > quiet_span_bits_) return false;
     // The CUSUM stays at 0 (also false for NaN and inf; an estimator
     // without innovation passes 0).
-    if (!(in.innovation_m * in.innovation_m <= quiet_nu2_m2_)) return false;
+    if (magnitude_bits(in.innovation_m) > quiet_nu_bits_) return false;
     // A command of kDirectionMinV or more starts (or continues) a run of
     // the valve-direction monitor.
-    if (!(__builtin_fabsf(in.valve_v) < kDirectionMinV)) return false;
+    if (magnitude_bits(in.valve_v) >= kDirectionMinBits) return false;
     float travel = 0.0f;
     if (in.position_code == last_code_) {
       if (noise_check_) return false;
@@ -167,10 +188,13 @@ class Monitors {
     if (!drive) tube_m_ = in.position_m;
     // The quiet window: |y - r| within it keeps y strictly inside the soft
     // limits (1 um spare for rounding), else no driven tick is quiet.
-    quiet_window_m_ = setpoint_m - window_m_ - 1e-6f > cfg_.soft_min_m &&
-                              setpoint_m + window_m_ + 1e-6f < cfg_.soft_max_m
-                          ? window_m_
-                          : -1.0f;
+    if (setpoint_m - window_m_ - 1e-6f > cfg_.soft_min_m && setpoint_m + window_m_ + 1e-6f < cfg_.soft_max_m) {
+      quiet_lo_bits_ = std::bit_cast<std::uint32_t>(setpoint_m - 0.999f * window_m_);
+      quiet_span_bits_ = std::bit_cast<std::uint32_t>(setpoint_m + 0.999f * window_m_) - quiet_lo_bits_;
+    } else {
+      quiet_lo_bits_ = kNoWindowBits;
+      quiet_span_bits_ = 0;
+    }
     last_code_ = in.position_code;
     have_code_ = in.position_input == PositionInput::kValid;
     drove_ = drive;
@@ -209,8 +233,10 @@ class Monitors {
   float tube_step_m_ = 0.0f;
   float direction_h_m_ = 0.0f;
   bool noise_check_ = false;
-  float quiet_window_m_ = -1.0f;  // quiet(): |y - r| bound, negative: never quiet while driven
-  float quiet_nu2_m2_ = 0.0f;     // quiet(): innovation^2 bound
+  static constexpr std::uint32_t kNoWindowBits = 0x7FC00001u;  // a NaN pattern: the empty window
+  std::uint32_t quiet_lo_bits_ = kNoWindowBits;  // quiet(): bits of the window's low end
+  std::uint32_t quiet_span_bits_ = 0;            // quiet(): bits from the low to the high end
+  std::uint32_t quiet_nu_bits_ = 0;  // quiet(): magnitude_bits() bound of the innovation
   std::uint32_t overrun_shift_ = 0;  // quiet(): compute >> shift == 0 is no overrun
   // Integrator states.
   float cusum_ = 0.0f;       // innovation CUSUM

@@ -41,12 +41,14 @@ class Supervisor {
   /// decision; any other tick runs the full evaluation (full_step()). The
   /// reference stays valid until the next step().
   const TickOutputs& step(const TickInputs& in) {
-    if (in.control_word == quiet_key_ &&
-        (!in.setpoint_received || std::uint64_t{std::bit_cast<std::uint32_t>(in.setpoint_m)} == seen_setpoint_bits_) &&
-        monitors_.quiet(in, quiet_need_command_)) {
-      if (!out_.drive) out_.setpoint_m = in.position_m;  // not driven: the setpoint is where the axis is
+    // Control word, "command received" and "setpoint received" in one
+    // load (their bytes are adjacent, tick_io.h): the word must be the
+    // quiet key's, and in ACTIVE a command must have come.
+    const std::uint32_t w = master_bytes(in);
+    if (((w ^ quiet_key_) & quiet_mask_) == 0 &&
+        ((w & kSetpointReceivedBit) == 0 || std::bit_cast<std::uint32_t>(in.setpoint_m) == seen_setpoint_bits_) &&
+        monitors_.quiet(in, out_.setpoint_m))
       return out_;
-    }
     return full_step(in);
   }
 
@@ -80,13 +82,18 @@ class Supervisor {
   bool refused_ = false;                    // last setpoint received was outside the soft limits
   bool drove_ = false;                      // the previous tick drove the valve
   TickOutputs out_{};                       // the last decision (step() returns it)
-  // Quiet ticks: the control word with which the next tick may reuse out_
-  // (0x10000, never a word, when the last tick left something pending),
-  // the bits of the setpoint the last full step processed (2^32, no float,
-  // if none), whether the link monitor counts.
-  std::uint32_t quiet_key_ = 0x10000u;
-  std::uint64_t seen_setpoint_bits_ = std::uint64_t{1} << 32;
-  std::uint8_t quiet_need_command_ = 0;
+  // Quiet ticks: master_bytes() of a tick that may reuse out_ under
+  // quiet_mask_ (the control word; in ACTIVE also "command received";
+  // "setpoint received" 0 when the last full step had no setpoint to
+  // compare with; bit 31, which no tick has, while the last tick left
+  // something pending), and the bits of the setpoint the last full step
+  // processed.
+  static constexpr std::uint32_t kCommandReceivedBit = 1u << 16;
+  static constexpr std::uint32_t kSetpointReceivedBit = 1u << 24;
+  static constexpr std::uint32_t kNeverQuietBit = 1u << 31;
+  std::uint32_t quiet_key_ = kNeverQuietBit;
+  std::uint32_t quiet_mask_ = kNeverQuietBit;
+  std::uint32_t seen_setpoint_bits_ = 0;
 };
 
 /// True when, with the same control word and no monitor verdict, state s
@@ -179,8 +186,7 @@ constexpr void Supervisor::enter(DeviceState s, float y_m) {
     refused_ = !inside;
     if (ack_) active_m_ = in.setpoint_m;
   }
-  seen_setpoint_bits_ = in.setpoint_received ? std::uint64_t{std::bit_cast<std::uint32_t>(in.setpoint_m)}
-                                             : std::uint64_t{1} << 32;
+  seen_setpoint_bits_ = std::bit_cast<std::uint32_t>(in.setpoint_m);  // compared only if received
 
   out.state = state_;
   out.drive = drives_valve(state_) ||
@@ -199,8 +205,10 @@ constexpr void Supervisor::enter(DeviceState s, float y_m) {
   const bool quiet = settled(state_, req) && v.cause_mask == 0 && !v.limit_touched &&
                      !v.following_window && out.fault_taken == FaultCode::kNone &&
                      !out.restart_estimator && monitors_.at_rest();
-  quiet_key_ = quiet ? in.control_word : 0x10000u;
-  quiet_need_command_ = state_ == S::kActive ? 1 : 0;
+  const bool link = state_ == S::kActive;  // the link monitor counts silent ticks
+  quiet_key_ = quiet ? in.control_word | (link ? kCommandReceivedBit : 0u) : kNeverQuietBit;
+  quiet_mask_ = quiet ? 0xFFFFu | (link ? 0xFF0000u : 0u) | (in.setpoint_received ? 0u : 0xFF000000u)
+                      : kNeverQuietBit;
   return out;
 }
 

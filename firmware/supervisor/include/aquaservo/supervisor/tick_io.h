@@ -4,6 +4,8 @@
 // a peripheral.
 #pragma once
 
+#include <bit>
+#include <cstddef>
 #include <cstdint>
 
 #include "aquaservo/supervisor/device_state.h"
@@ -52,6 +54,20 @@ struct TickInputs {
   std::uint32_t compute_stamps = 0;  ///< compute time, timestamp units
   std::uint32_t missed_in_row = 0;   ///< ticks missed in a row before this one
 };
+
+/// The tick's control word (bits 0-15), "command received" (bit 16) and
+/// "setpoint received" (bit 24) in one 32-bit load: their bytes are
+/// adjacent in TickInputs (asserted below). Supervisor::step's quiet check
+/// reads them so.
+inline std::uint32_t master_bytes(const TickInputs& in) {
+  std::uint32_t w;
+  __builtin_memcpy(&w, reinterpret_cast<const unsigned char*>(&in) + offsetof(TickInputs, control_word), 4);
+  return w;
+}
+static_assert(offsetof(TickInputs, command_received) == offsetof(TickInputs, control_word) + 2 &&
+                  offsetof(TickInputs, setpoint_received) == offsetof(TickInputs, control_word) + 3,
+              "master_bytes() reads control word and the two flags as one little-endian word");
+static_assert(sizeof(bool) == 1 && std::endian::native == std::endian::little);
 
 /// One tick's decision.
 struct TickOutputs {
