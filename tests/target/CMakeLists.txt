@@ -96,6 +96,14 @@ set_tests_properties(test_aquasim_board PROPERTIES LABELS target TIMEOUT 120
 aquaservo_add_target_test(test_supervisor_cost_qemu SOURCES test_supervisor_cost_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
 
+# Issue 8's budget: state machine and monitors add at most 60 Cortex-M4F
+# instructions to a fault-free ACTIVE tick. Supervisor::step alone, built
+# with the target's flags into a bare-metal image and counted instruction
+# by instruction under QEMU (tests/target/supervisor_cost.sh), less an
+# empty call of the same shape.
+add_test(NAME test_supervisor_cost COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_cost.sh 60)
+set_tests_properties(test_supervisor_cost PROPERTIES LABELS target TIMEOUT 120)
+
 # Supervised PIL: the state machine and every fault kind over the link,
 # byte-identical to the host run (QEMU -icount).
 aquaservo_add_target_test(test_pil_supervised SOURCES test_pil_supervised.cc LIBS aquaservo_pil
