@@ -142,19 +142,19 @@ void round_trips() {
 }
 
 // Identification group: a start with every field distinct (a NaN amplitude
-// reaches the board's check intact), 40 payload bytes, type 0x40; the reply.
+// reaches the board's check intact), 44 payload bytes, type 0x40; the reply.
 void ident_round_trips() {
   FrameParser p;
   const float nan = std::nanf("");
-  ident::IdentConfig c{0.27f, nan, 0.75f, 333, 9, 4321, 0.06f, 0.44f, 8.5f, 77};
+  ident::IdentConfig c{0.27f, nan, 0.75f, 333, 1.5f, 9, 4321, 0.06f, 0.44f, 8.5f, 77};
   Wire w = encode(IdentStart{c});
   CHECK(feed(p, w.bytes, w.size) == 1);
-  CHECK(p.frame().type == 0x40 && p.frame().length == 40 && w.size == 46);
+  CHECK(p.frame().type == 0x40 && p.frame().length == 44 && w.size == 50);
   IdentStart s{};
   CHECK(decode(p.frame(), s));
   const ident::IdentConfig& d = s.config;
   CHECK(d.hold_m == 0.27f && std::memcmp(&d.amplitude_v, &nan, 4) == 0 && d.bias_v == 0.75f);
-  CHECK(d.bias_half_ticks == 333 && d.bit_ticks == 9 && d.duration_ticks == 4321);
+  CHECK(d.bias_half_ticks == 333 && d.bias_level_ratio == 1.5f && d.bit_ticks == 9 && d.duration_ticks == 4321);
   CHECK(d.soft_min_m == 0.06f && d.soft_max_m == 0.44f && d.limit_v == 8.5f && d.seed == 77);
   IdentReply r{};
   CHECK(!decode(p.frame(), r));

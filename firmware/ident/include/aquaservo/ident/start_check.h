@@ -25,6 +25,8 @@ struct IdentRanges {
   static constexpr std::uint32_t kMinDurationTicks = 100;    ///< 0.1 s at 1 kHz
   static constexpr std::uint32_t kMaxDurationTicks = 60000;  ///< 60 s at 1 kHz
   static constexpr float kMaxLimitV = 10.0f;       ///< valve saturation: the card's +-10 V
+  static constexpr float kMinBiasRatio = 1.0f;     ///< second bias level over the first
+  static constexpr float kMaxBiasRatio = 10.0f;
 };
 
 /// Why a start was refused (the link's detail byte).
@@ -35,10 +37,11 @@ enum class IdentError : std::uint8_t {
   kBitTicks = 3,       ///< bit length outside [1, 100] ticks
   kBiasHalfTicks = 4,  ///< bias half-period outside [1, 60000] ticks
   kDuration = 5,       ///< duration outside [100, 60000] ticks
-  kLimit = 6,          ///< valve limit outside (0, 10] V, or amplitude + bias above it
+  kLimit = 6,          ///< valve limit outside (0, 10] V, or amplitude + the larger bias above it
   kWindow = 7,         ///< stop window not ordered or not inside the soft limits
   kHold = 8,           ///< hold position not strictly inside the stop window
   kPosition = 9,       ///< the present position is not inside the stop window
+  kBiasRatio = 10,     ///< second bias level outside [1, 10] x the bias
 };
 
 /// Checks c for a board whose stroke monitor allows [soft_min_m,
@@ -54,7 +57,10 @@ constexpr IdentError check_start(const IdentConfig& c, float soft_min_m, float s
     return IdentError::kBiasHalfTicks;
   if (!(c.duration_ticks >= R::kMinDurationTicks && c.duration_ticks <= R::kMaxDurationTicks))
     return IdentError::kDuration;
-  if (!(c.limit_v > 0.0f && c.limit_v <= R::kMaxLimitV && c.amplitude_v + c.bias_v <= c.limit_v))
+  if (!(c.bias_level_ratio >= R::kMinBiasRatio && c.bias_level_ratio <= R::kMaxBiasRatio))
+    return IdentError::kBiasRatio;
+  if (!(c.limit_v > 0.0f && c.limit_v <= R::kMaxLimitV &&
+        c.amplitude_v + c.bias_v * c.bias_level_ratio <= c.limit_v))
     return IdentError::kLimit;
   if (!(c.soft_min_m < c.soft_max_m && c.soft_min_m >= soft_min_m && c.soft_max_m <= soft_max_m))
     return IdentError::kWindow;

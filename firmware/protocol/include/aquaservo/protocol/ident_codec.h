@@ -4,7 +4,7 @@
 // device group, 0x20.. parameters, 0x30.. motion, 0x50.. telemetry.
 //
 //   kIdentStart  0x40  {f32 hold, f32 amplitude, f32 bias, u32 bias_half_ticks,
-//                       u32 bit_ticks, u32 duration_ticks, f32 stop_min,
+//                       f32 bias_level_ratio, u32 bit_ticks, u32 duration_ticks, f32 stop_min,
 //                       f32 stop_max, f32 limit, u32 seed}       -> kStatus
 //   kIdentAbort  0x41  {}                                        -> kStatus
 //   kIdentGet    0x42  {}                                        -> kIdentReply
@@ -62,6 +62,7 @@ constexpr Wire encode(const IdentStart& s) {
     w.f32(c.amplitude_v);
     w.f32(c.bias_v);
     w.u32(c.bias_half_ticks);
+    w.f32(c.bias_level_ratio);
     w.u32(c.bit_ticks);
     w.u32(c.duration_ticks);
     w.f32(c.soft_min_m);
@@ -88,6 +89,7 @@ constexpr bool decode(const Frame& f, IdentStart& out) {
   c.amplitude_v = r.f32();
   c.bias_v = r.f32();
   c.bias_half_ticks = r.u32();
+  c.bias_level_ratio = r.f32();
   c.bit_ticks = r.u32();
   c.duration_ticks = r.u32();
   c.soft_min_m = r.f32();
