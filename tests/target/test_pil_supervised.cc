@@ -171,8 +171,8 @@ int main(int argc, char** argv) {
   plant_sim::PilLink link;
   link.path = argv[1];
   state_machine_sequence(link);
-  // Bounds: the (open-wire 1-2 ticks; stuck, offset 20 ms) and the
-  // campaign's (valve-sign, load-jam 100 ticks); the link timeout's
+  // Bounds: the (open-wire 1-2 ticks; stuck, offset, valve-sign
+  // 20 ms) and the campaign's (load-jam 100 ticks); the link timeout's
   // default is 50 ticks, counted from the first silent tick.
   struct Case {
     FaultKind kind;
@@ -188,10 +188,10 @@ int main(int argc, char** argv) {
       {FaultKind::kStuck, lg, 0.02, 0.08, F::kSensorFrozen, F::kInnovation, 0, 20, S::kFaultDisabled},
       {FaultKind::kOffset, sh, 0.05, 0.08, F::kInnovation, F::kInnovation, 0, 20, S::kFaultDisabled},
       {FaultKind::kValveStuck, sh, 0.02, 0.06, F::kDacReadback, F::kDacReadback, 0, 5, S::kFaultDisabled},
-      {FaultKind::kValveSign, sh, 0.01, 0.08, F::kInnovation, F::kFollowingError, 0, 100, S::kFaultDisabled},
+      {FaultKind::kValveSign, sh, 0.01, 0.08, F::kValveDirection, F::kValveDirection, 0, 20, S::kFaultDisabled},
       {FaultKind::kLoadJam, lg, 0.01, 0.08, F::kInnovation, F::kFollowingError, 0, 100, S::kFaultDisabled},
       {FaultKind::kLinkLoss, lg, 0.02, 0.08, F::kLinkTimeout, F::kLinkTimeout, 49, 50, S::kFaultHold},
-      {FaultKind::kNoiseBurst, sh, 0.02, 0.05, F::kInnovation, F::kInnovation, 0, 20, S::kFaultDisabled},
+      {FaultKind::kNoiseBurst, sh, 0.02, 0.05, F::kInnovation, F::kValveDirection, 0, 20, S::kFaultDisabled},
   };
   for (const Case& c : cases)
     fault_kind(link, c.kind, c.scenario, c.t_s, c.duration_s, c.code_a, c.code_b, c.lo, c.hi, c.end);
