@@ -156,6 +156,11 @@ protocol::ObserveReply Stm32f4Backend::valve_readback() const {
           (reg(kGpiob + kOdr) & (1u << kValveEnablePin)) != 0, watchdog_refreshes_};
 }
 
+ValveReadback Stm32f4Backend::output_readback() const {
+  const protocol::ObserveReply r = valve_readback();
+  return {r.valve_code, r.valve_enabled};
+}
+
 std::uint32_t Stm32f4Backend::timestamp() const { return reg(cortex_m::kDwtCyccnt); }
 
 std::uint32_t Stm32f4Backend::tick_due_timestamp() const {

@@ -82,6 +82,10 @@ class Stm32f4Backend {
   void start_watchdog();
   /// DAC output register (DOR1), PB0's output latch and the refresh count.
   protocol::ObserveReply valve_readback() const;
+  /// The same registers as the supervisor's valve read-back (DAC output
+  /// monitor): DOR1 follows DHR12R1 one APB1 cycle after a write (no
+  /// trigger), PB0's latch follows the enable. Interrupt-safe (reads only).
+  ValveReadback output_readback() const;
   /// Reported in the hello reply.
   protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
   /// Tick context. Hardware ticks: the DWT count at TIM2's last update
