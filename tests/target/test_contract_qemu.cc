@@ -116,7 +116,10 @@ int main(int argc, char** argv) {
   test::run_backend_contract(board);
 
   plant_sim::PilTarget supervised_target;
-  if (!supervised_target.open(link, false, err)) {
+  // -icount shift=0: the overrun monitor sees the image's instruction
+  // count, not this host's scheduling (a loaded host stretches a tick
+  // beyond the 1 ms period in wall time).
+  if (!supervised_target.open(link, true, err)) {
     std::fprintf(stderr, "test_contract_qemu: %s\n", err.c_str());
     return 1;
   }

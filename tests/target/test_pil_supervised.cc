@@ -95,55 +95,55 @@ void state_machine_sequence(const plant_sim::PilLink& link) {
   RunSpec spec{};
   spec.scenario = Scenario::kShort;  // starts at rest at 0.275 m
   spec.supervised = true;
-  spec.ticks = 400;
+  spec.ticks = 240;
   const std::uint16_t active = ControlWord::kRequestActive, hold = ControlWord::kRequestHold,
                       off = ControlWord::kRequestDisabled, reset = ControlWord::kFaultReset;
-  spec.master_script = {{0, active, 0.280f},       {120, hold, 0.280f},
-                        {180, hold | reset, 0.280f}, {181, hold, 0.280f},
-                        {200, active, 0.285f},     {300, off | reset, 0.285f},
-                        {301, off, 0.285f},        {320, active, 0.285f}};
-  spec.faults = {{FaultKind::kOverrun, 0.150, plant_sim::default_param(FaultKind::kOverrun)},
-                 {FaultKind::kOffset, 0.260, plant_sim::default_param(FaultKind::kOffset)}};
+  spec.master_script = {{0, active, 0.280f},       {100, hold, 0.280f},
+                        {130, hold | reset, 0.280f}, {131, hold, 0.280f},
+                        {140, active, 0.285f},     {200, off | reset, 0.285f},
+                        {201, off, 0.285f},        {220, active, 0.285f}};
+  spec.faults = {{FaultKind::kOverrun, 0.110, plant_sim::default_param(FaultKind::kOverrun)},
+                 {FaultKind::kOffset, 0.170, plant_sim::default_param(FaultKind::kOffset)}};
   const plant_sim::Trace t = identical("state machine", spec, link);
   // One transition per tick: DISABLED, HOLD, ACTIVE.
   CHECK(state_at(t, 0) == S::kDisabled);
   CHECK(state_at(t, 1) == S::kHold);
   CHECK(state_at(t, 2) == S::kActive);
   // The 5 mm move is done (within 50 um) before the master asks for HOLD.
-  CHECK(std::abs(t.rows[119].y_m - 0.280) < 50e-6);
+  CHECK(std::abs(t.rows[99].y_m - 0.280) < 50e-6);
   // HOLD holds the position captured at entry (exactly the reading).
-  CHECK(state_at(t, 120) == S::kHold);
-  CHECK(t.rows[120].r_m == t.rows[120].y_m && t.rows[150].r_m == t.rows[120].r_m);
-  // The overrun of tick 150 is seen by tick 151 (the previous tick's
+  CHECK(state_at(t, 100) == S::kHold);
+  CHECK(t.rows[100].r_m == t.rows[100].y_m && t.rows[110].r_m == t.rows[100].r_m);
+  // The overrun of tick 110 is seen by tick 111 (the previous tick's
   // compute time): FAULT_REACTION then FAULT_HOLD (reaction HOLD).
-  CHECK(t.rows[151].fault_taken == static_cast<std::uint8_t>(F::kOverrun));
-  CHECK(state_at(t, 151) == S::kFaultReaction);
-  CHECK(state_at(t, 152) == S::kFaultHold);
-  CHECK(state_at(t, 179) == S::kFaultHold);
+  CHECK(t.rows[111].fault_taken == static_cast<std::uint8_t>(F::kOverrun));
+  CHECK(state_at(t, 111) == S::kFaultReaction);
+  CHECK(state_at(t, 112) == S::kFaultHold);
+  CHECK(state_at(t, 129) == S::kFaultHold);
   // Reset with the request at HOLD, its cause gone: HOLD; then ACTIVE,
   // where the setpoint sent with the request is acknowledged (bit 12).
-  CHECK(state_at(t, 180) == S::kHold);
-  CHECK(state_at(t, 200) == S::kActive);
-  CHECK(t.rows[200].r_m == static_cast<double>(0.285f));
-  CHECK((t.rows[200].status_word & supervisor::StatusWord::kSetpointAck) != 0);
-  // A 1 mm offset at tick 260 trips the innovation test within 20 ticks.
+  CHECK(state_at(t, 130) == S::kHold);
+  CHECK(state_at(t, 140) == S::kActive);
+  CHECK(t.rows[140].r_m == static_cast<double>(0.285f));
+  CHECK((t.rows[140].status_word & supervisor::StatusWord::kSetpointAck) != 0);
+  // A 1 mm offset at tick 170 trips the innovation test within 20 ticks.
   const auto offset_taken = [&t] {
-    for (std::size_t k = 260; k < t.rows.size(); ++k)
+    for (std::size_t k = 170; k < t.rows.size(); ++k)
       if (t.rows[k].fault_taken != 0) return static_cast<std::int64_t>(k);
     return std::int64_t{-1};
   }();
-  CHECK(offset_taken >= 260 && offset_taken <= 280);
+  CHECK(offset_taken >= 170 && offset_taken <= 190);
   CHECK(t.rows.at(static_cast<std::size_t>(offset_taken)).fault_taken ==
         static_cast<std::uint8_t>(F::kInnovation));
   CHECK(state_at(t, offset_taken + 1) == S::kFaultDisabled);
   CHECK(t.rows.at(static_cast<std::size_t>(offset_taken + 1)).u_v == 0.0);
   // Reset asked with the request lowered: DISABLED; then DISABLED -> HOLD -> ACTIVE.
-  CHECK(state_at(t, 299) == S::kFaultDisabled);
-  CHECK(state_at(t, 300) == S::kDisabled);
-  CHECK(state_at(t, 320) == S::kHold);
-  CHECK(state_at(t, 321) == S::kActive);
-  CHECK(state_at(t, 400) == S::kActive);
-  std::printf("  overrun taken at tick 151, offset (innovation) at tick %lld\n",
+  CHECK(state_at(t, 199) == S::kFaultDisabled);
+  CHECK(state_at(t, 200) == S::kDisabled);
+  CHECK(state_at(t, 220) == S::kHold);
+  CHECK(state_at(t, 221) == S::kActive);
+  CHECK(state_at(t, 240) == S::kActive);
+  std::printf("  overrun taken at tick 111, offset (innovation) at tick %lld\n",
               static_cast<long long>(offset_taken));
 }
 
@@ -184,14 +184,14 @@ int main(int argc, char** argv) {
   };
   const Scenario sh = Scenario::kShort, lg = Scenario::kLong;
   const Case cases[] = {
-      {FaultKind::kOpenWire, sh, 0.05, 0.08, F::kPositionRange, F::kPositionRange, 0, 1, S::kFaultDisabled},
-      {FaultKind::kStuck, lg, 0.02, 0.08, F::kSensorFrozen, F::kInnovation, 0, 20, S::kFaultDisabled},
-      {FaultKind::kOffset, sh, 0.05, 0.08, F::kInnovation, F::kInnovation, 0, 20, S::kFaultDisabled},
-      {FaultKind::kValveStuck, sh, 0.02, 0.06, F::kDacReadback, F::kDacReadback, 0, 5, S::kFaultDisabled},
-      {FaultKind::kValveSign, sh, 0.01, 0.08, F::kInnovation, F::kFollowingError, 0, 100, S::kFaultDisabled},
-      {FaultKind::kLoadJam, lg, 0.01, 0.08, F::kInnovation, F::kFollowingError, 0, 100, S::kFaultDisabled},
-      {FaultKind::kLinkLoss, lg, 0.02, 0.08, F::kLinkTimeout, F::kLinkTimeout, 49, 50, S::kFaultHold},
-      {FaultKind::kNoiseBurst, sh, 0.02, 0.05, F::kInnovation, F::kInnovation, 0, 20, S::kFaultDisabled},
+      {FaultKind::kOpenWire, sh, 0.03, 0.04, F::kPositionRange, F::kPositionRange, 0, 1, S::kFaultDisabled},
+      {FaultKind::kStuck, lg, 0.02, 0.045, F::kSensorFrozen, F::kInnovation, 0, 20, S::kFaultDisabled},
+      {FaultKind::kOffset, sh, 0.03, 0.04, F::kInnovation, F::kInnovation, 0, 20, S::kFaultDisabled},
+      {FaultKind::kValveStuck, sh, 0.02, 0.03, F::kDacReadback, F::kDacReadback, 0, 5, S::kFaultDisabled},
+      {FaultKind::kValveSign, sh, 0.01, 0.05, F::kInnovation, F::kFollowingError, 0, 100, S::kFaultDisabled},
+      {FaultKind::kLoadJam, lg, 0.01, 0.06, F::kInnovation, F::kFollowingError, 0, 100, S::kFaultDisabled},
+      {FaultKind::kLinkLoss, lg, 0.02, 0.075, F::kLinkTimeout, F::kLinkTimeout, 49, 50, S::kFaultHold},
+      {FaultKind::kNoiseBurst, sh, 0.02, 0.03, F::kInnovation, F::kInnovation, 0, 20, S::kFaultDisabled},
   };
   for (const Case& c : cases)
     fault_kind(link, c.kind, c.scenario, c.t_s, c.duration_s, c.code_a, c.code_b, c.lo, c.hi, c.end);

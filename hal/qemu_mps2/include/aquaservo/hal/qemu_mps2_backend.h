@@ -26,6 +26,10 @@ class QemuMps2Backend {
  public:
   /// System (and peripheral) clock of the AN386 image.
   static constexpr std::uint32_t kSysclkHz = 25000000;
+  /// One timestamp count, ns (exact: 40).
+  static constexpr std::uint32_t kNsPerStamp = 1000000000u / kSysclkHz;
+  static_assert(kNsPerStamp * kSysclkHz == 1000000000u);
+  static_assert(protocol::kMaxPlantStallNs <= 0xFFFFFFFFu - kNsPerStamp);
   /// Link rate programmed into the UART; QEMU does not pace the bytes.
   static constexpr std::uint32_t kBaud = 115200;
 
@@ -95,9 +99,9 @@ class QemuMps2Backend {
     ++ticks_;
     plant_ = next_plant_;
     next_plant_ = {};
-    // Rounded up: the stall is at least what the host asked for.
-    stall_stamps_ = static_cast<std::uint32_t>(
-        (static_cast<std::uint64_t>(plant_.stall_ns) * kSysclkHz + 999999999u) / 1000000000u);
+    // Rounded up: the stall is at least what the host asked for (32-bit:
+    // the request is at most protocol::kMaxPlantStallNs).
+    stall_stamps_ = (plant_.stall_ns + kNsPerStamp - 1) / kNsPerStamp;
   }
   /// Link mode, supervised ticks (PIL fault injection): what the DAC
   /// output reads back as and the compute stall of the next tick; the
