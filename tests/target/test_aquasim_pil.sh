@@ -39,6 +39,20 @@ check "diff <(grep -v '\"settings\"' '$tmp/sil.json') <(grep -v '\"settings\"' '
 check "grep -q '\"target\": \"qemu\"' '$tmp/pil.json'"
 echo "kalman 5 um: $(tail -1 "$tmp/pil.txt")"
 
+# Supervised, faults injected (docs/supervisor.md): the device state
+# machine on the image, the same CSV, summary and supervisor line.
+for run in "--scenario short --fault valve-stuck@0.02 --duration 0.03" \
+           "--scenario long --supervise --fault link-loss@0.02 --duration 0.075"; do
+  # shellcheck disable=SC2086
+  "$aquasim" run $run --csv "$tmp/sil.csv" >"$tmp/sil.txt"
+  # shellcheck disable=SC2086
+  "$aquasim" run $run --pil "$elf" --csv "$tmp/pil.csv" >"$tmp/pil.txt"
+  check "cmp -s '$tmp/sil.csv' '$tmp/pil.csv'"
+  check "cmp -s '$tmp/sil.txt' '$tmp/pil.txt'"
+  check "grep -q '^supervisor: ' '$tmp/pil.txt'"
+  echo "supervised $run: $(tail -1 "$tmp/pil.txt")"
+done
+
 "$aquasim" run --scenario short --pil "$tmp/missing.elf" --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
 check "[ $? -eq 2 ]"
 check "[ \$(wc -l <'$tmp/err.txt') -eq 1 ] && grep -q -- '--pil' '$tmp/err.txt'"
