@@ -62,6 +62,7 @@ void serve(int fd, const Lie& lie, std::atomic<bool>& stop) {
       if (p.push(buf[i]) != protocol::ParseResult::kFrame) continue;
       const protocol::Frame& f = p.frame();
       protocol::Sample s{};
+      protocol::Tick tick{};
       if (f.type == std::uint8_t(protocol::Type::kHello)) {
         send(protocol::encode(lie.hello));
       } else if (protocol::decode(f, s)) {
@@ -69,6 +70,13 @@ void serve(int fd, const Lie& lie, std::atomic<bool>& stop) {
         // answer when estimate0 is NaN-free.
         send(protocol::encode(protocol::CommandReply{
             s.seq, lie.valve_code, {lie.estimate0, 0.0f, 0.0f}, lie.fault, 0}));
+      } else if (protocol::decode(f, tick)) {
+        // A supervised tick: ACTIVE in link mode, lie.fault as the fault taken.
+        send(protocol::encode(protocol::TickReply{
+            tick.seq, lie.valve_code, true, {lie.estimate0, 0.0f, 0.0f}, 0.28f,
+            static_cast<std::uint16_t>(supervisor::state_bits(supervisor::DeviceState::kActive) |
+                                       protocol::kStatusLinkMode),
+            static_cast<supervisor::FaultCode>(lie.fault), 0}));
       } else if (f.type == std::uint8_t(protocol::device::kControl)) {
         send(protocol::encode(protocol::DeviceStatus{
             supervisor::state_bits(supervisor::DeviceState::kActive), 0, 0.28f, 0.275f, 0, 0}));
@@ -80,7 +88,7 @@ void serve(int fd, const Lie& lie, std::atomic<bool>& stop) {
   }
 }
 
-std::string run_against(const Lie& lie) {
+std::string run_against(const Lie& lie, bool supervised = false) {
   int master = -1, slave = -1;
   char name[128] = {};
   CHECK(openpty(&master, &slave, name, nullptr, nullptr) == 0);
@@ -91,6 +99,10 @@ std::string run_against(const Lie& lie) {
   std::atomic<bool> stop{false};
   std::thread t([&] { serve(master, lie, stop); });
   plant_sim::RunSpec spec;  // short step: 601 ticks
+  if (supervised) {  // the supervised tick frames (aquasim run --supervise --pil)
+    spec.supervised = true;
+    spec.ticks = 50;
+  }
   plant_sim::PilLink link{plant_sim::PilLink::Kind::kSerial, name};
   link.connect_timeout_ms = 3000;
   const plant_sim::PilResult r = plant_sim::run_pil(spec, link);
@@ -154,8 +166,8 @@ int main() {
       {"unknown board", hello_with([](auto& h) { h.board = static_cast<protocol::BoardId>(9); }), 0,
        0.275f, 0, "unknown board id 9"},
   };
-  for (const Lie& lie : lies) {
-    const std::string err = run_against(lie);
+  const auto judge = [](const Lie& lie, bool supervised) {
+    const std::string err = run_against(lie, supervised);
     std::printf("%-24s -> %s\n", lie.name, err.empty() ? "accepted" : err.c_str());
     if (lie.expect == nullptr) {
       CHECK(err.empty());
@@ -163,6 +175,16 @@ int main() {
       CHECK(err.find(lie.expect) != std::string::npos);
       CHECK(err.find("session refused") != std::string::npos);
     }
-  }
+  };
+  for (const Lie& lie : lies) judge(lie, false);
+  // The supervised session's tick replies are checked the same way.
+  const Lie supervised_lies[] = {
+      {"supervised honest", honest_hello(), 0, 0.275f, 0, nullptr},
+      {"supervised INT32_MIN", honest_hello(), std::numeric_limits<std::int32_t>::min(), 0.275f, 0,
+       "valve code -2147483648 outside"},
+      {"supervised NaN estimate", honest_hello(), 0, nan, 0, "estimate of nan"},
+      {"supervised fault 200", honest_hello(), 0, 0.275f, 200, "malformed tick reply"},
+  };
+  for (const Lie& lie : supervised_lies) judge(lie, true);
   return aquaservo::test::finish("test_pil_liar");
 }

@@ -228,7 +228,8 @@ bool PilSession::tick(const protocol::Tick& t, protocol::TickReply& out) {
   if (!send(protocol::encode(t))) return false;
   protocol::Frame f{};
   if (!await(protocol::device::kTickReply, f, timeout_ms_)) return false;
-  if (!protocol::decode(f, out)) return fail("malformed tick reply");
+  // The decoder refuses an unknown fault code too.
+  if (!protocol::decode(f, out)) return fail("malformed tick reply; session refused");
   if (out.seq != t.seq)
     return fail("tick reply for tick " + std::to_string(out.seq) + " while waiting for tick " +
                 std::to_string(t.seq));
