@@ -9,6 +9,7 @@ aquaservo_add_test(test_no_alloc LABELS unit SOURCES test_no_alloc.cc LIBS aquas
 target_compile_options(test_no_alloc PRIVATE -Wno-mismatched-new-delete)
 aquaservo_add_test(test_protocol LABELS unit SOURCES test_protocol.cc LIBS aquaservo_protocol)
 aquaservo_add_test(test_firmware_app LABELS unit SOURCES test_firmware_app.cc LIBS aquaservo_app)
+aquaservo_add_test(test_plant_side LABELS unit SOURCES test_plant_side.cc LIBS aquaservo_app)
 aquaservo_add_test(test_stm32f4_scaling LABELS unit SOURCES test_stm32f4_scaling.cc LIBS aquaservo_hal_stm32f4_front_end)
 aquaservo_add_test(test_position_sensors LABELS unit SOURCES test_position_sensors.cc LIBS aquaservo_plant aquaservo_hal_host_sim)
 aquaservo_add_test(test_stm32f4_front_end LABELS unit SOURCES test_stm32f4_front_end.cc LIBS aquaservo_plant)
