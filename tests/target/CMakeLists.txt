@@ -100,3 +100,7 @@ aquaservo_add_target_test(test_supervisor_cost_qemu SOURCES test_supervisor_cost
 # byte-identical to the host run (QEMU -icount).
 aquaservo_add_target_test(test_pil_supervised SOURCES test_pil_supervised.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
+
+# Trace capture and timing download over the link (telemetry group).
+aquaservo_add_target_test(test_trace_qemu SOURCES test_trace_qemu.cc LIBS aquaservo_pil
+                          ARGS ${qemu_elf})
