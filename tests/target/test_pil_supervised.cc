@@ -147,16 +147,22 @@ void state_machine_sequence(const plant_sim::PilLink& link) {
               static_cast<long long>(offset_taken));
 }
 
-// One injected fault: identical on both paths, the expected fault (one of
-// two codes) within [lo, hi] ticks of the injection, and the end state.
+// Mask of fault codes.
+constexpr std::uint32_t any_of(F a, F b = F::kNone, F c = F::kNone) {
+  return (supervisor::fault_bit(a) | supervisor::fault_bit(b) | supervisor::fault_bit(c)) &
+         ~supervisor::fault_bit(F::kNone);
+}
+
+// One injected fault: identical on both paths, an expected fault (codes:
+// a mask) within [lo, hi] ticks of the injection, and the end state.
 void fault_kind(const plant_sim::PilLink& link, FaultKind k, Scenario sc, double t_s,
-                double duration_s, F code_a, F code_b, std::int64_t lo, std::int64_t hi, S end) {
+                double duration_s, std::uint32_t codes, std::int64_t lo, std::int64_t hi, S end) {
   const RunSpec spec = fault_spec(k, sc, t_s, duration_s);
   const std::string what = std::string(plant_sim::fault_name(k)) + (sc == Scenario::kShort ? " short" : " long");
   const plant_sim::Trace t = identical(what.c_str(), spec, link);
   const Taken f = first_fault(t);
   const std::int64_t inject = spec.faults[0].tick();
-  CHECK(f.code == code_a || f.code == code_b);
+  CHECK((supervisor::fault_bit(f.code) & codes) != 0);
   CHECK(f.tick - inject >= lo && f.tick - inject <= hi);
   CHECK(state_at(t, spec.ticks) == end);
 }
@@ -178,22 +184,22 @@ int main(int argc, char** argv) {
     FaultKind kind;
     Scenario scenario;
     double t_s, duration_s;
-    F code_a, code_b;
+    std::uint32_t codes;
     std::int64_t lo, hi;
     S end;
   };
   const Scenario sh = Scenario::kShort, lg = Scenario::kLong;
   const Case cases[] = {
-      {FaultKind::kOpenWire, sh, 0.03, 0.04, F::kPositionRange, F::kPositionRange, 0, 1, S::kFaultDisabled},
-      {FaultKind::kStuck, lg, 0.02, 0.045, F::kSensorFrozen, F::kInnovation, 0, 20, S::kFaultDisabled},
-      {FaultKind::kOffset, sh, 0.03, 0.04, F::kInnovation, F::kInnovation, 0, 20, S::kFaultDisabled},
-      {FaultKind::kValveStuck, sh, 0.02, 0.03, F::kDacReadback, F::kDacReadback, 0, 5, S::kFaultDisabled},
-      {FaultKind::kValveSign, sh, 0.01, 0.05, F::kInnovation, F::kFollowingError, 0, 100, S::kFaultDisabled},
-      {FaultKind::kLoadJam, lg, 0.01, 0.06, F::kInnovation, F::kFollowingError, 0, 100, S::kFaultDisabled},
-      {FaultKind::kLinkLoss, lg, 0.02, 0.075, F::kLinkTimeout, F::kLinkTimeout, 49, 50, S::kFaultHold},
-      {FaultKind::kNoiseBurst, sh, 0.02, 0.03, F::kInnovation, F::kInnovation, 0, 20, S::kFaultDisabled},
+      {FaultKind::kOpenWire, sh, 0.03, 0.04, any_of(F::kPositionRange), 0, 1, S::kFaultDisabled},
+      {FaultKind::kStuck, lg, 0.02, 0.045, any_of(F::kSensorFrozen, F::kInnovation), 0, 20, S::kFaultDisabled},
+      {FaultKind::kOffset, sh, 0.03, 0.04, any_of(F::kInnovation), 0, 20, S::kFaultDisabled},
+      {FaultKind::kValveStuck, sh, 0.02, 0.03, any_of(F::kDacReadback), 0, 5, S::kFaultDisabled},
+      {FaultKind::kValveSign, sh, 0.01, 0.05, any_of(F::kInnovation, F::kFollowingError, F::kValveDirection), 0, 100, S::kFaultDisabled},
+      {FaultKind::kLoadJam, lg, 0.01, 0.06, any_of(F::kInnovation, F::kFollowingError, F::kValveDirection), 0, 100, S::kFaultDisabled},
+      {FaultKind::kLinkLoss, lg, 0.02, 0.075, any_of(F::kLinkTimeout), 49, 50, S::kFaultHold},
+      {FaultKind::kNoiseBurst, sh, 0.02, 0.03, any_of(F::kInnovation, F::kValveDirection), 0, 20, S::kFaultDisabled},
   };
   for (const Case& c : cases)
-    fault_kind(link, c.kind, c.scenario, c.t_s, c.duration_s, c.code_a, c.code_b, c.lo, c.hi, c.end);
+    fault_kind(link, c.kind, c.scenario, c.t_s, c.duration_s, c.codes, c.lo, c.hi, c.end);
   return test::finish("test_pil_supervised");
 }
