@@ -167,15 +167,48 @@ void fault_kind(const plant_sim::PilLink& link, FaultKind k, Scenario sc, double
   CHECK(state_at(t, spec.ticks) == end);
 }
 
+// The whole campaign (plant_sim::campaign_spec: 2 um of seeded sensor
+// noise, monitors and innovation scale set for it, the return move at
+// 0.3 s), every run against its host run; the number of runs.
+int campaign(const plant_sim::PilLink& link) {
+  int runs = 0;
+  for (const FaultKind k : plant_sim::kAllFaultKinds)
+    for (const Scenario sc : {Scenario::kShort, Scenario::kLong})
+      for (const double t_s : plant_sim::kCampaignTimesS) {
+        char what[64];
+        std::snprintf(what, sizeof what, "%s %s %.2f s", std::string(plant_sim::fault_name(k)).c_str(),
+                      sc == Scenario::kShort ? "short" : "long", t_s);
+        identical(what, plant_sim::campaign_spec(k, sc, t_s), link);
+        ++runs;
+      }
+  return runs;
+}
+
 }  // namespace
 
+// usage: test_pil_supervised IMAGE.elf [--campaign]
+// --campaign: only the whole fault campaign (72 runs of 601 ticks, a few
+// minutes), each against its host run.
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: test_pil_supervised IMAGE.elf\n");
+  if (argc < 2 || argc > 3 || (argc == 3 && std::string(argv[2]) != "--campaign")) {
+    std::fprintf(stderr, "usage: test_pil_supervised IMAGE.elf [--campaign]\n");
     return 2;
   }
   plant_sim::PilLink link;
   link.path = argv[1];
+  if (argc == 3) {
+    std::printf("%d campaign runs compared\n", campaign(link));
+    return test::finish("test_pil_supervised --campaign");
+  }
+  // One campaign run, cut short: the noisy configuration over the link.
+  const RunSpec noisy = [] {
+    RunSpec spec = plant_sim::campaign_spec(FaultKind::kStuck, Scenario::kShort, 0.02);
+    spec.ticks = 40;
+    return spec;
+  }();
+  const plant_sim::Trace n = identical("campaign stuck (2 um)", noisy, link);
+  CHECK(first_fault(n).code == F::kSensorFrozen || first_fault(n).code == F::kInnovation);
+  CHECK(first_fault(n).tick - 20 >= 0 && first_fault(n).tick - 20 <= 20);
   state_machine_sequence(link);
   // Bounds: the (open-wire 1-2 ticks; stuck, offset 20 ms) and the
   // campaign's (valve-sign, load-jam 100 ticks); the link timeout's

@@ -48,6 +48,7 @@ const char* type_name(protocol::Type t) {
   }
   if (t == protocol::kMoveToType) return "move-to";
   if (t == protocol::kPlantSideType) return "plant side";
+  if (t == protocol::kSupervisorSettingsType) return "supervisor settings";
   if (t == protocol::kBenchMotionType) return "motion bench";
   return "unknown";
 }
@@ -183,6 +184,10 @@ bool PilSession::setpoint(float r_m) {
 
 bool PilSession::plant_side(const protocol::PlantSide& p) {
   return request_ok(protocol::encode(p), "plant side");
+}
+
+bool PilSession::supervisor_settings(const protocol::SupervisorSettings& s) {
+  return request_ok(protocol::encode(s), "supervisor settings");
 }
 
 bool PilSession::monitor_set(const protocol::MonitorWire& m) {

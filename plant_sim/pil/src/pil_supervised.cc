@@ -10,23 +10,8 @@
 #include "aquaservo/plant_sim/plant_factory.h"
 #include "aquaservo/plant_sim/scenario_master.h"
 #include "aquaservo/plant_sim/sensors.h"
-#include "aquaservo/supervisor/defaults.h"
 
 namespace aquaservo::plant_sim {
-
-namespace {
-
-// The supervisor-wide settings (not per monitor) have no link message: the
-// target keeps its defaults.
-bool wide_settings_default(const supervisor::SupervisorConfig& c) {
-  const supervisor::SupervisorConfig d = supervisor::default_config();
-  return c.soft_min_m == d.soft_min_m && c.soft_max_m == d.soft_max_m &&
-         c.following_speed_mps == d.following_speed_mps &&
-         c.innovation_sigma_m == d.innovation_sigma_m && c.innovation_drift == d.innovation_drift &&
-         c.sensor_noise_m == d.sensor_noise_m;
-}
-
-}  // namespace
 
 std::string supervised_pil_refusal(const RunSpec& spec, const protocol::HelloReply& hello) {
   if (hello.board != protocol::BoardId::kQemuMps2An386)
@@ -37,9 +22,6 @@ std::string supervised_pil_refusal(const RunSpec& spec, const protocol::HelloRep
   const SetpointKind k = spec.setpoint.kind;
   if (k != SetpointKind::kScenario && k != SetpointKind::kStep)
     return "--fault/--supervise: a supervised run follows a step setpoint only";
-  if (!wide_settings_default(spec.supervisor))
-    return "--fault/--supervise with a target: the link sets the monitors only; soft limits, "
-           "innovation scale and sensor noise stay the target's defaults";
   return "";
 }
 
@@ -53,10 +35,13 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
     result.error = target.annotate(std::move(why));
     return result;
   };
-  // As run_sil(): the controller, then the monitors (all of them, the link
-  // timeout included: the link-loss fault is the master falling silent
-  // in the tick frames, which the target's own link monitor must catch).
-  if (!session.link_mode() || !session.configure(cfg)) return failed(session.error());
+  // As run_sil(): the controller, then the supervisor's configuration:
+  // its wide settings and every monitor (the link timeout included: the
+  // link-loss fault is the master falling silent in the tick frames,
+  // which the target's own link monitor must catch).
+  if (!session.link_mode() || !session.configure(cfg) ||
+      !session.supervisor_settings(protocol::settings_of(spec.supervisor)))
+    return failed(session.error());
   for (std::size_t i = 0; i < supervisor::kMonitorCount; ++i) {
     const supervisor::MonitorConfig& m = spec.supervisor.monitors[i];
     if (!session.monitor_set({static_cast<supervisor::Monitor>(i), m.enabled, m.reaction,

@@ -23,6 +23,7 @@
 #include "aquaservo/app/ident_service.h"
 #include "aquaservo/app/param_service.h"
 #include "aquaservo/app/plant_side.h"
+#include "aquaservo/app/supervisor_settings.h"
 #include "aquaservo/app/telemetry_service.h"
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/stability.h"
@@ -205,6 +206,8 @@ class FirmwareApp {
     if (t == d::kFaultClear) return on_fault_clear(f);
     if (t == protocol::kPlantSideType)
       return send(protocol::encode(take_plant_side(board_, f, link_mode_ && !unsupervised_)));
+    if (t == protocol::kSupervisorSettingsType)
+      return send(protocol::encode(take_supervisor_settings(board_, loop_, f)));
     reply_status(f.type, Status::kUnknownType, 0);
   }
 

@@ -15,6 +15,7 @@
 #include "aquaservo/protocol/motion_codec.h"
 #include "aquaservo/protocol/param_codec.h"
 #include "aquaservo/protocol/plant_side_codec.h"
+#include "aquaservo/protocol/supervisor_settings_codec.h"
 
 namespace aquaservo::plant_sim {
 
@@ -48,6 +49,9 @@ class PilSession {
   /// The plant side of the next tick (DAC read-back, compute stall): PIL
   /// fault injection; true when the target accepted it.
   bool plant_side(const protocol::PlantSide& p);
+  /// Sets the supervisor-wide settings (soft limits, innovation scale,
+  /// sensor noise); true when the target accepted them.
+  bool supervisor_settings(const protocol::SupervisorSettings& s);
   /// Configures one monitor; true when the target accepted it.
   bool monitor_set(const protocol::MonitorWire& m);
   /// Reads one monitor's configuration back.
