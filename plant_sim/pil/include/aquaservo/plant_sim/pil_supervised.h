@@ -5,7 +5,9 @@
 // the same FaultInjector), the master's control word, heartbeat and
 // setpoint (scenario_master()), and, when a fault makes them differ from
 // the healthy board's, the DAC output read-back and the tick's compute
-// stall (protocol/plant_side_codec.h). The trace equals run_sil()'s.
+// stall (protocol/plant_side_codec.h). Before the first tick the whole
+// supervisor configuration crosses (monitors, supervisor_settings_codec.h).
+// The trace equals run_sil()'s.
 #pragma once
 
 #include "aquaservo/plant_sim/pil_run.h"
