@@ -1,11 +1,16 @@
-// The plant-side request (PIL fault injection, protocol/plant_side_codec.h)
-// and its handler (app/plant_side.h): layout and refusals. A board with a
-// plant of its own never takes one; a board that takes one gets it only in
-// supervised link mode and only within the stall bound; a refused request
-// hands the board nothing.
+// The PIL group's requests and handlers: the plant side (fault injection,
+// protocol/plant_side_codec.h, app/plant_side.h) and the supervisor-wide
+// settings (supervisor_settings_codec.h, app/supervisor_settings.h):
+// layout and refusals. A board with a plant of its own never takes a plant
+// side; a board that takes one gets it only in supervised link mode and
+// only within the stall bound; a refused request changes nothing.
 #include <cstdint>
+#include <limits>
 
 #include "aquaservo/app/plant_side.h"
+#include "aquaservo/app/supervisor_settings.h"
+#include "aquaservo/supervisor/defaults.h"
+#include "aquaservo/supervisor/supervisor.h"
 #include "aquaservo/protocol/frame.h"
 #include "check.h"
 
@@ -30,7 +35,14 @@ struct TakingBoard {
     last = p;
   }
 };
-struct RealBoard {};  // a board with its own converters and clock
+struct RealBoard {  // a board with its own converters and clock
+  int masked = 0;
+  void mask_ticks(bool on) { masked += on ? 1 : -1; }
+};
+struct FakeLoop {  // the loop's supervisor, in INIT (the valve is not driven)
+  supervisor::Supervisor sup{supervisor::default_config(), {1e-9f, 25000}};
+  supervisor::Supervisor& supervisor() { return sup; }
+};
 
 }  // namespace
 
@@ -73,5 +85,34 @@ int main() {
   r = app::take_plant_side(real, reparse(w), true);
   CHECK(r.status == protocol::Status::kUnknownType);
   CHECK(r.request == protocol::kPlantSideType);
+
+  // Supervisor-wide settings: applied with the ticks masked, monitors kept.
+  FakeLoop loop;
+  supervisor::SupervisorConfig want = supervisor::default_config();
+  want.soft_min_m = 0.01f;
+  want.soft_max_m = 0.49f;
+  want.sensor_noise_m = 2e-6f;
+  want.innovation_sigma_m = 3e-5f;
+  r = app::take_supervisor_settings(real, loop, reparse(protocol::encode(protocol::settings_of(want))));
+  const supervisor::SupervisorConfig& got = loop.sup.config();
+  CHECK(r.status == protocol::Status::kOk && real.masked == 0);
+  CHECK(got.soft_min_m == 0.01f && got.soft_max_m == 0.49f && got.sensor_noise_m == 2e-6f &&
+        got.innovation_sigma_m == 3e-5f && got.innovation_drift == want.innovation_drift);
+  CHECK(got.monitors[2].threshold == want.monitors[2].threshold);
+  // Refused values leave the configuration as it was.
+  protocol::SupervisorSettings bad = protocol::settings_of(want);
+  bad.soft_min_m = bad.soft_max_m;
+  r = app::take_supervisor_settings(real, loop, reparse(protocol::encode(bad)));
+  CHECK(r.status == protocol::Status::kBadValue &&
+        r.detail == static_cast<std::uint8_t>(supervisor::SupervisorConfigError::kSoftLimits));
+  bad = protocol::settings_of(want);
+  bad.innovation_sigma_m = std::numeric_limits<float>::quiet_NaN();
+  r = app::take_supervisor_settings(real, loop, reparse(protocol::encode(bad)));
+  CHECK(r.status == protocol::Status::kBadValue &&
+        r.detail == static_cast<std::uint8_t>(supervisor::SupervisorConfigError::kInnovationScale));
+  f = reparse(protocol::encode(bad));
+  f.length = 20;
+  CHECK(app::take_supervisor_settings(real, loop, f).status == protocol::Status::kBadFrame);
+  CHECK(loop.sup.config().soft_min_m == 0.01f && loop.sup.config().innovation_sigma_m == 3e-5f);
   return test::finish("test_plant_side");
 }
