@@ -77,6 +77,7 @@ plant_sim::Trace identical(const char* what, const RunSpec& spec, const plant_si
   std::printf("%-22s %zu ticks, CSV %s, %zu state/status differences; %s\n", what, sil.rows.size(),
               csv_of(sil) == csv_of(pil.trace) ? "identical" : "DIFFERENT", supervised_diffs,
               line.c_str());
+  std::fflush(stdout);  // progress, line by line, when stdout is a file
   return sil;
 }
 
