@@ -53,6 +53,10 @@ for run in "--scenario short --fault valve-stuck@0.02 --duration 0.03" \
   echo "supervised $run: $(tail -1 "$tmp/pil.txt")"
 done
 
+# Supervised with converters the image does not have: refused, exit 2, no CSV.
+"$aquasim" run --scenario short --supervise --sensor analog --pil "$elf" --csv "$tmp/bad.csv" >/dev/null 2>"$tmp/err.txt"
+check "[ $? -eq 2 ] && grep -q 'must be the ones the target reports' '$tmp/err.txt' && [ ! -e '$tmp/bad.csv' ]"
+
 "$aquasim" run --scenario short --pil "$tmp/missing.elf" --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
 check "[ $? -eq 2 ]"
 check "[ \$(wc -l <'$tmp/err.txt') -eq 1 ] && grep -q -- '--pil' '$tmp/err.txt'"

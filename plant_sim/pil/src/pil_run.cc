@@ -89,7 +89,10 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
     return result;
   }
   if (spec.supervised) {
-    result.error = supervised_pil_refusal(spec, target.hello());
+    result.error = same_converters ? supervised_pil_refusal(spec, target.hello())
+                                   : "--fault/--supervise with a target: the run's converters (--sensor, "
+                                     "--adc-bits, --dac-bits) must be the ones the target reports, " +
+                                         describe(adc, dac);
     if (!result.error.empty()) {
       result.refused = true;
       return result;
