@@ -155,6 +155,13 @@ struct SupervisedObservation {
   supervisor::FaultCode fault_taken; ///< fault that entered FAULT_REACTION, kNone if none
 };
 
+/// What the valve read-back shows during a tick instead of what the last
+/// tick wrote (nullopt: the output follows).
+struct ReadbackOverride {
+  std::optional<std::int32_t> code;  ///< DAC output code read back
+  std::optional<bool> enabled;       ///< enable acknowledge read back
+};
+
 /// A board running supervised ticks (device state machine and monitors,
 /// default monitor settings), for the valve read-back clauses.
 class SupervisedBoardUnderTest {
@@ -166,19 +173,19 @@ class SupervisedBoardUnderTest {
   /// the next tick.
   virtual bool configure(const core::ControllerConfig& cfg) = 0;
   /// One supervised tick: the sample, the master's control word (sent
-  /// with a heartbeat and setpoint r_m). dac_readback: the code the DAC
-  /// output reads back as during this tick instead of the code the last
-  /// tick wrote (nullopt: the converter follows). After the tick the
-  /// adapter checks what the board's own read-back registers show.
+  /// with a heartbeat and setpoint r_m), and what the valve outputs read
+  /// back as during this tick. After the tick the adapter checks what the
+  /// board's own read-back registers show.
   virtual SupervisedObservation tick(const hal::SensorSample& s, std::uint16_t control_word,
-                                     float r_m, std::optional<std::int32_t> dac_readback) = 0;
+                                     float r_m, const ReadbackOverride& readback) = 0;
 };
 
 /// The valve outputs' read-back as the supervisor uses it: an enable and a
 /// DAC that follow what was written never raise a fault (on, off, centred,
-/// saturated), and a DAC read-back one count off what was written trips
-/// the DAC read-back fault (threshold 0 counts) in that tick, with the
-/// valve off and centred at once, whether the axis is driven or DISABLED.
+/// saturated); a DAC read-back one count off what was written trips the
+/// DAC read-back fault (threshold 0 counts) and an enable acknowledge
+/// that disagrees with the line the enable read-back fault, in that tick,
+/// with the valve off and centred at once, driven or DISABLED.
 inline void run_readback_contract(SupervisedBoardUnderTest& board) {
   using S = supervisor::DeviceState;
   using F = supervisor::FaultCode;
@@ -191,39 +198,55 @@ inline void run_readback_contract(SupervisedBoardUnderTest& board) {
   CHECK(board.configure(cfg));
 
   // R1. DISABLED: off and centred, the centre read back, no fault.
-  SupervisedObservation o = board.tick(sample(0.28), W::kRequestDisabled, r, std::nullopt);
+  SupervisedObservation o = board.tick(sample(0.28), W::kRequestDisabled, r, ReadbackOverride{});
   CHECK(o.state == S::kDisabled && !o.valve_enabled && o.valve_code == dac.zero_code);
   CHECK(o.fault_taken == F::kNone);
 
   // R2. Enabled and driven, then a setpoint 20 mm ahead (Kp e = 50 V,
   //     saturated): the read-back follows the enable going on and the
   //     DAC's +10 V code, no fault.
-  o = board.tick(sample(0.28), W::kRequestActive, r, std::nullopt);
+  o = board.tick(sample(0.28), W::kRequestActive, r, ReadbackOverride{});
   CHECK(o.state == S::kHold && o.valve_enabled && o.fault_taken == F::kNone);
   for (int i = 0; i < 3; ++i) {
-    o = board.tick(sample(0.28), W::kRequestActive, 0.30f, std::nullopt);
+    o = board.tick(sample(0.28), W::kRequestActive, 0.30f, ReadbackOverride{});
     CHECK(o.state == S::kActive && o.valve_enabled && o.fault_taken == F::kNone);
   }
   CHECK(o.valve_code == hal::volts_to_counts(10.0f, dac));
 
   // R3. The DAC output reads back one count below what was written: the
   //     DAC read-back fault, the valve off and centred in the same tick.
-  o = board.tick(sample(0.28), W::kRequestActive, 0.30f, o.valve_code - 1);
+  o = board.tick(sample(0.28), W::kRequestActive, 0.30f, ReadbackOverride{o.valve_code - 1, std::nullopt});
   CHECK(o.fault_taken == F::kDacReadback);
   CHECK(o.state == S::kFaultReaction && !o.valve_enabled && o.valve_code == dac.zero_code);
-  o = board.tick(sample(0.28), W::kRequestActive, 0.30f, std::nullopt);
+  o = board.tick(sample(0.28), W::kRequestActive, 0.30f, ReadbackOverride{});
   CHECK(o.state == S::kFaultDisabled && !o.valve_enabled && o.valve_code == dac.zero_code);
 
   // R4. The read-back agrees again (the cause is gone): a reset with the
   //     request lowered is accepted, DISABLED.
-  o = board.tick(sample(0.28), W::kRequestDisabled | W::kFaultReset, r, std::nullopt);
+  o = board.tick(sample(0.28), W::kRequestDisabled | W::kFaultReset, r, ReadbackOverride{});
   CHECK(o.state == S::kDisabled && o.fault_taken == F::kNone);
 
   // R5. In DISABLED too: the centre code read back one count high trips it.
-  o = board.tick(sample(0.28), W::kRequestDisabled, r, dac.zero_code + 1);
+  o = board.tick(sample(0.28), W::kRequestDisabled, r, ReadbackOverride{dac.zero_code + 1, std::nullopt});
   CHECK(o.fault_taken == F::kDacReadback && !o.valve_enabled);
-  o = board.tick(sample(0.28), W::kRequestDisabled, r, std::nullopt);
+  o = board.tick(sample(0.28), W::kRequestDisabled, r, ReadbackOverride{});
   CHECK(o.state == S::kFaultDisabled);
+
+  // R6. The enable acknowledge disagrees with the line: on while it is
+  //     driven off (FAULT_DISABLED kept), then, after a reset and a drive
+  //     request, off while driven on: the enable read-back fault, off at once.
+  o = board.tick(sample(0.28), W::kRequestDisabled | W::kFaultReset, r, ReadbackOverride{});
+  CHECK(o.state == S::kDisabled);
+  o = board.tick(sample(0.28), W::kRequestDisabled, r, ReadbackOverride{std::nullopt, true});
+  CHECK(o.fault_taken == F::kEnableReadback && !o.valve_enabled);
+  o = board.tick(sample(0.28), W::kRequestDisabled, r, ReadbackOverride{});
+  o = board.tick(sample(0.28), W::kRequestDisabled | W::kFaultReset, r, ReadbackOverride{});
+  CHECK(o.state == S::kDisabled);
+  o = board.tick(sample(0.28), W::kRequestActive, r, ReadbackOverride{});
+  CHECK(o.state == S::kHold && o.valve_enabled);
+  o = board.tick(sample(0.28), W::kRequestActive, r, ReadbackOverride{std::nullopt, false});
+  CHECK(o.fault_taken == F::kEnableReadback);
+  CHECK(o.state == S::kFaultReaction && !o.valve_enabled && o.valve_code == dac.zero_code);
 }
 
 }  // namespace aquaservo::test

@@ -55,13 +55,17 @@ class HostSimSupervisedBoard final : public test::SupervisedBoardUnderTest {
     return loop_.configure(cfg) == core::ConfigError::kOk;
   }
   test::SupervisedObservation tick(const hal::SensorSample& s, std::uint16_t word, float r_m,
-                                   std::optional<std::int32_t> readback) override {
+                                   const test::ReadbackOverride& readback) override {
     backend_.override_next_sample(s);
-    if (readback) backend_.override_next_readback(*readback);
+    const hal::ValveReadback healthy = backend_.valve_readback();
+    const bool overridden = readback.code || readback.enabled;
+    if (overridden)
+      backend_.override_next_readback({readback.code.value_or(healthy.code),
+                                       readback.enabled.value_or(healthy.enabled)});
     const supervisor::TickOutputs out = loop_.tick(loop::MasterInputs{word, true, true, r_m, 0});
     // Read-back registers of a healthy converter: what was written.
     const hal::ValveReadback rb = backend_.valve_readback();
-    CHECK(readback.has_value() || (rb.code == backend_.valve_code() && rb.enabled == backend_.valve_enabled()));
+    CHECK(overridden || (rb.code == backend_.valve_code() && rb.enabled == backend_.valve_enabled()));
     const test::SupervisedObservation o{backend_.valve_code(), backend_.valve_enabled(), out.state,
                                         out.fault_taken};
     backend_.advance();

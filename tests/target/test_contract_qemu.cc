@@ -69,9 +69,11 @@ class QemuSupervisedBoard final : public test::SupervisedBoardUnderTest {
   hal::DacScale valve_scale() override { return t_.hello().dac; }
   bool configure(const core::ControllerConfig& cfg) override { return t_.session().configure(cfg); }
   test::SupervisedObservation tick(const hal::SensorSample& s, std::uint16_t word, float r_m,
-                                   std::optional<std::int32_t> readback) override {
+                                   const test::ReadbackOverride& readback) override {
     plant_sim::PilSession& session = t_.session();
-    if (readback) CHECK(session.plant_side({true, *readback, 0}));
+    if (readback.code || readback.enabled)
+      CHECK(session.plant_side({readback.code.has_value(), readback.code.value_or(0), 0,
+                                readback.enabled.has_value(), readback.enabled.value_or(false)}));
     protocol::TickReply r{};
     const bool ok = session.tick({seq_++, s, word, true, true, r_m}, r);
     if (!ok) std::fprintf(stderr, "tick: %s\n", session.error().c_str());

@@ -55,9 +55,11 @@ int main() {
   CHECK(protocol::decode(reparse(w), q));
   CHECK(q.readback_given && q.readback_code == INT32_MIN && q.stall_ns == protocol::kMaxPlantStallNs);
 
-  // A flag byte other than 0/1, or a wrong length, is malformed.
+  // The enable read-back flags; a flag bit beyond them, or a wrong length, is malformed.
+  CHECK(protocol::decode(reparse(protocol::encode(protocol::PlantSide{false, 5, 0, true, true})), q));
+  CHECK(!q.readback_given && q.enable_given && q.enable_readback && q.readback_code == 5);
   protocol::Frame f = reparse(w);
-  f.payload[0] = 2;
+  f.payload[0] = 8;
   CHECK(!protocol::decode(f, q));
   f = reparse(w);
   f.length = 8;
@@ -71,11 +73,11 @@ int main() {
   r = app::take_plant_side(b, reparse(w), true);
   CHECK(r.status == protocol::Status::kOk && b.taken == 1 && b.last.readback_code == INT32_MIN);
   // One ns above the bound (0.1 s): refused, nothing taken.
-  r = app::take_plant_side(b, reparse(protocol::encode(protocol::PlantSide{false, 0, protocol::kMaxPlantStallNs + 1})), true);
+  r = app::take_plant_side(b, reparse(protocol::encode(protocol::PlantSide{false, 0, protocol::kMaxPlantStallNs + 1, false, false})), true);
   CHECK(r.status == protocol::Status::kBadValue && b.taken == 1);
   // Malformed: refused.
   f = reparse(w);
-  f.payload[0] = 7;
+  f.payload[0] = 0x81;
   r = app::take_plant_side(b, f, true);
   CHECK(r.status == protocol::Status::kBadFrame && b.taken == 1);
 

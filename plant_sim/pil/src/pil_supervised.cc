@@ -71,7 +71,7 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
     if (output != written || stall_ns != 0) {
       if (stall_ns > protocol::kMaxPlantStallNs)
         return failed("--fault overrun: a stall above 0.1 s cannot be sent to the target" + at);
-      if (!session.plant_side({output != written, output, static_cast<std::uint32_t>(stall_ns)}))
+      if (!session.plant_side({output != written, output, static_cast<std::uint32_t>(stall_ns), false, false}))
         return failed(session.error() + at);
     }
     const loop::MasterInputs m = scenario_master(spec, faults, k);

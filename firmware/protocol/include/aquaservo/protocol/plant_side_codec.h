@@ -2,9 +2,9 @@
 // fault injection (group 0x60..0x6F; 0x10.. is the device group, 0x20..
 // the parameter group, 0x30.. motion). In a PIL run the converters' outputs
 // and the tick's timing are simulated on the host, like the position
-// sensor: the host says what the DAC output reads back as (a valve-stuck
-// fault freezes it) and how long the tick's compute is stalled (an overrun
-// fault), so the target's supervisor sees what the host-sim backend's
+// sensor: the host says what the DAC output (and the enable acknowledge)
+// read back as (a valve-stuck fault freezes the DAC) and how long the
+// tick's compute is stalled (an overrun fault), so the target's supervisor sees what the host-sim backend's
 // read-back and timestamp show in a SIL run. Only a board without a plant
 // of its own (the QEMU image) accepts it, only in link mode with
 // supervised ticks; it applies to the next tick frame only. Pure,
@@ -30,27 +30,35 @@ struct PlantSide {
   bool readback_given;            ///< true: the DAC output reads back as readback_code
   std::int32_t readback_code;     ///< DAC output code the converter shows (valve-stuck)
   std::uint32_t stall_ns;         ///< extra compute time of the tick, ns (overrun), 0: none
+  bool enable_given = false;      ///< true: the enable acknowledge reads back as enable_readback
+  bool enable_readback = false;   ///< enable acknowledge the valve card shows
 };
+
+/// Flag byte: bit 0 readback_given, bit 1 enable_given, bit 2 enable_readback.
+inline constexpr std::uint8_t kPlantSideFlags = 0x07;
 
 /// Frames a PlantSide message; pure, interrupt-safe.
 constexpr Wire encode(const PlantSide& p) {
   return pack(kPlantSideType, [&](Writer& w) {
-    w.u8(p.readback_given ? 1 : 0);
+    w.u8(static_cast<std::uint8_t>((p.readback_given ? 1 : 0) | (p.enable_given ? 2 : 0) |
+                                   (p.enable_readback ? 4 : 0)));
     w.i32(p.readback_code);
     w.u32(p.stall_ns);
   });
 }
 
 /// Decodes a PlantSide payload; false for another type, a wrong length or
-/// a flag byte other than 0/1.
+/// a flag bit outside kPlantSideFlags.
 constexpr bool decode(const Frame& f, PlantSide& out) {
   if (f.type != std::uint8_t(kPlantSideType)) return false;
   Reader r(f.payload, f.length);
-  const std::uint8_t given = r.u8();
-  out.readback_given = given == 1;
+  const std::uint8_t flags = r.u8();
+  out.readback_given = (flags & 1) != 0;
+  out.enable_given = (flags & 2) != 0;
+  out.enable_readback = (flags & 4) != 0;
   out.readback_code = r.i32();
   out.stall_ns = r.u32();
-  return r.done() && given <= 1;
+  return r.done() && (flags & ~kPlantSideFlags) == 0;
 }
 
 }  // namespace aquaservo::protocol

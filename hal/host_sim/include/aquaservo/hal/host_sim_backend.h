@@ -89,7 +89,7 @@ class HostSimBackend {
   /// read-back registers report them (the DAC output differs from the
   /// written code only under an injected valve-stuck fault).
   ValveReadback valve_readback() const {
-    return {readback_pending_ ? readback_override_ : output_code_, enabled_};
+    return readback_pending_ ? readback_override_ : ValveReadback{output_code_, enabled_};
   }
 
   /// Injects faults (not owned; nullptr: none). The driver calls
@@ -104,11 +104,11 @@ class HostSimBackend {
     override_pending_ = true;
   }
 
-  /// Makes the DAC read-back of the next tick (until advance()) show code
-  /// instead of the converter's output: the contract tests' seam for a
-  /// read-back that disagrees with what was written.
-  void override_next_readback(std::int32_t code) {
-    readback_override_ = code;
+  /// Makes the valve read-back of the next tick (until advance()) show rb
+  /// instead of the converter's output and the enable line: the contract
+  /// tests' seam for a read-back that disagrees with what was written.
+  void override_next_readback(const ValveReadback& rb) {
+    readback_override_ = rb;
     readback_pending_ = true;
   }
 
@@ -130,7 +130,7 @@ class HostSimBackend {
   plant_sim::FaultInjector* faults_ = nullptr;
   bool override_pending_ = false;
   bool readback_pending_ = false;  // override_next_readback() until advance()
-  std::int32_t readback_override_ = 0;
+  ValveReadback readback_override_{};
   SensorSample override_{};
   Tick tick_ = 0;
   std::uint64_t watchdog_refreshes_ = 0;

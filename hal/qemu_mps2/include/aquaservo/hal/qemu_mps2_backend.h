@@ -108,9 +108,10 @@ class QemuMps2Backend {
   /// converters are simulated on the host, as the position sensor is.
   void inject_plant_side(const protocol::PlantSide& p) { next_plant_ = p; }
   /// The valve outputs as the supervisor reads them back: what the loop
-  /// wrote, or the DAC output the host reported for this tick.
+  /// wrote, or the DAC output and enable the host reported for this tick.
   ValveReadback output_readback() const {
-    return {plant_.readback_given ? plant_.readback_code : valve_code_, valve_enabled_};
+    return {plant_.readback_given ? plant_.readback_code : valve_code_,
+            plant_.enable_given ? plant_.enable_readback : valve_enabled_};
   }
   /// No sensors of its own: every tick comes from a host sample.
   bool start_hardware_ticks() { return false; }
