@@ -99,3 +99,12 @@ aquaservo_add_target_test(test_supervisor_cost_qemu SOURCES test_supervisor_cost
 # Trace capture and timing download over the link (telemetry group).
 aquaservo_add_target_test(test_trace_qemu SOURCES test_trace_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
+
+# The host refuses lying telemetry (the application behind a pty, its
+# replies altered) and re-requests lost or garbled trace records.
+add_executable(test_telemetry_liar test_telemetry_liar.cc)
+target_include_directories(test_telemetry_liar PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/unit)
+target_link_libraries(test_telemetry_liar PRIVATE aquaservo_pil aquaservo_app util)
+set_target_properties(test_telemetry_liar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME test_telemetry_liar COMMAND test_telemetry_liar)
+set_tests_properties(test_telemetry_liar PROPERTIES LABELS target TIMEOUT 120)

@@ -17,6 +17,7 @@
 #include "aquaservo/hal/stm32f4_scaling.h"
 #include "aquaservo/plant_sim/pil_run.h"
 #include "check.h"
+#include "raw_pty.h"
 
 namespace {
 
@@ -78,13 +79,9 @@ extern "C" void aquaservo_on_tick() {
 }
 
 int main() {
-  int master = -1, slave = -1;
-  char name[128] = {};
-  CHECK(openpty(&master, &slave, name, nullptr, nullptr) == 0);
-  termios raw{};
-  tcgetattr(master, &raw);
-  cfmakeraw(&raw);
-  tcsetattr(master, TCSANOW, &raw);
+  test::RawPty pty;
+  const int master = pty.master;
+  const char* name = pty.name;
 
   std::atomic<bool> stop{false};
   PtyBoard board;
@@ -132,7 +129,5 @@ int main() {
   std::printf("STM32 converters over a pty: final error %.3e m (%.2f codes), first code %d\n",
               final_error, final_error / adc.metres_per_count, board.codes_seen.front());
   CHECK(std::fabs(final_error) < 2.0 * adc.metres_per_count);
-  close(master);
-  close(slave);
   return aquaservo::test::finish("test_pil_board_double");
 }

@@ -21,6 +21,7 @@
 #include "aquaservo/plant_sim/pil_run.h"
 #include "aquaservo/protocol/device_codec.h"
 #include "check.h"
+#include "raw_pty.h"
 
 namespace {
 
@@ -81,23 +82,15 @@ void serve(int fd, const Lie& lie, std::atomic<bool>& stop) {
 }
 
 std::string run_against(const Lie& lie) {
-  int master = -1, slave = -1;
-  char name[128] = {};
-  CHECK(openpty(&master, &slave, name, nullptr, nullptr) == 0);
-  termios raw{};
-  tcgetattr(master, &raw);
-  cfmakeraw(&raw);
-  tcsetattr(master, TCSANOW, &raw);
+  test::RawPty pty;
   std::atomic<bool> stop{false};
-  std::thread t([&] { serve(master, lie, stop); });
+  std::thread t([&] { serve(pty.master, lie, stop); });
   plant_sim::RunSpec spec;  // short step: 601 ticks
-  plant_sim::PilLink link{plant_sim::PilLink::Kind::kSerial, name};
+  plant_sim::PilLink link{plant_sim::PilLink::Kind::kSerial, pty.name};
   link.connect_timeout_ms = 3000;
   const plant_sim::PilResult r = plant_sim::run_pil(spec, link);
   stop = true;
   t.join();
-  close(master);
-  close(slave);
   if (r.ok) {
     // A passing session: every applied voltage stayed on the valve card's range.
     for (const auto& row : r.trace.rows) CHECK(std::isfinite(row.u_v) && std::fabs(row.u_v) <= 10.5);

@@ -24,6 +24,12 @@ std::string line(const char* fmt, double a, double b = 0.0, double c = 0.0) {
   return buf;
 }
 
+std::string hex(const char* fmt, unsigned v) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
 bool finite_within(float v, double bound) {
   return std::isfinite(v) && std::fabs(static_cast<double>(v)) <= bound;
 }
@@ -79,13 +85,13 @@ bool check_trace_record(const trace::TraceSample& s, const hal::DacScale& dac, s
     return (why = line("target recorded a setpoint of %g m outside the stroke 0..0.5 m", s.setpoint_m)), false;
   const auto state = static_cast<supervisor::DeviceState>(s.status_word & supervisor::StatusWord::kStateMask);
   if (!supervisor::valid(state) || (s.status_word & ~kStatusDefined) != 0)
-    return (why = line("target recorded status word 0x%04x (unknown state or undefined bits)", s.status_word)), false;
+    return (why = hex("target recorded status word 0x%04x (unknown state or undefined bits)", s.status_word)), false;
   if (s.fault_taken > supervisor::kMaxFaultCode)
     return (why = line("target recorded unknown fault code %.0f", s.fault_taken)), false;
   if ((s.cause_mask & ~kCauseDefined) != 0)
-    return (why = line("target recorded fault cause bits 0x%04x beyond the known fault codes", s.cause_mask)), false;
+    return (why = hex("target recorded fault cause bits 0x%04x beyond the known fault codes", s.cause_mask)), false;
   if ((s.flags & ~trace::kFlagsDefined) != 0)
-    return (why = line("target recorded flags 0x%02x (defined: enable, trigger)", s.flags)), false;
+    return (why = hex("target recorded flags 0x%02x (defined: enable, trigger)", s.flags)), false;
   return true;
 }
 
