@@ -35,18 +35,17 @@ class TelemetryService {
   /// the link reports). Tick context; O(1) (trace_ring.h for the cost).
   template <class Loop>
   void record(const Loop& loop, const supervisor::TickOutputs& out, std::uint16_t status_word) {
-    if (!recording()) return;
-    trace::TraceSample s;
-    s.tick = loop.supervised_ticks() - 1u;
-    s.position_m = loop.last_measurement().position_m;
-    s.setpoint_m = loop.setpoint();
-    s.valve_code = loop.last_valve_code();
-    for (int i = 0; i < 3; ++i) s.estimate[i] = loop.last_command().estimate(i, 0);
-    s.cause_mask = static_cast<std::uint16_t>(out.cause_mask);
-    s.status_word = status_word;
-    s.fault_taken = static_cast<std::uint8_t>(out.fault_taken);
-    s.flags = loop.valve_enabled() ? trace::kFlagEnabled : std::uint8_t{0};
-    ring_.record(s);
+    ring_.record_with([&](trace::TraceSample& s) {
+      s.tick = loop.supervised_ticks() - 1u;
+      s.position_m = loop.last_measurement().position_m;
+      s.setpoint_m = loop.setpoint();
+      s.valve_code = loop.last_valve_code();
+      for (int i = 0; i < 3; ++i) s.estimate[i] = loop.last_command().estimate(i, 0);
+      s.cause_mask = static_cast<std::uint16_t>(out.cause_mask);
+      s.status_word = status_word;
+      s.fault_taken = static_cast<std::uint8_t>(out.fault_taken);
+      s.flags = loop.valve_enabled() ? trace::kFlagEnabled : std::uint8_t{0};
+    });
   }
 
   /// Answers one telemetry request on board's link (every request gets its
@@ -92,10 +91,6 @@ class TelemetryService {
  private:
   using Bins = timing::LogBins<5>;
   static constexpr std::uint8_t kSubBits = 5;
-
-  bool recording() const {
-    return ring_.phase() == trace::Phase::kArmed || ring_.phase() == trace::Phase::kTriggered;
-  }
 
   protocol::TraceInfo info() const {
     const std::size_t n = ring_.size();

@@ -104,16 +104,19 @@ class TraceRing {
     cause_ = TriggerCause::kNone;
   }
 
-  /// Records one tick. O(1), no loop, no call: idle or frozen it returns
-  /// at once. Writer (tick) context.
-  constexpr void record(const TraceSample& s) {
+  /// Records one tick: fill(TraceSample&) writes it straight into its
+  /// slot (no copy on the stack), flags without kFlagTrigger. O(1), no
+  /// loop; idle or frozen it returns at once without calling fill. Writer
+  /// (tick) context.
+  template <class Fill>
+  constexpr void record_with(Fill fill) {
     if (phase_ == Phase::kIdle || phase_ == Phase::kFrozen) return;
     TraceSample& slot = buf_[head_];
-    slot = s;
+    fill(slot);
     head_ = static_cast<std::uint16_t>((head_ + 1u) & (N - 1u));
     if (held_ < N) ++held_;
     if (phase_ == Phase::kArmed) {
-      const bool fault = on_fault_ && s.fault_taken != 0;
+      const bool fault = on_fault_ && slot.fault_taken != 0;
       if (!trigger_pending_ && !fault) return;
       cause_ = trigger_pending_ ? TriggerCause::kCommand : TriggerCause::kFault;
       trigger_pending_ = false;
@@ -124,6 +127,14 @@ class TraceRing {
     }
     if (--left_ == 0) phase_ = Phase::kFrozen;
   }
+
+  /// Records one tick, a copy of s (record_with). Writer (tick) context.
+  constexpr void record(const TraceSample& s) {
+    record_with([&s](TraceSample& slot) { slot = s; });
+  }
+
+  /// True while ticks are recorded (armed or triggered).
+  constexpr bool recording() const { return phase_ == Phase::kArmed || phase_ == Phase::kTriggered; }
 
   /// Present phase.
   constexpr Phase phase() const { return phase_; }
