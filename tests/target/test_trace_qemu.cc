@@ -72,7 +72,12 @@ int compare(const plant_sim::Trace& csv, const plant_sim::TraceCapture& cap, con
     const trace::TraceSample& rec = cap.records[k];
     ok = ok && rec.status_word == r.status_word && rec.fault_taken == static_cast<std::uint8_t>(r.fault_taken) &&
          rec.valve_code == r.valve_code;
-    if (!ok && ++bad <= 3) std::fprintf(stderr, "trace row %zu (tick %u) differs from the session\n", k, tick);
+    if (!ok && ++bad <= 3)
+      std::fprintf(stderr,
+                   "trace row %zu (tick %u) differs from the session: t %.9g r %.9g/%.9g y %.9g/%.9g u %.9g/%.9g "
+                   "xh %.9g/%.9g status %04x/%04x code %d/%d\n",
+                   k, tick, row.t_s, row.r_m, static_cast<double>(r.setpoint_m), row.y_m, y, row.u_v, u, row.xh[0],
+                   static_cast<double>(r.estimate[0]), rec.status_word, r.status_word, rec.valve_code, r.valve_code);
   }
   return bad;
 }

@@ -81,8 +81,10 @@ bool check_trace_record(const trace::TraceSample& s, const hal::DacScale& dac, s
   if (!check_command(as_command, dac, why)) return false;
   if (!finite_within(s.position_m, TargetLimits::kMaxSpanM))
     return (why = line("target recorded a position of %g m (must be finite, |y| <= 10 m)", s.position_m)), false;
-  if (!(s.setpoint_m >= core::ConfigLimits::kMinPositionM && s.setpoint_m <= core::ConfigLimits::kMaxPositionM))
-    return (why = line("target recorded a setpoint of %g m outside the stroke 0..0.5 m", s.setpoint_m)), false;
+  // The supervisor's setpoint: a master's inside the stroke, or in HOLD the
+  // position captured at entry, which a transducer may report beyond it.
+  if (!finite_within(s.setpoint_m, TargetLimits::kMaxSpanM))
+    return (why = line("target recorded a setpoint of %g m (must be finite, |r| <= 10 m)", s.setpoint_m)), false;
   const auto state = static_cast<supervisor::DeviceState>(s.status_word & supervisor::StatusWord::kStateMask);
   if (!supervisor::valid(state) || (s.status_word & ~kStatusDefined) != 0)
     return (why = hex("target recorded status word 0x%04x (unknown state or undefined bits)", s.status_word)), false;

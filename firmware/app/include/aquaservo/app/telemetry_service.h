@@ -38,7 +38,7 @@ class TelemetryService {
     ring_.record_with([&](trace::TraceSample& s) {
       s.tick = loop.supervised_ticks() - 1u;
       s.position_m = loop.last_measurement().position_m;
-      s.setpoint_m = loop.setpoint();
+      s.setpoint_m = out.setpoint_m;  // what the supervisor decided (the run CSV's r, the tick reply's)
       s.valve_code = loop.last_valve_code();
       for (int i = 0; i < 3; ++i) s.estimate[i] = loop.last_command().estimate(i, 0);
       s.cause_mask = static_cast<std::uint16_t>(out.cause_mask);

@@ -23,7 +23,7 @@ namespace aquaservo::trace {
 struct TraceSample {
   std::uint32_t tick = 0;          ///< supervised tick number (TickInputs::tick)
   float position_m = 0.0f;         ///< y: the converted position the loop used (last valid sample)
-  float setpoint_m = 0.0f;         ///< r: the setpoint the loop used this tick
+  float setpoint_m = 0.0f;         ///< r: the setpoint the supervisor decided for this tick (TickOutputs)
   std::int32_t valve_code = 0;     ///< DAC code written this tick
   float estimate[3] = {0, 0, 0};   ///< x-hat 1..3 after the step (m, m/s, m/s^2)
   std::uint16_t cause_mask = 0;    ///< supervisor fault_bit() of each monitor violating this tick

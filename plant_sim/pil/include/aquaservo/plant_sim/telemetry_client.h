@@ -37,8 +37,9 @@ struct TimingDownload {
 /// (frozen) a trigger index that matches the split. False with a reason.
 bool check_trace_info(const protocol::TraceInfo& i, std::string& why);
 
-/// Checks one record: finite bounded values, a valve code inside the DAC's
-/// codes, a setpoint in the stroke, known state, fault code, cause bits and
+/// Checks one record: finite bounded values (positions within 10 m,
+/// estimates within 1e4), a valve code inside the DAC's codes, a known
+/// state and no undefined status bits, known fault code, cause bits and
 /// flags. False with a one-line reason.
 bool check_trace_record(const trace::TraceSample& s, const hal::DacScale& dac, std::string& why);
 
