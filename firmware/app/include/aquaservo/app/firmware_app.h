@@ -124,7 +124,7 @@ class FirmwareApp {
   using State = supervisor::DeviceState;
 
   void tick_unsupervised(std::uint32_t due) { loop_.tick(due); }
-  void tick_supervised(std::uint32_t due) {
+  [[gnu::always_inline]] void tick_supervised(std::uint32_t due) {
     if (link_lost_) master_.control_word = supervisor::ControlWord::kRequestDisabled;
     last_ = loop_.tick(ident_.before_tick(master_, loop_), due);
     ident_.after_tick(last_, loop_);

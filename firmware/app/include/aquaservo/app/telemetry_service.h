@@ -32,20 +32,13 @@ class TelemetryService {
   static constexpr bool handles(std::uint8_t type) { return protocol::telemetry::is_request(type); }
 
   /// Records one supervised tick of loop (its outputs out, the status word
-  /// the link reports). Tick context; O(1) (trace_ring.h for the cost).
+  /// the link reports). Tick context; O(1). Idle or frozen it is one load
+  /// and a branch inline; recording is out of line so that the tick path
+  /// keeps its shape (tick_supervised stays inlined into the tick entry,
+  /// the ring's fill is a leaf beside the supervisor's step on the stack).
   template <class Loop>
   void record(const Loop& loop, const supervisor::TickOutputs& out, std::uint16_t status_word) {
-    ring_.record_with([&](trace::TraceSample& s) {
-      s.tick = loop.supervised_ticks() - 1u;
-      s.position_m = loop.last_measurement().position_m;
-      s.setpoint_m = out.setpoint_m;  // what the supervisor decided (the run CSV's r, the tick reply's)
-      s.valve_code = loop.last_valve_code();
-      for (int i = 0; i < 3; ++i) s.estimate[i] = loop.last_command().estimate(i, 0);
-      s.cause_mask = static_cast<std::uint16_t>(out.cause_mask);
-      s.status_word = status_word;
-      s.fault_taken = static_cast<std::uint8_t>(out.fault_taken);
-      s.flags = loop.valve_enabled() ? trace::kFlagEnabled : std::uint8_t{0};
-    });
+    if (ring_.recording()) record_now(loop, out, status_word);
   }
 
   /// Answers one telemetry request on board's link (every request gets its
@@ -91,6 +84,22 @@ class TelemetryService {
  private:
   using Bins = timing::LogBins<5>;
   static constexpr std::uint8_t kSubBits = 5;
+
+  template <class Loop>
+  [[gnu::noinline]] void record_now(const Loop& loop, const supervisor::TickOutputs& out,
+                                    std::uint16_t status_word) {
+    ring_.record_with([&](trace::TraceSample& s) {
+      s.tick = loop.supervised_ticks() - 1u;
+      s.position_m = loop.last_measurement().position_m;
+      s.setpoint_m = out.setpoint_m;  // what the supervisor decided (the run CSV's r, the tick reply's)
+      s.valve_code = loop.last_valve_code();
+      for (int i = 0; i < 3; ++i) s.estimate[i] = loop.last_command().estimate(i, 0);
+      s.cause_mask = static_cast<std::uint16_t>(out.cause_mask);
+      s.status_word = status_word;
+      s.fault_taken = static_cast<std::uint8_t>(out.fault_taken);
+      s.flags = loop.valve_enabled() ? trace::kFlagEnabled : std::uint8_t{0};
+    });
+  }
 
   protocol::TraceInfo info() const {
     const std::size_t n = ring_.size();
