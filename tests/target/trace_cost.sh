@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Instructions the trace capture adds to a supervised tick on the
+# Cortex-M4F (docs/supervisor.md, "Trace capture"): builds
+# tests/target/trace_cost.cc into a bare-metal mps2-an386 image with the
+# target's flags, runs it under QEMU one instruction per translation block
+# with the exec log, and counts the instructions between mark_begin() and
+# mark_end() (less the markers' own two). Needs arm-none-eabi-g++,
+# qemu-system-arm, python3. Usage: bash tests/target/trace_cost.sh
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+inc=()
+for d in core supervisor timing trace protocol app motion params loop; do inc+=(-I"$root/firmware/$d/include"); done
+arm-none-eabi-g++ -std=c++20 -O3 -g --param=sra-max-scalarization-size-Ospeed=32 -DNDEBUG \
+  -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -fno-exceptions -fno-rtti \
+  -ffp-contract=off -ffreestanding "${inc[@]}" -I"$root/hal/include" \
+  -I"$root/toolchain/startup" -nostartfiles -specs=nano.specs -L"$root/toolchain/ld" \
+  -T"$root/toolchain/ld/mps2_an386.ld" "$root/tests/target/trace_cost.cc" \
+  "$root/toolchain/startup/reset.cc" "$root/toolchain/startup/vectors_mps2_an386.cc" -o "$work/tc.elf"
+timeout 20 qemu-system-arm -M mps2-an386 -nographic -kernel "$work/tc.elf" -singlestep \
+  -d exec,nochain -D "$work/exec.log" -monitor none -serial none >/dev/null 2>&1 || true
+python3 - "$work" <<'PY'
+import re, subprocess, sys
+work = sys.argv[1]
+nm = subprocess.run(['arm-none-eabi-nm', work + '/tc.elf'], capture_output=True, text=True).stdout
+addr = lambda name: int([l for l in nm.splitlines() if l.endswith(' ' + name)][0].split()[0], 16)
+begin, end = addr('mark_begin'), addr('mark_end')
+pcs = [int(m.group(1), 16) for m in (re.search(r'Trace [^\[]*\[[0-9a-f]+/([0-9a-f]+)/', l) for l in open(work + '/exec.log')) if m]
+names = ["idle (not armed or frozen)", "armed, recording a tick", "the trigger tick (fault)"]
+i = 0
+for n in names:
+    b = pcs.index(begin, i)
+    e = pcs.index(end, b)
+    print(f"{n}: {e - b - 2} instructions (incl. the harness's call of tick() and its return, ~3)")
+    i = e
+PY
