@@ -32,8 +32,8 @@ inline constexpr std::uint8_t kVersion = 2;
 /// of a version-2 frame lets a new host say why. Nothing else of version 1
 /// is served.
 inline constexpr std::uint8_t kLegacyVersion = 1;
-/// Largest payload: the biggest messages are the timing bins (44 bytes)
-/// and a trace record (40 bytes) of the telemetry group.
+/// Largest payload: the biggest messages are 44 bytes (the identification
+/// start, the telemetry group's timing bins; a trace record is 40).
 inline constexpr std::size_t kMaxPayload = 48;
 /// Sync, version, type, length.
 inline constexpr std::size_t kHeaderBytes = 4;
