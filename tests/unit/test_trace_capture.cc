@@ -9,6 +9,7 @@
 //   chunks that reassemble exactly the tick replies of the same session,
 //   the refusals (not frozen, stale capture, out of range), and the timing
 //   records downloaded bin by bin equal to the loop's own copy.
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -87,6 +88,70 @@ void ring_split() {
   CHECK(r.frozen() && r.size() == 4 && r.trigger_index() == 1 && r.at(1).fault_taken == 9);
   // Re-arming drops it.
   CHECK(r.arm(0, false) && r.size() == 0 && r.cause() == trace::TriggerCause::kNone);
+}
+
+// Every telemetry message survives encode -> parse -> decode with each
+// field distinct; the decoders refuse what the layout forbids.
+protocol::Frame parsed(const protocol::Wire& w) {
+  protocol::FrameParser p;
+  protocol::Frame f{};
+  int n = 0;
+  for (std::size_t i = 0; i < w.size; ++i)
+    if (p.push(w.bytes[i]) == protocol::ParseResult::kFrame) f = p.frame(), ++n;
+  CHECK(n == 1);
+  return f;
+}
+
+void codec_round_trips() {
+  protocol::TraceArm arm{};
+  CHECK(protocol::decode(parsed(protocol::encode(protocol::TraceArm{300, true})), arm) && arm.post_ticks == 300 && arm.on_fault);
+  protocol::Frame f = parsed(protocol::encode(protocol::TraceArm{300, true}));
+  f.payload[2] = 2;  // flag not 0/1
+  CHECK(!protocol::decode(f, arm));
+  const protocol::TraceInfo info{7, trace::Phase::kFrozen, trace::TriggerCause::kFault, true, 512, 400, 299, 100, 0, 123456};
+  protocol::TraceInfo i{};
+  CHECK(protocol::decode(parsed(protocol::encode(info)), i));
+  CHECK(i.capture == 7 && i.phase == trace::Phase::kFrozen && i.cause == trace::TriggerCause::kFault && i.on_fault &&
+        i.capacity == 512 && i.size == 400 && i.trigger_index == 299 && i.post_ticks == 100 && i.first_tick == 123456);
+  f = parsed(protocol::encode(info));
+  f.payload[2] = 4;  // unknown phase
+  CHECK(!protocol::decode(f, i));
+  trace::TraceSample s;
+  s.tick = 0xA1B2C3D4u;
+  s.position_m = 0.2755f;
+  s.setpoint_m = std::nanf("");  // a NaN reaches the host's check intact
+  s.valve_code = -123456789;
+  s.estimate[0] = 1.5f, s.estimate[1] = -2.5f, s.estimate[2] = 3.25e-3f;
+  s.cause_mask = 0x1234, s.status_word = 0x100F, s.fault_taken = 9, s.flags = 3;
+  const protocol::Wire w = protocol::encode(protocol::TraceRecord{5, 511, s});
+  CHECK(w.size == 6 + 38 && w.bytes[2] == 0xD3);
+  protocol::TraceRecord r{};
+  CHECK(protocol::decode(parsed(w), r) && r.capture == 5 && r.index == 511);
+  CHECK(std::memcmp(&r.sample, &s, sizeof s) == 0);
+  protocol::TimingBins b{3, protocol::TimingHistogram::kPeriodLate, 99, 10, 9000, 17, 400, 4, {17, 20, 300, 399}, {1, 2, 3, 93}};
+  const protocol::Wire wb = protocol::encode(b);
+  CHECK(wb.size == 6 + 44);
+  protocol::TimingBins back{};
+  CHECK(protocol::decode(parsed(wb), back) && back.n == 4 && back.bin[3] == 399 && back.value[3] == 93 &&
+        back.next == 400 && back.histogram == protocol::TimingHistogram::kPeriodLate && back.max == 9000);
+  f = parsed(wb);
+  f.payload[19] = 5;  // n beyond 4
+  CHECK(!protocol::decode(f, back));
+  f = parsed(wb);
+  f.length = 43;  // length that does not match n
+  CHECK(!protocol::decode(f, back));
+  protocol::TimingRead q{};
+  f = parsed(protocol::encode(protocol::TimingRead{1, protocol::TimingHistogram::kCompute, 5}));
+  CHECK(protocol::decode(f, q) && q.from == 5);
+  f.payload[2] = 4;  // unknown histogram
+  CHECK(!protocol::decode(f, q));
+  protocol::TimingSummary sum{};
+  CHECK(protocol::decode(parsed(protocol::encode(protocol::TimingSummary{9, 25000, 3, 5, 896})), sum) &&
+        sum.snapshot == 9 && sum.reference == 25000 && sum.missed == 3 && sum.bins == 896);
+  // Every request type of the group, and nothing else, is the service's.
+  for (int t = 0; t < 256; ++t)
+    CHECK(app::TelemetryService::handles(static_cast<std::uint8_t>(t)) ==
+          (t == 0x50 || t == 0x51 || t == 0x52 || t == 0x53 || t == 0x58 || t == 0x59));
 }
 
 std::vector<protocol::Frame> exchange_all(FakeBoard& b, App& a, const protocol::Wire& w) {
@@ -313,6 +378,7 @@ extern "C" void aquaservo_on_tick() {
 int main() {
   ring_wraps();
   ring_split();
+  codec_round_trips();
   app_capture();
   app_timing();
   return test::finish("test_trace_capture");

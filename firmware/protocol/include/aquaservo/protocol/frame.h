@@ -33,7 +33,7 @@ inline constexpr std::uint8_t kVersion = 2;
 /// is served.
 inline constexpr std::uint8_t kLegacyVersion = 1;
 /// Largest payload: the biggest messages are 44 bytes (the identification
-/// start, the telemetry group's timing bins; a trace record is 40).
+/// start, the telemetry group's timing bins; a trace record is 38).
 inline constexpr std::size_t kMaxPayload = 48;
 /// Sync, version, type, length.
 inline constexpr std::size_t kHeaderBytes = 4;

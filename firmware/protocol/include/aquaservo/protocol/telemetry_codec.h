@@ -88,7 +88,7 @@ constexpr bool decode(const Frame& f, TraceRead& out) {
   return r.done();
 }
 
-/// Frames one TraceRecord (40 bytes of payload); pure.
+/// Frames one TraceRecord (38 bytes of payload); pure.
 constexpr Wire encode(const TraceRecord& t) {
   return pack(telemetry::kTraceRecord, [&](Writer& w) {
     const trace::TraceSample& s = t.sample;
