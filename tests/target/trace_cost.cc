@@ -4,7 +4,9 @@
 //   1 capture idle (not armed, or frozen): the inline phase check;
 //   2 armed, recording a tick: the out-of-line fill of the 36-byte record
 //     from the loop's accessors and the ring's bookkeeping;
-//   3 the trigger tick (a fault, armed with on_fault): bookkeeping of the trigger.
+//   3 the trigger tick (a fault, armed with on_fault): bookkeeping of the trigger;
+//   4 (main context) the timing snapshot request: the copy of the 14 KB
+//     records, one histogram (a quarter) at a time between two ticks.
 // tests/target/trace_cost.sh builds it and counts under QEMU.
 #include "aquaservo/app/telemetry_service.h"
 using namespace aquaservo;
@@ -53,7 +55,17 @@ void measured(app::TelemetryService& t, const FakeLoop& l, const supervisor::Tic
 struct NullBoard {
   void mask_ticks(bool) {}
   void serial_write(const std::uint8_t*, std::size_t) {}
+  std::uint32_t timestamp_hz() const { return 25000000; }
+  std::uint32_t timestamp() const { return 0; }
 };
+
+protocol::Frame frame_of(const protocol::Wire& w) {
+  protocol::Frame f{};
+  f.type = w.bytes[2];
+  f.length = w.bytes[3];
+  for (std::size_t i = 0; i < f.length; ++i) f.payload[i] = w.bytes[protocol::kHeaderBytes + i];
+  return f;
+}
 
 }  // namespace
 
@@ -67,16 +79,15 @@ int main() {
   out.setpoint_m = 0.28f;
   loop.ticks = 1;
   measured(t, loop, out);  // 1: idle
-  protocol::Frame f{};
-  const protocol::Wire w = protocol::encode(protocol::TraceArm{100, true});
-  f.type = w.bytes[2];
-  f.length = w.bytes[3];
-  for (std::size_t i = 0; i < f.length; ++i) f.payload[i] = w.bytes[protocol::kHeaderBytes + i];
-  t.handle(f, b, rec);
+  t.handle(frame_of(protocol::encode(protocol::TraceArm{100, true})), b, rec);
   for (; loop.ticks < 1000; ++loop.ticks) tick(t, loop, out);  // the ring wraps
   measured(t, loop, out);  // 2: armed, recording
   ++loop.ticks;
   out.fault_taken = supervisor::FaultCode::kFollowingError;
   measured(t, loop, out);  // 3: the trigger tick
+  const protocol::Frame snap = frame_of(protocol::encode_telemetry(protocol::telemetry::kTimingSnapshot));
+  mark_begin();
+  t.handle(snap, b, rec);  // 4: the timing snapshot
+  mark_end();
   exit_qemu();
 }

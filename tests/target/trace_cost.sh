@@ -27,11 +27,12 @@ nm = subprocess.run(['arm-none-eabi-nm', work + '/tc.elf'], capture_output=True,
 addr = lambda name: int([l for l in nm.splitlines() if l.endswith(' ' + name)][0].split()[0], 16)
 begin, end = addr('mark_begin'), addr('mark_end')
 pcs = [int(m.group(1), 16) for m in (re.search(r'Trace [^\[]*\[[0-9a-f]+/([0-9a-f]+)/', l) for l in open(work + '/exec.log')) if m]
-names = ["idle (not armed or frozen)", "armed, recording a tick", "the trigger tick (fault)"]
+names = ["idle (not armed or frozen)", "armed, recording a tick", "the trigger tick (fault)",
+         "timing snapshot request (main context)"]
 i = 0
 for n in names:
     b = pcs.index(begin, i)
     e = pcs.index(end, b)
-    print(f"{n}: {e - b - 2} instructions (incl. the harness's call of tick() and its return, ~3)")
+    print(f"{n}: {e - b - 2} instructions" + (" (incl. the harness's call of tick() and its return, ~3)" if n[0] != 't' or 'tick' in n else ""))
     i = e
 PY

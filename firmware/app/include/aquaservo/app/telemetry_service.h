@@ -65,10 +65,23 @@ class TelemetryService {
       board.mask_ticks(false);
       return send(board, protocol::encode(i));
     }
-    // kTimingSnapshot: a consistent copy (the recorder's sequence counter;
-    // the tick never waits), off the stack: it is 14 KB.
-    while (!timing.try_read(snapshot_)) {
+    // kTimingSnapshot: a copy off the stack (it is 14 KB), one histogram at
+    // a time, each consistent in itself (the recorder's sequence counter;
+    // the tick never waits). On a board timing its own ticks one
+    // histogram's copy (about 3 600 instructions, under 0.3 ms at 16 MHz)
+    // must fit between two ticks: after a first attempt that a tick
+    // overran, each attempt starts right after a tick (the sequence moved;
+    // at most two periods' wait). A tick may fall between two histograms,
+    // so their counts may differ by the ticks the copy spanned. Refused as
+    // busy, never a hang, if 8 attempts in a row were overrun.
+    snapshot_taken_ = false;  // until every part is copied
+    for (std::uint8_t h = 0; h < static_cast<std::uint8_t>(protocol::TimingHistogram::kCount); ++h) {
+      const auto which = static_cast<protocol::TimingHistogram>(h);
+      if (!copy_part(board, timing, which, pick(snapshot_, which)))
+        return status(board, f.type, protocol::Status::kBusy, h);
     }
+    snapshot_.missed = timing.missed();
+    snapshot_.period.reference = timing.period_reference();
     ++snapshot_id_;
     snapshot_taken_ = true;
     send(board, protocol::encode(protocol::TimingSummary{
@@ -159,7 +172,7 @@ class TelemetryService {
     if (q.from >= Bins::kCount)
       return status(board, f.type, protocol::Status::kBadValue,
                     static_cast<std::uint8_t>(protocol::TelemetryRefusal::kHistogram));
-    const timing::HistogramData<>& h = histogram(q.histogram);
+    const timing::HistogramData<>& h = pick(snapshot_, q.histogram);
     protocol::TimingBins b{};
     b.snapshot = snapshot_id_;
     b.histogram = q.histogram;
@@ -178,12 +191,30 @@ class TelemetryService {
     send(board, protocol::encode(b));
   }
 
-  const timing::HistogramData<>& histogram(protocol::TimingHistogram h) const {
+  template <class B>
+  static bool copy_part(B& board, const timing::TimingRecorder& timing, protocol::TimingHistogram which,
+                        timing::HistogramData<>& out) {
+    const auto part = static_cast<timing::TimingRecorder::Part>(which);
+    if (timing.try_read_part(part, out)) return true;
+    const std::uint32_t period = board.timestamp_hz() / 1000u;
+    for (int attempt = 1; attempt < 8; ++attempt) {
+      const std::uint32_t s0 = timing.sequence();
+      const std::uint32_t t0 = board.timestamp();
+      while (timing.sequence() == s0 && board.timestamp() - t0 < 2u * period) {
+      }
+      if (timing.try_read_part(part, out)) return true;
+    }
+    return false;
+  }
+
+  // One histogram of a snapshot (const or not), in kTimingRead's order.
+  template <class Snapshot>
+  static auto& pick(Snapshot& snap, protocol::TimingHistogram h) {
     switch (h) {
-      case protocol::TimingHistogram::kLatency: return snapshot_.latency;
-      case protocol::TimingHistogram::kPeriodEarly: return snapshot_.period.early;
-      case protocol::TimingHistogram::kPeriodLate: return snapshot_.period.late;
-      default: return snapshot_.compute;
+      case protocol::TimingHistogram::kLatency: return snap.latency;
+      case protocol::TimingHistogram::kPeriodEarly: return snap.period.early;
+      case protocol::TimingHistogram::kPeriodLate: return snap.period.late;
+      default: return snap.compute;
     }
   }
 

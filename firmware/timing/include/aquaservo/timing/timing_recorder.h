@@ -75,6 +75,11 @@ class TimingRecorder {
     has_prev_ = false;
   }
 
+  /// The sequence counter: even between writes, +2 per record; a reader
+  /// that starts a copy right after it moved has a whole period before the
+  /// next write. Any context.
+  std::uint32_t sequence() const { return seq_.load(std::memory_order_acquire); }
+
   /// One attempt at a consistent copy; false if the writer was active.
   /// Any context; never blocks the writer.
   bool try_read(TimingSnapshot& out) const {
@@ -84,6 +89,25 @@ class TimingRecorder {
     std::atomic_thread_fence(std::memory_order_acquire);
     return seq_.load(std::memory_order_relaxed) == s1;
   }
+
+  /// The four histograms of the records, for try_read_part().
+  enum class Part : std::uint8_t { kLatency = 0, kPeriodEarly = 1, kPeriodLate = 2, kCompute = 3 };
+
+  /// One attempt at a consistent copy of one histogram (a quarter of
+  /// try_read()'s work: short enough to fit between two ticks on a slow
+  /// board); false if the writer was active. Any context.
+  bool try_read_part(Part p, HistogramData<>& out) const {
+    const std::uint32_t s1 = seq_.load(std::memory_order_acquire);
+    if ((s1 & 1u) != 0) return false;
+    copy_hist(part(p), out);
+    std::atomic_thread_fence(std::memory_order_acquire);
+    return seq_.load(std::memory_order_relaxed) == s1;
+  }
+
+  /// Missed deadlines so far (one word: always consistent). Any context.
+  std::uint32_t missed() const { return load(data_.missed); }
+  /// The period histograms' reference (constant after construction).
+  std::uint32_t period_reference() const { return data_.period.reference; }
 
   /// Copies the records, retrying while the writer is mid-update. The
   /// reader must never preempt the writer (on a target: call it below the
@@ -128,6 +152,16 @@ class TimingRecorder {
       f(h->max);
     }
     f(data_.missed);
+  }
+
+  const HistogramData<>& part(Part p) const {
+    switch (p) {
+      case Part::kLatency: return data_.latency;
+      case Part::kPeriodEarly: return data_.period.early;
+      case Part::kPeriodLate: return data_.period.late;
+      case Part::kCompute: break;
+    }
+    return data_.compute;
   }
 
   static void copy_hist(const HistogramData<>& from, HistogramData<>& to) {
