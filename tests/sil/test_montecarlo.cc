@@ -1,8 +1,11 @@
-// A seeded sample of the Monte Carlo (300 nonlinear plants): the draw stays
-// in its stated ranges and is repeatable, every long step settles, no run
-// of either step is left oscillating, and every short step that does not
-// settle is at rest with a steady offset beyond the 0.1 mm band (leakage
-// and valve overlap against a controller without integral action).
+// A seeded sample of the Monte Carlo (300 nonlinear plants, nominal design
+// with the direction compensation from the cylinder's areas): the draw
+// stays in its stated ranges and is repeatable, every long step settles,
+// no run of either step is left oscillating, every run at rest ends at the
+// error e = g u_hold the P outer loop (no integral action) needs to hold
+// the command the plant needs to stand still (valve overlap, leakage; g
+// from the design alone), and the short steps that do not settle are
+// exactly those whose e exceeds the 0.1 mm band.
 #include <cmath>
 #include <cstdio>
 
@@ -36,16 +39,39 @@ void test_sample() {
   const std::vector<plant_sim::McResult> res = plant_sim::run_montecarlo(kPlants, 1);
   CHECK(res.size() == kPlants);
   int settled[2] = {0, 0};
+  const double g = plant_sim::hold_error_per_volt();
+  // The nominal loop: 1/Kp = 0.4 mm/V times the observer's share.
+  CHECK(g > 1.0 / 2500.0 && g < 3.0 / 2500.0);
+  double worst_fit = 0.0;  // largest |e - g u_hold| at rest, m
+  int rest[2] = {0, 0};
   std::vector<double> ts[2];
   for (const plant_sim::McResult& r : res) {
     for (int s = 0; s < 2; ++s) {
       const double band = s == 0 ? 1e-4 : 6e-4;  // 2 % of 5 mm and of 30 mm
       CHECK(r.residual_pp_m[s] < band);          // nothing left oscillating
+      // Every run ends at rest with the error the P outer loop needs to
+      // hold the command the plant needs to stand still (valve overlap,
+      // leakage): e = g u_hold, g from the design alone.
+      // (Checked on the runs at rest at 1 s: moving less than 10 um over
+      // the last 0.3 s; a few settled runs still creep.)
+      const double predicted = g * r.hold_v[s];
+      const bool at_rest = r.residual_pp_m[s] < 1e-5;
+      if (at_rest) {
+        ++rest[s];
+        CHECK(std::fabs(r.final_error_m[s] - predicted) < 0.1 * std::fabs(predicted) + 5e-6);
+        worst_fit = std::fmax(worst_fit, std::fabs(r.final_error_m[s] - predicted));
+      }
       if (r.settled[s]) {
         ++settled[s];
         ts[s].push_back(r.settling_time_s[s]);
+        if (at_rest) CHECK(std::fabs(predicted) < 1.1 * band);
       } else {
-        CHECK(std::fabs(r.final_error_m[s]) > band);  // an offset, at rest
+        // An offset, at rest: exactly the plants whose holding command
+        // needs an error beyond the band.
+        // (A few still creep into that offset at 1 s; they are at it.)
+        CHECK(std::fabs(r.final_error_m[s]) > band);
+        CHECK(std::fabs(r.final_error_m[s] - predicted) < 0.1 * std::fabs(predicted) + 5e-6);
+        CHECK(std::fabs(predicted) > 0.9 * band);
       }
     }
   }
@@ -53,8 +79,14 @@ void test_sample() {
               "(p50 %.3f s, p95 %.3f s)\n",
               kPlants, settled[0], plant_sim::percentile(ts[0], 50), plant_sim::percentile(ts[0], 95),
               settled[1], plant_sim::percentile(ts[1], 50), plant_sim::percentile(ts[1], 95));
+  std::printf("  at rest at 1 s: short %d, long %d; e = g u_hold within %.1f um (g = %.3g m/V)\n", rest[0],
+              rest[1], 1e6 * worst_fit, g);
   CHECK(settled[1] == kPlants);
-  CHECK(settled[0] > kPlants / 2);
+  // The short steps that settle are the plants needing less than
+  // band / g = 0.105 V to stand still; the draw (overlap 0..1 % = 0..0.1 V
+  // plus the leakage's share) puts about three quarters there (10,000
+  // plants: 75.9 %, docs/results.md).
+  CHECK(settled[0] >= 0.7 * kPlants && settled[0] <= 0.82 * kPlants);
   // The long step is saturation-limited: no plant beats the nominal linear
   // figure by much, and none takes more than twice it.
   CHECK(plant_sim::percentile(ts[1], 0) > 0.25 && plant_sim::percentile(ts[1], 100) < 0.62);

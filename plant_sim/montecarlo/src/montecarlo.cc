@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "aquaservo/core/controller.h"
 #include "aquaservo/plant_sim/linearise.h"
 #include "aquaservo/plant_sim/sil_run.h"
 
@@ -30,8 +31,16 @@ CylinderParams draw_plant(const CylinderParams& base, const McRanges& r, Gaussia
   return p;
 }
 
-McResult run_plant(const CylinderParams& p) {
+double extend_retract_ratio(const CylinderParams& p) {
+  return std::sqrt(p.piston_area_m2 / p.annulus_area_m2);
+}
+
+McResult run_plant(const CylinderParams& p, bool compensate) {
   McResult out{};
+  // The nominal parameter set: the paper's plant and gains; with the
+  // direction compensation from the cylinder's areas (a datasheet value).
+  params::ParamSet set{};
+  if (compensate) set.valve_extend_retract_ratio = extend_retract_ratio(p);
   const Scenario scenarios[2] = {Scenario::kShort, Scenario::kLong};
   for (int i = 0; i < 2; ++i) {
     RunSpec spec;
@@ -40,9 +49,14 @@ McResult run_plant(const CylinderParams& p) {
     spec.cylinder_given = true;
     spec.cylinder = p;
     spec.ticks = 1000;
+    spec.axis = set;
     const Trace t = run_sil(spec);
     const Summary s = summarize(t, targets(spec.scenario).start_m);
     out.final_error_m[i] = s.final_error_m;
+    // The controller's command before the direction compensation.
+    const double ua = t.rows.back().u_v;
+    const double r = set.valve_extend_retract_ratio;
+    out.hold_v[i] = ua > 0.0 ? ua * 2.0 * r / (1.0 + r) : ua * 2.0 / (1.0 + r);
     out.residual_pp_m[i] = peak_to_peak(t, 0.7, 1.01);
     out.settled[i] = s.settled;
     out.settling_time_s[i] = s.settling_time_s;
@@ -52,17 +66,36 @@ McResult run_plant(const CylinderParams& p) {
 }
 
 std::vector<McResult> run_montecarlo(int n, std::uint64_t seed,
-                                     const std::function<void(int, int)>& progress) {
+                                     const std::function<void(int, int)>& progress, bool compensate) {
   const CylinderParams base = nonlinear_defaults();
   const McRanges ranges;
   GaussianNoise rng(seed);
   std::vector<McResult> results;
   results.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    results.push_back(run_plant(draw_plant(base, ranges, rng)));
+    results.push_back(run_plant(draw_plant(base, ranges, rng), compensate));
     if (progress) progress(i + 1, n);
   }
   return results;
+}
+
+double hold_error_per_volt() {
+  // At rest y is constant and the plant's integrator needs u + d = 0; the
+  // controller then has u = Kp e - K xh, and the observer, fed a constant
+  // y and a constant u its model says must move the piston, settles at
+  // xh = [y, 0, 0] + M u (K's position gain is 0: the plant's integrator
+  // is kept). So e = (1 + K M) u / Kp. M from the firmware's observer,
+  // iterated to its fixed point with y = 0, u = 1 V.
+  const core::ControllerConfig cfg{};
+  core::StepGains<double> g = core::make_step_gains<double>(cfg);
+  g.observer.reset(0.0);
+  core::Vec<double, 3> xh{};
+  for (int k = 0; k < 20000; ++k) {
+    xh = g.observer.correct(0.0);
+    g.observer.predict(xh, 1.0);
+  }
+  const double km = g.k(0, 0) * xh(0, 0) + g.k(0, 1) * xh(1, 0) + g.k(0, 2) * xh(2, 0);
+  return (1.0 + km) / g.kp_v_per_m;
 }
 
 double percentile(std::vector<double> v, double q) {

@@ -37,15 +37,28 @@ struct McResult {
   double overshoot_pct[2];
   double final_error_m[2];    ///< r - x1 at 1 s
   double residual_pp_m[2];    ///< peak-to-peak of x1 over the last 0.3 s (sustained oscillation)
+  double hold_v[2];           ///< controller's command at 1 s (before the direction compensation), V
 };
 
-/// Runs the short and the long step (1 s each, observer, paper design) on p.
-McResult run_plant(const CylinderParams& p);
+/// Flow-gain ratio extending / retracting of an unloaded single-rod
+/// cylinder with a matched valve: sqrt(A1 / A2), from the areas alone.
+double extend_retract_ratio(const CylinderParams& p);
+
+/// Runs the short and the long step (1 s each, observer, paper design) on
+/// p; compensate: the loop's direction compensation set to
+/// extend_retract_ratio(p) (valve.extend_retract_ratio), else off.
+McResult run_plant(const CylinderParams& p, bool compensate = true);
 
 /// Runs n plants from seed; progress(i, n) is called after each plant
 /// (may be empty). Returns one result per plant, in draw order.
 std::vector<McResult> run_montecarlo(int n, std::uint64_t seed,
-                                     const std::function<void(int, int)>& progress = {});
+                                     const std::function<void(int, int)>& progress = {},
+                                     bool compensate = true);
+
+/// Steady position error r - y per volt of the command a plant needs to
+/// stand still (valve overlap, internal leakage), m/V, for the nominal
+/// design (paper K, observer, Kp): the P outer loop has no integral action.
+double hold_error_per_volt();
 
 /// Nearest-rank percentile q in [0, 100] of v (sorted copy); NaN if empty.
 double percentile(std::vector<double> v, double q);
