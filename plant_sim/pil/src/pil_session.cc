@@ -1,6 +1,7 @@
 #include "aquaservo/plant_sim/pil_session.h"
 
 #include "aquaservo/plant_sim/pil_checks.h"
+#include "aquaservo/protocol/telemetry_messages.h"
 #include "aquaservo/supervisor/fault_history.h"
 
 #include <chrono>
@@ -24,6 +25,14 @@ const char* type_name(protocol::Type t) {
   if (t == d::kFaultReply) return "fault reply";
   if (t == d::kTick) return "tick";
   if (t == d::kTickReply) return "tick reply";
+  namespace tl = protocol::telemetry;
+  if (t == tl::kTraceArm) return "trace arm";
+  if (t == tl::kTraceTrigger) return "trace trigger";
+  if (t == tl::kTraceInfo || t == tl::kTraceInfoReply) return "trace info";
+  if (t == tl::kTraceRead) return "trace read";
+  if (t == tl::kTraceRecord) return "trace record";
+  if (t == tl::kTimingSnapshot || t == tl::kTimingSummary) return "timing snapshot";
+  if (t == tl::kTimingRead || t == tl::kTimingBins) return "timing bins";
   switch (t) {
     case protocol::Type::kHello: return "hello";
     case protocol::Type::kConfig: return "config";
@@ -38,6 +47,7 @@ const char* type_name(protocol::Type t) {
     case protocol::Type::kBenchReply: return "bench reply";
   }
   if (t == protocol::kMoveToType) return "move-to";
+  if (t == protocol::kPlantSideType) return "plant side";
   if (t == protocol::kBenchMotionType) return "motion bench";
   return "unknown";
 }
@@ -71,16 +81,23 @@ bool PilSession::send(const protocol::Wire& w) {
 bool PilSession::await(protocol::Type want, protocol::Frame& out, int timeout_ms) {
   using Clock = std::chrono::steady_clock;
   const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
-  std::uint8_t buf[256];
   for (;;) {
-    const auto left =
-        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-    if (left <= 0) break;
-    const long n = link_.read_some(buf, sizeof buf, static_cast<int>(left));
-    if (n < 0) return fail("target link closed while waiting for a " +
-                           std::string(type_name(want)) + " frame");
-    for (long i = 0; i < n; ++i) {
-      if (parser_.push(buf[i]) != protocol::ParseResult::kFrame) continue;
+    // Bytes read past the frame a previous wait returned stay in rx_: a
+    // target may send several frames for one request (a trace read).
+    if (rx_pos_ == rx_len_) {
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+      if (left <= 0) break;
+      rx_pos_ = 0;
+      rx_len_ = link_.read_some(rx_, sizeof rx_, static_cast<int>(left));
+      if (rx_len_ < 0) {
+        rx_len_ = 0;
+        return fail("target link closed while waiting for a " + std::string(type_name(want)) + " frame");
+      }
+      continue;
+    }
+    {
+      if (parser_.push(rx_[rx_pos_++]) != protocol::ParseResult::kFrame) continue;
       const protocol::Frame& f = parser_.frame();
       if (f.version != protocol::kVersion) {
         // A version-1 target answers a version-2 frame with a version-1
@@ -162,6 +179,10 @@ bool PilSession::link_mode() {
 
 bool PilSession::setpoint(float r_m) {
   return request_ok(protocol::encode(protocol::Setpoint{r_m}), "setpoint");
+}
+
+bool PilSession::plant_side(const protocol::PlantSide& p) {
+  return request_ok(protocol::encode(p), "plant side");
 }
 
 bool PilSession::monitor_set(const protocol::MonitorWire& m) {

@@ -20,7 +20,10 @@
 
 #include "aquaservo/app/bench.h"
 #include "aquaservo/app/board.h"
+#include "aquaservo/app/ident_service.h"
 #include "aquaservo/app/param_service.h"
+#include "aquaservo/app/plant_side.h"
+#include "aquaservo/app/telemetry_service.h"
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/stability.h"
 #include "aquaservo/loop/control_loop.h"
@@ -49,6 +52,9 @@ class FirmwareApp {
 
   /// The parameter service (active set, its source), for tests and the shell.
   const ParamService<F>& params() const { return params_; }
+
+  /// The identification experiment service (its phase), for tests.
+  const IdentService<loop::ControlLoop<B>>& ident() const { return ident_; }
 
   /// Starts the board's own tick source when it has one.
   void start() { hardware_ticks_ = board_.start_hardware_ticks(); }
@@ -82,6 +88,8 @@ class FirmwareApp {
   const loop::ControlLoop<B>& loop() const { return loop_; }
   /// What the next supervised tick will be told the master sent; main context.
   const loop::MasterInputs& master() const { return master_; }
+  /// Trace capture and timing download (for tests); main context.
+  const TelemetryService& telemetry() const { return telemetry_; }
 
   /// Drains the link: every complete frame gets exactly one reply. Main
   /// context; never blocks beyond the UART transmit of the replies. Where
@@ -99,6 +107,11 @@ class FirmwareApp {
         reply_status(0, Status::kBadFrame, static_cast<std::uint8_t>(r));
       }
     }
+    if (ident_.restore_due()) {
+      board_.mask_ticks(true);
+      ident_.restore(loop_);
+      board_.mask_ticks(false);
+    }
     if (!hardware_ticks_) {
       if (link_mode_) board_.service_watchdog();
       if (board_.timestamp() - last_heard_ >= link_timeout_stamps()) on_link_silence();
@@ -113,8 +126,10 @@ class FirmwareApp {
   void tick_unsupervised(std::uint32_t due) { loop_.tick(due); }
   void tick_supervised(std::uint32_t due) {
     if (link_lost_) master_.control_word = supervisor::ControlWord::kRequestDisabled;
-    last_ = loop_.tick(master_, due);
+    last_ = loop_.tick(ident_.before_tick(master_, loop_), due);
+    ident_.after_tick(last_, loop_);
     ticked_ = true;
+    telemetry_.record(loop_, last_, status_word());
     master_.command_received = false;
     master_.setpoint_received = false;
   }
@@ -164,6 +179,8 @@ class FirmwareApp {
 
   void handle(const protocol::Frame& f) {
     if (ParamService<F>::handles(f.type)) return on_param(f);
+    if (TelemetryService::handles(f.type)) return telemetry_.handle(f, board_, loop_.timing());
+    if (IdentService<loop::ControlLoop<B>>::handles(f.type)) return on_ident(f);
     const Type t = static_cast<Type>(f.type);
     switch (t) {
       case Type::kHello: return on_hello(f);
@@ -186,6 +203,8 @@ class FirmwareApp {
     if (t == d::kMonitorGet) return on_monitor_get(f);
     if (t == d::kFaultRead) return on_fault_read(f);
     if (t == d::kFaultClear) return on_fault_clear(f);
+    if (t == protocol::kPlantSideType)
+      return send(protocol::encode(take_plant_side(board_, f, link_mode_ && !unsupervised_)));
     reply_status(f.type, Status::kUnknownType, 0);
   }
 
@@ -286,7 +305,7 @@ class FirmwareApp {
     const core::Command<float>& c = loop_.last_command();
     send(protocol::encode(protocol::TickReply{
         t.seq, loop_.last_valve_code(), loop_.valve_enabled(),
-        {c.estimate(0, 0), c.estimate(1, 0), c.estimate(2, 0)}, loop_.setpoint(),
+        {c.estimate(0, 0), c.estimate(1, 0), c.estimate(2, 0)}, last_.setpoint_m,
         status_word(), last_.fault_taken, loop_.last_compute()}));
   }
 
@@ -463,6 +482,15 @@ class FirmwareApp {
     }));
   }
 
+  // Identification: a start only where a drive request would be taken by
+  // supervised ticks, never while one is pending or the link is lost.
+  void on_ident(const protocol::Frame& f) {
+    board_.mask_ticks(true);
+    const protocol::Wire w = ident_.handle(f, loop_, !unsupervised_ && !link_lost_ && !master_requests_drive());
+    board_.mask_ticks(false);
+    send(w);
+  }
+
   void on_observe(const protocol::Frame& f) {
     if (f.length != 0) return reply_status(f.type, Status::kBadFrame, 0);
     send(protocol::encode(board_.valve_readback()));
@@ -488,6 +516,8 @@ class FirmwareApp {
   bool ticked_ = false;        // last_ holds a supervised tick's outputs
   bool link_lost_ = false;     // link mode: the host fell silent; reset to clear
   ParamService<F> params_;     // after flash_: it boots from it
+  TelemetryService telemetry_{};  // trace capture, timing download
+  IdentService<loop::ControlLoop<B>> ident_{};  // the identification experiment
 };
 
 }  // namespace aquaservo::app
