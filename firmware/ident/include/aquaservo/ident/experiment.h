@@ -50,16 +50,17 @@ struct IdentConfig {
   float amplitude_v = 0.16f;       ///< PRBS amplitude, volts
   float bias_v = 0.8f;             ///< sliding bias: +bias, -bias, ... volts (0: none)
   std::uint32_t bias_half_ticks = 500;  ///< ticks per bias half-period
-  /// Every second bias period runs at bias_v x this (1: one level). Two
-  /// levels let the fit separate the damping the valve's opening adds
-  /// (its flow-pressure coefficient) from the damping at the null.
-  float bias_level_ratio = 2.0f;
   std::uint32_t bit_ticks = 8;     ///< PRBS bit length, ticks (energy up to ~55 Hz)
   std::uint32_t duration_ticks = 20000;  ///< experiment length, ticks (20 s at 1 kHz)
   float soft_min_m = 0.05f;        ///< stop below this position, m
   float soft_max_m = 0.45f;        ///< stop above this position, m
   float limit_v = 10.0f;           ///< valve saturation, volts
   std::uint32_t seed = 1;          ///< PRBS phase (logged by the caller)
+  /// (Last, so positional initialisers written before it keep their
+  /// meaning.) Every second bias period runs at bias_v x this (1: one level). Two
+  /// levels let the fit separate the damping the valve's opening adds
+  /// (its flow-pressure coefficient) from the damping at the null.
+  float bias_level_ratio = 2.0f;
 };
 
 /// True when every field is usable: hold inside the soft limits, amplitude

@@ -31,11 +31,11 @@ struct IdentRanges {
 enum class IdentError : std::uint8_t {
   kOk = 0,
   kAmplitude = 1,      ///< amplitude outside [0.01, 5] V
-  kBias = 2,           ///< bias outside [0, 5] V
+  kBias = 2,           ///< bias outside [0, 5] V, or its level ratio outside [1, 10]
   kBitTicks = 3,       ///< bit length outside [1, 100] ticks
   kBiasHalfTicks = 4,  ///< bias half-period outside [1, 60000] ticks
   kDuration = 5,       ///< duration outside [100, 60000] ticks
-  kLimit = 6,          ///< valve limit outside (0, 10] V, or amplitude + bias above it
+  kLimit = 6,          ///< valve limit outside (0, 10] V, or amplitude + bias x ratio above it
   kWindow = 7,         ///< stop window not ordered or not inside the soft limits
   kHold = 8,           ///< hold position not strictly inside the stop window
   kPosition = 9,       ///< the present position is not inside the stop window
@@ -49,12 +49,13 @@ constexpr IdentError check_start(const IdentConfig& c, float soft_min_m, float s
   if (!(c.amplitude_v >= R::kMinAmplitudeV && c.amplitude_v <= R::kMaxAmplitudeV))
     return IdentError::kAmplitude;
   if (!(c.bias_v >= 0.0f && c.bias_v <= R::kMaxBiasV)) return IdentError::kBias;
+  if (!(c.bias_level_ratio >= 1.0f && c.bias_level_ratio <= 10.0f)) return IdentError::kBias;
   if (!(c.bit_ticks >= R::kMinBitTicks && c.bit_ticks <= R::kMaxBitTicks)) return IdentError::kBitTicks;
   if (!(c.bias_half_ticks >= R::kMinBiasHalfTicks && c.bias_half_ticks <= R::kMaxBiasHalfTicks))
     return IdentError::kBiasHalfTicks;
   if (!(c.duration_ticks >= R::kMinDurationTicks && c.duration_ticks <= R::kMaxDurationTicks))
     return IdentError::kDuration;
-  if (!(c.limit_v > 0.0f && c.limit_v <= R::kMaxLimitV && c.amplitude_v + c.bias_v <= c.limit_v))
+  if (!(c.limit_v > 0.0f && c.limit_v <= R::kMaxLimitV && c.amplitude_v + c.bias_v * c.bias_level_ratio <= c.limit_v))
     return IdentError::kLimit;
   if (!(c.soft_min_m < c.soft_max_m && c.soft_min_m >= soft_min_m && c.soft_max_m <= soft_max_m))
     return IdentError::kWindow;
