@@ -157,6 +157,35 @@ void test_nonlinear_plant() {
   }
 }
 
+// Attack: the corner of the Monte Carlo box the experiment likes least
+// (300 N friction, 1 % valve overlap, 2.5x the leakage). Reference: the
+// same cylinder's linearisation with the overlap set to 0 (an overlapped
+// valve has no flow gain at the null). Measured (seed 1): Kqa -2.1 %,
+// wn -0.1 %, delta +8.9 %; bound 15 % on delta (docs/identification.md).
+void test_nonlinear_corner() {
+  plant_sim::IdentRunSpec spec;
+  spec.plant = plant_sim::PlantKind::kNonlinear;
+  spec.cylinder_given = true;
+  spec.cylinder = plant_sim::nonlinear_defaults();
+  spec.cylinder.coulomb_n = 300.0;
+  spec.cylinder.overlap = 0.01;
+  spec.cylinder.leak_m3_per_s_pa = 5e-13;
+  plant_sim::CylinderParams open = spec.cylinder;
+  open.overlap = 0.0;
+  const core::PlantParams lin = plant_sim::linearise_mid_stroke(open).plant;
+  const plant_sim::IdentFit f = identify_plant(spec, 1, 0.06);
+  std::printf("corner (300 N, 1 %% overlap, 5e-13 leakage): Kqa %+.1f %%, wn %+.1f %%, delta %+.1f %%; "
+              "friction and overlap as valve volts %.3f\n",
+              100 * (f.plant.kqa_mps_per_v / lin.kqa_mps_per_v - 1), 100 * (f.plant.wn_rad_s / lin.wn_rad_s - 1),
+              100 * (f.plant.delta / lin.delta - 1), f.friction_offset_v);
+  CHECK(f.ok);
+  CHECK_REL(f.plant.kqa_mps_per_v, lin.kqa_mps_per_v, 0.10);
+  CHECK_REL(f.plant.wn_rad_s, lin.wn_rad_s, 0.10);
+  CHECK_REL(f.plant.delta, lin.delta, 0.15);
+  // The segments' offsets hold the overlap (0.1 V per edge) and the friction.
+  CHECK(f.friction_offset_v > 0.08 && f.friction_offset_v < 0.2);
+}
+
 // Root cause of the short step's slower settling: the single-rod area
 // ratio. The same cylinder with the annulus made equal to the piston area
 // (calibrated again to the paper's plant) settles within 1.5x.
@@ -181,6 +210,7 @@ void test_area_ratio_is_the_cause() {
 int main() {
   test_linear_plants();
   test_nonlinear_plant();
+  test_nonlinear_corner();
   test_area_ratio_is_the_cause();
   return aquaservo::test::finish("test_identification");
 }
