@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "aquaservo/params/axis.h"
 #include "aquaservo/params/validate.h"
 #include "check.h"
 
@@ -99,7 +100,26 @@ void test_cross_field() {
 
 }  // namespace
 
+// The direction compensation: with the plant's gains 2r/(1+r) Kqa
+// extending and 2/(1+r) Kqa retracting, the scaled command meets Kqa both
+// ways; r = 1 multiplies by exactly 1 (no bit of a default run changes).
+void test_direction_compensation() {
+  ParamSet p{};
+  const Applied one = apply(p);
+  CHECK(one.axis.valve_extend_scale == 1.0f && one.axis.valve_retract_scale == 1.0f);
+  for (double r : {0.5, 0.8, 1.207, 2.0}) {
+    p.valve_extend_retract_ratio = r;
+    const Applied a = apply(p);
+    CHECK(a.check.ok());
+    CHECK_REL(a.axis.valve_extend_scale * 2.0 * r / (1.0 + r), 1.0, 1e-6);
+    CHECK_REL(a.axis.valve_retract_scale * 2.0 / (1.0 + r), 1.0, 1e-6);
+  }
+  p.valve_extend_retract_ratio = 2.5;  // outside [0.5, 2]
+  CHECK(!validate(p).ok());
+}
+
 int main() {
+  test_direction_compensation();
   test_every_field_range();
   test_pinned_keys();
   test_cross_field();
