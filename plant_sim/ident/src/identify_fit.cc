@@ -122,33 +122,59 @@ void row_of(const Basis& b, const Layout& lay, std::size_t j, std::size_t t, std
   val[4] = b[j].one[t];
 }
 
-// Variable projection: the linear parameters for one (wn, delta) by least
-// squares. Returns the sum of squared residuals (INFINITY if singular or a
-// flow gain is not positive); coef receives the solution.
+// Variable projection: the linear parameters for one (wn, delta0, kappa)
+// by least squares. Returns the sum of squared residuals (INFINITY if
+// singular or a flow gain is not positive); coef receives the solution.
+// The normal equations are block-structured (each segment's four
+// parameters meet only themselves and their direction's gain), so the
+// segments are eliminated first (Schur complement): O(segments), not
+// O(segments^3).
 double project(const Basis& b, const Layout& lay, const std::vector<double>& y,
                std::vector<double>& coef) {
-  const std::size_t n = lay.size();
-  Dense ata(n);
-  std::vector<double> atb(n, 0.0);
+  const std::size_t ns = lay.segs.size(), ng = lay.gains;
+  std::vector<Dense> ainv(ns, Dense(4));
+  std::vector<double> bj(4 * ns, 0.0), aj(4 * ns, 0.0);  // gain coupling, right-hand side
+  Dense schur(ng);
+  std::vector<double> rhs(ng, 0.0);
   std::size_t col[5];
   double val[5];
-  for (std::size_t j = 0; j < lay.segs.size(); ++j)
+  for (std::size_t j = 0; j < ns; ++j) {
+    Dense a(4);
+    const std::size_t g = lay.gain_col(lay.segs[j]);
     for (std::size_t k = lay.segs[j].begin; k < lay.segs[j].end; ++k) {
       row_of(b, lay, j, k - lay.segs[j].begin, col, val);
-      for (int p = 0; p < 5; ++p) {
-        atb[col[p]] += val[p] * y[k];
-        for (int q = 0; q < 5; ++q) ata(col[p], col[q]) += val[p] * val[q];
+      schur(g, g) += val[0] * val[0];
+      rhs[g] += val[0] * y[k];
+      for (int p = 0; p < 4; ++p) {
+        bj[4 * j + p] += val[1 + p] * val[0];
+        aj[4 * j + p] += val[1 + p] * y[k];
+        for (int q = 0; q < 4; ++q) a(p, q) += val[1 + p] * val[1 + q];
       }
     }
-  Dense inv(n);
-  if (!invert(ata, inv)) return INFINITY;
-  coef.assign(n, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t k = 0; k < n; ++k) coef[i] += inv(i, k) * atb[k];
-  for (std::size_t g = 0; g < lay.gains; ++g)
+    if (!invert(a, ainv[j])) return INFINITY;
+    for (int p = 0; p < 4; ++p)
+      for (int q = 0; q < 4; ++q) {
+        schur(g, g) -= bj[4 * j + p] * ainv[j](p, q) * bj[4 * j + q];
+        rhs[g] -= bj[4 * j + p] * ainv[j](p, q) * aj[4 * j + q];
+      }
+  }
+  Dense sinv(ng);
+  if (!invert(schur, sinv)) return INFINITY;
+  coef.assign(lay.size(), 0.0);
+  for (std::size_t i = 0; i < ng; ++i)
+    for (std::size_t k = 0; k < ng; ++k) coef[i] += sinv(i, k) * rhs[k];
+  for (std::size_t g = 0; g < ng; ++g)
     if (!(coef[g] > 0.0)) return INFINITY;
+  for (std::size_t j = 0; j < ns; ++j) {
+    const double gain = coef[lay.gain_col(lay.segs[j])];
+    for (int p = 0; p < 4; ++p) {
+      double v = 0.0;
+      for (int q = 0; q < 4; ++q) v += ainv[j](p, q) * (aj[4 * j + q] - bj[4 * j + q] * gain);
+      coef[lay.seg_col(j) + static_cast<std::size_t>(p)] = v;
+    }
+  }
   double e = 0.0;
-  for (std::size_t j = 0; j < lay.segs.size(); ++j)
+  for (std::size_t j = 0; j < ns; ++j)
     for (std::size_t k = lay.segs[j].begin; k < lay.segs[j].end; ++k) {
       row_of(b, lay, j, k - lay.segs[j].begin, col, val);
       double m = 0.0;
