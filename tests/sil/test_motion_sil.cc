@@ -54,24 +54,38 @@ void default_velocity() {
   CHECK(motion::default_limits().velocity_mps >= 0.9 * full_opening * (1.0 - 1e-7));
 }
 
-// Following error of a 50 mm move at the default limits.
+// Following error of a 50 mm move at the default limits (issue 10: peak
+// <= 0.5 mm nominal, <= 2 mm with Kqa +-20 %).
 void following_error() {
+  double nominal_s = 0.0;
   for (double kqa : {1.0, 0.8, 1.2}) {
-    RunSpec spec = move(0.25, 0.30, 1.0);
+    RunSpec spec = move(0.25, 0.30, 1.5);
     spec.scales.kqa = kqa;
     char name[64];
     std::snprintf(name, sizeof name, "0.25 -> 0.30 m, Kqa x %.1f", kqa);
-    const auto s = report(name, spec, plant_sim::run_sil(spec));
-    if (kqa == 1.0) CHECK(s.max_following_error_m <= 0.5e-3);
-    if (kqa > 1.0) CHECK(s.max_following_error_m <= 2e-3);
-    // Kqa x 0.8: the valve's full-opening speed, 0.08 m/s, is below the
-    // profile's 0.09 m/s, so no controller can hold 2 mm over this move:
-    // the error is at least the speed deficit over the cruise (0.01 m/s for
-    // 0.54 s). Checked: that physical floor, and no worse than 1.25 times it.
+    const plant_sim::Trace t = plant_sim::run_sil(spec);
+    const auto s = report(name, spec, t);
+    CHECK(s.settled);
+    CHECK(std::fabs(s.final_error_m) < 1e-5);
+    if (kqa == 1.0) {
+      CHECK(s.max_following_error_m <= 0.5e-3);
+      nominal_s = s.settling_time_s;
+    } else {
+      CHECK(s.max_following_error_m <= 2e-3);
+    }
+    // The reference's speed: the plan's 0.09 m/s unless paced. Kqa x 0.8
+    // cannot go 0.09 m/s (its full opening is 0.08 m/s), so the pacing must
+    // have slowed the reference below the valve's speed; the nominal and
+    // the faster plant are never paced (their reference is the plan's).
+    double slowest_cruise = 1.0;
+    for (const auto& row : t.rows)
+      if (row.t_s > 0.05 && row.t_s < 0.4 && row.r_v < slowest_cruise) slowest_cruise = row.r_v;
     if (kqa < 1.0) {
-      const double floor_m = 0.01 * (0.05 / 0.09 - 0.0156);
-      CHECK(s.max_following_error_m >= floor_m);
-      CHECK(s.max_following_error_m <= 1.25 * floor_m);
+      CHECK(slowest_cruise < 0.08);
+      std::printf("  paced: slowest reference speed in the cruise %.4f m/s, settling %.0f ms later than nominal\n",
+                  slowest_cruise, 1e3 * (s.settling_time_s - nominal_s));
+    } else {
+      CHECK(slowest_cruise >= static_cast<double>(motion::default_limits().velocity_mps) * (1 - 1e-6));
     }
   }
 }

@@ -139,12 +139,15 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
     }
     TraceRow row{};
     row.t_s = static_cast<double>(k) * core::kControlPeriodS;
+    // The firmware paces its generator by the position it reads: the same
+    // float here keeps this replica's reference the target's.
+    const float y = hal::counts_to_metres(s.position_code, adc);
     core::Reference<float> ref{cfg.setpoint_m, 0.0f, 0.0f, 0.0f};
-    if (sp.kind == SetpointKind::kMove) ref = reference.step();
+    if (sp.kind == SetpointKind::kMove) ref = reference.step(y);
     row.r_m = static_cast<double>(ref.position_m);
     row.r_v = static_cast<double>(ref.velocity_mps);
     row.r_a = static_cast<double>(ref.accel_mps2);
-    row.y_m = static_cast<double>(hal::counts_to_metres(s.position_code, adc));
+    row.y_m = static_cast<double>(y);
     for (int i = 0; i < 3; ++i) {
       row.x[i] = x(i, 0);
       row.xh[i] = static_cast<double>(c.estimate[i]);

@@ -29,7 +29,7 @@ namespace aquaservo::app {
 [[gnu::noipa]] inline core::Command<float> bench_motion_step(motion::Generator& g,
                                                              core::Controller<float>& c,
                                                              const core::Measurement<float>& m) {
-  return c.step(m, g.step());
+  return c.step(m, g.step(m.position_m));
 }
 
 /// The baseline of the profiled bench: the same call shape, no work.

@@ -23,6 +23,7 @@
 
 #include <cstdint>
 
+#include "aquaservo/core/feedforward.h"
 #include "aquaservo/core/model.h"
 #include "aquaservo/motion/limits.h"
 
@@ -40,16 +41,43 @@ struct Segment {
   float v_mps;     ///< velocity at start_s
   float a_mps2;    ///< acceleration at start_s
   float jerk_mps3; ///< constant over the segment
+  /// Mean jerk over the segment's last tick [t, t + Ts), which the segment's
+  /// end cuts: (a(t + Ts) - a(t)) / Ts, computed at plan time with the very
+  /// float operations the tick would use, so the tick only loads it.
+  float last_jerk_mps3;
 };
+
+/// Reference of segment s at tick (since the plan's origin, inside the
+/// segment): position, velocity, acceleration at the tick and the
+/// segment's jerk. The generator's tick and the plan's boundary jerks both
+/// evaluate through this, so their float operations are the same.
+constexpr core::Reference<float> segment_at(const Segment& s, std::int32_t tick) {
+  const float j = s.jerk_mps3;
+  const float dt = static_cast<float>(tick - s.start_tick) * static_cast<float>(core::kControlPeriodS) +
+                   s.offset_s;
+  return {s.p_m + (s.v_mps + (s.a_mps2 * 0.5f + j * dt * (1.0f / 6.0f)) * dt) * dt,
+          s.v_mps + (s.a_mps2 + j * dt * 0.5f) * dt, s.a_mps2 + j * dt, j};
+}
 
 /// A planned move: segments in time order, then rest at target_m.
 struct Plan {
   static constexpr int kMaxSegments = 7;
-  Segment seg[kMaxSegments];
+  /// The integer tick's view (first: the tick's loads use short offsets):
+  /// the segments that hold at least one tick, in order, then a rest
+  /// segment at target_m from end_tick on. A shorter segment's effect is in
+  /// its predecessor's last_jerk_mps3, so the tick moves on by at most one
+  /// segment and finds the end by that same test.
+  Segment ticked[kMaxSegments + 1];
+  Segment seg[kMaxSegments];    ///< all count segments (the scaled path's float time walks these)
+  float piece_s[kMaxSegments];  ///< length of each of seg, seconds of plan time
   std::int32_t count;     ///< segments used, 0 when already at the target at rest
+  std::int32_t ticked_count;  ///< segments in ticked before its rest segment
   std::int32_t end_tick;  ///< first tick at or after the end: the target at rest from here
   float duration_s;       ///< end of the last segment, seconds since the origin
   float target_m;      ///< final position, exact
+  float direction;        ///< +1 or -1: the sign of the velocity over the cruise (and the peak)
+  std::int32_t cruise;        ///< index of the cruise in ticked, -1 when none holds a tick
+  std::int32_t cruise_piece;  ///< index of the cruise in seg, -1 when the plan has none
 };
 
 /// Period of the tick the plan is sampled at, seconds.
@@ -139,6 +167,8 @@ constexpr Kin advance(Kin k, Piece p) {
   using detail::Piece;
   Plan plan{};
   plan.target_m = target;
+  plan.cruise = -1;
+  plan.cruise_piece = -1;
   Piece stop[3];
   detail::velocity_change(v0, a0, 0.0f, l.accel_mps2, l.jerk_mps3, stop);
   detail::Kin ks{0.0f, v0, a0};
@@ -146,6 +176,7 @@ constexpr Kin advance(Kin k, Piece p) {
   const float s = target - p0 >= ks.d_m ? 1.0f : -1.0f;  // direction beyond the stopping point
   // Mirrored frame: the target lies ahead, at distance dist.
   const float vm = s * v0, am = s * a0, dist = s * (target - p0);
+  plan.direction = s;
 
   float vp = l.velocity_mps, cruise_s = 0.0f;
   const float d_max = detail::two_change_distance(vm, am, vp, l);
@@ -181,8 +212,10 @@ constexpr Kin advance(Kin k, Piece p) {
     if (p.duration_s > 0.0f) {
       const Piece real{p.duration_s, s * p.jerk_mps3};
       const std::int32_t tick = tick_at_or_after(t);
+      if (i == 3) plan.cruise_piece = n;
+      plan.piece_s[n] = p.duration_s;
       plan.seg[n++] = {tick, 0, static_cast<float>(static_cast<double>(tick) * kPlanTickS - t),
-                       p0 + k.d_m, k.v_mps, k.a_mps2, real.jerk_mps3};
+                       p0 + k.d_m, k.v_mps, k.a_mps2, real.jerk_mps3, real.jerk_mps3};
       k = detail::advance(k, real);
       t += static_cast<double>(p.duration_s);
     }
@@ -194,6 +227,27 @@ constexpr Kin advance(Kin k, Piece p) {
   plan.end_tick = tick_at_or_after(t);
   for (std::int32_t i = 0; i < n; ++i)
     plan.seg[i].end_tick = i + 1 < n ? plan.seg[i + 1].start_tick : plan.end_tick;
+  // The tick a segment's end cuts holds one command over two jerks: its
+  // mean jerk is (a(t_k + Ts) - a(t_k)) / Ts, with a(t_k + Ts) from the
+  // segment holding the next tick (0 at and after the end).
+  constexpr float kTicksPerS = static_cast<float>(1.0 / kPlanTickS);
+  std::int32_t m = 0;
+  for (std::int32_t i = 0; i < n; ++i) {
+    Segment& sg = plan.seg[i];
+    if (sg.end_tick <= sg.start_tick) continue;  // no tick inside: never evaluated
+    const std::int32_t next = sg.end_tick;
+    float a_next = 0.0f;
+    if (next < plan.end_tick) {
+      std::int32_t h = i + 1;
+      while (next >= plan.seg[h].end_tick) ++h;
+      a_next = segment_at(plan.seg[h], next).accel_mps2;
+    }
+    sg.last_jerk_mps3 = (a_next - segment_at(sg, next - 1).accel_mps2) * kTicksPerS;
+    if (i == plan.cruise_piece) plan.cruise = m;
+    plan.ticked[m++] = sg;
+  }
+  plan.ticked_count = m;
+  plan.ticked[m] = {plan.end_tick, INT32_MAX, 0.0f, target, 0.0f, 0.0f, 0.0f, 0.0f};
   plan.duration_s = static_cast<float>(t);
   return plan;
 }
