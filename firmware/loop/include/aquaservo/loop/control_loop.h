@@ -201,7 +201,7 @@ class ControlLoop {
       setpoint_m_ = out.setpoint_m;
       if (mode_ == Mode::kProfiled && out.setpoint_m == generator_.plan().target_m) {
         // A move_to() whose target the supervisor drives on: follow it.
-        last_ = controller_.step(measurement_, generator_.step());
+        last_ = controller_.step(measurement_, generator_.step(measurement_.position_m));
       } else {
         if (mode_ != Mode::kSetpoint) set_mode_setpoint(out.setpoint_m);  // HOLD, a new setpoint
         controller_.set_setpoint(out.setpoint_m);
@@ -277,7 +277,7 @@ class ControlLoop {
     }
     switch (mode_) {
       case Mode::kSetpoint: last_ = controller_.step(measurement_); break;
-      case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step()); break;
+      case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step(measurement_.position_m)); break;
       case Mode::kStreamed: last_ = controller_.step(measurement_, streamed_); break;
     }
     // The sign is exact (x 1 or x -1): with the default +1 no bit changes.
