@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
+#include <utility>
 #include <random>
 
 #include "aquaservo/core/feedforward.h"
@@ -191,6 +193,138 @@ void reverse_mid_move() {
   CHECK_NEAR(furthest - here, 0.09e-3 + 0.5 * 0.09 * 0.0155556, 2e-5);
 }
 
+// Pacing (pacing.h): with the measured position lagging by a random,
+// changing amount, the reference still respects every limit and the
+// per-tick bounds, its time scale stays in [kMinScale, 1], the move ends
+// exactly on the target, and the reported rates are the derivatives of
+// the reported position (the time-scaled reference is a real trajectory).
+// Re-targets while paced continue it. Moves long enough to cruise.
+void paced(std::uint64_t seed, int moves) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int violations = 0, not_exact = 0, unfinished = 0, scale_out = 0, inconsistent = 0, paced_moves = 0;
+  int slower = 0;
+  double lowest_scale = 1.0;
+  for (int m = 0; m < moves; ++m) {
+    const Limits l = random_limits(rng);
+    float start = static_cast<float>(0.05 + 0.1 * u01(rng));
+    float target = static_cast<float>(0.3 + 0.2 * u01(rng));
+    if (u01(rng) < 0.5) std::swap(target, start);
+    Generator g(start, l), unpaced(start, l);
+    g.move_to(target, l);
+    unpaced.move_to(target, l);
+    int unpaced_ticks = 0;
+    while (unpaced.moving()) {
+      unpaced.step();
+      ++unpaced_ticks;
+    }
+    Watch w{l, g.reference()};
+    const int retarget_at = u01(rng) < 0.3 ? static_cast<int>(u01(rng) * unpaced_ticks) : -1;
+    float lag = 0.0f;
+    int ticks = 0, inconsistent_here = 0;
+    bool was_scaled = false;
+    while (g.moving() && ticks < 400000) {
+      if (ticks % 50 == 0) {  // a new lag: behind by up to 3 mm, or ahead
+        const double x = u01(rng);
+        lag = static_cast<float>(x < 0.4 ? 3e-3 * u01(rng) : x < 0.8 ? 1.2e-3 + 0.3e-3 * u01(rng) : -1e-3 * u01(rng));
+      }
+      if (ticks == retarget_at) {
+        float t2 = static_cast<float>(0.5 * u01(rng));
+        g.move_to(t2, l);
+        target = t2;
+      }
+      const core::Reference<float> prev = g.reference();
+      const float dir = g.plan().direction;
+      const core::Reference<float> r = g.step(prev.position_m - dir * lag);
+      ++ticks;
+      w.see(r);
+      const float sc = g.time_scale();
+      if (sc < motion::Pacing::kMinScale * (1 - 1e-6) || sc > 1.0f + 1e-6f) ++scale_out;
+      if (sc < lowest_scale) lowest_scale = sc;
+      if (g.scaled()) {
+        // Derivatives over the tick just emitted by the previous step: the
+        // previous tick's state advanced by its jerk is this tick's state.
+        if (was_scaled) {
+          const double ts = kTs;
+          const double dv = r.velocity_mps - (prev.velocity_mps + (prev.accel_mps2 + prev.jerk_mps3 * ts / 2) * ts);
+          const double da = r.accel_mps2 - (prev.accel_mps2 + prev.jerk_mps3 * ts);
+          const double dr = r.position_m - (prev.position_m +
+                                            (prev.velocity_mps + (prev.accel_mps2 / 2 + prev.jerk_mps3 * ts / 6) * ts) * ts);
+          if (std::fabs(dr) > 2e-7 || std::fabs(dv) > 1e-6 || std::fabs(da) > 1e-3) ++inconsistent_here;
+        }
+        was_scaled = true;
+      }
+    }
+    if (g.moving()) ++unfinished;
+    if (g.reference().position_m != target || g.reference().velocity_mps != 0.0f) ++not_exact;
+    if (was_scaled) {
+      ++paced_moves;
+      if (retarget_at < 0 && ticks > unpaced_ticks) ++slower;
+    }
+    // The scaled path's boundary ticks after the cruise report the
+    // segment's jerk, not the tick's mean (pacing.h): at most 4 of them
+    // per plan (cruise -> jerk -> hold -> jerk -> end).
+    if (inconsistent_here > (retarget_at < 0 ? 4 : 8)) {
+      ++inconsistent;
+      if (inconsistent < 4) std::printf("  %d inconsistent ticks\n", inconsistent_here);
+    }
+    violations += w.violations;
+  }
+  std::printf("paced: seed %llu, %d moves, %d paced, lowest time scale %.3f\n",
+              static_cast<unsigned long long>(seed), moves, paced_moves, lowest_scale);
+  CHECK(violations == 0);
+  CHECK(not_exact == 0);
+  CHECK(unfinished == 0);
+  CHECK(scale_out == 0);
+  CHECK(inconsistent == 0);
+  CHECK(paced_moves > moves / 2);  // the test exercises the scaled path
+  CHECK(slower > 0);
+  CHECK(lowest_scale <= motion::Pacing::kMinScale + 1e-6);  // ... down to its floor
+}
+
+// A move that never lags is never paced, and its reference is the
+// unpaced generator's bit for bit (the existing numbers and hashes).
+void unlagged_is_unpaced(std::uint64_t seed, int moves) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> pos(0.0, 0.5);
+  int differ = 0, paced = 0;
+  for (int m = 0; m < moves; ++m) {
+    const Limits l = random_limits(rng);
+    const float start = static_cast<float>(pos(rng));
+    const float target = static_cast<float>(pos(rng));
+    Generator a(start, l), b(start, l);
+    a.move_to(target, l);
+    b.move_to(target, l);
+    while (a.moving()) {
+      const core::Reference<float> ra = a.step();
+      // b reads the position the axis would have if it followed exactly,
+      // one tick late: at most V Ts (0.27 mm) behind.
+      const core::Reference<float> rb = b.step(b.reference().position_m);
+      if (std::memcmp(&ra, &rb, sizeof ra) != 0) ++differ;
+      if (b.scaled()) ++paced;
+    }
+    if (b.moving()) ++differ;
+  }
+  std::printf("unlagged: seed %llu, %d moves identical to the unpaced generator\n",
+              static_cast<unsigned long long>(seed), moves);
+  CHECK(differ == 0);
+  CHECK(paced == 0);
+}
+
+// The pace rate keeps the scaled cruise inside the limits: V D / Ts <= A
+// and 2 V D / Ts^2 <= J (pacing.h), and D = kMaxRatePerTick when neither
+// binds (the default limits).
+void pace_rate() {
+  const Limits d = motion::default_limits();
+  CHECK(motion::scale_rate_per_tick(d) == motion::Pacing::kMaxRatePerTick);
+  for (const Limits& l : {Limits{0.5f, 0.01f, 1e6f}, Limits{0.5f, 1000.0f, 1.0f}, d}) {
+    const double r = motion::scale_rate_per_tick(l);
+    CHECK(l.velocity_mps * r / kTs <= l.accel_mps2 * (1 + 1e-6));
+    CHECK(2.0 * l.velocity_mps * r / (kTs * kTs) <= l.jerk_mps3 * (1 + 1e-6));
+    CHECK(r > 0.0);
+  }
+}
+
 void sqrt_matches() {
   for (float x : {1e-12f, 3e-7f, 0.5f, 2.0f, 1620.0f * 9.0f, 7.7e8f}) {
     CHECK_NEAR(motion::sqrt_newton(x), std::sqrt(static_cast<double>(x)),
@@ -217,5 +351,8 @@ int main() {
   reverse_mid_move();
   rest_to_rest(20261213, 3000);
   retargeting(77, 1000);
+  pace_rate();
+  unlagged_is_unpaced(314, 400);
+  paced(2718, 300);
   return test::finish("test_motion");
 }
