@@ -104,3 +104,10 @@ aquaservo_add_target_test(test_pil_supervised SOURCES test_pil_supervised.cc LIB
 # Trace capture and timing download over the link (telemetry group).
 aquaservo_add_target_test(test_trace_qemu SOURCES test_trace_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
+
+# What the generator and feedforward add to a control tick, every tick of
+# several moves (boundaries, the paced cruise, the scaled deceleration)
+# counted exactly under QEMU one instruction per block (issue 10: <= 80).
+add_test(NAME test_motion_cost_qemu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_cost.sh 80)
+set_tests_properties(test_motion_cost_qemu PROPERTIES LABELS target TIMEOUT 300
+                     FIXTURES_REQUIRED target_images)

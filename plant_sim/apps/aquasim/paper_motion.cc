@@ -125,20 +125,33 @@ std::string motion_markdown(const MotionRuns& m) {
             " |\n";
     }
   }
-  md += "\nFollowing error of a 0.25 -> 0.30 m move at the default limits:\n\n"
-        "| plant | peak following error | saturation |\n|---|---|---|\n";
+  md += "\nFollowing error of a 0.25 -> 0.30 m move at the default limits (paced: the generator\n"
+        "slows the plan's time in the cruise while the axis lags more than 1.5 mm):\n\n"
+        "| plant | peak following error | saturation | 2 % settling | slowest reference speed |\n"
+        "|---|---|---|---|---|\n";
+  // The reference's slowest speed inside the cruise window of the
+  // nominal plan (0.05 .. 0.4 s): the plan's 0.09 m/s unless paced.
+  const auto slowest = [](const Trace& t) {
+    double v = 1.0;
+    for (const auto& r : t.rows)
+      if (r.t_s > 0.05 && r.t_s < 0.4 && r.r_v < v) v = r.r_v;
+    return v;
+  };
+  const auto row = [&](const std::string& name, const Trace& t) {
+    const auto s = summary(t, 0.25);
+    return "| " + name + " | " + f("%.4f mm", 1e3 * s.max_following_error_m) + " | " +
+           f("%.0f ms", 1e3 * s.saturation_time_s) + " | " + f("%.0f ms", 1e3 * s.settling_time_s) + " | " +
+           f("%.3f m/s", slowest(t)) + " |\n";
+  };
   const char* plants[3] = {"nominal", "Kqa x 0.8", "Kqa x 1.2"};
-  for (int i = 0; i < 3; ++i) {
-    const auto s = summary(m.follow[i], 0.25);
-    md += std::string("| ") + plants[i] + " | " + f("%.4f mm", 1e3 * s.max_following_error_m) + " | " +
-          f("%.0f ms", 1e3 * s.saturation_time_s) + " |\n";
-  }
-  const auto s = summary(m.follow_slow, 0.25);
-  md += "| Kqa x 0.8, limits derived for Kqa x 0.8 (v " +
-        f("%.3g m/s", motion::default_limits({0.008, 180.0, 0.1}).velocity_mps) + ") | " +
-        f("%.4f mm", 1e3 * s.max_following_error_m) + " | " + f("%.0f ms", 1e3 * s.saturation_time_s) + " |\n";
+  for (int i = 0; i < 3; ++i) md += row(plants[i], m.follow[i]);
+  md += row("Kqa x 0.8, limits derived for Kqa x 0.8 (v " +
+                f("%.3g m/s", motion::default_limits({0.008, 180.0, 0.1}).velocity_mps) + ")",
+            m.follow_slow);
   md += "\nWith Kqa x 0.8 the valve's full-opening speed is 0.08 m/s, below the default 0.09 m/s: no\n"
-        "controller can follow that profile, the error grows by the 0.01 m/s deficit over the cruise.\n";
+        "controller can follow that profile in time. Pacing slows the reference instead (time scale\n"
+        "s <= 1, changed only in the cruise), so the lag stays near its 1.2..1.5 mm band at the cost of\n"
+        "a longer move; the nominal and the faster plant never lag that much and are never paced.\n";
   return md;
 }
 
