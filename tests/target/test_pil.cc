@@ -139,6 +139,18 @@ int main(int argc, char** argv) {
     spec.ticks = 1000;
     compare("sequence 0.25 -> 0.30/0.26/0.29 (re-targeted on the target)", spec, qemu, 1e-5, false);
   }
+  // A paced move (issue 10): on Kqa x 0.8 the axis lags and the generator
+  // slows the cruise's time; the target's pacing, fed the positions it
+  // reads, is the SIL run's bit for bit (reference columns included).
+  {
+    RunSpec spec = spec_for(Scenario::kShort, core::Estimator::kObserver);
+    spec.setpoint.kind = plant_sim::SetpointKind::kMove;
+    spec.setpoint.start_m = 0.25;
+    spec.setpoint.target_m = 0.30;
+    spec.scales.kqa = 0.8;
+    spec.ticks = 1200;
+    compare("0.25 -> 0.30 m on Kqa x 0.8, paced", spec, qemu, 1e-5, false);
+  }
   // The target validates a move itself: a jerk limit of NaN is refused.
   {
     RunSpec spec = spec_for(Scenario::kShort, core::Estimator::kObserver);
