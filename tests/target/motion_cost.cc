@@ -12,7 +12,9 @@
 // paced), the paper's short move, the long move with a lagging position
 // that slows, holds and recovers the time scale (scaled cruise, the
 // scaled deceleration's boundaries, the end), a 1 um move whose segments
-// are all shorter than a tick, and a re-target mid-move.
+// are all shorter than a tick, a re-target mid-move, and a paced move
+// whose deceleration holds its acceleration for 33 us (two segments
+// stepped over in one scaled tick).
 #include "aquaservo/app/bench.h"
 
 using namespace aquaservo;
@@ -66,16 +68,17 @@ void tick(motion::Generator& g, core::Controller<float>& plain, core::Controller
 // One move from start to target; the measured position is the previous
 // reference minus lag_m(k) along the motion (0: followed exactly).
 template <class Lag>
-void run(float start, float target, int ticks, Lag lag_m, int retarget_at = -1, float retarget = 0.0f) {
+void run(float start, float target, int ticks, Lag lag_m, int retarget_at = -1, float retarget = 0.0f,
+         motion::Limits l = motion::default_limits()) {
   core::Controller<float> plain{core::ControllerConfig{}}, follow{core::ControllerConfig{}};
   static motion::Generator g;
   g.hold(start);
-  g.move_to(target, motion::default_limits());
+  g.move_to(target, l);
   const float dir = target >= start ? 1.0f : -1.0f;
   int k = 0;
   for (int n = 0; n < ticks; ++n, ++k) {
     if (n == retarget_at) {
-      g.move_to(retarget, motion::default_limits());
+      g.move_to(retarget, l);
       k = 0;
     }
     const core::Measurement<float> m{g.reference().position_m - dir * lag_m(n), 0.0f, 0.0f};
@@ -114,6 +117,10 @@ int main() {
   });
   run(0.25f, 0.250001f, 12, [](int) { return 0.0f; });
   run(0.25f, 0.30f, 700, [](int) { return 0.0f; }, 200, 0.27f);
+  // Paced into a deceleration whose acceleration hold lasts 33 us: the
+  // scaled path steps over two segments in one tick.
+  run(0.25f, 0.30f, 1500, [](int n) { return n < 40 ? 0.0f : 2.0e-3f; }, -1, 0.0f,
+      motion::Limits{0.0503f, 9.0f, 1620.0f});
   semihosting_exit();
   for (;;) {}
 }

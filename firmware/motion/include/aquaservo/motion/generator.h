@@ -78,8 +78,10 @@ class Generator {
   /// reads at this tick (metres, validated by the caller): inside the
   /// cruise, a lag (r - y along the motion) above Pacing::kSlowAboveM
   /// slows the plan's time from this tick on, below kRecoverBelowM it
-  /// recovers towards 1 (pacing.h). O(1) except for skipping segments
-  /// shorter than a tick; no libm. Interrupt context (the loop's tick).
+  /// recovers towards 1 (pacing.h). O(1) on the integer path (at most one
+  /// segment step: Plan::ticked); the scaled path's deceleration walks
+  /// the segments by float time, one step per segment. No libm, no
+  /// division. Interrupt context (the loop's tick).
   constexpr const core::Reference<float>& step(float measured_m) {
     if (mode_ != Mode::kPlan) return mode_ != Mode::kRest ? step_scaled(measured_m) : ref_;
     ++tick_;
