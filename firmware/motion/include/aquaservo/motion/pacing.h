@@ -37,7 +37,8 @@ struct Pacing {
   /// Lag below which time recovers towards s = 1, metres. Between the two
   /// s holds. On a plant whose Kqa the feedforward overestimates the lag is
   /// proportional to speed (Kqa x 0.8: ~24 ms x v), so this band sets the
-  /// paced speed (~0.05..0.063 m/s there), not the valve's full opening.
+  /// paced speed (0.042..0.082 m/s there, cycling), not the valve's full
+  /// opening.
   static constexpr float kRecoverBelowM = 1.2e-3f;
   /// Lowest time scale: the move still ends (at 20 % of its planned pace)
   /// when the axis cannot follow at all; the supervisor's following-error
