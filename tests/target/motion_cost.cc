@@ -12,7 +12,8 @@
 // paced), the paper's short move, the long move with a lagging position
 // that slows, holds and recovers the time scale (scaled cruise, the
 // scaled deceleration's boundaries, the end), a 1 um move whose segments
-// are all shorter than a tick, a re-target mid-move, and a paced move
+// are all shorter than a tick, a re-target mid-move, the long move lagging
+// from its start (the pace engages on the cruise's first tick), and a paced move
 // whose deceleration holds its acceleration for 33 us (two segments
 // stepped over in one scaled tick).
 #include "aquaservo/app/bench.h"
@@ -117,6 +118,9 @@ int main() {
   });
   run(0.25f, 0.250001f, 12, [](int) { return 0.0f; });
   run(0.25f, 0.30f, 700, [](int) { return 0.0f; }, 200, 0.27f);
+  // Lagging from the start: the pace engages on the tick that enters the
+  // cruise (a boundary tick of the integer path).
+  run(0.25f, 0.30f, 1500, [](int) { return 2.0e-3f; });
   // Paced into a deceleration whose acceleration hold lasts 33 us: the
   // scaled path steps over two segments in one tick.
   run(0.25f, 0.30f, 1500, [](int n) { return n < 40 ? 0.0f : 2.0e-3f; }, -1, 0.0f,
