@@ -121,3 +121,10 @@ target_link_libraries(test_telemetry_liar PRIVATE aquaservo_pil aquaservo_app ut
 set_target_properties(test_telemetry_liar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME test_telemetry_liar COMMAND test_telemetry_liar)
 set_tests_properties(test_telemetry_liar PROPERTIES LABELS target TIMEOUT 120)
+
+# What the generator and feedforward add to a control tick, every tick of
+# several moves (boundaries, the paced cruise, the scaled deceleration)
+# counted exactly under QEMU one instruction per block (issue 10: <= 80).
+add_test(NAME test_motion_cost_qemu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_cost.sh 80)
+set_tests_properties(test_motion_cost_qemu PROPERTIES LABELS target TIMEOUT 300
+                     FIXTURES_REQUIRED target_images)

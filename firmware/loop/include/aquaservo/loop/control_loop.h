@@ -242,9 +242,10 @@ class ControlLoop {
       experiment_drove_ = false;
       setpoint_m_ = out.setpoint_m;
       if (mode_ == Mode::kProfiled && out.setpoint_m == generator_.plan().target_m) {
-        // A move_to() whose target the supervisor drives on: follow it,
-        // and let the following-error monitor compare against r(t).
-        last_ = controller_.step(measurement_, generator_.step());
+        // A move_to() whose target the supervisor drives on: follow it
+        // (paced by the position read), and let the following-error
+        // monitor compare against r(t).
+        last_ = controller_.step(measurement_, generator_.step(measurement_.position_m));
         in.move_running = generator_.moving();  // at rest on the target: the setpoint again
         in.move_reference_m = generator_.reference().position_m;
       } else {
@@ -340,7 +341,7 @@ class ControlLoop {
     }
     switch (mode_) {
       case Mode::kSetpoint: last_ = controller_.step(measurement_); break;
-      case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step()); break;
+      case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step(measurement_.position_m)); break;
       case Mode::kStreamed: last_ = controller_.step(measurement_, streamed_); break;
     }
     // The sign is exact (x 1 or x -1): with the default +1 no bit changes.
