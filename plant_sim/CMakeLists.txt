@@ -41,7 +41,8 @@ target_link_libraries(aquaservo_sim PUBLIC aquaservo_analysis aquaservo_hal_host
 
 # Processor-in-the-loop harness: target link, protocol session, run_pil().
 add_library(aquaservo_pil STATIC pil/src/pil_link.cc pil/src/pil_session.cc pil/src/pil_run.cc
-            pil/src/pil_callgraph.cc pil/src/pil_image.cc pil/src/pil_checks.cc)
+            pil/src/pil_callgraph.cc pil/src/pil_image.cc pil/src/pil_checks.cc
+            pil/src/pil_session_ident.cc)
 target_include_directories(aquaservo_pil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pil/include)
 target_link_libraries(aquaservo_pil PUBLIC aquaservo_sim aquaservo_protocol)
 
@@ -52,9 +53,10 @@ add_subdirectory(realtime)
 add_subdirectory(apps/aquabench)
 
 # Plant identification: the SIL experiment and the fit of Kqa, wn, delta.
-add_library(aquaservo_ident_host STATIC ident/src/identify_run.cc ident/src/identify_fit.cc)
+add_library(aquaservo_ident_host STATIC ident/src/identify_run.cc ident/src/identify_fit.cc
+            ident/src/identify_pil.cc)
 target_include_directories(aquaservo_ident_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ident/include)
-target_link_libraries(aquaservo_ident_host PUBLIC aquaservo_sim aquaservo_ident)
+target_link_libraries(aquaservo_ident_host PUBLIC aquaservo_sim aquaservo_ident aquaservo_pil)
 
 # Monte Carlo over nonlinear plants (aquabench montecarlo).
 add_library(aquaservo_montecarlo STATIC montecarlo/src/montecarlo.cc)

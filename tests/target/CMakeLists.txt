@@ -28,6 +28,14 @@ endfunction()
 aquaservo_add_target_test(test_pil SOURCES test_pil.cc LIBS aquaservo_pil ARGS ${qemu_elf})
 target_link_libraries(test_pil PRIVATE util)  # openpty()
 
+# The identification experiment on the QEMU image, byte for byte the SIL trace.
+aquaservo_add_target_test(test_ident_pil SOURCES test_ident_pil.cc LIBS aquaservo_ident_host ARGS ${qemu_elf})
+target_link_libraries(test_ident_pil PRIVATE util)
+add_test(NAME test_aquasim_ident_pil
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_aquasim_ident_pil.sh $<TARGET_FILE:aquasim> ${qemu_elf})
+set_tests_properties(test_aquasim_ident_pil PROPERTIES LABELS target TIMEOUT 300
+                     FIXTURES_REQUIRED target_images)
+
 aquaservo_add_target_test(test_no_heap SOURCES test_no_heap.cc
                           ARGS arm-none-eabi-nm ${qemu_elf} ${stm32_elf}
                                ${PROJECT_SOURCE_DIR}/build/cortex-m4f-ssi/bin/aquaservo_stm32f4.elf)

@@ -13,7 +13,11 @@
 #include "aquaservo/cli/output.h"
 #include "aquaservo/params/field_table.h"
 #include "aquaservo/params/validate.h"
+#include "aquaservo/ident/start_check.h"
 #include "aquaservo/plant_sim/identify_fit.h"
+#include "aquaservo/plant_sim/identify_pil.h"
+#include "aquaservo/plant_sim/pil_image.h"
+#include "aquaservo/plant_sim/pil_link.h"
 #include "aquaservo/plant_sim/identify_run.h"
 #include "aquaservo/plant_sim/trace.h"
 #include "commands.h"
@@ -30,28 +34,52 @@ struct IdentData {
 
 }  // namespace
 
+// The volt ranges below are written as decimals (for --help); as floats
+// they are the board's (a double at or above 0.01 rounds to a float at or
+// above 0.01f, so what the flags accept the board accepts).
+static_assert(static_cast<float>(0.01) == ident::IdentRanges::kMinAmplitudeV &&
+              static_cast<float>(5.0) == ident::IdentRanges::kMaxAmplitudeV &&
+              static_cast<float>(5.0) == ident::IdentRanges::kMaxBiasV);
+
 cli::Command identify_run_command(IdentifyRunOptions& o) {
   plant_sim::IdentRunSpec& s = o.spec;
   ident::IdentConfig& c = s.ident;
+  using R = ident::IdentRanges;  // the board checks the same ranges (ident::check_start)
   return {"aquasim identify-run",
-          "the identification experiment (low-gain hold + sliding bias + PRBS) in SIL, as a trace CSV", {
+          "the identification experiment (low-gain hold + sliding bias + PRBS) in SIL or on a target, as a trace CSV", {
       cli::choice("--plant", s.plant, {"linear", "nonlinear"}, "plant model to identify"),
       cli::number("--wn-scale", "S", "x wn", s.scales.wn, 0.5, 2.0, "linear plant: natural frequency as a multiple of the model's"),
       cli::number("--kqa-scale", "S", "x Kqa", s.scales.kqa, 0.5, 2.0, "linear plant: velocity gain as a multiple of the model's"),
       cli::number("--delta-scale", "S", "x delta", s.scales.delta, 0.1, 10.0, "linear plant: damping ratio as a multiple of the model's"),
-      cli::number("--duration", "S", "s", o.duration_s, 0.1, 60.0, "experiment length"),
+      cli::number("--duration", "S", "s", o.duration_s, R::kMinDurationTicks * core::kControlPeriodS,
+                  R::kMaxDurationTicks * core::kControlPeriodS, "experiment length"),
       cli::number("--amplitude", "V", "V", c.amplitude_v, 0.01, 5.0, "PRBS amplitude"),
-      cli::integer("--bit-ticks", "N", "ticks", c.bit_ticks, 1u, 100u, "PRBS bit length"),
+      cli::integer("--bit-ticks", "N", "ticks", c.bit_ticks, R::kMinBitTicks, R::kMaxBitTicks, "PRBS bit length"),
       cli::number("--bias", "V", "V", c.bias_v, 0.0, 5.0, "sliding bias, alternating sign (keeps the piston moving through friction)"),
-      cli::integer("--bias-half-ticks", "N", "ticks", c.bias_half_ticks, 1u, 60000u, "ticks per half-period of the bias"),
+      cli::integer("--bias-half-ticks", "N", "ticks", c.bias_half_ticks, R::kMinBiasHalfTicks, R::kMaxBiasHalfTicks,
+                   "ticks per half-period of the bias"),
       cli::number("--hold", "M", "m", c.hold_m, 0.1, 0.4, "start and hold position"),
       cli::number("--noise-std", "M", "m", s.converters.noise_std_m, 0.0, 0.01, "position sensor noise, standard deviation (0 = off)"),
       cli::integer("--seed", "N", "", s.converters.seed, 0, UINT64_MAX, "seed of the sensor noise (logged)"),
       cli::output("--csv", o.csv_path, "trace as CSV (t,r,y,x1..3,xh1..3,u)", cli::kStdoutAllowed).needed(),
+      cli::text("--pil", "QEMU_IMAGE.elf", o.pil_elf, "the qemu-m4f ARM ELF image",
+                "run the experiment on the QEMU image over the link (plant simulated here)",
+                [](const cli::Flag& self, const std::string& v) {
+                  std::string why;
+                  if (!plant_sim::check_arm_elf(v, why)) throw cli::UsageError(self.name + ": " + why);
+                }),
+      cli::text("--serial", "DEVICE", o.serial_device, "a serial device",
+                "run it on a board in link mode on this serial device (plant simulated here)",
+                [](const cli::Flag& self, const std::string& v) {
+                  std::string why;
+                  if (!plant_sim::check_serial_device(v, why))
+                    throw cli::UsageError(self.name + ": " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
+                }),
   }, "The hold gain is " + cli::shortest(ident::kHoldKpVPerM) +
          " V/m (stable for every plant the parameter ranges accept); the experiment stops, valve at 0 V,\n"
          "if the position leaves [" + cli::shortest(c.soft_min_m) + ", " + cli::shortest(c.soft_max_m) +
-         "] m. Fit the trace with `aquasim identify --csv FILE`."};
+         "] m. Fit the trace with `aquasim identify --csv FILE`.\n"
+         "With --pil/--serial the board runs it under its supervisor (docs/identification.md); same CSV."};
 }
 
 int cmd_identify_run(int argc, char** argv) {
@@ -67,8 +95,25 @@ int cmd_identify_run(int argc, char** argv) {
   if (o.spec.converters.noise_std_m > 0.0)
     report << "sensor noise " << cli::shortest(o.spec.converters.noise_std_m) << " m (std), seed "
            << o.spec.converters.seed << "\n";
+  if (!o.pil_elf.empty() && !o.serial_device.empty())
+    throw cli::UsageError("--pil and --serial exclude each other (one target per run)");
   ident::IdentState state{};
-  const plant_sim::Trace trace = plant_sim::run_identification(o.spec, &state);
+  plant_sim::Trace trace;
+  std::string board_fault;
+  if (o.pil_elf.empty() && o.serial_device.empty()) {
+    trace = plant_sim::run_identification(o.spec, &state);
+  } else {
+    const plant_sim::PilLink link{o.pil_elf.empty() ? plant_sim::PilLink::Kind::kSerial : plant_sim::PilLink::Kind::kQemu,
+                                  o.pil_elf.empty() ? o.serial_device : o.pil_elf};
+    plant_sim::IdentPilResult pil = plant_sim::run_identification_pil(o.spec, link);
+    if (!pil.ok && pil.refused) throw cli::UsageError(pil.error);
+    if (!pil.ok) throw cli::RunError(pil.error);
+    trace = std::move(pil.trace);
+    state = pil.final_state;
+    if (pil.target.phase == protocol::IdentPhase::kFault)
+      board_fault = "target: stopped by its supervisor, fault code " + std::to_string(pil.target.fault) +
+                    " after " + std::to_string(pil.target.ticks) + " ticks\n";
+  }
   double lo = trace.rows.front().x[0], hi = lo;
   for (const plant_sim::TraceRow& r : trace.rows) {
     lo = std::fmin(lo, r.x[0]);
@@ -76,7 +121,8 @@ int cmd_identify_run(int argc, char** argv) {
   }
   report << "identification experiment: " << trace.rows.size() << " rows, "
          << (state == ident::IdentState::kSoftLimit ? "STOPPED at the soft limits" : "completed")
-         << ", position " << cli::shortest(lo) << " .. " << cli::shortest(hi) << " m\n";
+         << ", position " << cli::shortest(lo) << " .. " << cli::shortest(hi) << " m\n"
+         << board_fault;
   std::ostringstream csv;
   plant_sim::write_csv(csv, trace);
   cli::write_output("--csv", o.csv_path, csv.str());

@@ -44,6 +44,8 @@ struct IdentifyRunOptions {
   plant_sim::IdentRunSpec spec;
   double duration_s = 2.0;
   std::string csv_path;
+  std::string pil_elf;        ///< --pil: run it on the QEMU image
+  std::string serial_device;  ///< --serial: run it on a board in link mode
 };
 
 /// Options of `aquasim identify`.

@@ -9,16 +9,21 @@
 
 namespace aquaservo::plant_sim {
 
-Trace run_identification(const IdentRunSpec& spec, ident::IdentState* final_state) {
-  if (!ident::valid(spec.ident))
-    throw std::invalid_argument("run_identification: the experiment settings do not validate");
+std::unique_ptr<PlantModel> make_ident_plant(const IdentRunSpec& spec) {
   RunSpec rs;
   rs.plant = spec.plant;
   rs.scales = spec.scales;
   rs.cylinder_given = spec.cylinder_given;
   rs.cylinder = spec.cylinder;
-  const std::unique_ptr<PlantModel> plant = make_plant(rs);
+  std::unique_ptr<PlantModel> plant = make_plant(rs);
   plant->reset_at_rest(spec.ident.hold_m);
+  return plant;
+}
+
+Trace run_identification(const IdentRunSpec& spec, ident::IdentState* final_state) {
+  if (!ident::valid(spec.ident))
+    throw std::invalid_argument("run_identification: the experiment settings do not validate");
+  const std::unique_ptr<PlantModel> plant = make_ident_plant(spec);
   hal::HostSimBackend backend(*plant, spec.converters);
   const hal::AdcScale adc = backend.position_scale();
   const hal::DacScale dac = backend.valve_scale();

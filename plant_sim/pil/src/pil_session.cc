@@ -39,6 +39,10 @@ const char* type_name(protocol::Type t) {
   }
   if (t == protocol::kMoveToType) return "move-to";
   if (t == protocol::kBenchMotionType) return "motion bench";
+  if (t == protocol::ident_msg::kStart) return "identification start";
+  if (t == protocol::ident_msg::kAbort) return "identification abort";
+  if (t == protocol::ident_msg::kGet) return "identification get";
+  if (t == protocol::ident_msg::kReply) return "identification reply";
   return "unknown";
 }
 

@@ -41,6 +41,23 @@ enum class IdentError : std::uint8_t {
   kPosition = 9,       ///< the present position is not inside the stop window
 };
 
+/// The reason as a phrase (for the host's error line). Pure.
+constexpr const char* describe(IdentError e) {
+  switch (e) {
+    case IdentError::kOk: return "ok";
+    case IdentError::kAmplitude: return "amplitude outside [0.01, 5] V";
+    case IdentError::kBias: return "bias outside [0, 5] V";
+    case IdentError::kBitTicks: return "bit length outside [1, 100] ticks";
+    case IdentError::kBiasHalfTicks: return "bias half-period outside [1, 60000] ticks";
+    case IdentError::kDuration: return "duration outside [100, 60000] ticks (0.1 to 60 s)";
+    case IdentError::kLimit: return "valve limit outside (0, 10] V or below amplitude + bias";
+    case IdentError::kWindow: return "stop window not inside the board's soft limits";
+    case IdentError::kHold: return "hold position not inside the stop window";
+    case IdentError::kPosition: return "the axis is not inside the stop window";
+  }
+  return "unknown reason";
+}
+
 /// Checks c for a board whose stroke monitor allows [soft_min_m,
 /// soft_max_m] and whose axis is now at position_m. Pure, interrupt-safe.
 constexpr IdentError check_start(const IdentConfig& c, float soft_min_m, float soft_max_m,

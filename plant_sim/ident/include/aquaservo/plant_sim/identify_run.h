@@ -3,7 +3,10 @@
 // backend, read -> step -> write, recorded as the trace `aquasim run` writes.
 #pragma once
 
+#include <memory>
+
 #include "aquaservo/ident/experiment.h"
+#include "aquaservo/plant_sim/plant_model.h"
 #include "aquaservo/plant_sim/scenario.h"
 #include "aquaservo/plant_sim/trace.h"
 
@@ -18,6 +21,9 @@ struct IdentRunSpec {
   ConverterOptions converters{};  ///< noise and its seed, converter resolution
   ident::IdentConfig ident{};     ///< the plant starts at rest at ident.hold_m
 };
+
+/// The spec's plant, at rest at the hold position (the SIL and the PIL run's).
+std::unique_ptr<PlantModel> make_ident_plant(const IdentRunSpec& spec);
 
 /// Runs the experiment for ident.duration_ticks (rows 0..duration) and
 /// returns the trace: r = hold position, y = measured position, x = true

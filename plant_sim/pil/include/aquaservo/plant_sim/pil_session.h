@@ -11,6 +11,7 @@
 #include "aquaservo/plant_sim/pil_link.h"
 #include "aquaservo/protocol/device_codec.h"
 #include "aquaservo/protocol/frame.h"
+#include "aquaservo/protocol/ident_codec.h"
 #include "aquaservo/protocol/message_codec.h"
 #include "aquaservo/protocol/motion_codec.h"
 #include "aquaservo/protocol/param_codec.h"
@@ -72,6 +73,14 @@ class PilSession {
   bool param_command(protocol::ParamOp op, protocol::ParamReply& out, int timeout_ms);
   /// Reads one parameter field back (staged and active value, source).
   bool param_get(std::uint8_t field, protocol::ParamValue& out);
+
+  /// Arms the identification experiment (ident_codec.h); a refusal names
+  /// the reason (pil_session_ident.cc).
+  bool ident_start(const protocol::IdentStart& s);
+  /// Aborts the target's identification experiment.
+  bool ident_abort();
+  /// Reads where the target's identification experiment stands.
+  bool ident_get(protocol::IdentReply& out);
 
   /// Reason of the last failure.
   const std::string& error() const { return error_; }
