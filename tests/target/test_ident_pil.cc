@@ -63,8 +63,14 @@ int main(int argc, char** argv) {
   PilLink link{PilLink::Kind::kQemu, argv[1]};
   link.reply_timeout_ms = 10000;  // a loaded 2-core host may starve QEMU for seconds
 
-  // 1. The experiment: 2 s, 5 um noise (seed 1), linear plant.
+  // 1. The experiment: 2 s, 5 um noise (seed 1), linear plant;
+  // the quick settings for a friction-free plant (1 V PRBS, one 1 V bias
+  // level, as test_identification's).
   IdentRunSpec spec;
+  spec.ident.amplitude_v = 1.0f;
+  spec.ident.bias_v = 1.0f;
+  spec.ident.bias_level_ratio = 1.0f;
+  spec.ident.duration_ticks = 2000;
   spec.converters.noise_std_m = 5e-6;
   spec.converters.seed = 1;
   const plant_sim::IdentPilResult r = compare("linear, 2 s, 5 um", spec, link);
@@ -85,16 +91,17 @@ int main(int argc, char** argv) {
     CHECK(std::fabs(e_kqa) < 0.01 && std::fabs(e_wn) < 0.01 && std::fabs(e_delta) < 0.01);
   }
 
-  // 2. The nonlinear plant, 1 s.
+  // 2. The nonlinear plant, 1.5 s of the default experiment (both bias levels).
   IdentRunSpec nl;
   nl.plant = plant_sim::PlantKind::kNonlinear;
-  nl.ident.duration_ticks = 1000;
+  nl.ident.duration_ticks = 1500;
   compare("nonlinear, 1 s", nl, link);
 
   // 3. Stopped by the stop window: 5 V of bias for 1.5 s from 0.4 m.
   IdentRunSpec stop;
   stop.ident.hold_m = 0.4f;
   stop.ident.bias_v = 5.0f;
+  stop.ident.bias_level_ratio = 1.0f;
   stop.ident.bias_half_ticks = 3000;
   stop.ident.duration_ticks = 1500;
   const plant_sim::IdentPilResult s = compare("stop window", stop, link);
@@ -105,6 +112,7 @@ int main(int argc, char** argv) {
   // the experiment itself, refused by the board with its reason.
   IdentRunSpec wide;
   wide.ident.soft_max_m = 0.499f;
+  wide.ident.duration_ticks = 2000;
   CHECK(ident::valid(wide.ident));
   const plant_sim::IdentPilResult w = plant_sim::run_identification_pil(wide, link);
   std::printf("wide stop window: %s\n", w.error.c_str());

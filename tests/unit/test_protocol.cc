@@ -142,20 +142,32 @@ void round_trips() {
 }
 
 // Identification group: a start with every field distinct (a NaN amplitude
-// reaches the board's check intact), 40 payload bytes, type 0x40; the reply.
+// reaches the board's check intact), 44 payload bytes, type 0x40; the reply.
 void ident_round_trips() {
   FrameParser p;
   const float nan = std::nanf("");
-  ident::IdentConfig c{0.27f, nan, 0.75f, 333, 9, 4321, 0.06f, 0.44f, 8.5f, 77};
+  ident::IdentConfig c{};
+  c.hold_m = 0.27f;
+  c.amplitude_v = nan;
+  c.bias_v = 0.75f;
+  c.bias_half_ticks = 333;
+  c.bias_level_ratio = 2.5f;
+  c.bit_ticks = 9;
+  c.duration_ticks = 4321;
+  c.soft_min_m = 0.06f;
+  c.soft_max_m = 0.44f;
+  c.limit_v = 8.5f;
+  c.seed = 77;
   Wire w = encode(IdentStart{c});
   CHECK(feed(p, w.bytes, w.size) == 1);
-  CHECK(p.frame().type == 0x40 && p.frame().length == 40 && w.size == 46);
+  CHECK(p.frame().type == 0x40 && p.frame().length == 44 && w.size == 50);
   IdentStart s{};
   CHECK(decode(p.frame(), s));
   const ident::IdentConfig& d = s.config;
   CHECK(d.hold_m == 0.27f && std::memcmp(&d.amplitude_v, &nan, 4) == 0 && d.bias_v == 0.75f);
   CHECK(d.bias_half_ticks == 333 && d.bit_ticks == 9 && d.duration_ticks == 4321);
   CHECK(d.soft_min_m == 0.06f && d.soft_max_m == 0.44f && d.limit_v == 8.5f && d.seed == 77);
+  CHECK(d.bias_level_ratio == 2.5f);
   IdentReply r{};
   CHECK(!decode(p.frame(), r));
   w = encode(IdentReply{IdentPhase::kFault, 1999, 2000, 8});
@@ -209,7 +221,7 @@ void device_round_trips() {
   const std::uint8_t bad_reaction[] = {8, 1, 2, 0, 0, 0, 0, 50, 0};
   w = encode_frame(std::uint8_t(device::kMonitorSet), bad_reaction, sizeof bad_reaction);
   CHECK(feed(p, w.bytes, w.size) == 1 && !decode(p.frame(), m));
-  const std::uint8_t bad_monitor[] = {9};
+  const std::uint8_t bad_monitor[] = {static_cast<std::uint8_t>(supervisor::kMonitorCount)};  // one past the last
   w = encode_frame(std::uint8_t(device::kMonitorGet), bad_monitor, 1);
   MonitorGet g{};
   CHECK(feed(p, w.bytes, w.size) == 1 && !decode(p.frame(), g));

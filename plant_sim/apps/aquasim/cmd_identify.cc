@@ -39,7 +39,9 @@ struct IdentData {
 // above 0.01f, so what the flags accept the board accepts).
 static_assert(static_cast<float>(0.01) == ident::IdentRanges::kMinAmplitudeV &&
               static_cast<float>(5.0) == ident::IdentRanges::kMaxAmplitudeV &&
-              static_cast<float>(5.0) == ident::IdentRanges::kMaxBiasV);
+              static_cast<float>(5.0) == ident::IdentRanges::kMaxBiasV &&
+              static_cast<float>(1.0) == ident::IdentRanges::kMinBiasRatio &&
+              static_cast<float>(10.0) == ident::IdentRanges::kMaxBiasRatio);
 
 cli::Command identify_run_command(IdentifyRunOptions& o) {
   plant_sim::IdentRunSpec& s = o.spec;
@@ -56,6 +58,7 @@ cli::Command identify_run_command(IdentifyRunOptions& o) {
       cli::number("--amplitude", "V", "V", c.amplitude_v, 0.01, 5.0, "PRBS amplitude"),
       cli::integer("--bit-ticks", "N", "ticks", c.bit_ticks, R::kMinBitTicks, R::kMaxBitTicks, "PRBS bit length"),
       cli::number("--bias", "V", "V", c.bias_v, 0.0, 5.0, "sliding bias, alternating sign (keeps the piston moving through friction)"),
+      cli::number("--bias-ratio", "R", "x bias", c.bias_level_ratio, 1.0, 10.0, "every second bias period runs at this multiple of --bias (1: one level)"),
       cli::integer("--bias-half-ticks", "N", "ticks", c.bias_half_ticks, R::kMinBiasHalfTicks, R::kMaxBiasHalfTicks,
                    "ticks per half-period of the bias"),
       cli::number("--hold", "M", "m", c.hold_m, 0.1, 0.4, "start and hold position"),
@@ -89,8 +92,8 @@ int cmd_identify_run(int argc, char** argv) {
   if (o.spec.plant == plant_sim::PlantKind::kNonlinear && (sc.wn != 1.0 || sc.kqa != 1.0 || sc.delta != 1.0))
     throw cli::UsageError("--wn-scale, --kqa-scale and --delta-scale apply to --plant linear only");
   o.spec.ident.duration_ticks = static_cast<std::uint32_t>(std::llround(o.duration_s / core::kControlPeriodS));
-  if (o.spec.ident.amplitude_v + o.spec.ident.bias_v > o.spec.ident.limit_v)
-    throw cli::UsageError("--amplitude plus --bias must not exceed the 10 V valve range");
+  if (o.spec.ident.amplitude_v + o.spec.ident.bias_v * o.spec.ident.bias_level_ratio > o.spec.ident.limit_v)
+    throw cli::UsageError("--amplitude plus --bias times --bias-ratio must not exceed the 10 V valve range");
   std::ostream& report = o.csv_path == "-" ? std::cerr : std::cout;
   if (o.spec.converters.noise_std_m > 0.0)
     report << "sensor noise " << cli::shortest(o.spec.converters.noise_std_m) << " m (std), seed "
@@ -166,14 +169,24 @@ int cmd_identify(int argc, char** argv) {
   std::printf("  Kqa   = %.6g +- %.2g m/(s V)\n", f.plant.kqa_mps_per_v, f.std_dev.kqa_mps_per_v);
   std::printf("  wn    = %.6g +- %.2g rad/s\n", f.plant.wn_rad_s, f.std_dev.wn_rad_s);
   std::printf("  delta = %.6g +- %.2g\n", f.plant.delta, f.std_dev.delta);
+  std::printf("  %zu sliding segment%s, %zu samples fitted; extending %.6g, retracting %.6g m/(s V); "
+              "damping per volt of opening %.4g, friction as valve volts %.4g\n",
+              f.segments, f.segments == 1 ? "" : "s", f.samples_fitted, f.kqa_extend, f.kqa_retract,
+              f.kappa_per_v, f.friction_offset_v);
   // Only values the parameter set accepts are written.
-  const double values[3] = {f.plant.kqa_mps_per_v, f.plant.wn_rad_s, f.plant.delta};
-  const char* const keys[3] = {"plant.kqa_m_per_s_per_v", "plant.wn_rad_s", "plant.damping"};
+  // The direction ratio only when both directions were fitted (a trace
+  // with sliding segments both ways); else the file leaves it at 1.
+  const bool both = f.kqa_extend > 0.0 && f.kqa_retract > 0.0;
+  const int count = both ? 4 : 3;
+  const double values[4] = {f.plant.kqa_mps_per_v, f.plant.wn_rad_s, f.plant.delta,
+                            both ? f.kqa_extend / f.kqa_retract : 1.0};
+  const char* const keys[4] = {"plant.kqa_m_per_s_per_v", "plant.wn_rad_s", "plant.damping",
+                               "valve.extend_retract_ratio"};
   std::ostringstream file;
   file << "# aquaservo parameter set: plant identified by aquasim identify from " << o.csv_path << "\n"
        << "# " << data.y_m.size() << " samples; 1-sigma: Kqa " << cli::shortest(f.std_dev.kqa_mps_per_v)
        << ", wn " << cli::shortest(f.std_dev.wn_rad_s) << ", delta " << cli::shortest(f.std_dev.delta) << "\n";
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < count; ++i) {
     const params::Field& field = ident::field(keys[i]);
     if (params::check_value(field, values[i]) != params::ParamCode::kOk)
       throw cli::RunError(std::string("identify: ") + field.key + " = " + cli::shortest(values[i]) +

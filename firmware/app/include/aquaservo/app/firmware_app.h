@@ -22,6 +22,8 @@
 #include "aquaservo/app/board.h"
 #include "aquaservo/app/ident_service.h"
 #include "aquaservo/app/param_service.h"
+#include "aquaservo/app/plant_side.h"
+#include "aquaservo/app/telemetry_service.h"
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/stability.h"
 #include "aquaservo/loop/control_loop.h"
@@ -86,6 +88,8 @@ class FirmwareApp {
   const loop::ControlLoop<B>& loop() const { return loop_; }
   /// What the next supervised tick will be told the master sent; main context.
   const loop::MasterInputs& master() const { return master_; }
+  /// Trace capture and timing download (for tests); main context.
+  const TelemetryService& telemetry() const { return telemetry_; }
 
   /// Drains the link: every complete frame gets exactly one reply. Main
   /// context; never blocks beyond the UART transmit of the replies. Where
@@ -125,6 +129,7 @@ class FirmwareApp {
     last_ = loop_.tick(ident_.before_tick(master_, loop_), due);
     ident_.after_tick(last_, loop_);
     ticked_ = true;
+    telemetry_.record(loop_, last_, status_word());
     master_.command_received = false;
     master_.setpoint_received = false;
   }
@@ -174,6 +179,7 @@ class FirmwareApp {
 
   void handle(const protocol::Frame& f) {
     if (ParamService<F>::handles(f.type)) return on_param(f);
+    if (TelemetryService::handles(f.type)) return telemetry_.handle(f, board_, loop_.timing());
     if (IdentService<loop::ControlLoop<B>>::handles(f.type)) return on_ident(f);
     const Type t = static_cast<Type>(f.type);
     switch (t) {
@@ -197,6 +203,8 @@ class FirmwareApp {
     if (t == d::kMonitorGet) return on_monitor_get(f);
     if (t == d::kFaultRead) return on_fault_read(f);
     if (t == d::kFaultClear) return on_fault_clear(f);
+    if (t == protocol::kPlantSideType)
+      return send(protocol::encode(take_plant_side(board_, f, link_mode_ && !unsupervised_)));
     reply_status(f.type, Status::kUnknownType, 0);
   }
 
@@ -297,7 +305,7 @@ class FirmwareApp {
     const core::Command<float>& c = loop_.last_command();
     send(protocol::encode(protocol::TickReply{
         t.seq, loop_.last_valve_code(), loop_.valve_enabled(),
-        {c.estimate(0, 0), c.estimate(1, 0), c.estimate(2, 0)}, loop_.setpoint(),
+        {c.estimate(0, 0), c.estimate(1, 0), c.estimate(2, 0)}, last_.setpoint_m,
         status_word(), last_.fault_taken, loop_.last_compute()}));
   }
 
@@ -508,6 +516,7 @@ class FirmwareApp {
   bool ticked_ = false;        // last_ holds a supervised tick's outputs
   bool link_lost_ = false;     // link mode: the host fell silent; reset to clear
   ParamService<F> params_;     // after flash_: it boots from it
+  TelemetryService telemetry_{};  // trace capture, timing download
   IdentService<loop::ControlLoop<B>> ident_{};  // the identification experiment
 };
 

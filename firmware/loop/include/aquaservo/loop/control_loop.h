@@ -37,6 +37,11 @@ struct Axis {
   float setpoint_min_m = core::ConfigLimits::kMinPositionM;  ///< lowest accepted setpoint
   float setpoint_max_m = core::ConfigLimits::kMaxPositionM;  ///< highest accepted setpoint
   float valve_sign = 1.0f;  ///< +1, or -1 for a valve wired reversed (applied at the output)
+  /// Direction compensation of a single-rod cylinder's flow gain, applied
+  /// at the output before the sign: u > 0 (extend) x valve_extend_scale,
+  /// u < 0 x valve_retract_scale. 1 and 1 (the default) change no bit.
+  float valve_extend_scale = 1.0f;
+  float valve_retract_scale = 1.0f;  ///< see valve_extend_scale
   bool sensor_scale_given = false;  ///< true: position = sensor_offset_m + code x sensor_m_per_count
   float sensor_m_per_count = 0.0f;  ///< sensor scale when given
   float sensor_offset_m = 0.0f;     ///< sensor offset when given
@@ -186,38 +191,66 @@ class ControlLoop {
     const std::uint32_t t0 = backend_.timestamp();
     const hal::SensorSample s = backend_.read_sensors();
     const hal::ValveReadback rb = valve_readback(backend_, valve_code_, enabled_);
-    const supervisor::PositionInput verdict = sample_verdict(s, adc_, estimator_);
-    const bool valid = verdict == supervisor::PositionInput::kValid;
+    // The supervisor's inputs live in the loop and are updated in place
+    // (no 80-byte temporary per tick); the estimator, valve and move
+    // fields still hold what the previous tick left there.
+    supervisor::TickInputs& in = sup_in_;
+    in.tick = ticks_++;
+    in.configured = fault_ != Fault::kNotConfigured;
+    in.control_word = m.control_word;
+    in.command_received = m.command_received;
+    in.setpoint_received = m.setpoint_received;
+    in.setpoint_m = m.setpoint_m;
+    in.position_input = sample_verdict(s, adc_, estimator_);
+    in.position_code = s.position_code;
+    const bool valid = in.position_input == supervisor::PositionInput::kValid;
     if (valid) measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
-    const supervisor::TickOutputs out = supervisor_.step(
-        {ticks_++, fault_ != Fault::kNotConfigured, m.control_word, m.command_received,
-         m.setpoint_received, m.setpoint_m, verdict, s.position_code, measurement_.position_m,
-         last_.estimate(1, 0), estimator_ == core::Estimator::kObserver, last_.innovation_m,
-         valve_code_, rb.code, enabled_, rb.enabled, last_compute_stamps_, m.missed_in_row});
+    in.position_m = measurement_.position_m;
+    in.dac_readback_code = rb.code;
+    in.enable_readback = rb.enabled;
+    in.compute_stamps = last_compute_stamps_;
+    in.missed_in_row = m.missed_in_row;
+    const supervisor::TickOutputs out = supervisor_.step(in);
     const bool drive = out.drive && valid;
     enabled_ = drive && enable_allowed_;
     valve_code_ = dac_.zero_code;
+    in.valve_v = 0.0f;
+    in.move_running = false;
     if (drive && experiment_ != nullptr && !supervisor::is_fault(out.state)) {
       // The identification experiment stands in for the controller
       // (HOLD/ACTIVE only; a fault reaction is the controller's again).
-      valve_code_ = hal::volts_to_counts(
-          axis_.valve_sign * experiment_->step(measurement_.position_m).valve_v, dac_);
+      // No estimator runs: the monitors get its command (the valve
+      // direction is checked on it too) and no velocity or innovation.
+      const float u_v = experiment_->step(measurement_.position_m).valve_v;
+      valve_code_ = hal::volts_to_counts(axis_.valve_sign * u_v, dac_);
       experiment_drove_ = true;
+      in.valve_v = u_v;
+      in.velocity_est_mps = 0.0f;
+      in.innovation_m = 0.0f;
     } else if (drive) {
       // After the experiment the estimator's state is stale: re-prime it.
       if (out.restart_estimator || experiment_drove_) controller_.restart();
       experiment_drove_ = false;
       setpoint_m_ = out.setpoint_m;
       if (mode_ == Mode::kProfiled && out.setpoint_m == generator_.plan().target_m) {
-        // A move_to() whose target the supervisor drives on: follow it.
+        // A move_to() whose target the supervisor drives on: follow it,
+        // and let the following-error monitor compare against r(t).
         last_ = controller_.step(measurement_, generator_.step());
+        in.move_running = true;
+        in.move_reference_m = generator_.reference().position_m;
       } else {
         if (mode_ != Mode::kSetpoint) set_mode_setpoint(out.setpoint_m);  // HOLD, a new setpoint
         controller_.set_setpoint(out.setpoint_m);
         last_ = controller_.step(measurement_);
       }
-      valve_code_ = hal::volts_to_counts(axis_.valve_sign * last_.valve_v, dac_);
+      in.valve_v = last_.valve_v;
+      in.velocity_est_mps = last_.estimate(1, 0);
+      in.innovation_m = last_.innovation_m;
+      valve_code_ = hal::volts_to_counts(valve_out(last_.valve_v), dac_);
     }
+    in.innovation_valid = !experiment_drove_ && estimator_ == core::Estimator::kObserver;
+    in.dac_written_code = valve_code_;
+    in.enable_written = enabled_;
     backend_.write_valve(valve_code_);
     backend_.set_valve_enabled(enabled_);
     last_compute_stamps_ = backend_.timestamp() - t0;
@@ -302,10 +335,16 @@ class ControlLoop {
       case Mode::kStreamed: last_ = controller_.step(measurement_, streamed_); break;
     }
     // The sign is exact (x 1 or x -1): with the default +1 no bit changes.
-    valve_code_ = hal::volts_to_counts(axis_.valve_sign * last_.valve_v, dac_);
+    valve_code_ = hal::volts_to_counts(valve_out(last_.valve_v), dac_);
     backend_.write_valve(valve_code_);
     backend_.set_valve_enabled(enable_allowed_);
     return finish(t0);
+  }
+
+  // The controller's command as the valve gets it: the direction
+  // compensation (exact x 1 by default), then the wiring sign (x 1 or x -1).
+  float valve_out(float u_v) const {
+    return axis_.valve_sign * (u_v * (u_v > 0.0f ? axis_.valve_extend_scale : axis_.valve_retract_scale));
   }
 
   // A healthy tick's end: compute time, and the watchdog only when the
@@ -368,6 +407,7 @@ class ControlLoop {
   timing::TimingRecorder timing_{period_stamps_};
   supervisor::Supervisor supervisor_{supervisor::default_config(),
                                      {adc_.metres_per_count, period_stamps_}};
+  supervisor::TickInputs sup_in_{};  // the supervisor's inputs, updated in place each tick
   std::uint32_t ticks_ = 0;  // supervised ticks so far
   bool enabled_ = false;     // enable line as the supervised tick drove it
   Axis axis_{};              // soft limits, valve sign, sensor scaling (parameter set)
