@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # aquasim identify-run --pil: the experiment on the QEMU image writes the
 # SIL run's CSV and report byte for byte; bad target flags: one line,
-# exit 2, no CSV.
+# exit 2, no CSV; aquasim board's ident actions answer.
 # usage: test_aquasim_ident_pil.sh AQUASIM QEMU_IMAGE.elf
 set -uo pipefail
 aquasim=$1 elf=$2
@@ -25,4 +25,13 @@ echo "identify-run --pil: $(tail -1 "$tmp/pil.txt")"
 check "[ $? -eq 2 ] && [ \$(wc -l <'$tmp/err.txt') -eq 1 ] && [ ! -e '$tmp/bad.csv' ]"
 "$aquasim" identify-run --pil "$tmp/missing.elf" --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
 check "[ $? -eq 2 ] && grep -q -- '--pil' '$tmp/err.txt' && [ ! -e '$tmp/bad.csv' ]"
+# The bench actions on the QEMU image: it has no ticks of its own and
+# stays in INIT, so a start is refused with the state; status answers.
+out=$("$aquasim" board ident-status ident-start --pil "$elf" 2>&1); rc=$?
+echo "$out"
+check "[ $rc -eq 1 ]"
+check "grep -q '^identification idle: 0 of 0 ticks' <<<\"\$out\""
+check "grep -q 'refused the identification start: not allowed in the device.s present state (detail 8)' <<<\"\$out\""
+"$aquasim" board ident-start --ident-seconds 0.05 --pil "$elf" 2>"$tmp/err.txt"
+check "[ $? -eq 2 ] && grep -q -- '--ident-seconds' '$tmp/err.txt'"
 exit $fail

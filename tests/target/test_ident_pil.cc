@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
   IdentRunSpec nl;
   nl.plant = plant_sim::PlantKind::kNonlinear;
   nl.ident.duration_ticks = 1500;
-  compare("nonlinear, 1 s", nl, link);
+  compare("nonlinear, 1.5 s", nl, link);
 
   // 3. Stopped by the stop window: 5 V of bias for 1.5 s from 0.4 m.
   IdentRunSpec stop;

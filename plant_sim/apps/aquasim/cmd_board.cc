@@ -22,7 +22,8 @@ using namespace cli;
 namespace {
 
 const char* kActions[] = {"status", "faults", "clear-faults", "enable", "hold", "disable", "reset",
-                          "move", "wait", "trace-arm", "trace-trigger", "trace-download", "timing"};
+                          "move", "wait", "trace-arm", "trace-trigger", "trace-download", "timing",
+                          "ident-start", "ident-abort", "ident-status"};
 
 const char* state_name(std::uint16_t status_word) {
   using S = supervisor::DeviceState;
@@ -71,6 +72,8 @@ Command board_command(BoardOptions& o) {
              "trace-download: how long to wait for the capture to freeze (heartbeats meanwhile)"),
       output("--csv", o.csv_path, "trace-download: the capture as the CSV `aquasim run --csv` writes"),
       output("--json", o.json_path, "timing: the timing records as JSON (without it: printed only)"),
+      number("--ident-seconds", "S", "s", o.ident_seconds, 0.1, 60.0,
+             "ident-start: experiment length (the trace capture holds the last 512 ticks)"),
   },
   "actions, in order: status (state, status word, position), faults (the fault history),\n"
   "clear-faults, enable (ACTIVE), hold (HOLD), disable (DISABLED), reset (fault reset with\n"
@@ -81,9 +84,11 @@ Command board_command(BoardOptions& o) {
   "enable/hold are refused there; status, faults and the monitor settings answer.\n"
   "Telemetry: trace-arm (--post-ticks, --trigger), trace-trigger, trace-download (waits up to\n"
   "--freeze-wait for the capture to freeze, writes --csv; x1..x3 there are y, xh2, xh3: a board\n"
-  "does not know the plant's true state), timing (latency, period, compute; --json).\n",
+  "does not know the plant's true state), timing (latency, period, compute; --json).\n"
+  "Identification: ident-start (DISABLED only: arms the experiment at the present position,\n"
+  "default settings, --ident-seconds; it runs from the next enable), ident-abort, ident-status.\n",
   {"ACTION...", "status | faults | clear-faults | enable | hold | disable | reset | move | wait | trace-arm | "
-                "trace-trigger | trace-download | timing", &o.actions, 1}};
+                "trace-trigger | trace-download | timing | ident-start | ident-abort | ident-status", &o.actions, 1}};
 }
 
 int cmd_board(int argc, char** argv) {
@@ -98,7 +103,7 @@ int cmd_board(int argc, char** argv) {
     if (!known)
       throw UsageError("unknown action '" + a +
                        "' (expected status|faults|clear-faults|enable|hold|disable|reset|move|wait|"
-                       "trace-arm|trace-trigger|trace-download|timing)");
+                       "trace-arm|trace-trigger|trace-download|timing|ident-start|ident-abort|ident-status)");
   }
   bool downloads = false, timing = false;
   for (const std::string& a : o.actions) {
@@ -134,6 +139,9 @@ int cmd_board(int argc, char** argv) {
     const int t = board_telemetry_action(a, s, target.hello(), o);
     if (t > 0) return 1;
     if (t == 0) continue;
+    const int id = board_ident_action(a, s, o);
+    if (id > 0) return 1;
+    if (id == 0) continue;
     if (a == "status") {
       if (!s.heartbeat(st)) return fail(name);
       print_status(st);

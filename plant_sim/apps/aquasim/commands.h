@@ -114,6 +114,8 @@ struct BoardOptions {
   double freeze_wait_s = 2.0;  ///< trace-download: how long to wait for the capture to freeze
   std::string csv_path;        ///< trace-download: the CSV
   std::string json_path;       ///< timing: the JSON (empty: print only)
+  // Identification actions (board_ident.cc).
+  double ident_seconds = 0.5;  ///< ident-start: experiment length (the trace capture holds 512 ticks)
 };
 
 /// The table of `aquasim board`.
@@ -124,6 +126,10 @@ cli::Command board_command(BoardOptions& o);
 /// failed (the reason printed), -1 not a telemetry action.
 int board_telemetry_action(const std::string& action, plant_sim::PilSession& s,
                            const protocol::HelloReply& hello, const BoardOptions& o);
+/// Runs one identification action of `aquasim board` (ident-start,
+/// ident-abort, ident-status) on an open session: 0 done, 1 refused or
+/// failed (the reason printed), -1 not an identification action.
+int board_ident_action(const std::string& action, plant_sim::PilSession& s, const BoardOptions& o);
 /// `aquasim board ACTION... --serial DEV|--pil IMAGE`: drive a board over the link.
 int cmd_board(int argc, char** argv);
 /// `aquasim identify-run --csv FILE [...]`: the identification experiment in SIL.
