@@ -38,7 +38,7 @@ int board_ident_action(const std::string& action, plant_sim::PilSession& s, cons
   if (action == "ident-start") {
     protocol::DeviceStatus st{};
     if (!s.heartbeat(st)) return fail();
-    ident::IdentConfig c{};
+    ident::IdentConfig c = o.ident;
     c.hold_m = st.position_m;  // hold where the axis is
     c.duration_ticks = static_cast<std::uint32_t>(std::llround(o.ident_seconds / core::kControlPeriodS));
     if (!s.ident_start({c})) return fail();

@@ -74,6 +74,10 @@ Command board_command(BoardOptions& o) {
       output("--json", o.json_path, "timing: the timing records as JSON (without it: printed only)"),
       number("--ident-seconds", "S", "s", o.ident_seconds, 0.1, 60.0,
              "ident-start: experiment length (the trace capture holds the last 512 ticks)"),
+      number("--ident-amplitude", "V", "V", o.ident.amplitude_v, 0.01, 5.0, "ident-start: PRBS amplitude"),
+      number("--ident-bias", "V", "V", o.ident.bias_v, 0.0, 5.0, "ident-start: sliding bias (alternating sign)"),
+      number("--ident-bias-ratio", "R", "x bias", o.ident.bias_level_ratio, 1.0, 10.0,
+             "ident-start: every second bias period at this multiple of --ident-bias"),
   },
   "actions, in order: status (state, status word, position), faults (the fault history),\n"
   "clear-faults, enable (ACTIVE), hold (HOLD), disable (DISABLED), reset (fault reset with\n"

@@ -9,6 +9,7 @@
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/core/config.h"
 #include "design_flags.h"
+#include "aquaservo/ident/experiment.h"
 #include "aquaservo/plant_sim/identify_run.h"
 #include "aquaservo/plant_sim/pil_session.h"
 #include "aquaservo/plant_sim/sensors.h"
@@ -116,6 +117,7 @@ struct BoardOptions {
   std::string json_path;       ///< timing: the JSON (empty: print only)
   // Identification actions (board_ident.cc).
   double ident_seconds = 0.5;  ///< ident-start: experiment length (the trace capture holds 512 ticks)
+  ident::IdentConfig ident{};  ///< ident-start: amplitude, bias, bias ratio (the rest: defaults, hold = position)
 };
 
 /// The table of `aquasim board`.
