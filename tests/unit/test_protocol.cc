@@ -146,18 +146,7 @@ void round_trips() {
 void ident_round_trips() {
   FrameParser p;
   const float nan = std::nanf("");
-  ident::IdentConfig c{};
-  c.hold_m = 0.27f;
-  c.amplitude_v = nan;
-  c.bias_v = 0.75f;
-  c.bias_half_ticks = 333;
-  c.bias_level_ratio = 2.5f;
-  c.bit_ticks = 9;
-  c.duration_ticks = 4321;
-  c.soft_min_m = 0.06f;
-  c.soft_max_m = 0.44f;
-  c.limit_v = 8.5f;
-  c.seed = 77;
+  ident::IdentConfig c{0.27f, nan, 0.75f, 333, 1.5f, 9, 4321, 0.06f, 0.44f, 8.5f, 77};
   Wire w = encode(IdentStart{c});
   CHECK(feed(p, w.bytes, w.size) == 1);
   CHECK(p.frame().type == 0x40 && p.frame().length == 44 && w.size == 50);
@@ -165,9 +154,8 @@ void ident_round_trips() {
   CHECK(decode(p.frame(), s));
   const ident::IdentConfig& d = s.config;
   CHECK(d.hold_m == 0.27f && std::memcmp(&d.amplitude_v, &nan, 4) == 0 && d.bias_v == 0.75f);
-  CHECK(d.bias_half_ticks == 333 && d.bit_ticks == 9 && d.duration_ticks == 4321);
+  CHECK(d.bias_half_ticks == 333 && d.bias_level_ratio == 1.5f && d.bit_ticks == 9 && d.duration_ticks == 4321);
   CHECK(d.soft_min_m == 0.06f && d.soft_max_m == 0.44f && d.limit_v == 8.5f && d.seed == 77);
-  CHECK(d.bias_level_ratio == 2.5f);
   IdentReply r{};
   CHECK(!decode(p.frame(), r));
   w = encode(IdentReply{IdentPhase::kFault, 1999, 2000, 8});

@@ -18,8 +18,6 @@ struct IdentRanges {
   static constexpr float kMinAmplitudeV = 0.01f;   ///< PRBS amplitude, volts
   static constexpr float kMaxAmplitudeV = 5.0f;
   static constexpr float kMaxBiasV = 5.0f;         ///< sliding bias, volts (0: none)
-  static constexpr float kMinBiasRatio = 1.0f;     ///< second bias level / first
-  static constexpr float kMaxBiasRatio = 10.0f;
   static constexpr std::uint32_t kMinBitTicks = 1;    ///< ticks per PRBS bit
   static constexpr std::uint32_t kMaxBitTicks = 100;
   static constexpr std::uint32_t kMinBiasHalfTicks = 1;  ///< ticks per bias half-period
@@ -27,6 +25,8 @@ struct IdentRanges {
   static constexpr std::uint32_t kMinDurationTicks = 100;    ///< 0.1 s at 1 kHz
   static constexpr std::uint32_t kMaxDurationTicks = 60000;  ///< 60 s at 1 kHz
   static constexpr float kMaxLimitV = 10.0f;       ///< valve saturation: the card's +-10 V
+  static constexpr float kMinBiasRatio = 1.0f;     ///< second bias level over the first
+  static constexpr float kMaxBiasRatio = 10.0f;
 };
 
 /// Why a start was refused (the link's detail byte).
@@ -37,11 +37,11 @@ enum class IdentError : std::uint8_t {
   kBitTicks = 3,       ///< bit length outside [1, 100] ticks
   kBiasHalfTicks = 4,  ///< bias half-period outside [1, 60000] ticks
   kDuration = 5,       ///< duration outside [100, 60000] ticks
-  kLimit = 6,          ///< valve limit outside (0, 10] V, or amplitude + bias x ratio above it
+  kLimit = 6,          ///< valve limit outside (0, 10] V, or amplitude + the larger bias above it
   kWindow = 7,         ///< stop window not ordered or not inside the soft limits
   kHold = 8,           ///< hold position not strictly inside the stop window
   kPosition = 9,       ///< the present position is not inside the stop window
-  kBiasRatio = 10,     ///< second bias level outside [1, 10] x the first
+  kBiasRatio = 10,     ///< second bias level outside [1, 10] x the bias
 };
 
 /// The reason as a phrase (for the host's error line). Pure.
@@ -53,7 +53,7 @@ constexpr const char* describe(IdentError e) {
     case IdentError::kBitTicks: return "bit length outside [1, 100] ticks";
     case IdentError::kBiasHalfTicks: return "bias half-period outside [1, 60000] ticks";
     case IdentError::kDuration: return "duration outside [100, 60000] ticks (0.1 to 60 s)";
-    case IdentError::kLimit: return "valve limit outside (0, 10] V or below amplitude + bias x ratio";
+    case IdentError::kLimit: return "valve limit outside (0, 10] V or below amplitude + the larger bias";
     case IdentError::kWindow: return "stop window not inside the board's soft limits";
     case IdentError::kHold: return "hold position not inside the stop window";
     case IdentError::kPosition: return "the axis is not inside the stop window";
@@ -70,14 +70,15 @@ constexpr IdentError check_start(const IdentConfig& c, float soft_min_m, float s
   if (!(c.amplitude_v >= R::kMinAmplitudeV && c.amplitude_v <= R::kMaxAmplitudeV))
     return IdentError::kAmplitude;
   if (!(c.bias_v >= 0.0f && c.bias_v <= R::kMaxBiasV)) return IdentError::kBias;
-  if (!(c.bias_level_ratio >= R::kMinBiasRatio && c.bias_level_ratio <= R::kMaxBiasRatio))
-    return IdentError::kBiasRatio;
   if (!(c.bit_ticks >= R::kMinBitTicks && c.bit_ticks <= R::kMaxBitTicks)) return IdentError::kBitTicks;
   if (!(c.bias_half_ticks >= R::kMinBiasHalfTicks && c.bias_half_ticks <= R::kMaxBiasHalfTicks))
     return IdentError::kBiasHalfTicks;
   if (!(c.duration_ticks >= R::kMinDurationTicks && c.duration_ticks <= R::kMaxDurationTicks))
     return IdentError::kDuration;
-  if (!(c.limit_v > 0.0f && c.limit_v <= R::kMaxLimitV && c.amplitude_v + c.bias_v * c.bias_level_ratio <= c.limit_v))
+  if (!(c.bias_level_ratio >= R::kMinBiasRatio && c.bias_level_ratio <= R::kMaxBiasRatio))
+    return IdentError::kBiasRatio;
+  if (!(c.limit_v > 0.0f && c.limit_v <= R::kMaxLimitV &&
+        c.amplitude_v + c.bias_v * c.bias_level_ratio <= c.limit_v))
     return IdentError::kLimit;
   if (!(c.soft_min_m < c.soft_max_m && c.soft_min_m >= soft_min_m && c.soft_max_m <= soft_max_m))
     return IdentError::kWindow;

@@ -4,9 +4,8 @@
 // device group, 0x20.. parameters, 0x30.. motion, 0x50.. telemetry.
 //
 //   kIdentStart  0x40  {f32 hold, f32 amplitude, f32 bias, u32 bias_half_ticks,
-//                       u32 bit_ticks, u32 duration_ticks, f32 stop_min,
-//                       f32 stop_max, f32 limit, u32 seed,
-//                       f32 bias_level_ratio}                    -> kStatus
+//                       f32 bias_level_ratio, u32 bit_ticks, u32 duration_ticks, f32 stop_min,
+//                       f32 stop_max, f32 limit, u32 seed}       -> kStatus
 //   kIdentAbort  0x41  {}                                        -> kStatus
 //   kIdentGet    0x42  {}                                        -> kIdentReply
 //   kIdentReply  0xC2  {u8 phase, u32 ticks, u32 duration_ticks, u8 fault}
@@ -63,13 +62,13 @@ constexpr Wire encode(const IdentStart& s) {
     w.f32(c.amplitude_v);
     w.f32(c.bias_v);
     w.u32(c.bias_half_ticks);
+    w.f32(c.bias_level_ratio);
     w.u32(c.bit_ticks);
     w.u32(c.duration_ticks);
     w.f32(c.soft_min_m);
     w.f32(c.soft_max_m);
     w.f32(c.limit_v);
     w.u32(c.seed);
-    w.f32(c.bias_level_ratio);
   });
 }
 constexpr Wire encode(const IdentReply& r) {
@@ -90,13 +89,13 @@ constexpr bool decode(const Frame& f, IdentStart& out) {
   c.amplitude_v = r.f32();
   c.bias_v = r.f32();
   c.bias_half_ticks = r.u32();
+  c.bias_level_ratio = r.f32();
   c.bit_ticks = r.u32();
   c.duration_ticks = r.u32();
   c.soft_min_m = r.f32();
   c.soft_max_m = r.f32();
   c.limit_v = r.f32();
   c.seed = r.u32();
-  c.bias_level_ratio = r.f32();
   return r.done();
 }
 constexpr bool decode(const Frame& f, IdentReply& out) {
