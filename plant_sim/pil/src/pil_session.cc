@@ -50,6 +50,10 @@ const char* type_name(protocol::Type t) {
   if (t == protocol::kPlantSideType) return "plant side";
   if (t == protocol::kSupervisorSettingsType) return "supervisor settings";
   if (t == protocol::kBenchMotionType) return "motion bench";
+  if (t == protocol::ident_msg::kStart) return "identification start";
+  if (t == protocol::ident_msg::kAbort) return "identification abort";
+  if (t == protocol::ident_msg::kGet) return "identification get";
+  if (t == protocol::ident_msg::kReply) return "identification reply";
   return "unknown";
 }
 
