@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # aquasim board against the QEMU image: status and fault history answer,
 # a drive request is refused there (no ticks of its own) with exit 1 and
-# one line, a bad action or a missing target is a usage error (exit 2).
+# one line, a bad action or a missing target is a usage error (exit 2);
+# a parameter file is applied, stored and read back, a design the board
+# refuses names the board's reason, a bad file is refused before the link.
 # usage: test_aquasim_board.sh AQUASIM IMAGE
 set -u
 aquasim=$1 image=$2
@@ -41,6 +43,46 @@ for bad in "trace-arm --post-ticks 512" "trace-arm --trigger sometimes" "trace-d
   [ $rc -eq 2 ] || { echo "FAILED: '$bad' exit $rc (expected 2)"; fail=1; }
   [ "$(wc -l <<<"$out")" -eq 1 ] || { echo "FAILED: '$bad' printed more than one line: $out"; fail=1; }
   [ ! -e "$tmp/y.csv" ] && [ ! -e "$tmp/y.json" ] || { echo "FAILED: '$bad' wrote a file"; fail=1; }
+done
+# Parameters (docs/commissioning.md, Store and Verify): in one session
+# (the emulated flash lives as long as QEMU) show the boot set, apply a
+# file with Kp 4000, show it (still source defaults, sequence 0), store it,
+# show it (flash slot 0, sequence 1); the last block is the file itself.
+"$aquasim" params --kp 4000 --out "$tmp/axis.txt"
+out=$("$aquasim" board params-show params-apply params-show params-store params-show --params "$tmp/axis.txt" \
+      --pil "$image" 2>&1); rc=$?
+grep -e '^aquasim' -e 'fields sent' -e '^# the board' -e '^design.kp_v_per_m' <<<"$out"
+n=$(grep -c '^[^#]' "$tmp/axis.txt")  # the file's key lines
+[ $rc -eq 0 ] || { echo "FAILED: params-show/apply/store exit $rc"; fail=1; }
+block() { awk -v n="$1" '/^# the board.s active set/{b++} b==n && !/^[0-9]+ fields sent/' <<<"$out"; }
+grep -q '^# the board.s active set: source defaults, sequence 0$' <<<"$(block 1)" || { echo "FAILED: boot set not defaults/0"; fail=1; }
+grep -q '^design.kp_v_per_m = 2500$' <<<"$(block 1)" || { echo "FAILED: boot Kp not 2500"; fail=1; }
+grep -q "^$n fields sent, applied (loop configured); active set: defaults, sequence 0$" <<<"$out" || { echo "FAILED: no applied line"; fail=1; }
+grep -q '^design.kp_v_per_m = 4000$' <<<"$(block 2)" || { echo "FAILED: applied Kp not 4000"; fail=1; }
+grep -q '^# the board.s active set: source defaults, sequence 0$' <<<"$(block 2)" || { echo "FAILED: apply changed the source"; fail=1; }
+grep -q "^$n fields sent, stored; active set: flash slot 0, sequence 1$" <<<"$out" || { echo "FAILED: no stored line"; fail=1; }
+grep -q '^# the board.s active set: source flash slot 0, sequence 1$' <<<"$(block 3)" || { echo "FAILED: stored set not slot 0/1"; fail=1; }
+diff <(block 3 | tail -n +2) "$tmp/axis.txt" || { echo "FAILED: the stored set differs from the file"; fail=1; }
+# A design the board's design check refuses (the filtered differentiator
+# at p_f = 100 rad/s, as tests/target/test_params_qemu.cc): exit 1, the
+# board's reason in one line, nothing after it (the show never runs).
+printf 'design.estimator = differentiator\ndesign.differentiator_bandwidth_rad_s = 100\n' >"$tmp/unstable.txt"
+out=$("$aquasim" board params-store params-show --params "$tmp/unstable.txt" --pil "$image" 2>&1); rc=$?
+echo "$out"
+[ $rc -eq 1 ] || { echo "FAILED: refused design exit $rc (expected 1)"; fail=1; }
+[ "$out" = "aquasim board params-store: design refused by the board: the closed loop with the filtered differentiator is not stable at 1 kHz (|z| >= 1)" ] ||
+  { echo "FAILED: not the board's one-line reason"; fail=1; }
+# Bad files and flags: one line, exit 2, nothing sent (the status action
+# before them would have printed the board's state).
+printf 'design.kp_v_per_m = 40000\n' >"$tmp/range.txt"
+printf 'limits.soft_max_m = 0.7\n' >"$tmp/limits.txt"
+for bad in "status params-store --params $tmp/range.txt" "status params-apply --params $tmp/limits.txt" \
+           "status params-store --params $tmp/missing.txt" "status params-store" "status --params $tmp/axis.txt"; do
+  out=$("$aquasim" board $bad --pil "$image" 2>&1); rc=$?
+  [ $rc -eq 2 ] || { echo "FAILED: '$bad' exit $rc (expected 2)"; fail=1; }
+  [ "$(wc -l <<<"$out")" -eq 1 ] || { echo "FAILED: '$bad' printed more than one line: $out"; fail=1; }
+  ! grep -q '^state ' <<<"$out" || { echo "FAILED: '$bad' reached the board"; fail=1; }
+  echo "$bad: $out"
 done
 rm -rf "$tmp"
 [ $fail -eq 0 ] && echo "test_aquasim_board: all checks passed"

@@ -90,6 +90,12 @@ check "[ $? -eq 2 ] && grep -q 'exclude each other' '$tmp/err.txt'"
 "$aquasim" run --scenario short --pil "$elf" --adc-bits 12 --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
 check "[ $? -eq 2 ] && grep -q \"target's converters are ADC codes\" '$tmp/err.txt' && [ ! -e '$tmp/bad.csv' ]"
 check "[ \$(wc -l <'$tmp/err.txt') -eq 1 ]"
+# A parameter file is not sent by a run over the link: refused before the
+# target starts, one line pointing to aquasim board, exit 2, no CSV.
+"$aquasim" params --kp 4000 --out "$tmp/axis.txt"
+"$aquasim" run --scenario short --params "$tmp/axis.txt" --pil "$elf" --csv "$tmp/bad.csv" 2>"$tmp/err.txt"
+check "[ $? -eq 2 ] && grep -q 'aquasim board params-apply --params FILE' '$tmp/err.txt' && [ ! -e '$tmp/bad.csv' ]"
+check "[ \$(wc -l <'$tmp/err.txt') -eq 1 ]"
 
 # A QEMU that dies or stops mid-run. pid_of_qemu waits (bounded) until a
 # background aquasim has opened QEMU's UART pty, then names the QEMU child;

@@ -1,8 +1,10 @@
 // `aquasim board ACTION... (--serial DEVICE | --pil IMAGE)`: what a person
 // at the bench needs to drive a board over the link (protocol version 2):
 // read its status and fault history, enable / hold / disable, reset a
-// fault, move to a setpoint, keep the link alive. Actions run in the order
-// given, in one session; the first refusal ends the command (exit 1).
+// fault, move to a setpoint, keep the link alive, put a parameter set on
+// it. Actions run in the order given, in one session; the first refusal
+// ends the command (exit 1); bad flags or files are refused before
+// anything is sent (exit 2).
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -23,7 +25,8 @@ namespace {
 
 const char* kActions[] = {"status", "faults", "clear-faults", "enable", "hold", "disable", "reset",
                           "move", "wait", "trace-arm", "trace-trigger", "trace-download", "timing",
-                          "ident-start", "ident-abort", "ident-status"};
+                          "ident-start", "ident-abort", "ident-status", "params-apply", "params-store",
+                          "params-show"};
 
 const char* state_name(std::uint16_t status_word) {
   using S = supervisor::DeviceState;
@@ -78,6 +81,7 @@ Command board_command(BoardOptions& o) {
       number("--ident-bias", "V", "V", o.ident.bias_v, 0.0, 5.0, "ident-start: sliding bias (alternating sign)"),
       number("--ident-bias-ratio", "R", "x bias", o.ident.bias_level_ratio, 1.0, 10.0,
              "ident-start: every second bias period at this multiple of --ident-bias"),
+      params_flag(o.params),
   },
   "actions, in order: status (state, status word, position), faults (the fault history),\n"
   "clear-faults, enable (ACTIVE), hold (HOLD), disable (DISABLED), reset (fault reset with\n"
@@ -90,9 +94,14 @@ Command board_command(BoardOptions& o) {
   "--freeze-wait for the capture to freeze, writes --csv; x1..x3 there are y, xh2, xh3: a board\n"
   "does not know the plant's true state), timing (latency, period, compute; --json).\n"
   "Identification: ident-start (DISABLED only: arms the experiment at the present position,\n"
-  "default settings, --ident-seconds; it runs from the next enable), ident-abort, ident-status.\n",
+  "default settings, --ident-seconds; it runs from the next enable), ident-abort, ident-status.\n"
+  "Parameters: params-apply (every field of --params FILE, then apply: the board designs the\n"
+  "gains and configures the loop; DISABLED only), params-store (every field, then store: the\n"
+  "board's design check, flash, the active set), params-show (the active set as the file\n"
+  "`aquasim params` writes, with its source and sequence number).\n",
   {"ACTION...", "status | faults | clear-faults | enable | hold | disable | reset | move | wait | trace-arm | "
-                "trace-trigger | trace-download | timing | ident-start | ident-abort | ident-status", &o.actions, 1}};
+                "trace-trigger | trace-download | timing | ident-start | ident-abort | ident-status | "
+                "params-apply | params-store | params-show", &o.actions, 1}};
 }
 
 int cmd_board(int argc, char** argv) {
@@ -107,13 +116,20 @@ int cmd_board(int argc, char** argv) {
     if (!known)
       throw UsageError("unknown action '" + a +
                        "' (expected status|faults|clear-faults|enable|hold|disable|reset|move|wait|"
-                       "trace-arm|trace-trigger|trace-download|timing|ident-start|ident-abort|ident-status)");
+                       "trace-arm|trace-trigger|trace-download|timing|ident-start|ident-abort|ident-status|"
+                       "params-apply|params-store|params-show)");
   }
-  bool downloads = false, timing = false;
+  bool downloads = false, timing = false, sends_params = false;
   for (const std::string& a : o.actions) {
     downloads = downloads || a == "trace-download";
     timing = timing || a == "timing";
+    sends_params = sends_params || a == "params-apply" || a == "params-store";
   }
+  if (sends_params && o.params.file.empty()) throw UsageError("params-apply/params-store: give --params FILE");
+  if (!sends_params && !o.params.file.empty()) throw UsageError("--params: only with params-apply or params-store");
+  // The file was read and range-checked when the flag was parsed; the set
+  // as a whole is checked here, before anything is sent.
+  const params::ParamSet set = o.params.resolve();
   if (downloads && o.csv_path.empty()) throw UsageError("trace-download: give --csv FILE");
   if (!downloads && !o.csv_path.empty()) throw UsageError("--csv: only with the trace-download action");
   if (!timing && !o.json_path.empty()) throw UsageError("--json: only with the timing action");
@@ -146,6 +162,9 @@ int cmd_board(int argc, char** argv) {
     const int id = board_ident_action(a, s, o);
     if (id > 0) return 1;
     if (id == 0) continue;
+    const int pa = board_params_action(a, s, set);
+    if (pa > 0) return 1;
+    if (pa == 0) continue;
     if (a == "status") {
       if (!s.heartbeat(st)) return fail(name);
       print_status(st);

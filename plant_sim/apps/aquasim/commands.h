@@ -118,6 +118,8 @@ struct BoardOptions {
   // Identification actions (board_ident.cc).
   double ident_seconds = 0.5;  ///< ident-start: experiment length (the trace capture holds 512 ticks)
   ident::IdentConfig ident{};  ///< ident-start: amplitude, bias, bias ratio (the rest: defaults, hold = position)
+  // Parameter actions (board_params.cc).
+  ParamFlags params;           ///< params-apply/params-store: --params FILE
 };
 
 /// The table of `aquasim board`.
@@ -132,6 +134,12 @@ int board_telemetry_action(const std::string& action, plant_sim::PilSession& s,
 /// ident-abort, ident-status) on an open session: 0 done, 1 refused or
 /// failed (the reason printed), -1 not an identification action.
 int board_ident_action(const std::string& action, plant_sim::PilSession& s, const BoardOptions& o);
+/// Runs one parameter action of `aquasim board` (params-apply,
+/// params-store: stage every field of set, then apply / store; params-show:
+/// print the board's active set as a parameter file) on an open session:
+/// 0 done, 1 refused or failed (the board's reason printed), -1 not a
+/// parameter action.
+int board_params_action(const std::string& action, plant_sim::PilSession& s, const params::ParamSet& set);
 /// `aquasim board ACTION... --serial DEV|--pil IMAGE`: drive a board over the link.
 int cmd_board(int argc, char** argv);
 /// `aquasim identify-run --csv FILE [...]`: the identification experiment in SIL.

@@ -65,6 +65,17 @@ std::string describe(const hal::AdcScale& adc, const hal::DacScale& dac) {
 
 PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   PilResult result;
+  // A run over the link configures the target with the controller config
+  // only (estimator, design, Kp, p_f): the file's plant, limits, sensor,
+  // valve and poles would be silently ignored, so refuse before anything
+  // is started or sent. The set reaches a board with `aquasim board`.
+  if (spec.axis) {
+    result.refused = true;
+    result.error = "--params with --pil/--serial: a run over the link configures the target with the "
+                   "compiled-in design and would ignore the file; put the set on the board with "
+                   "`aquasim board params-apply --params FILE` (or params-store)";
+    return result;
+  }
   PilTarget target;
   // Supervised: under -icount shift=0 the target's compute time is its
   // instruction count, not the host's scheduling, so the overrun monitor

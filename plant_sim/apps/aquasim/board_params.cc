@@ -1,0 +1,134 @@
+// The parameter actions of `aquasim board` (docs/commissioning.md, "Store"
+// and "Verify"): params-apply stages every field of --params FILE on the
+// board (param set, 0x20) and applies it (param command apply: the board
+// designs the gains and configures the loop, DISABLED only); params-store
+// stages it the same way and stores it (the board's design check, two
+// flash copies, the active set; the running loop keeps its configuration);
+// params-show reads every field back (param get, 0x22) and prints the
+// active set in the format `aquasim params` writes, so it diffs against
+// the file. The file was read and validated when the flag was parsed; the
+// board checks every value again and its refusal is printed with its reason.
+#include <cstdio>
+#include <string>
+
+#include "aquaservo/params/design_check.h"
+#include "aquaservo/params/field_table.h"
+#include "aquaservo/params/storage.h"
+#include "aquaservo/params/validate.h"
+#include "aquaservo/plant_sim/param_file.h"
+#include "commands.h"
+
+namespace aquaservo::aquasim {
+
+namespace {
+
+using protocol::ParamOutcome;
+
+std::string source_name(std::uint8_t source) {
+  switch (static_cast<params::Source>(source)) {
+    case params::Source::kDefaults: return "defaults";
+    case params::Source::kSlot0: return "flash slot 0";
+    case params::Source::kSlot1: return "flash slot 1";
+  }
+  return "unknown source " + std::to_string(source);
+}
+
+const char* key_of(std::uint8_t field) {
+  return field < params::kFieldCount ? params::kFields[field].key : "(no such field)";
+}
+
+// The board's reason for a refused param reply, one line.
+std::string refusal(const protocol::ParamReply& r) {
+  switch (r.outcome) {
+    case ParamOutcome::kOk: return "accepted";
+    case ParamOutcome::kValueRefused:
+      return std::string(key_of(r.field)) + ": refused by the board: " +
+             params::describe(static_cast<params::ParamCode>(r.detail));
+    case ParamOutcome::kDesignRefused: {
+      const auto code = static_cast<params::DesignCode>(r.detail);
+      std::string why = std::string("design refused by the board: ") + params::describe(code);
+      if (code == params::DesignCode::kInvalidSet) why += " (" + std::string(key_of(r.field)) + ")";
+      return why;
+    }
+    case ParamOutcome::kNotDisabled:
+      return "refused by the board: the valve may be driven (apply needs DISABLED and no board-timed "
+             "loop running; store needs the valve off)";
+    case ParamOutcome::kStoreFailed:
+      return std::string("store failed on the board: ") +
+             params::describe(static_cast<params::StoreResult>(r.detail));
+    case ParamOutcome::kBadRequest: return "the board did not understand the request";
+  }
+  return "unknown outcome " + std::to_string(static_cast<int>(r.outcome));
+}
+
+// Stages every field of set, then sends op; the first refusal ends it
+// (nothing sent after it but a revert, so no half-staged set is left).
+int send_set(const char* action, plant_sim::PilSession& s, const params::ParamSet& set, protocol::ParamOp op) {
+  protocol::ParamReply r{};
+  const auto link_fail = [&] {
+    std::fprintf(stderr, "aquasim board %s: %s\n", action, s.error().c_str());
+    return 1;
+  };
+  const auto refused = [&] {
+    std::fprintf(stderr, "aquasim board %s: %s\n", action, refusal(r).c_str());
+    protocol::ParamReply ignored{};
+    s.param_command(protocol::ParamOp::kRevert, ignored, 2000);  // staged := active
+    return 1;
+  };
+  for (std::size_t i = 0; i < params::kFieldCount; ++i) {
+    const auto field = static_cast<std::uint8_t>(i);
+    if (!s.param_set(field, params::get(set, params::kFields[i]), r)) return link_fail();
+    if (r.outcome != ParamOutcome::kOk || r.field != field) return refused();
+  }
+  // A design or a flash erase takes milliseconds to about a second.
+  if (!s.param_command(op, r, 5000)) return link_fail();
+  if (r.outcome != ParamOutcome::kOk) return refused();
+  std::printf("%zu fields sent, %s; active set: %s, sequence %u\n", params::kFieldCount,
+              op == protocol::ParamOp::kApply ? "applied (loop configured)" : "stored",
+              source_name(r.source).c_str(), r.seq);
+  return 0;
+}
+
+// Reads every field's active value back; the set is validated before it
+// is printed (the host never trusts what it did not check).
+int show(plant_sim::PilSession& s) {
+  params::ParamSet set = params::kDefaults;
+  protocol::ParamValue v{};
+  std::uint8_t source = 0;
+  std::uint32_t seq = 0;
+  for (std::size_t i = 0; i < params::kFieldCount; ++i) {
+    const auto field = static_cast<std::uint8_t>(i);
+    if (!s.param_get(field, v)) {
+      std::fprintf(stderr, "aquasim board params-show: %s\n", s.error().c_str());
+      return 1;
+    }
+    if (v.field != field || (i > 0 && (v.source != source || v.seq != seq))) {
+      std::fprintf(stderr, "aquasim board params-show: %s: the board answered for another field or set\n",
+                   params::kFields[i].key);
+      return 1;
+    }
+    source = v.source;
+    seq = v.seq;
+    params::set(set, params::kFields[i], v.active);
+  }
+  const params::ParamError e = params::validate(set);
+  if (!e.ok()) {
+    std::fprintf(stderr, "aquasim board params-show: the board's %s does not validate: %s\n",
+                 params::kFields[e.field].key, params::describe(e.code));
+    return 1;
+  }
+  std::printf("# the board's active set: source %s, sequence %u\n%s", source_name(source).c_str(), seq,
+              plant_sim::format_param_file(set).c_str());
+  return 0;
+}
+
+}  // namespace
+
+int board_params_action(const std::string& action, plant_sim::PilSession& s, const params::ParamSet& set) {
+  if (action == "params-apply") return send_set("params-apply", s, set, protocol::ParamOp::kApply);
+  if (action == "params-store") return send_set("params-store", s, set, protocol::ParamOp::kStore);
+  if (action == "params-show") return show(s);
+  return -1;
+}
+
+}  // namespace aquaservo::aquasim
