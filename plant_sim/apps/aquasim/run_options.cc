@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "aquaservo/core/stability.h"
+#include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/plant_sim/fault_spec.h"
 
 #include "aquaservo/plant_sim/pil_image.h"
@@ -191,6 +192,11 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
                   std::sqrt(core::spectral_radius_sq(c)));
     throw cli::UsageError(buf);
   }
+  // A supervised run with the Kalman observer: the innovation monitor
+  // normalises by the filter's own S (docs/supervisor.md), as the loop does
+  // on the target; the pole-placement default stays as it was.
+  if (o.spec.supervised && c.observer_gain == core::ObserverGain::kKalman)
+    o.spec.supervisor = plant_sim::supervisor_config_for(c, o.spec.converters.noise_std_m);
   return true;
 }
 
