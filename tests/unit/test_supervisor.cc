@@ -194,6 +194,8 @@ int main() {
     };
     TickInputs q = healthy(0, ControlWord::kRequestActive, 0.25f);
     int quiet_ticks = 0, mismatches = 0;  // quiet_ticks: ticks in ACTIVE
+    int runaway = 0;                      // ticks left of a run against the command
+    int direction_faults = 0;
     for (std::uint32_t t = 0; t < 200000; ++t) {
       q.tick = t;
       q.position_code = static_cast<std::int32_t>(t % 7);
@@ -217,6 +219,20 @@ int main() {
                                                 : ControlWord::kRequestDisabled);
       } else if (t % 16 == 0) {
         q.control_word = ControlWord::kRequestActive;
+      }
+      // The command: mostly small, now and then a run of one sign above
+      // 1 V long enough (or not) for the valve-direction CUSUM.
+      if (rnd(40) == 0) {
+        static constexpr float kU[] = {0.0f, 0.5f, -0.5f, 1.5f, -1.5f, 3.0f, -3.0f, 1.0f};
+        q.valve_v = kU[rnd(8)];
+      }
+      if (rnd(3000) == 0) q.valve_v = 0.0f / 0.0f;
+      // Now and then the axis runs against a 3 V command (a reversed valve).
+      if (runaway == 0 && rnd(2000) == 0) runaway = 40;
+      if (runaway > 0) {
+        q.valve_v = 3.0f;
+        q.position_m = 0.25f - 2e-5f * static_cast<float>(40 - runaway);
+        --runaway;
       }
       switch (rnd(1500)) {  // rare perturbations, each a different monitor or transition
         case 0: q.position_input = PositionInput::kRange; break;
@@ -243,6 +259,7 @@ int main() {
                         a.restart_estimator == b.restart_estimator && a.setpoint_m == b.setpoint_m &&
                         a.fault_taken == b.fault_taken && a.cause_mask == b.cause_mask;
       if (!same) ++mismatches;
+      if (b.fault_taken == FaultCode::kValveDirection) ++direction_faults;
       if (a.state == DeviceState::kActive) ++quiet_ticks;
       q.dac_written_code = static_cast<std::int32_t>(rnd(3));
       q.enable_written = a.drive;
@@ -252,6 +269,8 @@ int main() {
                 mismatches, quiet_ticks, full.history().total());
     CHECK(mismatches == 0);
     CHECK(full.history().total() > 10);  // the perturbations did trip faults
+    std::printf("  of them valve-direction: %d\n", direction_faults);
+    CHECK(direction_faults > 0);
     CHECK(quiet_ticks > 100000);  // mostly ACTIVE: the quiet path carries most ticks
   }
   return aquaservo::test::finish("test_supervisor");

@@ -28,7 +28,15 @@ inline constexpr float kInnovationCap = 1.0e6f;
 /// most); 6 ticks cover the valve's lag 1/wn = 5.6 ms, after which a
 /// correct valve moves the piston the command's way (docs/supervisor.md).
 inline constexpr float kDirectionMinV = 1.0f;
-inline constexpr std::uint8_t kDirectionRunTicks = 6;
+inline constexpr std::int32_t kDirectionRunTicks = 6;
+
+/// The run after one more command of |u| >= kDirectionMinV: one longer if
+/// the sign (up: positive) is the run's, else a new run of 1; the count is
+/// signed as the command and capped at kDirectionRunTicks.
+constexpr std::int32_t next_run(std::int32_t run, bool up) {
+  if (up) return run > 0 ? (run < kDirectionRunTicks ? run + 1 : run) : 1;
+  return run < 0 ? (run > -kDirectionRunTicks ? run - 1 : run) : -1;
+}
 
 /// A float's magnitude as ordered bits: the sign shifted out, so for two
 /// finite floats |a| <= |b| exactly when magnitude_bits(a) <=
@@ -36,8 +44,9 @@ inline constexpr std::uint8_t kDirectionRunTicks = 6;
 /// integer instructions where a float compare takes four.
 constexpr std::uint32_t magnitude_bits(float x) { return std::bit_cast<std::uint32_t>(x) << 1; }
 
-/// magnitude_bits(kDirectionMinV).
+/// magnitude_bits(kDirectionMinV), and of infinity (above it: NaN).
 inline constexpr std::uint32_t kDirectionMinBits = magnitude_bits(kDirectionMinV);
+inline constexpr std::uint32_t kInfinityBits = 0xFF000000u;
 
 /// Square root from below for configure time (Newton, no libm): x >= 0.
 constexpr float sqrt_below(float x) {
@@ -142,6 +151,7 @@ class Monitors {
       setpoint_m_ = y;
       tube_m_ = y;
       last_code_ = in.position_code;
+      direction_run_ = 0;
       undriven_setpoint_m = y;  // the supervisor's setpoint of an undriven axis
       return true;
     }
@@ -154,9 +164,17 @@ class Monitors {
     // The CUSUM stays at 0 (also false for NaN and inf; an estimator
     // without innovation passes 0).
     if (magnitude_bits(in.innovation_m) > quiet_nu_bits_) return false;
-    // A command of kDirectionMinV or more starts (or continues) a run of
-    // the valve-direction monitor.
-    if (magnitude_bits(in.valve_v) >= kDirectionMinBits) return false;
+    // The valve-direction monitor's run: a command of kDirectionMinV or
+    // more starts or continues it; the tick before the CUSUM starts
+    // (kDirectionRunTicks - 1) and every later one are evaluated in full
+    // (that tick stores y_prev_m_). A NaN command: in full.
+    const std::uint32_t u_bits = std::bit_cast<std::uint32_t>(in.valve_v);
+    std::int32_t run = 0;
+    if ((u_bits << 1) >= kDirectionMinBits) {
+      if ((u_bits << 1) > kInfinityBits) return false;
+      run = next_run(direction_run_, (u_bits >> 31) == 0);
+      if (run >= kDirectionRunTicks - 1 || run <= 1 - kDirectionRunTicks) return false;
+    }
     float travel = 0.0f;
     if (in.position_code == last_code_) {
       if (noise_check_) return false;
@@ -166,15 +184,18 @@ class Monitors {
     }
     travel_m_ = travel;
     last_code_ = in.position_code;
+    direction_run_ = run;
     return true;
   }
 
   /// True when nothing is pending for the next tick: no counter above 0,
-  /// no fault tripped, the CUSUM and the link count at 0, the code known,
-  /// and (driven) the tube reference at rest on the setpoint.
+  /// no fault tripped, the CUSUM, the direction CUSUM and the link count at
+  /// 0, the direction run short of the CUSUM, the code known, and (driven)
+  /// the tube reference at rest on the setpoint.
   constexpr bool at_rest() const {
-    return (live_mask_ | tripped_ | link_silent_ | direction_run_) == 0 && cusum_ == 0.0f && have_code_ &&
-           (!drove_ || tube_m_ == setpoint_m_);
+    return (live_mask_ | tripped_ | link_silent_) == 0 && direction_run_ < kDirectionRunTicks - 1 &&
+           direction_run_ > 1 - kDirectionRunTicks &&
+           cusum_ == 0.0f && direction_m_ == 0.0f && have_code_ && (!drove_ || tube_m_ == setpoint_m_);
   }
 
   /// The monitored value at the last violating tick of fault c, in the
@@ -247,8 +268,8 @@ class Monitors {
   bool have_code_ = false;
   bool drove_ = false;
   std::uint32_t link_silent_ = 0;  // ticks in ACTIVE without a valid command
-  std::uint32_t direction_run_ = 0;  // ticks the command kept one sign at >= kDirectionMinV (capped)
-  bool direction_up_ = false;        // that sign: true positive
+  std::int32_t direction_run_ = 0;   // ticks the command kept one sign at >= kDirectionMinV, signed as
+                                     // the command (capped at +-kDirectionRunTicks); 0: no run
   float direction_m_ = 0.0f;         // CUSUM of the travel against the command, metres
   float y_prev_m_ = 0.0f;            // position of the previous tick (full evaluations only)
 };
@@ -354,17 +375,9 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
     // kDirectionMinV is never quiet).
     {
       const float u = in.valve_v;
-      const bool big = __builtin_fabsf(u) >= kDirectionMinV;
       const bool up = u > 0.0f;
-      if (!big) {
-        direction_run_ = 0;
-      } else if (direction_run_ != 0 && up == direction_up_) {
-        if (direction_run_ < kDirectionRunTicks) ++direction_run_;
-      } else {
-        direction_run_ = 1;
-        direction_up_ = up;
-      }
-      if (direction_run_ >= kDirectionRunTicks) {
+      direction_run_ = __builtin_fabsf(u) >= kDirectionMinV ? next_run(direction_run_, up) : 0;
+      if (direction_run_ == kDirectionRunTicks || direction_run_ == -kDirectionRunTicks) {
         const float dy = y - y_prev_m_;
         direction_m_ += up ? -dy : dy;
         if (direction_m_ < 0.0f) direction_m_ = 0.0f;
