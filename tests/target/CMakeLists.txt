@@ -28,6 +28,14 @@ endfunction()
 aquaservo_add_target_test(test_pil SOURCES test_pil.cc LIBS aquaservo_pil ARGS ${qemu_elf})
 target_link_libraries(test_pil PRIVATE util)  # openpty()
 
+# The identification experiment on the QEMU image, byte for byte the SIL trace.
+aquaservo_add_target_test(test_ident_pil SOURCES test_ident_pil.cc LIBS aquaservo_ident_host ARGS ${qemu_elf})
+target_link_libraries(test_ident_pil PRIVATE util)
+add_test(NAME test_aquasim_ident_pil
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_aquasim_ident_pil.sh $<TARGET_FILE:aquasim> ${qemu_elf})
+set_tests_properties(test_aquasim_ident_pil PROPERTIES LABELS target TIMEOUT 300
+                     FIXTURES_REQUIRED target_images)
+
 aquaservo_add_target_test(test_no_heap SOURCES test_no_heap.cc
                           ARGS arm-none-eabi-nm ${qemu_elf} ${stm32_elf}
                                ${PROJECT_SOURCE_DIR}/build/cortex-m4f-ssi/bin/aquaservo_stm32f4.elf)
@@ -112,3 +120,19 @@ aquaservo_add_target_test(test_pil_supervised SOURCES test_pil_supervised.cc LIB
 # Trace capture and timing download over the link (telemetry group).
 aquaservo_add_target_test(test_trace_qemu SOURCES test_trace_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
+
+# The host refuses lying telemetry (the application behind a pty, its
+# replies altered) and re-requests lost or garbled trace records.
+add_executable(test_telemetry_liar test_telemetry_liar.cc)
+target_include_directories(test_telemetry_liar PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/unit)
+target_link_libraries(test_telemetry_liar PRIVATE aquaservo_pil aquaservo_app util)
+set_target_properties(test_telemetry_liar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME test_telemetry_liar COMMAND test_telemetry_liar)
+set_tests_properties(test_telemetry_liar PROPERTIES LABELS target TIMEOUT 120)
+
+# What the generator and feedforward add to a control tick, every tick of
+# several moves (boundaries, the paced cruise, the scaled deceleration)
+# counted exactly under QEMU one instruction per block (issue 10: <= 80).
+add_test(NAME test_motion_cost_qemu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_cost.sh 80)
+set_tests_properties(test_motion_cost_qemu PROPERTIES LABELS target TIMEOUT 300
+                     FIXTURES_REQUIRED target_images)

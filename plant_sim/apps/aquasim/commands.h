@@ -9,6 +9,7 @@
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/core/config.h"
 #include "design_flags.h"
+#include "aquaservo/ident/experiment.h"
 #include "aquaservo/plant_sim/identify_run.h"
 #include "aquaservo/plant_sim/pil_session.h"
 #include "aquaservo/plant_sim/sensors.h"
@@ -45,6 +46,8 @@ struct IdentifyRunOptions {
   plant_sim::IdentRunSpec spec;
   double duration_s = spec.ident.duration_ticks * 1e-3;  ///< --duration (the experiment's default)
   std::string csv_path;
+  std::string pil_elf;        ///< --pil: run it on the QEMU image
+  std::string serial_device;  ///< --serial: run it on a board in link mode
 };
 
 /// Options of `aquasim identify`.
@@ -112,6 +115,9 @@ struct BoardOptions {
   double freeze_wait_s = 2.0;  ///< trace-download: how long to wait for the capture to freeze
   std::string csv_path;        ///< trace-download: the CSV
   std::string json_path;       ///< timing: the JSON (empty: print only)
+  // Identification actions (board_ident.cc).
+  double ident_seconds = 0.5;  ///< ident-start: experiment length (the trace capture holds 512 ticks)
+  ident::IdentConfig ident{};  ///< ident-start: amplitude, bias, bias ratio (the rest: defaults, hold = position)
 };
 
 /// The table of `aquasim board`.
@@ -122,6 +128,10 @@ cli::Command board_command(BoardOptions& o);
 /// failed (the reason printed), -1 not a telemetry action.
 int board_telemetry_action(const std::string& action, plant_sim::PilSession& s,
                            const protocol::HelloReply& hello, const BoardOptions& o);
+/// Runs one identification action of `aquasim board` (ident-start,
+/// ident-abort, ident-status) on an open session: 0 done, 1 refused or
+/// failed (the reason printed), -1 not an identification action.
+int board_ident_action(const std::string& action, plant_sim::PilSession& s, const BoardOptions& o);
 /// `aquasim board ACTION... --serial DEV|--pil IMAGE`: drive a board over the link.
 int cmd_board(int argc, char** argv);
 /// `aquasim identify-run --csv FILE [...]`: the identification experiment in SIL.

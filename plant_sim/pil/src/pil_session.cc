@@ -48,7 +48,12 @@ const char* type_name(protocol::Type t) {
   }
   if (t == protocol::kMoveToType) return "move-to";
   if (t == protocol::kPlantSideType) return "plant side";
+  if (t == protocol::kSupervisorSettingsType) return "supervisor settings";
   if (t == protocol::kBenchMotionType) return "motion bench";
+  if (t == protocol::ident_msg::kStart) return "identification start";
+  if (t == protocol::ident_msg::kAbort) return "identification abort";
+  if (t == protocol::ident_msg::kGet) return "identification get";
+  if (t == protocol::ident_msg::kReply) return "identification reply";
   return "unknown";
 }
 
@@ -185,6 +190,10 @@ bool PilSession::plant_side(const protocol::PlantSide& p) {
   return request_ok(protocol::encode(p), "plant side");
 }
 
+bool PilSession::supervisor_settings(const protocol::SupervisorSettings& s) {
+  return request_ok(protocol::encode(s), "supervisor settings");
+}
+
 bool PilSession::monitor_set(const protocol::MonitorWire& m) {
   return request_ok(protocol::encode(m), "monitor configuration");
 }
@@ -244,7 +253,8 @@ bool PilSession::tick(const protocol::Tick& t, protocol::TickReply& out) {
   if (!send(protocol::encode(t))) return false;
   protocol::Frame f{};
   if (!await(protocol::device::kTickReply, f, timeout_ms_)) return false;
-  if (!protocol::decode(f, out)) return fail("malformed tick reply");
+  // The decoder refuses an unknown fault code too.
+  if (!protocol::decode(f, out)) return fail("malformed tick reply; session refused");
   if (out.seq != t.seq)
     return fail("tick reply for tick " + std::to_string(out.seq) + " while waiting for tick " +
                 std::to_string(t.seq));
