@@ -4,7 +4,10 @@
 // instructions) reports each tick's compute time. The mean over N
 // supervised ticks (kTick, ACTIVE, at rest on the setpoint) minus the mean
 // over N unsupervised ticks (kSample, same samples) is what supervising
-// costs: the supervisor step, its inputs and the output decision.
+// costs: the supervisor step, its inputs and the output decision (157
+// instructions, of which Supervisor::step's quiet path is 59; the issue's
+// budget of 60 for the supervisor alone is checked by test_supervisor_cost,
+// tests/target/supervisor_cost.sh).
 //
 // usage: test_supervisor_cost_qemu IMAGE.elf
 #include <cstdio>
