@@ -74,9 +74,9 @@ plant_sim::Trace identical(const char* what, const RunSpec& spec, const plant_si
   CHECK(supervised_diffs == 0);
   std::string line = supervision_of(sil);
   if (!line.empty() && line.back() == '\n') line.pop_back();
-  std::printf("%-22s %zu ticks, CSV %s, %zu state/status differences; %s\n", what, sil.rows.size(),
-              csv_of(sil) == csv_of(pil.trace) ? "identical" : "DIFFERENT", supervised_diffs,
-              line.c_str());
+  std::printf("%-22s %zu ticks, CSV %s, %zu state/status differences, slowest reply %d ms; %s\n",
+              what, sil.rows.size(), csv_of(sil) == csv_of(pil.trace) ? "identical" : "DIFFERENT",
+              supervised_diffs, pil.slowest_reply_ms, line.c_str());
   std::fflush(stdout);  // progress, line by line, when stdout is a file
   return sil;
 }
@@ -197,7 +197,12 @@ int main(int argc, char** argv) {
   }
   plant_sim::PilLink link;
   link.path = argv[1];
+  // On a loaded machine (2 cores, load 10) a tick reply under -icount
+  // took up to 0.5 s and now and then beyond aquasim's 2 s; the plant
+  // waits here, and the test is about what the target computes, not when.
+  link.reply_timeout_ms = 10000;
   if (argc == 3) {
+    link.reply_timeout_ms = 30000;
     std::printf("%d campaign runs compared\n", campaign(link));
     return test::finish("test_pil_supervised --campaign");
   }

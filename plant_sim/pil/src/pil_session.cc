@@ -113,6 +113,9 @@ bool PilSession::await(protocol::Type want, protocol::Frame& out, int timeout_ms
       }
       if (f.type == static_cast<std::uint8_t>(want)) {
         out = f;
+        const auto waited = std::chrono::duration_cast<std::chrono::milliseconds>(
+            Clock::now() - (deadline - std::chrono::milliseconds(timeout_ms)));
+        if (waited.count() > slowest_reply_ms_) slowest_reply_ms_ = static_cast<int>(waited.count());
         return true;
       }
       protocol::StatusReply st{};

@@ -59,6 +59,7 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
   std::int32_t output = faults.dac_output(written);
   float y_m = 0.0f;  // the loop's last valid measurement (zero before one)
 
+  session.reset_slowest_reply();
   result.trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);
   for (std::int64_t k = 0; k <= spec.ticks; ++k) {
     const auto x = plant.state();
@@ -104,6 +105,7 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
     if (faults.jammed()) plant.block();
     plant.advance(row.u_v);
   }
+  result.slowest_reply_ms = session.slowest_reply_ms();
   protocol::DeviceStatus st{};
   if (!session.control(supervisor::ControlWord::kRequestDisabled, st)) return failed(session.error());
   result.ok = true;

@@ -57,6 +57,7 @@ struct PilResult {
   bool ok = false;
   std::string error;  ///< one line, set when !ok
   bool refused = false;  ///< the request does not fit the target (usage error, exit 2); nothing ran
+  int slowest_reply_ms = 0;  ///< supervised runs: the longest wait for a tick reply, ms
   Trace trace;
 };
 

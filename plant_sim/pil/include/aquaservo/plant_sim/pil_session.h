@@ -92,6 +92,10 @@ class PilSession {
 
   /// Reason of the last failure.
   const std::string& error() const { return error_; }
+  /// Longest wait for an awaited frame so far, ms (link diagnostics).
+  int slowest_reply_ms() const { return slowest_reply_ms_; }
+  /// Restarts slowest_reply_ms() (e.g. after the connection's hello).
+  void reset_slowest_reply() { slowest_reply_ms_ = 0; }
 
   /// For the clients of other message groups (telemetry_client.h): send
   /// one frame; await a frame of type want (a kStatus refusal fails it);
@@ -126,6 +130,7 @@ class PilSession {
   std::string error_;
   hal::DacScale dac_{};    // the checked hello's DAC, for checking replies
   bool hello_ok_ = false;  // a hello passed check_hello()
+  int slowest_reply_ms_ = 0;  // see slowest_reply_ms()
 };
 
 /// Text for a status code, for error messages.
