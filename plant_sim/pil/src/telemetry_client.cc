@@ -40,6 +40,12 @@ long long now_ms() {
       .count();
 }
 
+// Records asked for per request: 8 x 44 B = 352 B, 31 ms at 115 200 Bd,
+// during which a board's main loop is busy sending and hears nothing; the
+// heartbeat between chunks then keeps its 50 ms link monitor satisfied.
+constexpr std::size_t kChunk = 8;
+static_assert(kChunk <= protocol::kMaxTraceReadCount);
+
 // Every status-word bit the supervisor and the link define.
 constexpr std::uint16_t kStatusDefined =
     supervisor::StatusWord::kStateMask | supervisor::StatusWord::kCausePresent |
@@ -180,8 +186,8 @@ bool TelemetryClient::download(TraceCapture& out, int wait_ms) {
   while (from < i.size) {
     for (int attempt = 0;; ++attempt) {
       std::size_t lo = from;
-      while (lo < i.size && lo < from + protocol::kMaxTraceReadCount && have[lo]) ++lo;
-      const std::size_t end = std::min<std::size_t>(from + protocol::kMaxTraceReadCount, i.size);
+      while (lo < i.size && lo < from + kChunk && have[lo]) ++lo;
+      const std::size_t end = std::min<std::size_t>(from + kChunk, i.size);
       if (lo == end) break;
       std::size_t hi = end;
       while (have[hi - 1]) --hi;
@@ -192,7 +198,7 @@ bool TelemetryClient::download(TraceCapture& out, int wait_ms) {
       if (!read_chunk(i.capture, static_cast<std::uint16_t>(lo), static_cast<std::uint8_t>(hi - lo), out, have))
         return false;
     }
-    from = std::min<std::size_t>(from + protocol::kMaxTraceReadCount, i.size);
+    from = std::min<std::size_t>(from + kChunk, i.size);
   }
   // The records must be the consecutive ticks the info names, the trigger
   // flag exactly on the trigger tick, and a fault trigger on a fault.
