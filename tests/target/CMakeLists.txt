@@ -28,6 +28,14 @@ endfunction()
 aquaservo_add_target_test(test_pil SOURCES test_pil.cc LIBS aquaservo_pil ARGS ${qemu_elf})
 target_link_libraries(test_pil PRIVATE util)  # openpty()
 
+# The identification experiment on the QEMU image, byte for byte the SIL trace.
+aquaservo_add_target_test(test_ident_pil SOURCES test_ident_pil.cc LIBS aquaservo_ident_host ARGS ${qemu_elf})
+target_link_libraries(test_ident_pil PRIVATE util)
+add_test(NAME test_aquasim_ident_pil
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_aquasim_ident_pil.sh $<TARGET_FILE:aquasim> ${qemu_elf})
+set_tests_properties(test_aquasim_ident_pil PROPERTIES LABELS target TIMEOUT 300
+                     FIXTURES_REQUIRED target_images)
+
 aquaservo_add_target_test(test_no_heap SOURCES test_no_heap.cc
                           ARGS arm-none-eabi-nm ${qemu_elf} ${stm32_elf}
                                ${PROJECT_SOURCE_DIR}/build/cortex-m4f-ssi/bin/aquaservo_stm32f4.elf)
@@ -96,6 +104,14 @@ set_tests_properties(test_aquasim_board PROPERTIES LABELS target TIMEOUT 120
 aquaservo_add_target_test(test_supervisor_cost_qemu SOURCES test_supervisor_cost_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
 
+# Issue 8's budget: state machine and monitors add at most 60 Cortex-M4F
+# instructions to a fault-free ACTIVE tick. Supervisor::step alone, built
+# with the target's flags into a bare-metal image and counted instruction
+# by instruction under QEMU (tests/target/supervisor_cost.sh), less an
+# empty call of the same shape.
+add_test(NAME test_supervisor_cost COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_cost.sh 60)
+set_tests_properties(test_supervisor_cost PROPERTIES LABELS target TIMEOUT 120)
+
 # Supervised PIL: the state machine and every fault kind over the link,
 # byte-identical to the host run (QEMU -icount).
 aquaservo_add_target_test(test_pil_supervised SOURCES test_pil_supervised.cc LIBS aquaservo_pil
@@ -113,3 +129,10 @@ target_link_libraries(test_telemetry_liar PRIVATE aquaservo_pil aquaservo_app ut
 set_target_properties(test_telemetry_liar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 add_test(NAME test_telemetry_liar COMMAND test_telemetry_liar)
 set_tests_properties(test_telemetry_liar PROPERTIES LABELS target TIMEOUT 120)
+
+# What the generator and feedforward add to a control tick, every tick of
+# several moves (boundaries, the paced cruise, the scaled deceleration)
+# counted exactly under QEMU one instruction per block (issue 10: <= 80).
+add_test(NAME test_motion_cost_qemu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_cost.sh 80)
+set_tests_properties(test_motion_cost_qemu PROPERTIES LABELS target TIMEOUT 300
+                     FIXTURES_REQUIRED target_images)
