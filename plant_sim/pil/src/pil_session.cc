@@ -86,23 +86,16 @@ bool PilSession::send(const protocol::Wire& w) {
 bool PilSession::await(protocol::Type want, protocol::Frame& out, int timeout_ms) {
   using Clock = std::chrono::steady_clock;
   const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
+  std::uint8_t buf[256];
   for (;;) {
-    // Bytes read past the frame a previous wait returned stay in rx_: a
-    // target may send several frames for one request (a trace read).
-    if (rx_pos_ == rx_len_) {
-      const auto left =
-          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-      if (left <= 0) break;
-      rx_pos_ = 0;
-      rx_len_ = link_.read_some(rx_, sizeof rx_, static_cast<int>(left));
-      if (rx_len_ < 0) {
-        rx_len_ = 0;
-        return fail("target link closed while waiting for a " + std::string(type_name(want)) + " frame");
-      }
-      continue;
-    }
-    {
-      if (parser_.push(rx_[rx_pos_++]) != protocol::ParseResult::kFrame) continue;
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+    if (left <= 0) break;
+    const long n = link_.read_some(buf, sizeof buf, static_cast<int>(left));
+    if (n < 0) return fail("target link closed while waiting for a " +
+                           std::string(type_name(want)) + " frame");
+    for (long i = 0; i < n; ++i) {
+      if (parser_.push(buf[i]) != protocol::ParseResult::kFrame) continue;
       const protocol::Frame& f = parser_.frame();
       if (f.version != protocol::kVersion) {
         // A version-1 target answers a version-2 frame with a version-1

@@ -40,10 +40,13 @@ long long now_ms() {
       .count();
 }
 
-// Records asked for per request: 8 x 44 B = 352 B, 31 ms at 115 200 Bd,
-// during which a board's main loop is busy sending and hears nothing; the
-// heartbeat between chunks then keeps its 50 ms link monitor satisfied.
-constexpr std::size_t kChunk = 8;
+// Records asked for per request: one. The session's wait returns at the
+// first frame it wants and drops what else one read brought (as every
+// request/reply of the link expects), so several replies to one request
+// could be dropped unseen; one record per request also keeps a board's
+// main loop from being busy sending for long (44 B, 3.8 ms at 115 200 Bd),
+// with a heartbeat every 10 ms in between for its link monitor.
+constexpr std::size_t kChunk = 1;
 static_assert(kChunk <= protocol::kMaxTraceReadCount);
 
 // Every status-word bit the supervisor and the link define.

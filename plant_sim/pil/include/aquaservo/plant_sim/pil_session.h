@@ -121,8 +121,6 @@ class PilSession {
   SerialLink& link_;
   int timeout_ms_;
   protocol::FrameParser parser_{};
-  std::uint8_t rx_[256]{};  // bytes read from the link, parsed up to rx_pos_
-  long rx_len_ = 0, rx_pos_ = 0;
   std::string error_;
   hal::DacScale dac_{};    // the checked hello's DAC, for checking replies
   bool hello_ok_ = false;  // a hello passed check_hello()

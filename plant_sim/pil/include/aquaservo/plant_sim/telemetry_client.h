@@ -56,8 +56,8 @@ class TelemetryClient {
   /// Where the capture is (checked).
   bool info(protocol::TraceInfo& out);
   /// Downloads a frozen capture; waits up to wait_ms for it to freeze,
-  /// keeping the link alive with heartbeats meanwhile. Records are read in
-  /// chunks of 8 (a heartbeat between chunks); one that does not arrive (lost, or dropped for its
+  /// keeping the link alive with heartbeats meanwhile. Records are read one
+  /// per request (heartbeats between); one that does not arrive (lost, or dropped for its
   /// CRC) is asked for again, up to 4 times.
   bool download(TraceCapture& out, int wait_ms);
   /// Takes a timing snapshot on the target and downloads its four histograms.
