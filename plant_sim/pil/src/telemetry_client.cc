@@ -40,6 +40,15 @@ long long now_ms() {
       .count();
 }
 
+// Records asked for per request: one. The session's wait returns at the
+// first frame it wants and drops what else one read brought (as every
+// request/reply of the link expects), so several replies to one request
+// could be dropped unseen; one record per request also keeps a board's
+// main loop from being busy sending for long (44 B, 3.8 ms at 115 200 Bd),
+// with a heartbeat every 10 ms in between for its link monitor.
+constexpr std::size_t kChunk = 1;
+static_assert(kChunk <= protocol::kMaxTraceReadCount);
+
 // Every status-word bit the supervisor and the link define.
 constexpr std::uint16_t kStatusDefined =
     supervisor::StatusWord::kStateMask | supervisor::StatusWord::kCausePresent |
@@ -180,8 +189,8 @@ bool TelemetryClient::download(TraceCapture& out, int wait_ms) {
   while (from < i.size) {
     for (int attempt = 0;; ++attempt) {
       std::size_t lo = from;
-      while (lo < i.size && lo < from + protocol::kMaxTraceReadCount && have[lo]) ++lo;
-      const std::size_t end = std::min<std::size_t>(from + protocol::kMaxTraceReadCount, i.size);
+      while (lo < i.size && lo < from + kChunk && have[lo]) ++lo;
+      const std::size_t end = std::min<std::size_t>(from + kChunk, i.size);
       if (lo == end) break;
       std::size_t hi = end;
       while (have[hi - 1]) --hi;
@@ -192,7 +201,7 @@ bool TelemetryClient::download(TraceCapture& out, int wait_ms) {
       if (!read_chunk(i.capture, static_cast<std::uint16_t>(lo), static_cast<std::uint8_t>(hi - lo), out, have))
         return false;
     }
-    from = std::min<std::size_t>(from + protocol::kMaxTraceReadCount, i.size);
+    from = std::min<std::size_t>(from + kChunk, i.size);
   }
   // The records must be the consecutive ticks the info names, the trigger
   // flag exactly on the trigger tick, and a fault trigger on a fault.
