@@ -102,7 +102,8 @@ void refusals() {
                {"limit 10.5", c, E::kLimit}, {"amp+bias > limit", c, E::kLimit},
                {"window below soft min", c, E::kWindow}, {"window reversed", c, E::kWindow},
                {"NaN hold", c, E::kHold}, {"hold on the window edge", c, E::kHold},
-               {"position outside window", c, E::kPosition}};
+               {"position outside window", c, E::kPosition}, {"bias ratio 0.5", c, E::kBiasRatio},
+               {"bias x ratio > limit", c, E::kLimit}};
   bad[0].c.amplitude_v = 0.0f;
   bad[1].c.bias_v = 5.5f;
   bad[2].c.bias_v = std::nanf("");
@@ -117,6 +118,8 @@ void refusals() {
   bad[11].c.hold_m = std::nanf("");
   bad[12].c.hold_m = bad[12].c.soft_min_m;
   bad[13].c.soft_min_m = 0.3f, bad[13].c.hold_m = 0.35f;  // the axis is at 0.25 m
+  bad[14].c.bias_level_ratio = 0.5f;
+  bad[15].c.bias_v = 4.0f, bad[15].c.bias_level_ratio = 2.5f;  // 0.16 + 10 V
   for (const Bad& x : bad) {
     std::uint8_t d = 0;
     const Status s = start(b, a, x.c, &d);
