@@ -106,8 +106,12 @@ int cmd_identify_run(int argc, char** argv) {
   if (o.pil_elf.empty() && o.serial_device.empty()) {
     trace = plant_sim::run_identification(o.spec, &state);
   } else {
-    const plant_sim::PilLink link{o.pil_elf.empty() ? plant_sim::PilLink::Kind::kSerial : plant_sim::PilLink::Kind::kQemu,
-                                  o.pil_elf.empty() ? o.serial_device : o.pil_elf};
+    plant_sim::PilLink link{o.pil_elf.empty() ? plant_sim::PilLink::Kind::kSerial : plant_sim::PilLink::Kind::kQemu,
+                            o.pil_elf.empty() ? o.serial_device : o.pil_elf};
+    // QEMU shares this host's cores: under load it can stall for seconds
+    // (a 20 s run once waited 2 s for tick 14218's reply). The board's link
+    // monitor is set to 10 s for the run; a reply may take as long.
+    if (link.kind == plant_sim::PilLink::Kind::kQemu) link.reply_timeout_ms = 10000;
     plant_sim::IdentPilResult pil = plant_sim::run_identification_pil(o.spec, link);
     if (!pil.ok && pil.refused) throw cli::UsageError(pil.error);
     if (!pil.ok) throw cli::RunError(pil.error);
