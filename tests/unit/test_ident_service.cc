@@ -299,8 +299,18 @@ void own_ticks() {
   CHECK(status_of(exchange(b, a, protocol::encode(core::ControllerConfig{}))).status == Status::kOk);
   app::aquaservo_on_tick();
   CHECK(a.state() == State::kDisabled);
-  CHECK(start(b, a, short_run()) == Status::kOk);
+  // The controller runs first, elsewhere (0.30 m), so that its observer
+  // holds a state the experiment makes stale.
+  b.sample = {code_of(0.30), 0, 0, false};
   protocol::DeviceStatus ds{};
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Control{kActive})), ds));
+  for (int k = 0; k < 5; ++k) app::aquaservo_on_tick();
+  CHECK(a.state() == State::kActive && std::fabs(a.loop().last_command().estimate(0, 0) - 0.30f) < 1e-4f);
+  CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Control{kDisabled})), ds));
+  b.sample = {code_of(kHoldM), 0, 0, false};
+  app::aquaservo_on_tick();
+  CHECK(a.state() == State::kDisabled);
+  CHECK(start(b, a, short_run()) == Status::kOk);
   CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Control{kActive})), ds));
   CHECK(b.watchdog);
   int ticks = 0;
@@ -316,6 +326,14 @@ void own_ticks() {
   CHECK(b.enabled_without_watchdog == 0);
   app::aquaservo_on_tick();
   CHECK(a.state() == State::kFaultHold && b.valve_enabled);
+  // The controller holds, its observer re-primed at the position: at rest
+  // on the hold setpoint its command is ~0 V (the experiment's would be
+  // the 0.8 V bias plus the PRBS).
+  const double u = hal::counts_to_volts(b.valve_code, hal::kIdealDac);
+  std::printf("own ticks: FAULT_HOLD command %.3g V, estimate %.6f m\n", u,
+              static_cast<double>(a.loop().last_command().estimate(0, 0)));
+  CHECK(std::fabs(u) < 0.05);
+  CHECK(std::fabs(a.loop().last_command().estimate(0, 0) - kHoldM) < 1e-6);
 }
 
 }  // namespace
