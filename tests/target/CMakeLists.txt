@@ -104,6 +104,14 @@ set_tests_properties(test_aquasim_board PROPERTIES LABELS target TIMEOUT 120
 aquaservo_add_target_test(test_supervisor_cost_qemu SOURCES test_supervisor_cost_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
 
+# Issue 8's budget: state machine and monitors add at most 60 Cortex-M4F
+# instructions to a fault-free ACTIVE tick. Supervisor::step alone, built
+# with the target's flags into a bare-metal image and counted instruction
+# by instruction under QEMU (tests/target/supervisor_cost.sh), less an
+# empty call of the same shape.
+add_test(NAME test_supervisor_cost COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_cost.sh 60)
+set_tests_properties(test_supervisor_cost PROPERTIES LABELS target TIMEOUT 120)
+
 # Supervised PIL: the state machine and every fault kind over the link,
 # byte-identical to the host run (QEMU -icount).
 aquaservo_add_target_test(test_pil_supervised SOURCES test_pil_supervised.cc LIBS aquaservo_pil
@@ -112,3 +120,19 @@ aquaservo_add_target_test(test_pil_supervised SOURCES test_pil_supervised.cc LIB
 # Trace capture and timing download over the link (telemetry group).
 aquaservo_add_target_test(test_trace_qemu SOURCES test_trace_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
+
+# The host refuses lying telemetry (the application behind a pty, its
+# replies altered) and re-requests lost or garbled trace records.
+add_executable(test_telemetry_liar test_telemetry_liar.cc)
+target_include_directories(test_telemetry_liar PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/unit)
+target_link_libraries(test_telemetry_liar PRIVATE aquaservo_pil aquaservo_app util)
+set_target_properties(test_telemetry_liar PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_test(NAME test_telemetry_liar COMMAND test_telemetry_liar)
+set_tests_properties(test_telemetry_liar PROPERTIES LABELS target TIMEOUT 120)
+
+# What the generator and feedforward add to a control tick, every tick of
+# several moves (boundaries, the paced cruise, the scaled deceleration)
+# counted exactly under QEMU one instruction per block (issue 10: <= 80).
+add_test(NAME test_motion_cost_qemu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_cost.sh 80)
+set_tests_properties(test_motion_cost_qemu PROPERTIES LABELS target TIMEOUT 300
+                     FIXTURES_REQUIRED target_images)

@@ -32,21 +32,13 @@ class TelemetryService {
   static constexpr bool handles(std::uint8_t type) { return protocol::telemetry::is_request(type); }
 
   /// Records one supervised tick of loop (its outputs out, the status word
-  /// the link reports). Tick context; O(1) (trace_ring.h for the cost).
+  /// the link reports). Tick context; O(1). Idle or frozen it is one load
+  /// and a branch inline; recording is out of line so that the tick path
+  /// keeps its shape (tick_supervised stays inlined into the tick entry,
+  /// the ring's fill is a leaf beside the supervisor's step on the stack).
   template <class Loop>
   void record(const Loop& loop, const supervisor::TickOutputs& out, std::uint16_t status_word) {
-    if (!recording()) return;
-    trace::TraceSample s;
-    s.tick = loop.supervised_ticks() - 1u;
-    s.position_m = loop.last_measurement().position_m;
-    s.setpoint_m = loop.setpoint();
-    s.valve_code = loop.last_valve_code();
-    for (int i = 0; i < 3; ++i) s.estimate[i] = loop.last_command().estimate(i, 0);
-    s.cause_mask = static_cast<std::uint16_t>(out.cause_mask);
-    s.status_word = status_word;
-    s.fault_taken = static_cast<std::uint8_t>(out.fault_taken);
-    s.flags = loop.valve_enabled() ? trace::kFlagEnabled : std::uint8_t{0};
-    ring_.record(s);
+    if (ring_.recording()) record_now(loop, out, status_word);
   }
 
   /// Answers one telemetry request on board's link (every request gets its
@@ -73,10 +65,23 @@ class TelemetryService {
       board.mask_ticks(false);
       return send(board, protocol::encode(i));
     }
-    // kTimingSnapshot: a consistent copy (the recorder's sequence counter;
-    // the tick never waits), off the stack: it is 14 KB.
-    while (!timing.try_read(snapshot_)) {
+    // kTimingSnapshot: a copy off the stack (it is 14 KB), one histogram at
+    // a time, each consistent in itself (the recorder's sequence counter;
+    // the tick never waits). On a board timing its own ticks one
+    // histogram's copy (about 3 600 instructions, under 0.3 ms at 16 MHz)
+    // must fit between two ticks: after a first attempt that a tick
+    // overran, each attempt starts right after a tick (the sequence moved;
+    // at most two periods' wait). A tick may fall between two histograms,
+    // so their counts may differ by the ticks the copy spanned. Refused as
+    // busy, never a hang, if 8 attempts in a row were overrun.
+    snapshot_taken_ = false;  // until every part is copied
+    for (std::uint8_t h = 0; h < static_cast<std::uint8_t>(protocol::TimingHistogram::kCount); ++h) {
+      const auto which = static_cast<protocol::TimingHistogram>(h);
+      if (!copy_part(board, timing, which, pick(snapshot_, which)))
+        return status(board, f.type, protocol::Status::kBusy, h);
     }
+    snapshot_.missed = timing.missed();
+    snapshot_.period.reference = timing.period_reference();
     ++snapshot_id_;
     snapshot_taken_ = true;
     send(board, protocol::encode(protocol::TimingSummary{
@@ -93,8 +98,20 @@ class TelemetryService {
   using Bins = timing::LogBins<5>;
   static constexpr std::uint8_t kSubBits = 5;
 
-  bool recording() const {
-    return ring_.phase() == trace::Phase::kArmed || ring_.phase() == trace::Phase::kTriggered;
+  template <class Loop>
+  [[gnu::noinline]] void record_now(const Loop& loop, const supervisor::TickOutputs& out,
+                                    std::uint16_t status_word) {
+    ring_.record_with([&](trace::TraceSample& s) {
+      s.tick = loop.supervised_ticks() - 1u;
+      s.position_m = loop.last_measurement().position_m;
+      s.setpoint_m = out.setpoint_m;  // what the supervisor decided (the run CSV's r, the tick reply's)
+      s.valve_code = loop.last_valve_code();
+      for (int i = 0; i < 3; ++i) s.estimate[i] = loop.last_command().estimate(i, 0);
+      s.cause_mask = static_cast<std::uint16_t>(out.cause_mask);
+      s.status_word = status_word;
+      s.fault_taken = static_cast<std::uint8_t>(out.fault_taken);
+      s.flags = loop.valve_enabled() ? trace::kFlagEnabled : std::uint8_t{0};
+    });
   }
 
   protocol::TraceInfo info() const {
@@ -155,7 +172,7 @@ class TelemetryService {
     if (q.from >= Bins::kCount)
       return status(board, f.type, protocol::Status::kBadValue,
                     static_cast<std::uint8_t>(protocol::TelemetryRefusal::kHistogram));
-    const timing::HistogramData<>& h = histogram(q.histogram);
+    const timing::HistogramData<>& h = pick(snapshot_, q.histogram);
     protocol::TimingBins b{};
     b.snapshot = snapshot_id_;
     b.histogram = q.histogram;
@@ -174,12 +191,30 @@ class TelemetryService {
     send(board, protocol::encode(b));
   }
 
-  const timing::HistogramData<>& histogram(protocol::TimingHistogram h) const {
+  template <class B>
+  static bool copy_part(B& board, const timing::TimingRecorder& timing, protocol::TimingHistogram which,
+                        timing::HistogramData<>& out) {
+    const auto part = static_cast<timing::TimingRecorder::Part>(which);
+    if (timing.try_read_part(part, out)) return true;
+    const std::uint32_t period = board.timestamp_hz() / 1000u;
+    for (int attempt = 1; attempt < 8; ++attempt) {
+      const std::uint32_t s0 = timing.sequence();
+      const std::uint32_t t0 = board.timestamp();
+      while (timing.sequence() == s0 && board.timestamp() - t0 < 2u * period) {
+      }
+      if (timing.try_read_part(part, out)) return true;
+    }
+    return false;
+  }
+
+  // One histogram of a snapshot (const or not), in kTimingRead's order.
+  template <class Snapshot>
+  static auto& pick(Snapshot& snap, protocol::TimingHistogram h) {
     switch (h) {
-      case protocol::TimingHistogram::kLatency: return snapshot_.latency;
-      case protocol::TimingHistogram::kPeriodEarly: return snapshot_.period.early;
-      case protocol::TimingHistogram::kPeriodLate: return snapshot_.period.late;
-      default: return snapshot_.compute;
+      case protocol::TimingHistogram::kLatency: return snap.latency;
+      case protocol::TimingHistogram::kPeriodEarly: return snap.period.early;
+      case protocol::TimingHistogram::kPeriodLate: return snap.period.late;
+      default: return snap.compute;
     }
   }
 
