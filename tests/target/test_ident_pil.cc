@@ -2,7 +2,8 @@
 // (run_identification_pil: the board's IdentService under its supervisor,
 // the plant here in lockstep) against the SIL run (run_identification):
 // the trace CSV is the same byte for byte, with 5 um of seeded sensor
-// noise, on the nonlinear plant and for a run the stop window ends; the
+// noise, on the nonlinear plant and for a run the stop window ends (that
+// one through the --serial path, on a QEMU pty); the
 // output-error fit on the board's trace recovers the linear plant within
 // 1 %; settings the host accepts but the board's soft limits do not are
 // refused with the board's reason, and nothing runs.
@@ -104,9 +105,19 @@ int main(int argc, char** argv) {
   stop.ident.bias_level_ratio = 1.0f;
   stop.ident.bias_half_ticks = 3000;
   stop.ident.duration_ticks = 1500;
-  const plant_sim::IdentPilResult s = compare("stop window", stop, link);
-  CHECK(s.final_state == ident::IdentState::kSoftLimit && s.target.phase == protocol::IdentPhase::kStopped);
-  CHECK(s.target.ticks < 1500);
+  // Through the --serial path (a board on a serial device), here the pty
+  // of a QEMU started separately (under -icount, as --pil starts it).
+  {
+    plant_sim::QemuProcess q;
+    std::string err;
+    CHECK(q.start("qemu-system-arm", argv[1], {"-icount", "shift=0"}, 5000, err));
+    if (!err.empty()) std::fprintf(stderr, "%s\n", err.c_str());
+    PilLink serial{PilLink::Kind::kSerial, q.pty()};
+    serial.reply_timeout_ms = 10000;
+    const plant_sim::IdentPilResult s = compare("stop window (serial pty)", stop, serial);
+    CHECK(s.final_state == ident::IdentState::kSoftLimit && s.target.phase == protocol::IdentPhase::kStopped);
+    CHECK(s.target.ticks < 1500);
+  }
 
   // 4. A stop window beyond the board's soft limits (0.498 m): valid for
   // the experiment itself, refused by the board with its reason.
