@@ -11,6 +11,7 @@
 
 #include "aquaservo/plant_sim/linearise.h"
 #include "aquaservo/plant_sim/montecarlo.h"
+#include "aquaservo/plant_sim/sil_run.h"
 #include "check.h"
 
 using namespace aquaservo;
@@ -92,10 +93,68 @@ void test_sample() {
   CHECK(plant_sim::percentile(ts[1], 0) > 0.25 && plant_sim::percentile(ts[1], 100) < 0.62);
 }
 
+// The same sample with the loop's optional integral action (setpoint
+// trim, wi = 5 rad/s, design.integral_rad_s): the standing error that kept
+// a quarter of the short steps out of the band is integrated away, so
+// every plant settles both steps, and nothing is left oscillating.
+void test_sample_integral() {
+  constexpr int kPlants = 300;
+  const std::vector<plant_sim::McResult> res = plant_sim::run_montecarlo(kPlants, 1, {}, true, 5.0);
+  int settled[2] = {0, 0};
+  std::vector<double> ts[2];
+  for (const plant_sim::McResult& r : res)
+    for (int s = 0; s < 2; ++s) {
+      const double band = s == 0 ? 1e-4 : 6e-4;
+      CHECK(r.residual_pp_m[s] < band);
+      if (r.settled[s]) {
+        ++settled[s];
+        ts[s].push_back(r.settling_time_s[s]);
+      }
+    }
+  std::printf("%d plants, seed 1, integral action 5 rad/s: short %d settled (p50 %.3f s, p95 %.3f s), "
+              "long %d settled (p50 %.3f s)\n",
+              kPlants, settled[0], plant_sim::percentile(ts[0], 50), plant_sim::percentile(ts[0], 95),
+              settled[1], plant_sim::percentile(ts[1], 50));
+  CHECK(settled[0] == kPlants && settled[1] == kPlants);
+}
+
+// The integral action on the worst corner for a standing error (1 %
+// overlap, 5e-13 leakage, 300 N friction): no error left and no limit
+// cycle through the overlap's dead band over 3 s; off, the default, the
+// error is the P loop's g u_hold.
+void test_integral_corner() {
+  plant_sim::CylinderParams p = plant_sim::nonlinear_defaults();
+  p.overlap = 0.01;
+  p.leak_m3_per_s_pa = 5e-13;
+  p.coulomb_n = 300.0;
+  for (double wi : {0.0, 5.0}) {
+    plant_sim::RunSpec spec;
+    spec.scenario = plant_sim::Scenario::kShort;
+    spec.plant = plant_sim::PlantKind::kNonlinear;
+    spec.cylinder_given = true;
+    spec.cylinder = p;
+    spec.ticks = 3000;
+    params::ParamSet set{};
+    set.valve_extend_retract_ratio = plant_sim::extend_retract_ratio(p);
+    set.design_integral_rad_s = wi;
+    spec.axis = set;
+    const plant_sim::Trace t = plant_sim::run_sil(spec);
+    const plant_sim::Summary m = plant_sim::summarize(t, 0.275);
+    const double pp = plant_sim::peak_to_peak(t, 2.7, 3.01);
+    std::printf("corner, integral %g rad/s: settled %d in %.3f s, error at 3 s %.1f um, last 0.3 s moves %.2f um\n",
+                wi, m.settled ? 1 : 0, m.settling_time_s, 1e6 * m.final_error_m, 1e6 * pp);
+    CHECK(pp < 2e-6);
+    if (wi == 0.0) CHECK(!m.settled && std::fabs(m.final_error_m) > 1e-4);
+    if (wi > 0.0) CHECK(m.settled && std::fabs(m.final_error_m) < 5e-6 && m.settling_time_s < 0.6);
+  }
+}
+
 }  // namespace
 
 int main() {
   test_draw_ranges();
   test_sample();
+  test_sample_integral();
+  test_integral_corner();
   return aquaservo::test::finish("test_montecarlo");
 }

@@ -42,6 +42,8 @@ cli::Command montecarlo_command(MonteCarloOptions& o) {
           "nonlinear plants drawn in stated ranges through the short and long steps (nominal design)", {
       cli::integer("--plants", "N", "", o.plants, 1, 100000, "number of plants drawn"),
       cli::integer("--seed", "S", "", o.seed, 0, UINT64_MAX, "seed of the draw (logged)"),
+      cli::number("--integral", "W", "rad/s", o.integral_rad_s, 0.0, 20.0,
+                  "outer-loop integral action wi of every plant's loop (design.integral_rad_s; 0: off)"),
       cli::output("--json", o.json_path, "results as JSON", cli::kStdoutAllowed),
       cli::output("--svg", o.svg_path, "settling-time histograms"),
   }, "ranges: docs/results.md (Monte Carlo); a run settles when it stays in the 2 % band to the end of 1 s."};
@@ -51,15 +53,16 @@ int cmd_montecarlo(int argc, char** argv) {
   MonteCarloOptions o;
   if (!cli::parse(montecarlo_command(o), argc, argv)) return 0;
   std::FILE* report = o.json_path == "-" ? stderr : stdout;
-  std::fprintf(report, "aquabench montecarlo: %d nonlinear plants, seed %llu\n", o.plants,
-               static_cast<unsigned long long>(o.seed));
+  std::fprintf(report, "aquabench montecarlo: %d nonlinear plants, seed %llu, integral action %g rad/s\n",
+               o.plants, static_cast<unsigned long long>(o.seed), o.integral_rad_s);
   const std::vector<plant_sim::McResult> results =
       plant_sim::run_montecarlo(o.plants, o.seed, [](int i, int n) {
         if (i % 100 == 0 || i == n) std::fprintf(stderr, "\r  %d/%d plants", i, n);
         if (i == n) std::fputc('\n', stderr);
-      });
+      }, true, o.integral_rad_s);
 
-  std::string json = "{\n  \"plants\": " + std::to_string(o.plants) + ", \"seed\": " + std::to_string(o.seed);
+  std::string json = "{\n  \"plants\": " + std::to_string(o.plants) + ", \"seed\": " + std::to_string(o.seed) +
+                     ", \"integral_rad_s\": " + json_number(o.integral_rad_s);
   std::vector<plant_sim::Panel> panels;
   std::fprintf(report, "  step   settled   offset  oscill.  ts p5    p50     p95     max [s]  overshoot p50  p95 [%%]\n");
   for (int s = 0; s < 2; ++s) {
@@ -102,7 +105,8 @@ int cmd_montecarlo(int argc, char** argv) {
   if (!o.svg_path.empty())
     cli::write_output("--svg", o.svg_path,
                       plant_sim::render_svg("Monte Carlo: " + std::to_string(o.plants) +
-                                                " nonlinear plants, seed " + std::to_string(o.seed),
+                                                " nonlinear plants, seed " + std::to_string(o.seed) +
+                                                (o.integral_rad_s > 0.0 ? ", integral action " + cli::shortest(o.integral_rad_s) + " rad/s" : ""),
                                             panels));
   return 0;
 }

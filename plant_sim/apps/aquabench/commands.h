@@ -45,6 +45,7 @@ struct TargetOptions {
 struct MonteCarloOptions {
   int plants = 10000;
   std::uint64_t seed = 1;
+  double integral_rad_s = 0.0;  ///< --integral: every loop's integral action (0: off)
   std::string json_path;
   std::string svg_path;
 };

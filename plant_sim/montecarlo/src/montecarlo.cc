@@ -35,12 +35,13 @@ double extend_retract_ratio(const CylinderParams& p) {
   return std::sqrt(p.piston_area_m2 / p.annulus_area_m2);
 }
 
-McResult run_plant(const CylinderParams& p, bool compensate) {
+McResult run_plant(const CylinderParams& p, bool compensate, double integral_rad_s) {
   McResult out{};
   // The nominal parameter set: the paper's plant and gains; with the
   // direction compensation from the cylinder's areas (a datasheet value).
   params::ParamSet set{};
   if (compensate) set.valve_extend_retract_ratio = extend_retract_ratio(p);
+  set.design_integral_rad_s = integral_rad_s;
   const Scenario scenarios[2] = {Scenario::kShort, Scenario::kLong};
   for (int i = 0; i < 2; ++i) {
     RunSpec spec;
@@ -66,14 +67,15 @@ McResult run_plant(const CylinderParams& p, bool compensate) {
 }
 
 std::vector<McResult> run_montecarlo(int n, std::uint64_t seed,
-                                     const std::function<void(int, int)>& progress, bool compensate) {
+                                     const std::function<void(int, int)>& progress, bool compensate,
+                                     double integral_rad_s) {
   const CylinderParams base = nonlinear_defaults();
   const McRanges ranges;
   GaussianNoise rng(seed);
   std::vector<McResult> results;
   results.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    results.push_back(run_plant(draw_plant(base, ranges, rng), compensate));
+    results.push_back(run_plant(draw_plant(base, ranges, rng), compensate, integral_rad_s));
     if (progress) progress(i + 1, n);
   }
   return results;

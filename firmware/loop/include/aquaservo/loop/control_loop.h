@@ -42,6 +42,15 @@ struct Axis {
   /// u < 0 x valve_retract_scale. 1 and 1 (the default) change no bit.
   float valve_extend_scale = 1.0f;
   float valve_retract_scale = 1.0f;  ///< see valve_extend_scale
+  /// Optional integral action of the outer loop, as a setpoint trim: each
+  /// setpoint-mode tick with |r - y| < integral_band_m the trim grows by
+  /// integral_per_tick (r - y), bounded by +-integral_limit_m, and the
+  /// controller is given r + trim (the paper's law is unchanged; it is
+  /// Kp (r - y) + Kp wi integral(r - y) - K xh). 0 (the default): off, and
+  /// the setpoint is never touched.
+  float integral_per_tick = 0.0f;
+  float integral_band_m = 0.0f;   ///< see integral_per_tick
+  float integral_limit_m = 0.0f;  ///< see integral_per_tick
   bool sensor_scale_given = false;  ///< true: position = sensor_offset_m + code x sensor_m_per_count
   float sensor_m_per_count = 0.0f;  ///< sensor scale when given
   float sensor_offset_m = 0.0f;     ///< sensor offset when given
@@ -97,6 +106,7 @@ class ControlLoop {
     estimator_ = cfg.estimator;
     setpoint_m_ = cfg.setpoint_m;
     fault_ = Fault::kNone;
+    trim_m_ = 0.0f;
     return err;
   }
 
@@ -240,7 +250,7 @@ class ControlLoop {
         in.move_reference_m = generator_.reference().position_m;
       } else {
         if (mode_ != Mode::kSetpoint) set_mode_setpoint(out.setpoint_m);  // HOLD, a new setpoint
-        controller_.set_setpoint(out.setpoint_m);
+        controller_.set_setpoint(trimmed(out.setpoint_m));
         last_ = controller_.step(measurement_);
       }
       in.valve_v = last_.valve_v;
@@ -330,7 +340,10 @@ class ControlLoop {
       return finish(t0);
     }
     switch (mode_) {
-      case Mode::kSetpoint: last_ = controller_.step(measurement_); break;
+      case Mode::kSetpoint:
+        if (axis_.integral_per_tick != 0.0f) controller_.set_setpoint(trimmed(setpoint_m_));
+        last_ = controller_.step(measurement_);
+        break;
       case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step()); break;
       case Mode::kStreamed: last_ = controller_.step(measurement_, streamed_); break;
     }
@@ -345,6 +358,16 @@ class ControlLoop {
   // compensation (exact x 1 by default), then the wiring sign (x 1 or x -1).
   float valve_out(float u_v) const {
     return axis_.valve_sign * (u_v * (u_v > 0.0f ? axis_.valve_extend_scale : axis_.valve_retract_scale));
+  }
+
+  // The setpoint the controller gets: r itself, or r + the integral trim.
+  float trimmed(float r_m) {
+    if (axis_.integral_per_tick == 0.0f) return r_m;
+    const float e = r_m - measurement_.position_m;
+    if (e < axis_.integral_band_m && e > -axis_.integral_band_m) trim_m_ += axis_.integral_per_tick * e;
+    if (trim_m_ > axis_.integral_limit_m) trim_m_ = axis_.integral_limit_m;
+    if (trim_m_ < -axis_.integral_limit_m) trim_m_ = -axis_.integral_limit_m;
+    return r_m + trim_m_;
   }
 
   // A healthy tick's end: compute time, and the watchdog only when the
@@ -398,6 +421,7 @@ class ControlLoop {
   core::Estimator estimator_ = core::Estimator::kObserver;
   Fault fault_ = Fault::kNotConfigured;
   float setpoint_m_ = 0.0f;
+  float trim_m_ = 0.0f;      // integral action's setpoint trim (Axis::integral_per_tick)
   bool drive_ = true;
   bool enable_allowed_ = true;
   core::Measurement<float> measurement_{};

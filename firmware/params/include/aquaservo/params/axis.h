@@ -43,6 +43,12 @@ constexpr void apply(const ParamSet& p, const core::ControllerConfig& run, Appli
   const double r = p.valve_extend_retract_ratio;
   a.axis.valve_extend_scale = static_cast<float>((1.0 + r) / (2.0 * r));
   a.axis.valve_retract_scale = static_cast<float>((1.0 + r) / 2.0);
+  // Integral action: wi Ts per tick, only within 0.5 mm of the setpoint
+  // (a step's transient does not wind it up), trim bounded to 0.5 mm
+  // (1.25 V at the default Kp: several times any holding command).
+  a.axis.integral_per_tick = static_cast<float>(p.design_integral_rad_s * core::kControlPeriodS);
+  a.axis.integral_band_m = p.design_integral_rad_s > 0.0 ? 5e-4f : 0.0f;
+  a.axis.integral_limit_m = p.design_integral_rad_s > 0.0 ? 5e-4f : 0.0f;
   a.axis.sensor_scale_given = sensor_kind(p) != SensorKind::kBoard;
   a.axis.sensor_m_per_count = static_cast<float>(p.sensor_m_per_count);
   a.axis.sensor_offset_m = static_cast<float>(p.sensor_offset_m);

@@ -106,6 +106,9 @@ inline constexpr Field kFields[] = {
            "source of velocity and acceleration"),
     real("design.kp_v_per_m", "V/m", 1.0, 30000.0, &ParamSet::design_kp_v_per_m,
          "outer proportional gain Kp"),
+    real("design.integral_rad_s", "rad/s", 0.0, 20.0, &ParamSet::design_integral_rad_s,
+         "outer-loop integral action wi: the setpoint is trimmed by wi x the integral of r - y "
+         "while r - y is within 0.5 mm (0: off, the paper's P outer loop)"),
     real("design.feedback_pole1_rad_s", "rad/s", -100000.0, 0.0,
          &ParamSet::design_feedback_pole1_rad_s, "state-feedback pole 1 (real, s-plane)"),
     real("design.feedback_pole2_rad_s", "rad/s", -100000.0, 0.0,

@@ -63,6 +63,7 @@ struct ParamSet {
   std::uint8_t design_feedback = 0;   ///< FeedbackDesign: paper or discrete K
   std::uint8_t design_estimator = 1;  ///< EstimatorKind: velocity/acceleration source
   double design_kp_v_per_m = 2500.0;           ///< outer proportional gain
+  double design_integral_rad_s = 0.0;          ///< outer-loop integral action wi (0: off)
   double design_feedback_pole1_rad_s = -100.0; ///< state-feedback poles (real, s-plane)
   double design_feedback_pole2_rad_s = -300.0;
   double design_feedback_pole3_rad_s = 0.0;    ///< 0 keeps the integrator for the Kp loop

@@ -46,14 +46,16 @@ double extend_retract_ratio(const CylinderParams& p);
 
 /// Runs the short and the long step (1 s each, observer, paper design) on
 /// p; compensate: the loop's direction compensation set to
-/// extend_retract_ratio(p) (valve.extend_retract_ratio), else off.
-McResult run_plant(const CylinderParams& p, bool compensate = true);
+/// extend_retract_ratio(p) (valve.extend_retract_ratio), else off;
+/// integral_rad_s: the loop's optional integral action
+/// (design.integral_rad_s; 0, the default, off).
+McResult run_plant(const CylinderParams& p, bool compensate = true, double integral_rad_s = 0.0);
 
 /// Runs n plants from seed; progress(i, n) is called after each plant
 /// (may be empty). Returns one result per plant, in draw order.
 std::vector<McResult> run_montecarlo(int n, std::uint64_t seed,
                                      const std::function<void(int, int)>& progress = {},
-                                     bool compensate = true);
+                                     bool compensate = true, double integral_rad_s = 0.0);
 
 /// Steady position error r - y per volt of the command a plant needs to
 /// stand still (valve overlap, internal leakage), m/V, for the nominal
