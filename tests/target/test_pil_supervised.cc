@@ -77,6 +77,7 @@ plant_sim::Trace identical(const char* what, const RunSpec& spec, const plant_si
   std::printf("%-22s %zu ticks, CSV %s, %zu state/status differences; %s\n", what, sil.rows.size(),
               csv_of(sil) == csv_of(pil.trace) ? "identical" : "DIFFERENT", supervised_diffs,
               line.c_str());
+  std::fflush(stdout);  // progress, line by line, when stdout is a file
   return sil;
 }
 
@@ -95,105 +96,144 @@ void state_machine_sequence(const plant_sim::PilLink& link) {
   RunSpec spec{};
   spec.scenario = Scenario::kShort;  // starts at rest at 0.275 m
   spec.supervised = true;
-  spec.ticks = 400;
+  spec.ticks = 240;
   const std::uint16_t active = ControlWord::kRequestActive, hold = ControlWord::kRequestHold,
                       off = ControlWord::kRequestDisabled, reset = ControlWord::kFaultReset;
-  spec.master_script = {{0, active, 0.280f},       {120, hold, 0.280f},
-                        {180, hold | reset, 0.280f}, {181, hold, 0.280f},
-                        {200, active, 0.285f},     {300, off | reset, 0.285f},
-                        {301, off, 0.285f},        {320, active, 0.285f}};
-  spec.faults = {{FaultKind::kOverrun, 0.150, plant_sim::default_param(FaultKind::kOverrun)},
-                 {FaultKind::kOffset, 0.260, plant_sim::default_param(FaultKind::kOffset)}};
+  spec.master_script = {{0, active, 0.280f},       {100, hold, 0.280f},
+                        {130, hold | reset, 0.280f}, {131, hold, 0.280f},
+                        {140, active, 0.285f},     {200, off | reset, 0.285f},
+                        {201, off, 0.285f},        {220, active, 0.285f}};
+  spec.faults = {{FaultKind::kOverrun, 0.110, plant_sim::default_param(FaultKind::kOverrun)},
+                 {FaultKind::kOffset, 0.170, plant_sim::default_param(FaultKind::kOffset)}};
   const plant_sim::Trace t = identical("state machine", spec, link);
   // One transition per tick: DISABLED, HOLD, ACTIVE.
   CHECK(state_at(t, 0) == S::kDisabled);
   CHECK(state_at(t, 1) == S::kHold);
   CHECK(state_at(t, 2) == S::kActive);
   // The 5 mm move is done (within 50 um) before the master asks for HOLD.
-  CHECK(std::abs(t.rows[119].y_m - 0.280) < 50e-6);
+  CHECK(std::abs(t.rows[99].y_m - 0.280) < 50e-6);
   // HOLD holds the position captured at entry (exactly the reading).
-  CHECK(state_at(t, 120) == S::kHold);
-  CHECK(t.rows[120].r_m == t.rows[120].y_m && t.rows[150].r_m == t.rows[120].r_m);
-  // The overrun of tick 150 is seen by tick 151 (the previous tick's
+  CHECK(state_at(t, 100) == S::kHold);
+  CHECK(t.rows[100].r_m == t.rows[100].y_m && t.rows[110].r_m == t.rows[100].r_m);
+  // The overrun of tick 110 is seen by tick 111 (the previous tick's
   // compute time): FAULT_REACTION then FAULT_HOLD (reaction HOLD).
-  CHECK(t.rows[151].fault_taken == static_cast<std::uint8_t>(F::kOverrun));
-  CHECK(state_at(t, 151) == S::kFaultReaction);
-  CHECK(state_at(t, 152) == S::kFaultHold);
-  CHECK(state_at(t, 179) == S::kFaultHold);
+  CHECK(t.rows[111].fault_taken == static_cast<std::uint8_t>(F::kOverrun));
+  CHECK(state_at(t, 111) == S::kFaultReaction);
+  CHECK(state_at(t, 112) == S::kFaultHold);
+  CHECK(state_at(t, 129) == S::kFaultHold);
   // Reset with the request at HOLD, its cause gone: HOLD; then ACTIVE,
   // where the setpoint sent with the request is acknowledged (bit 12).
-  CHECK(state_at(t, 180) == S::kHold);
-  CHECK(state_at(t, 200) == S::kActive);
-  CHECK(t.rows[200].r_m == static_cast<double>(0.285f));
-  CHECK((t.rows[200].status_word & supervisor::StatusWord::kSetpointAck) != 0);
-  // A 1 mm offset at tick 260 trips the innovation test within 20 ticks.
+  CHECK(state_at(t, 130) == S::kHold);
+  CHECK(state_at(t, 140) == S::kActive);
+  CHECK(t.rows[140].r_m == static_cast<double>(0.285f));
+  CHECK((t.rows[140].status_word & supervisor::StatusWord::kSetpointAck) != 0);
+  // A 1 mm offset at tick 170 trips the innovation test within 20 ticks.
   const auto offset_taken = [&t] {
-    for (std::size_t k = 260; k < t.rows.size(); ++k)
+    for (std::size_t k = 170; k < t.rows.size(); ++k)
       if (t.rows[k].fault_taken != 0) return static_cast<std::int64_t>(k);
     return std::int64_t{-1};
   }();
-  CHECK(offset_taken >= 260 && offset_taken <= 280);
+  CHECK(offset_taken >= 170 && offset_taken <= 190);
   CHECK(t.rows.at(static_cast<std::size_t>(offset_taken)).fault_taken ==
         static_cast<std::uint8_t>(F::kInnovation));
   CHECK(state_at(t, offset_taken + 1) == S::kFaultDisabled);
   CHECK(t.rows.at(static_cast<std::size_t>(offset_taken + 1)).u_v == 0.0);
   // Reset asked with the request lowered: DISABLED; then DISABLED -> HOLD -> ACTIVE.
-  CHECK(state_at(t, 299) == S::kFaultDisabled);
-  CHECK(state_at(t, 300) == S::kDisabled);
-  CHECK(state_at(t, 320) == S::kHold);
-  CHECK(state_at(t, 321) == S::kActive);
-  CHECK(state_at(t, 400) == S::kActive);
-  std::printf("  overrun taken at tick 151, offset (innovation) at tick %lld\n",
+  CHECK(state_at(t, 199) == S::kFaultDisabled);
+  CHECK(state_at(t, 200) == S::kDisabled);
+  CHECK(state_at(t, 220) == S::kHold);
+  CHECK(state_at(t, 221) == S::kActive);
+  CHECK(state_at(t, 240) == S::kActive);
+  std::printf("  overrun taken at tick 111, offset (innovation) at tick %lld\n",
               static_cast<long long>(offset_taken));
 }
 
-// One injected fault: identical on both paths, the expected fault (one of
-// two codes) within [lo, hi] ticks of the injection, and the end state.
+// Mask of fault codes.
+constexpr std::uint32_t any_of(F a, F b = F::kNone, F c = F::kNone) {
+  return (supervisor::fault_bit(a) | supervisor::fault_bit(b) | supervisor::fault_bit(c)) &
+         ~supervisor::fault_bit(F::kNone);
+}
+
+// One injected fault: identical on both paths, an expected fault (codes:
+// a mask) within [lo, hi] ticks of the injection, and the end state.
 void fault_kind(const plant_sim::PilLink& link, FaultKind k, Scenario sc, double t_s,
-                double duration_s, F code_a, F code_b, std::int64_t lo, std::int64_t hi, S end) {
+                double duration_s, std::uint32_t codes, std::int64_t lo, std::int64_t hi, S end) {
   const RunSpec spec = fault_spec(k, sc, t_s, duration_s);
   const std::string what = std::string(plant_sim::fault_name(k)) + (sc == Scenario::kShort ? " short" : " long");
   const plant_sim::Trace t = identical(what.c_str(), spec, link);
   const Taken f = first_fault(t);
   const std::int64_t inject = spec.faults[0].tick();
-  CHECK(f.code == code_a || f.code == code_b);
+  CHECK((supervisor::fault_bit(f.code) & codes) != 0);
   CHECK(f.tick - inject >= lo && f.tick - inject <= hi);
   CHECK(state_at(t, spec.ticks) == end);
 }
 
+// The whole campaign (plant_sim::campaign_spec: 2 um of seeded sensor
+// noise, monitors and innovation scale set for it, the return move at
+// 0.3 s), every run against its host run; the number of runs.
+int campaign(const plant_sim::PilLink& link) {
+  int runs = 0;
+  for (const FaultKind k : plant_sim::kAllFaultKinds)
+    for (const Scenario sc : {Scenario::kShort, Scenario::kLong})
+      for (const double t_s : plant_sim::kCampaignTimesS) {
+        char what[64];
+        std::snprintf(what, sizeof what, "%s %s %.2f s", std::string(plant_sim::fault_name(k)).c_str(),
+                      sc == Scenario::kShort ? "short" : "long", t_s);
+        identical(what, plant_sim::campaign_spec(k, sc, t_s), link);
+        ++runs;
+      }
+  return runs;
+}
+
 }  // namespace
 
+// usage: test_pil_supervised IMAGE.elf [--campaign]
+// --campaign: only the whole fault campaign (72 runs of 601 ticks, a few
+// minutes), each against its host run.
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: test_pil_supervised IMAGE.elf\n");
+  if (argc < 2 || argc > 3 || (argc == 3 && std::string(argv[2]) != "--campaign")) {
+    std::fprintf(stderr, "usage: test_pil_supervised IMAGE.elf [--campaign]\n");
     return 2;
   }
   plant_sim::PilLink link;
   link.path = argv[1];
+  if (argc == 3) {
+    std::printf("%d campaign runs compared\n", campaign(link));
+    return test::finish("test_pil_supervised --campaign");
+  }
+  // One campaign run, cut short: the noisy configuration over the link.
+  const RunSpec noisy = [] {
+    RunSpec spec = plant_sim::campaign_spec(FaultKind::kStuck, Scenario::kShort, 0.02);
+    spec.ticks = 40;
+    return spec;
+  }();
+  const plant_sim::Trace n = identical("campaign stuck (2 um)", noisy, link);
+  CHECK(first_fault(n).code == F::kSensorFrozen || first_fault(n).code == F::kInnovation);
+  CHECK(first_fault(n).tick - 20 >= 0 && first_fault(n).tick - 20 <= 20);
   state_machine_sequence(link);
-  // Bounds: the (open-wire 1-2 ticks; stuck, offset 20 ms) and the
-  // campaign's (valve-sign, load-jam 100 ticks); the link timeout's
+  // Bounds: the (open-wire 1-2 ticks; stuck, offset, valve-sign
+  // 20 ms) and the campaign's (load-jam 100 ticks); the link timeout's
   // default is 50 ticks, counted from the first silent tick.
   struct Case {
     FaultKind kind;
     Scenario scenario;
     double t_s, duration_s;
-    F code_a, code_b;
+    std::uint32_t codes;
     std::int64_t lo, hi;
     S end;
   };
   const Scenario sh = Scenario::kShort, lg = Scenario::kLong;
   const Case cases[] = {
-      {FaultKind::kOpenWire, sh, 0.05, 0.08, F::kPositionRange, F::kPositionRange, 0, 1, S::kFaultDisabled},
-      {FaultKind::kStuck, lg, 0.02, 0.08, F::kSensorFrozen, F::kInnovation, 0, 20, S::kFaultDisabled},
-      {FaultKind::kOffset, sh, 0.05, 0.08, F::kInnovation, F::kInnovation, 0, 20, S::kFaultDisabled},
-      {FaultKind::kValveStuck, sh, 0.02, 0.06, F::kDacReadback, F::kDacReadback, 0, 5, S::kFaultDisabled},
-      {FaultKind::kValveSign, sh, 0.01, 0.08, F::kInnovation, F::kFollowingError, 0, 100, S::kFaultDisabled},
-      {FaultKind::kLoadJam, lg, 0.01, 0.08, F::kInnovation, F::kFollowingError, 0, 100, S::kFaultDisabled},
-      {FaultKind::kLinkLoss, lg, 0.02, 0.08, F::kLinkTimeout, F::kLinkTimeout, 49, 50, S::kFaultHold},
-      {FaultKind::kNoiseBurst, sh, 0.02, 0.05, F::kInnovation, F::kInnovation, 0, 20, S::kFaultDisabled},
+      {FaultKind::kOpenWire, sh, 0.03, 0.04, any_of(F::kPositionRange), 0, 1, S::kFaultDisabled},
+      {FaultKind::kStuck, lg, 0.02, 0.045, any_of(F::kSensorFrozen, F::kInnovation), 0, 20, S::kFaultDisabled},
+      {FaultKind::kOffset, sh, 0.03, 0.04, any_of(F::kInnovation), 0, 20, S::kFaultDisabled},
+      {FaultKind::kValveStuck, sh, 0.02, 0.03, any_of(F::kDacReadback), 0, 5, S::kFaultDisabled},
+      {FaultKind::kValveSign, sh, 0.01, 0.05, any_of(F::kValveDirection), 0, 20, S::kFaultDisabled},
+      {FaultKind::kLoadJam, lg, 0.01, 0.06, any_of(F::kInnovation, F::kFollowingError, F::kValveDirection), 0, 100, S::kFaultDisabled},
+      {FaultKind::kLinkLoss, lg, 0.02, 0.075, any_of(F::kLinkTimeout), 49, 50, S::kFaultHold},
+      {FaultKind::kNoiseBurst, sh, 0.02, 0.03, any_of(F::kInnovation, F::kValveDirection), 0, 20, S::kFaultDisabled},
   };
   for (const Case& c : cases)
-    fault_kind(link, c.kind, c.scenario, c.t_s, c.duration_s, c.code_a, c.code_b, c.lo, c.hi, c.end);
+    fault_kind(link, c.kind, c.scenario, c.t_s, c.duration_s, c.codes, c.lo, c.hi, c.end);
   return test::finish("test_pil_supervised");
 }

@@ -23,6 +23,7 @@
 #include "aquaservo/app/ident_service.h"
 #include "aquaservo/app/param_service.h"
 #include "aquaservo/app/plant_side.h"
+#include "aquaservo/app/supervisor_settings.h"
 #include "aquaservo/app/telemetry_service.h"
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/stability.h"
@@ -124,7 +125,7 @@ class FirmwareApp {
   using State = supervisor::DeviceState;
 
   void tick_unsupervised(std::uint32_t due) { loop_.tick(due); }
-  void tick_supervised(std::uint32_t due) {
+  [[gnu::always_inline]] void tick_supervised(std::uint32_t due) {
     if (link_lost_) master_.control_word = supervisor::ControlWord::kRequestDisabled;
     last_ = loop_.tick(ident_.before_tick(master_, loop_), due);
     ident_.after_tick(last_, loop_);
@@ -205,6 +206,8 @@ class FirmwareApp {
     if (t == d::kFaultClear) return on_fault_clear(f);
     if (t == protocol::kPlantSideType)
       return send(protocol::encode(take_plant_side(board_, f, link_mode_ && !unsupervised_)));
+    if (t == protocol::kSupervisorSettingsType)
+      return send(protocol::encode(take_supervisor_settings(board_, loop_, f)));
     reply_status(f.type, Status::kUnknownType, 0);
   }
 

@@ -15,6 +15,7 @@
 #include "aquaservo/motion/generator.h"
 #include "aquaservo/loop/supervisor_io.h"
 #include "aquaservo/supervisor/defaults.h"
+#include "aquaservo/supervisor/innovation_bound.h"
 #include "aquaservo/supervisor/supervisor.h"
 #include "aquaservo/timing/timing_recorder.h"
 
@@ -102,6 +103,14 @@ class ControlLoop {
       adc_.offset_m = axis.sensor_offset_m;
     }
     controller_ = core::Controller<float>(cfg, gains);
+    if (gains.innovation_var_m2 > 0.0) {
+      // Kalman observer: the innovation monitor normalises by the design's
+      // own innovation variance S (docs/supervisor.md, "Innovation").
+      supervisor::SupervisorConfig sc = supervisor_.config();
+      sc.innovation_sigma_m = static_cast<float>(
+          supervisor::kalman_innovation_sigma_m(gains.innovation_var_m2, supervisor::kKalmanInnovationModelFloorM));
+      supervisor_.configure(sc);  // refused only while the valve is driven, where no configure() comes
+    }
     set_mode_setpoint(cfg.setpoint_m);
     estimator_ = cfg.estimator;
     setpoint_m_ = cfg.setpoint_m;
@@ -243,10 +252,11 @@ class ControlLoop {
       experiment_drove_ = false;
       setpoint_m_ = out.setpoint_m;
       if (mode_ == Mode::kProfiled && out.setpoint_m == generator_.plan().target_m) {
-        // A move_to() whose target the supervisor drives on: follow it,
-        // and let the following-error monitor compare against r(t).
-        last_ = controller_.step(measurement_, generator_.step());
-        in.move_running = true;
+        // A move_to() whose target the supervisor drives on: follow it
+        // (paced by the position read), and let the following-error
+        // monitor compare against r(t).
+        last_ = controller_.step(measurement_, generator_.step(measurement_.position_m));
+        in.move_running = generator_.moving();  // at rest on the target: the setpoint again
         in.move_reference_m = generator_.reference().position_m;
       } else {
         if (mode_ != Mode::kSetpoint) set_mode_setpoint(out.setpoint_m);  // HOLD, a new setpoint
@@ -344,7 +354,7 @@ class ControlLoop {
         if (axis_.integral_per_tick != 0.0f) controller_.set_setpoint(trimmed(setpoint_m_));
         last_ = controller_.step(measurement_);
         break;
-      case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step()); break;
+      case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step(measurement_.position_m)); break;
       case Mode::kStreamed: last_ = controller_.step(measurement_, streamed_); break;
     }
     // The sign is exact (x 1 or x -1): with the default +1 no bit changes.

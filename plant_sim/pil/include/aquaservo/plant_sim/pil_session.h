@@ -11,10 +11,12 @@
 #include "aquaservo/plant_sim/pil_link.h"
 #include "aquaservo/protocol/device_codec.h"
 #include "aquaservo/protocol/frame.h"
+#include "aquaservo/protocol/ident_codec.h"
 #include "aquaservo/protocol/message_codec.h"
 #include "aquaservo/protocol/motion_codec.h"
 #include "aquaservo/protocol/param_codec.h"
 #include "aquaservo/protocol/plant_side_codec.h"
+#include "aquaservo/protocol/supervisor_settings_codec.h"
 
 namespace aquaservo::plant_sim {
 
@@ -48,6 +50,9 @@ class PilSession {
   /// The plant side of the next tick (DAC read-back, compute stall): PIL
   /// fault injection; true when the target accepted it.
   bool plant_side(const protocol::PlantSide& p);
+  /// Sets the supervisor-wide settings (soft limits, innovation scale,
+  /// sensor noise); true when the target accepted them.
+  bool supervisor_settings(const protocol::SupervisorSettings& s);
   /// Configures one monitor; true when the target accepted it.
   bool monitor_set(const protocol::MonitorWire& m);
   /// Reads one monitor's configuration back.
@@ -76,6 +81,14 @@ class PilSession {
   bool param_command(protocol::ParamOp op, protocol::ParamReply& out, int timeout_ms);
   /// Reads one parameter field back (staged and active value, source).
   bool param_get(std::uint8_t field, protocol::ParamValue& out);
+
+  /// Arms the identification experiment (ident_codec.h); a refusal names
+  /// the reason (pil_session_ident.cc).
+  bool ident_start(const protocol::IdentStart& s);
+  /// Aborts the target's identification experiment.
+  bool ident_abort();
+  /// Reads where the target's identification experiment stands.
+  bool ident_get(protocol::IdentReply& out);
 
   /// Reason of the last failure.
   const std::string& error() const { return error_; }
