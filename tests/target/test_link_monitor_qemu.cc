@@ -36,11 +36,16 @@ int main(int argc, char** argv) {
   const auto state = [](std::uint16_t w) {
     return static_cast<DeviceState>(w & supervisor::StatusWord::kStateMask);
   };
+  // A short watch (5 ticks): while the host is silent the image's virtual
+  // clock advances only by the instructions it spins through between the
+  // read-backs, and how many it spins per read-back depends on the host's
+  // scheduling (about 110 to 9000 measured), so a long watch needs an
+  // unbounded number of read-backs on a fast, idle host.
   const protocol::MonitorWire watch{supervisor::Monitor::kLinkTimeout, true,
-                                    supervisor::Reaction::kHold, 0.0f, 20};
+                                    supervisor::Reaction::kHold, 0.0f, 5};
   CHECK(s.link_mode() && s.configure(core::ControllerConfig{}) && s.monitor_set(watch));
   protocol::MonitorWire back{};
-  CHECK(s.monitor_get(supervisor::Monitor::kLinkTimeout, back) && back.debounce_ticks == 20);
+  CHECK(s.monitor_get(supervisor::Monitor::kLinkTimeout, back) && back.debounce_ticks == 5);
 
   // Supervised ticks: DISABLED, HOLD, ACTIVE, then 5 mm short of the
   // setpoint the valve is driven forward.
@@ -55,7 +60,7 @@ int main(int argc, char** argv) {
   // must drop the valve without a tick from the host.
   protocol::ObserveReply o{};
   int reads = 0;
-  for (; reads < 5000; ++reads) {
+  for (; reads < 20000; ++reads) {
     CHECK(s.observe(o));
     if (!o.valve_enabled) break;
   }
