@@ -12,22 +12,13 @@
 
 #include "aquaservo/plant_sim/pil_run.h"
 #include "check.h"
+#include "qemu_target.h"
 
 using namespace aquaservo;
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: test_link_monitor_qemu IMAGE.elf\n");
-    return 2;
-  }
-  plant_sim::PilLink link;
-  link.path = argv[1];
   plant_sim::PilTarget target;
-  std::string err;
-  if (!target.open(link, true, err)) {
-    std::fprintf(stderr, "test_link_monitor_qemu: %s\n", err.c_str());
-    return 1;
-  }
+  if (const int rc = test::open_qemu_target(argc, argv, "test_link_monitor_qemu", true, target)) return rc;
   plant_sim::PilSession& s = target.session();
   const hal::AdcScale adc = target.hello().adc;
   const hal::DacScale dac = target.hello().dac;

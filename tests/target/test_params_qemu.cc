@@ -10,6 +10,7 @@
 #include "aquaservo/params/storage.h"
 #include "aquaservo/plant_sim/pil_run.h"
 #include "check.h"
+#include "qemu_target.h"
 
 using namespace aquaservo;
 using protocol::ParamOp;
@@ -22,18 +23,8 @@ std::uint8_t field(const char* key) { return static_cast<std::uint8_t>(params::f
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: test_params_qemu IMAGE.elf\n");
-    return 2;
-  }
-  plant_sim::PilLink link;
-  link.path = argv[1];
   plant_sim::PilTarget target;
-  std::string err;
-  if (!target.open(link, false, err)) {
-    std::fprintf(stderr, "test_params_qemu: %s\n", err.c_str());
-    return 1;
-  }
+  if (const int rc = test::open_qemu_target(argc, argv, "test_params_qemu", false, target)) return rc;
   plant_sim::PilSession& s = target.session();
   protocol::ParamReply r{};
   protocol::ParamValue v{};

@@ -25,6 +25,7 @@
 #include "aquaservo/plant_sim/telemetry_client.h"
 #include "aquaservo/plant_sim/trace.h"
 #include "check.h"
+#include "qemu_target.h"
 
 using namespace aquaservo;
 
@@ -85,18 +86,8 @@ int compare(const plant_sim::Trace& csv, const plant_sim::TraceCapture& cap, con
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: test_trace_qemu IMAGE.elf\n");
-    return 2;
-  }
-  plant_sim::PilLink link;
-  link.path = argv[1];
   plant_sim::PilTarget target;
-  std::string err;
-  if (!target.open(link, true, err)) {
-    std::fprintf(stderr, "test_trace_qemu: %s\n", err.c_str());
-    return 1;
-  }
+  if (const int rc = test::open_qemu_target(argc, argv, "test_trace_qemu", true, target)) return rc;
   plant_sim::PilSession& s = target.session();
   const protocol::HelloReply hello = target.hello();
   plant_sim::TelemetryClient tc(s, hello);
