@@ -112,6 +112,16 @@ aquaservo_add_target_test(test_supervisor_cost_qemu SOURCES test_supervisor_cost
 add_test(NAME test_supervisor_cost COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_cost.sh 60)
 set_tests_properties(test_supervisor_cost PROPERTIES LABELS target TIMEOUT 120)
 
+# The same cost over every tick of closed-loop scenarios (steps, quiet
+# hold, streamed setpoints, HOLD<->ACTIVE, six faults and their resets),
+# with the plant and controller in the image: per tick class count,
+# median, p99 and maximum, and the worst tick
+# (tests/target/supervisor_census.sh). Report only (LIMIT 0) until the
+# per-tick bound is set; it still fails when a scenario does not do what
+# it was built to show (settle, take its fault, reset to DISABLED).
+add_test(NAME test_supervisor_census COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_census.sh 0)
+set_tests_properties(test_supervisor_census PROPERTIES LABELS target TIMEOUT 180)
+
 # Supervised PIL: the state machine and every fault kind over the link,
 # byte-identical to the host run (QEMU -icount).
 aquaservo_add_target_test(test_pil_supervised SOURCES test_pil_supervised.cc LIBS aquaservo_pil
