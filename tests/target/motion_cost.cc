@@ -17,6 +17,7 @@
 // whose deceleration holds its acceleration for 33 us (two segments
 // stepped over in one scaled tick).
 #include "aquaservo/app/bench.h"
+#include "semihosting.h"
 
 using namespace aquaservo;
 
@@ -87,12 +88,6 @@ void run(float start, float target, int ticks, Lag lag_m, int retarget_at = -1, 
   }
 }
 
-void semihosting_exit() {
-  register int op asm("r0") = 0x18;          // SYS_EXIT
-  register int why asm("r1") = 0x20026;      // ADP_Stopped_ApplicationExit
-  asm volatile("bkpt 0xab" : : "r"(op), "r"(why) : "memory");
-}
-
 }  // namespace
 
 int main() {
@@ -125,6 +120,6 @@ int main() {
   // scaled path steps over two segments in one tick.
   run(0.25f, 0.30f, 1500, [](int n) { return n < 40 ? 0.0f : 2.0e-3f; }, -1, 0.0f,
       motion::Limits{0.0503f, 9.0f, 1620.0f});
-  semihosting_exit();
+  semi::exit();
   for (;;) {}
 }

@@ -14,19 +14,11 @@ limit=${1:-80}
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-inc=""
-for d in core motion app protocol supervisor loop timing params; do inc="$inc -I$root/firmware/$d/include"; done
 # The image's flags (firmware/app for preset qemu-m4f), so the counts are the image's code.
-arm-none-eabi-g++ -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -ffp-contract=off \
-  -fno-fast-math -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-unwind-tables \
-  -fno-threadsafe-statics -fno-use-cxa-atexit -O3 --param=sra-max-scalarization-size-Ospeed=32 -DNDEBUG \
-  -std=c++20 -ffreestanding $inc -I"$root/hal/include" -I"$root/toolchain/startup" -nostartfiles \
-  -specs=nano.specs -L"$root/toolchain/ld" -T"$root/toolchain/ld/mps2_an386.ld" \
-  "$root/tests/target/motion_cost.cc" "$root/toolchain/startup/reset.cc" \
-  "$root/toolchain/startup/vectors_mps2_an386.cc" -o "$work/mc.elf"
-timeout 120 qemu-system-arm -M mps2-an386 -nographic -kernel "$work/mc.elf" -singlestep \
-  -semihosting-config enable=on,target=native -d exec,nochain -D "$work/exec.log" \
-  -monitor none -serial none >/dev/null 2>&1 || true
+# shellcheck source=tests/target/bare_metal.sh
+source "$root/tests/target/bare_metal.sh"
+bare_metal_build "$root" "$work/mc.elf" "$root/tests/target/motion_cost.cc"
+bare_metal_run "$work/mc.elf" "$work/exec.log" /dev/null 120
 python3 - "$work" "$limit" <<'PY'
 import re, subprocess, sys
 work, limit = sys.argv[1], float(sys.argv[2])

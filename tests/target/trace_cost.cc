@@ -9,6 +9,7 @@
 //     records, one histogram (a quarter) at a time between two ticks.
 // tests/target/trace_cost.sh builds it and counts under QEMU.
 #include "aquaservo/app/telemetry_service.h"
+#include "semihosting.h"
 using namespace aquaservo;
 extern "C" [[gnu::noinline, gnu::used]] void mark_begin() { asm volatile(""); }
 extern "C" [[gnu::noinline, gnu::used]] void mark_end() { asm volatile(""); }
@@ -44,11 +45,6 @@ void measured(app::TelemetryService& t, const FakeLoop& l, const supervisor::Tic
   mark_begin();
   tick(t, l, o);
   mark_end();
-}
-
-[[noreturn]] void exit_qemu() {
-  asm volatile("movs r0, #0x18\n ldr r1, =0x20026\n bkpt 0xab" ::: "r0", "r1", "memory");
-  for (;;) {}
 }
 
 // Arms the service's ring through its link request, as the host does.
@@ -89,5 +85,5 @@ int main() {
   mark_begin();
   t.handle(snap, b, rec);  // 4: the timing snapshot
   mark_end();
-  exit_qemu();
+  semi::exit();
 }
