@@ -48,13 +48,14 @@ extern "C" {
 [[gnu::noinline, gnu::used]] void kind_baseline() { asm volatile(""); }
 }
 
-// The measured call and its empty twin of the same shape (the baseline
-// subtracted from every tick, as tests/target/supervisor_cost.sh does).
-[[gnu::noinline]] const TickOutputs* sup_step(Supervisor& s, const TickInputs& in) { return &s.step(in); }
-TickOutputs g_empty_out[2];
-[[gnu::noinline]] const TickOutputs* sup_empty(Supervisor& s, const TickInputs&) {
-  return &g_empty_out[s.state() == DeviceState::kInit];
-}
+// The measured call and its empty twin of the same shape, a call taking
+// the same arguments and returning a pointer (its body: the address load
+// and the return), subtracted from every tick as
+// tests/target/supervisor_cost.sh subtracts its empty call. noipa: the
+// caller may assume nothing about either.
+[[gnu::noipa]] const TickOutputs* sup_step(Supervisor& s, const TickInputs& in) { return &s.step(in); }
+TickOutputs g_empty_out;
+[[gnu::noipa]] const TickOutputs* sup_empty(Supervisor&, const TickInputs&) { return &g_empty_out; }
 
 namespace {
 
