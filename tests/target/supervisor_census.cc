@@ -67,6 +67,21 @@ constexpr core::ControllerConfig kControllerCfg{};
 constexpr core::StepGains<float> kGains = core::make_step_gains<float>(kControllerCfg);
 constexpr census::Zoh kPlant = census::zoh(core::kControlPeriodS);
 
+// The census plant's own discretisation agrees with the design code's
+// (core::kDesign, computed independently) to float precision: the plant
+// is the nominal G(s), and both computations are checked by the other.
+consteval bool zoh_matches_design() {
+  constexpr double kTol = 1e-6;
+  auto near = [](double x, double y) { return (x > y ? x - y : y - x) <= kTol * (1.0 + (y < 0 ? -y : y)); };
+  for (int i = 0; i < 3; ++i) {
+    if (!near(kPlant.gamma[i], core::kDesign.gamma(i, 0))) return false;
+    for (int j = 0; j < 3; ++j)
+      if (!near(kPlant.phi[i][j], core::kDesign.phi(i, j))) return false;
+  }
+  return true;
+}
+static_assert(zoh_matches_design());
+
 supervisor::SupervisorConfig supervisor_cfg() {
   supervisor::SupervisorConfig c = supervisor::default_config();
   c.sensor_noise_m = kNoiseStdM;
