@@ -6,8 +6,8 @@
 // (firmware/core, pole-placement observer, Kp 2500 V/m) and the tick shell
 // of firmware/loop's ControlLoop::tick(MasterInputs) rebuilt field by field
 // (position code through the QEMU board's converter, read-back, compute
-// time, the last step's estimate and innovation), with 5 um Gaussian sensor
-// noise from a seeded LCG. Each Supervisor::step runs between mark_begin()
+// time, the last step's estimate and innovation), with Gaussian sensor noise
+// (5 um by default) from a seeded LCG. Each Supervisor::step runs between mark_begin()
 // and mark_end(); after each tick a kind_*() marker names its class and a
 // scen_begin() marker opens each scenario. tests/target/supervisor_census.sh
 // counts the instructions between the markers under QEMU; the image prints
@@ -25,6 +25,9 @@
 
 #ifndef CENSUS_SEED
 #define CENSUS_SEED 1u
+#endif
+#ifndef CENSUS_NOISE_UM
+#define CENSUS_NOISE_UM 5
 #endif
 
 using namespace aquaservo;
@@ -59,7 +62,7 @@ TickOutputs g_empty_out;
 
 namespace {
 
-constexpr float kNoiseStdM = 5e-6f;
+constexpr float kNoiseStdM = CENSUS_NOISE_UM * 1e-6f;  // sensor noise std dev
 constexpr hal::AdcScale kAdc = hal::kIdealAdc;  // the QEMU board's converters
 constexpr hal::DacScale kDac = hal::kIdealDac;
 constexpr std::uint32_t kPeriodStamps = 25000;  // 25 MHz timestamps, 1 kHz
@@ -331,6 +334,8 @@ Rig g_rig{0.28f};
 int main() {
   semi::put("seed ");
   semi::put_uint(CENSUS_SEED);
+  semi::put(" noise_um ");
+  semi::put_uint(CENSUS_NOISE_UM);
   semi::put("\n");
   Rig& r = g_rig;
   step_scenario(r, "short_step", 0.30f, 800);

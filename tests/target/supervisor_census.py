@@ -61,7 +61,7 @@ with open(log, 'rb') as f:
             span = None
 
 lines = open(console, errors='replace').read().splitlines()
-seed = [l.split()[1] for l in lines if l.startswith('seed ')]
+seed = [l.split()[1] + ', sensor noise ' + l.split()[3] + ' um' for l in lines if l.startswith('seed ')]
 scenarios = [l.split() for l in lines if l.startswith('scenario ')]
 if not seed or 'end' not in lines:
     fail('the image did not run to its end (console: %r)' % lines[-3:])
