@@ -28,6 +28,8 @@ for line in nm.splitlines():
 if len(addr) != len(MARKERS):
     fail('marker symbols missing from the image: ' + ', '.join(sorted(set(MARKERS) - set(addr.values()))))
 
+if not os.path.exists(log):
+    fail('no exec log: QEMU did not run the image (console: %r)' % open(console, errors='replace').read()[-300:])
 # Each executed instruction is one "Trace" line whose second bracketed field
 # is its PC; only the markers' entries matter, the rest are counted.
 ticks = []      # (scenario index, tick in scenario, class, instructions)
@@ -96,6 +98,8 @@ for i, t in enumerate(ticks):
 w = ticks[worst]
 print('worst tick: %d instructions, tick %d of the run (scenario %s, its tick %d), class %s'
       % (w[3] - base, worst, names[w[0]], w[1], LABEL[w[2]]))
+print('five worst: ' + '; '.join('%d (%s tick %d, %s)' % (t[3] - base, names[t[0]], t[1], LABEL[t[2]])
+                                 for t in sorted(ticks, key=lambda t: -t[3])[:5]))
 print('per scenario, max (median):', ', '.join(
     '%s %d (%d)' % (nm_, max(t[3] for t in ticks if t[0] == i) - base,
                     sorted(t[3] for t in ticks if t[0] == i)[(sum(1 for t in ticks if t[0] == i) - 1) // 2] - base)
