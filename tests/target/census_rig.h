@@ -45,7 +45,6 @@ using supervisor::Supervisor;
 using supervisor::TickInputs;
 using supervisor::TickOutputs;
 
-
 constexpr float kNoiseStdM = CENSUS_NOISE_UM * 1e-6f;  // sensor noise std dev
 constexpr hal::AdcScale kAdc = hal::kIdealAdc;  // the QEMU board's converters
 constexpr hal::DacScale kDac = hal::kIdealDac;
