@@ -210,10 +210,8 @@ class Generator {
       z.dt_s -= plan_.piece_s[z.seg];
       if (++z.seg >= plan_.count) return {plan_.target_m, 0.0f, 0.0f, 0.0f};
     }
-    const Segment& g = plan_.seg[z.seg];
-    const float dt = z.dt_s, j = g.jerk_mps3;
-    return {g.p_m + (g.v_mps + (g.a_mps2 * 0.5f + j * dt * (1.0f / 6.0f)) * dt) * dt,
-            (g.v_mps + (g.a_mps2 + j * dt * 0.5f) * dt) * z.s, (g.a_mps2 + j * dt) * z.s2, j * z.s3};
+    const core::Reference<float> p = segment_at_time(plan_.seg[z.seg], z.dt_s);
+    return {p.position_m, p.velocity_mps * z.s, p.accel_mps2 * z.s2, p.jerk_mps3 * z.s3};
   }
 
   // One tick of the scaled path.

@@ -47,16 +47,23 @@ struct Segment {
   float last_jerk_mps3;
 };
 
-/// Reference of segment s at tick (since the plan's origin, inside the
-/// segment): position, velocity, acceleration at the tick and the
-/// segment's jerk. The generator's tick and the plan's boundary jerks both
-/// evaluate through this, so their float operations are the same.
-constexpr core::Reference<float> segment_at(const Segment& s, std::int32_t tick) {
-  const float j = s.jerk_mps3;
-  const float dt = static_cast<float>(tick - s.start_tick) * static_cast<float>(core::kControlPeriodS) +
-                   s.offset_s;
+/// Reference of segment s at dt_s seconds of plan time after its start:
+/// position, velocity, acceleration and the segment's jerk. The one
+/// polynomial every evaluation of a segment goes through (segment_at(),
+/// the generator's scaled path), so their float operations are the same.
+constexpr core::Reference<float> segment_at_time(const Segment& s, float dt_s) {
+  const float j = s.jerk_mps3, dt = dt_s;
   return {s.p_m + (s.v_mps + (s.a_mps2 * 0.5f + j * dt * (1.0f / 6.0f)) * dt) * dt,
           s.v_mps + (s.a_mps2 + j * dt * 0.5f) * dt, s.a_mps2 + j * dt, j};
+}
+
+/// Reference of segment s at tick (since the plan's origin, inside the
+/// segment): segment_at_time() at the tick. The generator's tick and the
+/// plan's boundary jerks both evaluate through this, so their float
+/// operations are the same.
+constexpr core::Reference<float> segment_at(const Segment& s, std::int32_t tick) {
+  return segment_at_time(s, static_cast<float>(tick - s.start_tick) * static_cast<float>(core::kControlPeriodS) +
+                                s.offset_s);
 }
 
 /// A planned move: segments in time order, then rest at target_m.
