@@ -143,10 +143,9 @@ class Generator {
 
   // Per-move constants of the paced cruise (move_to(), main context).
   struct PaceConstants {
-    float dir;              // +1 / -1, the cruise's direction
     float slow_q, recover_q;  // q = a Ts when slowing / recovering: -/+ D v_c
     float v_min, v_max;     // kMinScale v_c and v_c
-    float guard_m;          // past this (along dir), s' goes to 0: 3 Ts of plan time before the cruise's end
+    float guard_m;          // past this (along plan_.direction), s' goes to 0: 3 Ts of plan time before the cruise's end
     float start_m;          // cruise start position
     float inv_cruise_mps;   // 1 / v_c
     float cruise_s;         // cruise duration, plan time
@@ -176,12 +175,12 @@ class Generator {
   }
 
   constexpr void set_pace_constants(float rate) {
-    pc_ = {plan_.direction, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    pc_ = {};
     if (plan_.cruise_piece < 0) return;
     const Segment& c = plan_.seg[plan_.cruise_piece];
     const float vc = c.v_mps, tc = plan_.piece_s[plan_.cruise_piece];
     if (vc == 0.0f) return;
-    pc_ = {plan_.direction, -rate * vc, rate * vc, Pacing::kMinScale * vc, vc,
+    pc_ = {-rate * vc, rate * vc, Pacing::kMinScale * vc, vc,
            c.p_m + vc * (tc - 3.0f * kTickS), c.p_m, 1.0f / vc, tc};
   }
 
@@ -226,18 +225,18 @@ class Generator {
     // (s'' constant over this tick: j = (q - q0) / Ts^2). x = v + q0 / 2 is
     // where v ends if the next q is 0, so q in [v_min - x, v_max - x] keeps
     // v (and s = v / v_c) inside its bounds for ever (pacing.h).
-    const float r = z_.r_m, v = z_.v_mps, q0 = z_.q_mps;
+    const float r = z_.r_m, v = z_.v_mps, q0 = z_.q_mps, dir = plan_.direction;
     const float x = v + 0.5f * q0;
     float q = 0.0f;
     if (mode_ == Mode::kCruise) {
-      if ((pc_.guard_m - r) * pc_.dir > 0.0f) {
-        const float lag = (r - measured_m) * pc_.dir;
+      if ((pc_.guard_m - r) * dir > 0.0f) {
+        const float lag = (r - measured_m) * dir;
         if (lag > Pacing::kSlowAboveM) {
           q = pc_.slow_q;
-          if ((x + q - pc_.v_min) * pc_.dir < 0.0f) q = pc_.v_min - x;
+          if ((x + q - pc_.v_min) * dir < 0.0f) q = pc_.v_min - x;
         } else if (lag < Pacing::kRecoverBelowM) {
           q = pc_.recover_q;
-          if ((x + q - pc_.v_max) * pc_.dir > 0.0f) q = pc_.v_max - x;
+          if ((x + q - pc_.v_max) * dir > 0.0f) q = pc_.v_max - x;
         }
       } else {
         mode_ = Mode::kClosing;
