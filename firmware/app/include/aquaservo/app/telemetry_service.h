@@ -17,6 +17,12 @@
 
 namespace aquaservo::app {
 
+// kTimingRead's histogram numbers are the recorder's parts (part_of()).
+static_assert(int(protocol::TimingHistogram::kLatency) == int(timing::TimingRecorder::Part::kLatency) &&
+              int(protocol::TimingHistogram::kPeriodEarly) == int(timing::TimingRecorder::Part::kPeriodEarly) &&
+              int(protocol::TimingHistogram::kPeriodLate) == int(timing::TimingRecorder::Part::kPeriodLate) &&
+              int(protocol::TimingHistogram::kCompute) == int(timing::TimingRecorder::Part::kCompute));
+
 /// Ticks the target's trace capture holds (trace::kTargetDepth).
 inline constexpr std::size_t kTraceDepth = trace::kTargetDepth;
 
@@ -194,7 +200,7 @@ class TelemetryService {
   template <class B>
   static bool copy_part(B& board, const timing::TimingRecorder& timing, protocol::TimingHistogram which,
                         timing::HistogramData<>& out) {
-    const auto part = static_cast<timing::TimingRecorder::Part>(which);
+    const auto part = part_of(which);
     if (timing.try_read_part(part, out)) return true;
     const std::uint32_t period = board.timestamp_hz() / 1000u;
     for (int attempt = 1; attempt < 8; ++attempt) {
@@ -207,15 +213,14 @@ class TelemetryService {
     return false;
   }
 
-  // One histogram of a snapshot (const or not), in kTimingRead's order.
+  // One histogram of a snapshot (const or not): kTimingRead numbers them
+  // as the recorder's parts.
   template <class Snapshot>
   static auto& pick(Snapshot& snap, protocol::TimingHistogram h) {
-    switch (h) {
-      case protocol::TimingHistogram::kLatency: return snap.latency;
-      case protocol::TimingHistogram::kPeriodEarly: return snap.period.early;
-      case protocol::TimingHistogram::kPeriodLate: return snap.period.late;
-      default: return snap.compute;
-    }
+    return timing::TimingRecorder::histogram(snap, part_of(h));
+  }
+  static constexpr timing::TimingRecorder::Part part_of(protocol::TimingHistogram h) {
+    return static_cast<timing::TimingRecorder::Part>(h);
   }
 
   template <class B>

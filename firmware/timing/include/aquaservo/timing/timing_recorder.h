@@ -83,25 +83,30 @@ class TimingRecorder {
   /// One attempt at a consistent copy; false if the writer was active.
   /// Any context; never blocks the writer.
   bool try_read(TimingSnapshot& out) const {
-    const std::uint32_t s1 = seq_.load(std::memory_order_acquire);
-    if ((s1 & 1u) != 0) return false;
-    copy_into(out);
-    std::atomic_thread_fence(std::memory_order_acquire);
-    return seq_.load(std::memory_order_relaxed) == s1;
+    return try_copy([&] { copy_into(out); });
   }
 
   /// The four histograms of the records, for try_read_part().
   enum class Part : std::uint8_t { kLatency = 0, kPeriodEarly = 1, kPeriodLate = 2, kCompute = 3 };
 
+  /// Histogram p of snapshot s (a TimingSnapshot, const or not): the one
+  /// place a Part is mapped to its histogram. Pure.
+  template <class Snapshot>
+  static constexpr auto& histogram(Snapshot& s, Part p) {
+    switch (p) {
+      case Part::kLatency: return s.latency;
+      case Part::kPeriodEarly: return s.period.early;
+      case Part::kPeriodLate: return s.period.late;
+      case Part::kCompute: break;
+    }
+    return s.compute;
+  }
+
   /// One attempt at a consistent copy of one histogram (a quarter of
   /// try_read()'s work: short enough to fit between two ticks on a slow
   /// board); false if the writer was active. Any context.
   bool try_read_part(Part p, HistogramData<>& out) const {
-    const std::uint32_t s1 = seq_.load(std::memory_order_acquire);
-    if ((s1 & 1u) != 0) return false;
-    copy_hist(part(p), out);
-    std::atomic_thread_fence(std::memory_order_acquire);
-    return seq_.load(std::memory_order_relaxed) == s1;
+    return try_copy([&] { copy_hist(histogram(data_, p), out); });
   }
 
   /// Missed deadlines so far (one word: always consistent). Any context.
@@ -154,14 +159,15 @@ class TimingRecorder {
     f(data_.missed);
   }
 
-  const HistogramData<>& part(Part p) const {
-    switch (p) {
-      case Part::kLatency: return data_.latency;
-      case Part::kPeriodEarly: return data_.period.early;
-      case Part::kPeriodLate: return data_.period.late;
-      case Part::kCompute: break;
-    }
-    return data_.compute;
+  // The reader's side of the sequence counter: copy() once, true when no
+  // write began or ran meanwhile (the copy is consistent).
+  template <class Copy>
+  bool try_copy(Copy copy) const {
+    const std::uint32_t s1 = seq_.load(std::memory_order_acquire);
+    if ((s1 & 1u) != 0) return false;
+    copy();
+    std::atomic_thread_fence(std::memory_order_acquire);
+    return seq_.load(std::memory_order_relaxed) == s1;
   }
 
   static void copy_hist(const HistogramData<>& from, HistogramData<>& to) {
