@@ -168,11 +168,11 @@ class Monitors {
     // more starts or continues it; the tick before the CUSUM starts
     // (kDirectionRunTicks - 1) and every later one are evaluated in full
     // (that tick stores y_prev_m_). A NaN command: in full.
-    const std::uint32_t u_bits = std::bit_cast<std::uint32_t>(in.valve_v);
+    const std::uint32_t u_mag = magnitude_bits(in.valve_v);
     std::int32_t run = 0;
-    if ((u_bits << 1) >= kDirectionMinBits) {
-      if ((u_bits << 1) > kInfinityBits) return false;
-      run = next_run(direction_run_, (u_bits >> 31) == 0);
+    if (u_mag >= kDirectionMinBits) {
+      if (u_mag > kInfinityBits) return false;
+      run = next_run(direction_run_, (std::bit_cast<std::uint32_t>(in.valve_v) >> 31) == 0);
       if (run >= kDirectionRunTicks - 1 || run <= 1 - kDirectionRunTicks) return false;
     }
     float travel = 0.0f;
