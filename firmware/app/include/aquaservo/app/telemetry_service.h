@@ -101,8 +101,11 @@ class TelemetryService {
   std::uint16_t capture() const { return capture_; }
 
  private:
-  using Bins = timing::LogBins<5>;
+  // The binning of the histograms served: the recorder's own (the summary
+  // tells the host its sub-bucket bits).
+  using Bins = timing::HistogramData<>::Bins;
   static constexpr std::uint8_t kSubBits = 5;
+  static_assert(Bins::kSub == 1u << kSubBits);
 
   template <class Loop>
   [[gnu::noinline]] void record_now(const Loop& loop, const supervisor::TickOutputs& out,
