@@ -130,7 +130,9 @@ class FirmwareApp {
     last_ = loop_.tick(ident_.before_tick(master_, loop_), due);
     ident_.after_tick(last_, loop_);
     ticked_ = true;
-    telemetry_.record(loop_, last_, status_word());
+    // The status word is made only for a tick the trace records (the test
+    // is record()'s own, folded into one).
+    if (telemetry_.ring().recording()) telemetry_.record(loop_, last_, status_word());
     master_.command_received = false;
     master_.setpoint_received = false;
   }
