@@ -17,9 +17,12 @@ arm-none-eabi-g++ -std=c++20 -O3 -g --param=sra-max-scalarization-size-Ospeed=32
   -I"$root/toolchain/startup" -nostartfiles -specs=nano.specs -L"$root/toolchain/ld" \
   -T"$root/toolchain/ld/mps2_an386.ld" "$root/tests/target/supervisor_cost.cc" \
   "$root/toolchain/startup/reset.cc" "$root/toolchain/startup/vectors_mps2_an386.cc" -o "$work/sc.elf"
-timeout 60 qemu-system-arm -M mps2-an386 -nographic -kernel "$work/sc.elf" -singlestep \
-  -semihosting-config enable=on,target=native -d exec,nochain -D "$work/exec.log" \
-  -monitor none -serial none >/dev/null 2>&1 || true
+# The run step only: the build keeps its own flags, those of the figures
+# in docs/supervisor.md (the image's flags, bare_metal_build, give another
+# empty-call baseline).
+# shellcheck source=tests/target/bare_metal.sh
+source "$root/tests/target/bare_metal.sh"
+bare_metal_run "$work/sc.elf" "$work/exec.log" /dev/null 60
 python3 - "$work" "${1:-0}" <<'PY'
 import re, subprocess, sys
 work = sys.argv[1]
@@ -42,11 +45,6 @@ while len(counts) < len(names):
     e = pcs.index(end, b)
     counts.append(e - b - 2)
     i = e
-import os
-if os.environ.get("DUMP"):
-    b = pcs.index(begin); e = pcs.index(end, b)
-    open("/tmp/supcost_pcs.txt", "w").write("\n".join("%x" % p for p in pcs[b:e + 1]))
-    subprocess.run(["cp", work + "/sc.elf", "/tmp/supcost_sc.elf"])
 base = counts[-1]
 print(f"Supervisor::step on the Cortex-M4F, instructions (empty-call baseline of {base} subtracted):")
 for n, c in zip(names[:-1], counts[:-1]):

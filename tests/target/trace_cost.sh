@@ -18,8 +18,12 @@ arm-none-eabi-g++ -std=c++20 -O3 -g --param=sra-max-scalarization-size-Ospeed=32
   -I"$root/toolchain/startup" -nostartfiles -specs=nano.specs -L"$root/toolchain/ld" \
   -T"$root/toolchain/ld/mps2_an386.ld" "$root/tests/target/trace_cost.cc" \
   "$root/toolchain/startup/reset.cc" "$root/toolchain/startup/vectors_mps2_an386.cc" -o "$work/tc.elf"
-timeout 20 qemu-system-arm -M mps2-an386 -nographic -kernel "$work/tc.elf" -singlestep \
-  -d exec,nochain -D "$work/exec.log" -monitor none -serial none >/dev/null 2>&1 || true
+# The run step only (the build keeps its own flags, those of the figures
+# in docs/supervisor.md): with semihosting on, semi::exit() ends QEMU
+# instead of the timeout.
+# shellcheck source=tests/target/bare_metal.sh
+source "$root/tests/target/bare_metal.sh"
+bare_metal_run "$work/tc.elf" "$work/exec.log" /dev/null 20
 python3 - "$work" <<'PY'
 import re, subprocess, sys
 work = sys.argv[1]
