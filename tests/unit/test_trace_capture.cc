@@ -27,6 +27,8 @@ App* g_app = nullptr;
 using State = supervisor::DeviceState;
 using protocol::Status;
 namespace tl = protocol::telemetry;
+using test::exchange;
+using test::status_of;
 
 trace::TraceSample sample(std::uint32_t tick, std::uint8_t fault = 0) {
   trace::TraceSample s;
@@ -164,18 +166,6 @@ std::vector<protocol::Frame> exchange_all(FakeBoard& b, App& a, const protocol::
   for (std::uint8_t byte : b.tx)
     if (p.push(byte) == protocol::ParseResult::kFrame) out.push_back(p.frame());
   return out;
-}
-
-protocol::Frame exchange(FakeBoard& b, App& a, const protocol::Wire& w) {
-  const std::vector<protocol::Frame> f = exchange_all(b, a, w);
-  CHECK(f.size() == 1);
-  return f.empty() ? protocol::Frame{} : f[0];
-}
-
-protocol::StatusReply status_of(const protocol::Frame& f) {
-  protocol::StatusReply s{};
-  CHECK(protocol::decode(f, s));
-  return s;
 }
 
 const std::int32_t kCode0275 = 590558003;  // 0.275 m on the ideal ADC
