@@ -18,6 +18,7 @@
 #include <limits>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "aquaservo/app/firmware_app.h"
 #include "aquaservo/plant_sim/pil_run.h"
@@ -79,17 +80,24 @@ void serve(int fd, const Filter& filter, std::atomic<bool>& stop) {
   g_app = nullptr;
 }
 
-// Edits one field of every record frame (or of record number `which`).
-Filter record_edit(std::function<void(protocol::TraceRecord&)> edit, int which = -1) {
-  return [edit, which](protocol::Frame& f, int n) {
-    if (f.type != std::uint8_t(tl::kTraceRecord) || (which >= 0 && n != which)) return true;
-    protocol::TraceRecord r{};
-    CHECK(protocol::decode(f, r));
-    edit(r);
-    const protocol::Wire w = protocol::encode(r);
+// Edits every reply frame of type `type` (or only number `which` of
+// them): decoded as Msg, edited, encoded back in place.
+template <class Msg>
+Filter edit_of(std::uint8_t type, std::function<void(Msg&)> edit, int which = -1) {
+  return [type, edit, which](protocol::Frame& f, int n) {
+    if (f.type != type || (which >= 0 && n != which)) return true;
+    Msg m{};
+    CHECK(protocol::decode(f, m));
+    edit(m);
+    const protocol::Wire w = protocol::encode(m);
     std::memcpy(f.payload, w.bytes + protocol::kHeaderBytes, f.length);
     return true;
   };
+}
+
+// Edits one field of every record frame (or of record number `which`).
+Filter record_edit(std::function<void(protocol::TraceRecord&)> edit, int which = -1) {
+  return edit_of<protocol::TraceRecord>(std::uint8_t(tl::kTraceRecord), std::move(edit), which);
 }
 
 struct Outcome {
@@ -159,38 +167,16 @@ int main() {
        false},
       {"another capture", record_edit([](auto& r) { r.capture = 7; }), "of capture 7", false},
       {"index beyond the capture", record_edit([](auto& r) { r.index = 400; }), "record 400 of capture", false},
-      {"info: trigger index",
-       [](protocol::Frame& f, int) {
-         if (f.type != std::uint8_t(tl::kTraceInfoReply)) return true;
-         protocol::TraceInfo i{};
-         CHECK(protocol::decode(f, i));
+      {"info: trigger index", edit_of<protocol::TraceInfo>(std::uint8_t(tl::kTraceInfoReply), [](auto& i) {
          if (i.phase == trace::Phase::kFrozen) i.trigger_index = 0;
-         const protocol::Wire w = protocol::encode(i);
-         std::memcpy(f.payload, w.bytes + protocol::kHeaderBytes, f.length);
-         return true;
-       },
+       }),
        "frozen capture", false},
-      {"timing: a bin altered",
-       [](protocol::Frame& f, int) {
-         if (f.type != std::uint8_t(tl::kTimingBins)) return true;
-         protocol::TimingBins b{};
-         CHECK(protocol::decode(f, b));
+      {"timing: a bin altered", edit_of<protocol::TimingBins>(std::uint8_t(tl::kTimingBins), [](auto& b) {
          if (b.histogram == protocol::TimingHistogram::kCompute && b.n > 0) b.value[0] += 1;
-         const protocol::Wire w = protocol::encode(b);
-         std::memcpy(f.payload, w.bytes + protocol::kHeaderBytes, f.length);
-         return true;
-       },
+       }),
        "sum to", false},
       {"timing: no progress",
-       [](protocol::Frame& f, int) {
-         if (f.type != std::uint8_t(tl::kTimingBins)) return true;
-         protocol::TimingBins b{};
-         CHECK(protocol::decode(f, b));
-         b.next = b.from;
-         const protocol::Wire w = protocol::encode(b);
-         std::memcpy(f.payload, w.bytes + protocol::kHeaderBytes, f.length);
-         return true;
-       },
+       edit_of<protocol::TimingBins>(std::uint8_t(tl::kTimingBins), [](auto& b) { b.next = b.from; }),
        "answered bins", false},
   };
   Outcome honest;
