@@ -9,6 +9,7 @@
 
 #include "aquaservo/plant_sim/pil_run.h"
 #include "contract/backend_contract.h"
+#include "qemu_target.h"
 
 using namespace aquaservo;
 
@@ -94,26 +95,21 @@ class QemuSupervisedBoard final : public test::SupervisedBoardUnderTest {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: test_contract_qemu IMAGE.elf\n");
-    return 2;
-  }
-  plant_sim::PilLink link;
-  link.path = argv[1];
-  plant_sim::PilTarget target;
-  std::string err;
-  if (!target.open(link, false, err)) {
-    std::fprintf(stderr, "test_contract_qemu: %s\n", err.c_str());
-    return 1;
-  }
   // The plant is simulated here: a link timeout beyond any host pause, as run_pil() sets.
   const protocol::MonitorWire watch{supervisor::Monitor::kLinkTimeout, true,
                                     supervisor::Reaction::kDisable, 0.0f,
                                     plant_sim::kPilLinkTimeoutTicks};
-  if (!target.session().link_mode() || !target.session().monitor_set(watch)) {
-    std::fprintf(stderr, "test_contract_qemu: %s\n", target.session().error().c_str());
-    return 1;
-  }
+  // Starts the image into t in link mode with that watch; 0 or the exit code.
+  const auto start_image = [&](plant_sim::PilTarget& t, bool icount) {
+    if (const int rc = test::open_qemu_target(argc, argv, "test_contract_qemu", icount, t)) return rc;
+    if (!t.session().link_mode() || !t.session().monitor_set(watch)) {
+      std::fprintf(stderr, "test_contract_qemu: %s\n", t.session().error().c_str());
+      return 1;
+    }
+    return 0;
+  };
+  plant_sim::PilTarget target;
+  if (const int rc = start_image(target, false)) return rc;
   QemuBoard board(target);
   test::run_backend_contract(board);
 
@@ -121,14 +117,7 @@ int main(int argc, char** argv) {
   // -icount shift=0: the overrun monitor sees the image's instruction
   // count, not this host's scheduling (a loaded host stretches a tick
   // beyond the 1 ms period in wall time).
-  if (!supervised_target.open(link, true, err)) {
-    std::fprintf(stderr, "test_contract_qemu: %s\n", err.c_str());
-    return 1;
-  }
-  if (!supervised_target.session().link_mode() || !supervised_target.session().monitor_set(watch)) {
-    std::fprintf(stderr, "test_contract_qemu: %s\n", supervised_target.session().error().c_str());
-    return 1;
-  }
+  if (const int rc = start_image(supervised_target, true)) return rc;
   QemuSupervisedBoard supervised(supervised_target);
   test::run_readback_contract(supervised);
   return test::finish("test_contract_qemu");
