@@ -6,7 +6,7 @@
 // load jam during the cruise trips the following error within the tube's
 // bound window / following speed + debounce = 1.5 mm / 0.05 m/s + 10 =
 // 40 ticks (+1 for the sample that first shows it); and, supervisor alone,
-// a position running 3 mm ahead of r(t) (still 17 mm short of the target)
+// a position running 3 mm ahead of r(t) (still 46 mm short of the target)
 // trips it as well, which a comparison with the target could not see.
 #include <cstdio>
 
