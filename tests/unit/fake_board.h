@@ -1,6 +1,9 @@
 // A board double for the target application (firmware/app) on the host:
 // a byte queue for a UART, the valve outputs as plain fields, counters for
-// the watchdog. Shared by test_firmware_app and test_fuzz_frames.
+// the watchdog, and the exchange of frames with the application over it.
+// Shared by the link tests of the application (test_firmware_app,
+// test_fuzz_frames, test_ident_service, test_trace_capture,
+// test_telemetry_liar).
 #pragma once
 
 #include <cstdint>
@@ -71,23 +74,27 @@ struct FakeBoard {
 static_assert(app::Board<FakeBoard>);
 
 /// Sends one wire to application a over board b (one poll) and returns
-/// the single reply frame it sent; checks there was exactly one.
+/// every reply frame it sent, in order.
 template <class App>
-protocol::Frame exchange(FakeBoard& b, App& a, const protocol::Wire& w) {
+std::vector<protocol::Frame> exchange_all(FakeBoard& b, App& a, const protocol::Wire& w) {
   b.rx.assign(w.bytes, w.bytes + w.size);
   b.rx_pos = 0;
   b.tx.clear();
   a.poll();
   protocol::FrameParser p;
-  int frames = 0;
-  protocol::Frame f{};
+  std::vector<protocol::Frame> out;
   for (std::uint8_t byte : b.tx)
-    if (p.push(byte) == protocol::ParseResult::kFrame) {
-      f = p.frame();
-      ++frames;
-    }
-  CHECK(frames == 1);
-  return f;
+    if (p.push(byte) == protocol::ParseResult::kFrame) out.push_back(p.frame());
+  return out;
+}
+
+/// Sends one wire to application a over board b (one poll) and returns
+/// the single reply frame it sent; checks there was exactly one.
+template <class App>
+protocol::Frame exchange(FakeBoard& b, App& a, const protocol::Wire& w) {
+  const std::vector<protocol::Frame> f = exchange_all(b, a, w);
+  CHECK(f.size() == 1);
+  return f.empty() ? protocol::Frame{} : f.back();
 }
 
 /// The status reply in f (checked to be one).

@@ -28,6 +28,7 @@ using State = supervisor::DeviceState;
 using protocol::Status;
 namespace tl = protocol::telemetry;
 using test::exchange;
+using test::exchange_all;
 using test::status_of;
 
 trace::TraceSample sample(std::uint32_t tick, std::uint8_t fault = 0) {
@@ -154,18 +155,6 @@ void codec_round_trips() {
   for (int t = 0; t < 256; ++t)
     CHECK(app::TelemetryService::handles(static_cast<std::uint8_t>(t)) ==
           (t == 0x50 || t == 0x51 || t == 0x52 || t == 0x53 || t == 0x58 || t == 0x59));
-}
-
-std::vector<protocol::Frame> exchange_all(FakeBoard& b, App& a, const protocol::Wire& w) {
-  b.rx.assign(w.bytes, w.bytes + w.size);
-  b.rx_pos = 0;
-  b.tx.clear();
-  a.poll();
-  protocol::FrameParser p;
-  std::vector<protocol::Frame> out;
-  for (std::uint8_t byte : b.tx)
-    if (p.push(byte) == protocol::ParseResult::kFrame) out.push_back(p.frame());
-  return out;
 }
 
 const std::int32_t kCode0275 = 590558003;  // 0.275 m on the ideal ADC
