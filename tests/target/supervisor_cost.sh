@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Instructions per Supervisor::step on the Cortex-M4F (docs/supervisor.md,
 # "Cost per tick"): builds tests/target/supervisor_cost.cc into a bare-metal
-# mps2-an386 image with the target's flags, runs it under QEMU one
+# mps2-an386 image with the qemu-m4f image's flags, runs it under QEMU one
 # instruction per translation block with the exec log, and counts the
 # instructions executed between mark_begin() and mark_end(), less those of
 # an empty call of the same shape. Needs arm-none-eabi-g++,
@@ -11,17 +11,10 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-arm-none-eabi-g++ -std=c++20 -O3 -g --param=sra-max-scalarization-size-Ospeed=32 -DNDEBUG \
-  -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -fno-exceptions -fno-rtti \
-  -ffp-contract=off -ffreestanding -I"$root/firmware/core/include" -I"$root/firmware/supervisor/include" \
-  -I"$root/toolchain/startup" -nostartfiles -specs=nano.specs -L"$root/toolchain/ld" \
-  -T"$root/toolchain/ld/mps2_an386.ld" "$root/tests/target/supervisor_cost.cc" \
-  "$root/toolchain/startup/reset.cc" "$root/toolchain/startup/vectors_mps2_an386.cc" -o "$work/sc.elf"
-# The run step only: the build keeps its own flags, those of the figures
-# in docs/supervisor.md (the image's flags, bare_metal_build, give another
-# empty-call baseline).
+# The image's flags (firmware/app for preset qemu-m4f), so the counts are the image's code.
 # shellcheck source=tests/target/bare_metal.sh
 source "$root/tests/target/bare_metal.sh"
+bare_metal_build "$root" "$work/sc.elf" "$root/tests/target/supervisor_cost.cc"
 bare_metal_run "$work/sc.elf" "$work/exec.log" /dev/null 60
 python3 - "$work" "${1:-0}" <<'PY'
 import re, subprocess, sys

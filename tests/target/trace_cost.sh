@@ -2,27 +2,19 @@
 # Instructions the trace capture adds to a supervised tick on the
 # Cortex-M4F (docs/supervisor.md, "Trace capture"): builds
 # tests/target/trace_cost.cc into a bare-metal mps2-an386 image with the
-# target's flags, runs it under QEMU one instruction per translation block
-# with the exec log, and counts the instructions between mark_begin() and
-# mark_end() (less the markers' own two). Needs arm-none-eabi-g++,
+# qemu-m4f image's flags, runs it under QEMU one instruction per
+# translation block with the exec log, and counts the instructions between
+# mark_begin() and mark_end() (less the markers' own two). Needs arm-none-eabi-g++,
 # qemu-system-arm, python3. Usage: bash tests/target/trace_cost.sh
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-inc=()
-for d in core supervisor timing trace protocol app motion params loop; do inc+=(-I"$root/firmware/$d/include"); done
-arm-none-eabi-g++ -std=c++20 -O3 -g --param=sra-max-scalarization-size-Ospeed=32 -DNDEBUG \
-  -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -fno-exceptions -fno-rtti \
-  -ffp-contract=off -ffreestanding "${inc[@]}" -I"$root/hal/include" \
-  -I"$root/toolchain/startup" -nostartfiles -specs=nano.specs -L"$root/toolchain/ld" \
-  -T"$root/toolchain/ld/mps2_an386.ld" "$root/tests/target/trace_cost.cc" \
-  "$root/toolchain/startup/reset.cc" "$root/toolchain/startup/vectors_mps2_an386.cc" -o "$work/tc.elf"
-# The run step only (the build keeps its own flags, those of the figures
-# in docs/supervisor.md): with semihosting on, semi::exit() ends QEMU
-# instead of the timeout.
+# The image's flags (firmware/app for preset qemu-m4f), so the counts are
+# the image's code; with semihosting on, semi::exit() ends the run.
 # shellcheck source=tests/target/bare_metal.sh
 source "$root/tests/target/bare_metal.sh"
+bare_metal_build "$root" "$work/tc.elf" "$root/tests/target/trace_cost.cc"
 bare_metal_run "$work/tc.elf" "$work/exec.log" /dev/null 20
 python3 - "$work" <<'PY'
 import re, subprocess, sys
