@@ -25,10 +25,12 @@ begin, end = addr('mark_begin'), addr('mark_end')
 pcs = [int(m.group(1), 16) for m in (re.search(r'Trace [^\[]*\[[0-9a-f]+/([0-9a-f]+)/', l) for l in open(work + '/exec.log')) if m]
 names = ["idle (not armed or frozen)", "armed, recording a tick", "the trigger tick (fault)",
          "timing snapshot request (main context)"]
+# The first three go through the harness's tick(); the snapshot request is called directly.
+harness = " (incl. the harness's call of tick() and its return, ~3)"
 i = 0
-for n in names:
+for k, n in enumerate(names):
     b = pcs.index(begin, i)
     e = pcs.index(end, b)
-    print(f"{n}: {e - b - 2} instructions" + (" (incl. the harness's call of tick() and its return, ~3)" if n[0] != 't' or 'tick' in n else ""))
+    print(f"{n}: {e - b - 2} instructions" + (harness if k < 3 else ""))
     i = e
 PY
