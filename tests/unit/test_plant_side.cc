@@ -47,7 +47,7 @@ struct FakeLoop {  // the loop's supervisor, in INIT (the valve is not driven)
 }  // namespace
 
 int main() {
-  // Round trip, the extreme values included; 10-byte frame: 1 + 4 + 4 payload.
+  // Round trip, the extreme values included; 15-byte frame: header 4, payload 1 + 4 + 4, CRC 2.
   const protocol::PlantSide p{true, INT32_MIN, protocol::kMaxPlantStallNs};
   const protocol::Wire w = protocol::encode(p);
   CHECK(w.size == 4 + 9 + 2);

@@ -167,6 +167,8 @@ void ident_round_trips() {
   Frame g = f;
   g.length = static_cast<std::uint8_t>(f.length - 1);
   CHECK(!decode(g, r));
+  g.length = static_cast<std::uint8_t>(f.length + 1);
+  CHECK(!decode(g, r));
 }
 
 void device_round_trips() {
