@@ -2,6 +2,7 @@
 // patterns from the CiA 408 profile, fault reset rules, no jump on entering
 // ACTIVE, the fault history and configuration validation.
 #include <cstdio>
+#include <cstring>
 
 #include "aquaservo/supervisor/defaults.h"
 #include "aquaservo/supervisor/innovation_bound.h"
@@ -265,6 +266,11 @@ int main() {
       q.enable_written = a.drive;
     }
     CHECK(quick.history().total() == full.history().total());
+    CHECK(quick.history().size() == full.history().size());
+    for (std::size_t i = 0; i < full.history().size(); ++i) {
+      const FaultRecord x = quick.history().at(i), y = full.history().at(i);
+      CHECK(x.code == y.code && x.tick == y.tick && std::memcmp(&x.value, &y.value, sizeof x.value) == 0);
+    }
     std::printf("quiet path vs full evaluation: %d mismatches in 200000 ticks (%d ACTIVE), %u faults\n",
                 mismatches, quiet_ticks, full.history().total());
     CHECK(mismatches == 0);
