@@ -43,10 +43,14 @@ echo "kalman 5 um: $(tail -1 "$tmp/pil.txt")"
 # machine on the image, the same CSV, summary and supervisor line.
 for run in "--scenario short --fault valve-stuck@0.02 --duration 0.03" \
            "--scenario long --supervise --fault link-loss@0.02 --duration 0.075"; do
+  # Both runs must succeed: a run that failed would leave the Kalman
+  # block's CSVs above, which are equal, to compare.
   # shellcheck disable=SC2086
   "$aquasim" run $run --csv "$tmp/sil.csv" >"$tmp/sil.txt"
+  check "[ $? -eq 0 ]"
   # shellcheck disable=SC2086
   "$aquasim" run $run --pil "$elf" --csv "$tmp/pil.csv" >"$tmp/pil.txt"
+  check "[ $? -eq 0 ]"
   check "cmp -s '$tmp/sil.csv' '$tmp/pil.csv'"
   check "cmp -s '$tmp/sil.txt' '$tmp/pil.txt'"
   check "grep -q '^supervisor: ' '$tmp/pil.txt'"
