@@ -16,33 +16,20 @@ trap 'rm -rf "$work"' EXIT
 source "$root/tests/target/bare_metal.sh"
 bare_metal_build "$root" "$work/sc.elf" "$root/tests/target/supervisor_cost.cc"
 bare_metal_run "$work/sc.elf" "$work/exec.log" /dev/null 60
-python3 - "$work" "${1:-0}" <<'PY'
-import re, subprocess, sys
-work = sys.argv[1]
-nm = subprocess.run(['arm-none-eabi-nm', work + '/sc.elf'], capture_output=True, text=True).stdout
-addr = lambda name: int([l for l in nm.splitlines() if l.endswith(' ' + name)][0].split()[0], 16)
-begin, end = addr('mark_begin'), addr('mark_end')
-pcs = []
-with open(work + '/exec.log') as f:
-    for line in f:
-        m = re.search(r'Trace [^\[]*\[[0-9a-f]+/([0-9a-f]+)/', line)
-        if m:
-            pcs.append(int(m.group(1), 16))
-# Instructions strictly between entering mark_begin and entering mark_end,
-# less mark_begin's own body (bx lr) and the call of mark_end: what remains
-# is sup_step() with its call and the store of its result.
+python3 - "$root" "$work" "${1:-0}" <<'PY'
+import sys
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, sys.argv[1] + '/tests/target')
+from marker_spans import spans
+# What remains of each measured span is sup_step() with its call and the
+# store of its result.
 names = ["quiet ACTIVE tick", "quiet DISABLED tick", "ACTIVE tick, step under way", "fault tick (open wire)", "baseline"]
-counts, i = [], 0
-while len(counts) < len(names):
-    b = pcs.index(begin, i)
-    e = pcs.index(end, b)
-    counts.append(e - b - 2)
-    i = e
+counts = spans(sys.argv[2] + '/sc.elf', sys.argv[2] + '/exec.log', len(names), 'supervisor_cost')
 base = counts[-1]
 print(f"Supervisor::step on the Cortex-M4F, instructions (empty-call baseline of {base} subtracted):")
 for n, c in zip(names[:-1], counts[:-1]):
     print(f"  {n}: {c - base}")
-limit = int(sys.argv[2]) if len(sys.argv) > 2 else 0
+limit = int(sys.argv[3])
 if limit and counts[0] - base > limit:
     print(f"FAIL: the quiet ACTIVE tick takes {counts[0] - base} > {limit} instructions")
     sys.exit(1)

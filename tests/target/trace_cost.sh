@@ -16,21 +16,16 @@ trap 'rm -rf "$work"' EXIT
 source "$root/tests/target/bare_metal.sh"
 bare_metal_build "$root" "$work/tc.elf" "$root/tests/target/trace_cost.cc"
 bare_metal_run "$work/tc.elf" "$work/exec.log" /dev/null 20
-python3 - "$work" <<'PY'
-import re, subprocess, sys
-work = sys.argv[1]
-nm = subprocess.run(['arm-none-eabi-nm', work + '/tc.elf'], capture_output=True, text=True).stdout
-addr = lambda name: int([l for l in nm.splitlines() if l.endswith(' ' + name)][0].split()[0], 16)
-begin, end = addr('mark_begin'), addr('mark_end')
-pcs = [int(m.group(1), 16) for m in (re.search(r'Trace [^\[]*\[[0-9a-f]+/([0-9a-f]+)/', l) for l in open(work + '/exec.log')) if m]
+python3 - "$root" "$work" <<'PY'
+import sys
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, sys.argv[1] + '/tests/target')
+from marker_spans import spans
 names = ["idle (not armed or frozen)", "armed, recording a tick", "the trigger tick (fault)",
          "timing snapshot request (main context)"]
+counts = spans(sys.argv[2] + '/tc.elf', sys.argv[2] + '/exec.log', len(names), 'trace_cost')
 # The first three go through the harness's tick(); the snapshot request is called directly.
 harness = " (incl. the harness's call of tick() and its return, ~3)"
-i = 0
-for k, n in enumerate(names):
-    b = pcs.index(begin, i)
-    e = pcs.index(end, b)
-    print(f"{n}: {e - b - 2} instructions" + (harness if k < 3 else ""))
-    i = e
+for k, (n, c) in enumerate(zip(names, counts)):
+    print(f"{n}: {c} instructions" + (harness if k < 3 else ""))
 PY
