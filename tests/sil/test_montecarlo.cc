@@ -144,7 +144,16 @@ void test_integral_corner() {
     std::printf("corner, integral %g rad/s: settled %d in %.3f s, error at 3 s %.1f um, last 0.3 s moves %.2f um\n",
                 wi, m.settled ? 1 : 0, m.settling_time_s, 1e6 * m.final_error_m, 1e6 * pp);
     CHECK(pp < 2e-6);
-    if (wi == 0.0) CHECK(!m.settled && std::fabs(m.final_error_m) > 1e-4);
+    if (wi == 0.0) {
+      CHECK(!m.settled && std::fabs(m.final_error_m) > 1e-4);
+      // That error is g u_hold (u_hold: the command before the direction
+      // compensation, as run_montecarlo takes it).
+      const double ua = t.rows.back().u_v, r = set.valve_extend_retract_ratio;
+      const double hold_v = ua > 0.0 ? ua * 2.0 * r / (1.0 + r) : ua * 2.0 / (1.0 + r);
+      const double predicted = plant_sim::hold_error_per_volt() * hold_v;
+      std::printf("  off: g u_hold %.1f um\n", 1e6 * predicted);
+      CHECK(std::fabs(m.final_error_m - predicted) < 0.1 * std::fabs(predicted) + 5e-6);
+    }
     if (wi > 0.0) CHECK(m.settled && std::fabs(m.final_error_m) < 5e-6 && m.settling_time_s < 0.6);
   }
 }
