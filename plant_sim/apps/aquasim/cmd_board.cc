@@ -28,6 +28,14 @@ const char* kActions[] = {"status", "faults", "clear-faults", "enable", "hold", 
                           "ident-start", "ident-abort", "ident-status", "params-apply", "params-store",
                           "params-show"};
 
+// The actions joined by sep: the help's operand line and the error of an
+// unknown action, both from kActions so they cannot drift from it.
+std::string action_list(const char* sep) {
+  std::string out;
+  for (const char* k : kActions) out += (out.empty() ? "" : sep) + std::string(k);
+  return out;
+}
+
 const char* state_name(std::uint16_t status_word) {
   using S = supervisor::DeviceState;
   switch (static_cast<S>(status_word & supervisor::StatusWord::kStateMask)) {
@@ -99,9 +107,7 @@ Command board_command(BoardOptions& o) {
   "gains and configures the loop; DISABLED only), params-store (every field, then store: the\n"
   "board's design check, flash, the active set), params-show (the active set as the file\n"
   "`aquasim params` writes, with its source and sequence number).\n",
-  {"ACTION...", "status | faults | clear-faults | enable | hold | disable | reset | move | wait | trace-arm | "
-                "trace-trigger | trace-download | timing | ident-start | ident-abort | ident-status | "
-                "params-apply | params-store | params-show", &o.actions, 1}};
+  {"ACTION...", action_list(" | "), &o.actions, 1}};
 }
 
 int cmd_board(int argc, char** argv) {
@@ -114,10 +120,7 @@ int cmd_board(int argc, char** argv) {
     bool known = false;
     for (const char* k : kActions) known = known || a == k;
     if (!known)
-      throw UsageError("unknown action '" + a +
-                       "' (expected status|faults|clear-faults|enable|hold|disable|reset|move|wait|"
-                       "trace-arm|trace-trigger|trace-download|timing|ident-start|ident-abort|ident-status|"
-                       "params-apply|params-store|params-show)");
+      throw UsageError("unknown action '" + a + "' (expected " + action_list("|") + ")");
   }
   bool downloads = false, timing = false, sends_params = false;
   for (const std::string& a : o.actions) {
