@@ -12,11 +12,10 @@
 #include <vector>
 
 #include "aquaservo/cli/cli.h"
-#include "aquaservo/plant_sim/pil_image.h"
-#include "aquaservo/plant_sim/pil_link.h"
 #include "aquaservo/plant_sim/pil_run.h"
 #include "aquaservo/trace/trace_ring.h"
 #include "commands.h"
+#include "target_flags.h"
 
 namespace aquaservo::aquasim {
 
@@ -60,17 +59,8 @@ void print_status(const protocol::DeviceStatus& s) {
 
 Command board_command(BoardOptions& o) {
   return {"aquasim board", "drive a board over the link: status, faults, enable/hold/disable, move, trace, timing", {
-      text("--serial", "DEVICE", o.serial_device, "a serial device", "the board on this serial device",
-           [](const Flag& self, const std::string& v) {
-             std::string why;
-             if (!plant_sim::check_serial_device(v, why))
-               throw UsageError(self.name + ": " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
-           }),
-      text("--pil", "QEMU_IMAGE.elf", o.pil_elf, "the qemu-m4f ARM ELF image", "the QEMU image instead of a board",
-           [](const Flag& self, const std::string& v) {
-             std::string why;
-             if (!plant_sim::check_arm_elf(v, why)) throw UsageError(self.name + ": " + why);
-           }),
+      serial_flag(o.serial_device, "the board on this serial device"),
+      pil_flag(o.pil_elf, "the QEMU image instead of a board"),
       number("--setpoint", "METRES", "m", o.setpoint_m, 0.0, 0.5, "target of the move action (stroke 0..0.5 m)"),
       number("--seconds", "S", "s", o.seconds, 0.0, 3600.0, "how long the wait action keeps the link alive (heartbeat every 10 ms)"),
       integer("--link-timeout-ms", "MS", "ms", o.link_timeout_ms, 0, 10000,
@@ -136,9 +126,7 @@ int cmd_board(int argc, char** argv) {
   if (downloads && o.csv_path.empty()) throw UsageError("trace-download: give --csv FILE");
   if (!downloads && !o.csv_path.empty()) throw UsageError("--csv: only with the trace-download action");
   if (!timing && !o.json_path.empty()) throw UsageError("--json: only with the timing action");
-  plant_sim::PilLink link;
-  link.kind = o.pil_elf.empty() ? plant_sim::PilLink::Kind::kSerial : plant_sim::PilLink::Kind::kQemu;
-  link.path = o.pil_elf.empty() ? o.serial_device : o.pil_elf;
+  const plant_sim::PilLink link = target_link(o.pil_elf, o.serial_device);
   plant_sim::PilTarget target;
   std::string err;
   if (!target.open(link, false, err)) {

@@ -16,11 +16,10 @@
 #include "aquaservo/ident/start_check.h"
 #include "aquaservo/plant_sim/identify_fit.h"
 #include "aquaservo/plant_sim/identify_pil.h"
-#include "aquaservo/plant_sim/pil_image.h"
-#include "aquaservo/plant_sim/pil_link.h"
 #include "aquaservo/plant_sim/identify_run.h"
 #include "aquaservo/plant_sim/trace.h"
 #include "commands.h"
+#include "target_flags.h"
 
 namespace aquaservo::aquasim {
 namespace {
@@ -65,19 +64,8 @@ cli::Command identify_run_command(IdentifyRunOptions& o) {
       cli::number("--noise-std", "M", "m", s.converters.noise_std_m, 0.0, 0.01, "position sensor noise, standard deviation (0 = off)"),
       cli::integer("--seed", "N", "", s.converters.seed, 0, UINT64_MAX, "seed of the sensor noise (logged)"),
       cli::output("--csv", o.csv_path, "trace as CSV (t,r,y,x1..3,xh1..3,u)", cli::kStdoutAllowed).needed(),
-      cli::text("--pil", "QEMU_IMAGE.elf", o.pil_elf, "the qemu-m4f ARM ELF image",
-                "run the experiment on the QEMU image over the link (plant simulated here)",
-                [](const cli::Flag& self, const std::string& v) {
-                  std::string why;
-                  if (!plant_sim::check_arm_elf(v, why)) throw cli::UsageError(self.name + ": " + why);
-                }),
-      cli::text("--serial", "DEVICE", o.serial_device, "a serial device",
-                "run it on a board in link mode on this serial device (plant simulated here)",
-                [](const cli::Flag& self, const std::string& v) {
-                  std::string why;
-                  if (!plant_sim::check_serial_device(v, why))
-                    throw cli::UsageError(self.name + ": " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
-                }),
+      pil_flag(o.pil_elf, "run the experiment on the QEMU image over the link (plant simulated here)"),
+      serial_flag(o.serial_device, "run it on a board in link mode on this serial device (plant simulated here)"),
   }, "The hold gain is " + cli::shortest(ident::kHoldKpVPerM) +
          " V/m (stable for every plant the parameter ranges accept); the experiment stops, valve at 0 V,\n"
          "if the position leaves [" + cli::shortest(c.soft_min_m) + ", " + cli::shortest(c.soft_max_m) +
@@ -106,8 +94,7 @@ int cmd_identify_run(int argc, char** argv) {
   if (o.pil_elf.empty() && o.serial_device.empty()) {
     trace = plant_sim::run_identification(o.spec, &state);
   } else {
-    plant_sim::PilLink link{o.pil_elf.empty() ? plant_sim::PilLink::Kind::kSerial : plant_sim::PilLink::Kind::kQemu,
-                            o.pil_elf.empty() ? o.serial_device : o.pil_elf};
+    plant_sim::PilLink link = target_link(o.pil_elf, o.serial_device);
     // QEMU shares this host's cores: under load it can stall for seconds
     // (a 20 s run once waited 2 s for tick 14218's reply). The board's link
     // monitor is set to 10 s for the run; a reply may take as long.

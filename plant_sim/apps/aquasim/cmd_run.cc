@@ -12,6 +12,7 @@
 #include "aquaservo/plant_sim/svg.h"
 #include "commands.h"
 #include "run_options.h"
+#include "target_flags.h"
 
 namespace aquaservo::aquasim {
 
@@ -109,9 +110,7 @@ int cmd_run(int argc, char** argv) {
     trace = plant_sim::run_sil(o.spec);
   } else {
     // Processor in the loop: the same loop on the target, the plant here.
-    const plant_sim::PilLink link{o.pil_elf.empty() ? plant_sim::PilLink::Kind::kSerial
-                                                    : plant_sim::PilLink::Kind::kQemu,
-                                  o.pil_elf.empty() ? o.serial_device : o.pil_elf};
+    const plant_sim::PilLink link = target_link(o.pil_elf, o.serial_device);
     plant_sim::PilResult pil = plant_sim::run_pil(o.spec, link);
     if (!pil.ok && pil.refused) throw UsageError(pil.error);
     if (!pil.ok) throw RunError(pil.error);

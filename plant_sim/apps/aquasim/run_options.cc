@@ -9,9 +9,8 @@
 #include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/plant_sim/fault_spec.h"
 
-#include "aquaservo/plant_sim/pil_image.h"
-#include "aquaservo/plant_sim/pil_link.h"
 #include "setpoint_flags.h"
+#include "target_flags.h"
 
 namespace aquaservo::aquasim {
 
@@ -122,21 +121,9 @@ cli::Command run_command(RunOptions& o) {
       cli::output("--svg", o.svg_path, "figure of the run"),
       cli::output("--json", o.json_path, "settings and summary figures as JSON (docs/design.md)",
                   cli::kStdoutAllowed),
-      cli::text("--pil", "QEMU_IMAGE.elf", o.pil_elf, "the qemu-m4f ARM ELF image",
-                "run the loop in QEMU (processor in the loop)",
-                [](const Flag& self, const std::string& v) {
-                  std::string why;
-                  if (!plant_sim::check_arm_elf(v, why))
-                    throw cli::UsageError(self.name + ": " + why +
-                                          " (expected the qemu-m4f image, build/qemu-m4f/bin/aquaservo_qemu_mps2.elf)");
-                }),
-      cli::text("--serial", "DEVICE", o.serial_device, "a serial device",
-                "run the loop on a board on this serial device",
-                [](const Flag& self, const std::string& v) {
-                  std::string why;
-                  if (!plant_sim::check_serial_device(v, why))
-                    throw cli::UsageError(self.name + ": " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
-                }),
+      pil_flag(o.pil_elf, "run the loop in QEMU (processor in the loop)",
+               " (expected the qemu-m4f image, build/qemu-m4f/bin/aquaservo_qemu_mps2.elf)"),
+      serial_flag(o.serial_device, "run the loop on a board on this serial device"),
   };
   for (Flag& f : sensor_flags(conv, c, o.sensor)) {
     // --params' sensor.noise_std_m is the default; an explicit --noise-std wins.
