@@ -14,14 +14,14 @@ bool PilSession::ident_start(const protocol::IdentStart& s) {
   protocol::StatusReply st{};
   if (!protocol::decode(f, st)) return fail("malformed status reply to the identification start");
   if (st.status == protocol::Status::kOk) return true;
+  // A refused value names the board's check (ident::check_start), any
+  // other refusal its status.
+  const char* why = st.status == protocol::Status::kBadValue
+                        ? ident::describe(static_cast<ident::IdentError>(st.detail))
+                        : status_name(st.status);
   char line[200];
-  if (st.status == protocol::Status::kBadValue)
-    std::snprintf(line, sizeof line, "target refused the identification start: %s (detail %u)",
-                  ident::describe(static_cast<ident::IdentError>(st.detail)),
-                  static_cast<unsigned>(st.detail));
-  else
-    std::snprintf(line, sizeof line, "target refused the identification start: %s (detail %u)",
-                  status_name(st.status), static_cast<unsigned>(st.detail));
+  std::snprintf(line, sizeof line, "target refused the identification start: %s (detail %u)", why,
+                static_cast<unsigned>(st.detail));
   return fail(line);
 }
 
