@@ -128,6 +128,10 @@ bool PilSession::await(protocol::Type want, protocol::Frame& out, int timeout_ms
   return fail(line);
 }
 
+bool PilSession::timed_out() const {
+  return error_.rfind("target did not send", 0) == 0;  // await()'s line for a missed deadline
+}
+
 bool PilSession::hello(protocol::HelloReply& out, int connect_ms) {
   using Clock = std::chrono::steady_clock;
   const auto deadline = Clock::now() + std::chrono::milliseconds(connect_ms);
@@ -146,7 +150,7 @@ bool PilSession::hello(protocol::HelloReply& out, int connect_ms) {
       hello_ok_ = true;
       return true;
     }
-    if (error_.rfind("target did not send", 0) != 0) return false;  // a real failure
+    if (!timed_out()) return false;  // a real failure
   }
   return fail("target did not answer hello within " + std::to_string(connect_ms) + " ms");
 }

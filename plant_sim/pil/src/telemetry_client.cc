@@ -141,7 +141,7 @@ bool TelemetryClient::read_chunk(std::uint16_t capture, std::uint16_t from, std:
   for (std::uint8_t k = 0; k < count; ++k) {
     protocol::Frame f{};
     if (!s_.await_frame(protocol::telemetry::kTraceRecord, f, timeout)) {
-      if (s_.error().rfind("target did not send", 0) == 0) return true;  // lost: asked again
+      if (s_.timed_out()) return true;  // lost: asked again
       return false;
     }
     protocol::TraceRecord r{};

@@ -92,6 +92,9 @@ class PilSession {
 
   /// Reason of the last failure.
   const std::string& error() const { return error_; }
+  /// The last failure was an awaited frame that did not arrive in time
+  /// (the link is still up, so the request may be repeated).
+  bool timed_out() const;
   /// Longest wait for an awaited frame so far, ms (link diagnostics).
   int slowest_reply_ms() const { return slowest_reply_ms_; }
   /// Restarts slowest_reply_ms() (e.g. after the connection's hello).
