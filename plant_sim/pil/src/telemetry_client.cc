@@ -111,11 +111,11 @@ bool TelemetryClient::arm(std::uint16_t post_ticks, bool on_fault) {
 }
 
 bool TelemetryClient::trigger() {
-  return s_.request_status(protocol::encode_telemetry(protocol::telemetry::kTraceTrigger), "trace trigger");
+  return s_.request_status(protocol::encode_empty(protocol::telemetry::kTraceTrigger), "trace trigger");
 }
 
 bool TelemetryClient::info(protocol::TraceInfo& out) {
-  if (!s_.send_frame(protocol::encode_telemetry(protocol::telemetry::kTraceInfo))) return false;
+  if (!s_.send_frame(protocol::encode_empty(protocol::telemetry::kTraceInfo))) return false;
   protocol::Frame f{};
   if (!s_.await_frame(protocol::telemetry::kTraceInfoReply, f, s_.reply_timeout_ms())) return false;
   if (!protocol::decode(f, out)) return s_.refuse("malformed trace info reply; session refused");
@@ -272,7 +272,7 @@ bool TelemetryClient::read_histogram(const protocol::TimingSummary& sum, protoco
 }
 
 bool TelemetryClient::timing(TimingDownload& out) {
-  if (!s_.send_frame(protocol::encode_telemetry(protocol::telemetry::kTimingSnapshot))) return false;
+  if (!s_.send_frame(protocol::encode_empty(protocol::telemetry::kTimingSnapshot))) return false;
   protocol::Frame f{};
   if (!s_.await_frame(protocol::telemetry::kTimingSummary, f, s_.reply_timeout_ms())) return false;
   protocol::TimingSummary sum{};

@@ -8,10 +8,6 @@
 
 namespace aquaservo::protocol {
 
-/// Frames an empty request of the device group (kLinkMode, kHeartbeat,
-/// kFaultClear); pure.
-constexpr Wire encode_empty(Type t) { return encode_frame(static_cast<std::uint8_t>(t), nullptr, 0); }
-
 /// Frames a control word; pure.
 constexpr Wire encode(const Control& c) {
   return pack(device::kControl, [&](Writer& w) { w.u16(c.word); });

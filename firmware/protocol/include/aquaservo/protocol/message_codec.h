@@ -22,6 +22,12 @@ constexpr Wire pack(Type t, Fill fill) {
   return encode_frame(static_cast<std::uint8_t>(t), p, w.size());
 }
 
+/// Frames a request without payload, of any group (the device group's
+/// kLinkMode, kHeartbeat, kFaultClear; the telemetry group's kTraceTrigger,
+/// kTraceInfo, kTimingSnapshot; the identification group's kAbort, kGet);
+/// pure.
+constexpr Wire encode_empty(Type t) { return encode_frame(static_cast<std::uint8_t>(t), nullptr, 0); }
+
 /// Encodes a message; one overload per message, each pure.
 constexpr Wire encode(const Hello&) { return encode_frame(std::uint8_t(Type::kHello), nullptr, 0); }
 

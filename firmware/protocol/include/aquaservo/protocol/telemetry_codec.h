@@ -9,9 +9,9 @@
 
 namespace aquaservo::protocol {
 
-/// Frames an empty request of the telemetry group (kTraceTrigger,
+/// The telemetry group's name for encode_empty() (kTraceTrigger,
 /// kTraceInfo, kTimingSnapshot); pure.
-constexpr Wire encode_telemetry(Type t) { return encode_frame(static_cast<std::uint8_t>(t), nullptr, 0); }
+constexpr Wire encode_telemetry(Type t) { return encode_empty(t); }
 
 /// Frames a TraceArm; pure.
 constexpr Wire encode(const TraceArm& a) {
