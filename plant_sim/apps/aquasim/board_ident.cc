@@ -31,10 +31,7 @@ const char* phase_name(protocol::IdentPhase p) {
 }  // namespace
 
 int board_ident_action(const std::string& action, plant_sim::PilSession& s, const BoardOptions& o) {
-  const auto fail = [&] {
-    std::fprintf(stderr, "aquasim board %s: %s\n", action.c_str(), s.error().c_str());
-    return 1;
-  };
+  const auto fail = [&] { return board_failed(action.c_str(), s.error()); };
   if (action == "ident-start") {
     protocol::DeviceStatus st{};
     if (!s.heartbeat(st)) return fail();

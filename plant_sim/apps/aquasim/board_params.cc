@@ -65,12 +65,9 @@ std::string refusal(const protocol::ParamReply& r) {
 // (nothing sent after it but a revert, so no half-staged set is left).
 int send_set(const char* action, plant_sim::PilSession& s, const params::ParamSet& set, protocol::ParamOp op) {
   protocol::ParamReply r{};
-  const auto link_fail = [&] {
-    std::fprintf(stderr, "aquasim board %s: %s\n", action, s.error().c_str());
-    return 1;
-  };
+  const auto link_fail = [&] { return board_failed(action, s.error()); };
   const auto refused = [&] {
-    std::fprintf(stderr, "aquasim board %s: %s\n", action, refusal(r).c_str());
+    board_failed(action, refusal(r));
     protocol::ParamReply ignored{};
     s.param_command(protocol::ParamOp::kRevert, ignored, 2000);  // staged := active
     return 1;
@@ -98,10 +95,7 @@ int show(plant_sim::PilSession& s) {
   std::uint32_t seq = 0;
   for (std::size_t i = 0; i < params::kFieldCount; ++i) {
     const auto field = static_cast<std::uint8_t>(i);
-    if (!s.param_get(field, v)) {
-      std::fprintf(stderr, "aquasim board params-show: %s\n", s.error().c_str());
-      return 1;
-    }
+    if (!s.param_get(field, v)) return board_failed("params-show", s.error());
     if (v.field != field || (i > 0 && (v.source != source || v.seq != seq))) {
       std::fprintf(stderr, "aquasim board params-show: %s: the board answered for another field or set\n",
                    params::kFields[i].key);

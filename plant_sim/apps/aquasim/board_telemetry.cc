@@ -72,10 +72,7 @@ std::string timing_json(const plant_sim::TimingDownload& d, std::uint32_t hz, co
          "the period's as deviations from its reference\"\n}\n";
 }
 
-int fail(const char* action, const plant_sim::TelemetryClient& c) {
-  std::fprintf(stderr, "aquasim board %s: %s\n", action, c.error().c_str());
-  return 1;
-}
+int fail(const char* action, const plant_sim::TelemetryClient& c) { return board_failed(action, c.error()); }
 
 }  // namespace
 

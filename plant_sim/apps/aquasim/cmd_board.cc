@@ -100,6 +100,11 @@ Command board_command(BoardOptions& o) {
   {"ACTION...", action_list(" | "), &o.actions, 1}};
 }
 
+int board_failed(const char* action, const std::string& why) {
+  std::fprintf(stderr, "aquasim board %s: %s\n", action, why.c_str());
+  return 1;
+}
+
 int cmd_board(int argc, char** argv) {
   BoardOptions o;
   if (!parse(board_command(o), argc, argv)) return 0;
@@ -134,10 +139,7 @@ int cmd_board(int argc, char** argv) {
     return 1;
   }
   plant_sim::PilSession& s = target.session();
-  auto fail = [&](const char* action) {
-    std::fprintf(stderr, "aquasim board %s: %s\n", action, s.error().c_str());
-    return 1;
-  };
+  auto fail = [&](const char* action) { return board_failed(action, s.error()); };
   if (o.link_timeout_ms > 0) {
     const protocol::MonitorWire m{supervisor::Monitor::kLinkTimeout, true, supervisor::Reaction::kHold,
                                   0.0f, static_cast<std::uint16_t>(o.link_timeout_ms)};

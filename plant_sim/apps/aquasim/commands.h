@@ -125,6 +125,9 @@ struct BoardOptions {
 /// The table of `aquasim board`.
 cli::Command board_command(BoardOptions& o);
 
+/// Prints `aquasim board ACTION: why` on stderr (the line of a refusal or a
+/// link failure of one action) and returns 1, the command's exit code.
+int board_failed(const char* action, const std::string& why);
 /// Runs one telemetry action of `aquasim board` (trace-arm, trace-trigger,
 /// trace-download, timing) on an open session: 0 done, 1 refused or
 /// failed (the reason printed), -1 not a telemetry action.
