@@ -85,7 +85,8 @@ bool PilSession::send(const protocol::Wire& w) {
 
 bool PilSession::await(protocol::Type want, protocol::Frame& out, int timeout_ms) {
   using Clock = std::chrono::steady_clock;
-  const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::milliseconds(timeout_ms);
   std::uint8_t buf[256];
   for (;;) {
     const auto left =
@@ -106,8 +107,7 @@ bool PilSession::await(protocol::Type want, protocol::Frame& out, int timeout_ms
       }
       if (f.type == static_cast<std::uint8_t>(want)) {
         out = f;
-        const auto waited = std::chrono::duration_cast<std::chrono::milliseconds>(
-            Clock::now() - (deadline - std::chrono::milliseconds(timeout_ms)));
+        const auto waited = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
         if (waited.count() > slowest_reply_ms_) slowest_reply_ms_ = static_cast<int>(waited.count());
         return true;
       }
