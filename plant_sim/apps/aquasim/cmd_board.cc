@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "aquaservo/cli/cli.h"
+#include "aquaservo/ident/start_check.h"
 #include "aquaservo/plant_sim/pil_run.h"
 #include "aquaservo/trace/trace_ring.h"
 #include "commands.h"
@@ -73,7 +74,9 @@ Command board_command(BoardOptions& o) {
              "trace-download: how long to wait for the capture to freeze (heartbeats meanwhile)"),
       output("--csv", o.csv_path, "trace-download: the capture as the CSV `aquasim run --csv` writes"),
       output("--json", o.json_path, "timing: the timing records as JSON (without it: printed only)"),
-      number("--ident-seconds", "S", "s", o.ident_seconds, 0.1, 60.0,
+      number("--ident-seconds", "S", "s", o.ident_seconds,
+             ident::IdentRanges::kMinDurationTicks * core::kControlPeriodS,
+             ident::IdentRanges::kMaxDurationTicks * core::kControlPeriodS,
              "ident-start: experiment length (the trace capture holds the last 512 ticks)"),
       number("--ident-amplitude", "V", "V", o.ident.amplitude_v, 0.01, 5.0, "ident-start: PRBS amplitude"),
       number("--ident-bias", "V", "V", o.ident.bias_v, 0.0, 5.0, "ident-start: sliding bias (alternating sign)"),

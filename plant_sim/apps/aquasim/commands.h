@@ -44,7 +44,7 @@ struct PaperOptions {
 /// Options of `aquasim identify-run`.
 struct IdentifyRunOptions {
   plant_sim::IdentRunSpec spec;
-  double duration_s = spec.ident.duration_ticks * 1e-3;  ///< --duration (the experiment's default)
+  double duration_s = spec.ident.duration_ticks * core::kControlPeriodS;  ///< --duration (the experiment's default)
   std::string csv_path;
   std::string pil_elf;        ///< --pil: run it on the QEMU image
   std::string serial_device;  ///< --serial: run it on a board in link mode
