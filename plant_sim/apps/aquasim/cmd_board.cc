@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "aquaservo/cli/cli.h"
-#include "aquaservo/plant_sim/pil_image.h"
-#include "aquaservo/plant_sim/pil_link.h"
+#include "aquaservo/ident/start_check.h"
 #include "aquaservo/plant_sim/pil_run.h"
 #include "aquaservo/trace/trace_ring.h"
 #include "commands.h"
+#include "target_flags.h"
 
 namespace aquaservo::aquasim {
 
@@ -27,6 +27,14 @@ const char* kActions[] = {"status", "faults", "clear-faults", "enable", "hold", 
                           "move", "wait", "trace-arm", "trace-trigger", "trace-download", "timing",
                           "ident-start", "ident-abort", "ident-status", "params-apply", "params-store",
                           "params-show"};
+
+// The actions joined by sep: the help's operand line and the error of an
+// unknown action, both from kActions so they cannot drift from it.
+std::string action_list(const char* sep) {
+  std::string out;
+  for (const char* k : kActions) out += (out.empty() ? "" : sep) + std::string(k);
+  return out;
+}
 
 const char* state_name(std::uint16_t status_word) {
   using S = supervisor::DeviceState;
@@ -52,17 +60,8 @@ void print_status(const protocol::DeviceStatus& s) {
 
 Command board_command(BoardOptions& o) {
   return {"aquasim board", "drive a board over the link: status, faults, enable/hold/disable, move, trace, timing", {
-      text("--serial", "DEVICE", o.serial_device, "a serial device", "the board on this serial device",
-           [](const Flag& self, const std::string& v) {
-             std::string why;
-             if (!plant_sim::check_serial_device(v, why))
-               throw UsageError(self.name + ": " + why + " (expected a serial device, e.g. /dev/ttyUSB0)");
-           }),
-      text("--pil", "QEMU_IMAGE.elf", o.pil_elf, "the qemu-m4f ARM ELF image", "the QEMU image instead of a board",
-           [](const Flag& self, const std::string& v) {
-             std::string why;
-             if (!plant_sim::check_arm_elf(v, why)) throw UsageError(self.name + ": " + why);
-           }),
+      serial_flag(o.serial_device, "the board on this serial device"),
+      pil_flag(o.pil_elf, "the QEMU image instead of a board"),
       number("--setpoint", "METRES", "m", o.setpoint_m, 0.0, 0.5, "target of the move action (stroke 0..0.5 m)"),
       number("--seconds", "S", "s", o.seconds, 0.0, 3600.0, "how long the wait action keeps the link alive (heartbeat every 10 ms)"),
       integer("--link-timeout-ms", "MS", "ms", o.link_timeout_ms, 0, 10000,
@@ -75,7 +74,9 @@ Command board_command(BoardOptions& o) {
              "trace-download: how long to wait for the capture to freeze (heartbeats meanwhile)"),
       output("--csv", o.csv_path, "trace-download: the capture as the CSV `aquasim run --csv` writes"),
       output("--json", o.json_path, "timing: the timing records as JSON (without it: printed only)"),
-      number("--ident-seconds", "S", "s", o.ident_seconds, 0.1, 60.0,
+      number("--ident-seconds", "S", "s", o.ident_seconds,
+             ident::IdentRanges::kMinDurationTicks * core::kControlPeriodS,
+             ident::IdentRanges::kMaxDurationTicks * core::kControlPeriodS,
              "ident-start: experiment length (the trace capture holds the last 512 ticks)"),
       number("--ident-amplitude", "V", "V", o.ident.amplitude_v, 0.01, 5.0, "ident-start: PRBS amplitude"),
       number("--ident-bias", "V", "V", o.ident.bias_v, 0.0, 5.0, "ident-start: sliding bias (alternating sign)"),
@@ -99,9 +100,12 @@ Command board_command(BoardOptions& o) {
   "gains and configures the loop; DISABLED only), params-store (every field, then store: the\n"
   "board's design check, flash, the active set), params-show (the active set as the file\n"
   "`aquasim params` writes, with its source and sequence number).\n",
-  {"ACTION...", "status | faults | clear-faults | enable | hold | disable | reset | move | wait | trace-arm | "
-                "trace-trigger | trace-download | timing | ident-start | ident-abort | ident-status | "
-                "params-apply | params-store | params-show", &o.actions, 1}};
+  {"ACTION...", action_list(" | "), &o.actions, 1}};
+}
+
+int board_failed(const char* action, const std::string& why) {
+  std::fprintf(stderr, "aquasim board %s: %s\n", action, why.c_str());
+  return 1;
 }
 
 int cmd_board(int argc, char** argv) {
@@ -114,10 +118,7 @@ int cmd_board(int argc, char** argv) {
     bool known = false;
     for (const char* k : kActions) known = known || a == k;
     if (!known)
-      throw UsageError("unknown action '" + a +
-                       "' (expected status|faults|clear-faults|enable|hold|disable|reset|move|wait|"
-                       "trace-arm|trace-trigger|trace-download|timing|ident-start|ident-abort|ident-status|"
-                       "params-apply|params-store|params-show)");
+      throw UsageError("unknown action '" + a + "' (expected " + action_list("|") + ")");
   }
   bool downloads = false, timing = false, sends_params = false;
   for (const std::string& a : o.actions) {
@@ -133,9 +134,7 @@ int cmd_board(int argc, char** argv) {
   if (downloads && o.csv_path.empty()) throw UsageError("trace-download: give --csv FILE");
   if (!downloads && !o.csv_path.empty()) throw UsageError("--csv: only with the trace-download action");
   if (!timing && !o.json_path.empty()) throw UsageError("--json: only with the timing action");
-  plant_sim::PilLink link;
-  link.kind = o.pil_elf.empty() ? plant_sim::PilLink::Kind::kSerial : plant_sim::PilLink::Kind::kQemu;
-  link.path = o.pil_elf.empty() ? o.serial_device : o.pil_elf;
+  const plant_sim::PilLink link = target_link(o.pil_elf, o.serial_device);
   plant_sim::PilTarget target;
   std::string err;
   if (!target.open(link, false, err)) {
@@ -143,10 +142,7 @@ int cmd_board(int argc, char** argv) {
     return 1;
   }
   plant_sim::PilSession& s = target.session();
-  auto fail = [&](const char* action) {
-    std::fprintf(stderr, "aquasim board %s: %s\n", action, s.error().c_str());
-    return 1;
-  };
+  auto fail = [&](const char* action) { return board_failed(action, s.error()); };
   if (o.link_timeout_ms > 0) {
     const protocol::MonitorWire m{supervisor::Monitor::kLinkTimeout, true, supervisor::Reaction::kHold,
                                   0.0f, static_cast<std::uint16_t>(o.link_timeout_ms)};

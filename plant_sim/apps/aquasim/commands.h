@@ -44,7 +44,7 @@ struct PaperOptions {
 /// Options of `aquasim identify-run`.
 struct IdentifyRunOptions {
   plant_sim::IdentRunSpec spec;
-  double duration_s = spec.ident.duration_ticks * 1e-3;  ///< --duration (the experiment's default)
+  double duration_s = spec.ident.duration_ticks * core::kControlPeriodS;  ///< --duration (the experiment's default)
   std::string csv_path;
   std::string pil_elf;        ///< --pil: run it on the QEMU image
   std::string serial_device;  ///< --serial: run it on a board in link mode
@@ -125,6 +125,9 @@ struct BoardOptions {
 /// The table of `aquasim board`.
 cli::Command board_command(BoardOptions& o);
 
+/// Prints `aquasim board ACTION: why` on stderr (the line of a refusal or a
+/// link failure of one action) and returns 1, the command's exit code.
+int board_failed(const char* action, const std::string& why);
 /// Runs one telemetry action of `aquasim board` (trace-arm, trace-trigger,
 /// trace-download, timing) on an open session: 0 done, 1 refused or
 /// failed (the reason printed), -1 not a telemetry action.
