@@ -81,7 +81,7 @@ int main() {
   ++loop.ticks;
   out.fault_taken = supervisor::FaultCode::kFollowingError;
   measured(t, loop, out);  // 3: the trigger tick
-  const protocol::Frame snap = frame_of(protocol::encode_telemetry(protocol::telemetry::kTimingSnapshot));
+  const protocol::Frame snap = frame_of(protocol::encode_empty(protocol::telemetry::kTimingSnapshot));
   mark_begin();
   t.handle(snap, b, rec);  // 4: the timing snapshot
   mark_end();

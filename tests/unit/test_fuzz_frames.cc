@@ -115,13 +115,13 @@ protocol::Wire seed_frame(Rng& r) {
     case 11: return protocol::encode(protocol::FaultRead{0});
     case 12: return protocol::encode_empty(protocol::device::kFaultClear);
     case 13: return protocol::encode(protocol::TraceArm{static_cast<std::uint16_t>(r.below(600)), r.below(2) != 0});
-    case 14: return protocol::encode_telemetry(tl::kTraceTrigger);
-    case 15: return protocol::encode_telemetry(tl::kTraceInfo);
+    case 14: return protocol::encode_empty(tl::kTraceTrigger);
+    case 15: return protocol::encode_empty(tl::kTraceInfo);
     case 16:
       return protocol::encode(protocol::TraceRead{static_cast<std::uint16_t>(r.below(3)),
                                                   static_cast<std::uint16_t>(r.below(520)),
                                                   static_cast<std::uint8_t>(r.below(18))});
-    case 17: return protocol::encode_telemetry(tl::kTimingSnapshot);
+    case 17: return protocol::encode_empty(tl::kTimingSnapshot);
     case 18:
       return protocol::encode(protocol::TimingRead{static_cast<std::uint16_t>(r.below(3)),
                                                    static_cast<protocol::TimingHistogram>(r.below(4)),

@@ -170,7 +170,7 @@ protocol::TickReply tick(FakeBoard& b, App& a, std::uint32_t seq, std::int32_t c
 
 protocol::TraceInfo info(FakeBoard& b, App& a) {
   protocol::TraceInfo i{};
-  CHECK(protocol::decode(exchange(b, a, protocol::encode_telemetry(tl::kTraceInfo)), i));
+  CHECK(protocol::decode(exchange(b, a, protocol::encode_empty(tl::kTraceInfo)), i));
   return i;
 }
 
@@ -212,7 +212,7 @@ void app_capture() {
   CHECK(i.phase == trace::Phase::kIdle && i.size == 0 && i.capacity == app::kTraceDepth && i.capture == 0);
   protocol::StatusReply s = status_of(exchange(b, a, protocol::encode(protocol::TraceRead{0, 0, 1})));
   CHECK(s.status == protocol::kBadState && s.detail == 0);
-  CHECK(status_of(exchange(b, a, protocol::encode_telemetry(tl::kTraceTrigger))).status == protocol::kBadState);
+  CHECK(status_of(exchange(b, a, protocol::encode_empty(tl::kTraceTrigger))).status == protocol::kBadState);
   s = status_of(exchange(b, a, protocol::encode(protocol::TraceArm{app::kTraceDepth, false})));
   CHECK(s.status == Status::kBadValue && s.detail == 1 && a.telemetry().capture() == 0);
 
@@ -233,7 +233,7 @@ void app_capture() {
   CHECK(i.first_tick == 700 - app::kTraceDepth);
   // Not frozen: no download.
   CHECK(status_of(exchange(b, a, protocol::encode(protocol::TraceRead{1, 0, 1}))).status == protocol::kBadState);
-  CHECK(status_of(exchange(b, a, protocol::encode_telemetry(tl::kTraceTrigger))).status == Status::kOk);
+  CHECK(status_of(exchange(b, a, protocol::encode_empty(tl::kTraceTrigger))).status == Status::kOk);
   run(1, kCode0275);  // the trigger tick: seq 700
   i = info(b, a);
   CHECK(i.phase == trace::Phase::kTriggered && i.post_left == 100 && i.cause == trace::TriggerCause::kCommand);
@@ -312,7 +312,7 @@ void app_timing() {
     tick(b, a, k, kCode0275, 0.275f);
   }
   protocol::TimingSummary sum{};
-  CHECK(protocol::decode(exchange(b, a, protocol::encode_telemetry(tl::kTimingSnapshot)), sum));
+  CHECK(protocol::decode(exchange(b, a, protocol::encode_empty(tl::kTimingSnapshot)), sum));
   CHECK(sum.snapshot == 1 && sum.reference == 16000 && sum.bins == timing::LogBins<5>::kCount && sum.sub_bits == 5);
   const timing::TimingSnapshot own = a.timing().read();
   const timing::HistogramData<>* want[4] = {&own.latency, &own.period.early, &own.period.late, &own.compute};
@@ -336,14 +336,14 @@ void app_timing() {
   }
   CHECK(own.period.count() == 299);
   // A second snapshot: the first one's number is refused.
-  CHECK(protocol::decode(exchange(b, a, protocol::encode_telemetry(tl::kTimingSnapshot)), sum));
+  CHECK(protocol::decode(exchange(b, a, protocol::encode_empty(tl::kTimingSnapshot)), sum));
   CHECK(sum.snapshot == 2);
   CHECK(status_of(exchange(b, a, protocol::encode(protocol::TimingRead{1, protocol::TimingHistogram::kCompute, 0})))
             .detail == 2);
   CHECK(status_of(exchange(b, a, protocol::encode(protocol::TimingRead{2, protocol::TimingHistogram::kCompute, 896})))
             .detail == 4);
   // A damaged request: bad frame, nothing else.
-  protocol::Wire w = protocol::encode_telemetry(tl::kTimingSnapshot);
+  protocol::Wire w = protocol::encode_empty(tl::kTimingSnapshot);
   w = protocol::encode_frame(w.bytes[2], w.bytes, 1);
   CHECK(status_of(exchange(b, a, w)).status == Status::kBadFrame);
 }

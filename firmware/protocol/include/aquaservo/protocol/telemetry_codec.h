@@ -9,10 +9,6 @@
 
 namespace aquaservo::protocol {
 
-/// The telemetry group's name for encode_empty() (kTraceTrigger,
-/// kTraceInfo, kTimingSnapshot); pure.
-constexpr Wire encode_telemetry(Type t) { return encode_empty(t); }
-
 /// Frames a TraceArm; pure.
 constexpr Wire encode(const TraceArm& a) {
   return pack(telemetry::kTraceArm, [&](Writer& w) {
