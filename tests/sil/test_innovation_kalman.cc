@@ -101,6 +101,19 @@ int main(int argc, char** argv) {
                 loop.supervisor().config().innovation_sigma_m);
     CHECK(loop.supervisor().config().innovation_sigma_m == want);
     CHECK(want != poles_sigma);
+    // Back to the pole-placement observer: the scale it had returns (a
+    // Kalman design once left it about 17x too wide for good).
+    core::ControllerConfig poles = cfg;
+    poles.observer_gain = core::ObserverGain::kPoles;
+    CHECK(loop.configure(poles) == core::ConfigError::kOk);
+    CHECK(loop.supervisor().config().innovation_sigma_m == poles_sigma);
+    // A scale the master sets after the Kalman design is its choice: kept.
+    CHECK(loop.configure(cfg) == core::ConfigError::kOk);
+    supervisor::SupervisorConfig mine = loop.supervisor().config();
+    mine.innovation_sigma_m = 3.0e-5f;
+    CHECK(loop.supervisor().configure(mine));
+    CHECK(loop.configure(poles) == core::ConfigError::kOk);
+    CHECK(loop.supervisor().config().innovation_sigma_m == 3.0e-5f);
     CHECK(supervisor::innovation_sigma_for(cfg, sigma, supervisor::kInnovationModelFloorM,
                                            supervisor::kKalmanInnovationModelFloorM) ==
           supervisor::kalman_innovation_sigma_m(kg.s_m2, supervisor::kKalmanInnovationModelFloorM));

@@ -103,13 +103,27 @@ class ControlLoop {
       adc_.offset_m = axis.sensor_offset_m;
     }
     controller_ = core::Controller<float>(cfg, gains);
+    // Kalman observer: the innovation monitor normalises by the design's
+    // own innovation variance S (docs/supervisor.md, "Innovation"). Any
+    // other design gets back the scale it had before a Kalman design
+    // replaced it, unless the master has set one since.
+    supervisor::SupervisorConfig sc = supervisor_.config();
     if (gains.innovation_var_m2 > 0.0) {
-      // Kalman observer: the innovation monitor normalises by the design's
-      // own innovation variance S (docs/supervisor.md, "Innovation").
-      supervisor::SupervisorConfig sc = supervisor_.config();
-      sc.innovation_sigma_m = static_cast<float>(
+      const float kalman_sigma_m = static_cast<float>(
           supervisor::kalman_innovation_sigma_m(gains.innovation_var_m2, supervisor::kKalmanInnovationModelFloorM));
-      supervisor_.configure(sc);  // refused only while the valve is driven, where no configure() comes
+      if (!kalman_sigma_set_ || sc.innovation_sigma_m != kalman_sigma_m_) own_sigma_m_ = sc.innovation_sigma_m;
+      sc.innovation_sigma_m = kalman_sigma_m;
+      // Refused only while the valve is driven, where no configure() comes.
+      if (supervisor_.configure(sc)) {
+        kalman_sigma_set_ = true;
+        kalman_sigma_m_ = kalman_sigma_m;
+      }
+    } else if (kalman_sigma_set_) {
+      if (sc.innovation_sigma_m == kalman_sigma_m_) {
+        sc.innovation_sigma_m = own_sigma_m_;
+        supervisor_.configure(sc);
+      }
+      kalman_sigma_set_ = false;
     }
     set_mode_setpoint(cfg.setpoint_m);
     estimator_ = cfg.estimator;
@@ -441,6 +455,11 @@ class ControlLoop {
   timing::TimingRecorder timing_{period_stamps_};
   supervisor::Supervisor supervisor_{supervisor::default_config(),
                                      {adc_.metres_per_count, period_stamps_}};
+  // The innovation scale a Kalman design wrote into the supervisor, and
+  // the one it replaced (configure()).
+  bool kalman_sigma_set_ = false;
+  float kalman_sigma_m_ = 0.0f;
+  float own_sigma_m_ = 0.0f;
   supervisor::TickInputs sup_in_{};  // the supervisor's inputs, updated in place each tick
   std::uint32_t ticks_ = 0;  // supervised ticks so far
   bool enabled_ = false;     // enable line as the supervised tick drove it
