@@ -281,6 +281,17 @@ expect_usage_error "bad2.txt:2: duplicate key" design --params "$work/bad2.txt"
 printf '# c\nplant.damping = 7\n' >"$work/bad3.txt"
 expect_usage_error "bad3.txt:2: plant.damping = '7'.*accepted: 0.005 to 2" run --scenario short --params "$work/bad3.txt" --csv "$csv"
 expect_usage_error "--params" design --params "$work/no-such-file.txt"
+# Inputs that are not text files: a directory (once read as an empty file,
+# exit 0), a device (/dev/zero once hung the read) and a NUL byte (once cut
+# the error line) are one line, exit 2; a pipe (<(...)) is read.
+mkdir -p "$work/adir"
+expect_usage_error "adir: is a directory" design --params "$work/adir"
+expect_usage_error "/dev/zero: is a device" design --params /dev/zero
+expect_usage_error "/dev/zero: is a device" run --trajectory /dev/zero --csv "$csv"
+expect_usage_error "adir: is a directory" run --trajectory "$work/adir" --csv "$csv"
+printf 'plant.wn_rad_s = 180\nplant.da\0mping = 0.1\n' >"$work/nul.txt"
+expect_usage_error "nul.txt:2: a NUL byte" design --params "$work/nul.txt"
+"$sim" design --params <("$sim" params) --json | cmp -s - "$work/d0.json" || fail "a parameter file from a pipe differs"
 expect_usage_error "design refused: the closed loop with the filtered differentiator" design --estimator differentiator --pf 100
 expect_usage_error "design refused: a feedback or observer pole lies beyond the Nyquist" design --params <(sed 's/^design.observer_pole3_rad_s = .*/design.observer_pole3_rad_s = -5000/' "$work/p.txt")
 expect_usage_error "--kp" design --kp 0

@@ -1,11 +1,11 @@
 #include "aquaservo/plant_sim/param_file.h"
 
 #include <optional>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
 #include "aquaservo/cli/numbers.h"
+#include "aquaservo/plant_sim/input_file.h"
 #include "aquaservo/params/field_table.h"
 #include "aquaservo/params/validate.h"
 
@@ -132,15 +132,14 @@ ParamFileResult parse_param_text(const std::string& text, const std::string& nam
 }
 
 ParamFileResult read_param_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) {
+  // A parameter file is a few kB; 1 MiB bounds a wrong path's read.
+  std::string text, why;
+  if (!read_text_file(path, text, why, std::size_t{1} << 20)) {
     ParamFileResult r;
-    r.error = path + ": cannot read the parameter file";
+    r.error = why + " (expected a parameter file)";
     return r;
   }
-  std::ostringstream s;
-  s << f.rdbuf();
-  return parse_param_text(s.str(), path);
+  return parse_param_text(text, path);
 }
 
 std::string format_param_file(const params::ParamSet& p) {

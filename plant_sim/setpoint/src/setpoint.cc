@@ -3,7 +3,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
+#include <sstream>
+
+#include "aquaservo/plant_sim/input_file.h"
 
 namespace aquaservo::plant_sim {
 namespace {
@@ -53,11 +55,9 @@ core::Reference<float> streamed_reference(const SetpointSpec& s, double t_s) {
 
 bool load_trajectory(const std::string& path, double lo_m, double hi_m,
                      std::vector<TrajectoryPoint>& points, std::string& err) {
-  std::ifstream in(path);
-  if (!in) {
-    err = path + ": cannot open";
-    return false;
-  }
+  std::string text;
+  if (!read_text_file(path, text, err)) return false;
+  std::istringstream in(text);
   std::vector<TrajectoryPoint> out;
   std::string line;
   for (int n = 1; std::getline(in, line); ++n) {
