@@ -11,6 +11,7 @@
 #include "aquaservo/plant_sim/identify_fit.h"
 #include "aquaservo/plant_sim/identify_run.h"
 #include "aquaservo/plant_sim/linearise.h"
+#include "aquaservo/plant_sim/noise.h"
 #include "aquaservo/plant_sim/sil_run.h"
 #include "check.h"
 
@@ -207,7 +208,32 @@ void test_area_ratio_is_the_cause() {
 
 }  // namespace
 
+// A record with no plant in it: y and u independent white noise (a
+// sensor read with the valve unplugged while a PRBS ran). It once fitted
+// Kqa 2.1e-4 +- 4.8e-3 and wrote a plant `design` accepted; the fit must
+// refuse it. Seeds 1..5, printed; the real experiment of the same length
+// (quick(), 2 s) stays accepted with every 1-sigma far below the limit.
+void test_noise_is_no_plant() {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    plant_sim::GaussianNoise ny(seed), nu(seed + 100);
+    std::vector<double> y, u;
+    for (int k = 0; k < 2001; ++k) {
+      y.push_back(0.25 + 5e-6 * ny.normal());
+      u.push_back(1.0 * nu.normal());
+    }
+    const plant_sim::IdentFit f = plant_sim::identify(y, u, core::kControlPeriodS);
+    CHECK(!f.ok);
+    CHECK(f.error.find("no plant in the data") != std::string::npos);
+    std::printf("noise record, seed %llu: %s\n", static_cast<unsigned long long>(seed),
+                f.ok ? "accepted (wrong)" : f.error.c_str());
+  }
+  const plant_sim::IdentFit real = identify_plant(quick({}), 1);
+  CHECK(real.ok);
+  CHECK(real.std_dev.delta / real.plant.delta < 0.1 * plant_sim::kMaxRelativeStdDev);
+}
+
 int main() {
+  test_noise_is_no_plant();
   test_linear_plants();
   test_nonlinear_plant();
   test_nonlinear_corner();

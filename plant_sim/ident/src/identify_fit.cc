@@ -1,6 +1,7 @@
 #include "aquaservo/plant_sim/identify_fit.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "aquaservo/core/design.h"
 
@@ -391,7 +392,27 @@ IdentFit identify(const std::vector<double>& y, const std::vector<double>& u, do
   f.samples_fitted = n;
   f.rms_residual_m = std::sqrt(best.cost / static_cast<double>(n));
   f.ok = cov_ok && std::isfinite(best.cost);
-  if (!f.ok) f.error = "the fit did not converge (information matrix singular)";
+  if (!f.ok) {
+    f.error = "the fit did not converge (information matrix singular)";
+    return f;
+  }
+  // A record without a plant in it (noise, a valve that never opened) still
+  // has a least-squares optimum; its parameters are then undetermined, which
+  // their standard errors show. Refuse rather than write a plant.
+  const double rel[3] = {f.std_dev.kqa_mps_per_v / std::fabs(f.plant.kqa_mps_per_v),
+                         f.std_dev.wn_rad_s / f.plant.wn_rad_s, f.std_dev.delta / f.plant.delta};
+  const char* const names[3] = {"Kqa", "wn", "delta"};
+  for (int i = 0; i < 3; ++i)
+    if (!(rel[i] <= kMaxRelativeStdDev)) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "no plant in the data: %s is undetermined (1-sigma %.3g %% of its value, "
+                    "limit %.3g %%); the record does not excite the plant",
+                    names[i], 100.0 * rel[i], 100.0 * kMaxRelativeStdDev);
+      f.ok = false;
+      f.error = buf;
+      return f;
+    }
   return f;
 }
 

@@ -74,8 +74,16 @@ struct IdentFit {
   std::string error;             ///< why not ok
 };
 
+/// Largest accepted 1-sigma standard error of Kqa, wn or delta, as a
+/// fraction of the value. Fits of real experiments stay below 1.5 %
+/// (docs/identification.md, the nonlinear plant's delta); a record of
+/// noise gives hundreds of percent.
+inline constexpr double kMaxRelativeStdDev = 0.10;
+
 /// Fits y (m) against u (V), samples ts_s apart (u_k held over [k, k+1)).
-/// Needs at least 100 samples and an input that excites the plant.
+/// Needs at least 100 samples and an input that excites the plant; a fit
+/// whose parameters are undetermined (relative 1-sigma above
+/// kMaxRelativeStdDev) is not ok, with the reason in error.
 IdentFit identify(const std::vector<double>& y_m, const std::vector<double>& u_v, double ts_s,
                   const SegmentRule& rule = {});
 
