@@ -28,7 +28,8 @@ target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant aquaservo_params)
 
 # Parameter files: text <-> params::ParamSet, checked by the shared validation.
-add_library(aquaservo_paramfile STATIC params/src/param_file.cc)
+add_library(aquaservo_paramfile STATIC params/src/param_file.cc params/src/physical_axis.cc
+            params/src/derive_plant.cc)
 target_include_directories(aquaservo_paramfile PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/params/include)
 target_link_libraries(aquaservo_paramfile PUBLIC aquaservo_params aquaservo_cli)
 

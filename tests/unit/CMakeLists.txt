@@ -18,6 +18,9 @@ aquaservo_add_test(test_motion LABELS unit SOURCES test_motion.cc LIBS aquaservo
 aquaservo_add_test(test_params LABELS unit SOURCES test_params.cc LIBS aquaservo_params)
 aquaservo_add_test(test_design_check LABELS unit SOURCES test_design_check.cc LIBS aquaservo_analysis)
 aquaservo_add_test(test_param_file LABELS unit SOURCES test_param_file.cc LIBS aquaservo_paramfile)
+aquaservo_add_test(test_physical_axis LABELS unit SOURCES test_physical_axis.cc LIBS aquaservo_paramfile)
+target_compile_definitions(test_physical_axis PRIVATE
+  AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")
 aquaservo_add_test(test_param_storage LABELS unit SOURCES test_param_storage.cc LIBS aquaservo_params)
 aquaservo_add_test(test_supervisor LABELS unit SOURCES test_supervisor.cc LIBS aquaservo_supervisor)
 aquaservo_add_test(test_nonlinear_plant LABELS unit SOURCES test_nonlinear_plant.cc LIBS aquaservo_plant)

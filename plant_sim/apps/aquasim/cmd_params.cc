@@ -32,7 +32,9 @@ int cmd_params(int argc, char** argv) {
   ParamsOptions o;
   if (!parse(params_command(o), argc, argv)) return 0;
   const std::string text = o.reference ? plant_sim::param_reference_markdown()
-                                       : plant_sim::format_param_file(o.params.resolve());
+                                       : plant_sim::format_param_file(o.params.resolve(),
+                                                                   o.params.physical ? &*o.params.physical
+                                                                                     : nullptr);
   if (o.out.empty()) std::fputs(text.c_str(), stdout);
   else write_output("--out", o.out, text);
   return 0;

@@ -97,6 +97,7 @@ int cmd_run(int argc, char** argv) {
   if (conv.noise_std_m > 0.0 || conv.adc_noise_lsb > 0.0)
     report << "sensor noise " << cli::shortest(conv.noise_std_m) << " m (std), converter noise "
            << cli::shortest(conv.adc_noise_lsb) << " LSB, seed " << conv.seed << "\n";
+  if (!o.plant_note.empty()) report << o.plant_note << "\n";
   if (conv.sensor != plant_sim::PositionSensor::kIdeal)
     report << "sensor " << sensor_name(conv.sensor) << "\n";
   const auto& cfg = o.spec.controller;

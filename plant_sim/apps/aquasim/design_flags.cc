@@ -1,5 +1,7 @@
 #include "design_flags.h"
 
+#include <iostream>
+
 #include "aquaservo/params/field_table.h"
 #include "aquaservo/params/validate.h"
 #include "aquaservo/plant_sim/param_file.h"
@@ -13,7 +15,9 @@ cli::Flag params_flag(ParamFlags& p) {
                      // Read once: the file may be a pipe.
                      const plant_sim::ParamFileResult r = plant_sim::read_param_file(v);
                      if (!r.ok) throw cli::UsageError(self.name + ": " + r.error);
+                     for (const std::string& w : r.warnings) std::cerr << "warning: " << w << "\n";
                      p.from_file = r.params;
+                     p.physical = r.physical;
                    })
       .defaults_to("the compiled-in defaults");
 }

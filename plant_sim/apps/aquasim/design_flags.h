@@ -5,11 +5,13 @@
 // target accept exactly the same values.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/params/param_set.h"
+#include "aquaservo/plant_sim/param_file.h"
 
 namespace aquaservo::aquasim {
 
@@ -20,6 +22,7 @@ struct ParamFlags {
   params::ParamSet from_file{};     ///< the file's set, read once when the flag is parsed
   params::ParamSet flagged{};       ///< values the field flags wrote
   std::vector<std::size_t> given;   ///< indices of the fields a flag set
+  std::optional<plant_sim::PhysicalSection> physical;  ///< the file's physical axis, if any
 
   /// The file (or the defaults) with the flagged fields applied, validated
   /// by the shared code; raises cli::UsageError with the one-line error.

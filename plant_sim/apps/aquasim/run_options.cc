@@ -167,6 +167,14 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
       throw cli::UsageError("--params: the run's start or target lies outside limits.soft_min_m..soft_max_m");
     if (!o.noise_given) o.spec.converters.noise_std_m = set.sensor_noise_std_m;
     o.spec.axis = set;
+    // --plant nonlinear simulates the file's cylinder, never silently the default one.
+    if (o.spec.plant == plant_sim::PlantKind::kNonlinear) {
+      std::string why;
+      if (!plant_sim::nonlinear_cylinder_of(set, o.params.physical ? &*o.params.physical : nullptr,
+                                            o.spec.cylinder, o.plant_note, why))
+        throw cli::UsageError("--params: " + why);
+      o.spec.cylinder_given = true;
+    }
   }
   // After the parameter set: the sensor checks need the estimator, and the
   // Kalman design noise follows the set's sensor noise.

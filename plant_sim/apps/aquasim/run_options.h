@@ -33,6 +33,7 @@ struct RunOptions {
   std::string trajectory_path;                ///< --trajectory FILE
   ParamFlags params;          ///< --params and the controller flags bound to its fields
   bool noise_given = false;   ///< --noise-std given (overrides sensor.noise_std_m)
+  std::string plant_note;     ///< --plant nonlinear with --params: which cylinder (one line)
 };
 
 /// The table of `aquasim run`, bound to o (defaults shown are o's values).

@@ -50,7 +50,8 @@ CylinderState cylinder_derivative(const CylinderParams& p, const CylinderState& 
   // Chamber volumes never below the dead volume, even in an end stop.
   const double xc = std::clamp(x, 0.0, p.stroke_m);
   const double v1 = p.dead_volume_m3 + p.piston_area_m2 * xc;
-  const double v2 = p.dead_volume_m3 + p.annulus_area_m2 * (p.stroke_m - xc);
+  const double v02 = p.dead_volume_b_m3 >= 0.0 ? p.dead_volume_b_m3 : p.dead_volume_m3;
+  const double v2 = v02 + p.annulus_area_m2 * (p.stroke_m - xc);
   d.z[2] = p.bulk_modulus_pa / v1 * (q1 - p.piston_area_m2 * v - q_leak);
   d.z[3] = p.bulk_modulus_pa / v2 * (q2 + p.annulus_area_m2 * v + q_leak);
 

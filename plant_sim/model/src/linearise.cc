@@ -80,10 +80,14 @@ Equilibrium operating_point(const CylinderParams& p, double position_m) {
 }
 
 LinearFit linearise_mid_stroke(const CylinderParams& params) {
+  return linearise_at(params, 0.5 * params.stroke_m);
+}
+
+LinearFit linearise_at(const CylinderParams& params, double position_m) {
   CylinderParams p = params;
   p.coulomb_n = 0.0;
   LinearFit fit{};
-  fit.eq = operating_point(p, 0.5 * p.stroke_m);
+  fit.eq = operating_point(p, position_m);
   const int n = dynamic_states(p);
   const int idx[5] = {1, 2, 3, 4, 5};  // ODE indices of the dynamic states
   const double step[kN] = {1e-6, 1e-6, 10.0, 10.0, 1e-7, 1e-4};

@@ -8,6 +8,9 @@
 #include "aquaservo/plant_sim/input_file.h"
 #include "aquaservo/params/field_table.h"
 #include "aquaservo/params/validate.h"
+#include "aquaservo/core/model.h"
+#include "aquaservo/params/design_check.h"
+#include "aquaservo/plant_sim/linearise.h"
 
 namespace aquaservo::plant_sim {
 
@@ -17,6 +20,9 @@ using params::kFields;
 using params::Kind;
 
 namespace {
+
+// The model's three fields, which a physical description derives.
+constexpr const char* kPlantKeys[3] = {"plant.kqa_m_per_s_per_v", "plant.wn_rad_s", "plant.damping"};
 
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
@@ -88,6 +94,8 @@ ParamFileResult parse_param_text(const std::string& text, const std::string& nam
     r.error = name + ":" + std::to_string(line) + ": " + msg;
     return r;
   };
+  std::vector<int> physical_on_line(kPhysicalKeyCount, 0);
+  PhysicalSection phys;
   while (std::getline(in, raw)) {
     ++line_no;
     const auto hash = raw.find('#');
@@ -99,8 +107,18 @@ ParamFileResult parse_param_text(const std::string& text, const std::string& nam
     const std::string key = trim(line.substr(0, eq));
     const std::string value = trim(line.substr(eq + 1));
     const std::size_t i = params::find_field(key.c_str());
-    if (i == kFieldCount)
-      return fail(line_no, "unknown key '" + key + "' (aquasim params lists every key)");
+    if (i == kFieldCount) {
+      const std::size_t k = find_physical_key(key);
+      if (k == kPhysicalKeyCount)
+        return fail(line_no, "unknown key '" + key + "' (aquasim params lists every key)");
+      if (physical_on_line[k] != 0)
+        return fail(line_no, "duplicate key '" + key + "' (first set on line " +
+                                 std::to_string(physical_on_line[k]) + ")");
+      physical_on_line[k] = line_no;
+      std::string why;
+      if (!set_physical(phys.axis, k, value, why)) return fail(line_no, key + " = '" + value + "': " + why);
+      continue;
+    }
     if (set_on_line[i] != 0)
       return fail(line_no, "duplicate key '" + key + "' (first set on line " +
                                std::to_string(set_on_line[i]) + ")");
@@ -114,6 +132,45 @@ ParamFileResult parse_param_text(const std::string& text, const std::string& nam
                                (parsed ? params::describe(code) : "not a value of this key") +
                                "; accepted: " + accepted_range(i));
     params::set(r.params, kFields[i], v);
+  }
+  bool any_physical = false;
+  for (const int l : physical_on_line) any_physical = any_physical || l != 0;
+  if (any_physical) {
+    for (std::size_t k = 0; k < kPhysicalKeyCount; ++k)
+      if (kPhysicalKeys[k].required && physical_on_line[k] == 0) {
+        r.ok = false;
+        r.error = name + ": " + kPhysicalKeys[k].key +
+                  " is missing (a physical axis needs bore, rod, mass, supply pressure and rated flow)";
+        return r;
+      }
+    phys.derived = derive_plant(phys.axis, r.params.stroke_min_m, r.params.stroke_max_m,
+                                core::kSupplyLimitV);
+    if (!phys.derived.ok) {
+      r.ok = false;
+      r.error = name + ": physical axis: " + phys.derived.error;
+      return r;
+    }
+    const double derived[3] = {phys.derived.plant.kqa_mps_per_v, phys.derived.plant.wn_rad_s,
+                               phys.derived.plant.delta};
+    for (int j = 0; j < 3; ++j) {
+      const std::size_t f = params::find_field(kPlantKeys[j]);
+      phys.plant_given[j] = set_on_line[f] != 0;
+      if (phys.plant_given[j]) {
+        r.warnings.push_back(name + ":" + std::to_string(set_on_line[f]) + ": " + kPlantKeys[j] +
+                             " = " + format_value(r.params, f) + " overrides the value derived " +
+                             "from the physical keys, " + cli::shortest(derived[j]));
+        continue;
+      }
+      if (params::check_value(kFields[f], derived[j]) != params::ParamCode::kOk) {
+        r.ok = false;
+        r.error = name + ": physical axis: the derived " + kPlantKeys[j] + " = " +
+                  cli::shortest(derived[j]) + " is outside its accepted range, " + accepted_range(f);
+        return r;
+      }
+      params::set(r.params, kFields[f], derived[j]);
+      set_on_line[f] = physical_on_line[0];  // errors about it point at the description
+    }
+    r.physical = phys;
   }
   const params::ParamError e = params::validate(r.params);
   if (!e.ok()) {
@@ -142,10 +199,19 @@ ParamFileResult read_param_file(const std::string& path) {
   return parse_param_text(text, path);
 }
 
-std::string format_param_file(const params::ParamSet& p) {
+std::string format_param_file(const params::ParamSet& p, const PhysicalSection* physical) {
   std::string s =
       "# aquaservo axis parameters: key = value, one per line; '#' starts a comment.\n"
       "# Keys not given keep their defaults. Units are in the key names.\n";
+  if (physical != nullptr) {
+    s += "\n# The axis as its data sheets describe it (host-side keys; the board stores plant.*).\n";
+    for (std::size_t k = 0; k < kPhysicalKeyCount; ++k) {
+      const PhysicalKey& pk = kPhysicalKeys[k];
+      s += "# " + std::string(pk.help) + "; " + pk.unit + "\n";
+      s += std::string(pk.key) + " = " + physical_value(physical->axis, k) + "\n";
+    }
+    s += describe_derivation(physical->axis, physical->derived);
+  }
   std::string section;
   for (std::size_t i = 0; i < kFieldCount; ++i) {
     const Field& f = kFields[i];
@@ -157,9 +223,52 @@ std::string format_param_file(const params::ParamSet& p) {
     }
     s += "# " + std::string(f.help) + "; " + accepted_range(i) + "; default " +
          format_value(params::kDefaults, i) + "\n";
-    s += key + " = " + format_value(p, i) + "\n";
+    // A derived plant value is the description's, written as a comment so
+    // the file reads back without overriding it.
+    bool derived = false;
+    for (int j = 0; j < 3 && physical != nullptr; ++j)
+      derived = derived || (i == params::find_field(kPlantKeys[j]) && !physical->plant_given[j]);
+    s += (derived ? "# (derived) " : "") + key + " = " + format_value(p, i) + "\n";
   }
   return s;
+}
+
+bool nonlinear_cylinder_of(const params::ParamSet& set, const PhysicalSection* physical,
+                           CylinderParams& out, std::string& note, std::string& why) {
+  if (set.stroke_min_m != 0.0) {
+    why = "the nonlinear plant's retracted end stop is at 0 m: stroke.min_m must be 0 (it is " +
+          cli::shortest(set.stroke_min_m) + ")";
+    return false;
+  }
+  if (physical != nullptr) {
+    out = physical->derived.cylinder;
+    // plant.* given beside the physical keys override the derivation for
+    // the design; the simulated cylinder stays the physical one.
+    note = "nonlinear plant from the physical keys (bore " + cli::shortest(physical->axis.bore_mm) +
+           " mm, mass " + cli::shortest(physical->axis.mass_kg) + " kg)";
+    return true;
+  }
+  const core::PlantParams plant = params::plant_of(set);
+  CylinderParams base = nonlinear_defaults();
+  const bool nominal = plant.kqa_mps_per_v == core::kNominalPlant.kqa_mps_per_v &&
+                       plant.wn_rad_s == core::kNominalPlant.wn_rad_s &&
+                       plant.delta == core::kNominalPlant.delta;
+  if (nominal && set.stroke_max_m == base.stroke_m) {
+    out = base;
+    note = "nonlinear plant: the default cylinder (docs/nonlinear_model.md)";
+    return true;
+  }
+  base.stroke_m = set.stroke_max_m;
+  bool ok = false;
+  out = calibrate(base, plant, &ok);
+  if (!ok) {
+    why = "the default cylinder cannot be calibrated to this plant.* (give the physical keys)";
+    return false;
+  }
+  note = "nonlinear plant: the default cylinder recalibrated to the file's Kqa " +
+         cli::shortest(plant.kqa_mps_per_v) + ", wn " + cli::shortest(plant.wn_rad_s) + ", delta " +
+         cli::shortest(plant.delta) + ", stroke " + cli::shortest(set.stroke_max_m) + " m";
+  return true;
 }
 
 std::string param_reference_markdown() {
@@ -168,6 +277,24 @@ std::string param_reference_markdown() {
     const Field& f = kFields[i];
     s += "| `" + std::string(f.key) + "` | " + f.unit + " | " + accepted_range(i) + " | " +
          format_value(params::kDefaults, i) + " | " + f.help + " |\n";
+  }
+  // The physical keys: host-side, the model above derived from them.
+  s += "\nPhysical keys (host-side; given, they derive plant.*; required when any is given: " ;
+  bool first = true;
+  for (std::size_t k = 0; k < kPhysicalKeyCount; ++k)
+    if (kPhysicalKeys[k].required) {
+      s += std::string(first ? "" : ", ") + "`" + kPhysicalKeys[k].key + "`";
+      first = false;
+    }
+  s += "):\n\n| key | unit | accepted | default | meaning |\n|---|---|---|---|---|\n";
+  const PhysicalAxis defaults{};
+  for (std::size_t k = 0; k < kPhysicalKeyCount; ++k) {
+    const PhysicalKey& pk = kPhysicalKeys[k];
+    const bool flag = std::string(pk.key) == "cylinder.double_rod";
+    s += "| `" + std::string(pk.key) + "` | " + pk.unit + " | " +
+         (flag ? std::string("true\\|false") : cli::shortest(pk.min) + " to " + cli::shortest(pk.max)) +
+         " | " + (pk.required ? std::string("(required)") : physical_value(defaults, k)) + " | " +
+         pk.help + " |\n";
   }
   return s;
 }

@@ -23,6 +23,7 @@ struct CylinderParams {
   double piston_area_m2 = 1.9635e-3;  ///< A1: 50 mm bore
   double annulus_area_m2 = 1.3477e-3; ///< A2: 50 mm bore, 28 mm rod
   double dead_volume_m3 = 2.0e-5;   ///< V01 = V02: ports and hoses (start value; calibrated)
+  double dead_volume_b_m3 = -1.0;   ///< V02 when >= 0 (a data sheet's rod side); < 0: V02 = V01
   double mass_kg = 850.0;           ///< moving mass (Makinen's rig, the paper's m)
   // Fluid.
   double bulk_modulus_pa = 2.2e9;   ///< beta: tap water at 20 C

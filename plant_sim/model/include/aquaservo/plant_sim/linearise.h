@@ -40,6 +40,10 @@ struct LinearFit {
 /// (|v| >> v_s) sees no incremental Coulomb damping.
 LinearFit linearise_mid_stroke(const CylinderParams& p);
 
+/// The same linearisation and fit at position_m (0 = retracted end stop):
+/// a data-sheet axis is checked where its wn is lowest.
+LinearFit linearise_at(const CylinderParams& p, double position_m);
+
 /// p with dead volume, A-side valve coefficient and viscous friction
 /// chosen (Newton on the fit) so that linearise_mid_stroke() gives target.
 /// ok false if it did not converge to 1e-9 relative.

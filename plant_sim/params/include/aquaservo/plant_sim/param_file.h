@@ -4,15 +4,27 @@
 // so a file and a link frame are held to exactly the same rules.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "aquaservo/params/param_set.h"
+#include "aquaservo/plant_sim/physical_axis.h"
 
 namespace aquaservo::plant_sim {
 
+/// A file's physical description (physical_axis.h) and what it gave.
+struct PhysicalSection {
+  PhysicalAxis axis{};        ///< the physical keys (defaults for those not given)
+  DerivedPlant derived{};     ///< the model derived from them
+  bool plant_given[3] = {};   ///< plant.kqa / plant.wn / plant.damping given: they override
+};
+
 /// Outcome of reading a parameter file.
 struct ParamFileResult {
-  params::ParamSet params{};  ///< the set read (defaults for keys not given)
+  params::ParamSet params{};  ///< the set read (defaults for keys not given; plant.* derived)
+  std::optional<PhysicalSection> physical;  ///< set when the file has physical keys
+  std::vector<std::string> warnings;  ///< one line each ("NAME:LINE: ..."), e.g. overrides
   bool ok = false;            ///< false: error holds the one-line reason
   std::string error;          ///< "NAME:LINE: <reason>" naming the key and its accepted range
 };
@@ -20,7 +32,10 @@ struct ParamFileResult {
 /// Parses text (named `name` in messages). Keys not given keep their
 /// defaults; an unknown key, a duplicate, a malformed line or a bad value
 /// is an error naming the line and the accepted range; the whole set is
-/// then checked by params::validate().
+/// then checked by params::validate(). Physical keys (cylinder.*, load.*,
+/// supply.*, valve.rated_*, fluid.*), when any is given, must include the
+/// required ones; the plant.* fields are then derived from them, and a
+/// plant.* key given as well overrides its derived value with a warning.
 ParamFileResult parse_param_text(const std::string& text, const std::string& name);
 
 /// Reads and parses the file at path (a missing file is an error too).
@@ -29,7 +44,22 @@ ParamFileResult read_param_file(const std::string& path);
 /// The set as a file: every field with a comment line giving its unit,
 /// range, default and meaning. Values are written with the fewest digits
 /// that read back to the identical double.
-std::string format_param_file(const params::ParamSet& p);
+/// With physical, the physical keys come first with the derivation as
+/// comments, and the derived plant.* lines are written as comments (a
+/// plant.* key the file gave stays a key): the output reads back to the
+/// same set without a warning.
+std::string format_param_file(const params::ParamSet& p,
+                              const PhysicalSection* physical = nullptr);
+
+/// The nonlinear cylinder a parameter file describes, for --plant
+/// nonlinear: the physical axis's (derived), else the documented default
+/// cylinder recalibrated (linearise.h calibrate()) to the set's plant.*
+/// and stroke; exactly nonlinear_defaults() for the default plant and
+/// stroke. note says which, in one line. False with the reason in why
+/// (the nonlinear plant's retracted end stop is position 0: stroke.min_m
+/// must be 0; a calibration that does not converge).
+bool nonlinear_cylinder_of(const params::ParamSet& set, const PhysicalSection* physical,
+                           CylinderParams& out, std::string& note, std::string& why);
 
 /// The accepted range of field i in words ("10 to 2000 rad/s",
 /// "paper|discrete", "-1 or +1").
