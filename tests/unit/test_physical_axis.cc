@@ -5,6 +5,7 @@
 // linearisation, and the parameter file's rules for the physical keys.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "aquaservo/plant_sim/linearise.h"
@@ -125,6 +126,46 @@ void test_paper_actuator(const char* path) {
   CHECK(plant_sim::format_param_file(back.params, &*back.physical) == out);
 }
 
+// Every file of the family (docs/cylinders): it reads, derives a model
+// inside the parameter set's ranges, and the nonlinear plant it builds,
+// linearised where wn is lowest, agrees with the derivation: Kqa within
+// 2 %, wn within 2 % (measured: worst below 1 %). The family spans the
+// issue's ranges: bore 25..125 mm, stroke 0.1..1 m, mass 5..5000 kg,
+// supply 50..210 bar, rated flow 4..100 l/min, water and oil.
+void test_family(const char* dir) {
+  int files = 0;
+  double bore_lo = 1e9, bore_hi = 0, mass_lo = 1e9, mass_hi = 0, flow_lo = 1e9, flow_hi = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".params") continue;
+    ++files;
+    const std::string path = e.path().string();
+    const plant_sim::ParamFileResult r = plant_sim::parse_param_text(file_text(path.c_str()), path);
+    CHECK(r.ok && r.physical.has_value());
+    if (!r.ok || !r.physical) {
+      std::printf("%s\n", r.error.c_str());
+      continue;
+    }
+    const plant_sim::PhysicalAxis& a = r.physical->axis;
+    const plant_sim::DerivedPlant& d = r.physical->derived;
+    bore_lo = std::fmin(bore_lo, a.bore_mm), bore_hi = std::fmax(bore_hi, a.bore_mm);
+    mass_lo = std::fmin(mass_lo, a.mass_kg), mass_hi = std::fmax(mass_hi, a.mass_kg);
+    flow_lo = std::fmin(flow_lo, a.rated_flow_l_per_min);
+    flow_hi = std::fmax(flow_hi, a.rated_flow_l_per_min);
+    const plant_sim::LinearFit f = plant_sim::linearise_at(d.cylinder, d.wn_at_m);
+    CHECK(f.ok);
+    CHECK_REL(f.plant.kqa_mps_per_v, d.plant.kqa_mps_per_v, 0.02);
+    CHECK_REL(f.plant.wn_rad_s, d.plant.wn_rad_s, 0.02);
+    std::printf("%-22s Kqa %.4g (lin %+.2f %%) wn %.4g (lin %+.2f %%) at %.3g m, delta %.3g (lin %.3g)\n",
+                e.path().filename().c_str(), d.plant.kqa_mps_per_v,
+                100.0 * (f.plant.kqa_mps_per_v / d.plant.kqa_mps_per_v - 1.0), d.plant.wn_rad_s,
+                100.0 * (f.plant.wn_rad_s / d.plant.wn_rad_s - 1.0), d.wn_at_m, d.plant.delta,
+                f.plant.delta);
+  }
+  CHECK(files >= 10);
+  CHECK(bore_lo <= 25 && bore_hi >= 125 && mass_lo <= 5 && mass_hi >= 5000);
+  CHECK(flow_lo <= 4 && flow_hi >= 100);
+}
+
 void test_file_rules() {
   const std::string base =
       "cylinder.bore_mm = 50\ncylinder.rod_mm = 28\nload.mass_kg = 850\n"
@@ -174,6 +215,7 @@ int main() {
   test_double_rod_by_hand();
   test_single_rod_minimum();
   test_paper_actuator(AQUASERVO_CYLINDERS_DIR "/paper_actuator.params");
+  test_family(AQUASERVO_CYLINDERS_DIR);
   test_file_rules();
   return aquaservo::test::finish("test_physical_axis");
 }
