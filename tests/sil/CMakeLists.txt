@@ -11,3 +11,6 @@ aquaservo_add_test(test_supervised_move LABELS sil SOURCES test_supervised_move.
 aquaservo_add_test(test_innovation_kalman LABELS sil SOURCES test_innovation_kalman.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_identification LABELS sil SOURCES test_identification.cc LIBS aquaservo_ident_host)
 aquaservo_add_test(test_montecarlo LABELS sil SOURCES test_montecarlo.cc LIBS aquaservo_montecarlo)
+# Every figure family the tools draw, checked on its panels (issue 17).
+aquaservo_add_test(test_figures LABELS sil SOURCES test_figures.cc LIBS aquasim_commands aquabench_commands)
+target_include_directories(test_figures PRIVATE ${PROJECT_SOURCE_DIR}/plant_sim/apps)

@@ -169,11 +169,8 @@ int cmd_jitter(int argc, char** argv) {
   if (!o.json_path.empty()) cli::write_output("--json", o.json_path, json);
   if (!o.svg_path.empty())
     cli::write_output("--svg", o.svg_path,
-                          latency_histogram_svg(plot, "Wake-up latency at 1 kHz, " + std::to_string(o.seconds) +
-                                                          " s, priority " + std::to_string(o.rt.priority) +
-                                                          (status.fifo ? " (SCHED_FIFO)" : " (SCHED_OTHER)") +
-                                                          ", cpu " + (o.rt.cpu < 0 ? std::string("any") : std::to_string(o.rt.cpu)) +
-                                                          "\n" + describe(machine)));
+                          latency_histogram_svg(plot, jitter_title({o.seconds, o.rt.priority, o.rt.cpu, status.fifo,
+                                                                   status.pinned, describe(machine)})));
   return 0;
 }
 

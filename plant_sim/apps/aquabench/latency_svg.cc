@@ -20,8 +20,8 @@ std::string us_text(double us) {
 
 }  // namespace
 
-std::string latency_histogram_svg(const std::vector<LatencySeries>& series,
-                                  const std::string& title) {
+plant_sim::Figure latency_histogram_figure(const std::vector<LatencySeries>& series,
+                                           const std::string& title) {
   // Common bins: decades from below the smallest to above the largest value
   // (and the deadline, so its line is always on the axis).
   double lo = kDeadlineUs, hi = kDeadlineUs;
@@ -88,7 +88,21 @@ std::string latency_histogram_svg(const std::vector<LatencySeries>& series,
   deadline.y = {p.y_min, p.y_max};
   p.series.push_back(deadline);
   p.series.insert(p.series.end(), marks.begin(), marks.end());
-  return plant_sim::render_svg(title, {p}, 900, 420);
+  return {"", title, {p}, {900, 420, 1}};
+}
+
+std::string latency_histogram_svg(const std::vector<LatencySeries>& series, const std::string& title) {
+  return plant_sim::render_svg(latency_histogram_figure(series, title));
+}
+
+std::string jitter_title(const JitterRun& r) {
+  std::string t = "Wake-up latency at 1 kHz, " + std::to_string(r.seconds) + " s, ";
+  t += r.fifo ? "SCHED_FIFO " + std::to_string(r.priority)
+              : std::string(r.priority > 0 ? "SCHED_OTHER (SCHED_FIFO refused)" : "SCHED_OTHER");
+  if (r.pinned) t += ", pinned to CPU " + std::to_string(r.cpu);
+  else if (r.cpu >= 0) t += ", not pinned (pinning to CPU " + std::to_string(r.cpu) + " refused)";
+  else t += ", not pinned";
+  return t + "\n" + r.machine;
 }
 
 }  // namespace aquaservo::aquabench

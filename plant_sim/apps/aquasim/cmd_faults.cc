@@ -13,60 +13,12 @@
 #include "aquaservo/plant_sim/state_diagram.h"
 #include "aquaservo/plant_sim/svg.h"
 #include "commands.h"
+#include "fault_figure.h"
 
 namespace aquaservo::aquasim {
 
 using namespace cli;
 
-namespace {
-
-// Position after the injection at 0.1 s, both steps, one panel per kind,
-// the detection tick marked.
-std::string campaign_figure(const std::vector<plant_sim::FaultOutcome>& results) {
-  std::vector<plant_sim::Panel> panels;
-  for (plant_sim::FaultKind k : plant_sim::kAllFaultKinds) {
-    plant_sim::Panel p;
-    p.title = std::string(plant_sim::fault_name(k)) + " at 0.1 s";
-    p.x_label = "t - t_inject [ms]";
-    p.y_label = "x1 - x1(inject) [mm]";
-    p.x_min = -10;
-    p.x_max = 150;
-    for (plant_sim::Scenario s : {plant_sim::Scenario::kShort, plant_sim::Scenario::kLong}) {
-      const plant_sim::RunSpec spec = plant_sim::campaign_spec(k, s, 0.1);
-      const plant_sim::Trace t = plant_sim::run_sil(spec);
-      const std::int64_t k0 = spec.faults[0].tick();
-      const double x0 = t.rows.at(static_cast<std::size_t>(k0)).x[0];
-      const bool longer = s == plant_sim::Scenario::kLong;
-      plant_sim::Series pos;
-      pos.label = longer ? "long step" : "short step";
-      pos.color = longer ? "#d62728" : "#1f77b4";
-      for (std::int64_t i = k0 - 10; i <= k0 + 150 && i < static_cast<std::int64_t>(t.rows.size()); ++i) {
-        pos.x.push_back(static_cast<double>(i - k0));
-        pos.y.push_back((t.rows[static_cast<std::size_t>(i)].x[0] - x0) * 1e3);
-      }
-      p.series.push_back(pos);
-      for (const auto& o : results) {
-        if (o.kind != k || o.scenario != s || std::fabs(o.t_s - 0.1) > 1e-9 || !o.detected) continue;
-        const double at = static_cast<double>(o.observable_tick - o.inject_tick + o.latency_ticks);
-        plant_sim::Series mark;
-        mark.label = "detected";
-        mark.x = {at, at};
-        mark.y = {-1.0, 1.0};
-        mark.color = pos.color;
-        mark.dashed = true;
-        mark.legend = false;
-        p.series.push_back(mark);
-      }
-    }
-    panels.push_back(p);
-  }
-  return plant_sim::render_svg(
-      "Fault campaign: position after each injection (dashed: detection)\n"
-      "supervised SIL, default monitors, sensor noise 2 um, injection at 0.1 s",
-      panels, 1100, 220, 3);
-}
-
-}  // namespace
 
 Command faults_command(FaultsOptions& o) {
   return {"aquasim faults",
@@ -96,7 +48,7 @@ int cmd_faults(int argc, char** argv) {
   plant_sim::write_campaign_json(json, r);
   write_output("--out", dir + "/fault_campaign.md", md.str());
   write_output("--out", dir + "/fault_campaign.json", json.str());
-  write_output("--out", dir + "/fault_campaign.svg", campaign_figure(r));
+  write_output("--out", dir + "/fault_campaign.svg", plant_sim::render_svg(campaign_figure(r)));
   write_output("--out", dir + "/supervisor_states.svg", plant_sim::supervisor_state_diagram_svg());
   int missed = 0;
   for (const auto& x : r) missed += (!x.detected || !x.inside_stroke || x.early_alarm) ? 1 : 0;

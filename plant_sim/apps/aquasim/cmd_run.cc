@@ -11,6 +11,7 @@
 #include "aquaservo/plant_sim/sil_run.h"
 #include "aquaservo/plant_sim/svg.h"
 #include "commands.h"
+#include "run_figure.h"
 #include "run_options.h"
 #include "target_flags.h"
 
@@ -129,23 +130,7 @@ int cmd_run(int argc, char** argv) {
     plant_sim::write_csv(csv, trace);
     write_output("--csv", o.csv_path, csv.str());
   }
-  if (!o.svg_path.empty()) {
-    const char* est = estimator_name(o.spec.controller.estimator);
-    std::vector<plant_sim::Panel> panels = plant_sim::response_panels(trace);
-    for (auto& p : plant_sim::state_panels(trace, std::string("estimate (") + est + ")"))
-      panels.push_back(p);
-    const plant_sim::SetpointKind kind = o.spec.setpoint.kind;
-    const std::string what =
-        kind == plant_sim::SetpointKind::kScenario
-            ? std::string(o.spec.scenario == plant_sim::Scenario::kShort ? "Short" : "Long") + " trajectory"
-        : kind == plant_sim::SetpointKind::kStep ? std::string("Step")
-        : kind == plant_sim::SetpointKind::kMove ? std::string("S-curve move + feedforward")
-        : kind == plant_sim::SetpointKind::kSine ? std::string("Sine")
-                                                 : std::string("Recorded trajectory");
-    const std::string title = what + " " + shortest(tg.start_m) + " -> " + shortest(tg.setpoint_m) +
-                              " m\n" + run_settings(o);
-    write_output("--svg", o.svg_path, plant_sim::render_svg(title, panels));
-  }
+  if (!o.svg_path.empty()) write_output("--svg", o.svg_path, plant_sim::render_svg(run_figure(o, trace)));
   return 0;
 }
 

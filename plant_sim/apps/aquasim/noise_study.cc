@@ -77,25 +77,36 @@ NoiseStudy run_noise_study() {
 }
 
 std::vector<plant_sim::Panel> noise_panels(const NoiseStudy& s) {
-  plant_sim::Series up{"paper observer (poles -600, -700, -800)", {}, {}, "#d62728"};
-  plant_sim::Series uk{"Kalman, designed for the noise", {}, {}, "#1f77b4"};
+  plant_sim::Series up;
+  up.label = "paper observer (poles -600, -700, -800)";
+  up.color = "#d62728";
+  up.symbol = "o";  // the seven noise levels run
+  up.symbol_px = 3;
+  plant_sim::Series uk;
+  uk.label = "Kalman, designed for the noise";
+  uk.color = "#1f77b4";
+  uk.symbol = "o";
+  uk.symbol_px = 3;
   plant_sim::Series tp = up, tk = uk;
   tk.dashed = true;  // the Kalman curve lies on the paper's where both settle at once
   for (const NoisePoint& p : s.sweep) {
-    const double x = std::log10(p.sigma_m * 1e6);
+    const double x = p.sigma_m * 1e6;  // um, on a decade axis
     up.x.push_back(x);
-    up.y.push_back(std::log10(p.poles.u_std_v));
+    up.y.push_back(p.poles.u_std_v);
     uk.x.push_back(x);
-    uk.y.push_back(std::log10(p.kalman.u_std_v));
+    uk.y.push_back(p.kalman.u_std_v);
     tp.x.push_back(x);
     tp.y.push_back(std::isnan(p.poles.settling_s) ? 1.0 : p.poles.settling_s);
     tk.x.push_back(x);
     tk.y.push_back(std::isnan(p.kalman.settling_s) ? 1.0 : p.kalman.settling_s);
   }
-  return {{"valve command std after 0.5 s (short step, 1 s, seed 1)",
-           "position noise std [log10 um] (0 = 1 um, 2 = 100 um)", "u std [log10 V]", {up, uk}},
-          {"2 % settling time of the 5 mm step (1 s = never settled)",
-           "position noise std [log10 um] (0 = 1 um, 2 = 100 um)", "settling time [s]", {tp, tk}}};
+  plant_sim::Panel u{"valve command std after 0.5 s (short step, 1 s, seed 1)",
+                     "position noise std [\u00b5m] (log scale)", "u std [V] (log scale)", {up, uk}};
+  u.log_x = u.log_y = true;
+  plant_sim::Panel t{"2 % settling time of the 5 mm step (1 s = never settled)",
+                     "position noise std [\u00b5m] (log scale)", "settling time [s]", {tp, tk}};
+  t.log_x = true;
+  return {u, t};
 }
 
 std::string noise_markdown(const NoiseStudy& s) {

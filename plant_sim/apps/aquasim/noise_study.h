@@ -42,7 +42,8 @@ struct NoiseStudy {
 /// Runs the sweep (1, 2, 5, 10, 20, 50, 100 um) and the sensor rows.
 NoiseStudy run_noise_study();
 
-/// Two panels: log10 u std and settling time against log10 noise.
+/// Two panels on decade axes in real units: u std [V] and settling time
+/// against the noise std [um].
 std::vector<plant_sim::Panel> noise_panels(const NoiseStudy& s);
 
 /// The Markdown tables of the study.

@@ -75,26 +75,27 @@ std::vector<Panel> motion_panels(const MotionRuns& m) {
   const char* names[2] = {"Short move 0.275 -> 0.28 m", "Long move 0.25 -> 0.28 m"};
   const char* kStep = "#d62728";
   const char* kProfile = "#1f77b4";
-  const char* kRef = "#2ca02c";
   std::vector<Panel> rows[4];
   for (int i = 0; i < 2; ++i) {
     const Trace& s = m.step[i];
     const Trace& p = m.profiled[i];
     Panel pos{std::string(names[i]) + ": position", "t [s]", "position [m]", {}};
-    pos.series.push_back(curve("x1, step law", s, [](const plant_sim::TraceRow& r) { return r.x[0]; }, kStep));
-    pos.series.push_back(curve("x1, profile + feedforward", p, [](const plant_sim::TraceRow& r) { return r.x[0]; }, kProfile));
-    pos.series.push_back(curve("r, S-curve reference", p, [](const plant_sim::TraceRow& r) { return r.r_m; }, kRef, true));
+    // The profile solid, the step law dashed over it: both visible where they
+    // meet. The S-curve reference is not drawn: x1 lies on it within
+    // microns (the following-error panel shows the difference).
+    pos.series.push_back(curve("x1, profile + feedforward (on its reference)", p, [](const plant_sim::TraceRow& r) { return r.x[0]; }, kProfile));
+    pos.series.push_back(curve("x1, step law", s, [](const plant_sim::TraceRow& r) { return r.x[0]; }, kStep, true));
     rows[0].push_back(pos);
     Panel err{std::string(names[i]) + ": error to the target", "t [s]", "0.28 m - x1 [mm]", {}};
-    err.series.push_back(curve("step law", s, [](const plant_sim::TraceRow& r) { return 1e3 * (kTarget - r.x[0]); }, kStep));
     err.series.push_back(curve("profile + feedforward", p, [](const plant_sim::TraceRow& r) { return 1e3 * (kTarget - r.x[0]); }, kProfile));
+    err.series.push_back(curve("step law", s, [](const plant_sim::TraceRow& r) { return 1e3 * (kTarget - r.x[0]); }, kStep, true));
     rows[1].push_back(err);
     Panel fol{std::string(names[i]) + ": following error of the profile", "t [s]", "r(t) - x1 [um]", {}};
     fol.series.push_back(curve("r(t) - x1", p, [](const plant_sim::TraceRow& r) { return 1e6 * (r.r_m - r.x[0]); }, kProfile));
     rows[2].push_back(fol);
     Panel u{std::string(names[i]) + ": valve command", "t [s]", "u [V]", {}};
-    u.series.push_back(curve("step law (saturates at 10 V)", s, [](const plant_sim::TraceRow& r) { return r.u_v; }, kStep));
     u.series.push_back(curve("profile + feedforward", p, [](const plant_sim::TraceRow& r) { return r.u_v; }, kProfile));
+    u.series.push_back(curve("step law (saturates at 10 V)", s, [](const plant_sim::TraceRow& r) { return r.u_v; }, kStep, true));
     rows[3].push_back(u);
   }
   std::vector<Panel> out;

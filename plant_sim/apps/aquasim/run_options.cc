@@ -41,8 +41,13 @@ std::string run_settings(const RunOptions& o) {
   if (v.sensor != plant_sim::PositionSensor::kIdeal) s += std::string(", sensor ") + sensor_name(v.sensor);
   if (c.estimator == core::Estimator::kObserver && c.observer_gain == core::ObserverGain::kKalman)
     s += ", Kalman gain for " + cli::shortest(c.design_noise_std_m) + " m";
-  if (p.wn == 1.0 && p.kqa == 1.0 && p.delta == 1.0) s += ", nominal plant";
-  else s += ", plant wn x" + cli::shortest(p.wn) + " Kqa x" + cli::shortest(p.kqa) + " delta x" + cli::shortest(p.delta);
+  // The plant simulated: a --params file's plant is not the nominal one.
+  const bool scaled = !(p.wn == 1.0 && p.kqa == 1.0 && p.delta == 1.0);
+  const std::string scales = " wn x" + cli::shortest(p.wn) + " Kqa x" + cli::shortest(p.kqa) + " delta x" +
+                             cli::shortest(p.delta);
+  if (o.spec.plant == plant_sim::PlantKind::kNonlinear) s += ", nonlinear plant";
+  else if (!o.params.file.empty()) s += ", plant of " + o.params.file + (scaled ? "," + scales : "");
+  else s += scaled ? ", plant" + scales : std::string(", nominal plant");
   s += !o.pil_elf.empty() ? ", PIL (QEMU)" : !o.serial_device.empty() ? ", PIL (board)" : ", SIL";
   return s;
 }

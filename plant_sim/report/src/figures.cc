@@ -1,6 +1,8 @@
 #include "aquaservo/plant_sim/figures.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace aquaservo::plant_sim {
@@ -32,6 +34,8 @@ Series line(std::string label, std::vector<double> x, std::vector<double> y, con
   return s;
 }
 
+constexpr const char* kBranch = "closed-loop poles as the gain rises";
+
 constexpr const char* kStateNames[3] = {"position", "velocity", "acceleration"};
 constexpr const char* kStateUnits[3] = {"[m]", "[m/s]", "[m/s^2]"};
 
@@ -49,46 +53,75 @@ std::vector<Panel> response_panels(const Trace& t, const std::string& prefix) {
   return {pos, err, u};
 }
 
-std::vector<Panel> state_panels(const Trace& t, const std::string& estimate_label) {
-  const auto ts = times(t);
+std::vector<Panel> state_panels(const Trace& t, const std::string& estimate_label,
+                                const double* initial_estimate) {
   std::vector<Panel> out;
   for (int i = 0; i < 3; ++i) {
     Panel p{std::string("True vs estimated ") + kStateNames[i], "t [s]",
             std::string(kStateNames[i]) + " " + kStateUnits[i], {}};
-    std::vector<double> x, xh;
+    std::vector<double> ts, x, th, xh;
+    if (initial_estimate) th.push_back(0.0), xh.push_back(initial_estimate[i]);
     for (const TraceRow& r : t.rows) {
+      ts.push_back(r.t_s);
       x.push_back(r.x[i]);
+      th.push_back(r.t_s);
       xh.push_back(r.xh[i]);
     }
+    // The axis is for the true state; a start transient of the estimate
+    // far beyond it is clipped, and said so.
+    double lo = 0, hi = 0, elo = 0, ehi = 0;
+    std::size_t peak = 0;
+    for (double v : x) lo = std::fmin(lo, v), hi = std::fmax(hi, v);
+    if (i == 0) lo = *std::min_element(x.begin(), x.end()), hi = *std::max_element(x.begin(), x.end());
+    for (std::size_t k = 0; k < xh.size(); ++k) {
+      elo = std::fmin(elo, xh[k]), ehi = std::fmax(ehi, xh[k]);
+      if (std::fabs(xh[k]) > std::fabs(xh[peak])) peak = k;
+    }
+    elo = std::fmin(elo, lo), ehi = std::fmax(ehi, hi);
+    if (i > 0 && hi > lo && ehi - elo > kEstimateClipRatio * (hi - lo)) {
+      const double pad = 0.25 * (hi - lo);
+      p.y_min = lo - pad;
+      p.y_max = hi + pad;
+      char note[160];
+      const char* unit[3] = {"m", "m/s", "m/s^2"};
+      std::snprintf(note, sizeof note, "%s start transient clipped: peak %.4g %s at t = %.3g s",
+                    estimate_label.c_str(), xh[peak], unit[i], th[peak]);
+      p.clipped = note;
+    }
     p.series.push_back(line(std::string("x") + char('1' + i) + " true", ts, x, kTrue));
-    p.series.push_back(line(std::string("x") + char('1' + i) + " " + estimate_label, ts, xh, kEstimate, true));
+    p.series.push_back(line(std::string("x") + char('1' + i) + " " + estimate_label, th, xh, kEstimate, true));
     out.push_back(p);
   }
   return out;
 }
 
-std::vector<Panel> estimation_error_panels(const Trace& t) {
-  const auto ts = times(t);
+std::vector<Panel> estimation_error_panels(const Trace& t, const double* initial_estimate) {
   std::vector<Panel> out;
   for (int i = 0; i < 3; ++i) {
     Panel p{std::string(kStateNames[i]) + " estimation error", "t [s]",
             std::string("x") + char('1' + i) + " - xh" + char('1' + i) + " " + kStateUnits[i], {}};
-    std::vector<double> e;
-    for (const TraceRow& r : t.rows) e.push_back(r.x[i] - r.xh[i]);
+    std::vector<double> ts, e;
+    if (initial_estimate && !t.rows.empty()) ts.push_back(0.0), e.push_back(t.rows[0].x[i] - initial_estimate[i]);
+    for (const TraceRow& r : t.rows) ts.push_back(r.t_s), e.push_back(r.x[i] - r.xh[i]);
     p.series.push_back(line("estimation error", ts, e, kEstimate));
     out.push_back(p);
   }
   return out;
 }
 
-std::vector<Panel> tracking_error_panels(const Trace& short_run, const Trace& long_run) {
+std::vector<Panel> tracking_error_panels(const Trace& short_run, const Trace& long_run,
+                                         const Trace* nominal_short, const Trace* nominal_long,
+                                         const std::string& nominal_label) {
   std::vector<Panel> out;
   const Trace* runs[2] = {&short_run, &long_run};
+  const Trace* nominal[2] = {nominal_short, nominal_long};
   const char* names[2] = {"Short trajectory: position error", "Long trajectory: position error"};
+  const auto error = [](const TraceRow& r) { return r.r_m - r.x[0]; };
   for (int i = 0; i < 2; ++i) {
     Panel p{names[i], "t [s]", "r - x1 [m]", {}};
-    p.series.push_back(line("e = r - x1", times(*runs[i]),
-                            column(*runs[i], [](const TraceRow& r) { return r.r_m - r.x[0]; }), kTrue));
+    p.series.push_back(line("e = r - x1", times(*runs[i]), column(*runs[i], error), kTrue));
+    // The nominal run dashed over it: both visible where they agree.
+    if (nominal[i]) p.series.push_back(line(nominal_label, times(*nominal[i]), column(*nominal[i], error), "#444444", true));
     out.push_back(p);
   }
   return out;
@@ -110,7 +143,7 @@ Panel locus_panel(const std::string& title, const std::vector<LocusPoint>& locus
   for (const LocusPoint& pt : locus) {
     if (branches.empty()) {
       for (const auto& z : pt.poles) {
-        branches.push_back(line("closed-loop poles as the gain rises", {z.real()}, {z.imag()}, kTrue));
+        branches.push_back(line(kBranch, {z.real()}, {z.imag()}, kTrue));
       }
       continue;
     }
@@ -148,6 +181,7 @@ Panel locus_panel(const std::string& title, const std::vector<LocusPoint>& locus
     s.symbol = m.symbol;
     s.symbol_px = 5;
     for (const auto& z : m.poles) s.x.push_back(z.real()), s.y.push_back(z.imag());
+    s.on_curve = kBranch;
     p.series.push_back(s);
   }
   return p;
@@ -176,6 +210,14 @@ double imaginary_axis_crossing(const std::function<std::vector<std::complex<doub
     prev = g;
   }
   return NAN;
+}
+
+std::vector<std::complex<double>> crossing_poles(const std::vector<std::complex<double>>& poles,
+                                                 double tol_rad_s) {
+  std::vector<std::complex<double>> out;
+  for (const auto& z : poles)
+    if (std::fabs(z.real()) <= tol_rad_s && std::fabs(z.imag()) > tol_rad_s) out.push_back(z);
+  return out;
 }
 
 }  // namespace aquaservo::plant_sim
