@@ -5,12 +5,13 @@
 #include <cstdio>
 #include <sstream>
 
+#include "svg_layout.h"
+
+
 namespace aquaservo::plant_sim {
 namespace {
 
-struct Range {
-  double lo, hi;
-};
+using namespace detail;
 
 std::string escape(const std::string& s) {
   std::string out;
@@ -21,61 +22,6 @@ std::string escape(const std::string& s) {
     else out += c;
   }
   return out;
-}
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-// A tick spacing of 1, 2 or 5 times a power of ten giving about 6 ticks.
-double tick_step(double span) {
-  const double raw = span / 6.0;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double f = raw / mag;
-  return (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * mag;
-}
-
-Range padded(double lo, double hi) {
-  if (!(hi > lo)) {
-    const double pad = std::fabs(lo) > 0 ? std::fabs(lo) * 0.1 : 1.0;
-    return {lo - pad, hi + pad};
-  }
-  const double pad = (hi - lo) * 0.05;
-  return {lo - pad, hi + pad};
-}
-
-// Axis coordinate of a value: itself, or log10 on a decade axis.
-double axis_value(double v, bool log) { return log ? (v > 0 ? std::log10(v) : NAN) : v; }
-
-struct Frame {
-  double x0, y0, w, h;
-  Range xr, yr;  // in axis coordinates
-  bool log_x, log_y;
-  double px(double x) const { return x0 + (axis_value(x, log_x) - xr.lo) / (xr.hi - xr.lo) * w; }
-  double py(double y) const { return y0 + h - (axis_value(y, log_y) - yr.lo) / (yr.hi - yr.lo) * h; }
-};
-
-Frame frame_of(const Panel& p, double x0, double y0, double w, double h) {
-  double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-  for (const Series& s : p.series)
-    for (std::size_t i = 0; i < s.x.size() && (s.vertical || i < s.y.size()); ++i) {
-      const double x = axis_value(s.x[i], p.log_x), y = s.vertical ? 0.0 : axis_value(s.y[i], p.log_y);
-      if (!std::isfinite(x) || !std::isfinite(y)) continue;
-      if (!std::isnan(p.x_min) && s.x[i] < p.x_min) continue;
-      if (!std::isnan(p.x_max) && s.x[i] > p.x_max) continue;
-      xlo = std::min(xlo, x); xhi = std::max(xhi, x);
-      if (s.vertical) continue;  // spans the panel: no y of its own
-      ylo = std::min(ylo, y); yhi = std::max(yhi, y);
-    }
-  if (!std::isfinite(xlo)) { xlo = 0; xhi = 1; ylo = 0; yhi = 1; }
-  Range xr = padded(xlo, xhi), yr = padded(ylo, yhi);
-  if (!std::isnan(p.x_min)) xr.lo = axis_value(p.x_min, p.log_x);
-  if (!std::isnan(p.x_max)) xr.hi = axis_value(p.x_max, p.log_x);
-  if (!std::isnan(p.y_min)) yr.lo = axis_value(p.y_min, p.log_y);
-  if (!std::isnan(p.y_max)) yr.hi = axis_value(p.y_max, p.log_y);
-  return {x0, y0, w, h, xr, yr, p.log_x, p.log_y};
 }
 
 void draw_axes(std::ostringstream& o, const Panel& p, const Frame& f) {
@@ -189,97 +135,6 @@ void draw_series(std::ostringstream& o, const Series& s, const Frame& f) {
       if (finite(i)) draw_symbol(o, s.symbol, f.px(s.x[i]), f.py(s.y[i]), s.symbol_px, s.color);
 }
 
-bool same_entry(const Series& a, const Series& b) {
-  return a.label == b.label && a.color == b.color && a.dashed == b.dashed && a.symbol == b.symbol &&
-         a.line == b.line && a.markers == b.markers;
-}
-
-// How many of the panel's drawn points (segments sampled every few px) fall
-// inside the box: the legend goes where this is smallest.
-int covered(const Panel& p, const Frame& f, double bx, double by, double bw, double bh) {
-  int count = 0;
-  auto inside = [&](double x, double y) { return x >= bx && x <= bx + bw && y >= by && y <= by + bh; };
-  for (const Series& s : p.series) {
-    if (s.vertical) {
-      for (double xv : s.x)
-        if (std::isfinite(f.px(xv)) && f.px(xv) >= bx && f.px(xv) <= bx + bw) count += static_cast<int>(bh / 4);
-      continue;
-    }
-    const std::size_t n = std::min(s.x.size(), s.y.size());
-    for (std::size_t i = 0; i < n; ++i) {
-      const double x = f.px(s.x[i]), y = f.py(s.y[i]);
-      if (!std::isfinite(x) || !std::isfinite(y)) continue;
-      if (inside(x, y)) ++count;
-      if (i + 1 < n && s.line && !s.markers) {
-        const double x2 = f.px(s.x[i + 1]), y2 = f.py(s.y[i + 1]);
-        if (!std::isfinite(x2) || !std::isfinite(y2)) continue;
-        const int steps = std::min(200, static_cast<int>(std::hypot(x2 - x, y2 - y) / 4.0));
-        for (int k = 1; k < steps; ++k)
-          if (inside(x + (x2 - x) * k / steps, y + (y2 - y) * k / steps)) ++count;
-      }
-    }
-  }
-  return count;
-}
-
-struct Legend {
-  std::vector<const Series*> entries;
-  double x = 0, y = 0, w = 0, h = 0;
-  int covered = 0;  // drawn points under the box
-};
-
-// The legend's entries and the spot its box covers least: a corner (top
-// right first on ties), else a place along the top or bottom edge.
-Legend place_legend(const Panel& p, const Frame& f) {
-  Legend g;
-  for (const Series& s : p.series) {
-    if (!s.legend || s.label.empty()) continue;
-    bool seen = false;
-    for (const Series* e : g.entries) seen = seen || same_entry(*e, s);
-    if (!seen) g.entries.push_back(&s);
-  }
-  if (g.entries.empty()) return g;
-  std::size_t longest = 0;
-  for (const Series* e : g.entries) longest = std::max(longest, e->label.size());
-  g.w = 40 + 6.2 * static_cast<double>(longest);
-  g.h = 8 + 15.0 * static_cast<double>(g.entries.size());
-  const double m = 6;
-  // The four corners, then along the top and bottom edges (between event
-  // lines, say).
-  std::vector<std::pair<double, double>> spots = {{f.x0 + f.w - g.w - m, f.y0 + m},
-                                                  {f.x0 + m, f.y0 + m},
-                                                  {f.x0 + f.w - g.w - m, f.y0 + f.h - g.h - m},
-                                                  {f.x0 + m, f.y0 + f.h - g.h - m}};
-  for (int i = 5; i >= 1; --i)
-    for (double y : {f.y0 + m, f.y0 + f.h - g.h - m}) spots.emplace_back(f.x0 + m + i * (f.w - g.w - 2 * m) / 6, y);
-  std::size_t best = 0;
-  int best_count = covered(p, f, spots[0].first, spots[0].second, g.w, g.h);
-  for (std::size_t c = 1; c < spots.size() && best_count > 0; ++c) {
-    const int n = covered(p, f, spots[c].first, spots[c].second, g.w, g.h);
-    if (n < best_count) best = c, best_count = n;
-  }
-  g.x = spots[best].first;
-  g.y = spots[best].second;
-  g.covered = best_count;
-  return g;
-}
-
-// The panel's frame, with headroom above the data when the legend would
-// otherwise cover a curve in every corner and the y range is the data's.
-Frame lay_out(const Panel& p, double x0, double y0, double w, double h, Legend* legend) {
-  Frame f = frame_of(p, x0, y0, w, h);
-  Legend g = place_legend(p, f);
-  if (g.covered > 0 && std::isnan(p.y_max) && g.h + 12 < h * 0.6) {
-    // Raise the top so the box's band (its height + margins) lies above
-    // every data point: the old top maps to h - band pixels.
-    const double band = g.h + 12;
-    f.yr.hi = f.yr.lo + (f.yr.hi - f.yr.lo) * h / (h - band);
-    g = place_legend(p, f);
-  }
-  if (legend) *legend = g;
-  return f;
-}
-
 void draw_legend(std::ostringstream& o, const Legend& g) {
   if (g.entries.empty()) return;
   const double bx = g.x, by = g.y;
@@ -315,116 +170,6 @@ void draw_panel(std::ostringstream& o, const Panel& p, int id, double x0, double
 }
 
 // Where render_svg puts each panel.
-struct Grid {
-  double top, cell_w, left = 80, gap = 60, hgap = 90;
-  int columns, panel_h;
-  double x0(std::size_t i) const { return left + static_cast<double>(i % columns) * (cell_w + hgap); }
-  double y0(std::size_t i) const { return top + static_cast<double>(i / columns) * (panel_h + gap); }
-};
-
-Grid grid_of(bool subtitle, int width_px, int panel_height_px, int columns) {
-  Grid g{subtitle ? 68.0 : 50.0, 0, 80, 60, 90, std::max(1, columns), panel_height_px};
-  g.cell_w = (width_px - g.left - 20 - (g.columns - 1) * g.hgap) / g.columns;
-  return g;
-}
-
-// Distance in px from (x, y) to the segment a-b.
-double segment_distance(double x, double y, double ax, double ay, double bx, double by) {
-  const double dx = bx - ax, dy = by - ay, len2 = dx * dx + dy * dy;
-  const double t = len2 > 0 ? std::clamp(((x - ax) * dx + (y - ay) * dy) / len2, 0.0, 1.0) : 0.0;
-  return std::hypot(x - ax - t * dx, y - ay - t * dy);
-}
-
-// Distance in px from (x, y) to the nearest drawn point or segment of the
-// series labelled `label`.
-double curve_distance(const Panel& p, const Frame& f, const std::string& label, double x, double y) {
-  double best = INFINITY;
-  for (const Series& s : p.series) {
-    if (s.label != label || s.on_curve == label) continue;
-    if (s.vertical) {
-      for (double xv : s.x) best = std::min(best, std::fabs(f.px(xv) - x));
-      continue;
-    }
-    const std::size_t n = std::min(s.x.size(), s.y.size());
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ax = f.px(s.x[i]), ay = f.py(s.y[i]);
-      if (!std::isfinite(ax) || !std::isfinite(ay)) continue;
-      best = std::min(best, std::hypot(x - ax, y - ay));
-      if (i + 1 < n && s.line && !s.markers) {
-        const double bx = f.px(s.x[i + 1]), by = f.py(s.y[i + 1]);
-        if (std::isfinite(bx) && std::isfinite(by)) best = std::min(best, segment_distance(x, y, ax, ay, bx, by));
-      }
-    }
-  }
-  return best;
-}
-
-void check_panel(const Panel& p, const Frame& f, const Legend& g, std::vector<std::string>& out) {
-  const std::string where = "panel '" + p.title + "': ";
-  for (const Series& s : p.series) {
-    if (s.vertical) continue;
-    int outside = 0;
-    double worst = 0;
-    const std::size_t n = std::min(s.x.size(), s.y.size());
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ax = axis_value(s.x[i], p.log_x), ay = axis_value(s.y[i], p.log_y);
-      if (!std::isfinite(ax) || !std::isfinite(ay)) continue;
-      if (ax < f.xr.lo || ax > f.xr.hi) continue;  // outside a stated zoom
-      if (ay < f.yr.lo || ay > f.yr.hi) ++outside, worst = std::fabs(ay) > std::fabs(worst) ? s.y[i] : worst;
-    }
-    if (outside > 0 && p.clipped.empty())
-      out.push_back(where + std::to_string(outside) + " points of '" + s.label + "' outside the y range [" +
-                    num(f.yr.lo) + ", " + num(f.yr.hi) + "] (e.g. " + num(worst) + ") and no clipping stated");
-    if (s.on_curve.empty()) continue;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double x = f.px(s.x[i]), y = f.py(s.y[i]);
-      if (!std::isfinite(x) || !std::isfinite(y)) continue;
-      const double d = curve_distance(p, f, s.on_curve, x, y);
-      const bool inside = x >= f.x0 && x <= f.x0 + f.w && y >= f.y0 && y <= f.y0 + f.h;
-      if (!(d <= kOnCurvePx) || !inside)
-        out.push_back(where + "marker '" + s.label + "' at (" + num(s.x[i]) + ", " + num(s.y[i]) + ") is " +
-                      (inside ? num(d) + " px off its curve '" + s.on_curve + "'" : std::string("outside the panel")));
-    }
-  }
-  // A curve drawn under another that lies within 1.5 px of it along 80 % of
-  // its length cannot be seen, unless the one on top is dashed and it is
-  // solid; markers of two series on one spot neither.
-  const auto drawn_line = [](const Series& s) { return !s.vertical && s.line && !s.markers && s.x.size() > 1; };
-  for (std::size_t a = 0; a < p.series.size(); ++a)
-    for (std::size_t b = 0; b < p.series.size(); ++b) {
-      const Series& sa = p.series[a];
-      const Series& sb = p.series[b];
-      if (sa.vertical && sb.vertical && b > a && !(!sa.dashed && sb.dashed))
-        for (double xa : sa.x)
-          for (double xb : sb.x)
-            if (std::fabs(f.px(xa) - f.px(xb)) < 1.5)
-              out.push_back(where + "event line '" + sa.label + "' at " + num(xa) + " hides '" + sb.label + "'");
-      if (a == b || sa.label == sb.label || sa.label.empty()) continue;
-      // Only a dashed curve over a solid one leaves both visible.
-      if (drawn_line(sa) && drawn_line(sb) && !(!sa.dashed && sb.dashed) && b > a) {
-        int drawn = 0, under = 0;
-        for (std::size_t i = 0; i < std::min(sa.x.size(), sa.y.size()); ++i) {
-          const double x = f.px(sa.x[i]), y = f.py(sa.y[i]);
-          if (!std::isfinite(x) || !std::isfinite(y) || x < f.x0 || x > f.x0 + f.w) continue;
-          ++drawn;
-          under += curve_distance(p, f, sb.label, x, y) <= 1.5 ? 1 : 0;
-        }
-        if (drawn > 0 && under >= 0.8 * drawn)  // drawn first, so b covers it
-          out.push_back(where + "curve '" + sa.label + "' is hidden under '" + sb.label + "' (" +
-                        std::to_string(under) + " of " + std::to_string(drawn) + " points)");
-      }
-      if (!sa.symbol.empty() && !sb.symbol.empty() && !sa.line && !sb.line && b > a &&
-          std::fabs(sa.symbol_px - sb.symbol_px) < 2 && sa.symbol == sb.symbol)
-        for (std::size_t i = 0; i < std::min(sa.x.size(), sa.y.size()); ++i)
-          for (std::size_t j = 0; j < std::min(sb.x.size(), sb.y.size()); ++j)
-            if (std::hypot(f.px(sa.x[i]) - f.px(sb.x[j]), f.py(sa.y[i]) - f.py(sb.y[j])) < sa.symbol_px)
-              out.push_back(where + "marker '" + sa.label + "' and '" + sb.label + "' cover each other at (" +
-                            num(sa.x[i]) + ", " + num(sa.y[i]) + ")");
-    }
-  if (g.covered > 0)
-    out.push_back(where + "the legend covers " + std::to_string(g.covered) + " drawn points");
-}
-
 }  // namespace
 
 std::string render_svg(const std::string& title, const std::vector<Panel>& panels, int width_px,
@@ -450,24 +195,8 @@ std::string render_svg(const std::string& title, const std::vector<Panel>& panel
   return o.str();
 }
 
-std::vector<std::string> check_figure(const std::string& title, const std::vector<Panel>& panels,
-                                      const FigureLayout& layout) {
-  std::vector<std::string> out;
-  const std::size_t nl = title.find('\n');
-  if (title.substr(0, nl).empty()) out.push_back("the figure has no title");
-  const Grid grid = grid_of(nl != std::string::npos, layout.width_px, layout.panel_height_px, layout.columns);
-  for (std::size_t i = 0; i < panels.size(); ++i) {
-    Legend g;
-    const Frame f = lay_out(panels[i], grid.x0(i), grid.y0(i), grid.cell_w, layout.panel_height_px, &g);
-    check_panel(panels[i], f, g, out);
-  }
-  return out;
-}
-
 std::string render_svg(const Figure& f) {
   return render_svg(f.title, f.panels, f.layout.width_px, f.layout.panel_height_px, f.layout.columns);
 }
-
-std::vector<std::string> check_figure(const Figure& f) { return check_figure(f.title, f.panels, f.layout); }
 
 }  // namespace aquaservo::plant_sim
