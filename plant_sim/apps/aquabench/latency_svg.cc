@@ -71,6 +71,7 @@ plant_sim::Figure latency_histogram_figure(const std::vector<LatencySeries>& ser
       m.line = false;
       m.symbol = symbols[k];
       m.symbol_px = 5;
+      m.on_curve = s.name;  // at its bin's count, on the step line (check_figure)
       const double c = static_cast<double>(grid[static_cast<std::size_t>(bin_of(pct[k].second))]);
       m.x = {pct[k].second};
       m.y = {std::max(c, 1.0)};
