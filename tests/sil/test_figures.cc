@@ -225,6 +225,14 @@ int main() {
   const auto moves = aquaservo::aquasim::run_motion_cases();
   const std::vector<Figure> figs = aquaservo::aquasim::paper_figures(runs, noise, moves);
   CHECK(figs.size() == 27);
+  // The emitted SVG says what the model says: its first text is the title,
+  // and a clipped panel's note is printed.
+  for (const Figure& f : figs) {
+    const std::string svg = aquaservo::plant_sim::render_svg(f);
+    CHECK(svg_title(svg) == f.title.substr(0, f.title.find('\n')));
+    for (const Panel& p : f.panels)
+      if (!p.clipped.empty()) CHECK(contains(svg, p.clipped));
+  }
   root_loci(figs);
   time_responses(figs);
   noise_study(figs);
