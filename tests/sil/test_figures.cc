@@ -208,6 +208,11 @@ void run_svg() {
   CHECK(clean(step));
   CHECK(contains(step.title, "Long trajectory 0.25 -> 0.28 m"));
   CHECK(contains(step.title, "nominal plant"));
+  // --observer-x0: the estimate starts at the given state, the transient clipped and said.
+  const Figure x0 = figure_of({"run", "--scenario", "short", "--observer-x0", "0.26"});
+  CHECK(clean(x0));
+  CHECK(std::fabs(x0.panels.at(3).series.at(1).y.at(0) - 0.26) < 1e-6);
+  CHECK(!x0.panels.at(4).clipped.empty());
   const std::string path = "test_figures_params.txt";
   std::ofstream(path) << aquaservo::plant_sim::format_param_file(aquaservo::params::kDefaults);
   const Figure file = figure_of({"run", "--scenario", "short", "--params", path});

@@ -26,9 +26,14 @@ std::string run_figure_title(const RunOptions& o) {
 }
 
 plant_sim::Figure run_figure(const RunOptions& o, const plant_sim::Trace& trace) {
-  const char* est = estimator_name(o.spec.controller.estimator);
+  const core::ControllerConfig& c = o.spec.controller;
+  const char* est = estimator_name(c.estimator);
   std::vector<plant_sim::Panel> panels = plant_sim::response_panels(trace);
-  for (auto& p : plant_sim::state_panels(trace, std::string("estimate (") + est + ")")) panels.push_back(p);
+  // --observer-x0: the observer's state before its first correction at t = 0.
+  const double x0[3] = {static_cast<double>(c.observer_x0_m), 0.0, 0.0};
+  const bool from_x0 = c.observer_x0_given && c.estimator == core::Estimator::kObserver;
+  for (auto& p : plant_sim::state_panels(trace, std::string("estimate (") + est + ")", from_x0 ? x0 : nullptr))
+    panels.push_back(p);
   return {o.svg_path, run_figure_title(o), panels, {}};
 }
 
