@@ -20,8 +20,8 @@ std::string us_text(double us) {
 
 }  // namespace
 
-std::string latency_histogram_svg(const std::vector<LatencySeries>& series,
-                                  const std::string& title) {
+plant_sim::Figure latency_histogram_figure(const std::vector<LatencySeries>& series,
+                                           const std::string& title) {
   // Common bins: decades from below the smallest to above the largest value
   // (and the deadline, so its line is always on the axis).
   double lo = kDeadlineUs, hi = kDeadlineUs;
@@ -71,6 +71,7 @@ std::string latency_histogram_svg(const std::vector<LatencySeries>& series,
       m.line = false;
       m.symbol = symbols[k];
       m.symbol_px = 5;
+      m.on_curve = s.name;  // at its bin's count, on the step line (check_figure)
       const double c = static_cast<double>(grid[static_cast<std::size_t>(bin_of(pct[k].second))]);
       m.x = {pct[k].second};
       m.y = {std::max(c, 1.0)};
@@ -88,7 +89,21 @@ std::string latency_histogram_svg(const std::vector<LatencySeries>& series,
   deadline.y = {p.y_min, p.y_max};
   p.series.push_back(deadline);
   p.series.insert(p.series.end(), marks.begin(), marks.end());
-  return plant_sim::render_svg(title, {p}, 900, 420);
+  return {"", title, {p}, {900, 420, 1}};
+}
+
+std::string latency_histogram_svg(const std::vector<LatencySeries>& series, const std::string& title) {
+  return plant_sim::render_svg(latency_histogram_figure(series, title));
+}
+
+std::string jitter_title(const JitterRun& r) {
+  std::string t = "Wake-up latency at 1 kHz, " + std::to_string(r.seconds) + " s, ";
+  t += r.fifo ? "SCHED_FIFO " + std::to_string(r.priority)
+              : std::string(r.priority > 0 ? "SCHED_OTHER (SCHED_FIFO refused)" : "SCHED_OTHER");
+  if (r.pinned) t += ", pinned to CPU " + std::to_string(r.cpu);
+  else if (r.cpu >= 0) t += ", not pinned (pinning to CPU " + std::to_string(r.cpu) + " refused)";
+  else t += ", not pinned";
+  return t + "\n" + r.machine;
 }
 
 }  // namespace aquaservo::aquabench

@@ -5,12 +5,13 @@
 #include <cstdio>
 #include <sstream>
 
+#include "svg_layout.h"
+
+
 namespace aquaservo::plant_sim {
 namespace {
 
-struct Range {
-  double lo, hi;
-};
+using namespace detail;
 
 std::string escape(const std::string& s) {
   std::string out;
@@ -23,68 +24,31 @@ std::string escape(const std::string& s) {
   return out;
 }
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-// A tick spacing of 1, 2 or 5 times a power of ten giving about 6 ticks.
-double tick_step(double span) {
-  const double raw = span / 6.0;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double f = raw / mag;
-  return (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * mag;
-}
-
-Range padded(double lo, double hi) {
-  if (!(hi > lo)) {
-    const double pad = std::fabs(lo) > 0 ? std::fabs(lo) * 0.1 : 1.0;
-    return {lo - pad, hi + pad};
-  }
-  const double pad = (hi - lo) * 0.05;
-  return {lo - pad, hi + pad};
-}
-
-// Axis coordinate of a value: itself, or log10 on a decade axis.
-double axis_value(double v, bool log) { return log ? (v > 0 ? std::log10(v) : NAN) : v; }
-
-struct Frame {
-  double x0, y0, w, h;
-  Range xr, yr;  // in axis coordinates
-  bool log_x, log_y;
-  double px(double x) const { return x0 + (axis_value(x, log_x) - xr.lo) / (xr.hi - xr.lo) * w; }
-  double py(double y) const { return y0 + h - (axis_value(y, log_y) - yr.lo) / (yr.hi - yr.lo) * h; }
-};
-
-Frame frame_of(const Panel& p, double x0, double y0, double w, double h) {
-  double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-  for (const Series& s : p.series)
-    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-      const double x = axis_value(s.x[i], p.log_x), y = axis_value(s.y[i], p.log_y);
-      if (!std::isfinite(x) || !std::isfinite(y)) continue;
-      if (!std::isnan(p.x_min) && s.x[i] < p.x_min) continue;
-      if (!std::isnan(p.x_max) && s.x[i] > p.x_max) continue;
-      xlo = std::min(xlo, x); xhi = std::max(xhi, x);
-      ylo = std::min(ylo, y); yhi = std::max(yhi, y);
-    }
-  if (!std::isfinite(xlo)) { xlo = 0; xhi = 1; ylo = 0; yhi = 1; }
-  Range xr = padded(xlo, xhi), yr = padded(ylo, yhi);
-  if (!std::isnan(p.x_min)) xr.lo = axis_value(p.x_min, p.log_x);
-  if (!std::isnan(p.x_max)) xr.hi = axis_value(p.x_max, p.log_x);
-  if (!std::isnan(p.y_min)) yr.lo = axis_value(p.y_min, p.log_y);
-  if (!std::isnan(p.y_max)) yr.hi = axis_value(p.y_max, p.log_y);
-  return {x0, y0, w, h, xr, yr, p.log_x, p.log_y};
-}
-
 void draw_axes(std::ostringstream& o, const Panel& p, const Frame& f) {
   o << "<rect x='" << num(f.x0) << "' y='" << num(f.y0) << "' width='" << num(f.w) << "' height='"
     << num(f.h) << "' fill='white' stroke='#444'/>\n";
   o << "<text x='" << num(f.x0 + f.w / 2) << "' y='" << num(f.y0 - 8)
-    << "' text-anchor='middle' font-size='13' font-weight='bold'>" << escape(p.title) << "</text>\n";
+    << "' text-anchor='middle' font-size='13' font-weight='bold'>" << escape(p.title);
+  if (!p.clipped.empty())
+    o << "&#160;<tspan font-size='11' font-weight='normal' font-style='italic'>(" << escape(p.clipped) << ")</tspan>";
+  o << "</text>\n";
   for (int axis = 0; axis < 2; ++axis) {
     const Range r = axis == 0 ? f.xr : f.yr;
     const bool log = axis == 0 ? f.log_x : f.log_y;
+    // A decade axis of few decades also gets unlabelled lines at 2..9 x 10^n.
+    if (log && r.hi - r.lo <= 4)
+      for (double d = std::floor(r.lo); d <= r.hi; d += 1)
+        for (int m = 2; m <= 9; ++m) {
+          const double a = d + std::log10(static_cast<double>(m));
+          if (a < r.lo || a > r.hi) continue;
+          const double v = std::pow(10.0, a);
+          if (axis == 0)
+            o << "<line x1='" << num(f.px(v)) << "' y1='" << num(f.y0) << "' x2='" << num(f.px(v)) << "' y2='"
+              << num(f.y0 + f.h) << "' stroke='#f0f0f0'/>\n";
+          else
+            o << "<line x1='" << num(f.x0) << "' y1='" << num(f.py(v)) << "' x2='" << num(f.x0 + f.w)
+              << "' y2='" << num(f.py(v)) << "' stroke='#f0f0f0'/>\n";
+        }
     const double step = log ? 1.0 : tick_step(r.hi - r.lo);
     for (double t = std::ceil(r.lo / step) * step; t <= r.hi + step * 1e-9; t += step) {
       const double a = std::fabs(t) < step * 1e-9 ? 0.0 : t;
@@ -130,6 +94,14 @@ void draw_symbol(std::ostringstream& o, const std::string& sym, double x, double
 }
 
 void draw_series(std::ostringstream& o, const Series& s, const Frame& f) {
+  if (s.vertical) {
+    for (double x : s.x)
+      if (std::isfinite(f.px(x)))
+        o << "<line x1='" << num(f.px(x)) << "' y1='" << num(f.y0) << "' x2='" << num(f.px(x)) << "' y2='"
+          << num(f.y0 + f.h) << "' stroke='" << s.color << "' stroke-width='1.2'"
+          << (s.dashed ? " stroke-dasharray='5,3'" : "") << "/>\n";
+    return;
+  }
   const std::size_t n = std::min(s.x.size(), s.y.size());
   auto finite = [&](std::size_t i) {
     return std::isfinite(f.px(s.x[i])) && std::isfinite(f.py(s.y[i]));
@@ -163,61 +135,13 @@ void draw_series(std::ostringstream& o, const Series& s, const Frame& f) {
       if (finite(i)) draw_symbol(o, s.symbol, f.px(s.x[i]), f.py(s.y[i]), s.symbol_px, s.color);
 }
 
-bool same_entry(const Series& a, const Series& b) {
-  return a.label == b.label && a.color == b.color && a.dashed == b.dashed && a.symbol == b.symbol &&
-         a.line == b.line && a.markers == b.markers;
-}
-
-// How many of the panel's drawn points (segments sampled every few px) fall
-// inside the box: the legend goes where this is smallest.
-int covered(const Panel& p, const Frame& f, double bx, double by, double bw, double bh) {
-  int count = 0;
-  auto inside = [&](double x, double y) { return x >= bx && x <= bx + bw && y >= by && y <= by + bh; };
-  for (const Series& s : p.series) {
-    const std::size_t n = std::min(s.x.size(), s.y.size());
-    for (std::size_t i = 0; i < n; ++i) {
-      const double x = f.px(s.x[i]), y = f.py(s.y[i]);
-      if (!std::isfinite(x) || !std::isfinite(y)) continue;
-      if (inside(x, y)) ++count;
-      if (i + 1 < n && s.line && !s.markers) {
-        const double x2 = f.px(s.x[i + 1]), y2 = f.py(s.y[i + 1]);
-        if (!std::isfinite(x2) || !std::isfinite(y2)) continue;
-        const int steps = std::min(200, static_cast<int>(std::hypot(x2 - x, y2 - y) / 4.0));
-        for (int k = 1; k < steps; ++k)
-          if (inside(x + (x2 - x) * k / steps, y + (y2 - y) * k / steps)) ++count;
-      }
-    }
-  }
-  return count;
-}
-
-void draw_legend(std::ostringstream& o, const Panel& p, const Frame& f) {
-  std::vector<const Series*> entries;
-  for (const Series& s : p.series) {
-    if (!s.legend || s.label.empty()) continue;
-    bool seen = false;
-    for (const Series* e : entries) seen = seen || same_entry(*e, s);
-    if (!seen) entries.push_back(&s);
-  }
-  if (entries.empty()) return;
-  std::size_t longest = 0;
-  for (const Series* e : entries) longest = std::max(longest, e->label.size());
-  const double bw = 40 + 6.2 * static_cast<double>(longest), bh = 8 + 15.0 * entries.size();
-  const double m = 6;
-  const double corners[4][2] = {{f.x0 + f.w - bw - m, f.y0 + m},  // top right first on ties
-                                {f.x0 + m, f.y0 + m},
-                                {f.x0 + f.w - bw - m, f.y0 + f.h - bh - m},
-                                {f.x0 + m, f.y0 + f.h - bh - m}};
-  int best = 0, best_count = covered(p, f, corners[0][0], corners[0][1], bw, bh);
-  for (int c = 1; c < 4 && best_count > 0; ++c) {
-    const int n = covered(p, f, corners[c][0], corners[c][1], bw, bh);
-    if (n < best_count) best = c, best_count = n;
-  }
-  const double bx = corners[best][0], by = corners[best][1];
-  o << "<rect x='" << num(bx) << "' y='" << num(by) << "' width='" << num(bw) << "' height='" << num(bh)
+void draw_legend(std::ostringstream& o, const Legend& g) {
+  if (g.entries.empty()) return;
+  const double bx = g.x, by = g.y;
+  o << "<rect x='" << num(bx) << "' y='" << num(by) << "' width='" << num(g.w) << "' height='" << num(g.h)
     << "' fill='white' fill-opacity='0.85' stroke='#bbb'/>\n";
   double ly = by + 15;
-  for (const Series* s : entries) {
+  for (const Series* s : g.entries) {
     const double lx = bx + 6;
     if (s->markers || !s->line) {
       draw_symbol(o, s->symbol.empty() ? "o" : s->symbol, lx + 11, ly - 4,
@@ -235,27 +159,27 @@ void draw_legend(std::ostringstream& o, const Panel& p, const Frame& f) {
 }
 
 void draw_panel(std::ostringstream& o, const Panel& p, int id, double x0, double y0, double w, double h) {
-  const Frame f = frame_of(p, x0, y0, w, h);
+  Legend g;
+  const Frame f = lay_out(p, x0, y0, w, h, &g);
   draw_axes(o, p, f);
   o << "<clipPath id='c" << id << "'><rect x='" << num(x0) << "' y='" << num(y0) << "' width='" << num(w)
     << "' height='" << num(h) << "'/></clipPath>\n<g clip-path='url(#c" << id << ")'>\n";
   for (const Series& s : p.series) draw_series(o, s, f);
   o << "</g>\n";
-  draw_legend(o, p, f);
+  draw_legend(o, g);
 }
 
+// Where render_svg puts each panel.
 }  // namespace
 
 std::string render_svg(const std::string& title, const std::vector<Panel>& panels, int width_px,
                        int panel_height_px, int columns) {
-  columns = std::max(1, columns);
   const std::size_t nl = title.find('\n');
   const std::string head = title.substr(0, nl);
   const std::string sub = nl == std::string::npos ? "" : title.substr(nl + 1);
-  const double left = 80, right = 20, top = sub.empty() ? 50 : 68, gap = 60, hgap = 90;
-  const double cell_w = (width_px - left - right - (columns - 1) * hgap) / columns;
-  const std::size_t rows = (panels.size() + columns - 1) / columns;
-  const double height = top + rows * (panel_height_px + gap);
+  const Grid grid = grid_of(!sub.empty(), width_px, panel_height_px, columns);
+  const std::size_t rows = (panels.size() + grid.columns - 1) / grid.columns;
+  const double height = grid.top + static_cast<double>(rows) * (panel_height_px + grid.gap);
   std::ostringstream o;
   o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << width_px << "' height='" << num(height)
     << "' font-family='sans-serif'>\n";
@@ -265,13 +189,14 @@ std::string render_svg(const std::string& title, const std::vector<Panel>& panel
   if (!sub.empty())
     o << "<text x='" << width_px / 2 << "' y='43' text-anchor='middle' font-size='12' fill='#333'>"
       << escape(sub) << "</text>\n";
-  for (std::size_t i = 0; i < panels.size(); ++i) {
-    const std::size_t r = i / columns, c = i % columns;
-    draw_panel(o, panels[i], static_cast<int>(i), left + c * (cell_w + hgap),
-               top + r * (panel_height_px + gap), cell_w, panel_height_px);
-  }
+  for (std::size_t i = 0; i < panels.size(); ++i)
+    draw_panel(o, panels[i], static_cast<int>(i), grid.x0(i), grid.y0(i), grid.cell_w, panel_height_px);
   o << "</svg>\n";
   return o.str();
+}
+
+std::string render_svg(const Figure& f) {
+  return render_svg(f.title, f.panels, f.layout.width_px, f.layout.panel_height_px, f.layout.columns);
 }
 
 }  // namespace aquaservo::plant_sim
