@@ -23,7 +23,7 @@ target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade
 add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
             report/src/svg.cc report/src/figures.cc report/src/output_file.cc
             report/src/state_diagram.cc
-            report/src/valve_activity.cc report/src/loop_margins.cc)
+            report/src/valve_activity.cc report/src/loop_margins.cc report/src/move_metrics.cc)
 target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant aquaservo_params)
 
@@ -32,8 +32,10 @@ add_library(aquaservo_paramfile STATIC params/src/param_file.cc)
 target_include_directories(aquaservo_paramfile PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/params/include)
 target_link_libraries(aquaservo_paramfile PUBLIC aquaservo_params aquaservo_cli)
 
+# run_metrics judges a run by its RunSpec (and the fault campaign's
+# evaluation), so it is built here though it lives with the report code.
 add_library(aquaservo_sim STATIC sil/src/sil_run.cc sil/src/plant_factory.cc setpoint/src/setpoint.cc
-            faults/src/fault_campaign.cc)
+            faults/src/fault_campaign.cc report/src/run_metrics.cc report/src/run_metrics_report.cc)
 target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include
                            ${CMAKE_CURRENT_SOURCE_DIR}/setpoint/include)
 target_link_libraries(aquaservo_sim PUBLIC aquaservo_motion)

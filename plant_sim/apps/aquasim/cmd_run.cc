@@ -8,6 +8,7 @@
 #include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/plant_sim/figures.h"
 #include "aquaservo/plant_sim/pil_run.h"
+#include "aquaservo/plant_sim/run_metrics.h"
 #include "aquaservo/plant_sim/sil_run.h"
 #include "aquaservo/plant_sim/svg.h"
 #include "commands.h"
@@ -20,7 +21,6 @@ using namespace cli;
 
 namespace {
 
-std::string jnum(double v) { return std::isfinite(v) ? shortest(v) : std::string("null"); }
 
 bool kalman_observer(const core::ControllerConfig& c) {
   return c.estimator == core::Estimator::kObserver && c.observer_gain == core::ObserverGain::kKalman;
@@ -47,8 +47,14 @@ std::string sensor_json(const RunOptions& o) {
          (kalman ? shortest(c.disturbance_v_rt_hz) : null);
 }
 
+// The "summary" object: the run's metrics by its kind (run_metrics.h).
+std::string summary_json(const plant_sim::RunMetrics& m) { return plant_sim::run_metrics_json(m); }
+
+// The summary lines: the run's metrics by its kind.
+void print_run_summary(std::ostream& report, const plant_sim::RunMetrics& m) { plant_sim::print_run_metrics(report, m); }
+
 // The settings and the summary figures of one run, one JSON object.
-std::string run_json(const RunOptions& o, const plant_sim::Summary& s, const plant_sim::Trace& t) {
+std::string run_json(const RunOptions& o, const plant_sim::RunMetrics& m, const plant_sim::Trace& t) {
   const core::ControllerConfig& c = o.spec.controller;
   const plant_sim::ConverterOptions& v = o.spec.converters;
   char hash[24];
@@ -71,17 +77,7 @@ std::string run_json(const RunOptions& o, const plant_sim::Summary& s, const pla
        ", \"noise_std_m\": " + shortest(v.noise_std_m) + ", \"seed\": " + std::to_string(v.seed) +
        ", \"target\": \"" + (!o.pil_elf.empty() ? "qemu" : !o.serial_device.empty() ? "serial" : "sil") + "\"" +
        sensor_json(o) + "}";
-  j += ",\n  \"summary\": {\"settled\": " + std::string(s.settled ? "true" : "false") +
-       ", \"settling_time_s\": " + (s.settled ? jnum(s.settling_time_s) : std::string("null")) +
-       ", \"overshoot_pct\": " + jnum(s.overshoot_pct) + ", \"saturation_time_s\": " + jnum(s.saturation_time_s) +
-       ", \"final_error_m\": " + jnum(s.final_error_m) +
-       ", \"max_position_est_error_m\": " + jnum(s.max_position_est_error_m) +
-       ", \"max_velocity_est_error_mps\": " + jnum(s.max_velocity_est_error_mps) +
-       ", \"iae_velocity_est_m\": " + jnum(s.iae_velocity_est_m) + ", \"activity_from_s\": " + jnum(s.activity_from_s) +
-       ", \"u_std_v\": " + jnum(s.u_std_v) + ", \"u_peak_to_peak_v\": " + jnum(s.u_peak_to_peak_v) +
-       ", \"valve_travel_v_per_s\": " + jnum(s.valve_travel_v_per_s) +
-       ", \"position_jitter_m\": " + jnum(s.position_jitter_m) +
-       ", \"max_following_error_m\": " + jnum(s.max_following_error_m) + "}";
+  j += ",\n  \"summary\": " + summary_json(m);
   j += ",\n  \"rows\": " + std::to_string(t.rows.size()) + ", \"command_hash\": \"" + hash + "\"\n}\n";
   return j;
 }
@@ -118,11 +114,9 @@ int cmd_run(int argc, char** argv) {
   }
 
   const plant_sim::StepTargets tg = plant_sim::run_targets(o.spec);
-  const plant_sim::Summary summary = plant_sim::summarize(trace, tg.start_m);
-  plant_sim::print_summary(report, summary);
-  if (trace.reference_rates)
-    report << "peak following error " << cli::shortest(summary.max_following_error_m) << " m\n";
-  if (!o.json_path.empty()) write_output("--json", o.json_path, run_json(o, summary, trace));
+  const plant_sim::RunMetrics metrics = plant_sim::run_metrics(o.spec, trace);
+  print_run_summary(report, metrics);
+  if (!o.json_path.empty()) write_output("--json", o.json_path, run_json(o, metrics, trace));
   if (o.spec.supervised) plant_sim::print_supervision(report, trace);
   if (!o.csv_path.empty()) {
     std::ostringstream csv;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "aquaservo/plant_sim/run_metrics.h"
 #include "aquaservo/plant_sim/sil_run.h"
 #include "aquaservo/plant_sim/valve_activity.h"
 
@@ -25,10 +26,10 @@ NoiseRun run(plant_sim::ConverterOptions conv, bool kalman) {
     spec.controller.design_resolution_m = static_cast<float>(plant_sim::design_resolution_m(conv));
   }
   const plant_sim::Trace t = plant_sim::run_sil(spec);
-  const plant_sim::Summary s = plant_sim::summarize(t, plant_sim::targets(spec.scenario).start_m);
+  const plant_sim::RunMetrics s = plant_sim::run_metrics(spec, t);
   const plant_sim::ValveActivity a = plant_sim::valve_activity(t, kWindowS);
   return {a.u_std_v, a.u_peak_to_peak_v, a.travel_v_per_s, a.position_jitter_m,
-          s.settled ? s.settling_time_s : NAN};
+          s.settled ? s.moves.back().move_time_s : NAN};
 }
 
 std::string fmt(const char* f, double x) {

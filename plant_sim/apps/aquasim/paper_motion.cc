@@ -45,7 +45,11 @@ std::string f(const char* format, double v) {
   return buf;
 }
 
-plant_sim::Summary summary(const Trace& t, double start_m) { return plant_sim::summarize(t, start_m); }
+// Judged against the move's target, not the last row's reference: the
+// same figures once the profile has arrived, the truthful ones if not.
+plant_sim::Summary summary(const Trace& t, double start_m, double target_m) {
+  return plant_sim::summarize(t, start_m, target_m);
+}
 
 }  // namespace
 
@@ -116,7 +120,7 @@ std::string motion_markdown(const MotionRuns& m) {
   for (int i = 0; i < 2; ++i) {
     for (int k = 0; k < 2; ++k) {
       const Trace& t = k == 0 ? m.step[i] : m.profiled[i];
-      const auto s = summary(t, kStarts[i]);
+      const auto s = summary(t, kStarts[i], kTarget);
       md += std::string("| ") + names[i] + " | " + (k == 0 ? "step (paper)" : "profile + feedforward") +
             " | " + f("%.0f ms", 1e3 * s.settling_time_s) + " | " + f("%.3f %%", s.overshoot_pct) + " | " +
             f("%.0f ms", 1e3 * s.saturation_time_s) + " | " +
@@ -138,7 +142,7 @@ std::string motion_markdown(const MotionRuns& m) {
     return v;
   };
   const auto row = [&](const std::string& name, const Trace& t) {
-    const auto s = summary(t, 0.25);
+    const auto s = summary(t, 0.25, 0.30);
     return "| " + name + " | " + f("%.4f mm", 1e3 * s.max_following_error_m) + " | " +
            f("%.0f ms", 1e3 * s.saturation_time_s) + " | " + f("%.0f ms", 1e3 * s.settling_time_s) + " | " +
            f("%.3f m/s", slowest(t)) + " |\n";

@@ -5,6 +5,7 @@
 
 #include "aquaservo/core/controller.h"
 #include "aquaservo/plant_sim/linearise.h"
+#include "aquaservo/plant_sim/run_metrics.h"
 #include "aquaservo/plant_sim/sil_run.h"
 
 namespace aquaservo::plant_sim {
@@ -52,7 +53,7 @@ McResult run_plant(const CylinderParams& p, bool compensate, double integral_rad
     spec.ticks = 1000;
     spec.axis = set;
     const Trace t = run_sil(spec);
-    const Summary s = summarize(t, targets(spec.scenario).start_m);
+    const RunMetrics s = run_metrics(spec, t);
     out.final_error_m[i] = s.final_error_m;
     // The controller's command before the direction compensation.
     const double ua = t.rows.back().u_v;
@@ -60,8 +61,8 @@ McResult run_plant(const CylinderParams& p, bool compensate, double integral_rad
     out.hold_v[i] = ua > 0.0 ? ua * 2.0 * r / (1.0 + r) : ua * 2.0 / (1.0 + r);
     out.residual_pp_m[i] = peak_to_peak(t, 0.7, 1.01);
     out.settled[i] = s.settled;
-    out.settling_time_s[i] = s.settling_time_s;
-    out.overshoot_pct[i] = s.overshoot_pct;
+    out.settling_time_s[i] = s.moves.back().move_time_s;
+    out.overshoot_pct[i] = s.moves.back().overshoot_pct;
   }
   return out;
 }

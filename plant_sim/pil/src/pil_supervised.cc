@@ -58,6 +58,7 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
   std::int32_t written = dac.zero_code;
   std::int32_t output = faults.dac_output(written);
   float y_m = 0.0f;  // the loop's last valid measurement (zero before one)
+  double held_r_m = 0.0;  // the reference of the last driven tick
 
   session.reset_slowest_reply();
   result.trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);
@@ -86,7 +87,7 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
 
     TraceRow row{};
     row.t_s = static_cast<double>(k) * core::kControlPeriodS;
-    row.r_m = static_cast<double>(r.setpoint_m);
+    row.r_m = supervised_reference(r.setpoint_m, r.valve_enabled, k == 0, held_r_m);
     row.status_word = static_cast<std::uint16_t>(r.status_word & ~protocol::kStatusLinkMode);
     row.state = static_cast<std::uint8_t>(r.status_word & supervisor::StatusWord::kStateMask);
     row.fault_taken = static_cast<std::uint8_t>(r.fault_taken);

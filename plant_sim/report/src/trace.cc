@@ -6,41 +6,32 @@
 #include <cstring>
 
 #include "aquaservo/core/model.h"
+#include "aquaservo/plant_sim/move_metrics.h"
 #include "aquaservo/plant_sim/valve_activity.h"
 
 namespace aquaservo::plant_sim {
 
 Summary summarize(const Trace& trace, double start_m) {
+  return summarize(trace, start_m, trace.rows.empty() ? start_m : trace.rows.back().r_m);
+}
+
+Summary summarize(const Trace& trace, double start_m, double target_m) {
   Summary s{};
   if (trace.rows.empty()) return s;
-  const double r = trace.rows.back().r_m;
-  const double step = std::fabs(r - start_m);
-  const double dir = r >= start_m ? 1.0 : -1.0;
-  const double band = 0.02 * step;
+  const MoveMetrics m = move_metrics(trace, {0, trace.rows.size()}, start_m, target_m);
+  s.settled = m.settled;
+  s.settling_time_s = m.settled ? trace.rows.front().t_s + m.move_time_s : NAN;
+  s.overshoot_pct = m.overshoot_pct;
+  s.final_error_m = m.final_error_m;
+  s.max_following_error_m = m.peak_following_m;
   const double dt = core::kControlPeriodS;
-  double peak = 0.0;
-  std::size_t last_outside = 0;
-  bool ever_outside = false;
-  for (std::size_t i = 0; i < trace.rows.size(); ++i) {
-    const TraceRow& row = trace.rows[i];
-    const double err = r - row.x[0];
-    if (std::fabs(err) > band) {
-      last_outside = i;
-      ever_outside = true;
-    }
-    peak = std::fmax(peak, -dir * err);
-    s.max_following_error_m = std::fmax(s.max_following_error_m, std::fabs(row.r_m - row.x[0]));
+  for (const TraceRow& row : trace.rows) {
     if (std::fabs(row.u_v) >= core::kSupplyLimitV * (1.0 - 1e-6)) s.saturation_time_s += dt;
     s.max_position_est_error_m = std::fmax(s.max_position_est_error_m, std::fabs(row.x[0] - row.xh[0]));
     const double ev = std::fabs(row.x[1] - row.xh[1]);
     s.max_velocity_est_error_mps = std::fmax(s.max_velocity_est_error_mps, ev);
     s.iae_velocity_est_m += ev * dt;
   }
-  const std::size_t first_inside = ever_outside ? last_outside + 1 : 0;
-  s.settled = first_inside < trace.rows.size();
-  s.settling_time_s = s.settled ? trace.rows[first_inside].t_s : NAN;
-  s.overshoot_pct = step > 0.0 ? 100.0 * peak / step : 0.0;
-  s.final_error_m = r - trace.rows.back().x[0];
   const ValveActivity a = valve_activity(trace, activity_window_start(trace, s));
   s.activity_from_s = a.from_s;
   s.u_std_v = a.u_std_v;

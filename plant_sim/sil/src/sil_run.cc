@@ -51,6 +51,7 @@ Trace run_sil(const RunSpec& spec) {
   std::size_t next_move = 0;
   const bool streamed = sp.kind == SetpointKind::kSine || sp.kind == SetpointKind::kTrajectory;
 
+  double held_r_m = 0.0;  // supervised: the reference of the last driven tick
   Trace trace;
   trace.reference_rates = sp.kind != SetpointKind::kScenario && sp.kind != SetpointKind::kStep;
   trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);
@@ -68,7 +69,7 @@ Trace run_sil(const RunSpec& spec) {
       // The scenario's master: ACTIVE, the setpoint as heartbeat every tick.
       faults.begin_tick(k);
       const supervisor::TickOutputs out = control.tick(scenario_master(spec, faults, k));
-      row.r_m = static_cast<double>(out.setpoint_m);
+      row.r_m = supervised_reference(out.setpoint_m, control.valve_enabled(), k == 0, held_r_m);
       row.state = static_cast<std::uint8_t>(out.state);
       row.status_word = out.status_word;
       row.fault_taken = static_cast<std::uint8_t>(out.fault_taken);

@@ -34,11 +34,11 @@ struct Trace {
 
 /// Figures of merit printed after a run.
 struct Summary {
-  bool settled;                    ///< stayed in the 2 % band to the end
-  double settling_time_s;          ///< first time after which |r - x1| <= 2 % of the step
+  bool settled;                    ///< stayed in the band to the end
+  double settling_time_s;          ///< first time after which |target - x1| <= band (2 % of the step, >= 0.1 mm)
   double overshoot_pct;            ///< peak beyond the setpoint, % of the step
   double saturation_time_s;        ///< time with |u| at the 10 V limit
-  double final_error_m;            ///< r - x1 at the last row
+  double final_error_m;            ///< target - x1 at the last row
   double max_position_est_error_m; ///< max |x1 - xh1|
   double max_velocity_est_error_mps;  ///< max |x2 - xh2|
   double iae_velocity_est_m;       ///< integral of |x2 - xh2| dt (metres)
@@ -51,8 +51,14 @@ struct Summary {
   double max_following_error_m;    ///< max |r(t_k) - x1| over the run (r moving or not)
 };
 
-/// Computes the summary against the last row's reference (the step's
-/// setpoint, a move's final target); start_m is the position before it.
+/// Computes the summary of the whole trace as one move from start_m to
+/// target_m (move_metrics.h: band 2 % of the move, at least 0.1 mm).
+/// Saturation here is |u| at the card's 10 V; run_metrics.h judges a run
+/// of any kind (segments, sine, fault, a parameter set's valve limit).
+Summary summarize(const Trace& trace, double start_m, double target_m);
+
+/// summarize() against the last row's reference: the setpoint of an
+/// unsupervised step, whose r never moves.
 Summary summarize(const Trace& trace, double start_m);
 
 /// Max |r - x1| over the rows with from_s <= t < to_s.

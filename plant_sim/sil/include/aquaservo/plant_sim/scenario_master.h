@@ -36,4 +36,15 @@ inline loop::MasterInputs scenario_master(const RunSpec& spec, const FaultInject
   return loop::MasterInputs{supervisor::ControlWord::kRequestActive, talking, talking, r_m, 0};
 }
 
+/// The trace's r of a supervised tick: the setpoint the loop followed while
+/// the valve was driven (enabled); on an undriven tick (DISABLED, a DISABLE
+/// reaction) the supervisor's setpoint is the measured position, which is
+/// not a reference, so r keeps the last driven tick's (before any, the
+/// supervisor's). The state column says what the supervisor did. held_m
+/// carries the last driven reference from tick to tick (first: k == 0).
+inline double supervised_reference(float setpoint_m, bool driven, bool first, double& held_m) {
+  if (driven || first) held_m = static_cast<double>(setpoint_m);
+  return held_m;
+}
+
 }  // namespace aquaservo::plant_sim
