@@ -29,6 +29,9 @@ add_subdirectory(contract)
 add_test(NAME test_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:aquasim>
   ${PROJECT_SOURCE_DIR}/docs/paper)
 set_tests_properties(test_cli PROPERTIES LABELS "sil" TIMEOUT 300)
+# The run summary by kind of run: a move cut short is flagged, one that settled is not.
+add_test(NAME test_run_summary COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run_summary.sh $<TARGET_FILE:aquasim>)
+set_tests_properties(test_run_summary PROPERTIES LABELS "sil" TIMEOUT 120)
 # Flag tables against their own help and validation (both tools).
 aquaservo_add_test(test_flag_tables LABELS unit SOURCES cli/test_flag_tables.cc
   LIBS aquasim_commands aquabench_commands)

@@ -120,7 +120,7 @@ std::string motion_markdown(const MotionRuns& m) {
   for (int i = 0; i < 2; ++i) {
     for (int k = 0; k < 2; ++k) {
       const Trace& t = k == 0 ? m.step[i] : m.profiled[i];
-      const auto s = summary(t, kStarts[i], kTarget);
+      const auto s = summary(t, kStarts[i], static_cast<float>(kTarget));
       md += std::string("| ") + names[i] + " | " + (k == 0 ? "step (paper)" : "profile + feedforward") +
             " | " + f("%.0f ms", 1e3 * s.settling_time_s) + " | " + f("%.3f %%", s.overshoot_pct) + " | " +
             f("%.0f ms", 1e3 * s.saturation_time_s) + " | " +
@@ -142,7 +142,7 @@ std::string motion_markdown(const MotionRuns& m) {
     return v;
   };
   const auto row = [&](const std::string& name, const Trace& t) {
-    const auto s = summary(t, 0.25, 0.30);
+    const auto s = summary(t, 0.25, 0.30f);
     return "| " + name + " | " + f("%.4f mm", 1e3 * s.max_following_error_m) + " | " +
            f("%.0f ms", 1e3 * s.saturation_time_s) + " | " + f("%.0f ms", 1e3 * s.settling_time_s) + " | " +
            f("%.3f m/s", slowest(t)) + " |\n";

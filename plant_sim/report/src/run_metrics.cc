@@ -158,14 +158,17 @@ void fault(const RunSpec& spec, const Trace& trace, RunMetrics& m) {
 }  // namespace
 
 std::vector<MoveSegment> move_segments(const RunSpec& spec) {
+  // Every target as the firmware is given it: a float (the setpoint of
+  // controller_config(), move_to(), the master's heartbeat).
+  const auto fw = [](double v) { return static_cast<double>(static_cast<float>(v)); };
   const SetpointSpec& sp = spec.setpoint;
   std::vector<MoveSegment> seg;
   if (sp.kind == SetpointKind::kMove) {
-    seg.push_back({0, sp.target_m});
+    seg.push_back({0, fw(sp.target_m)});
     for (const TimedMove& t : sp.moves) seg.push_back({static_cast<std::size_t>(t.at_tick), t.target_m});
     return seg;
   }
-  seg.push_back({0, run_targets(spec).setpoint_m});
+  seg.push_back({0, fw(run_targets(spec).setpoint_m)});
   if (!spec.supervised) return seg;
   if (!spec.master_script.empty()) {
     // The script's setpoints: the first from row 0 (nothing moves before
@@ -175,7 +178,7 @@ std::vector<MoveSegment> move_segments(const RunSpec& spec) {
       if (static_cast<double>(s.setpoint_m) != seg.back().target_m)
         seg.push_back({static_cast<std::size_t>(s.from_tick), static_cast<double>(s.setpoint_m)});
   } else if (spec.return_tick >= 0) {
-    seg.push_back({static_cast<std::size_t>(spec.return_tick), run_targets(spec).start_m});
+    seg.push_back({static_cast<std::size_t>(spec.return_tick), fw(run_targets(spec).start_m)});
   }
   return seg;
 }
@@ -189,7 +192,8 @@ RunMetrics run_metrics(const RunSpec& spec, const Trace& trace) {
                                                                         : RunKind::kMove;
   m.profiled = k == SetpointKind::kMove;
   const std::vector<MoveSegment> seg = move_segments(spec);
-  m.target_m = m.kind == RunKind::kTracking ? run_targets(spec).setpoint_m : seg.back().target_m;
+  m.target_m = m.kind == RunKind::kTracking ? static_cast<double>(static_cast<float>(run_targets(spec).setpoint_m))
+                                             : seg.back().target_m;
   m.final_error_m = m.target_m - trace.rows.back().x[0];
   std::int32_t lo = 0, hi = 0;
   saturated_codes(spec, m.valve_limit_v, lo, hi);

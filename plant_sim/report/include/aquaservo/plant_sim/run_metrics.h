@@ -67,7 +67,7 @@ inline constexpr std::size_t kRestRows = 20;
 /// Every figure of one run.
 struct RunMetrics {
   RunKind kind = RunKind::kMove;
-  double target_m = 0.0;       ///< the final target (a sine: its centre)
+  double target_m = 0.0;       ///< the final target as the firmware got it (a float; a sine: its centre)
   double final_error_m = 0.0;  ///< target_m - x1 of the last row
   /// kMove: one per commanded target, in order; kFault: the moves before
   /// the injection (the last one cut at the injection).
