@@ -110,8 +110,8 @@ void print_run_metrics(std::ostream& out, const RunMetrics& m) {
     out << "\n";
   }
   out << "final_error=" << fmt("%.3e", m.final_error_m) << " m (target " << fmt("%.6g", m.target_m)
-      << " m) saturation=" << fmt("%.4f", m.saturation_time_s) << " s (|u| at " << fmt("%.4g", m.valve_limit_v)
-      << " V) est_error";
+      << " m) saturation=" << fmt("%.4f", m.saturation_time_s) << " s (command at its " << fmt("%.4g", m.valve_limit_v)
+      << " V limit) est_error";
   if (std::isnan(m.est_from_s))
     out << "=none (the estimator never ran)";
   else
