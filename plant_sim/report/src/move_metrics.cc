@@ -50,7 +50,8 @@ TrackingMetrics tracking_metrics(const Trace& trace, RowRange rows) {
     m.peak_error_m = std::fmax(m.peak_error_m, std::fabs(e));
     sum_sq += e * e;
   }
-  m.rms_error_m = std::sqrt(sum_sq / static_cast<double>(rows.last - rows.first));
+  m.rows = rows.last - rows.first;
+  m.rms_error_m = std::sqrt(sum_sq / static_cast<double>(m.rows));
   return m;
 }
 

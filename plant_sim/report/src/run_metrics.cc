@@ -108,10 +108,13 @@ void tracking(const RunSpec& spec, const Trace& trace, RunMetrics& m) {
     } else {
       char w_line[160];
       std::snprintf(w_line, sizeof w_line,
-                    "the run holds less than %d + 1 whole periods of the %.6g Hz sine: no amplitude ratio or phase",
-                    kSineSkipPeriods, sp.sine_freq_hz);
+                    "the run holds less than %d whole periods of the %.6g Hz sine (the first %d cut): "
+                    "no amplitude ratio or phase",
+                    kSineSkipPeriods + 1, sp.sine_freq_hz, kSineSkipPeriods);
       m.warnings.emplace_back(w_line);
-      rows = {0, 0};
+      // The tracking error still skips the start-up, to the run's end.
+      rows.first = static_cast<std::size_t>(std::ceil(kSineSkipPeriods / (sp.sine_freq_hz * core::kControlPeriodS) - 1e-9));
+      rows.last = trace.rows.size();
     }
   } else {
     const double from = (sp.trajectory.empty() ? 0.0 : sp.trajectory.front().t_s) + kTrajectorySkipS;
@@ -138,7 +141,7 @@ void fault(const RunSpec& spec, const Trace& trace, RunMetrics& m) {
         break;
       }
     f.detect_s = trace.rows[detect_row].t_s;
-    f.latency_s = f.detect_s - f.inject_s;
+    f.latency_s = static_cast<double>(static_cast<std::int64_t>(detect_row) - o.inject_tick) * core::kControlPeriodS;
     f.travel_after_detection_m = 0.0;
     for (std::size_t k = detect_row; k < trace.rows.size(); ++k)
       f.travel_after_detection_m =

@@ -93,8 +93,12 @@ void print_run_metrics(std::ostream& out, const RunMetrics& m) {
             << fmt("%.6f", m.sine.amplitude_ratio) << " phase_lag=" << fmt("%.4f", m.sine.phase_lag_deg) << " deg";
       out << "\n";
     }
-    out << "tracking from " << fmt("%.4f", m.tracking.from_s) << " s: error rms=" << fmt("%.3e", m.tracking.rms_error_m)
-        << " m peak=" << fmt("%.3e", m.tracking.peak_error_m) << " m\n";
+    out << (m.sine.freq_hz > 0.0 ? "sine" : "trajectory") << " tracking";
+    if (m.tracking.rows == 0)
+      out << ": nothing left after the start-up cut\n";
+    else
+      out << " from " << fmt("%.4f", m.tracking.from_s) << " s: error rms=" << fmt("%.3e", m.tracking.rms_error_m)
+          << " m peak=" << fmt("%.3e", m.tracking.peak_error_m) << " m\n";
   }
   if (m.kind == RunKind::kFault) {
     const FaultMetrics& f = m.fault;
@@ -155,7 +159,7 @@ std::string run_metrics_json(const RunMetrics& m) {
        ", \"valve_travel_v_per_s\": " + (act ? jnum(a.travel_v_per_s) : null) +
        ", \"position_jitter_m\": " + (act ? jnum(a.position_jitter_m) : null);
   j += ", \"tracking\": ";
-  j += m.kind == RunKind::kTracking
+  j += m.kind == RunKind::kTracking && m.tracking.rows > 0
            ? "{\"from_s\": " + jnum(m.tracking.from_s) + ", \"to_s\": " + jnum(m.tracking.to_s) +
                  ", \"rms_error_m\": " + jnum(m.tracking.rms_error_m) + ", \"peak_error_m\": " +
                  jnum(m.tracking.peak_error_m) + "}"

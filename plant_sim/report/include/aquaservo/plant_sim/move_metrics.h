@@ -51,6 +51,7 @@ struct TrackingMetrics {
   double to_s = 0.0;        ///< last row judged
   double rms_error_m = 0.0;   ///< RMS of r - x1
   double peak_error_m = 0.0;  ///< max |r - x1|
+  std::size_t rows = 0;       ///< rows judged (0: nothing left after the cut)
 };
 
 /// r - x1 statistics over rows.
