@@ -136,27 +136,6 @@ bool read_csv(std::istream& in, Trace& trace, std::string& why) {
   return true;
 }
 
-void print_summary(std::ostream& out, const Summary& s) {
-  char line[512];
-  if (s.settled)
-    std::snprintf(line, sizeof line, "settling(2%%)=%.4f s", s.settling_time_s);
-  else
-    std::snprintf(line, sizeof line, "settling(2%%)=not settled");
-  out << line;
-  std::snprintf(line, sizeof line,
-                " overshoot=%.3f %% saturation=%.4f s final_error=%.3e m "
-                "max_est_error=%.3e m, %.3e m/s",
-                s.overshoot_pct, s.saturation_time_s, s.final_error_m,
-                s.max_position_est_error_m, s.max_velocity_est_error_mps);
-  out << line;
-  std::snprintf(line, sizeof line,
-                " | after %.4f s: u_std=%.3e V u_pp=%.3e V valve_travel=%.3e V/s "
-                "position_jitter=%.3e m\n",
-                s.activity_from_s, s.u_std_v, s.u_peak_to_peak_v, s.valve_travel_v_per_s,
-                s.position_jitter_m);
-  out << line;
-}
-
 std::uint64_t command_hash(const Trace& trace) {
   std::uint64_t h = 0xcbf29ce484222325ull;
   for (const TraceRow& row : trace.rows) {

@@ -85,9 +85,6 @@ void write_csv(std::ostream& out, const Trace& trace);
 /// CSV and reads as 0). False with a one-line reason (naming the line) in why.
 bool read_csv(std::istream& in, Trace& trace, std::string& why);
 
-/// One-line human summary.
-void print_summary(std::ostream& out, const Summary& s);
-
 /// FNV-1a 64 over the IEEE-754 double bits of the applied voltages u_v: any numeric
 /// change in the loop changes it.
 std::uint64_t command_hash(const Trace& trace);
