@@ -226,6 +226,51 @@ void reduced_limit() {
   CHECK(m.valve_limit_v == 6.0);
 }
 
+// A direction scale: with valve.extend_retract_ratio 1.219 the loop
+// writes a saturated extend command as 10 x (1 + r) / (2 r) = 9.10 V, never
+// the card's 10 V; the issue counted 280 such ticks on the nonlinear long
+// step, the old |u| >= 10 V test none.
+void direction_scale() {
+  RunSpec spec;
+  spec.scenario = plant_sim::Scenario::kLong;
+  spec.plant = plant_sim::PlantKind::kNonlinear;
+  params::ParamSet p{};
+  p.valve_extend_retract_ratio = 1.219;
+  spec.axis = p;
+  const Trace t = plant_sim::run_sil(spec);
+  const RunMetrics m = plant_sim::run_metrics(spec, t);
+  const double extend_v = 10.0 * (1.0 + 1.219) / (2.0 * 1.219);
+  int at_extend = 0;
+  for (const auto& row : csv_rows(t)) at_extend += std::fabs(row[9] - extend_v) < 1e-5 ? 1 : 0;
+  CHECK(at_extend > 250);
+  CHECK(m.saturation_time_s >= at_extend * 1e-3 - 1e-9);
+  CHECK(plant_sim::summarize(t, 0.25).saturation_time_s == 0.0);
+}
+
+// A recorded trajectory is judged from 0.1 s after its first row.
+void trajectory() {
+  RunSpec spec;
+  spec.setpoint.kind = plant_sim::SetpointKind::kTrajectory;
+  spec.setpoint.start_m = 0.25;
+  spec.setpoint.trajectory = {{0.2, 0.25}, {0.7, 0.27}, {1.0, 0.27}};
+  spec.ticks = 1200;
+  const Trace t = plant_sim::run_sil(spec);
+  const RunMetrics m = plant_sim::run_metrics(spec, t);
+  CHECK(m.kind == plant_sim::RunKind::kTracking && m.sine.freq_hz == 0.0);
+  CHECK_NEAR(m.tracking.from_s, 0.3, 1e-12);
+  double peak = 0, sq = 0;
+  int n = 0;
+  for (const auto& row : csv_rows(t)) {
+    if (row[kT] < 0.3 - 1e-9) continue;
+    const double e = row[kR] - row[kX1];
+    peak = std::fmax(peak, std::fabs(e));
+    sq += e * e;
+    ++n;
+  }
+  CHECK_NEAR(m.tracking.peak_error_m, peak, 1e-12);
+  CHECK_REL(m.tracking.rms_error_m, std::sqrt(sq / n), 1e-9);
+}
+
 }  // namespace
 
 int main() {
@@ -235,5 +280,7 @@ int main() {
   retargeted();
   estimator_start();
   reduced_limit();
+  direction_scale();
+  trajectory();
   return aquaservo::test::finish("test_run_metrics");
 }
