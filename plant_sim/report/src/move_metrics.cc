@@ -31,7 +31,8 @@ MoveMetrics move_metrics(const Trace& trace, RowRange rows, double start_m, doub
     sum_sq += f * f;
   }
   m.settled = first_inside < rows.last;
-  if (m.settled) m.move_time_s = trace.rows[first_inside].t_s - m.from_s;
+  if (m.settled) m.move_time_s = periods_s(first_inside - rows.first);
+  m.settle_row = first_inside;
   m.overshoot_pct = size > 0.0 ? 100.0 * peak / size : 0.0;
   m.final_error_m = target_m - trace.rows[rows.last - 1].x[0];
   m.rms_following_m = std::sqrt(sum_sq / static_cast<double>(rows.last - rows.first));
@@ -110,10 +111,10 @@ RowRange whole_periods(const Trace& trace, double f_hz, int skip_periods) {
 }
 
 double saturated_time_s(const Trace& trace, std::int32_t lo_code, std::int32_t hi_code) {
-  double t = 0.0;
+  std::size_t n = 0;
   for (const TraceRow& row : trace.rows)
-    if (row.valve_code >= hi_code || row.valve_code <= lo_code) t += core::kControlPeriodS;
-  return t;
+    if (row.valve_code >= hi_code || row.valve_code <= lo_code) ++n;
+  return periods_s(n);
 }
 
 }  // namespace aquaservo::plant_sim

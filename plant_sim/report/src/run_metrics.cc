@@ -128,7 +128,7 @@ void fault(const RunSpec& spec, const Trace& trace, RunMetrics& m) {
   const FaultOutcome o = evaluate_fault_run(spec, trace);
   FaultMetrics& f = m.fault;
   f.fault = std::string(fault_name(o.kind));
-  f.inject_s = static_cast<double>(o.inject_tick) * core::kControlPeriodS;
+  f.inject_s = periods_s(static_cast<std::size_t>(o.inject_tick));
   f.detected = o.detected;
   f.fault_code = o.fault_code;
   f.reaction_hold = o.reaction == static_cast<std::uint8_t>(supervisor::Reaction::kHold);
@@ -141,7 +141,7 @@ void fault(const RunSpec& spec, const Trace& trace, RunMetrics& m) {
         break;
       }
     f.detect_s = trace.rows[detect_row].t_s;
-    f.latency_s = static_cast<double>(static_cast<std::int64_t>(detect_row) - o.inject_tick) * core::kControlPeriodS;
+    f.latency_s = periods_s(detect_row - static_cast<std::size_t>(o.inject_tick));
     f.travel_after_detection_m = 0.0;
     for (std::size_t k = detect_row; k < trace.rows.size(); ++k)
       f.travel_after_detection_m =
@@ -209,7 +209,7 @@ RunMetrics run_metrics(const RunSpec& spec, const Trace& trace) {
       m.settled = last.settled;
       Summary s{};
       s.settled = last.settled;
-      s.settling_time_s = last.from_s + last.move_time_s;
+      s.settling_time_s = last.settled ? trace.rows[last.settle_row].t_s : NAN;
       m.activity = valve_activity(trace, activity_window_start(trace, s));
       m.activity_valid = true;
       if (!last.settled) {

@@ -20,7 +20,7 @@ Summary summarize(const Trace& trace, double start_m, double target_m) {
   if (trace.rows.empty()) return s;
   const MoveMetrics m = move_metrics(trace, {0, trace.rows.size()}, start_m, target_m);
   s.settled = m.settled;
-  s.settling_time_s = m.settled ? trace.rows.front().t_s + m.move_time_s : NAN;
+  s.settling_time_s = m.settled ? trace.rows[m.settle_row].t_s : NAN;
   s.overshoot_pct = m.overshoot_pct;
   s.final_error_m = m.final_error_m;
   s.max_following_error_m = m.peak_following_m;

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "aquaservo/core/model.h"
 #include "aquaservo/plant_sim/trace.h"
 
 namespace aquaservo::plant_sim {
@@ -19,6 +20,12 @@ namespace aquaservo::plant_sim {
 inline constexpr double kBandFloorM = 1.0e-4;
 /// Fraction of the move's size that is the settling band.
 inline constexpr double kBandFraction = 0.02;
+
+/// A number of control periods in seconds, divided (not summed): 265
+/// periods are 0.265 s, not the 0.2650000000000002 a running sum gives.
+inline double periods_s(std::size_t n) {
+  return static_cast<double>(n) / std::round(1.0 / core::kControlPeriodS);
+}
 
 /// Half-open row range [first, last) of a trace.
 struct RowRange {
@@ -36,6 +43,7 @@ struct MoveMetrics {
   double band_m = 0.0;         ///< max(kBandFraction x |target - start|, kBandFloorM)
   bool settled = false;        ///< x1 inside the band from some row to the move's last row
   double move_time_s = NAN;    ///< from from_s to the first row after which x1 stays in the band
+  std::size_t settle_row = 0;  ///< that row's index (valid when settled)
   double overshoot_pct = 0.0;  ///< largest x1 beyond the target, % of |target - start|
   double final_error_m = 0.0;  ///< target - x1 at the move's last row
   double peak_following_m = 0.0;  ///< max |r - x1| (the profile the controller followed)
