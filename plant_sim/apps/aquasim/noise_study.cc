@@ -29,7 +29,7 @@ NoiseRun run(plant_sim::ConverterOptions conv, bool kalman) {
   const plant_sim::RunMetrics s = plant_sim::run_metrics(spec, t);
   const plant_sim::ValveActivity a = plant_sim::valve_activity(t, kWindowS);
   return {a.u_std_v, a.u_peak_to_peak_v, a.travel_v_per_s, a.position_jitter_m,
-          s.settled ? s.moves.back().move_time_s : NAN};
+          s.settled ? t.rows[s.moves.back().settle_row].t_s : NAN};
 }
 
 std::string fmt(const char* f, double x) {

@@ -61,7 +61,8 @@ McResult run_plant(const CylinderParams& p, bool compensate, double integral_rad
     out.hold_v[i] = ua > 0.0 ? ua * 2.0 * r / (1.0 + r) : ua * 2.0 / (1.0 + r);
     out.residual_pp_m[i] = peak_to_peak(t, 0.7, 1.01);
     out.settled[i] = s.settled;
-    out.settling_time_s[i] = s.moves.back().move_time_s;
+    // The settling row's own time (as the histograms' bins were drawn).
+    out.settling_time_s[i] = s.settled ? t.rows[s.moves.back().settle_row].t_s : NAN;
     out.overshoot_pct[i] = s.moves.back().overshoot_pct;
   }
   return out;

@@ -91,8 +91,10 @@ void tracking(const RunSpec& spec, const Trace& trace, RunMetrics& m) {
   const SetpointSpec& sp = spec.setpoint;
   RowRange rows{0, trace.rows.size()};
   if (sp.kind == SetpointKind::kSine) {
-    rows = whole_periods(trace, sp.sine_freq_hz, kSineSkipPeriods);
+    const int skip = sine_skip_periods(sp.sine_freq_hz);
+    rows = whole_periods(trace, sp.sine_freq_hz, skip);
     m.sine.freq_hz = sp.sine_freq_hz;
+    m.sine.skipped_periods = skip;
     const double w = 2.0 * kPi * sp.sine_freq_hz;
     const SineFit r = fit_sine(trace, rows, w, false);
     const SineFit x = fit_sine(trace, rows, w, true);
@@ -110,14 +112,14 @@ void tracking(const RunSpec& spec, const Trace& trace, RunMetrics& m) {
       std::snprintf(w_line, sizeof w_line,
                     "the run holds less than %d whole periods of the %.6g Hz sine (the first %d cut): "
                     "no amplitude ratio or phase",
-                    kSineSkipPeriods + 1, sp.sine_freq_hz, kSineSkipPeriods);
+                    skip + 1, sp.sine_freq_hz, skip);
       m.warnings.emplace_back(w_line);
       // The tracking error still skips the start-up, to the run's end.
-      rows.first = static_cast<std::size_t>(std::ceil(kSineSkipPeriods / (sp.sine_freq_hz * core::kControlPeriodS) - 1e-9));
+      rows.first = static_cast<std::size_t>(std::ceil(skip / (sp.sine_freq_hz * core::kControlPeriodS) - 1e-9));
       rows.last = trace.rows.size();
     }
   } else {
-    const double from = (sp.trajectory.empty() ? 0.0 : sp.trajectory.front().t_s) + kTrajectorySkipS;
+    const double from = (sp.trajectory.empty() ? 0.0 : sp.trajectory.front().t_s) + kStartupS;
     while (rows.first < rows.last && trace.rows[rows.first].t_s < from - 1e-9) ++rows.first;
     if (rows.first == rows.last) m.warnings.emplace_back("the run ends within the trajectory's start-up cut: no tracking figures");
   }

@@ -89,7 +89,8 @@ void print_run_metrics(std::ostream& out, const RunMetrics& m) {
     if (m.sine.freq_hz > 0.0) {
       out << "sine " << fmt("%.6g", m.sine.freq_hz) << " Hz";
       if (m.sine.valid)
-        out << ", " << fmt("%.0f", m.sine.periods) << " whole periods after the first: amplitude_ratio="
+        out << ", " << fmt("%.0f", m.sine.periods) << " whole periods after the first " << fmt("%.0f", m.sine.skipped_periods)
+            << ": amplitude_ratio="
             << fmt("%.6f", m.sine.amplitude_ratio) << " phase_lag=" << fmt("%.4f", m.sine.phase_lag_deg) << " deg";
       out << "\n";
     }
@@ -165,7 +166,8 @@ std::string run_metrics_json(const RunMetrics& m) {
                  jnum(m.tracking.peak_error_m) + "}"
            : null;
   j += ", \"sine\": ";
-  j += m.sine.freq_hz > 0.0 ? "{\"freq_hz\": " + jnum(m.sine.freq_hz) + ", \"periods\": " + jnum(m.sine.periods) +
+  j += m.sine.freq_hz > 0.0 ? "{\"freq_hz\": " + jnum(m.sine.freq_hz) + ", \"skipped_periods\": " +
+                                  jnum(m.sine.skipped_periods) + ", \"periods\": " + jnum(m.sine.periods) +
                                   ", \"amplitude_ratio\": " + jnum(m.sine.amplitude_ratio) +
                                   ", \"phase_lag_deg\": " + jnum(m.sine.phase_lag_deg) + "}"
                             : null;

@@ -7,6 +7,7 @@
 // summary, valve activity and --json").
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <ostream>
 #include <string>
@@ -26,19 +27,28 @@ enum class RunKind : std::uint8_t {
   kFault,     ///< a supervised run with an injected fault
 };
 
-/// Periods of a sine skipped before it is judged: the first full period
-/// holds the start-up (the step from rest onto a moving reference and the
-/// observer's first correction).
+/// The start-up a streamed reference is judged after: ten time constants
+/// of the regulator's slowest (-100 rad/s) pole. A trajectory is judged
+/// from this long after its first row's time.
+inline constexpr double kStartupS = 0.1;
+/// Periods of a sine skipped before it is judged, at least: the first full
+/// period holds the start-up (the step from rest onto a moving reference
+/// and the observer's first correction); a sine faster than 10 Hz skips
+/// the whole periods that cover kStartupS.
 inline constexpr int kSineSkipPeriods = 1;
-/// A trajectory is judged from this long after its first row's time: ten
-/// time constants of the regulator's slowest (-100 rad/s) pole.
-inline constexpr double kTrajectorySkipS = 0.1;
+
+/// Whole periods of a sine of f_hz skipped: max(kSineSkipPeriods, ceil(kStartupS f)).
+inline int sine_skip_periods(double f_hz) {
+  const int cover = static_cast<int>(std::ceil(kStartupS * f_hz - 1e-9));
+  return cover > kSineSkipPeriods ? cover : kSineSkipPeriods;
+}
 
 /// Sine response at the sine's own frequency (kTracking, sine only).
 struct SineResponse {
   bool valid = false;            ///< at least one whole period after the cut
   double freq_hz = 0.0;          ///< the sine's frequency
   double periods = 0.0;          ///< whole periods fitted
+  double skipped_periods = 0.0;  ///< whole periods cut before them (sine_skip_periods())
   double amplitude_ratio = NAN;  ///< fitted x1 amplitude / fitted r amplitude
   double phase_lag_deg = NAN;    ///< phase(r) - phase(x1), degrees in (-180, 180]
 };
