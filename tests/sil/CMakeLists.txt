@@ -14,3 +14,4 @@ aquaservo_add_test(test_montecarlo LABELS sil SOURCES test_montecarlo.cc LIBS aq
 # Every figure family the tools draw, checked on its panels (issue 17).
 aquaservo_add_test(test_figures LABELS sil SOURCES test_figures.cc LIBS aquasim_commands aquabench_commands)
 target_include_directories(test_figures PRIVATE ${PROJECT_SOURCE_DIR}/plant_sim/apps)
+aquaservo_add_test(test_run_metrics LABELS sil SOURCES test_run_metrics.cc LIBS aquaservo_sim)
