@@ -115,7 +115,7 @@ void test_line_errors() {
   CHECK(r.ok && r.params.plant_wn_rad_s == 250.0 && r.params.valve_sign == -1.0 &&
         r.params.plant_damping == 0.1);
   r = plant_sim::read_param_file("/nonexistent/dir/p.txt");
-  CHECK(!r.ok && contains(r.error, "cannot read"));
+  CHECK(!r.ok && contains(r.error, "/nonexistent/dir/p.txt: cannot open"));
 }
 
 }  // namespace
