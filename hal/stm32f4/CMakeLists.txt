@@ -5,8 +5,12 @@
 # its Position_IRQHandler; exactly one is compiled into the image.
 set(position_dir ${CMAKE_CURRENT_SOURCE_DIR}/position_${AQUASERVO_STM32_POSITION_SENSOR})
 add_library(aquaservo_hal_stm32f4 INTERFACE)
+# Register access: mmio_target/ (fixed RM0090 addresses) here; the host
+# register-model tests (tests/stm32f4_model) compile the same sources with
+# mmio_model/ instead.
 target_include_directories(aquaservo_hal_stm32f4 INTERFACE
-  ${CMAKE_CURRENT_SOURCE_DIR}/include ${position_dir}/include ${PROJECT_SOURCE_DIR}/toolchain/startup)
+  ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/mmio_target/include
+  ${position_dir}/include ${PROJECT_SOURCE_DIR}/toolchain/startup)
 target_sources(aquaservo_hal_stm32f4 INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/stm32f4_backend.cc
   ${position_dir}/src/stm32f4_position.cc

@@ -31,6 +31,9 @@ class BoardUnderTest {
   virtual ~BoardUnderTest() = default;
   virtual hal::AdcScale position_scale() = 0;
   virtual hal::DacScale valve_scale() = 0;
+  /// False for a board whose samples carry no rate sensors (the STM32F4's
+  /// ADC and SSI front ends): the measured estimator can then only refuse.
+  virtual bool has_rate_sensors() { return true; }
   /// Sends a configuration; true when the firmware accepted it. The drive
   /// is off afterwards (DISABLED) until set_drive(true).
   virtual bool configure(const core::ControllerConfig& cfg) = 0;
@@ -134,8 +137,12 @@ inline void run_backend_contract(BoardUnderTest& board) {
   CHECK(board.configure(cfg));
   board.set_drive(true);
   n = board.tick(sample(0.279));
-  CHECK(n.valve_enabled);
-  CHECK(n.valve_code > dac.zero_code);  // 1 mm short: +2.5 V
+  if (board.has_rate_sensors()) {
+    CHECK(n.valve_enabled);
+    CHECK(n.valve_code > dac.zero_code);  // 1 mm short: +2.5 V
+  } else {
+    CHECK(!n.valve_enabled);  // no rate sensor: the measured estimator refuses
+  }
   CHECK(board.configure(cfg));
   board.set_drive(true);
   n = board.tick(hal::SensorSample{code_of(0.279, adc), 0.0f, 0.0f, false});

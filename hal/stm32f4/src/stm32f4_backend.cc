@@ -2,12 +2,12 @@
 // positions from RM0090 rev 19 (section numbers in the comments).
 #include "aquaservo/hal/stm32f4_backend.h"
 
-#include "cortex_m.h"
+#include "aquaservo/hal/stm32f4_core.h"
 
 namespace aquaservo::hal {
 namespace {
 
-using cortex_m::reg;
+using mmio::reg;
 
 // RCC (6.3)
 constexpr std::uintptr_t kRcc = 0x40023800;
@@ -96,7 +96,7 @@ void Stm32f4Backend::init() {
   g_board = this;
   reg(kRccAhb1enr) |= kGpioaEn | kGpiobEn;
   reg(kRccApb1enr) |= kTim2En | kUsart2En | kDacEn;
-  asm volatile("dsb" ::: "memory");  // clocks on before the first peripheral access
+  mmio::barrier();  // clocks on before the first peripheral access
 
   // Safe state first: the valve enable is low before the pin becomes an
   // output, and the DAC holds the closed centre before it is enabled.
@@ -125,11 +125,11 @@ void Stm32f4Backend::init() {
   reg(kTim2 + kTimCnt) = 0;
 
   // DWT cycle counter for compute times.
-  reg(cortex_m::kDemcr) |= 1u << 24;  // TRCENA
-  reg(cortex_m::kDwtCyccnt) = 0;
-  reg(cortex_m::kDwtCtrl) |= 1u << 0;  // CYCCNTENA
+  reg(stm32f4::kDemcr) |= 1u << 24;  // TRCENA
+  reg(stm32f4::kDwtCyccnt) = 0;
+  reg(stm32f4::kDwtCtrl) |= 1u << 0;  // CYCCNTENA
 
-  cortex_m::reg8(cortex_m::kNvicIpr + stm32f4::kPositionIrq) = 0x40;  // byte field at a non-word address
+  stm32f4::nvic_priority(stm32f4::kPositionIrq, 0x40);
 }
 
 void Stm32f4Backend::write_valve(std::int32_t code) {
@@ -161,7 +161,7 @@ ValveReadback Stm32f4Backend::output_readback() const {
   return {r.valve_code, r.valve_enabled};
 }
 
-std::uint32_t Stm32f4Backend::timestamp() const { return reg(cortex_m::kDwtCyccnt); }
+std::uint32_t Stm32f4Backend::timestamp() const { return reg(stm32f4::kDwtCyccnt); }
 
 std::uint32_t Stm32f4Backend::tick_due_timestamp() const {
   const std::uint32_t now = timestamp();
@@ -193,7 +193,7 @@ void Stm32f4Backend::serial_write(const std::uint8_t* data, std::size_t n) {
 bool Stm32f4Backend::enter_link_mode() {
   if (hardware_ticks_) {
     reg(kTim2 + kTimCr1) = 0;
-    cortex_m::nvic_disable(stm32f4::kPositionIrq);
+    stm32f4::nvic_disable(stm32f4::kPositionIrq);
     hardware_ticks_ = false;
   }
   link_mode_ = true;
@@ -208,7 +208,7 @@ void Stm32f4Backend::inject_sample(const SensorSample& s) {
 }
 
 bool Stm32f4Backend::start_hardware_ticks() {
-  cortex_m::nvic_enable(stm32f4::kPositionIrq);
+  stm32f4::nvic_enable(stm32f4::kPositionIrq);
   reg(kTim2 + kTimCr1) = kTimCen;
   hardware_ticks_ = true;
   return true;
@@ -217,14 +217,14 @@ bool Stm32f4Backend::start_hardware_ticks() {
 void Stm32f4Backend::mask_ticks(bool masked) {
   if (!hardware_ticks_) return;
   if (masked) {
-    cortex_m::nvic_disable(stm32f4::kPositionIrq);
+    stm32f4::nvic_disable(stm32f4::kPositionIrq);
     return;
   }
   // A result that completed while masked (configuration takes a few
   // milliseconds) is ours, not a late tick: the front end drops it and the
   // next tick uses the latest sample.
   stm32f4::position_clear_stale();
-  cortex_m::nvic_enable(stm32f4::kPositionIrq);
+  stm32f4::nvic_enable(stm32f4::kPositionIrq);
 }
 
 void Stm32f4Backend::start_watchdog() {

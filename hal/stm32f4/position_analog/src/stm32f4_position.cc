@@ -11,12 +11,12 @@
 #include "aquaservo/hal/ssi_frame.h"
 #include "aquaservo/hal/stm32f4_backend.h"
 #include "aquaservo/hal/stm32f4_position.h"
-#include "cortex_m.h"
+#include "aquaservo/hal/stm32f4_core.h"
 
 namespace aquaservo::hal::stm32f4 {
 namespace {
 
-using cortex_m::reg;
+using mmio::reg;
 
 constexpr std::uintptr_t kRccAhb1enr = 0x40023800 + 0x30, kRccApb2enr = 0x40023800 + 0x44;
 constexpr std::uint32_t kDma2En = 1u << 22, kAdc1En = 1u << 8;
@@ -63,7 +63,7 @@ std::uint32_t sequence_bits(int first, int count) {
 void position_init() {
   reg(kRccAhb1enr) |= kDma2En;
   reg(kRccApb2enr) |= kAdc1En;
-  asm volatile("dsb" ::: "memory");
+  mmio::barrier();
   reg(kGpioaModer) |= 3u << (2 * kPin);  // analog mode
 
   reg(kDma2 + kS0Cr) = 0;  // stream off before configuring it
@@ -71,7 +71,7 @@ void position_init() {
   }
   reg(kDma2 + kDmaLifcr) = kStream0Flags;
   reg(kDma2 + kS0Par) = static_cast<std::uint32_t>(kAdc1 + kAdcDr);
-  reg(kDma2 + kS0M0ar) = static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(&g_codes[0]));
+  reg(kDma2 + kS0M0ar) = mmio::address_of(&g_codes[0]);
   reg(kDma2 + kS0Ndtr) = kOversampling;
   reg(kDma2 + kS0Cr) = kDmaPsize16 | kDmaMsize16 | kDmaMinc | kDmaCirc | kDmaPlHigh | kDmaTcie |
                        kDmaTeie | kDmaEn;  // channel 0, peripheral to memory
@@ -99,7 +99,7 @@ void position_clear_stale() {
 // faults safe; re-arming needs a reset (the fault latches anyway).
 extern "C" void Position_IRQHandler() {
   namespace b = aquaservo::hal::stm32f4;
-  using aquaservo::cortex_m::reg;
+  using aquaservo::hal::mmio::reg;
   const std::uint32_t isr = reg(b::kDma2 + b::kDmaLisr);
   reg(b::kDma2 + b::kDmaLifcr) = isr & b::kStream0Flags;
   const bool overrun = (reg(b::kAdc1 + b::kAdcSr) & b::kAdcOvr) != 0;

@@ -14,12 +14,12 @@
 #include "aquaservo/hal/ssi_frame.h"
 #include "aquaservo/hal/stm32f4_backend.h"
 #include "aquaservo/hal/stm32f4_position.h"
-#include "cortex_m.h"
+#include "aquaservo/hal/stm32f4_core.h"
 
 namespace aquaservo::hal::stm32f4 {
 namespace {
 
-using cortex_m::reg;
+using mmio::reg;
 
 constexpr std::uintptr_t kRccApb2enr = 0x40023800 + 0x44;
 constexpr std::uint32_t kSpi1En = 1u << 12;
@@ -55,7 +55,7 @@ bool wait(std::uint32_t mask, bool set) {
 
 void position_init() {
   reg(kRccApb2enr) |= kSpi1En;
-  asm volatile("dsb" ::: "memory");
+  mmio::barrier();
   reg(kGpioa + kAfrl) = (reg(kGpioa + kAfrl) & ~(0xFFu << (4 * kSckPin))) | (kAf5 << (4 * kSckPin)) |
                         (kAf5 << (4 * kMisoPin));
   std::uint32_t m = reg(kGpioa + kModer);
@@ -77,7 +77,7 @@ void position_clear_stale() {}
 // an invalid sample: the loop faults safe.
 extern "C" void Position_IRQHandler() {
   namespace b = aquaservo::hal::stm32f4;
-  using aquaservo::cortex_m::reg;
+  using aquaservo::hal::mmio::reg;
   reg(b::kTim2 + b::kTimSr) = ~b::kUif;  // rc_w0
   const std::uint32_t stale = reg(b::kSpi1 + b::kSpiDr);  // drop a stale word (RXNE clear)
   (void)stale;

@@ -1,0 +1,19 @@
+# The STM32F4 backend on the host against the register model
+# (stm32f4_model.h): the backend's own sources, compiled with the model's
+# register seam (hal/stm32f4/mmio_model) instead of fixed addresses, once
+# per position front end. Labels: contract (the backend contract on the
+# model) and unit (the issue-21 defect tests).
+set(stm32_hal ${PROJECT_SOURCE_DIR}/hal/stm32f4)
+foreach(sensor analog ssi)
+  add_library(aquaservo_stm32f4_model_${sensor} STATIC
+    ${stm32_hal}/src/stm32f4_backend.cc ${stm32_hal}/position_${sensor}/src/stm32f4_position.cc
+    stm32f4_model.cc)
+  target_include_directories(aquaservo_stm32f4_model_${sensor} PUBLIC
+    ${stm32_hal}/include ${stm32_hal}/position_${sensor}/include ${stm32_hal}/mmio_model/include
+    ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(aquaservo_stm32f4_model_${sensor} PUBLIC aquaservo_hal_facade
+    aquaservo_hal_stm32f4_front_end aquaservo_protocol)
+endforeach()
+
+aquaservo_add_test(test_contract_stm32f4_model LABELS contract SOURCES test_contract_stm32f4_model.cc
+  LIBS aquaservo_stm32f4_model_analog aquaservo_loop)
