@@ -86,14 +86,22 @@ void position_init() {
   reg(kAdc1 + kAdcCr2) = kAdcAdon | kAdcDma | kAdcDds | kAdcExtselTim2Trgo | kAdcExtenRising;
 }
 
+// The source first, then the NVIC's latch: the line is level-sensitive,
+// so a latch cleared while TCIF0 is still set would pend again at once,
+// and a latch left set after TCIF0 is cleared would run the handler on
+// nothing (issue 21, defect 2). A transfer that completes between the two
+// writes sets TCIF0 again and pends again: the handler then finds a
+// complete buffer, a valid tick.
 void position_clear_stale() {
   reg(kAdc1 + kAdcSr) = ~kAdcOvr;  // rc_w0
   reg(kDma2 + kDmaLifcr) = kStream0Flags;
+  nvic_clear_pending(kPositionIrq);
 }
 
 }  // namespace aquaservo::hal::stm32f4
 
 // DMA2 stream 0: the sequence's kOversampling results are in g_codes. An
+// entry without TCIF0 or TEIF0 returns at once (no tick). An
 // ADC overrun (a conversion lost, RM0090 13.8.1: the ADC then stops its DMA
 // requests) or a DMA transfer error marks the sample invalid, so the loop
 // faults safe; re-arming needs a reset (the fault latches anyway).
@@ -101,6 +109,9 @@ extern "C" void Position_IRQHandler() {
   namespace b = aquaservo::hal::stm32f4;
   using aquaservo::hal::mmio::reg;
   const std::uint32_t isr = reg(b::kDma2 + b::kDmaLisr);
+  // No transfer completed and none failed: an entry with nothing to do
+  // (a latch left from a masked completion) is not a tick.
+  if ((isr & (b::kTcif0 | b::kTeif0)) == 0) return;
   reg(b::kDma2 + b::kDmaLifcr) = isr & b::kStream0Flags;
   const bool overrun = (reg(b::kAdc1 + b::kAdcSr) & b::kAdcOvr) != 0;
   const bool complete = (isr & b::kTcif0) != 0 && (isr & b::kTeif0) == 0;
