@@ -126,8 +126,8 @@ void Model::uart_receive(std::uint8_t b) {
   }
 }
 
-// Runs the events up to t in time order. Interrupts are not taken here:
-// the caller decides (between accesses of the main code, or after a handler).
+// Runs the events up to t in time order, taking interrupts as they come
+// (none while a handler runs: one priority level).
 void Model::run_to(std::uint64_t t) {
   for (;;) {
     std::uint64_t next = t;
@@ -135,7 +135,7 @@ void Model::run_to(std::uint64_t t) {
     std::uint64_t tim_next = ~0ull;
     if (tim2_cr1_ & 1) {
       const std::uint64_t per_count = kUnitsPerSecond * (tim2_psc_active_ + 1ull) / tim2_clk_hz();
-      tim_next = tim2_next_count_ + per_count * (static_cast<std::uint64_t>(tim2_arr_) - tim2_cnt_);
+      tim_next = tim2_next_count_ + per_count * (static_cast<std::uint64_t>(tim2_arr_) + 1 - tim2_cnt_);
       next = std::min(next, tim_next);
     }
     next = std::min({next, adc_next_done_, spi_next_done_, us_next_rx_});
@@ -201,6 +201,9 @@ void Model::run_to(std::uint64_t t) {
       if (pending_erase_sector_ >= 0) erase_sector(static_cast<unsigned>(pending_erase_sector_));
       pending_erase_sector_ = -1;
     }
+    // An interrupt is taken when it arrives (between two accesses of the
+    // code it preempts), not only at the next access.
+    if (!in_handler_) take_interrupts();
     if (now_ >= t) break;
   }
   // SPI with TX DMA: keep the transmit side fed.
@@ -394,7 +397,7 @@ std::uint32_t Model::read(std::uintptr_t a, unsigned bytes) {
   } else if (in(kDac, 0x400)) {
     v = (a - kDac) == 0x00 ? dac_cr_ : (a - kDac) == 0x08 ? dac_dhr_ : (a - kDac) == 0x2C ? (force_dac_dor >= 0 ? static_cast<std::uint32_t>(force_dac_dor) : dac_dor_) : regs_[a];
   } else if (in(kIwdg, 0x400)) {
-    if (a - kIwdg == 0x0C) v = now_ < iwdg_sr_busy_until_ ? 3 : 0;
+    if (a - kIwdg == 0x0C) v = (now_ < iwdg_pvu_until_ ? 1u : 0u) | (now_ < iwdg_rvu_until_ ? 2u : 0u);
     else if (a - kIwdg == 0x04) v = iwdg_pr_;
     else if (a - kIwdg == 0x08) v = iwdg_rlr_;
   } else if (in(kUsart2, 0x400)) {
@@ -569,10 +572,12 @@ void Model::write(std::uintptr_t a, std::uint32_t v, unsigned bytes) {
       else if ((v & 0xFFFF) == 0x5555) iwdg_unlocked_ = true;
       else iwdg_unlocked_ = false;
     } else if ((off == 0x04 || off == 0x08) && iwdg_unlocked_) {
-      if (now_ < iwdg_sr_busy_until_) return;  // RM0090 19.4.4: ignored while the update runs
+      // RM0090 19.4.4: a write while its own update flag is set is lost.
+      std::uint64_t& busy = off == 0x04 ? iwdg_pvu_until_ : iwdg_rvu_until_;
+      if (now_ < busy) return;
       if (off == 0x04) iwdg_pr_ = v & 7;
       else iwdg_rlr_ = v & 0xFFF;
-      iwdg_sr_busy_until_ = now_ + static_cast<std::uint64_t>(5.0 / lsi_hz * kUnitsPerSecond);
+      busy = now_ + static_cast<std::uint64_t>(5.0 / lsi_hz * kUnitsPerSecond);
     }
   } else if (in(kUsart2, 0x400)) {
     switch (a - kUsart2) {

@@ -177,7 +177,7 @@ class Model {
   std::uint32_t iwdg_pr_ = 0, iwdg_rlr_ = 0xFFF;
   double iwdg_count_ = 0;  // in LSI/prescaler counts
   std::uint64_t iwdg_time_ = 0;
-  std::uint64_t iwdg_sr_busy_until_ = 0;
+  std::uint64_t iwdg_pvu_until_ = 0, iwdg_rvu_until_ = 0;  // SR.PVU / SR.RVU
   // FLASH
   std::uint32_t fl_acr_ = 0, fl_cr_ = 0x80000000u, fl_sr_ = 0, fl_optcr_ = 0x0FFFAAEDu;
   int fl_key_state_ = 0, fl_optkey_state_ = 0;

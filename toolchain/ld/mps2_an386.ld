@@ -8,5 +8,6 @@ MEMORY
   FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 4096K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 4096K
 }
+REGION_ALIAS("VECTORS", FLASH);  /* the vector table leads the image */
 __stack_size = 4K;
 INCLUDE sections.ld

@@ -1,6 +1,7 @@
 /* Section layout shared by every Cortex-M image of the project. The board
- * script defines MEMORY regions FLASH and RAM and the symbol
- * __stack_size, then includes this file.
+ * script defines MEMORY regions VECTORS (where the core boots from; an
+ * alias of FLASH where nothing separates them), FLASH and RAM and the
+ * symbol __stack_size, then includes this file.
  *
  * No heap: there is no heap section and no `end` symbol, so anything that
  * pulls in newlib's malloc/sbrk fails to link (and tests/target checks the
@@ -11,10 +12,10 @@ ENTRY(Reset_Handler)
 SECTIONS
 {
   /* The vector table first: the core fetches SP and PC from word 0 and 1. */
-  .isr_vector ORIGIN(FLASH) :
+  .isr_vector ORIGIN(VECTORS) :
   {
     KEEP(*(.isr_vector))
-  } > FLASH
+  } > VECTORS
 
   .text :
   {
@@ -39,11 +40,14 @@ SECTIONS
     __init_array_end = .;
   } > FLASH
 
-  /* Initialised data: stored in FLASH, copied to RAM by the reset handler. */
+  /* Initialised data: stored in FLASH, copied to RAM by the reset handler;
+   * with it the code that must run while the flash is busy (.ramfunc:
+   * the STM32F4 flash driver's start-and-wait, AQUASERVO_RAMFUNC). */
   .data :
   {
     . = ALIGN(4);
     __data_start = .;
+    *(.ramfunc .ramfunc.*)
     *(.data .data.*)
     . = ALIGN(4);
     __data_end = .;

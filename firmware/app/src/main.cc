@@ -8,7 +8,7 @@
 namespace {
 
 using Board = aquaservo::hal::SelectedBackend;
-// The board's parameter flash: STM32F4 sectors 10/11, or QEMU's emulated region.
+// The board's parameter flash: STM32F4 sectors 1/2 (16 KiB), or QEMU's emulated region.
 using App = aquaservo::app::FirmwareApp<Board, aquaservo::hal::SelectedParamFlash>;
 
 // Set once in main() before any tick source starts; read by the tick path.

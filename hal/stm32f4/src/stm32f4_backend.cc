@@ -182,8 +182,14 @@ bool Stm32f4Backend::serial_read(std::uint8_t& byte) {
   return (sr & kUsartRxne) != 0;
 }
 
+// In link mode the main context is the watchdog's only refresher, and a
+// reply of n bytes takes n x 87 us (a 50-byte timing reply 4.3 ms, beyond
+// the shortest timeout): each byte reloads it there, so the longest gap a
+// reply makes is one character. With board-timed ticks it does not: the
+// tick alone proves the loop runs.
 void Stm32f4Backend::serial_write(const std::uint8_t* data, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
+    if (link_mode_) service_watchdog();
     while ((reg(kUsart2 + kUsartSr) & kUsartTxe) == 0) {
     }
     reg(kUsart2 + kUsartDr) = data[i];

@@ -475,16 +475,21 @@ class FirmwareApp {
   // Parameter requests. Gains are designed on the board only where
   // on_config() may configure: the valve is not driven, no drive request
   // is pending, and no board-timed tick runs a configured loop. A store
-  // only needs the valve off: the flash erase stalls the CPU.
+  // needs the valve off (DISABLED, nothing pending): the flash erase
+  // stalls every fetch from flash, so the tick is masked for the store's
+  // duration (an erase of up to 0.5 s on the STM32F4; the board's flash
+  // driver reloads the watchdog from RAM meanwhile) and its missed ticks
+  // are not counted: they are ours, as in any masked section.
   void on_param(const protocol::Frame& f) {
     const bool off = !driving() && !master_requests_drive();
     const bool may_design = off && !(hardware_ticks_ && running());
-    send(params_.handle(f, may_design, off, [this](const params::Applied& a) {
+    const auto configure = [this](const params::Applied& a) {
       board_.mask_ticks(true);
       const core::ConfigError err = loop_.configure(a.config, a.gains, a.axis);
       board_.mask_ticks(false);
       return err == core::ConfigError::kOk;
-    }));
+    };
+    send(params_.handle(f, may_design, off, configure, [this](bool begin) { board_.mask_ticks(begin); }));
   }
 
   // Identification: a start only where a drive request would be taken by

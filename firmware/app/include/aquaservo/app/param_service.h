@@ -48,9 +48,12 @@ class ParamService {
   /// valve (DISABLED). may_stall: nothing would miss a tick if the CPU
   /// stalled for a flash erase (DISABLED, or a link-paced board whose ticks
   /// only come with host samples). configure(applied) arms the loop with a
-  /// checked set (called only for an accepted kApply).
-  template <class Configure>
-  protocol::Wire handle(const protocol::Frame& f, bool disabled, bool may_stall, Configure configure) {
+  /// checked set (called only for an accepted kApply). stall(true) just
+  /// before a store's flash writes and stall(false) just after: the board
+  /// masks its tick meanwhile (the flash stalls every fetch from it).
+  template <class Configure, class Stall>
+  protocol::Wire handle(const protocol::Frame& f, bool disabled, bool may_stall, Configure configure,
+                        Stall stall) {
     using protocol::ParamOutcome;
     if (f.type == std::uint8_t(protocol::ParamType::kGet)) {
       protocol::ParamGetRequest g{};
@@ -95,7 +98,9 @@ class ParamService {
         if (!applied_.check.ok())
           return reply(f.type, ParamOutcome::kDesignRefused,
                        static_cast<std::uint8_t>(applied_.check.code), applied_.check.param.field);
+        stall(true);
         const params::StoreResult r = params::store(flash_, staged_);
+        stall(false);
         if (r != params::StoreResult::kOk)
           return reply(f.type, ParamOutcome::kStoreFailed, static_cast<std::uint8_t>(r), 0);
         const params::Loaded l = params::load(flash_);

@@ -1,7 +1,8 @@
-// Parameter flash of the STM32F407: sectors 10 and 11 (128 KiB each, at
-// 0x080C0000 and 0x080E0000), programmed and erased through the flash
-// controller's registers (RM0090 section 3): the linker script keeps the
-// image below 0x080C0000 so these two sectors hold nothing else.
+// Parameter flash of the STM32F407: sectors 1 and 2 (16 KiB each, at
+// 0x08004000 and 0x08008000), programmed and erased through the flash
+// controller's registers (RM0090 section 3). The linker script keeps the
+// vector table alone in sector 0 and the image from sector 3 on
+// (toolchain/ld/stm32f407.ld), so these two sectors hold nothing else.
 //
 //   unlock   FLASH_KEYR <- 0x45670123, then 0xCDEF89AB (CR.LOCK clears)
 //   erase    wait SR.BSY = 0; CR = PSIZE x32 | SER | SNB(sector); CR |= STRT; wait BSY
@@ -10,14 +11,25 @@
 //   lock     CR.LOCK <- 1 after each operation
 //   cache    after an erase, reset the data cache (ACR DCEN off, DCRST, DCEN on)
 //
-// PSIZE x32 needs a 2.7-3.6 V supply. While a sector erases, code fetched
-// from flash stalls (single bank): a 128 KiB erase takes on the order of a
-// second (datasheet tERASE128KB), longer than the control period, which is
-// why storing is allowed in DISABLED only, and within the link-mode IWDG
-// timeout (22 s at the fastest LSI, docs/target.md). Main context only.
+// Times (DS8626, "Flash memory programming", x32 parallelism, VDD 2.7-3.6 V):
+// 16 KiB sector erase 250 ms typical, 500 ms max; word program 16 us
+// typical, 100 us max. A store (one erase, kRecordWords programs) therefore
+// takes at most about 0.5 s + 64 x 100 us. PSIZE x32 needs VDD >= 2.7 V:
+// the backend sets the brown-out reset to level 3 (2.7 V) at boot.
+//
+// The flash is single-bank: while it erases or programs, every fetch from
+// flash stalls - the main loop's code, and the vector fetch of any
+// interrupt. So the start-and-wait of each operation runs from RAM
+// (AQUASERVO_RAMFUNC) and reloads the IWDG on every poll of BSY: a started
+// watchdog (it cannot be stopped) never sees the erase. The application
+// stores only with the valve off and the tick masked for the store's
+// duration (firmware_app.h, on_param), so no tick is due while the flash
+// is busy; the tick handler is not in RAM. Main context only.
 #pragma once
 
 #include <cstdint>
+
+#include "aquaservo/hal/stm32f4_mmio.h"
 
 namespace aquaservo::hal {
 
@@ -42,27 +54,26 @@ class Stm32ParamFlash {
   static constexpr std::uint32_t kSrBsy = 1u << 16;
   /// OPERR | WRPERR | PGAERR | PGPERR | PGSERR.
   static constexpr std::uint32_t kSrErrors = (1u << 1) | (1u << 4) | (1u << 5) | (1u << 6) | (1u << 7);
+  /// IWDG key register and its reload key (RM0090 19.4.1).
+  static constexpr std::uint32_t kIwdgKr = 0x40003000u;
+  static constexpr std::uint32_t kIwdgReload = 0xAAAAu;
   /// The parameter sectors and their addresses.
-  static constexpr std::uint32_t kSector[2] = {10u, 11u};
-  static constexpr std::uint32_t kSectorBase[2] = {0x080C0000u, 0x080E0000u};
-  static constexpr std::uint32_t kSectorWords = 128u * 1024u / 4u;
+  static constexpr std::uint32_t kSector[2] = {1u, 2u};
+  static constexpr std::uint32_t kSectorBase[2] = {0x08004000u, 0x08008000u};
+  static constexpr std::uint32_t kSectorWords = 16u * 1024u / 4u;
 
   /// Erases the slot's sector; false on a controller error.
   bool erase_slot(std::uint32_t slot) {
     if (slot > 1) return false;
     unlock();
-    wait_idle();
-    reg(kSr) = kSrErrors;  // clear stale error flags (write 1 to clear)
-    reg(kCr) = kCrPsizeX32 | kCrSer | (kSector[slot] << kCrSnbShift);
-    reg(kCr) = reg(kCr) | kCrStrt;
-    wait_idle();
-    const bool ok = finish();
+    const std::uint32_t errors = start_and_wait(kCrPsizeX32 | kCrSer | (kSector[slot] << kCrSnbShift), 0, 0);
+    const bool ok = finish(errors);
     // The flash data cache may still hold the sector's old lines: reset it
     // (DCEN off, DCRST pulse, DCEN back) so read_word() sees the erase.
-    const std::uint32_t acr = reg(kAcr);
-    reg(kAcr) = acr & ~kAcrDcen;
-    reg(kAcr) = (acr & ~kAcrDcen) | kAcrDcrst;
-    reg(kAcr) = acr & ~kAcrDcrst;
+    const std::uint32_t acr = mmio::reg(kAcr);
+    mmio::reg(kAcr) = acr & ~kAcrDcen;
+    mmio::reg(kAcr) = (acr & ~kAcrDcen) | kAcrDcrst;
+    mmio::reg(kAcr) = acr & ~kAcrDcrst;
     return ok;
   }
 
@@ -70,42 +81,42 @@ class Stm32ParamFlash {
   bool program_word(std::uint32_t slot, std::uint32_t index, std::uint32_t word) {
     if (slot > 1 || index >= kSectorWords) return false;
     unlock();
-    wait_idle();
-    reg(kSr) = kSrErrors;
-    reg(kCr) = kCrPsizeX32 | kCrPg;
-    cell(slot, index) = word;
-    wait_idle();
-    return finish();
+    return finish(start_and_wait(kCrPsizeX32 | kCrPg, kSectorBase[slot] + 4u * index, word));
   }
 
   /// Reads one word through the memory map.
   std::uint32_t read_word(std::uint32_t slot, std::uint32_t index) const {
     if (slot > 1 || index >= kSectorWords) return 0xFFFFFFFFu;
-    return cell(slot, index);
+    return mmio::reg(kSectorBase[slot] + 4u * index);
   }
 
  private:
-  static volatile std::uint32_t& reg(std::uint32_t addr) {
-    return *reinterpret_cast<volatile std::uint32_t*>(addr);
-  }
-  static volatile std::uint32_t& cell(std::uint32_t slot, std::uint32_t index) {
-    return *reinterpret_cast<volatile std::uint32_t*>(kSectorBase[slot] + 4u * index);
+  // From RAM, with every operand in registers (nothing read from flash
+  // while it is busy): waits for a previous operation, clears stale error
+  // flags, writes CR, then starts the erase (STRT) or writes the word
+  // (address != 0), and polls BSY, reloading the IWDG on every poll.
+  // Returns the error flags.
+  AQUASERVO_RAMFUNC static std::uint32_t start_and_wait(std::uint32_t cr, std::uint32_t address,
+                                                        std::uint32_t word) {
+    [[maybe_unused]] mmio::RamCode ram;
+    while (mmio::reg(kSr) & kSrBsy) mmio::reg(kIwdgKr) = kIwdgReload;
+    mmio::reg(kSr) = kSrErrors;  // write 1 to clear
+    mmio::reg(kCr) = cr;
+    if (address != 0) mmio::reg(address) = word;
+    else mmio::reg(kCr) = cr | kCrStrt;
+    while (mmio::reg(kSr) & kSrBsy) mmio::reg(kIwdgKr) = kIwdgReload;
+    return mmio::reg(kSr) & kSrErrors;
   }
   static void unlock() {
-    if (reg(kCr) & kCrLock) {
-      reg(kKeyr) = kKey1;
-      reg(kKeyr) = kKey2;
+    if (mmio::reg(kCr) & kCrLock) {
+      mmio::reg(kKeyr) = kKey1;
+      mmio::reg(kKeyr) = kKey2;
     }
   }
-  static void wait_idle() {
-    while (reg(kSr) & kSrBsy) {
-    }
-  }
-  // Clears PG/SER, relocks, reports and clears any error flag.
-  static bool finish() {
-    const std::uint32_t errors = reg(kSr) & kSrErrors;
-    reg(kSr) = errors;
-    reg(kCr) = kCrLock;
+  // Clears PG/SER, relocks, clears the error flags; true when there were none.
+  static bool finish(std::uint32_t errors) {
+    mmio::reg(kSr) = errors;
+    mmio::reg(kCr) = kCrLock;
     return errors == 0;
   }
 };
