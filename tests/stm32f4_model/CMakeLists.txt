@@ -21,3 +21,5 @@ aquaservo_add_test(test_stm32f4_mask_race LABELS unit SOURCES test_stm32f4_mask_
   LIBS aquaservo_stm32f4_model_analog aquaservo_loop)
 aquaservo_add_test(test_stm32f4_param_store LABELS unit SOURCES test_stm32f4_param_store.cc
   LIBS aquaservo_stm32f4_model_analog aquaservo_app)
+aquaservo_add_test(test_stm32f4_watchdog LABELS unit SOURCES test_stm32f4_watchdog.cc
+  LIBS aquaservo_stm32f4_model_analog aquaservo_app)

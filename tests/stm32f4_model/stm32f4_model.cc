@@ -66,7 +66,7 @@ void Model::reset(char kind) {
   flash_ = *flash;
   std::uint32_t f = 1u << 26;  // PINRSTF: every internal reset drives NRST
   if (kind == 'w') f |= 1u << 29;
-  if (kind == 'b') f |= (1u << 25) | (1u << 27);
+  if (kind == 'b') f |= 1u << 25;  // BORRSTF alone (a power-on sets PORRSTF as well)
   rcc_csr_ = (csr & 0xFE000000u) | f;  // flags stay until RMVF
 }
 
@@ -150,6 +150,7 @@ void Model::run_to(std::uint64_t t) {
     now_ = next;
     if (wd <= now_) {
       watchdog_expired = true;
+      watchdog_expired_units = now_;
       std::fprintf(stderr, "model: IWDG expired at %.6f s\n", now_s());
     }
     if (tim_next <= now_) {
@@ -566,6 +567,7 @@ void Model::write(std::uintptr_t a, std::uint32_t v, unsigned bytes) {
         }
         iwdg_time_ = now_;
         iwdg_count_ = iwdg_rlr_;
+        watchdog_last_reload_units = now_;
       };
       if ((v & 0xFFFF) == 0xCCCC) { if (!iwdg_running_) { iwdg_running_ = true; iwdg_count_ = iwdg_rlr_; iwdg_time_ = now_; } rcc_csr_ |= 3; }
       else if ((v & 0xFFFF) == 0xAAAA) { reload(); iwdg_unlocked_ = false; }

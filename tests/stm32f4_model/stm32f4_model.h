@@ -70,6 +70,8 @@ class Model {
   // ---- observations ----
   bool watchdog_expired = false;   ///< the IWDG reached 0 (the chip would reset)
   std::uint64_t watchdog_min_left_units = ~0ull;  ///< closest approach to expiry while running
+  std::uint64_t watchdog_last_reload_units = 0;   ///< time of the last reload
+  std::uint64_t watchdog_expired_units = 0;       ///< time of the expiry
   std::uint64_t unmodelled_accesses = 0;  ///< accesses to an address the model does not know
   std::uint64_t uart_bytes_lost = 0;      ///< USART2 overruns (a byte arrived with RXNE set)
   std::uint64_t adc_sequences = 0;        ///< completed ADC sequences

@@ -51,13 +51,37 @@ void drive_safe() {
   reg(kDac + kDacDhr12r1) = static_cast<std::uint32_t>(stm32f4::kValveDac.zero_code);
 }
 
-// IWDG (19.4): LSI ~32 kHz / 4 = 8 kHz; reload 40 = 5 ms nominal, 3.4 ms
-// at the fastest LSI (47 kHz), so one missed 1 ms tick is tolerated and
-// four are not.
+// IWDG (19.4): timeout = 4 x 2^PR x (RLR + 1) / f_LSI, and the LSI is
+// anywhere in 17-47 kHz (DS8626, LSI oscillator characteristics). PR /4,
+// RLR 39: 3.40 ms at 47 kHz, 5.0 ms at 32 kHz, 9.41 ms at 17 kHz. The
+// shortest lets three late 1 ms ticks pass, so the missed-tick monitor
+// (3 in a row) reports a slow loop before the watchdog resets it; the
+// longest bounds a dead loop's uncontrolled travel to 0.94 mm at 0.1 m/s.
 constexpr std::uintptr_t kIwdg = 0x40003000;
 constexpr std::uintptr_t kIwdgKr = 0x00, kIwdgPr = 0x04, kIwdgRlr = 0x08, kIwdgSr = 0x0C;
 constexpr std::uint32_t kIwdgStart = 0xCCCC, kIwdgUnlock = 0x5555, kIwdgRefresh = 0xAAAA;
-constexpr std::uint32_t kIwdgPrescaler4 = 0, kIwdgReload = 40;
+constexpr std::uint32_t kIwdgPrescaler4 = 0, kIwdgReload = 39;
+constexpr std::uint32_t kLsiMinHz = 17000, kLsiMaxHz = 47000;
+constexpr std::uint32_t iwdg_timeout_us(std::uint32_t lsi_hz) {
+  return static_cast<std::uint32_t>(4ull * (kIwdgReload + 1) * 1000000ull / lsi_hz);
+}
+static_assert(iwdg_timeout_us(kLsiMaxHz) >= 3 * 1000000 / kTicksPerSecond,
+              "the shortest watchdog timeout must outlast three tick periods");
+static_assert(iwdg_timeout_us(kLsiMinHz) <= 10000, "the longest watchdog timeout must stay within 10 ms");
+
+// RCC_CSR (6.3.21): reset flags, cleared by RMVF.
+constexpr std::uintptr_t kRccCsr = kRcc + 0x74;
+constexpr std::uint32_t kCsrRmvf = 1u << 24, kCsrBorrstf = 1u << 25, kCsrPorrstf = 1u << 27,
+                        kCsrIwdgrstf = 1u << 29, kCsrWwdgrstf = 1u << 30;
+
+// A watchdog reset also sets PINRSTF (the chip drives NRST), a power-on
+// sets BORRSTF too: the most specific flag wins.
+ResetCause reset_cause_of(std::uint32_t csr) {
+  if (csr & (kCsrIwdgrstf | kCsrWwdgrstf)) return ResetCause::kWatchdog;
+  if (csr & kCsrPorrstf) return ResetCause::kPowerOn;
+  if (csr & kCsrBorrstf) return ResetCause::kBrownOut;
+  return ResetCause::kOther;
+}
 // PVU/RVU clear within 5 LSI cycles (<= 300 us at 17 kHz, < 5000 core
 // cycles); the cap only keeps a dead LSI from hanging the caller.
 constexpr int kIwdgSrPolls = 100000;
@@ -94,6 +118,8 @@ Stm32f4Backend* g_board = nullptr;
 
 void Stm32f4Backend::init() {
   g_board = this;
+  reset_cause_ = reset_cause_of(reg(kRccCsr));
+  reg(kRccCsr) |= kCsrRmvf;
   reg(kRccAhb1enr) |= kGpioaEn | kGpiobEn;
   reg(kRccApb1enr) |= kTim2En | kUsart2En | kDacEn;
   mmio::barrier();  // clocks on before the first peripheral access

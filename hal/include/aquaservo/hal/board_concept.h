@@ -21,6 +21,16 @@ namespace aquaservo::hal {
 /// link calls it for every host sample. Runs in interrupt context.
 extern "C" void aquaservo_on_tick();
 
+/// Why the chip last reset, for boards that can read it from their reset
+/// controller (optional: `ResetCause reset_cause() const`); the
+/// application records it as the first fault-history entry.
+enum class ResetCause : std::uint8_t {
+  kPowerOn,   ///< supply came up
+  kBrownOut,  ///< supply dipped below the brown-out level
+  kWatchdog,  ///< the independent watchdog expired
+  kOther,     ///< reset pin, software reset
+};
+
 /// A board = a loop backend plus the services the target application needs.
 template <class B>
 concept Board = Backend<B> &&

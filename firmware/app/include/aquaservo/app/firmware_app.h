@@ -49,6 +49,10 @@ class FirmwareApp {
       : board_(board), loop_(board),
         stamps_per_tick_(board.timestamp_hz() / hal::kTicksPerSecond), params_(flash_) {
     loop_.set_drive(false);  // the unsupervised ticks' gate: a control word opens it
+    // A board that can tell why it reset records it as the first fault-
+    // history entry: a watchdog reset must not look like a power-on.
+    if constexpr (requires(const B& b) { { b.reset_cause() } -> std::same_as<hal::ResetCause>; })
+      loop_.supervisor().record_reset(reset_code(board.reset_cause()));
   }
 
   /// The parameter service (active set, its source), for tests and the shell.
@@ -135,6 +139,16 @@ class FirmwareApp {
     if (telemetry_.ring().recording()) telemetry_.record(loop_, last_, status_word());
     master_.command_received = false;
     master_.setpoint_received = false;
+  }
+
+  static constexpr std::uint8_t reset_code(hal::ResetCause c) {
+    switch (c) {
+      case hal::ResetCause::kWatchdog: return supervisor::kResetWatchdog;
+      case hal::ResetCause::kBrownOut: return supervisor::kResetBrownOut;
+      case hal::ResetCause::kPowerOn: return supervisor::kResetPowerOn;
+      case hal::ResetCause::kOther: break;
+    }
+    return supervisor::kResetOther;
   }
 
   bool running() const { return loop_.fault() != loop::Fault::kNotConfigured; }

@@ -140,7 +140,8 @@ constexpr bool decode(const Frame& f, FaultRead& out) {
   return r.done();
 }
 
-/// Decodes a FaultReply; false for another type, a wrong length or an unknown code.
+/// Decodes a FaultReply; false for another type, a wrong length or an
+/// unknown code (a monitor fault or a reset cause).
 constexpr bool decode(const Frame& f, FaultReply& out) {
   if (f.type != static_cast<std::uint8_t>(device::kFaultReply)) return false;
   Reader r(f.payload, f.length);
@@ -151,7 +152,7 @@ constexpr bool decode(const Frame& f, FaultReply& out) {
   out.code = static_cast<supervisor::FaultCode>(code);
   out.tick = r.u32();
   out.value = r.f32();
-  return r.done() && code <= supervisor::kMaxFaultCode;
+  return r.done() && (code <= supervisor::kMaxFaultCode || supervisor::is_reset_code(code));
 }
 
 /// Decodes a supervised Tick; false for another type, a wrong length, a

@@ -51,8 +51,18 @@ enum class FaultCode : std::uint8_t {
   kValveDirection = 14,   ///< travel against a sustained valve command beyond the threshold
 };
 
-/// Highest defined fault code.
+/// Highest defined monitor fault code.
 inline constexpr std::uint8_t kMaxFaultCode = 14;
+
+/// Why the chip last reset, as a board that can tell records it: the first
+/// fault-history entry after boot (tick 0, value 0). Outside the monitor
+/// codes (no monitor, no fault bit, no reaction); wire values.
+inline constexpr std::uint8_t kResetWatchdog = 0x40;  ///< the independent watchdog expired
+inline constexpr std::uint8_t kResetBrownOut = 0x41;  ///< supply below the brown-out level
+inline constexpr std::uint8_t kResetPowerOn = 0x42;   ///< power-on
+inline constexpr std::uint8_t kResetOther = 0x43;     ///< reset pin or software reset
+/// True for the reset-cause codes above.
+constexpr bool is_reset_code(std::uint8_t c) { return c >= kResetWatchdog && c <= kResetOther; }
 
 /// Bit of a fault code in a 32-bit fault mask (bit 0 unused).
 constexpr std::uint32_t fault_bit(FaultCode c) {

@@ -64,6 +64,11 @@ class Supervisor {
   constexpr const FaultHistory& history() const { return history_; }
   /// Clears the fault history: only on an explicit command.
   constexpr void clear_history() { history_.clear(); }
+  /// Records the board's reset cause (a kReset* code) in the fault
+  /// history: at boot, before the first tick, so it is the oldest entry.
+  constexpr void record_reset(std::uint8_t code) {
+    if (is_reset_code(code)) history_.push({static_cast<FaultCode>(code), 0, 0.0f});
+  }
 
  private:
   constexpr void enter(DeviceState s, float y_m);

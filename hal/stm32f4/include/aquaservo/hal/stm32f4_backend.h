@@ -86,6 +86,9 @@ class Stm32f4Backend {
   /// monitor): DOR1 follows DHR12R1 one APB1 cycle after a write (no
   /// trigger), PB0's latch follows the enable. Interrupt-safe (reads only).
   ValveReadback output_readback() const;
+  /// Why the chip reset, from RCC_CSR as init() found it (init() then
+  /// clears the flags with RMVF, so the next reset reports its own).
+  ResetCause reset_cause() const { return reset_cause_; }
   /// Reported in the hello reply.
   protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
   /// Tick context. Hardware ticks: the DWT count at TIM2's last update
@@ -106,6 +109,7 @@ class Stm32f4Backend {
   bool hardware_ticks_ = false;
   bool watchdog_started_ = false;
   std::uint32_t watchdog_refreshes_ = 0;  // counts the loop's refresh calls
+  ResetCause reset_cause_ = ResetCause::kPowerOn;
 };
 
 /// Tick context only: the front end's interrupt hands over one position
