@@ -23,3 +23,5 @@ aquaservo_add_test(test_stm32f4_param_store LABELS unit SOURCES test_stm32f4_par
   LIBS aquaservo_stm32f4_model_analog aquaservo_app)
 aquaservo_add_test(test_stm32f4_watchdog LABELS unit SOURCES test_stm32f4_watchdog.cc
   LIBS aquaservo_stm32f4_model_analog aquaservo_app)
+aquaservo_add_test(test_stm32f4_missed_ticks LABELS unit SOURCES test_stm32f4_missed_ticks.cc
+  LIBS aquaservo_stm32f4_model_analog aquaservo_app)

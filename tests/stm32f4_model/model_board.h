@@ -31,10 +31,10 @@ inline std::vector<std::uint16_t> conversions_for(std::int32_t code, int n) {
   return v;
 }
 
-/// Lets time pass until the tick handler has run once more (at most 2 periods).
+/// Lets time pass until the tick handler has run once more (at most 12 periods).
 inline bool run_one_tick(Model& m) {
   const std::uint64_t before = m.entries(hal::stm32f4::kPositionIrq);
-  for (int i = 0; i < 200 && m.entries(hal::stm32f4::kPositionIrq) == before; ++i)
+  for (int i = 0; i < 1200 && m.entries(hal::stm32f4::kPositionIrq) == before; ++i)
     m.advance_s(10e-6);
   return m.entries(hal::stm32f4::kPositionIrq) == before + 1;
 }

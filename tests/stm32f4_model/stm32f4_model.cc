@@ -48,6 +48,7 @@ void Model::power_on() {
   flash_times = keep.flash_times;
   handlers = keep.handlers;
   adc_sequence = keep.adc_sequence;
+  adc_source = keep.adc_source;
   flash_.fill(0xFFFFFFFFu);
   rcc_cr_ = 0x83;                 // HSION | HSIRDY
   rcc_pllcfgr_ = 0x24003010;
@@ -246,6 +247,7 @@ void Model::adc_complete_sequence() {
 std::uint16_t Model::next_conversion() {
   const int n = static_cast<int>(((adc_sqr1_ >> 20) & 0xF) + 1);
   const int i = n - adc_remaining_;
+  if (adc_source) return adc_source(adc_sequences, i);
   if (adc_sequence.empty()) return adc_code;
   return adc_sequence[static_cast<std::size_t>(i) % adc_sequence.size()];
 }

@@ -55,6 +55,8 @@ class Model {
   std::uint16_t adc_code = 2000; ///< every conversion of IN1 returns this...
   /// ...unless set: conversion i of a sequence returns adc_sequence[i]
   std::vector<std::uint16_t> adc_sequence;
+  /// ...unless set: conversion i of sequence n (0 = the first) returns adc_source(n, i)
+  std::function<std::uint16_t(std::uint64_t, int)> adc_source;
   int force_dac_dor = -1;        ///< DAC output register stuck at this code (>= 0)
   std::uint32_t ssi_word = 0;    ///< the 32 bits the transducer shifts out per frame
   FlashTimes flash_times{};

@@ -38,6 +38,9 @@ constexpr std::uint32_t kTimCen = 1u << 0, kTimMmsUpdate = 2u << 4, kTimUg = 1u 
 // clock (6.2), PSC 15 makes one count 16 core cycles.
 constexpr std::uint32_t kTim2CountHz = 1000000;
 constexpr std::uint32_t kCyclesPerTim2Count = Stm32f4Backend::kCoreHz / kTim2CountHz;
+// Trigger to tick interrupt, core cycles (the front end's acquisition).
+constexpr std::int32_t kTickAfterTrigger = static_cast<std::int32_t>(
+    static_cast<std::uint64_t>(stm32f4::kTickAfterTriggerNs) * Stm32f4Backend::kCoreHz / 1000000000u);
 
 // DAC (14.5)
 constexpr std::uintptr_t kDac = 0x40007400;
@@ -189,14 +192,25 @@ ValveReadback Stm32f4Backend::output_readback() const {
 
 std::uint32_t Stm32f4Backend::timestamp() const { return reg(stm32f4::kDwtCyccnt); }
 
-std::uint32_t Stm32f4Backend::tick_due_timestamp() const {
-  const std::uint32_t now = timestamp();
-  if (link_mode_) return now;
-  // CNT has counted 1 us (16-cycle) steps since the update event that
-  // triggered this conversion, so the due time is exact to one count. A
-  // tick a full period late is an ADC overrun and faults anyway, so CNT
-  // has not wrapped in a tick worth timing.
-  return now - reg(kTim2 + kTimCnt) * kCyclesPerTim2Count;
+// Tick accounting in core cycles. Trigger n is at next_due_ + n x P; its
+// sequence completes kTickAfterTrigger cycles later. At time now the
+// sequences from next_due_ on that have completed number
+// k = floor((now - next_due_ - A) / P) + 1 (k < 1: the one served started
+// before next_due_, after a resync). A tick serves the latest of them and
+// skips k - 1; the next tick's first trigger is next_due_ + k x P.
+// serve = false (unmasking) only resynchronises: the sequences that
+// completed while masked were dropped, not missed.
+void Stm32f4Backend::account_ticks(bool serve) {
+  constexpr std::int32_t kPeriod = static_cast<std::int32_t>(kCoreHz / kTicksPerSecond);
+  const std::int32_t late = static_cast<std::int32_t>(timestamp() - next_due_) - kTickAfterTrigger;
+  const std::int32_t k = (late >= 0 ? late / kPeriod : -((-late + kPeriod - 1) / kPeriod)) + 1;
+  if (!serve) {
+    next_due_ += static_cast<std::uint32_t>(k * kPeriod);  // the first to complete from now
+    return;
+  }
+  tick_due_ = k >= 1 ? next_due_ : next_due_ + static_cast<std::uint32_t>((k - 1) * kPeriod);
+  missed_ = k >= 1 ? static_cast<std::uint32_t>(k - 1) : 0;
+  next_due_ = k >= 1 ? next_due_ + static_cast<std::uint32_t>(k * kPeriod) : tick_due_ + kPeriod;
 }
 
 bool Stm32f4Backend::serial_read(std::uint8_t& byte) {
@@ -241,6 +255,9 @@ void Stm32f4Backend::inject_sample(const SensorSample& s) {
 
 bool Stm32f4Backend::start_hardware_ticks() {
   stm32f4::nvic_enable(stm32f4::kPositionIrq);
+  // The counter starts at 0 with CEN: the first update (trigger) is one
+  // period after this write.
+  next_due_ = timestamp() + kCoreHz / kTicksPerSecond;
   reg(kTim2 + kTimCr1) = kTimCen;
   hardware_ticks_ = true;
   return true;
@@ -256,6 +273,7 @@ void Stm32f4Backend::mask_ticks(bool masked) {
   // milliseconds) is ours, not a late tick: the front end drops it and the
   // next tick uses the latest sample.
   stm32f4::position_clear_stale();
+  account_ticks(false);
   stm32f4::nvic_enable(stm32f4::kPositionIrq);
 }
 
@@ -267,6 +285,7 @@ void Stm32f4Backend::start_watchdog() {
 }
 
 void Stm32f4Backend::on_position(std::int32_t code) {
+  account_ticks(true);
   latched_ = {code, 0.0f, 0.0f, false};
   ++ticks_;
   ::aquaservo::hal::aquaservo_on_tick();  // board_concept.h; defined by the application

@@ -2,7 +2,7 @@
 // shunt voltage on ADC1_IN1 (PA1), converted kOversampling times per tick.
 // TIM2's 1 kHz update (TRGO) starts one regular sequence of kOversampling
 // conversions of IN1 (scan mode, 56-cycle sampling, 8.5 us each); DMA2
-// stream 0 (channel 0 = ADC1) moves each result into g_codes, circularly;
+// stream 0 (channel 0 = ADC1) moves each result into g_codes, double-buffered;
 // its transfer-complete interrupt sums the buffer and runs the tick. The
 // conversions are hardware-timed: no software starts them, so their
 // spacing does not depend on interrupt latency.
@@ -38,17 +38,20 @@ constexpr std::uint32_t kSample56Cycles = 3;  // SMPx = 011
 // DMA2 stream 0 (10.5): ADC1 on channel 0.
 constexpr std::uintptr_t kDma2 = 0x40026400;
 constexpr std::uintptr_t kDmaLisr = 0x00, kDmaLifcr = 0x08;
-constexpr std::uintptr_t kS0Cr = 0x10, kS0Ndtr = 0x14, kS0Par = 0x18, kS0M0ar = 0x1C;
+constexpr std::uintptr_t kS0Cr = 0x10, kS0Ndtr = 0x14, kS0Par = 0x18, kS0M0ar = 0x1C, kS0M1ar = 0x20;
 constexpr std::uint32_t kDmaEn = 1u << 0, kDmaTcie = 1u << 4, kDmaTeie = 1u << 2;
-constexpr std::uint32_t kDmaCirc = 1u << 8, kDmaMinc = 1u << 10;
+constexpr std::uint32_t kDmaCirc = 1u << 8, kDmaMinc = 1u << 10, kDmaDbm = 1u << 18, kDmaCt = 1u << 19;
 constexpr std::uint32_t kDmaPsize16 = 1u << 11, kDmaMsize16 = 1u << 13, kDmaPlHigh = 2u << 16;
 constexpr std::uint32_t kTcif0 = 1u << 5, kTeif0 = 1u << 3, kDmeif0 = 1u << 2, kFeif0 = 1u << 0,
                         kHtif0 = 1u << 4;
 constexpr std::uint32_t kStream0Flags = kTcif0 | kTeif0 | kDmeif0 | kFeif0 | kHtif0;
 
-// The DMA's destination: one tick's conversions. Written by DMA2 only,
-// read by the transfer-complete interrupt only.
-volatile std::uint16_t g_codes[kOversampling];
+// The DMA's destination, double-buffered (DBM): sequence n goes to buffer
+// n mod 2, so the buffer a handler sums is one the DMA has completed and
+// is not writing - a handler up to a period late reads a whole sequence,
+// never one the next trigger is overwriting. Written by DMA2 only, read by
+// the transfer-complete interrupt only.
+volatile std::uint16_t g_codes[2][kOversampling];
 
 // SQx fields: 5 bits each, SQ1..6 in SQR3, SQ7..12 in SQR2, SQ13..16 in SQR1.
 std::uint32_t sequence_bits(int first, int count) {
@@ -71,10 +74,11 @@ void position_init() {
   }
   reg(kDma2 + kDmaLifcr) = kStream0Flags;
   reg(kDma2 + kS0Par) = static_cast<std::uint32_t>(kAdc1 + kAdcDr);
-  reg(kDma2 + kS0M0ar) = mmio::address_of(&g_codes[0]);
+  reg(kDma2 + kS0M0ar) = mmio::address_of(&g_codes[0][0]);
+  reg(kDma2 + kS0M1ar) = mmio::address_of(&g_codes[1][0]);
   reg(kDma2 + kS0Ndtr) = kOversampling;
-  reg(kDma2 + kS0Cr) = kDmaPsize16 | kDmaMsize16 | kDmaMinc | kDmaCirc | kDmaPlHigh | kDmaTcie |
-                       kDmaTeie | kDmaEn;  // channel 0, peripheral to memory
+  reg(kDma2 + kS0Cr) = kDmaPsize16 | kDmaMsize16 | kDmaMinc | kDmaCirc | kDmaDbm | kDmaPlHigh |
+                       kDmaTcie | kDmaTeie | kDmaEn;  // channel 0, peripheral to memory
 
   reg(kAdcCcr) = 0;  // ADCPRE = PCLK2 / 2 = 8 MHz (limit 36 MHz)
   reg(kAdc1 + kAdcSmpr2) = kSample56Cycles << (3 * kChannel);
@@ -82,7 +86,9 @@ void position_init() {
   reg(kAdc1 + kAdcSqr2) = sequence_bits(6, 6);
   reg(kAdc1 + kAdcSqr1) = (static_cast<std::uint32_t>(kOversampling - 1) << 20) | sequence_bits(12, 4);
   reg(kAdc1 + kAdcCr1) = kAdcScan;
-  // DMA + DDS: a request per conversion, every sequence; OVR flags a lost one.
+  // DMA + DDS: a request per conversion, every sequence. The DMA never
+  // lets OVR set (it takes every conversion, circularly), so a tick whose
+  // handler ran late is found by its timestamp (the backend), not here.
   reg(kAdc1 + kAdcCr2) = kAdcAdon | kAdcDma | kAdcDds | kAdcExtselTim2Trgo | kAdcExtenRising;
 }
 
@@ -115,7 +121,18 @@ extern "C" void Position_IRQHandler() {
   reg(b::kDma2 + b::kDmaLifcr) = isr & b::kStream0Flags;
   const bool overrun = (reg(b::kAdc1 + b::kAdcSr) & b::kAdcOvr) != 0;
   const bool complete = (isr & b::kTcif0) != 0 && (isr & b::kTeif0) == 0;
-  const std::int32_t code = overrun || !complete ? aquaservo::hal::kInvalidPositionCode
-                                                 : b::sum_conversions(b::g_codes, b::kOversampling);
+  std::int32_t code = aquaservo::hal::kInvalidPositionCode;
+  if (!overrun && complete) {
+    // CT names the buffer the DMA fills now; the other one is the latest
+    // complete sequence. Should CT flip during the sum (a handler a whole
+    // period late, at the very end of the next sequence), sum again: the
+    // new other buffer is complete and the next sequence is 1 ms away.
+    std::uint32_t ct = reg(b::kDma2 + b::kS0Cr) & b::kDmaCt;
+    code = b::sum_conversions(b::g_codes[ct != 0 ? 0 : 1], b::kOversampling);
+    if ((reg(b::kDma2 + b::kS0Cr) & b::kDmaCt) != ct) {
+      ct = reg(b::kDma2 + b::kS0Cr) & b::kDmaCt;
+      code = b::sum_conversions(b::g_codes[ct != 0 ? 0 : 1], b::kOversampling);
+    }
+  }
   aquaservo::hal::position_ready(code);
 }

@@ -131,6 +131,12 @@ class FirmwareApp {
   void tick_unsupervised(std::uint32_t due) { loop_.tick(due); }
   [[gnu::always_inline]] void tick_supervised(std::uint32_t due) {
     if (link_lost_) master_.control_word = supervisor::ControlWord::kRequestDisabled;
+    // A board that detects its own late ticks feeds the missed-tick
+    // monitor and the timing record's missed count.
+    if constexpr (requires(const B& b) { { b.missed_ticks() } -> std::same_as<std::uint32_t>; }) {
+      master_.missed_in_row = board_.missed_ticks();
+      if (master_.missed_in_row != 0) loop_.timing().add_missed(master_.missed_in_row);
+    }
     last_ = loop_.tick(ident_.before_tick(master_, loop_), due);
     ident_.after_tick(last_, loop_);
     ticked_ = true;

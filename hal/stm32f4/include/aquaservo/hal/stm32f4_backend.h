@@ -91,10 +91,16 @@ class Stm32f4Backend {
   ResetCause reset_cause() const { return reset_cause_; }
   /// Reported in the hello reply.
   protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
-  /// Tick context. Hardware ticks: the DWT count at TIM2's last update
-  /// event, which triggered the conversion (1 us resolution, TIM2's count);
-  /// link mode: now.
-  std::uint32_t tick_due_timestamp() const;
+  /// Tick context. Hardware ticks: the DWT count at the TIM2 update event
+  /// that triggered the first sequence this tick serves (the tick that was
+  /// due), tracked in core cycles from the timer's start: exact however
+  /// late the handler runs, as long as it is under 2^31 cycles (12 s at
+  /// 168 MHz). Link mode: now.
+  std::uint32_t tick_due_timestamp() const { return link_mode_ ? timestamp() : tick_due_; }
+  /// Tick context: ticks whose sequences completed and were not served
+  /// before this one (a handler late by k periods: k), for the
+  /// supervisor's missed-tick monitor. 0 in link mode.
+  std::uint32_t missed_ticks() const { return link_mode_ ? 0 : missed_; }
 
   /// A new position sample (a code, or kInvalidPositionCode): latches it
   /// and runs the tick. Called through position_ready() by the front end's
@@ -110,6 +116,10 @@ class Stm32f4Backend {
   bool watchdog_started_ = false;
   std::uint32_t watchdog_refreshes_ = 0;  // counts the loop's refresh calls
   ResetCause reset_cause_ = ResetCause::kPowerOn;
+  std::uint32_t next_due_ = 0;  // DWT count of the first trigger not served yet
+  std::uint32_t tick_due_ = 0;  // ... as this tick found it
+  std::uint32_t missed_ = 0;    // sequences this tick skipped
+  void account_ticks(bool serve);
 };
 
 /// Tick context only: the front end's interrupt hands over one position

@@ -13,11 +13,15 @@ namespace aquaservo::hal::stm32f4 {
 inline constexpr unsigned kPositionIrq = 56;
 /// Scaling of the codes this front end hands the loop.
 inline constexpr AdcScale kPositionScale = kAnalogPositionAdc;
+/// Time from the tick's trigger (TIM2 update) to its interrupt: the
+/// sequence's conversions, ns.
+inline constexpr std::uint32_t kTickAfterTriggerNs = kAnalogAcquisitionNs;
 /// Front-end name for the documentation and logs.
 inline constexpr const char* kPositionFrontEnd = "analog 4-20 mA, ADC1 + DMA2";
 
 /// Pins, ADC1 regular sequence of kOversampling conversions of IN1 (PA1)
-/// on TIM2 TRGO, DMA2 stream 0 circular into a buffer. Main context, once.
+/// on TIM2 TRGO, DMA2 stream 0 double-buffered (one buffer per sequence,
+/// alternating). Main context, once.
 void position_init();
 /// Drops a result that completed while the tick was masked (clears the
 /// ADC overrun flag). Main context, tick interrupt masked.

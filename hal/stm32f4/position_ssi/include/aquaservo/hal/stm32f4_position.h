@@ -13,6 +13,9 @@ namespace aquaservo::hal::stm32f4 {
 inline constexpr unsigned kPositionIrq = 28;
 /// Scaling of the codes this front end hands the loop (kSsiPositionAdc).
 inline constexpr AdcScale kPositionScale = kSsiPositionAdc;
+/// Time from the tick's trigger (TIM2 update) to its interrupt, ns: the
+/// update interrupt is the tick.
+inline constexpr std::uint32_t kTickAfterTriggerNs = 0;
 /// Front-end name for the documentation and logs.
 inline constexpr const char* kPositionFrontEnd = "SSI over SPI1";
 
