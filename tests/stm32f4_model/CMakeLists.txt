@@ -25,3 +25,5 @@ aquaservo_add_test(test_stm32f4_watchdog LABELS unit SOURCES test_stm32f4_watchd
   LIBS aquaservo_stm32f4_model_analog aquaservo_app)
 aquaservo_add_test(test_stm32f4_missed_ticks LABELS unit SOURCES test_stm32f4_missed_ticks.cc
   LIBS aquaservo_stm32f4_model_analog aquaservo_app)
+aquaservo_add_test(test_stm32f4_link_ssi LABELS unit SOURCES test_stm32f4_link_ssi.cc
+  LIBS aquaservo_stm32f4_model_ssi aquaservo_protocol)

@@ -20,6 +20,8 @@ inline Model& fresh_model() {
   Model& m = model();
   m.handlers.clear();
   m.handlers[hal::stm32f4::kPositionIrq] = Position_IRQHandler;
+  if (hal::stm32f4::kHasPositionStart)
+    m.handlers[hal::stm32f4::kPositionStartIrq] = hal::stm32f4::kPositionStartHandler;
   m.power_on();
   return m;
 }

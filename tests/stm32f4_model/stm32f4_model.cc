@@ -180,10 +180,13 @@ void Model::run_to(std::uint64_t t) {
       spi_next_done_ = ~0ull;
       const std::uint32_t w = spi_word_index_ == 0 ? ssi_word >> 16 : ssi_word & 0xFFFF;
       spi_word_index_ = (spi_word_index_ + 1) % 2;
-      if (spi_sr_ & 1) spi_sr_ |= 1u << 6;  // OVR
       spi_dr_rx_ = w;
-      spi_sr_ |= 1;
-      if (spi_cr2_ & 1) dma_write(2 + 8, static_cast<std::uint16_t>(w));
+      if ((spi_cr2_ & 1) && (dma_[1][2].cr & 1)) {
+        dma_write(2 + 8, static_cast<std::uint16_t>(w));  // the DMA reads DR at once
+      } else {
+        if (spi_sr_ & 1) spi_sr_ |= 1u << 6;  // OVR
+        spi_sr_ |= 1;
+      }
       if (--spi_words_queued_ > 0) spi_start_word();
     }
     if (us_next_rx_ <= now_) {

@@ -1,8 +1,10 @@
 // Vector table of the STM32F407 (RM0090 table 61: 16 core exceptions and
-// 82 peripheral interrupts). Only the position front end's interrupt,
-// which runs the control tick, has its own handler (Position_IRQHandler,
-// on the line kPositionIrq of the image's stm32f4_position.h: DMA2 stream
-// 0 for the analog front end, TIM2 for SSI); every fault and unexpected interrupt
+// 82 peripheral interrupts). Only the position front end's interrupts have
+// their own handlers: the one that runs the control tick
+// (Position_IRQHandler, on the line kPositionIrq of the image's
+// stm32f4_position.h: DMA2 stream 0 for the analog front end, DMA2 stream
+// 2 for SSI) and, for SSI, the TIM2 update that starts each frame
+// (kPositionStartHandler); every fault and unexpected interrupt
 // lands in Default_Handler, which makes the valve safe and waits for the
 // independent watchdog to reset the chip.
 #include "cortex_m.h"
@@ -19,6 +21,9 @@ constexpr unsigned kExternalIrqs = 82;
 constexpr cm::VectorTable<kExternalIrqs> make_table(void* sp) {
   cm::VectorTable<kExternalIrqs> t = cm::default_vectors<kExternalIrqs>(sp);
   t.handlers[cm::irq_slot(aquaservo::hal::stm32f4::kPositionIrq)] = Position_IRQHandler;
+  if (aquaservo::hal::stm32f4::kHasPositionStart)
+    t.handlers[cm::irq_slot(aquaservo::hal::stm32f4::kPositionStartIrq)] =
+        aquaservo::hal::stm32f4::kPositionStartHandler;
   return t;
 }
 

@@ -110,10 +110,30 @@ void program_iwdg(std::uint32_t prescaler, std::uint32_t reload) {
 // USART2 (30.6): BRR = 16 MHz / 115200 = 138.9 -> 139 (0.08 % fast).
 constexpr std::uintptr_t kUsart2 = 0x40004400;
 constexpr std::uintptr_t kUsartSr = 0x00, kUsartDr = 0x04, kUsartBrr = 0x08, kUsartCr1 = 0x0C;
-constexpr std::uint32_t kUsartRxne = 1u << 5, kUsartTxe = 1u << 7, kUsartOre = 1u << 3;
+constexpr std::uint32_t kUsartTxe = 1u << 7;
 constexpr std::uint32_t kUsartUe = 1u << 13, kUsartTe = 1u << 3, kUsartRe = 1u << 2;
 constexpr std::uint32_t kUsartBrr115200 = 139;
+constexpr std::uintptr_t kUsartCr3 = 0x14;
+constexpr std::uint32_t kUsartDmar = 1u << 6;
 constexpr std::uint32_t kAf7 = 7;
+
+// USART2 receive by DMA1 stream 5 (channel 4 = USART2_RX, RM0090 table 42)
+// into a circular ring: each byte leaves the one-byte data register within
+// a DMA transfer, whatever the CPU does (a tick, a reply being sent), so
+// none is lost to an overrun (issue 21, defect 5). serial_read() takes
+// bytes from the ring behind the DMA's write position (kRxRing - NDTR).
+// 1024 bytes are 89 ms of line time at 115200 Bd: the main loop must look
+// at least that often, which the longest stall (a 0.5 s parameter store)
+// does not - but the host sends nothing while it waits for that reply.
+constexpr std::uintptr_t kDma1 = 0x40026000;
+constexpr std::uintptr_t kS5Cr = 0x10 + 0x18 * 5, kS5Ndtr = kS5Cr + 0x04, kS5Par = kS5Cr + 0x08,
+                         kS5M0ar = kS5Cr + 0x0C;
+constexpr std::uint32_t kDma1En = 1u << 21;
+constexpr std::uint32_t kRxDmaCr = (4u << 25) | (1u << 16) /* PL medium */ | (1u << 10) /* MINC */ |
+                                   (1u << 8) /* CIRC */ | (1u << 0) /* EN */;  // P2M, 8-bit
+constexpr std::uint32_t kRxRing = 1024;
+volatile std::uint8_t g_rx_ring[kRxRing];
+std::uint32_t g_rx_tail = 0;  // main context only
 
 Stm32f4Backend* g_board = nullptr;
 
@@ -123,7 +143,7 @@ void Stm32f4Backend::init() {
   g_board = this;
   reset_cause_ = reset_cause_of(reg(kRccCsr));
   reg(kRccCsr) |= kCsrRmvf;
-  reg(kRccAhb1enr) |= kGpioaEn | kGpiobEn;
+  reg(kRccAhb1enr) |= kGpioaEn | kGpiobEn | kDma1En;
   reg(kRccApb1enr) |= kTim2En | kUsart2En | kDacEn;
   mmio::barrier();  // clocks on before the first peripheral access
 
@@ -139,6 +159,13 @@ void Stm32f4Backend::init() {
   set_mode(kGpioa, 2, kModeAf);
   set_mode(kGpioa, 3, kModeAf);
   reg(kUsart2 + kUsartBrr) = kUsartBrr115200;
+  reg(kDma1 + kS5Cr) = 0;
+  reg(kDma1 + kS5Par) = static_cast<std::uint32_t>(kUsart2 + kUsartDr);
+  reg(kDma1 + kS5M0ar) = mmio::address_of(&g_rx_ring[0]);
+  reg(kDma1 + kS5Ndtr) = kRxRing;
+  reg(kDma1 + kS5Cr) = kRxDmaCr;
+  g_rx_tail = 0;
+  reg(kUsart2 + kUsartCr3) = kUsartDmar;
   reg(kUsart2 + kUsartCr1) = kUsartUe | kUsartTe | kUsartRe;
 
   // The position front end (stm32f4_position.h): ADC1 + DMA2 on TIM2 TRGO,
@@ -159,6 +186,7 @@ void Stm32f4Backend::init() {
   reg(stm32f4::kDwtCtrl) |= 1u << 0;  // CYCCNTENA
 
   stm32f4::nvic_priority(stm32f4::kPositionIrq, 0x40);
+  if (stm32f4::kHasPositionStart) stm32f4::nvic_priority(stm32f4::kPositionStartIrq, 0x40);
 }
 
 void Stm32f4Backend::write_valve(std::int32_t code) {
@@ -214,12 +242,11 @@ void Stm32f4Backend::account_ticks(bool serve) {
 }
 
 bool Stm32f4Backend::serial_read(std::uint8_t& byte) {
-  const std::uint32_t sr = reg(kUsart2 + kUsartSr);
-  if ((sr & (kUsartRxne | kUsartOre)) == 0) return false;
-  // Reading DR after SR clears RXNE and an overrun (30.6.1); a lost byte
-  // shows up as a CRC error and the host retries.
-  byte = static_cast<std::uint8_t>(reg(kUsart2 + kUsartDr));
-  return (sr & kUsartRxne) != 0;
+  const std::uint32_t head = (kRxRing - reg(kDma1 + kS5Ndtr)) % kRxRing;
+  if (head == g_rx_tail) return false;
+  byte = g_rx_ring[g_rx_tail];
+  g_rx_tail = (g_rx_tail + 1) % kRxRing;
+  return true;
 }
 
 // In link mode the main context is the watchdog's only refresher, and a
@@ -240,6 +267,7 @@ bool Stm32f4Backend::enter_link_mode() {
   if (hardware_ticks_) {
     reg(kTim2 + kTimCr1) = 0;
     stm32f4::nvic_disable(stm32f4::kPositionIrq);
+    if (stm32f4::kHasPositionStart) stm32f4::nvic_disable(stm32f4::kPositionStartIrq);
     hardware_ticks_ = false;
   }
   link_mode_ = true;
@@ -255,6 +283,7 @@ void Stm32f4Backend::inject_sample(const SensorSample& s) {
 
 bool Stm32f4Backend::start_hardware_ticks() {
   stm32f4::nvic_enable(stm32f4::kPositionIrq);
+  if (stm32f4::kHasPositionStart) stm32f4::nvic_enable(stm32f4::kPositionStartIrq);
   // The counter starts at 0 with CEN: the first update (trigger) is one
   // period after this write.
   next_due_ = timestamp() + kCoreHz / kTicksPerSecond;

@@ -61,8 +61,8 @@ class Stm32f4Backend {
   DacScale valve_scale() const { return stm32f4::kValveDac; }
 
   // ---- hal::Board (board_concept.h); main context ----
-  /// One byte from USART2 if one waits (an overrun drops a byte: the
-  /// frame's CRC catches it); never blocks.
+  /// One byte from the USART2 receive ring (DMA1 stream 5) if one waits;
+  /// never blocks.
   bool serial_read(std::uint8_t& byte);
   /// Sends n bytes on USART2, polling TXE (87 us per byte at 115200).
   void serial_write(const std::uint8_t* data, std::size_t n);

@@ -11,6 +11,10 @@ namespace aquaservo::hal::stm32f4 {
 /// NVIC line of the tick: DMA2 stream 0 transfer complete (RM0090 table 61),
 /// raised when the n conversions of one trigger are in memory.
 inline constexpr unsigned kPositionIrq = 56;
+/// No separate interrupt starts a sample (TIM2 TRGO starts the ADC in hardware).
+inline constexpr unsigned kPositionStartIrq = 0;
+inline constexpr void (*kPositionStartHandler)() = nullptr;
+inline constexpr bool kHasPositionStart = false;
 /// Scaling of the codes this front end hands the loop.
 inline constexpr AdcScale kPositionScale = kAnalogPositionAdc;
 /// Time from the tick's trigger (TIM2 update) to its interrupt: the
