@@ -17,6 +17,12 @@ target_link_libraries(aquaservo_hal_stm32f4_front_end INTERFACE aquaservo_hal_fa
 # so the host unit tests check the image's own settings.
 set(AQUASERVO_STM32_POSITION_SENSOR analog CACHE STRING "STM32F4 position front end: analog (4-20 mA) or ssi")
 set_property(CACHE AQUASERVO_STM32_POSITION_SENSOR PROPERTY STRINGS analog ssi)
+set(AQUASERVO_STM32_CLOCK hse CACHE STRING "STM32F4 PLL source: hse (8 MHz crystal + CSS) or hsi (internal RC)")
+set_property(CACHE AQUASERVO_STM32_CLOCK PROPERTY STRINGS hse hsi)
+if(NOT AQUASERVO_STM32_CLOCK MATCHES "^(hse|hsi)$")
+  message(FATAL_ERROR "AQUASERVO_STM32_CLOCK must be hse or hsi, got '${AQUASERVO_STM32_CLOCK}'")
+endif()
+string(COMPARE EQUAL "${AQUASERVO_STM32_CLOCK}" hse aquaservo_stm32_hse)
 set(AQUASERVO_STM32_OVERSAMPLING 16 CACHE STRING "analog: ADC conversions summed per tick (1, 4, 16)")
 set(AQUASERVO_SSI_FRAME_BITS 25 CACHE STRING "ssi: frame bits incl. the error bit (24..26)")
 set(AQUASERVO_SSI_CODE gray CACHE STRING "ssi: position code, gray or binary")
@@ -33,6 +39,7 @@ if(NOT AQUASERVO_SSI_CODE MATCHES "^(gray|binary)$")
 endif()
 string(COMPARE EQUAL "${AQUASERVO_SSI_CODE}" gray aquaservo_ssi_gray)
 target_compile_definitions(aquaservo_hal_stm32f4_front_end INTERFACE
+  AQUASERVO_STM32_CLOCK_HSE=$<BOOL:${aquaservo_stm32_hse}>
   AQUASERVO_STM32_OVERSAMPLING=${AQUASERVO_STM32_OVERSAMPLING}
   AQUASERVO_SSI_FRAME_BITS=${AQUASERVO_SSI_FRAME_BITS}
   AQUASERVO_SSI_GRAY=$<BOOL:${aquaservo_ssi_gray}>

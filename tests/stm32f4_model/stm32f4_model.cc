@@ -505,7 +505,7 @@ void Model::write(std::uintptr_t a, std::uint32_t v, unsigned bytes) {
   } else if (in(kRcc, 0x400)) {
     switch (a - kRcc) {
       case 0x00: {
-        rcc_cr_ = v & ~0x020A0002u;  // the ready flags are the hardware's
+        rcc_cr_ = v & ~0x02020002u;  // HSIRDY, HSERDY, PLLRDY are the hardware's
         if (v & 1) rcc_cr_ |= 2;
         if ((v & (1u << 16)) && !hse_fails) rcc_cr_ |= 1u << 17;
         if ((v & (1u << 24)) && (!(rcc_pllcfgr_ & (1u << 22)) || !hse_fails)) rcc_cr_ |= 1u << 25;
@@ -518,6 +518,7 @@ void Model::write(std::uintptr_t a, std::uint32_t v, unsigned bytes) {
         // Keep DWT counting in core cycles across a clock switch.
         const std::uint32_t cyc = (dwt_ctrl_ & 1) ? dwt_start_ + static_cast<std::uint32_t>((now_ - dwt_base_) / core_units()) : dwt_start_;
         rcc_cfgr_ = (v & ~0xCu) | ((ready ? sw : (rcc_cfgr_ >> 2) & 3) << 2);
+        if (hclk_hz() > ((fl_acr_ & 0xF) + 1) * 30000000u) ++clock_errors;  // RM0090 table 10, 2.7-3.6 V
         dwt_start_ = cyc;
         dwt_base_ = now_;
         break;

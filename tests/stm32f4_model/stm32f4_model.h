@@ -7,8 +7,8 @@
 //
 // Time: every register access costs kAccessCycles core cycles; the test
 // can also advance() time (the main loop doing something else). Time runs
-// in units of 1/336 MHz, a common multiple of every clock the backend can
-// configure (16 MHz HSI = 21 units, 168 MHz = 2 units). Events (timer
+// in units of 1/256 MHz, a common multiple of every clock the backend
+// configures (16 MHz HSI = 16 units, 128 MHz PLL = 2 units). Events (timer
 // updates, conversions, UART bytes, the watchdog) happen at their times as
 // time passes; an interrupt whose line is pending and enabled is taken at
 // the next access point (between two register accesses of the main code).
@@ -31,8 +31,8 @@
 
 namespace aquaservo::stm32model {
 
-/// Model time unit: 1/336 MHz.
-inline constexpr std::uint64_t kUnitsPerSecond = 336000000ull;
+/// Model time unit: 1/256 MHz.
+inline constexpr std::uint64_t kUnitsPerSecond = 256000000ull;
 /// Core cycles one register access (with its share of loop code) costs.
 inline constexpr std::uint64_t kAccessCycles = 4;
 
@@ -75,6 +75,7 @@ class Model {
   std::uint64_t watchdog_last_reload_units = 0;   ///< time of the last reload
   std::uint64_t watchdog_expired_units = 0;       ///< time of the expiry
   std::uint64_t unmodelled_accesses = 0;  ///< accesses to an address the model does not know
+  std::uint64_t clock_errors = 0;         ///< a switch to a clock the flash wait states do not allow
   std::uint64_t uart_bytes_lost = 0;      ///< USART2 overruns (a byte arrived with RXNE set)
   std::uint64_t adc_sequences = 0;        ///< completed ADC sequences
   std::uint64_t accesses = 0;             ///< register accesses so far

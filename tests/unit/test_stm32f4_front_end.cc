@@ -25,7 +25,7 @@ int main() {
   analog.oversampling = b::kOversampling;
   CHECK(plant_sim::adc_scale_for(analog) == b::kAnalogPositionAdc);
   // 16 conversions of 68 ADC cycles at 8 MHz: 136 us from trigger to tick.
-  CHECK(b::kAnalogAcquisitionNs == static_cast<std::uint32_t>(b::kOversampling) * 8500u);
+  CHECK(b::kAnalogAcquisitionNs == static_cast<std::uint32_t>(b::kOversampling) * 4250u);  // 68 cycles at 16 MHz
 
   // SSI: SPI prescaler fields (APB2 16 MHz / 2^(BR+1)), the default 500 kHz.
   CHECK(b::spi_baud_field(16000000u, 1000000u) == 3);

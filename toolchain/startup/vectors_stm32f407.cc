@@ -12,6 +12,7 @@
 
 extern "C" char __stack_top[];
 extern "C" void Position_IRQHandler();
+extern "C" void NMI_Handler();  // clock security system (stm32f4_clock.cc)
 
 namespace {
 
@@ -20,6 +21,7 @@ constexpr unsigned kExternalIrqs = 82;
 
 constexpr cm::VectorTable<kExternalIrqs> make_table(void* sp) {
   cm::VectorTable<kExternalIrqs> t = cm::default_vectors<kExternalIrqs>(sp);
+  t.handlers[1] = NMI_Handler;  // exception 2
   t.handlers[cm::irq_slot(aquaservo::hal::stm32f4::kPositionIrq)] = Position_IRQHandler;
   if (aquaservo::hal::stm32f4::kHasPositionStart)
     t.handlers[cm::irq_slot(aquaservo::hal::stm32f4::kPositionStartIrq)] =

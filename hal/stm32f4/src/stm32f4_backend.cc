@@ -2,6 +2,7 @@
 // positions from RM0090 rev 19 (section numbers in the comments).
 #include "aquaservo/hal/stm32f4_backend.h"
 
+#include "aquaservo/hal/stm32f4_clock.h"
 #include "aquaservo/hal/stm32f4_core.h"
 
 namespace aquaservo::hal {
@@ -29,15 +30,13 @@ void set_mode(std::uintptr_t port, unsigned pin, std::uint32_t mode) {
   reg(port + kModer) = m;
 }
 
-// TIM2 (18.4): 16 MHz / (PSC + 1) = 1 MHz, / (ARR + 1) = 1 kHz.
+// TIM2 (18.4): the APB1 timer clock (64 MHz) / (PSC + 1) = 1 MHz, / (ARR + 1) = 1 kHz.
 constexpr std::uintptr_t kTim2 = 0x40000000;
 constexpr std::uintptr_t kTimCr1 = 0x00, kTimCr2 = 0x04, kTimSr = 0x10, kTimEgr = 0x14, kTimCnt = 0x24,
                          kTimPsc = 0x28, kTimArr = 0x2C;
 constexpr std::uint32_t kTimCen = 1u << 0, kTimMmsUpdate = 2u << 4, kTimUg = 1u << 0;
-// APB1 prescaler 1 (reset value, no PLL): TIM2 runs at the 16 MHz core
-// clock (6.2), PSC 15 makes one count 16 core cycles.
-constexpr std::uint32_t kTim2CountHz = 1000000;
-constexpr std::uint32_t kCyclesPerTim2Count = Stm32f4Backend::kCoreHz / kTim2CountHz;
+constexpr std::uint32_t kTim2CountHz = stm32f4::clock::kTim2CountHz;
+static_assert(Stm32f4Backend::kCoreHz % kTicksPerSecond == 0, "a tick is a whole number of core cycles");
 // Trigger to tick interrupt, core cycles (the front end's acquisition).
 constexpr std::int32_t kTickAfterTrigger = static_cast<std::int32_t>(
     static_cast<std::uint64_t>(stm32f4::kTickAfterTriggerNs) * Stm32f4Backend::kCoreHz / 1000000000u);
@@ -107,12 +106,13 @@ void program_iwdg(std::uint32_t prescaler, std::uint32_t reload) {
   reg(kIwdg + kIwdgKr) = kIwdgRefresh;  // also write-protects PR/RLR again
 }
 
-// USART2 (30.6): BRR = 16 MHz / 115200 = 138.9 -> 139 (0.08 % fast).
+// USART2 (30.6): BRR = PCLK1 / 115200 = 32 MHz / 115200 = 277.8 -> 278,
+// 115108 Bd, 0.08 % slow (stm32f4_clock_tree.h asserts within 0.1 %).
 constexpr std::uintptr_t kUsart2 = 0x40004400;
 constexpr std::uintptr_t kUsartSr = 0x00, kUsartDr = 0x04, kUsartBrr = 0x08, kUsartCr1 = 0x0C;
 constexpr std::uint32_t kUsartTxe = 1u << 7;
 constexpr std::uint32_t kUsartUe = 1u << 13, kUsartTe = 1u << 3, kUsartRe = 1u << 2;
-constexpr std::uint32_t kUsartBrr115200 = 139;
+constexpr std::uint32_t kUsartBrr115200 = stm32f4::clock::kUsartBrr;
 constexpr std::uintptr_t kUsartCr3 = 0x14;
 constexpr std::uint32_t kUsartDmar = 1u << 6;
 constexpr std::uint32_t kAf7 = 7;
@@ -143,6 +143,15 @@ void Stm32f4Backend::init() {
   g_board = this;
   reset_cause_ = reset_cause_of(reg(kRccCsr));
   reg(kRccCsr) |= kCsrRmvf;
+  const stm32f4::ClockSetup clk = stm32f4::clock_init();
+  backup_clock_ = clk.backup_clock;
+  if (!clk.running) {
+    // The PLL did not lock: every rate would be wrong (the link too).
+    // Stay safe; there is nothing useful to run.
+    drive_safe();
+    for (;;) {
+    }
+  }
   reg(kRccAhb1enr) |= kGpioaEn | kGpiobEn | kDma1En;
   reg(kRccApb1enr) |= kTim2En | kUsart2En | kDacEn;
   mmio::barrier();  // clocks on before the first peripheral access
@@ -173,7 +182,7 @@ void Stm32f4Backend::init() {
   stm32f4::position_init();
 
   // TIM2: 1 kHz update event as TRGO; counting starts in start_hardware_ticks().
-  reg(kTim2 + kTimPsc) = kCyclesPerTim2Count - 1;
+  reg(kTim2 + kTimPsc) = stm32f4::clock::kTim2Psc;
   reg(kTim2 + kTimArr) = kTim2CountHz / kTicksPerSecond - 1;
   reg(kTim2 + kTimCr2) = kTimMmsUpdate;
   reg(kTim2 + kTimEgr) = kTimUg;  // load PSC now (it is buffered)

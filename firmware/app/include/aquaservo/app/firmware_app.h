@@ -53,6 +53,8 @@ class FirmwareApp {
     // history entry: a watchdog reset must not look like a power-on.
     if constexpr (requires(const B& b) { { b.reset_cause() } -> std::same_as<hal::ResetCause>; })
       loop_.supervisor().record_reset(reset_code(board.reset_cause()));
+    if constexpr (requires(const B& b) { { b.on_backup_clock() } -> std::same_as<bool>; })
+      if (board.on_backup_clock()) loop_.supervisor().record_reset(supervisor::kBootBackupClock);
   }
 
   /// The parameter service (active set, its source), for tests and the shell.

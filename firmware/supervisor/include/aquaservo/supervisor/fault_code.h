@@ -61,8 +61,11 @@ inline constexpr std::uint8_t kResetWatchdog = 0x40;  ///< the independent watch
 inline constexpr std::uint8_t kResetBrownOut = 0x41;  ///< supply below the brown-out level
 inline constexpr std::uint8_t kResetPowerOn = 0x42;   ///< power-on
 inline constexpr std::uint8_t kResetOther = 0x43;     ///< reset pin or software reset
-/// True for the reset-cause codes above.
-constexpr bool is_reset_code(std::uint8_t c) { return c >= kResetWatchdog && c <= kResetOther; }
+/// Recorded after the reset cause: the board's main clock did not start
+/// and it runs on its backup (STM32F4: no HSE crystal, PLL from the HSI RC).
+inline constexpr std::uint8_t kBootBackupClock = 0x44;
+/// True for the boot codes above (reset causes, backup clock).
+constexpr bool is_reset_code(std::uint8_t c) { return c >= kResetWatchdog && c <= kBootBackupClock; }
 
 /// Bit of a fault code in a 32-bit fault mask (bit 0 unused).
 constexpr std::uint32_t fault_bit(FaultCode c) {

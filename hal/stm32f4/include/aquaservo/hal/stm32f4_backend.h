@@ -21,6 +21,7 @@
 
 #include "aquaservo/hal/board_concept.h"
 #include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/hal/stm32f4_clock_tree.h"
 #include "aquaservo/hal/stm32f4_position.h"
 #include "aquaservo/hal/stm32f4_scaling.h"
 #include "aquaservo/protocol/messages.h"
@@ -31,7 +32,7 @@ namespace aquaservo::hal {
 /// methods marked "tick" run in the interrupt, the rest in main.
 class Stm32f4Backend {
  public:
-  static constexpr std::uint32_t kCoreHz = 16000000;  ///< HSI, the core and bus clock
+  static constexpr std::uint32_t kCoreHz = stm32f4::clock::kHclkHz;  ///< core clock, 128 MHz (PLL)
 
   /// Clocks, pins (valve enable low first), DAC at its centre code, ADC
   /// armed on the TIM2 trigger, USART2, DWT. Ticks start with
@@ -50,9 +51,9 @@ class Stm32f4Backend {
   void refresh_watchdog();
   /// ADC conversions (or link samples) since reset.
   Tick now_ticks() const { return ticks_; }
-  /// DWT cycle counter, 16 MHz core clock.
+  /// DWT cycle counter at the core clock.
   std::uint32_t timestamp() const;
-  /// 16 MHz.
+  /// kCoreHz.
   std::uint32_t timestamp_hz() const { return kCoreHz; }
   /// The image's position front end (stm32f4_position.h): summed 4-20 mA
   /// codes, or decoded SSI counts.
@@ -89,6 +90,9 @@ class Stm32f4Backend {
   /// Why the chip reset, from RCC_CSR as init() found it (init() then
   /// clears the flags with RMVF, so the next reset reports its own).
   ResetCause reset_cause() const { return reset_cause_; }
+  /// True when the hse build found no crystal and runs the PLL from HSI
+  /// (same rates, the RC's accuracy); recorded in the fault history.
+  bool on_backup_clock() const { return backup_clock_; }
   /// Reported in the hello reply.
   protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
   /// Tick context. Hardware ticks: the DWT count at the TIM2 update event
@@ -116,6 +120,7 @@ class Stm32f4Backend {
   bool watchdog_started_ = false;
   std::uint32_t watchdog_refreshes_ = 0;  // counts the loop's refresh calls
   ResetCause reset_cause_ = ResetCause::kPowerOn;
+  bool backup_clock_ = false;
   std::uint32_t next_due_ = 0;  // DWT count of the first trigger not served yet
   std::uint32_t tick_due_ = 0;  // ... as this tick found it
   std::uint32_t missed_ = 0;    // sequences this tick skipped

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/hal/stm32f4_clock_tree.h"
 #include "aquaservo/hal/ssi_frame.h"
 #include "aquaservo/hal/stm32f4_scaling.h"
 
@@ -28,14 +29,15 @@ constexpr std::int32_t sum_conversions(const volatile std::uint16_t* codes, int 
   return sum;
 }
 
-/// ADC clock 8 MHz (PCLK2 / 2), 56-cycle sampling + 12 conversion cycles:
-/// 8.5 us per conversion, so n conversions take n x 8.5 us after the
-/// TIM2 trigger (136 us at n = 16) before the tick runs.
-inline constexpr std::uint32_t kAdcClockHz = 8000000;
+/// ADC clock 16 MHz (PCLK2 / 2, stm32f4_clock_tree.h), 56-cycle sampling +
+/// 12 conversion cycles: 4.25 us per conversion, so n conversions take
+/// n x 4.25 us after the TIM2 trigger (68 us at n = 16) before the tick runs.
+inline constexpr std::uint32_t kAdcClockHz = clock::kAdcHz;
 inline constexpr std::uint32_t kAdcCyclesPerConversion = 56 + 12;
 /// Time from the TIM2 trigger to the end of the last conversion, ns.
 inline constexpr std::uint32_t kAnalogAcquisitionNs =
-    static_cast<std::uint32_t>(kOversampling) * kAdcCyclesPerConversion * 1000u / (kAdcClockHz / 1000000u);
+    static_cast<std::uint32_t>(static_cast<std::uint64_t>(kOversampling) * kAdcCyclesPerConversion *
+                               1000000000ull / kAdcClockHz);
 
 // ---- SSI front end ----
 
@@ -53,18 +55,18 @@ inline constexpr double kSsiZeroOffsetM = 0.025;
 /// The loop's scaling of the decoded counts: valid codes are the stroke.
 inline constexpr AdcScale kSsiPositionAdc = ssi_scale(kSsiMetresPerCount, kSsiZeroOffsetM, 0.0, 0.5);
 
-/// SPI1 clock: APB2 (16 MHz) divided by 2^(BR + 1); AQUASERVO_SSI_CLOCK_KHZ
+/// SPI1 clock: APB2 (32 MHz) divided by 2^(BR + 1); AQUASERVO_SSI_CLOCK_KHZ
 /// must be one of 1000, 500, 250, 125 (cable length: 1 MHz up to about
 /// 25 m, 125 kHz up to about 300 m, per the usual SSI tables).
 inline constexpr std::uint32_t kSsiClockHz = AQUASERVO_SSI_CLOCK_KHZ * 1000u;
-/// SPI CR1 BR field for a clock of hz from a 16 MHz APB2, or -1 if none.
+/// SPI CR1 BR field for a clock of hz from apb_hz exactly, or -1 if none.
 constexpr int spi_baud_field(std::uint32_t apb_hz, std::uint32_t hz) {
   for (int br = 0; br < 8; ++br)
     if (apb_hz / (2u << br) == hz && apb_hz % (2u << br) == 0) return br;
   return -1;
 }
-inline constexpr int kSsiBaudField = spi_baud_field(16000000u, kSsiClockHz);
-static_assert(kSsiBaudField >= 3 && kSsiBaudField <= 6,
+inline constexpr int kSsiBaudField = spi_baud_field(clock::kPclk2Hz, kSsiClockHz);
+static_assert(kSsiBaudField >= 4 && kSsiBaudField <= 7,
               "AQUASERVO_SSI_CLOCK_KHZ must be 1000, 500, 250 or 125");
 /// Duration of one 32-clock frame read, ns (64 us at 500 kHz).
 inline constexpr std::uint32_t kSsiFrameNs = 32u * (1000000000u / kSsiClockHz);
