@@ -29,3 +29,5 @@ aquaservo_add_test(test_stm32f4_link_ssi LABELS unit SOURCES test_stm32f4_link_s
   LIBS aquaservo_stm32f4_model_ssi aquaservo_protocol)
 aquaservo_add_test(test_stm32f4_clock LABELS unit SOURCES test_stm32f4_clock.cc
   LIBS aquaservo_stm32f4_model_analog aquaservo_app)
+aquaservo_add_test(test_stm32f4_readback LABELS unit SOURCES test_stm32f4_readback.cc
+  LIBS aquaservo_stm32f4_model_analog aquaservo_loop)

@@ -62,9 +62,10 @@ void Model::power_on() {
 
 void Model::reset(char kind) {
   auto flash = std::make_unique<std::array<std::uint32_t, 256 * 1024>>(flash_);
-  const std::uint32_t csr = rcc_csr_;
+  const std::uint32_t csr = rcc_csr_, optcr = fl_optcr_ | 1u;  // option bytes persist
   power_on();
   flash_ = *flash;
+  fl_optcr_ = optcr;
   std::uint32_t f = 1u << 26;  // PINRSTF: every internal reset drives NRST
   if (kind == 'w') f |= 1u << 29;
   if (kind == 'b') f |= 1u << 25;  // BORRSTF alone (a power-on sets PORRSTF as well)

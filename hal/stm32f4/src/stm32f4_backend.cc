@@ -19,7 +19,8 @@ constexpr std::uint32_t kTim2En = 1u << 0, kUsart2En = 1u << 17, kDacEn = 1u << 
 
 // GPIO (8.4)
 constexpr std::uintptr_t kGpioa = 0x40020000, kGpiob = 0x40020400;
-constexpr std::uintptr_t kModer = 0x00, kOdr = 0x14, kBsrr = 0x18, kAfrl = 0x20;
+constexpr std::uintptr_t kModer = 0x00, kPupdr = 0x0C, kIdr = 0x10, kBsrr = 0x18, kAfrl = 0x20;
+constexpr std::uint32_t kPullUp = 1;
 constexpr std::uint32_t kModeOutput = 1, kModeAf = 2, kModeAnalog = 3;
 constexpr unsigned kValveEnablePin = 0;  // PB0
 
@@ -137,10 +138,33 @@ std::uint32_t g_rx_tail = 0;  // main context only
 
 Stm32f4Backend* g_board = nullptr;
 
+// Brown-out reset at level 3 (2.7 V, DS8626 BOR thresholds) in the option
+// bytes (FLASH_OPTCR BOR_LEV, RM0090 3.6.1): the flash programs at x32
+// only from 2.7 V, so below it the chip holds in reset rather than run a
+// parameter store it cannot do. The option bytes persist: this programs
+// them once, on the first boot of a fresh part (a stall of the order of a
+// sector erase, before any tick or watchdog runs).
+constexpr std::uintptr_t kFlashSr = 0x40023C0C, kFlashOptkeyr = 0x40023C08, kFlashOptcr = 0x40023C14;
+constexpr std::uint32_t kOptLock = 1u << 0, kOptStrt = 1u << 1, kBorLevMask = 3u << 2, kBorLevel3 = 0u << 2;
+constexpr std::uint32_t kFlashBsy = 1u << 16;
+
+void set_brown_out_level() {
+  const std::uint32_t optcr = reg(kFlashOptcr);
+  if ((optcr & kBorLevMask) == kBorLevel3) return;
+  reg(kFlashOptkeyr) = 0x08192A3B;
+  reg(kFlashOptkeyr) = 0x4C5D6E7F;
+  reg(kFlashOptcr) = (optcr & ~(kBorLevMask | kOptLock)) | kBorLevel3;
+  reg(kFlashOptcr) = ((optcr & ~(kBorLevMask | kOptLock)) | kBorLevel3) | kOptStrt;
+  while (reg(kFlashSr) & kFlashBsy) {
+  }
+  reg(kFlashOptcr) = reg(kFlashOptcr) | kOptLock;
+}
+
 }  // namespace
 
 void Stm32f4Backend::init() {
   g_board = this;
+  set_brown_out_level();
   reset_cause_ = reset_cause_of(reg(kRccCsr));
   reg(kRccCsr) |= kCsrRmvf;
   const stm32f4::ClockSetup clk = stm32f4::clock_init();
@@ -167,6 +191,9 @@ void Stm32f4Backend::init() {
   reg(kGpioa + kAfrl) = (reg(kGpioa + kAfrl) & ~(0xFFu << 8)) | (kAf7 << 8) | (kAf7 << 12);
   set_mode(kGpioa, 2, kModeAf);
   set_mode(kGpioa, 3, kModeAf);
+  // PA3 (RX) pulled up: an unplugged adapter leaves the line idle (1), not
+  // floating into noise that the parser would have to reject.
+  reg(kGpioa + kPupdr) = (reg(kGpioa + kPupdr) & ~(3u << (2 * 3))) | (kPullUp << (2 * 3));
   reg(kUsart2 + kUsartBrr) = kUsartBrr115200;
   reg(kDma1 + kS5Cr) = 0;
   reg(kDma1 + kS5Par) = static_cast<std::uint32_t>(kUsart2 + kUsartDr);
@@ -217,9 +244,12 @@ void Stm32f4Backend::service_watchdog() {
   if (watchdog_started_) reg(kIwdg + kIwdgKr) = kIwdgRefresh;
 }
 
+// The enable from PB0's input register: the pin's level, which a short or
+// a dead driver pulls away from what ODR says. The DAC code is still DOR1,
+// the register (the board does not route PA4 back to an ADC input here).
 protocol::ObserveReply Stm32f4Backend::valve_readback() const {
   return {static_cast<std::int32_t>(reg(kDac + kDacDor1) & 0xFFFu),
-          (reg(kGpiob + kOdr) & (1u << kValveEnablePin)) != 0, watchdog_refreshes_};
+          (reg(kGpiob + kIdr) & (1u << kValveEnablePin)) != 0, watchdog_refreshes_};
 }
 
 ValveReadback Stm32f4Backend::output_readback() const {
