@@ -47,7 +47,7 @@ namespace aquaservo::app {
 }
 
 /// Batch steps between two service_watchdog() calls: 64 steps of at most
-/// a few hundred cycles are well under a millisecond on a 16 MHz core,
+/// a few hundred cycles are well under a millisecond even on a 16 MHz core,
 /// against the IWDG's 3.4 ms shortest timeout. Both batches call it alike,
 /// so its cost cancels in the difference.
 inline constexpr std::uint32_t kBenchStepsPerWatchdogService = 64;

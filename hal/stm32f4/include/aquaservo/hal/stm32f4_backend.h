@@ -1,19 +1,24 @@
 // Board backend for the STM32F407 at register level (RM0090 rev 19).
 //
-// Clock: the 16 MHz HSI, no PLL (the step needs a few hundred cycles of
-// the 16000 in a period; fewer clocks to configure, fewer to get wrong).
-// Tick: TIM2 update at 1 kHz; the position front end chosen at build time
-// (stm32f4_position.h) turns it into a position sample and runs the loop
-// through aquaservo_on_tick(): analog, ADC1 converts IN1 (PA1) n times on
-// TIM2 TRGO into DMA2 and the DMA's transfer-complete interrupt sums them;
-// ssi, the TIM2 update interrupt reads one SSI frame over SPI1. Valve: DAC channel 1 (PA4),
-// valve-card enable on PB0 (push-pull, external pull-down: off while the
-// pin floats at reset). IWDG: about 5 ms (3.4 ms at the fastest LSI),
-// started before the valve can first be enabled, refreshed by ticks that
-// met their deadline; in link mode (host-paced ticks, entered only on the
-// master's request) the valve-enable line stays low for good and the main
-// loop services the IWDG instead.
-// Link: USART2 (PA2 TX, PA3 RX, AF7) at 115200 8N1.
+// Clock: 128 MHz from the PLL (HSE crystal, or HSI by build option;
+// stm32f4_clock_tree.h). Tick: TIM2 update at 1 kHz; the position front
+// end chosen at build time (stm32f4_position.h) turns it into a position
+// sample and runs the loop through aquaservo_on_tick(): analog, ADC1
+// converts IN1 (PA1) n times on TIM2 TRGO into DMA2 (double-buffered) and
+// the DMA's transfer-complete interrupt sums them; ssi, the TIM2 update
+// interrupt starts one SSI frame clocked by DMA and the receive DMA's
+// transfer-complete interrupt decodes it. The backend tracks every tick's
+// due time in DWT cycles, so late and skipped ticks are measured. Valve:
+// DAC channel 1 (PA4), valve-card enable on PB0 (push-pull, external
+// pull-down: off while the pin floats at reset), read back from its input
+// register. IWDG: 3.4-9.4 ms over the LSI's range, started before the
+// valve can first be enabled, refreshed by ticks that met their deadline;
+// in link mode (host-paced ticks, entered only on the master's request)
+// the valve-enable line stays low for good and the main loop services the
+// IWDG instead (once per poll and per byte sent). Link: USART2 (PA2 TX,
+// PA3 RX with pull-up, AF7) at 115200 8N1, received by DMA into a ring.
+// Register access goes through stm32f4_mmio.h (fixed addresses on the
+// target, the register model on the host).
 #pragma once
 
 #include <cstddef>
@@ -34,8 +39,9 @@ class Stm32f4Backend {
  public:
   static constexpr std::uint32_t kCoreHz = stm32f4::clock::kHclkHz;  ///< core clock, 128 MHz (PLL)
 
-  /// Clocks, pins (valve enable low first), DAC at its centre code, ADC
-  /// armed on the TIM2 trigger, USART2, DWT. Ticks start with
+  /// Reset cause, brown-out level, clocks, pins (valve enable low first),
+  /// DAC at its centre code, the front end armed on the TIM2 trigger,
+  /// USART2 and its receive ring, DWT. Ticks start with
   /// start_hardware_ticks().
   void init();
 
@@ -65,9 +71,10 @@ class Stm32f4Backend {
   /// One byte from the USART2 receive ring (DMA1 stream 5) if one waits;
   /// never blocks.
   bool serial_read(std::uint8_t& byte);
-  /// Sends n bytes on USART2, polling TXE (87 us per byte at 115200).
+  /// Sends n bytes on USART2, polling TXE (87 us per byte at 115200); in
+  /// link mode it reloads the IWDG before each byte.
   void serial_write(const std::uint8_t* data, std::size_t n);
-  /// Stops TIM2 and the ADC interrupt for good and drives the valve
+  /// Stops TIM2 and the tick interrupts for good and drives the valve
   /// enable low; from now on ticks come from host samples. True.
   bool enter_link_mode();
   /// Link mode only: stores the host's sample for the coming tick.
@@ -75,17 +82,19 @@ class Stm32f4Backend {
   /// Reloads a started IWDG from the main context (link mode, bench); not
   /// counted as a loop refresh.
   void service_watchdog();
-  /// Enables the ADC interrupt and starts TIM2; true.
+  /// Enables the tick interrupt(s) and starts TIM2; true.
   bool start_hardware_ticks();
-  /// Masks or unmasks the ADC interrupt in the NVIC.
+  /// Masks or unmasks the tick interrupt in the NVIC; unmasking drops a
+  /// sample that completed while masked (source flags, then the pending
+  /// latch) and resynchronises the tick accounting.
   void mask_ticks(bool masked);
-  /// Starts the IWDG at about 5 ms; it cannot be stopped again.
+  /// Starts the IWDG (3.4-9.4 ms over the LSI's range); it cannot be stopped again.
   void start_watchdog();
-  /// DAC output register (DOR1), PB0's output latch and the refresh count.
+  /// DAC output register (DOR1), PB0's pin level (IDR) and the refresh count.
   protocol::ObserveReply valve_readback() const;
   /// The same registers as the supervisor's valve read-back (DAC output
   /// monitor): DOR1 follows DHR12R1 one APB1 cycle after a write (no
-  /// trigger), PB0's latch follows the enable. Interrupt-safe (reads only).
+  /// trigger), PB0's input register follows the pin. Interrupt-safe (reads only).
   ValveReadback output_readback() const;
   /// Why the chip reset, from RCC_CSR as init() found it (init() then
   /// clears the flags with RMVF, so the next reset reports its own).
