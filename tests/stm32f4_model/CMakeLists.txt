@@ -7,7 +7,7 @@ set(stm32_hal ${PROJECT_SOURCE_DIR}/hal/stm32f4)
 foreach(sensor analog ssi)
   add_library(aquaservo_stm32f4_model_${sensor} STATIC
     ${stm32_hal}/src/stm32f4_backend.cc ${stm32_hal}/src/stm32f4_clock.cc ${stm32_hal}/position_${sensor}/src/stm32f4_position.cc
-    stm32f4_model.cc)
+    stm32f4_model.cc stm32f4_model_regs.cc)
   target_include_directories(aquaservo_stm32f4_model_${sensor} PUBLIC
     ${stm32_hal}/include ${stm32_hal}/position_${sensor}/include ${stm32_hal}/mmio_model/include
     ${CMAKE_CURRENT_SOURCE_DIR})
@@ -31,3 +31,6 @@ aquaservo_add_test(test_stm32f4_clock LABELS unit SOURCES test_stm32f4_clock.cc
   LIBS aquaservo_stm32f4_model_analog aquaservo_app)
 aquaservo_add_test(test_stm32f4_readback LABELS unit SOURCES test_stm32f4_readback.cc
   LIBS aquaservo_stm32f4_model_analog aquaservo_loop)
+# The same store with the SSI image, whose frames are started by a second interrupt.
+aquaservo_add_test(test_stm32f4_param_store_ssi LABELS unit SOURCES test_stm32f4_param_store.cc
+  LIBS aquaservo_stm32f4_model_ssi aquaservo_app)

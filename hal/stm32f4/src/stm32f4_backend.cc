@@ -331,9 +331,13 @@ bool Stm32f4Backend::start_hardware_ticks() {
   return true;
 }
 
+// The start interrupt (SSI: TIM2 starting frames) is masked with the
+// tick: an interrupt whose handler is in flash would stall a parameter
+// store's RAM loop (and its watchdog reloads) until the erase ends.
 void Stm32f4Backend::mask_ticks(bool masked) {
   if (!hardware_ticks_) return;
   if (masked) {
+    if (stm32f4::kHasPositionStart) stm32f4::nvic_disable(stm32f4::kPositionStartIrq);
     stm32f4::nvic_disable(stm32f4::kPositionIrq);
     return;
   }
@@ -343,6 +347,7 @@ void Stm32f4Backend::mask_ticks(bool masked) {
   stm32f4::position_clear_stale();
   account_ticks(false);
   stm32f4::nvic_enable(stm32f4::kPositionIrq);
+  if (stm32f4::kHasPositionStart) stm32f4::nvic_enable(stm32f4::kPositionStartIrq);
 }
 
 void Stm32f4Backend::start_watchdog() {

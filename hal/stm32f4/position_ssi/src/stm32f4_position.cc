@@ -91,9 +91,14 @@ void position_init() {
   reg(kTim2 + kTimDier) = kUie;
 }
 
+// A frame that completed while masked is dropped like the analog
+// sequence (flags, then the NVIC latch); an update that came while masked
+// starts no frame late, off the trigger grid: the next update starts one.
 void position_clear_stale() {
   reg(kDma2 + kDmaLifcr) = kRxStreamFlags | kTxStreamFlags;
   nvic_clear_pending(kPositionIrq);
+  reg(kTim2 + kTimSr) = ~kUif;  // rc_w0
+  nvic_clear_pending(kPositionStartIrq);
 }
 
 }  // namespace aquaservo::hal::stm32f4
