@@ -44,7 +44,7 @@ aquaservo_add_target_test(test_no_heap SOURCES test_no_heap.cc
 # exception frame (26 words) plus the 4-byte alignment pad the core may add.
 # 512 bytes since the supervised tick (supervisor inputs, outputs and the
 # monitors' verdict are on the stack beside the controller step; 224 B of
-# frames on QEMU, 340 B with the exception frame on the STM32 as measured):
+# frames on QEMU, 432 B with the exception frame on the STM32 as measured):
 # one eighth of the 4 KB main stack both images reserve
 # (toolchain/ld/*.ld), which leaves the main context 3.5 KB.
 set(AQUASERVO_TICK_STACK_BUDGET_BYTES 512 CACHE STRING "Worst-case tick-path stack budget, bytes")
