@@ -70,6 +70,17 @@ int main() {
   CHECK(first_entry_after('p') == supervisor::kResetOther);
   // A reset after one with the flags removed reports only its own cause.
   CHECK(first_entry_after('p') == supervisor::kResetOther);
+  // The host decodes the boot entries (FaultReply), and still refuses an unknown code.
+  for (std::uint8_t code : {supervisor::kResetWatchdog, supervisor::kBootBackupClock, std::uint8_t{0x45}}) {
+    const protocol::Wire w = protocol::encode(
+        protocol::FaultReply{0, 1, 1, static_cast<supervisor::FaultCode>(code), 0, 0.0f});
+    protocol::FrameParser p;
+    protocol::ParseResult r = protocol::ParseResult::kNeedMore;
+    for (std::size_t i = 0; i < w.size; ++i) r = p.push(w.bytes[i]);
+    protocol::FaultReply back{};
+    CHECK(r == protocol::ParseResult::kFrame);
+    CHECK(protocol::decode(p.frame(), back) == (code != 0x45));
+  }
   CHECK(stm32model::model().unmodelled_accesses == 0);
   return test::finish("test_stm32f4_watchdog");
 }
