@@ -34,3 +34,5 @@ aquaservo_add_test(test_stm32f4_readback LABELS unit SOURCES test_stm32f4_readba
 # The same store with the SSI image, whose frames are started by a second interrupt.
 aquaservo_add_test(test_stm32f4_param_store_ssi LABELS unit SOURCES test_stm32f4_param_store.cc
   LIBS aquaservo_stm32f4_model_ssi aquaservo_app)
+aquaservo_add_test(test_stm32f4_link_watchdog LABELS unit SOURCES test_stm32f4_link_watchdog.cc
+  LIBS aquaservo_stm32f4_model_analog aquaservo_app)

@@ -289,7 +289,7 @@ bool Stm32f4Backend::serial_read(std::uint8_t& byte) {
 }
 
 // In link mode the main context is the watchdog's only refresher, and a
-// reply of n bytes takes n x 87 us (a 50-byte timing reply 4.3 ms, beyond
+// reply of n bytes takes n x 87 us (the 44-byte hello reply 3.8 ms, beyond
 // the shortest timeout): each byte reloads it there, so the longest gap a
 // reply makes is one character. With board-timed ticks it does not: the
 // tick alone proves the loop runs.
