@@ -14,6 +14,7 @@ target_include_directories(aquaservo_hal_stm32f4 INTERFACE
 target_sources(aquaservo_hal_stm32f4 INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/stm32f4_backend.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/src/stm32f4_clock.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/stm32f4_serial.cc
   ${position_dir}/src/stm32f4_position.cc
   ${PROJECT_SOURCE_DIR}/toolchain/startup/reset.cc
   ${PROJECT_SOURCE_DIR}/toolchain/startup/memset.cc

@@ -6,7 +6,7 @@
 set(stm32_hal ${PROJECT_SOURCE_DIR}/hal/stm32f4)
 foreach(sensor analog ssi)
   add_library(aquaservo_stm32f4_model_${sensor} STATIC
-    ${stm32_hal}/src/stm32f4_backend.cc ${stm32_hal}/src/stm32f4_clock.cc ${stm32_hal}/position_${sensor}/src/stm32f4_position.cc
+    ${stm32_hal}/src/stm32f4_backend.cc ${stm32_hal}/src/stm32f4_clock.cc ${stm32_hal}/src/stm32f4_serial.cc ${stm32_hal}/position_${sensor}/src/stm32f4_position.cc
     stm32f4_model.cc stm32f4_model_regs.cc)
   target_include_directories(aquaservo_stm32f4_model_${sensor} PUBLIC
     ${stm32_hal}/include ${stm32_hal}/position_${sensor}/include ${stm32_hal}/mmio_model/include

@@ -4,6 +4,7 @@
 
 #include "aquaservo/hal/stm32f4_clock.h"
 #include "aquaservo/hal/stm32f4_core.h"
+#include "aquaservo/hal/stm32f4_serial.h"
 
 namespace aquaservo::hal {
 namespace {
@@ -19,17 +20,10 @@ constexpr std::uint32_t kTim2En = 1u << 0, kUsart2En = 1u << 17, kDacEn = 1u << 
 
 // GPIO (8.4)
 constexpr std::uintptr_t kGpioa = 0x40020000, kGpiob = 0x40020400;
-constexpr std::uintptr_t kModer = 0x00, kPupdr = 0x0C, kIdr = 0x10, kBsrr = 0x18, kAfrl = 0x20;
-constexpr std::uint32_t kPullUp = 1;
-constexpr std::uint32_t kModeOutput = 1, kModeAf = 2, kModeAnalog = 3;
+constexpr std::uintptr_t kIdr = 0x10, kBsrr = 0x18;
+constexpr std::uint32_t kModeOutput = 1, kModeAnalog = 3;
 constexpr unsigned kValveEnablePin = 0;  // PB0
 
-void set_mode(std::uintptr_t port, unsigned pin, std::uint32_t mode) {
-  std::uint32_t m = reg(port + kModer);
-  m &= ~(3u << (2 * pin));
-  m |= mode << (2 * pin);
-  reg(port + kModer) = m;
-}
 
 // TIM2 (18.4): the APB1 timer clock (64 MHz) / (PSC + 1) = 1 MHz, / (ARR + 1) = 1 kHz.
 constexpr std::uintptr_t kTim2 = 0x40000000;
@@ -107,34 +101,8 @@ void program_iwdg(std::uint32_t prescaler, std::uint32_t reload) {
   reg(kIwdg + kIwdgKr) = kIwdgRefresh;  // also write-protects PR/RLR again
 }
 
-// USART2 (30.6): BRR = PCLK1 / 115200 = 32 MHz / 115200 = 277.8 -> 278,
-// 115108 Bd, 0.08 % slow (stm32f4_clock_tree.h asserts within 0.1 %).
-constexpr std::uintptr_t kUsart2 = 0x40004400;
-constexpr std::uintptr_t kUsartSr = 0x00, kUsartDr = 0x04, kUsartBrr = 0x08, kUsartCr1 = 0x0C;
-constexpr std::uint32_t kUsartTxe = 1u << 7;
-constexpr std::uint32_t kUsartUe = 1u << 13, kUsartTe = 1u << 3, kUsartRe = 1u << 2;
-constexpr std::uint32_t kUsartBrr115200 = stm32f4::clock::kUsartBrr;
-constexpr std::uintptr_t kUsartCr3 = 0x14;
-constexpr std::uint32_t kUsartDmar = 1u << 6;
-constexpr std::uint32_t kAf7 = 7;
-
-// USART2 receive by DMA1 stream 5 (channel 4 = USART2_RX, RM0090 table 42)
-// into a circular ring: each byte leaves the one-byte data register within
-// a DMA transfer, whatever the CPU does (a tick, a reply being sent), so
-// none is lost to an overrun (issue 21, defect 5). serial_read() takes
-// bytes from the ring behind the DMA's write position (kRxRing - NDTR).
-// 1024 bytes are 89 ms of line time at 115200 Bd: the main loop must look
-// at least that often, which the longest stall (a 0.5 s parameter store)
-// does not - but the host sends nothing while it waits for that reply.
-constexpr std::uintptr_t kDma1 = 0x40026000;
-constexpr std::uintptr_t kS5Cr = 0x10 + 0x18 * 5, kS5Ndtr = kS5Cr + 0x04, kS5Par = kS5Cr + 0x08,
-                         kS5M0ar = kS5Cr + 0x0C;
+// USART2 clock enable (RCC_APB1ENR) and DMA1's (RCC_AHB1ENR, its receive ring).
 constexpr std::uint32_t kDma1En = 1u << 21;
-constexpr std::uint32_t kRxDmaCr = (4u << 25) | (1u << 16) /* PL medium */ | (1u << 10) /* MINC */ |
-                                   (1u << 8) /* CIRC */ | (1u << 0) /* EN */;  // P2M, 8-bit
-constexpr std::uint32_t kRxRing = 1024;
-volatile std::uint8_t g_rx_ring[kRxRing];
-std::uint32_t g_rx_tail = 0;  // main context only
 
 Stm32f4Backend* g_board = nullptr;
 
@@ -183,26 +151,11 @@ void Stm32f4Backend::init() {
   // Safe state first: the valve enable is low before the pin becomes an
   // output, and the DAC holds the closed centre before it is enabled.
   drive_safe();
-  set_mode(kGpiob, kValveEnablePin, kModeOutput);
-  set_mode(kGpioa, 4, kModeAnalog);
+  stm32f4::gpio_mode(kGpiob, kValveEnablePin, kModeOutput);
+  stm32f4::gpio_mode(kGpioa, 4, kModeAnalog);
   reg(kDac + kDacCr) = kDacEn1;
 
-  // USART2 on PA2/PA3.
-  reg(kGpioa + kAfrl) = (reg(kGpioa + kAfrl) & ~(0xFFu << 8)) | (kAf7 << 8) | (kAf7 << 12);
-  set_mode(kGpioa, 2, kModeAf);
-  set_mode(kGpioa, 3, kModeAf);
-  // PA3 (RX) pulled up: an unplugged adapter leaves the line idle (1), not
-  // floating into noise that the parser would have to reject.
-  reg(kGpioa + kPupdr) = (reg(kGpioa + kPupdr) & ~(3u << (2 * 3))) | (kPullUp << (2 * 3));
-  reg(kUsart2 + kUsartBrr) = kUsartBrr115200;
-  reg(kDma1 + kS5Cr) = 0;
-  reg(kDma1 + kS5Par) = static_cast<std::uint32_t>(kUsart2 + kUsartDr);
-  reg(kDma1 + kS5M0ar) = mmio::address_of(&g_rx_ring[0]);
-  reg(kDma1 + kS5Ndtr) = kRxRing;
-  reg(kDma1 + kS5Cr) = kRxDmaCr;
-  g_rx_tail = 0;
-  reg(kUsart2 + kUsartCr3) = kUsartDmar;
-  reg(kUsart2 + kUsartCr1) = kUsartUe | kUsartTe | kUsartRe;
+  stm32f4::serial_init();  // USART2 on PA2/PA3 and its receive ring
 
   // The position front end (stm32f4_position.h): ADC1 + DMA2 on TIM2 TRGO,
   // or SPI1 read by the TIM2 update interrupt.
@@ -278,28 +231,6 @@ void Stm32f4Backend::account_ticks(bool serve) {
   tick_due_ = k >= 1 ? next_due_ : next_due_ + static_cast<std::uint32_t>((k - 1) * kPeriod);
   missed_ = k >= 1 ? static_cast<std::uint32_t>(k - 1) : 0;
   next_due_ = k >= 1 ? next_due_ + static_cast<std::uint32_t>(k * kPeriod) : tick_due_ + kPeriod;
-}
-
-bool Stm32f4Backend::serial_read(std::uint8_t& byte) {
-  const std::uint32_t head = (kRxRing - reg(kDma1 + kS5Ndtr)) % kRxRing;
-  if (head == g_rx_tail) return false;
-  byte = g_rx_ring[g_rx_tail];
-  g_rx_tail = (g_rx_tail + 1) % kRxRing;
-  return true;
-}
-
-// In link mode the main context is the watchdog's only refresher, and a
-// reply of n bytes takes n x 87 us (the 44-byte hello reply 3.8 ms, beyond
-// the shortest timeout): each byte reloads it there, so the longest gap a
-// reply makes is one character. With board-timed ticks it does not: the
-// tick alone proves the loop runs.
-void Stm32f4Backend::serial_write(const std::uint8_t* data, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    if (link_mode_) service_watchdog();
-    while ((reg(kUsart2 + kUsartSr) & kUsartTxe) == 0) {
-    }
-    reg(kUsart2 + kUsartDr) = data[i];
-  }
 }
 
 bool Stm32f4Backend::enter_link_mode() {

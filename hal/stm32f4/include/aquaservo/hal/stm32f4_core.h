@@ -31,4 +31,13 @@ inline void nvic_clear_pending(unsigned irq) { mmio::reg(kNvicIcpr + 4 * (irq / 
 /// Sets irq's priority byte (byte access: PM0214 NVIC_IPRn).
 inline void nvic_priority(unsigned irq, std::uint8_t p) { mmio::reg8(kNvicIpr + irq) = p; }
 
+/// Sets a GPIO pin's MODER field (00 input, 01 output, 10 alternate
+/// function, 11 analog) by read-modify-write; main context.
+inline void gpio_mode(std::uintptr_t port, unsigned pin, std::uint32_t mode) {
+  std::uint32_t m = mmio::reg(port);  // MODER at offset 0
+  m &= ~(3u << (2 * pin));
+  m |= mode << (2 * pin);
+  mmio::reg(port) = m;
+}
+
 }  // namespace aquaservo::hal::stm32f4
