@@ -17,6 +17,8 @@ endforeach()
 
 aquaservo_add_test(test_contract_stm32f4_model LABELS contract SOURCES test_contract_stm32f4_model.cc
   LIBS aquaservo_stm32f4_model_analog aquaservo_loop)
+aquaservo_add_test(test_contract_stm32f4_model_ssi LABELS contract SOURCES test_contract_stm32f4_model.cc
+  LIBS aquaservo_stm32f4_model_ssi aquaservo_loop)
 aquaservo_add_test(test_stm32f4_mask_race LABELS unit SOURCES test_stm32f4_mask_race.cc
   LIBS aquaservo_stm32f4_model_analog aquaservo_loop)
 aquaservo_add_test(test_stm32f4_param_store LABELS unit SOURCES test_stm32f4_param_store.cc

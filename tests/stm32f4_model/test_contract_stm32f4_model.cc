@@ -1,9 +1,12 @@
 // The backend contract (tests/contract/backend_contract.h) against the
-// STM32F4 backend running on the register model: samples enter as ADC
-// conversions moved by DMA2 on TIM2's trigger, the tick is the DMA
-// interrupt, the outputs are read from the DAC and GPIO registers.
+// STM32F4 backend running on the register model, built once per position
+// front end: samples enter as ADC conversions moved by DMA2 on TIM2's
+// trigger (analog) or as the transducer's SSI frame clocked in by DMA
+// (ssi); the tick is the DMA interrupt, the outputs are read from the DAC
+// and GPIO registers.
 #include "aquaservo/loop/control_loop.h"
 #include "../contract/backend_contract.h"
+#include "aquaservo/hal/ssi_frame.h"
 #include "model_board.h"
 
 using namespace aquaservo;
@@ -42,7 +45,9 @@ class ModelBoard final : public test::BoardUnderTest {
     return {r.valve_code, r.valve_enabled, static_cast<std::int64_t>(r.watchdog_refreshes)};
   }
   test::Observation tick(const hal::SensorSample& s) override {
+    // The model feeds whichever front end this image has.
     m_.adc_sequence = stm32model::conversions_for(s.position_code, hal::stm32f4::kOversampling);
+    m_.ssi_word = hal::ssi_word(static_cast<std::uint32_t>(s.position_code), false, hal::stm32f4::kSsiFormat);
     CHECK(stm32model::run_one_tick(m_));
     CHECK(loop_.last_measurement().velocity_mps == 0.0f);
     return observe();
