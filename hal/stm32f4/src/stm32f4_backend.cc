@@ -2,12 +2,14 @@
 // positions from RM0090 rev 19 (section numbers in the comments).
 #include "aquaservo/hal/stm32f4_backend.h"
 
-#include "cortex_m.h"
+#include "aquaservo/hal/stm32f4_clock.h"
+#include "aquaservo/hal/stm32f4_core.h"
+#include "aquaservo/hal/stm32f4_serial.h"
 
 namespace aquaservo::hal {
 namespace {
 
-using cortex_m::reg;
+using mmio::reg;
 
 // RCC (6.3)
 constexpr std::uintptr_t kRcc = 0x40023800;
@@ -18,26 +20,21 @@ constexpr std::uint32_t kTim2En = 1u << 0, kUsart2En = 1u << 17, kDacEn = 1u << 
 
 // GPIO (8.4)
 constexpr std::uintptr_t kGpioa = 0x40020000, kGpiob = 0x40020400;
-constexpr std::uintptr_t kModer = 0x00, kOdr = 0x14, kBsrr = 0x18, kAfrl = 0x20;
-constexpr std::uint32_t kModeOutput = 1, kModeAf = 2, kModeAnalog = 3;
+constexpr std::uintptr_t kIdr = 0x10, kBsrr = 0x18;
+constexpr std::uint32_t kModeOutput = 1, kModeAnalog = 3;
 constexpr unsigned kValveEnablePin = 0;  // PB0
 
-void set_mode(std::uintptr_t port, unsigned pin, std::uint32_t mode) {
-  std::uint32_t m = reg(port + kModer);
-  m &= ~(3u << (2 * pin));
-  m |= mode << (2 * pin);
-  reg(port + kModer) = m;
-}
 
-// TIM2 (18.4): 16 MHz / (PSC + 1) = 1 MHz, / (ARR + 1) = 1 kHz.
+// TIM2 (18.4): the APB1 timer clock (64 MHz) / (PSC + 1) = 1 MHz, / (ARR + 1) = 1 kHz.
 constexpr std::uintptr_t kTim2 = 0x40000000;
 constexpr std::uintptr_t kTimCr1 = 0x00, kTimCr2 = 0x04, kTimSr = 0x10, kTimEgr = 0x14, kTimCnt = 0x24,
                          kTimPsc = 0x28, kTimArr = 0x2C;
 constexpr std::uint32_t kTimCen = 1u << 0, kTimMmsUpdate = 2u << 4, kTimUg = 1u << 0;
-// APB1 prescaler 1 (reset value, no PLL): TIM2 runs at the 16 MHz core
-// clock (6.2), PSC 15 makes one count 16 core cycles.
-constexpr std::uint32_t kTim2CountHz = 1000000;
-constexpr std::uint32_t kCyclesPerTim2Count = Stm32f4Backend::kCoreHz / kTim2CountHz;
+constexpr std::uint32_t kTim2CountHz = stm32f4::clock::kTim2CountHz;
+static_assert(Stm32f4Backend::kCoreHz % kTicksPerSecond == 0, "a tick is a whole number of core cycles");
+// Trigger to tick interrupt, core cycles (the front end's acquisition).
+constexpr std::int32_t kTickAfterTrigger = static_cast<std::int32_t>(
+    static_cast<std::uint64_t>(stm32f4::kTickAfterTriggerNs) * Stm32f4Backend::kCoreHz / 1000000000u);
 
 // DAC (14.5)
 constexpr std::uintptr_t kDac = 0x40007400;
@@ -51,13 +48,37 @@ void drive_safe() {
   reg(kDac + kDacDhr12r1) = static_cast<std::uint32_t>(stm32f4::kValveDac.zero_code);
 }
 
-// IWDG (19.4): LSI ~32 kHz / 4 = 8 kHz; reload 40 = 5 ms nominal, 3.4 ms
-// at the fastest LSI (47 kHz), so one missed 1 ms tick is tolerated and
-// four are not.
+// IWDG (19.4): timeout = 4 x 2^PR x (RLR + 1) / f_LSI, and the LSI is
+// anywhere in 17-47 kHz (DS8626, LSI oscillator characteristics). PR /4,
+// RLR 39: 3.40 ms at 47 kHz, 5.0 ms at 32 kHz, 9.41 ms at 17 kHz. The
+// shortest lets three late 1 ms ticks pass, so the missed-tick monitor
+// (3 in a row) reports a slow loop before the watchdog resets it; the
+// longest bounds a dead loop's uncontrolled travel to 0.94 mm at 0.1 m/s.
 constexpr std::uintptr_t kIwdg = 0x40003000;
 constexpr std::uintptr_t kIwdgKr = 0x00, kIwdgPr = 0x04, kIwdgRlr = 0x08, kIwdgSr = 0x0C;
 constexpr std::uint32_t kIwdgStart = 0xCCCC, kIwdgUnlock = 0x5555, kIwdgRefresh = 0xAAAA;
-constexpr std::uint32_t kIwdgPrescaler4 = 0, kIwdgReload = 40;
+constexpr std::uint32_t kIwdgPrescaler4 = 0, kIwdgReload = 39;
+constexpr std::uint32_t kLsiMinHz = 17000, kLsiMaxHz = 47000;
+constexpr std::uint32_t iwdg_timeout_us(std::uint32_t lsi_hz) {
+  return static_cast<std::uint32_t>(4ull * (kIwdgReload + 1) * 1000000ull / lsi_hz);
+}
+static_assert(iwdg_timeout_us(kLsiMaxHz) >= 3 * 1000000 / kTicksPerSecond,
+              "the shortest watchdog timeout must outlast three tick periods");
+static_assert(iwdg_timeout_us(kLsiMinHz) <= 10000, "the longest watchdog timeout must stay within 10 ms");
+
+// RCC_CSR (6.3.21): reset flags, cleared by RMVF.
+constexpr std::uintptr_t kRccCsr = kRcc + 0x74;
+constexpr std::uint32_t kCsrRmvf = 1u << 24, kCsrBorrstf = 1u << 25, kCsrPorrstf = 1u << 27,
+                        kCsrIwdgrstf = 1u << 29, kCsrWwdgrstf = 1u << 30;
+
+// A watchdog reset also sets PINRSTF (the chip drives NRST), a power-on
+// sets BORRSTF too: the most specific flag wins.
+ResetCause reset_cause_of(std::uint32_t csr) {
+  if (csr & (kCsrIwdgrstf | kCsrWwdgrstf)) return ResetCause::kWatchdog;
+  if (csr & kCsrPorrstf) return ResetCause::kPowerOn;
+  if (csr & kCsrBorrstf) return ResetCause::kBrownOut;
+  return ResetCause::kOther;
+}
 // PVU/RVU clear within 5 LSI cycles (<= 300 us at 17 kHz, < 5000 core
 // cycles); the cap only keeps a dead LSI from hanging the caller.
 constexpr int kIwdgSrPolls = 100000;
@@ -80,44 +101,68 @@ void program_iwdg(std::uint32_t prescaler, std::uint32_t reload) {
   reg(kIwdg + kIwdgKr) = kIwdgRefresh;  // also write-protects PR/RLR again
 }
 
-// USART2 (30.6): BRR = 16 MHz / 115200 = 138.9 -> 139 (0.08 % fast).
-constexpr std::uintptr_t kUsart2 = 0x40004400;
-constexpr std::uintptr_t kUsartSr = 0x00, kUsartDr = 0x04, kUsartBrr = 0x08, kUsartCr1 = 0x0C;
-constexpr std::uint32_t kUsartRxne = 1u << 5, kUsartTxe = 1u << 7, kUsartOre = 1u << 3;
-constexpr std::uint32_t kUsartUe = 1u << 13, kUsartTe = 1u << 3, kUsartRe = 1u << 2;
-constexpr std::uint32_t kUsartBrr115200 = 139;
-constexpr std::uint32_t kAf7 = 7;
+// USART2 clock enable (RCC_APB1ENR) and DMA1's (RCC_AHB1ENR, its receive ring).
+constexpr std::uint32_t kDma1En = 1u << 21;
 
 Stm32f4Backend* g_board = nullptr;
+
+// Brown-out reset at level 3 (2.7 V, DS8626 BOR thresholds) in the option
+// bytes (FLASH_OPTCR BOR_LEV, RM0090 3.6.1): the flash programs at x32
+// only from 2.7 V, so below it the chip holds in reset rather than run a
+// parameter store it cannot do. The option bytes persist: this programs
+// them once, on the first boot of a fresh part (a stall of the order of a
+// sector erase, before any tick or watchdog runs).
+constexpr std::uintptr_t kFlashSr = 0x40023C0C, kFlashOptkeyr = 0x40023C08, kFlashOptcr = 0x40023C14;
+constexpr std::uint32_t kOptLock = 1u << 0, kOptStrt = 1u << 1, kBorLevMask = 3u << 2, kBorLevel3 = 0u << 2;
+constexpr std::uint32_t kFlashBsy = 1u << 16;
+
+void set_brown_out_level() {
+  const std::uint32_t optcr = reg(kFlashOptcr);
+  if ((optcr & kBorLevMask) == kBorLevel3) return;
+  reg(kFlashOptkeyr) = 0x08192A3B;
+  reg(kFlashOptkeyr) = 0x4C5D6E7F;
+  reg(kFlashOptcr) = (optcr & ~(kBorLevMask | kOptLock)) | kBorLevel3;
+  reg(kFlashOptcr) = ((optcr & ~(kBorLevMask | kOptLock)) | kBorLevel3) | kOptStrt;
+  while (reg(kFlashSr) & kFlashBsy) {
+  }
+  reg(kFlashOptcr) = reg(kFlashOptcr) | kOptLock;
+}
 
 }  // namespace
 
 void Stm32f4Backend::init() {
   g_board = this;
-  reg(kRccAhb1enr) |= kGpioaEn | kGpiobEn;
+  set_brown_out_level();
+  reset_cause_ = reset_cause_of(reg(kRccCsr));
+  reg(kRccCsr) |= kCsrRmvf;
+  const stm32f4::ClockSetup clk = stm32f4::clock_init();
+  backup_clock_ = clk.backup_clock;
+  if (!clk.running) {
+    // The PLL did not lock: every rate would be wrong (the link too).
+    // Stay safe; there is nothing useful to run.
+    drive_safe();
+    for (;;) {
+    }
+  }
+  reg(kRccAhb1enr) |= kGpioaEn | kGpiobEn | kDma1En;
   reg(kRccApb1enr) |= kTim2En | kUsart2En | kDacEn;
-  asm volatile("dsb" ::: "memory");  // clocks on before the first peripheral access
+  mmio::barrier();  // clocks on before the first peripheral access
 
   // Safe state first: the valve enable is low before the pin becomes an
   // output, and the DAC holds the closed centre before it is enabled.
   drive_safe();
-  set_mode(kGpiob, kValveEnablePin, kModeOutput);
-  set_mode(kGpioa, 4, kModeAnalog);
+  stm32f4::gpio_mode(kGpiob, kValveEnablePin, kModeOutput);
+  stm32f4::gpio_mode(kGpioa, 4, kModeAnalog);
   reg(kDac + kDacCr) = kDacEn1;
 
-  // USART2 on PA2/PA3.
-  reg(kGpioa + kAfrl) = (reg(kGpioa + kAfrl) & ~(0xFFu << 8)) | (kAf7 << 8) | (kAf7 << 12);
-  set_mode(kGpioa, 2, kModeAf);
-  set_mode(kGpioa, 3, kModeAf);
-  reg(kUsart2 + kUsartBrr) = kUsartBrr115200;
-  reg(kUsart2 + kUsartCr1) = kUsartUe | kUsartTe | kUsartRe;
+  stm32f4::serial_init();  // USART2 on PA2/PA3 and its receive ring
 
   // The position front end (stm32f4_position.h): ADC1 + DMA2 on TIM2 TRGO,
   // or SPI1 read by the TIM2 update interrupt.
   stm32f4::position_init();
 
   // TIM2: 1 kHz update event as TRGO; counting starts in start_hardware_ticks().
-  reg(kTim2 + kTimPsc) = kCyclesPerTim2Count - 1;
+  reg(kTim2 + kTimPsc) = stm32f4::clock::kTim2Psc;
   reg(kTim2 + kTimArr) = kTim2CountHz / kTicksPerSecond - 1;
   reg(kTim2 + kTimCr2) = kTimMmsUpdate;
   reg(kTim2 + kTimEgr) = kTimUg;  // load PSC now (it is buffered)
@@ -125,11 +170,12 @@ void Stm32f4Backend::init() {
   reg(kTim2 + kTimCnt) = 0;
 
   // DWT cycle counter for compute times.
-  reg(cortex_m::kDemcr) |= 1u << 24;  // TRCENA
-  reg(cortex_m::kDwtCyccnt) = 0;
-  reg(cortex_m::kDwtCtrl) |= 1u << 0;  // CYCCNTENA
+  reg(stm32f4::kDemcr) |= 1u << 24;  // TRCENA
+  reg(stm32f4::kDwtCyccnt) = 0;
+  reg(stm32f4::kDwtCtrl) |= 1u << 0;  // CYCCNTENA
 
-  cortex_m::reg8(cortex_m::kNvicIpr + stm32f4::kPositionIrq) = 0x40;  // byte field at a non-word address
+  stm32f4::nvic_priority(stm32f4::kPositionIrq, 0x40);
+  if (stm32f4::kHasPositionStart) stm32f4::nvic_priority(stm32f4::kPositionStartIrq, 0x40);
 }
 
 void Stm32f4Backend::write_valve(std::int32_t code) {
@@ -151,9 +197,12 @@ void Stm32f4Backend::service_watchdog() {
   if (watchdog_started_) reg(kIwdg + kIwdgKr) = kIwdgRefresh;
 }
 
+// The enable from PB0's input register: the pin's level, which a short or
+// a dead driver pulls away from what ODR says. The DAC code is still DOR1,
+// the register (the board does not route PA4 back to an ADC input here).
 protocol::ObserveReply Stm32f4Backend::valve_readback() const {
   return {static_cast<std::int32_t>(reg(kDac + kDacDor1) & 0xFFFu),
-          (reg(kGpiob + kOdr) & (1u << kValveEnablePin)) != 0, watchdog_refreshes_};
+          (reg(kGpiob + kIdr) & (1u << kValveEnablePin)) != 0, watchdog_refreshes_};
 }
 
 ValveReadback Stm32f4Backend::output_readback() const {
@@ -161,39 +210,34 @@ ValveReadback Stm32f4Backend::output_readback() const {
   return {r.valve_code, r.valve_enabled};
 }
 
-std::uint32_t Stm32f4Backend::timestamp() const { return reg(cortex_m::kDwtCyccnt); }
+std::uint32_t Stm32f4Backend::timestamp() const { return reg(stm32f4::kDwtCyccnt); }
 
-std::uint32_t Stm32f4Backend::tick_due_timestamp() const {
-  const std::uint32_t now = timestamp();
-  if (link_mode_) return now;
-  // CNT has counted 1 us (16-cycle) steps since the update event that
-  // triggered this conversion, so the due time is exact to one count. A
-  // tick a full period late is an ADC overrun and faults anyway, so CNT
-  // has not wrapped in a tick worth timing.
-  return now - reg(kTim2 + kTimCnt) * kCyclesPerTim2Count;
-}
-
-bool Stm32f4Backend::serial_read(std::uint8_t& byte) {
-  const std::uint32_t sr = reg(kUsart2 + kUsartSr);
-  if ((sr & (kUsartRxne | kUsartOre)) == 0) return false;
-  // Reading DR after SR clears RXNE and an overrun (30.6.1); a lost byte
-  // shows up as a CRC error and the host retries.
-  byte = static_cast<std::uint8_t>(reg(kUsart2 + kUsartDr));
-  return (sr & kUsartRxne) != 0;
-}
-
-void Stm32f4Backend::serial_write(const std::uint8_t* data, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    while ((reg(kUsart2 + kUsartSr) & kUsartTxe) == 0) {
-    }
-    reg(kUsart2 + kUsartDr) = data[i];
+// Tick accounting in core cycles. Trigger n is at next_due_ + n x P; its
+// sequence completes kTickAfterTrigger cycles later. At time now the
+// sequences from next_due_ on that have completed number
+// k = floor((now - next_due_ - A) / P) + 1 (k < 1: the one served started
+// before next_due_, after a resync). A tick serves the latest of them and
+// skips k - 1; the next tick's first trigger is next_due_ + k x P.
+// serve = false (unmasking) only resynchronises: the sequences that
+// completed while masked were dropped, not missed.
+void Stm32f4Backend::account_ticks(bool serve) {
+  constexpr std::int32_t kPeriod = static_cast<std::int32_t>(kCoreHz / kTicksPerSecond);
+  const std::int32_t late = static_cast<std::int32_t>(timestamp() - next_due_) - kTickAfterTrigger;
+  const std::int32_t k = (late >= 0 ? late / kPeriod : -((-late + kPeriod - 1) / kPeriod)) + 1;
+  if (!serve) {
+    next_due_ += static_cast<std::uint32_t>(k * kPeriod);  // the first to complete from now
+    return;
   }
+  tick_due_ = k >= 1 ? next_due_ : next_due_ + static_cast<std::uint32_t>((k - 1) * kPeriod);
+  missed_ = k >= 1 ? static_cast<std::uint32_t>(k - 1) : 0;
+  next_due_ = k >= 1 ? next_due_ + static_cast<std::uint32_t>(k * kPeriod) : tick_due_ + kPeriod;
 }
 
 bool Stm32f4Backend::enter_link_mode() {
   if (hardware_ticks_) {
     reg(kTim2 + kTimCr1) = 0;
-    cortex_m::nvic_disable(stm32f4::kPositionIrq);
+    stm32f4::nvic_disable(stm32f4::kPositionIrq);
+    if (stm32f4::kHasPositionStart) stm32f4::nvic_disable(stm32f4::kPositionStartIrq);
     hardware_ticks_ = false;
   }
   link_mode_ = true;
@@ -208,23 +252,33 @@ void Stm32f4Backend::inject_sample(const SensorSample& s) {
 }
 
 bool Stm32f4Backend::start_hardware_ticks() {
-  cortex_m::nvic_enable(stm32f4::kPositionIrq);
+  stm32f4::nvic_enable(stm32f4::kPositionIrq);
+  if (stm32f4::kHasPositionStart) stm32f4::nvic_enable(stm32f4::kPositionStartIrq);
+  // The counter starts at 0 with CEN: the first update (trigger) is one
+  // period after this write.
+  next_due_ = timestamp() + kCoreHz / kTicksPerSecond;
   reg(kTim2 + kTimCr1) = kTimCen;
   hardware_ticks_ = true;
   return true;
 }
 
+// The start interrupt (SSI: TIM2 starting frames) is masked with the
+// tick: an interrupt whose handler is in flash would stall a parameter
+// store's RAM loop (and its watchdog reloads) until the erase ends.
 void Stm32f4Backend::mask_ticks(bool masked) {
   if (!hardware_ticks_) return;
   if (masked) {
-    cortex_m::nvic_disable(stm32f4::kPositionIrq);
+    if (stm32f4::kHasPositionStart) stm32f4::nvic_disable(stm32f4::kPositionStartIrq);
+    stm32f4::nvic_disable(stm32f4::kPositionIrq);
     return;
   }
   // A result that completed while masked (configuration takes a few
   // milliseconds) is ours, not a late tick: the front end drops it and the
   // next tick uses the latest sample.
   stm32f4::position_clear_stale();
-  cortex_m::nvic_enable(stm32f4::kPositionIrq);
+  account_ticks(false);
+  stm32f4::nvic_enable(stm32f4::kPositionIrq);
+  if (stm32f4::kHasPositionStart) stm32f4::nvic_enable(stm32f4::kPositionStartIrq);
 }
 
 void Stm32f4Backend::start_watchdog() {
@@ -235,6 +289,7 @@ void Stm32f4Backend::start_watchdog() {
 }
 
 void Stm32f4Backend::on_position(std::int32_t code) {
+  account_ticks(true);
   latched_ = {code, 0.0f, 0.0f, false};
   ++ticks_;
   ::aquaservo::hal::aquaservo_on_tick();  // board_concept.h; defined by the application

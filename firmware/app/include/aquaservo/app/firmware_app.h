@@ -49,6 +49,12 @@ class FirmwareApp {
       : board_(board), loop_(board),
         stamps_per_tick_(board.timestamp_hz() / hal::kTicksPerSecond), params_(flash_) {
     loop_.set_drive(false);  // the unsupervised ticks' gate: a control word opens it
+    // A board that can tell why it reset records it as the first fault-
+    // history entry: a watchdog reset must not look like a power-on.
+    if constexpr (requires(const B& b) { { b.reset_cause() } -> std::same_as<hal::ResetCause>; })
+      loop_.supervisor().record_reset(reset_code(board.reset_cause()));
+    if constexpr (requires(const B& b) { { b.on_backup_clock() } -> std::same_as<bool>; })
+      if (board.on_backup_clock()) loop_.supervisor().record_reset(supervisor::kBootBackupClock);
   }
 
   /// The parameter service (active set, its source), for tests and the shell.
@@ -127,6 +133,12 @@ class FirmwareApp {
   void tick_unsupervised(std::uint32_t due) { loop_.tick(due); }
   [[gnu::always_inline]] void tick_supervised(std::uint32_t due) {
     if (link_lost_) master_.control_word = supervisor::ControlWord::kRequestDisabled;
+    // A board that detects its own late ticks feeds the missed-tick
+    // monitor and the timing record's missed count.
+    if constexpr (requires(const B& b) { { b.missed_ticks() } -> std::same_as<std::uint32_t>; }) {
+      master_.missed_in_row = board_.missed_ticks();
+      if (master_.missed_in_row != 0) loop_.timing().add_missed(master_.missed_in_row);
+    }
     last_ = loop_.tick(ident_.before_tick(master_, loop_), due);
     ident_.after_tick(last_, loop_);
     ticked_ = true;
@@ -135,6 +147,16 @@ class FirmwareApp {
     if (telemetry_.ring().recording()) telemetry_.record(loop_, last_, status_word());
     master_.command_received = false;
     master_.setpoint_received = false;
+  }
+
+  static constexpr std::uint8_t reset_code(hal::ResetCause c) {
+    switch (c) {
+      case hal::ResetCause::kWatchdog: return supervisor::kResetWatchdog;
+      case hal::ResetCause::kBrownOut: return supervisor::kResetBrownOut;
+      case hal::ResetCause::kPowerOn: return supervisor::kResetPowerOn;
+      case hal::ResetCause::kOther: break;
+    }
+    return supervisor::kResetOther;
   }
 
   bool running() const { return loop_.fault() != loop::Fault::kNotConfigured; }
@@ -475,16 +497,21 @@ class FirmwareApp {
   // Parameter requests. Gains are designed on the board only where
   // on_config() may configure: the valve is not driven, no drive request
   // is pending, and no board-timed tick runs a configured loop. A store
-  // only needs the valve off: the flash erase stalls the CPU.
+  // needs the valve off (DISABLED, nothing pending): the flash erase
+  // stalls every fetch from flash, so the tick is masked for the store's
+  // duration (an erase of up to 0.5 s on the STM32F4; the board's flash
+  // driver reloads the watchdog from RAM meanwhile) and its missed ticks
+  // are not counted: they are ours, as in any masked section.
   void on_param(const protocol::Frame& f) {
     const bool off = !driving() && !master_requests_drive();
     const bool may_design = off && !(hardware_ticks_ && running());
-    send(params_.handle(f, may_design, off, [this](const params::Applied& a) {
+    const auto configure = [this](const params::Applied& a) {
       board_.mask_ticks(true);
       const core::ConfigError err = loop_.configure(a.config, a.gains, a.axis);
       board_.mask_ticks(false);
       return err == core::ConfigError::kOk;
-    }));
+    };
+    send(params_.handle(f, may_design, off, configure, [this](bool begin) { board_.mask_ticks(begin); }));
   }
 
   // Identification: a start only where a drive request would be taken by

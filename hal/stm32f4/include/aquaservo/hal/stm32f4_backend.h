@@ -1,19 +1,24 @@
 // Board backend for the STM32F407 at register level (RM0090 rev 19).
 //
-// Clock: the 16 MHz HSI, no PLL (the step needs a few hundred cycles of
-// the 16000 in a period; fewer clocks to configure, fewer to get wrong).
-// Tick: TIM2 update at 1 kHz; the position front end chosen at build time
-// (stm32f4_position.h) turns it into a position sample and runs the loop
-// through aquaservo_on_tick(): analog, ADC1 converts IN1 (PA1) n times on
-// TIM2 TRGO into DMA2 and the DMA's transfer-complete interrupt sums them;
-// ssi, the TIM2 update interrupt reads one SSI frame over SPI1. Valve: DAC channel 1 (PA4),
-// valve-card enable on PB0 (push-pull, external pull-down: off while the
-// pin floats at reset). IWDG: about 5 ms (3.4 ms at the fastest LSI),
-// started before the valve can first be enabled, refreshed by ticks that
-// met their deadline; in link mode (host-paced ticks, entered only on the
-// master's request) the valve-enable line stays low for good and the main
-// loop services the IWDG instead.
-// Link: USART2 (PA2 TX, PA3 RX, AF7) at 115200 8N1.
+// Clock: 128 MHz from the PLL (HSE crystal, or HSI by build option;
+// stm32f4_clock_tree.h). Tick: TIM2 update at 1 kHz; the position front
+// end chosen at build time (stm32f4_position.h) turns it into a position
+// sample and runs the loop through aquaservo_on_tick(): analog, ADC1
+// converts IN1 (PA1) n times on TIM2 TRGO into DMA2 (double-buffered) and
+// the DMA's transfer-complete interrupt sums them; ssi, the TIM2 update
+// interrupt starts one SSI frame clocked by DMA and the receive DMA's
+// transfer-complete interrupt decodes it. The backend tracks every tick's
+// due time in DWT cycles, so late and skipped ticks are measured. Valve:
+// DAC channel 1 (PA4), valve-card enable on PB0 (push-pull, external
+// pull-down: off while the pin floats at reset), read back from its input
+// register. IWDG: 3.4-9.4 ms over the LSI's range, started before the
+// valve can first be enabled, refreshed by ticks that met their deadline;
+// in link mode (host-paced ticks, entered only on the master's request)
+// the valve-enable line stays low for good and the main loop services the
+// IWDG instead (once per poll and per byte sent). Link: USART2 (PA2 TX,
+// PA3 RX with pull-up, AF7) at 115200 8N1, received by DMA into a ring.
+// Register access goes through stm32f4_mmio.h (fixed addresses on the
+// target, the register model on the host).
 #pragma once
 
 #include <cstddef>
@@ -21,6 +26,7 @@
 
 #include "aquaservo/hal/board_concept.h"
 #include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/hal/stm32f4_clock_tree.h"
 #include "aquaservo/hal/stm32f4_position.h"
 #include "aquaservo/hal/stm32f4_scaling.h"
 #include "aquaservo/protocol/messages.h"
@@ -31,10 +37,11 @@ namespace aquaservo::hal {
 /// methods marked "tick" run in the interrupt, the rest in main.
 class Stm32f4Backend {
  public:
-  static constexpr std::uint32_t kCoreHz = 16000000;  ///< HSI, the core and bus clock
+  static constexpr std::uint32_t kCoreHz = stm32f4::clock::kHclkHz;  ///< core clock, 128 MHz (PLL)
 
-  /// Clocks, pins (valve enable low first), DAC at its centre code, ADC
-  /// armed on the TIM2 trigger, USART2, DWT. Ticks start with
+  /// Reset cause, brown-out level, clocks, pins (valve enable low first),
+  /// DAC at its centre code, the front end armed on the TIM2 trigger,
+  /// USART2 and its receive ring, DWT. Ticks start with
   /// start_hardware_ticks().
   void init();
 
@@ -50,9 +57,9 @@ class Stm32f4Backend {
   void refresh_watchdog();
   /// ADC conversions (or link samples) since reset.
   Tick now_ticks() const { return ticks_; }
-  /// DWT cycle counter, 16 MHz core clock.
+  /// DWT cycle counter at the core clock.
   std::uint32_t timestamp() const;
-  /// 16 MHz.
+  /// kCoreHz.
   std::uint32_t timestamp_hz() const { return kCoreHz; }
   /// The image's position front end (stm32f4_position.h): summed 4-20 mA
   /// codes, or decoded SSI counts.
@@ -61,12 +68,13 @@ class Stm32f4Backend {
   DacScale valve_scale() const { return stm32f4::kValveDac; }
 
   // ---- hal::Board (board_concept.h); main context ----
-  /// One byte from USART2 if one waits (an overrun drops a byte: the
-  /// frame's CRC catches it); never blocks.
+  /// One byte from the USART2 receive ring (DMA1 stream 5) if one waits;
+  /// never blocks.
   bool serial_read(std::uint8_t& byte);
-  /// Sends n bytes on USART2, polling TXE (87 us per byte at 115200).
+  /// Sends n bytes on USART2, polling TXE (87 us per byte at 115200); in
+  /// link mode it reloads the IWDG before each byte.
   void serial_write(const std::uint8_t* data, std::size_t n);
-  /// Stops TIM2 and the ADC interrupt for good and drives the valve
+  /// Stops TIM2 and the tick interrupts for good and drives the valve
   /// enable low; from now on ticks come from host samples. True.
   bool enter_link_mode();
   /// Link mode only: stores the host's sample for the coming tick.
@@ -74,24 +82,38 @@ class Stm32f4Backend {
   /// Reloads a started IWDG from the main context (link mode, bench); not
   /// counted as a loop refresh.
   void service_watchdog();
-  /// Enables the ADC interrupt and starts TIM2; true.
+  /// Enables the tick interrupt(s) and starts TIM2; true.
   bool start_hardware_ticks();
-  /// Masks or unmasks the ADC interrupt in the NVIC.
+  /// Masks or unmasks the tick interrupt in the NVIC; unmasking drops a
+  /// sample that completed while masked (source flags, then the pending
+  /// latch) and resynchronises the tick accounting.
   void mask_ticks(bool masked);
-  /// Starts the IWDG at about 5 ms; it cannot be stopped again.
+  /// Starts the IWDG (3.4-9.4 ms over the LSI's range); it cannot be stopped again.
   void start_watchdog();
-  /// DAC output register (DOR1), PB0's output latch and the refresh count.
+  /// DAC output register (DOR1), PB0's pin level (IDR) and the refresh count.
   protocol::ObserveReply valve_readback() const;
   /// The same registers as the supervisor's valve read-back (DAC output
   /// monitor): DOR1 follows DHR12R1 one APB1 cycle after a write (no
-  /// trigger), PB0's latch follows the enable. Interrupt-safe (reads only).
+  /// trigger), PB0's input register follows the pin. Interrupt-safe (reads only).
   ValveReadback output_readback() const;
+  /// Why the chip reset, from RCC_CSR as init() found it (init() then
+  /// clears the flags with RMVF, so the next reset reports its own).
+  ResetCause reset_cause() const { return reset_cause_; }
+  /// True when the hse build found no crystal and runs the PLL from HSI
+  /// (same rates, the RC's accuracy); recorded in the fault history.
+  bool on_backup_clock() const { return backup_clock_; }
   /// Reported in the hello reply.
   protocol::BoardId board_id() const { return protocol::BoardId::kStm32f407; }
-  /// Tick context. Hardware ticks: the DWT count at TIM2's last update
-  /// event, which triggered the conversion (1 us resolution, TIM2's count);
-  /// link mode: now.
-  std::uint32_t tick_due_timestamp() const;
+  /// Tick context. Hardware ticks: the DWT count at the TIM2 update event
+  /// that triggered the first sequence this tick serves (the tick that was
+  /// due), tracked in core cycles from the timer's start: exact however
+  /// late the handler runs, as long as it is under 2^31 cycles (12 s at
+  /// 168 MHz). Link mode: now.
+  std::uint32_t tick_due_timestamp() const { return link_mode_ ? timestamp() : tick_due_; }
+  /// Tick context: ticks whose sequences completed and were not served
+  /// before this one (a handler late by k periods: k), for the
+  /// supervisor's missed-tick monitor. 0 in link mode.
+  std::uint32_t missed_ticks() const { return link_mode_ ? 0 : missed_; }
 
   /// A new position sample (a code, or kInvalidPositionCode): latches it
   /// and runs the tick. Called through position_ready() by the front end's
@@ -106,6 +128,12 @@ class Stm32f4Backend {
   bool hardware_ticks_ = false;
   bool watchdog_started_ = false;
   std::uint32_t watchdog_refreshes_ = 0;  // counts the loop's refresh calls
+  ResetCause reset_cause_ = ResetCause::kPowerOn;
+  bool backup_clock_ = false;
+  std::uint32_t next_due_ = 0;  // DWT count of the first trigger not served yet
+  std::uint32_t tick_due_ = 0;  // ... as this tick found it
+  std::uint32_t missed_ = 0;    // sequences this tick skipped
+  void account_ticks(bool serve);
 };
 
 /// Tick context only: the front end's interrupt hands over one position
