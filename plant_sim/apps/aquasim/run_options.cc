@@ -1,6 +1,8 @@
 #include "run_options.h"
 
 #include "aquaservo/params/design_check.h"
+#include "aquaservo/params/field_table.h"
+#include "aquaservo/plant_sim/sil_run.h"
 
 #include <cmath>
 #include <cstdio>
@@ -93,7 +95,6 @@ std::string scenario_notes() {
 }  // namespace
 
 cli::Command run_command(RunOptions& o) {
-  using L = core::ConfigLimits;
   core::ControllerConfig& c = o.spec.controller;
   plant_sim::ConverterOptions& conv = o.spec.converters;
   std::vector<Flag> flags = {
@@ -112,8 +113,10 @@ cli::Command run_command(RunOptions& o) {
       cli::number("--wn-scale", "S", "x wn", o.spec.scales.wn, 0.5, 2.0, "linear plant: natural frequency as a multiple of the model's"),
       cli::number("--kqa-scale", "S", "x Kqa", o.spec.scales.kqa, 0.5, 2.0, "linear plant: velocity gain as a multiple of the model's"),
       cli::number("--delta-scale", "S", "x delta", o.spec.scales.delta, 0.1, 10.0, "linear plant: damping ratio as a multiple of the model's"),
-      cli::number("--observer-x0", "M", "m", c.observer_x0_m, L::kMinPositionM, L::kMaxPositionM,
-                  "observer's initial position estimate")
+      cli::number("--observer-x0", "M", "m", c.observer_x0_m, params::kFields[params::find_field("stroke.min_m")].min,
+                  params::kFields[params::find_field("stroke.max_m")].max,
+                  "observer's initial position estimate, inside limits.soft_min_m..soft_max_m of the parameter "
+                  "set (default 0 to 0.5 m)")
           .also([&c] { c.observer_x0_given = true; })
           .defaults_to("the first measured position"),
       cli::number("--duration", "S", "s", o.duration_s, 0.001, 60.0, "simulated time"),
@@ -151,13 +154,14 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
   if (o.csv_path == "-" && o.json_path == "-")
     throw cli::UsageError("--json: --csv already writes to stdout");
   o.spec.ticks = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));
-  finish_setpoint(o);
+  // The controller flags are fields of the parameter set; without --params
+  // the run keeps the compiled-in design (every paper result unchanged).
+  // Its soft limits bound every position the line gives.
+  const params::ParamSet set = o.params.resolve();
+  finish_setpoint(o, set.soft_min_m, set.soft_max_m);
   if ((!o.pil_elf.empty() || !o.serial_device.empty()) &&
       (o.sine_given || !o.trajectory_path.empty()))
     throw cli::UsageError("--sine/--trajectory stream the reference from the host: SIL only (no --pil/--serial)");
-  // The controller flags are fields of the parameter set; without --params
-  // the run keeps the compiled-in design (every paper result unchanged).
-  const params::ParamSet set = o.params.resolve();
   core::ControllerConfig& c = o.spec.controller;
   c.estimator = static_cast<core::Estimator>(set.design_estimator);
   c.design = static_cast<core::Design>(set.design_feedback);
@@ -172,6 +176,15 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
       throw cli::UsageError("--params: the run's start or target lies outside limits.soft_min_m..soft_max_m");
     if (!o.noise_given) o.spec.converters.noise_std_m = set.sensor_noise_std_m;
     o.spec.axis = set;
+    // The host sensors span the set's stroke (the loop reads them with the
+    // backend's scale, which is theirs); the board's analog front end
+    // spans its own 0..0.5 m.
+    o.spec.converters = plant_sim::converters_of(o.spec);
+    if (o.spec.converters.sensor == plant_sim::PositionSensor::kAnalog &&
+        (set.stroke_min_m != 0.0 || set.stroke_max_m != 0.5))
+      throw cli::UsageError("--sensor analog: the board's 4-20 mA front end spans 0..0.5 m, the parameter set's "
+                            "stroke is " + cli::shortest(set.stroke_min_m) + ".." + cli::shortest(set.stroke_max_m) +
+                            " m");
     // --plant nonlinear simulates the file's cylinder, never silently the default one.
     if (o.spec.plant == plant_sim::PlantKind::kNonlinear) {
       std::string why;
@@ -197,6 +210,8 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
   // on the target; the pole-placement default stays as it was.
   if (o.spec.supervised && c.observer_gain == core::ObserverGain::kKalman)
     o.spec.supervisor = plant_sim::supervisor_config_for(c, o.spec.converters.noise_std_m);
+  // The supervisor watches the set's stroke and soft limits (SIL and PIL).
+  o.spec.supervisor = plant_sim::supervisor_of(o.spec);
   return true;
 }
 

@@ -1,13 +1,20 @@
 #include "setpoint_flags.h"
 
 #include "aquaservo/cli/numbers.h"
+#include "aquaservo/params/field_table.h"
 
 namespace aquaservo::aquasim {
 namespace {
 
 using cli::Flag;
-using L = core::ConfigLimits;
 using R = motion::LimitRanges;
+
+// The widest position the field table lets a stroke reach, metres (-2..2):
+// what a position flag accepts at parse time. The parameter set's soft
+// limits, known once the whole line is, are checked in finish_setpoint().
+const double kLowestM = params::kFields[params::find_field("stroke.min_m")].min;
+const double kHighestM = params::kFields[params::find_field("stroke.max_m")].max;
+const std::string kSoftHelp = "inside limits.soft_min_m..soft_max_m of the parameter set (default 0 to 0.5 m)";
 
 // "A:B" split at the one colon into two plain decimal numbers.
 bool pair_of(const std::string& v, double& a, double& b) {
@@ -45,11 +52,11 @@ std::vector<Flag> setpoint_flags(RunOptions& o) {
   plant_sim::SetpointSpec& s = o.spec.setpoint;
   motion::Limits& lim = s.limits;
   return {
-      cli::number("--start", "M", "m", s.start_m, L::kMinPositionM, L::kMaxPositionM,
-                  "start position, plant at rest (with --target, --sine)")
+      cli::number("--start", "M", "m", s.start_m, kLowestM, kHighestM,
+                  "start position, plant at rest (with --target, --sine); " + kSoftHelp)
           .also([&o] { o.start_given = true; }),
-      cli::number("--target", "M", "m", s.target_m, L::kMinPositionM, L::kMaxPositionM,
-                  "move from --start to here: S-curve profile + feedforward (see --profile)")
+      cli::number("--target", "M", "m", s.target_m, kLowestM, kHighestM,
+                  "move from --start to here: S-curve profile + feedforward (see --profile); " + kSoftHelp)
           .also([&o] { o.target_given = true; })
           .defaults_to("none"),
       cli::choice_flag("--profile", {"s-curve", "step"}, 0,
@@ -61,32 +68,40 @@ std::vector<Flag> setpoint_flags(RunOptions& o) {
                   "profile acceleration limit (default 0.5 Kqa 10 V wn)"),
       cli::number("--max-jerk", "MPS3", "m/s^3", lim.jerk_mps3, R::kMinJerkMps3, R::kMaxJerkMps3,
                   "profile jerk limit (default 0.5 Kqa 10 V wn^2)"),
-      pair_flag("--then", "T_S:M", "T_S in (0, 60] s, M in [0, 0.5] m",
-                "with --target: at time T_S re-target the running profile to M (repeatable, ascending)",
+      pair_flag("--then", "T_S:M", "T_S in (0, 60] s, M in [-2, 2] m",
+                "with --target: at time T_S re-target the running profile to M (repeatable, ascending); M " +
+                    kSoftHelp,
                 [&o](double t, double m) {
-                  if (!(t > 0.0 && t <= 60.0) || !(m >= L::kMinPositionM && m <= L::kMaxPositionM))
+                  if (!(t > 0.0 && t <= 60.0) || !(m >= kLowestM && m <= kHighestM))
                     return false;
                   o.then.emplace_back(t, static_cast<float>(m));
                   return true;
                 })
           .repeats(),
-      pair_flag("--sine", "AMPLITUDE_M:FREQ_HZ", "AMPLITUDE_M in (0, 0.25] m, FREQ_HZ in (0, 50] Hz",
-                "reference --start + A sin(2 pi f t), with feedforward",
+      pair_flag("--sine", "AMPLITUDE_M:FREQ_HZ", "AMPLITUDE_M in (0, 2] m, FREQ_HZ in (0, 50] Hz",
+                "reference --start + A sin(2 pi f t), with feedforward; --start +- A " + kSoftHelp,
                 [&o](double a, double f) {
-                  if (!(a > 0.0 && a <= 0.25) || !(f > 0.0 && f <= 50.0)) return false;
+                  if (!(a > 0.0 && a <= 2.0) || !(f > 0.0 && f <= 50.0)) return false;
                   o.spec.setpoint.sine_amplitude_m = a;
                   o.spec.setpoint.sine_freq_hz = f;
                   o.sine_given = true;
                   return true;
                 }),
       cli::text("--trajectory", "FILE.csv", o.trajectory_path,
-                "a CSV of t_s,r_m rows (optional header t,r): finite, t >= 0 strictly increasing, r in [0, 0.5] m",
+                "a CSV of t_s,r_m rows (optional header t,r): finite, t >= 0 strictly increasing, r " + kSoftHelp,
                 "follow the recorded reference (linear between rows), with feedforward", nullptr),
   };
 }
 
-void finish_setpoint(RunOptions& o) {
+void finish_setpoint(RunOptions& o, double soft_min_m, double soft_max_m) {
   plant_sim::SetpointSpec& s = o.spec.setpoint;
+  const auto inside = [&](double x) { return x >= soft_min_m && x <= soft_max_m; };
+  const std::string limits = "limits.soft_min_m..soft_max_m [" + cli::shortest(soft_min_m) + ", " +
+                             cli::shortest(soft_max_m) + "] m of the parameter set";
+  const auto check = [&](bool given, const char* flag, double x) {
+    if (given && !inside(x))
+      refuse_line(std::string(flag) + ": " + cli::shortest(x) + " m lies outside " + limits);
+  };
   const int sources = int(o.scenario_given) + int(o.target_given) + int(o.sine_given) +
                       int(!o.trajectory_path.empty());
   if (sources != 1)
@@ -101,6 +116,10 @@ void finish_setpoint(RunOptions& o) {
                               s.limits.accel_mps2 != d.accel_mps2 || s.limits.jerk_mps3 != d.jerk_mps3;
   if (limits_changed && !moving)
     refuse_line("--max-velocity/--max-accel/--max-jerk: only with --target and the s-curve profile");
+  check(o.start_given, "--start", s.start_m);
+  check(o.target_given, "--target", s.target_m);
+  for (const auto& tm : o.then) check(true, "--then", tm.second);
+  check(o.spec.controller.observer_x0_given, "--observer-x0", o.spec.controller.observer_x0_m);
   if (o.scenario_given) {
     s.kind = plant_sim::SetpointKind::kScenario;
   } else if (o.target_given) {
@@ -114,12 +133,12 @@ void finish_setpoint(RunOptions& o) {
     }
   } else if (o.sine_given) {
     s.kind = plant_sim::SetpointKind::kSine;
-    if (s.start_m - s.sine_amplitude_m < L::kMinPositionM || s.start_m + s.sine_amplitude_m > L::kMaxPositionM)
-      refuse_line("--sine: --start +- amplitude leaves the stroke [0, 0.5] m");
+    if (!inside(s.start_m - s.sine_amplitude_m) || !inside(s.start_m + s.sine_amplitude_m))
+      refuse_line("--sine: --start +- amplitude leaves " + limits);
   } else {
     s.kind = plant_sim::SetpointKind::kTrajectory;
     std::string err;
-    if (!plant_sim::load_trajectory(o.trajectory_path, L::kMinPositionM, L::kMaxPositionM, s.trajectory, err))
+    if (!plant_sim::load_trajectory(o.trajectory_path, soft_min_m, soft_max_m, s.trajectory, err))
       refuse_line("--trajectory: " + err);
     s.start_m = s.trajectory.front().r_m;
   }

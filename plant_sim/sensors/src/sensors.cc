@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "aquaservo/core/config.h"
 #include "aquaservo/hal/ssi_frame.h"
 #include "aquaservo/hal/stm32f4_scaling.h"
 #include "aquaservo/plant_sim/analog_transmitter.h"
@@ -13,11 +12,16 @@ namespace aquaservo::plant_sim {
 hal::AdcScale adc_scale_for(const ConverterOptions& o) {
   if (o.sensor == PositionSensor::kAnalog)
     return hal::stm32f4::oversampled(hal::stm32f4::kPositionAdc, o.oversampling);
-  if (o.sensor == PositionSensor::kSsi) return ssi_position_scale(o.ssi_resolution_m);
-  if (o.adc_bits == 0) return hal::kIdealAdc;
+  if (o.sensor == PositionSensor::kSsi)
+    return ssi_position_scale(o.ssi_resolution_m, o.stroke_min_m, o.stroke_max_m);
+  // The span in float as the compiled-in limits give it: 0.5f - 0.0f for
+  // the default stroke, so its scales are bit-identical to kIdealAdc and
+  // to the N-bit converter over 0..0.5 m.
+  const float span_m = static_cast<float>(o.stroke_max_m) - static_cast<float>(o.stroke_min_m);
+  const float offset_m = static_cast<float>(o.stroke_min_m);
+  if (o.adc_bits == 0) return {span_m / 1073741824.0f, offset_m, 0, 1073741824};
   const std::int32_t full = (std::int32_t{1} << o.adc_bits) - 1;
-  const float span_m = core::ConfigLimits::kMaxPositionM - core::ConfigLimits::kMinPositionM;
-  return {span_m / static_cast<float>(full), core::ConfigLimits::kMinPositionM, 0, full};
+  return {span_m / static_cast<float>(full), offset_m, 0, full};
 }
 
 hal::DacScale dac_scale_for(const ConverterOptions& o) {
@@ -59,7 +63,9 @@ std::int32_t SensorModel::position_code(double y_m) {
       have_previous_ = true;
       const double seen = y_m - f * (y_m - prev);
       const hal::SsiFormat fmt{options_.ssi_frame_bits, options_.ssi_gray};
-      return hal::decode_ssi(ssi_transducer_word(seen, options_.ssi_resolution_m, fmt), fmt);
+      return hal::decode_ssi(
+          ssi_transducer_word(seen, options_.ssi_resolution_m, fmt, options_.stroke_min_m, options_.stroke_max_m),
+          fmt);
     }
     case PositionSensor::kIdeal: break;
   }

@@ -12,11 +12,38 @@
 
 namespace aquaservo::plant_sim {
 
+namespace {
+
+// The loop's axis limits of a parameter set (the fields apply_stroke() reads).
+loop::Axis stroke_axis(const params::ParamSet& p) {
+  loop::Axis a{};
+  a.stroke_min_m = static_cast<float>(p.stroke_min_m);
+  a.stroke_max_m = static_cast<float>(p.stroke_max_m);
+  a.setpoint_min_m = static_cast<float>(p.soft_min_m);
+  a.setpoint_max_m = static_cast<float>(p.soft_max_m);
+  return a;
+}
+
+}  // namespace
+
+ConverterOptions converters_of(const RunSpec& spec) {
+  ConverterOptions c = spec.converters;
+  if (spec.axis) {
+    c.stroke_min_m = spec.axis->stroke_min_m;
+    c.stroke_max_m = spec.axis->stroke_max_m;
+  }
+  return c;
+}
+
+supervisor::SupervisorConfig supervisor_of(const RunSpec& spec) {
+  return spec.axis ? loop::with_stroke(spec.supervisor, stroke_axis(*spec.axis)) : spec.supervisor;
+}
+
 Trace run_sil(const RunSpec& spec) {
   const core::ControllerConfig cfg = controller_config(spec);
   const std::unique_ptr<PlantModel> owned = make_plant(spec);
   PlantModel& plant = *owned;
-  hal::HostSimBackend backend(plant, spec.converters);
+  hal::HostSimBackend backend(plant, converters_of(spec));
   FaultInjector faults(spec.faults, backend.position_scale(), spec.fault_seed);
   if (spec.supervised) backend.set_faults(&faults);
   loop::ControlLoop<hal::HostSimBackend> control(backend);
@@ -38,7 +65,7 @@ Trace run_sil(const RunSpec& spec) {
   }
   if (err != core::ConfigError::kOk)
     throw std::invalid_argument("run_sil: the run's controller configuration does not validate");
-  if (spec.supervised && !control.supervisor().configure(spec.supervisor))
+  if (spec.supervised && !control.supervisor().configure(supervisor_of(spec)))
     throw std::invalid_argument("run_sil: the run's supervisor configuration does not validate");
   if (!spec.supervised && !spec.faults.empty())
     throw std::invalid_argument("run_sil: fault injection needs a supervised run");

@@ -364,12 +364,11 @@ class FirmwareApp {
 
   // Taken by the next tick; the supervisor acknowledges it in the status
   // word (ACTIVE and inside the soft limits) or refuses it (limit bit).
-  // Outside the stroke it is refused here already.
+  // Outside the axis's stroke (its parameter set's) it is refused here already.
   void on_setpoint(const protocol::Frame& f) {
     protocol::Setpoint s{};
     if (!protocol::decode(f, s)) return reply_status(f.type, Status::kBadFrame, 0);
-    if (!core::in_range(s.setpoint_m, core::ConfigLimits::kMinPositionM,
-                        core::ConfigLimits::kMaxPositionM))
+    if (!core::in_range(s.setpoint_m, loop_.axis().stroke_min_m, loop_.axis().stroke_max_m))
       return reply_status(f.type, Status::kBadValue, 0);
     if (unsupervised_ || state() != State::kActive)
       return reply_status(f.type, protocol::kBadState, state_byte());

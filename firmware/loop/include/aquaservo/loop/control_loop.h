@@ -13,6 +13,7 @@
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/ident/experiment.h"
 #include "aquaservo/motion/generator.h"
+#include "aquaservo/loop/axis.h"
 #include "aquaservo/loop/supervisor_io.h"
 #include "aquaservo/supervisor/defaults.h"
 #include "aquaservo/supervisor/innovation_bound.h"
@@ -29,32 +30,6 @@ enum class Fault : std::uint8_t {
   kRatesMissing,     ///< measured estimator on a backend without rate sensors
   kRatesInvalid,     ///< velocity/acceleration sample NaN or beyond physical bounds
   kFaultCodes,       ///< not a fault: one past the last code (hosts check replies with it)
-};
-
-/// How one axis is mounted, from its parameter set: where setpoints may go,
-/// how the valve is wired and, optionally, the position sensor's own
-/// scaling instead of the board's. The defaults are the compiled-in axis.
-struct Axis {
-  float setpoint_min_m = core::ConfigLimits::kMinPositionM;  ///< lowest accepted setpoint
-  float setpoint_max_m = core::ConfigLimits::kMaxPositionM;  ///< highest accepted setpoint
-  float valve_sign = 1.0f;  ///< +1, or -1 for a valve wired reversed (applied at the output)
-  /// Direction compensation of a single-rod cylinder's flow gain, applied
-  /// at the output before the sign: u > 0 (extend) x valve_extend_scale,
-  /// u < 0 x valve_retract_scale. 1 and 1 (the default) change no bit.
-  float valve_extend_scale = 1.0f;
-  float valve_retract_scale = 1.0f;  ///< see valve_extend_scale
-  /// Optional integral action of the outer loop, as a setpoint trim: each
-  /// setpoint-mode tick with |r - y| < integral_band_m the trim grows by
-  /// integral_per_tick (r - y), bounded by +-integral_limit_m, and the
-  /// controller is given r + trim (the paper's law is unchanged; it is
-  /// Kp (r - y) + Kp wi integral(r - y) - K xh). 0 (the default): off, and
-  /// the setpoint is never touched.
-  float integral_per_tick = 0.0f;
-  float integral_band_m = 0.0f;   ///< see integral_per_tick
-  float integral_limit_m = 0.0f;  ///< see integral_per_tick
-  bool sensor_scale_given = false;  ///< true: position = sensor_offset_m + code x sensor_m_per_count
-  float sensor_m_per_count = 0.0f;  ///< sensor scale when given
-  float sensor_offset_m = 0.0f;     ///< sensor offset when given
 };
 
 /// Control loop bound to one HAL backend. Single-context: tick() runs in the
@@ -85,53 +60,20 @@ class ControlLoop {
     if (err != core::ConfigError::kOk) return err;
     const core::StepGains<float> gains = core::make_step_gains<float>(cfg, design);
     if (!gains.ok) return core::ConfigError::kKalmanDesign;
-    return configure(cfg, gains, Axis{});
+    return configure(cfg, gains, Axis{}, false);
   }
 
   /// As configure(cfg) with gains designed elsewhere (a checked parameter
   /// set, params::check_design) and that set's axis. cfg's positions are
-  /// checked against the axis's setpoint range.
+  /// checked against the axis's setpoint range; the supervisor takes the
+  /// axis's end stops and soft limits (apply_stroke()).
   core::ConfigError configure(const core::ControllerConfig& cfg, const core::StepGains<float>& gains,
                               const Axis& axis) {
-    const core::ConfigError err = core::validate(cfg, axis.setpoint_min_m, axis.setpoint_max_m);
-    if (err != core::ConfigError::kOk) return err;
-    if (!gains.ok) return core::ConfigError::kKalmanDesign;
-    axis_ = axis;
-    adc_ = backend_.position_scale();
-    if (axis.sensor_scale_given) {
-      adc_.metres_per_count = axis.sensor_m_per_count;
-      adc_.offset_m = axis.sensor_offset_m;
-    }
-    controller_ = core::Controller<float>(cfg, gains);
-    // Kalman observer: the innovation monitor normalises by the design's
-    // own innovation variance S (docs/supervisor.md, "Innovation"). Any
-    // other design gets back the scale it had before a Kalman design
-    // replaced it, unless the master has set one since.
-    supervisor::SupervisorConfig sc = supervisor_.config();
-    if (gains.innovation_var_m2 > 0.0) {
-      const float kalman_sigma_m = static_cast<float>(
-          supervisor::kalman_innovation_sigma_m(gains.innovation_var_m2, supervisor::kKalmanInnovationModelFloorM));
-      if (!kalman_sigma_set_ || sc.innovation_sigma_m != kalman_sigma_m_) own_sigma_m_ = sc.innovation_sigma_m;
-      sc.innovation_sigma_m = kalman_sigma_m;
-      // Refused only while the valve is driven, where no configure() comes.
-      if (supervisor_.configure(sc)) {
-        kalman_sigma_set_ = true;
-        kalman_sigma_m_ = kalman_sigma_m;
-      }
-    } else if (kalman_sigma_set_) {
-      if (sc.innovation_sigma_m == kalman_sigma_m_) {
-        sc.innovation_sigma_m = own_sigma_m_;
-        supervisor_.configure(sc);
-      }
-      kalman_sigma_set_ = false;
-    }
-    set_mode_setpoint(cfg.setpoint_m);
-    estimator_ = cfg.estimator;
-    setpoint_m_ = cfg.setpoint_m;
-    fault_ = Fault::kNone;
-    trim_m_ = 0.0f;
-    return err;
+    return configure(cfg, gains, axis, true);
   }
+
+  /// The axis of the last successful configure().
+  const Axis& axis() const { return axis_; }
 
   /// Output gate of the unsupervised tick: on (the default, as the
   /// simulator and the contract use the loop) the tick drives the valve;
@@ -348,6 +290,60 @@ class ControlLoop {
   Fault fault() const { return fault_; }
 
  private:
+  // configure(cfg, gains, axis); set_stroke: the supervisor takes the
+  // axis's stroke and soft limits (a parameter set's axis).
+  core::ConfigError configure(const core::ControllerConfig& cfg, const core::StepGains<float>& gains,
+                              const Axis& axis, bool set_stroke) {
+    const core::ConfigError err = core::validate(cfg, axis.setpoint_min_m, axis.setpoint_max_m);
+    if (err != core::ConfigError::kOk) return err;
+    if (!gains.ok) return core::ConfigError::kKalmanDesign;
+    axis_ = axis;
+    adc_ = backend_.position_scale();
+    if (axis.sensor_scale_given) {
+      adc_.metres_per_count = axis.sensor_m_per_count;
+      adc_.offset_m = axis.sensor_offset_m;
+    }
+    controller_ = core::Controller<float>(cfg, gains);
+    supervisor::SupervisorConfig sc = supervisor_.config();
+    // The stroke the supervisor watches is the axis's. A plain configure()
+    // (the compiled-in axis) keeps soft limits a master has set, unless a
+    // parameter set had changed the end stops: then the compiled-in ones
+    // come back with their soft limits.
+    if (set_stroke || sc.stroke_min_m != axis.stroke_min_m || sc.stroke_max_m != axis.stroke_max_m) {
+      const supervisor::SupervisorConfig stroked = with_stroke(sc, axis);
+      const bool same = stroked.stroke_min_m == sc.stroke_min_m && stroked.stroke_max_m == sc.stroke_max_m &&
+                        stroked.soft_min_m == sc.soft_min_m && stroked.soft_max_m == sc.soft_max_m;
+      if (!same && supervisor_.configure(stroked)) sc = stroked;  // refused only while the valve is driven
+    }
+    // Kalman observer: the innovation monitor normalises by the design's
+    // own innovation variance S (docs/supervisor.md, "Innovation"). Any
+    // other design gets back the scale it had before a Kalman design
+    // replaced it, unless the master has set one since.
+    if (gains.innovation_var_m2 > 0.0) {
+      const float kalman_sigma_m = static_cast<float>(
+          supervisor::kalman_innovation_sigma_m(gains.innovation_var_m2, supervisor::kKalmanInnovationModelFloorM));
+      if (!kalman_sigma_set_ || sc.innovation_sigma_m != kalman_sigma_m_) own_sigma_m_ = sc.innovation_sigma_m;
+      sc.innovation_sigma_m = kalman_sigma_m;
+      // Refused only while the valve is driven, where no configure() comes.
+      if (supervisor_.configure(sc)) {
+        kalman_sigma_set_ = true;
+        kalman_sigma_m_ = kalman_sigma_m;
+      }
+    } else if (kalman_sigma_set_) {
+      if (sc.innovation_sigma_m == kalman_sigma_m_) {
+        sc.innovation_sigma_m = own_sigma_m_;
+        supervisor_.configure(sc);
+      }
+      kalman_sigma_set_ = false;
+    }
+    set_mode_setpoint(cfg.setpoint_m);
+    estimator_ = cfg.estimator;
+    setpoint_m_ = cfg.setpoint_m;
+    fault_ = Fault::kNone;
+    trim_m_ = 0.0f;
+    return err;
+  }
+
   // The tick body from its start timestamp t0; false on a faulted tick.
   bool run(std::uint32_t t0) {
     const hal::SensorSample s = backend_.read_sensors();

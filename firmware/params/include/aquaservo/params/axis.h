@@ -16,7 +16,7 @@ struct Applied {
   DesignCheck check;                ///< the design and its verdict
   core::ControllerConfig config{};  ///< estimator, design, Kp, p_f, setpoint, observer start
   core::StepGains<float> gains{};   ///< valid when check.ok()
-  loop::Axis axis{};                ///< soft limits, valve sign, sensor scaling
+  loop::Axis axis{};                ///< stroke, soft limits, valve sign, sensor scaling
 };
 
 /// Designs and checks p into a (in place: the target keeps it static);
@@ -35,6 +35,8 @@ constexpr void apply(const ParamSet& p, const core::ControllerConfig& run, Appli
   a.config.disturbance_v_rt_hz = a.check.config.disturbance_v_rt_hz;
   if (!a.check.ok()) return;
   a.gains = step_gains<float>(a.check, p);
+  a.axis.stroke_min_m = static_cast<float>(p.stroke_min_m);
+  a.axis.stroke_max_m = static_cast<float>(p.stroke_max_m);
   a.axis.setpoint_min_m = static_cast<float>(p.soft_min_m);
   a.axis.setpoint_max_m = static_cast<float>(p.soft_max_m);
   a.axis.valve_sign = static_cast<float>(p.valve_sign);

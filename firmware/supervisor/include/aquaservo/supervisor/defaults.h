@@ -35,6 +35,8 @@ constexpr SupervisorConfig default_config() {
   set(Monitor::kMissedTicks, 3.0f, 1, Reaction::kDisable);
   set(Monitor::kLinkTimeout, 0.0f, 50, Reaction::kHold);
   set(Monitor::kValveDirection, 1.0e-4f, 1, Reaction::kDisable);
+  c.stroke_min_m = 0.0f;  // the compiled-in axis; a parameter set's comes with loop::apply_stroke()
+  c.stroke_max_m = 0.5f;
   c.soft_min_m = 0.002f;
   c.soft_max_m = 0.498f;
   c.following_speed_mps = 0.05f;

@@ -32,13 +32,16 @@ struct SupervisorConfig {
   ///   kFrozenSensor   metres the estimate travels while the code stays unchanged
   ///   kInnovation     CUSUM alarm level h on z = (nu / innovation_sigma_m)^2
   ///   kFollowingError window half-width, metres
-  ///   kStrokeLimit    metres beyond a soft limit tolerated (0: at the limit)
+  ///   kStrokeLimit    metres beyond a soft limit tolerated (0: at the limit);
+  ///                   at most half the way from either soft limit to its end stop
   ///   kValveOutput    DAC read-back difference tolerated, counts
   ///   kOverrun        compute time as a fraction of the period (1: the period)
   ///   kMissedTicks    ticks missed in a row that count as a violation
   ///   kLinkTimeout    unused (0); debounce_ticks is the timeout
   ///   kValveDirection metres travelled against a sustained valve command (CUSUM level)
   std::array<MonitorConfig, kMonitorCount> monitors{};
+  float stroke_min_m = 0.0f;            ///< retracted end stop, metres (the axis's parameter set)
+  float stroke_max_m = 0.5f;            ///< extended end stop, metres (the axis's parameter set)
   float soft_min_m = 0.0f;              ///< lower soft stroke limit, metres
   float soft_max_m = 0.5f;              ///< upper soft stroke limit, metres
   float following_speed_mps = 0.05f;    ///< slowest speed the tube reference moves toward r
@@ -54,7 +57,7 @@ enum class SupervisorConfigError : std::uint8_t {
   kDebounce,        ///< debounce_ticks 0 or above kMaxDebounceTicks
   kReaction,        ///< not HOLD or DISABLE, or HOLD where holding is unsafe
   kDisabledMonitor, ///< the position-input monitor may not be switched off
-  kSoftLimits,      ///< soft limits NaN, outside the stroke or min >= max
+  kSoftLimits,      ///< stroke or soft limits NaN, out of order or outside the stroke
   kFollowingSpeed,  ///< following_speed_mps NaN or outside (0, valve speed limit]
   kInnovationScale, ///< innovation_sigma_m or innovation_drift NaN or out of range
   kSensorNoise,     ///< sensor_noise_m NaN or outside [0, 10 mm]
@@ -69,8 +72,11 @@ struct SupervisorConfigCheck {
 /// Accepted ranges of the supervisor configuration.
 struct SupervisorLimits {
   static constexpr std::uint16_t kMaxDebounceTicks = 10000;  ///< 10 s at 1 kHz (2x fits the 16-bit counter)
-  static constexpr float kStrokeMinM = 0.0f;                 ///< cylinder stroke, retracted end
-  static constexpr float kStrokeMaxM = 0.5f;                 ///< cylinder stroke, extended end
+  /// Widest stroke a parameter set may give (stroke.min_m / stroke.max_m
+  /// of the field table), metres; each axis's own end stops are
+  /// SupervisorConfig::stroke_min_m / stroke_max_m.
+  static constexpr float kStrokeLowestM = -2.0f;
+  static constexpr float kStrokeHighestM = 2.0f;  ///< see kStrokeLowestM
   static constexpr float kValveSpeedLimitMps = 0.1f;         ///< Kqa * 10 V at the nominal plant
   /// Upper bound of each monitor's threshold. The lower bound is 0, or 1
   /// for kOverrun and kMissedTicks; an upper bound of 0 means "unused,
@@ -116,9 +122,18 @@ constexpr SupervisorConfigCheck validate(const SupervisorConfig& c) {
     if (r > 1 || (mc.reaction == Reaction::kHold && hold_forbidden(m))) return {E::kReaction, m};
     if (!mc.enabled && m == Monitor::kPositionInput) return {E::kDisabledMonitor, m};
   }
-  if (!within(c.soft_min_m, L::kStrokeMinM, L::kStrokeMaxM) ||
-      !within(c.soft_max_m, L::kStrokeMinM, L::kStrokeMaxM) || !(c.soft_min_m < c.soft_max_m))
+  if (!within(c.stroke_min_m, L::kStrokeLowestM, L::kStrokeHighestM) ||
+      !within(c.stroke_max_m, L::kStrokeLowestM, L::kStrokeHighestM) || !(c.stroke_min_m < c.stroke_max_m) ||
+      !within(c.soft_min_m, c.stroke_min_m, c.stroke_max_m) ||
+      !within(c.soft_max_m, c.stroke_min_m, c.stroke_max_m) || !(c.soft_min_m < c.soft_max_m))
     return {E::kSoftLimits, Monitor::kStrokeLimit};
+  // The stroke monitor trips at soft limit + tolerance; the piston still
+  // travels while the fault reaction closes the valve, so the trip point
+  // keeps at least as far again from the end stop (docs/supervisor.md).
+  const float stroke_tolerance_m = c.monitors[static_cast<std::size_t>(Monitor::kStrokeLimit)].threshold;
+  if (!(2.0f * stroke_tolerance_m <= c.soft_min_m - c.stroke_min_m) ||
+      !(2.0f * stroke_tolerance_m <= c.stroke_max_m - c.soft_max_m))
+    return {E::kThreshold, Monitor::kStrokeLimit};
   if (!(c.following_speed_mps > 0.0f) || !(c.following_speed_mps <= L::kValveSpeedLimitMps))
     return {E::kFollowingSpeed, Monitor::kFollowingError};
   if (!within(c.innovation_sigma_m, 1e-9f, 0.01f) || !within(c.innovation_drift, 1.0f, 100.0f))

@@ -34,10 +34,16 @@ struct ConverterOptions {
   bool ssi_gray = true;      ///< ssi: Gray (true) or binary position code
   double ssi_resolution_m = 1e-6;  ///< ssi: metres per count, 1e-6..5e-6
   double ssi_latency_us = 0.0;     ///< ssi: transducer's sampling latency, 0..1000 us
+  /// The stroke the ideal, quantised and SSI sensors span, metres (the
+  /// parameter set's stroke.min_m..stroke.max_m; default the compiled-in
+  /// 0..0.5 m, whose scales are exactly hal::kIdealAdc and the board's).
+  double stroke_min_m = 0.0;
+  double stroke_max_m = 0.5;  ///< see stroke_min_m
 };
 
-/// ADC scaling for the options: ideal or an N-bit unipolar converter over
-/// the 0..0.5 m stroke.
+/// ADC scaling for the options: ideal (2^30 counts) or an N-bit unipolar
+/// converter over the options' stroke, the SSI transducer over it, or the
+/// board's analog front end (its own 0..0.5 m).
 hal::AdcScale adc_scale_for(const ConverterOptions& o);
 
 /// DAC scaling for the options: ideal or an N-bit unipolar converter whose

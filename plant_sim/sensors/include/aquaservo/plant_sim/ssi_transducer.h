@@ -17,16 +17,20 @@ namespace aquaservo::plant_sim {
 /// data line stuck low, lies outside the stroke.
 inline constexpr double kSsiZeroOffsetM = hal::stm32f4::kSsiZeroOffsetM;
 /// Measuring length beyond the stroke's end, metres. Outside
-/// [-kSsiZeroOffsetM, 0.5 + kSsiOverTravelM] the magnet is lost: the
+/// [stroke_min - kSsiZeroOffsetM, stroke_max + kSsiOverTravelM] the magnet is lost: the
 /// transducer sets its error bit and sends count 0.
 inline constexpr double kSsiOverTravelM = 0.025;
 
 /// The position scaling of an SSI transducer of this resolution over the
-/// 0..0.5 m stroke (hal::ssi_scale with kSsiZeroOffsetM).
-hal::AdcScale ssi_position_scale(double metres_per_count);
+/// stroke [stroke_min_m, stroke_max_m] (default the compiled-in 0..0.5 m):
+/// hal::ssi_scale with count 0 kSsiZeroOffsetM before stroke_min_m.
+hal::AdcScale ssi_position_scale(double metres_per_count, double stroke_min_m = 0.0,
+                                 double stroke_max_m = 0.5);
 
-/// The SPI word for position y_m: count = nearest (y + offset) / res,
-/// error bit and count 0 outside the measuring length.
-std::uint32_t ssi_transducer_word(double y_m, double metres_per_count, const hal::SsiFormat& f);
+/// The SPI word for position y_m: count = nearest (y - stroke_min + offset)
+/// / res, error bit and count 0 outside the measuring length
+/// [stroke_min - kSsiZeroOffsetM, stroke_max + kSsiOverTravelM].
+std::uint32_t ssi_transducer_word(double y_m, double metres_per_count, const hal::SsiFormat& f,
+                                  double stroke_min_m = 0.0, double stroke_max_m = 0.5);
 
 }  // namespace aquaservo::plant_sim

@@ -11,4 +11,14 @@ namespace aquaservo::plant_sim {
 /// validate (the CLI checks it first); std::invalid_argument otherwise.
 Trace run_sil(const RunSpec& spec);
 
+/// The converters spec's sensors run with: spec.converters spanning the
+/// parameter set's stroke (stroke.min_m..stroke.max_m) when spec.axis is
+/// given, spec.converters as they are otherwise. Idempotent.
+ConverterOptions converters_of(const RunSpec& spec);
+
+/// The supervisor configuration of a supervised run: spec.supervisor with
+/// the parameter set's stroke and soft limits (loop::apply_stroke, as the
+/// loop's configure() gives them) when spec.axis is given. Idempotent.
+supervisor::SupervisorConfig supervisor_of(const RunSpec& spec);
+
 }  // namespace aquaservo::plant_sim
