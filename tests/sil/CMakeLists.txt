@@ -15,3 +15,6 @@ aquaservo_add_test(test_montecarlo LABELS sil SOURCES test_montecarlo.cc LIBS aq
 aquaservo_add_test(test_figures LABELS sil SOURCES test_figures.cc LIBS aquasim_commands aquabench_commands)
 target_include_directories(test_figures PRIVATE ${PROJECT_SOURCE_DIR}/plant_sim/apps)
 aquaservo_add_test(test_run_metrics LABELS sil SOURCES test_run_metrics.cc LIBS aquaservo_sim)
+# Axes with their own stroke (1 m, 0.1 m, 0.283 m) on both plants (issue 16).
+aquaservo_add_test(test_stroke_axes LABELS sil SOURCES test_stroke_axes.cc LIBS aquaservo_sim aquaservo_paramfile)
+target_compile_definitions(test_stroke_axes PRIVATE AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")
