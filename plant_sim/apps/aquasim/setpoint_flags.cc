@@ -134,7 +134,7 @@ void finish_setpoint(RunOptions& o, double soft_min_m, double soft_max_m) {
   } else if (o.sine_given) {
     s.kind = plant_sim::SetpointKind::kSine;
     if (!inside(s.start_m - s.sine_amplitude_m) || !inside(s.start_m + s.sine_amplitude_m))
-      refuse_line("--sine: --start +- amplitude leaves " + limits);
+      refuse_line("--sine: --start +- amplitude leaves the stroke's " + limits);
   } else {
     s.kind = plant_sim::SetpointKind::kTrajectory;
     std::string err;
