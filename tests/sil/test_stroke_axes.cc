@@ -166,6 +166,13 @@ int main() {
     CHECK(control.configure(a.config, a.gains, a.axis) == core::ConfigError::kOk);
     const supervisor::SupervisorConfig& lc = control.supervisor().config();
     CHECK(lc.stroke_max_m == 0.283f && lc.soft_max_m == 0.2805f && lc.soft_min_m == 0.002f);
+    // The 1 m lift on a sensor that reads only 0..0.283 m: refused.
+    core::ControllerConfig lift_cfg{};
+    lift_cfg.setpoint_m = 0.5f;
+    const params::Applied la = params::apply(lift.params, lift_cfg);
+    CHECK(la.check.ok());
+    CHECK(control.configure(la.config, la.gains, la.axis) == core::ConfigError::kSensorSpan);
+    CHECK(control.supervisor().config().stroke_max_m == 0.283f);  // the refusal changed nothing
     // A plain configure() afterwards brings the compiled-in stroke back.
     CHECK(control.configure(run_cfg) == core::ConfigError::kOk);
     CHECK(control.supervisor().config().stroke_max_m == 0.5f && control.supervisor().config().soft_max_m == 0.498f);

@@ -78,6 +78,7 @@ enum class ConfigError : std::uint8_t {
   kDisturbance,   ///< Kalman process noise outside its range
   kKalmanDesign,  ///< the Riccati solution did not converge (configure() only)
   kUnstable,    ///< fields in range, but the nominal closed loop is not stable at 1 kHz (stability.h)
+  kSensorSpan,  ///< the position sensor's codes do not reach the axis's end stops (configure() with an axis only)
 };
 
 /// True when lo <= x <= hi; false for NaN, which fails every comparison.

@@ -39,6 +39,12 @@ struct Axis {
   float sensor_offset_m = 0.0f;     ///< sensor offset when given
 };
 
+/// How far, metres, an end stop may lie beyond the last position the
+/// sensor's codes read when a parameter set is applied (configure() with an
+/// axis refuses more: kSensorSpan): 1 mm, the slack the host's PIL check
+/// allows a target's ADC against the stroke.
+inline constexpr double kSensorSpanSlackM = 1e-3;
+
 /// Margin the supervisor's soft limits keep from an end stop, metres:
 /// 2 mm (the compiled-in axis's 0.002 / 0.498 m), at most 1 % of the stroke.
 /// Why: the stroke monitor trips at the soft limit (plus its tolerance, see

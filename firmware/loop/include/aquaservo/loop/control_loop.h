@@ -297,12 +297,17 @@ class ControlLoop {
     const core::ConfigError err = core::validate(cfg, axis.setpoint_min_m, axis.setpoint_max_m);
     if (err != core::ConfigError::kOk) return err;
     if (!gains.ok) return core::ConfigError::kKalmanDesign;
-    axis_ = axis;
-    adc_ = backend_.position_scale();
+    hal::AdcScale adc = backend_.position_scale();
     if (axis.sensor_scale_given) {
-      adc_.metres_per_count = axis.sensor_m_per_count;
-      adc_.offset_m = axis.sensor_offset_m;
+      adc.metres_per_count = axis.sensor_m_per_count;
+      adc.offset_m = axis.sensor_offset_m;
     }
+    // A parameter set's stroke must lie inside what the sensor can read
+    // (within kSensorSpanSlackM): beyond its last code a reading would
+    // stick at the end of its range while the piston goes on.
+    if (set_stroke && !spans(adc, axis)) return core::ConfigError::kSensorSpan;
+    axis_ = axis;
+    adc_ = adc;
     controller_ = core::Controller<float>(cfg, gains);
     supervisor::SupervisorConfig sc = supervisor_.config();
     // The stroke the supervisor watches is the axis's. A plain configure()
@@ -342,6 +347,17 @@ class ControlLoop {
     fault_ = Fault::kNone;
     trim_m_ = 0.0f;
     return err;
+  }
+
+  // True when a's codes read from at most kSensorSpanSlackM past the
+  // retracted end stop to at least that short of the extended one.
+  static bool spans(const hal::AdcScale& a, const Axis& axis) {
+    const double lo_m = static_cast<double>(a.offset_m) +
+                        static_cast<double>(a.min_code) * static_cast<double>(a.metres_per_count);
+    const double hi_m = static_cast<double>(a.offset_m) +
+                        static_cast<double>(a.max_code) * static_cast<double>(a.metres_per_count);
+    return lo_m <= static_cast<double>(axis.stroke_min_m) + kSensorSpanSlackM &&
+           hi_m >= static_cast<double>(axis.stroke_max_m) - kSensorSpanSlackM;
   }
 
   // The tick body from its start timestamp t0; false on a faulted tick.
