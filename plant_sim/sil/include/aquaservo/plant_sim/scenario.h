@@ -65,7 +65,9 @@ struct RunSpec {
   std::int64_t ticks = 600;  ///< rows k = 0..ticks (0.6 s at 1 kHz)
   /// A parameter set (aquasim run --params): the controller is designed and
   /// checked from it (params::check_design), the simulated plant is its
-  /// plant times `scales`, its valve limit, sign and soft limits apply.
+  /// plant times `scales`, its valve limit, sign, stroke and soft limits
+  /// apply (the sensors span the stroke: converters_of(); the supervisor
+  /// watches it: supervisor_of(), sil_run.h).
   /// Empty: the compiled-in design and the paper's plant.
   std::optional<params::ParamSet> axis;
   /// Run the device state machine and monitors (docs/supervisor.md): the
