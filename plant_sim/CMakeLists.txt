@@ -20,7 +20,7 @@ target_include_directories(aquaservo_plant PUBLIC
 target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade
                       aquaservo_hal_stm32f4_front_end)
 
-add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
+add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/trace_csv.cc report/src/analysis.cc
             report/src/svg.cc report/src/figures.cc report/src/output_file.cc
             report/src/state_diagram.cc
             report/src/valve_activity.cc report/src/loop_margins.cc)

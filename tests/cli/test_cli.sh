@@ -236,6 +236,42 @@ for key in plant.kqa_m_per_s_per_v plant.wn_rad_s plant.damping; do
 done
 "$sim" run --scenario long --plant nonlinear >/dev/null || fail "run --plant nonlinear failed"
 
+# One CSV schema, read by name (issue 17): every CSV the tools write is
+# accepted by plot, and the experiments by identify; columns by name.
+printf 't_s,r_m\n0,0.25\n0.2,0.3\n0.6,0.28\n' >"$work/traj.csv"
+i=0
+while read -r header args; do
+  i=$((i + 1))
+  "$sim" run $args --csv "$work/src$i.csv" >/dev/null 2>&1 || fail "run $args failed"
+  [ "$(head -1 "$work/src$i.csv")" = "$header" ] || fail "run $args: header $(head -1 "$work/src$i.csv"), expected $header"
+  "$sim" plot "$work/src$i.csv" --svg "$work/src$i.svg" >/dev/null || fail "plot refused the CSV of run $args"
+  "$sim" identify --csv "$work/src$i.csv" >/dev/null 2>"$work/stderr"
+  [ $? -ne 2 ] || fail "identify refused the CSV of run $args as input: $(cat "$work/stderr")"
+done <<EOF2
+t,r,y,x1,x2,x3,xh1,xh2,xh3,u --scenario short
+t,r,y,x1,x2,x3,xh1,xh2,xh3,u,rv,ra --start 0.25 --target 0.3 --duration 1
+t,r,y,x1,x2,x3,xh1,xh2,xh3,u,rv,ra --start 0.25 --target 0.3 --then 0.4:0.27 --duration 1
+t,r,y,x1,x2,x3,xh1,xh2,xh3,u,rv,ra --start 0.25 --sine 0.01:1 --duration 1
+t,r,y,x1,x2,x3,xh1,xh2,xh3,u,rv,ra --trajectory $work/traj.csv
+t,r,y,x1,x2,x3,xh1,xh2,xh3,u,state,status,fault --scenario short --fault valve-stuck@0.02
+EOF2
+grep -q '^0.478,' "$work/src1.csv" || fail "CSV time of tick 478 is not 0.478: $(sed -n 480p "$work/src1.csv")"
+"$sim" plot "$work/ident.csv" --svg "$work/ident.svg" >/dev/null || fail "plot refused the identify-run CSV"
+# Columns in another order, an unknown column: read by name.
+awk -F, 'BEGIN{OFS=","} {print ($1=="t"?"scope_ch9":"7"), $10, $3, $1}' "$work/ident.csv" >"$work/reordered.csv"
+"$sim" identify --csv "$work/reordered.csv" >"$work/reordered.txt" || fail "identify refused reordered columns"
+"$sim" identify --csv "$work/ident.csv" >"$work/ident.txt"
+cmp -s "$work/reordered.txt" <(sed "s|ident.csv|reordered.csv|" "$work/ident.txt") || fail "identify by name differs from the original"
+cut -d, -f1,2,4- "$work/ident.csv" >"$work/no_y.csv"
+expect_usage_error "no column 'y'" identify --csv "$work/no_y.csv"
+cut -d, -f2- "$work/long.csv" >"$work/no_t.csv"
+expect_usage_error "no column 't'" plot "$work/no_t.csv" --svg "$work/out.csv"
+# A run's CSV replays as a trajectory (its t and r columns, by name).
+"$sim" run --trajectory "$work/src2.csv" --csv "$work/replay.csv" >/dev/null || fail "a run CSV refused as --trajectory"
+[ "$(sed -n 500p "$work/replay.csv" | cut -d, -f2)" = "$(sed -n 500p "$work/src2.csv" | cut -d, -f2)" ] \
+  || fail "the replayed reference differs at row 499"
+expect_usage_error "no column 't'" run --trajectory "$work/no_t.csv"
+
 # Out of memory (12 MB of address space; a 60 s trace needs more): one line,
 # exit 1 (a run-time failure, not a usage error), never an abort.
 (ulimit -v 12000; "$sim" run --scenario long --duration 60 >/dev/null 2>"$work/oom.txt"; echo $? >"$work/oom.rc")

@@ -125,7 +125,7 @@ int cmd_identify_run(int argc, char** argv) {
 
 cli::Command identify_command(IdentifyOptions& o) {
   return {"aquasim identify", "fit Kqa, wn, delta to an identification trace", {
-      cli::text("--csv", "TRACE.csv", o.csv_path, "a trace CSV (t,...,y,...,u)", "the trace to fit",
+      cli::text("--csv", "TRACE.csv", o.csv_path, "a trace CSV with columns t, y, u", "the trace to fit (columns read by name, others ignored)",
                 [](const cli::Flag& self, const std::string& v) {
                   std::ifstream f(v);
                   if (!f) throw cli::UsageError(self.name + ": cannot read '" + v + "'");
@@ -141,7 +141,7 @@ int cmd_identify(int argc, char** argv) {
   std::ifstream in(o.csv_path);
   plant_sim::Trace trace;
   std::string why;
-  if (!plant_sim::read_csv(in, trace, why)) throw cli::UsageError("--csv: " + o.csv_path + ": " + why);
+  if (!plant_sim::read_csv(in, trace, why, {plant_sim::kColT, plant_sim::kColY, plant_sim::kColU})) throw cli::UsageError("--csv: " + o.csv_path + ": " + why);
   if (trace.rows.size() < 100) throw cli::UsageError("--csv: " + o.csv_path + ": need at least 100 rows");
   IdentData data;
   data.ts_s = core::kControlPeriodS;

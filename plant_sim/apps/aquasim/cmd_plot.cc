@@ -31,7 +31,7 @@ Command plot_command(PlotOptions& o) {
           .also([&o] { o.labels.push_back(o.last_label); })
           .repeats(),
       text("--title", "TEXT", o.title, "a title", "figure title (default: the file names)"),
-  }, "", {"CSV...", "one or more CSV files of aquasim run (header t,r,y,x1,x2,x3,xh1,xh2,xh3,u)", &o.csv_paths, 1}};
+  }, "", {"CSV...", "one or more trace CSVs (run, identify-run, board trace-download; columns by name: t and x1 or y, r and u where present)", &o.csv_paths, 1}};
 }
 
 int cmd_plot(int argc, char** argv) {
@@ -48,6 +48,8 @@ int cmd_plot(int argc, char** argv) {
     plant_sim::Trace t;
     std::string why;
     if (!plant_sim::read_csv(in, t, why)) throw UsageError(path + ": " + why);
+    if (!t.has(plant_sim::kColX1) && !t.has(plant_sim::kColY))
+      throw UsageError(path + ": line 1: no column 'x1' or 'y' in the header (plot needs a position)");
     traces.push_back(std::move(t));
   }
   plant_sim::Panel pos{"Position", "t [s]", "position [m]", {}};
@@ -62,19 +64,29 @@ int cmd_plot(int argc, char** argv) {
     r.label = name + ": r (setpoint)";
     x.color = r.color = e.color = v.color = kColors[i % (sizeof kColors / sizeof kColors[0])];
     r.dashed = true;
-    for (const plant_sim::TraceRow& row : traces[i].rows) {
-      x.x.push_back(row.t_s), x.y.push_back(row.x[0]);
+    // The true position where the file has it (a simulation), else the
+    // measured one (a board's or a scope's trace).
+    const plant_sim::Trace& tr = traces[i];
+    const bool truth = tr.has(plant_sim::kColX1);
+    if (!truth) x.label = e.label = name + " (measured y)";
+    for (const plant_sim::TraceRow& row : tr.rows) {
+      const double p = truth ? row.x[0] : row.y_m;
+      x.x.push_back(row.t_s), x.y.push_back(p);
       r.x.push_back(row.t_s), r.y.push_back(row.r_m);
-      e.x.push_back(row.t_s), e.y.push_back(row.r_m - row.x[0]);
+      e.x.push_back(row.t_s), e.y.push_back(row.r_m - p);
       v.x.push_back(row.t_s), v.y.push_back(row.u_v);
     }
     pos.series.push_back(std::move(x));
-    pos.series.push_back(std::move(r));
-    err.series.push_back(std::move(e));
-    u.series.push_back(std::move(v));
+    if (tr.has(plant_sim::kColR)) pos.series.push_back(std::move(r));
+    if (tr.has(plant_sim::kColR)) err.series.push_back(std::move(e));
+    if (tr.has(plant_sim::kColU)) u.series.push_back(std::move(v));
   }
   const std::string title = o.title.empty() ? "aquasim plot: " + names : o.title;
-  write_output("--svg", o.svg_path, plant_sim::render_svg(title, {pos, err, u}));
+  // A panel no file has the columns for is left out.
+  std::vector<plant_sim::Panel> panels{pos};
+  if (!err.series.empty()) panels.push_back(err);
+  if (!u.series.empty()) panels.push_back(u);
+  write_output("--svg", o.svg_path, plant_sim::render_svg(title, panels));
   std::printf("wrote %s (%zu runs)\n", o.svg_path.c_str(), traces.size());
   return 0;
 }

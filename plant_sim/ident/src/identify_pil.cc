@@ -70,7 +70,7 @@ IdentPilResult run_identification_pil(const IdentRunSpec& spec, const PilLink& l
     if (!session.tick({k + 1, s, supervisor::ControlWord::kRequestActive, true, false, 0.0f}, t))
       return failed(" (tick " + std::to_string(k) + ")");
     TraceRow row{};
-    row.t_s = static_cast<double>(k) * core::kControlPeriodS;
+    row.t_s = tick_time_s(k);
     row.r_m = static_cast<double>(spec.ident.hold_m);
     row.y_m = static_cast<double>(hal::counts_to_metres(s.position_code, adc));
     for (int i = 0; i < 3; ++i) row.x[i] = x(i, 0);

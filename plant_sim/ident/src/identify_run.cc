@@ -49,7 +49,7 @@ Trace run_identification(const IdentRunSpec& spec, ident::IdentState* final_stat
     backend.write_valve(drive ? hal::volts_to_counts(out.valve_v, dac) : dac.zero_code);
 
     TraceRow row{};
-    row.t_s = static_cast<double>(k) * core::kControlPeriodS;
+    row.t_s = tick_time_s(k);
     row.r_m = static_cast<double>(spec.ident.hold_m);
     row.y_m = static_cast<double>(y);
     for (int i = 0; i < 3; ++i) row.x[i] = x(i, 0);

@@ -164,7 +164,7 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
       return result;
     }
     TraceRow row{};
-    row.t_s = static_cast<double>(k) * core::kControlPeriodS;
+    row.t_s = tick_time_s(k);
     // The firmware paces its generator by the position it reads: the same
     // float here keeps this replica's reference the target's.
     const float y = hal::counts_to_metres(s.position_code, adc);

@@ -60,6 +60,7 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
   float y_m = 0.0f;  // the loop's last valid measurement (zero before one)
 
   session.reset_slowest_reply();
+  result.trace.supervised = true;
   result.trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);
   for (std::int64_t k = 0; k <= spec.ticks; ++k) {
     const auto x = plant.state();
@@ -85,7 +86,7 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
       return failed("the target's link watch fired: this host paused beyond the link timeout" + at);
 
     TraceRow row{};
-    row.t_s = static_cast<double>(k) * core::kControlPeriodS;
+    row.t_s = tick_time_s(k);
     row.r_m = static_cast<double>(r.setpoint_m);
     row.status_word = static_cast<std::uint16_t>(r.status_word & ~protocol::kStatusLinkMode);
     row.state = static_cast<std::uint8_t>(r.status_word & supervisor::StatusWord::kStateMask);

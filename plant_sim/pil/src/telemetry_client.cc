@@ -297,10 +297,11 @@ bool TelemetryClient::timing(TimingDownload& out) {
 
 Trace capture_trace(const TraceCapture& c, const hal::DacScale& dac) {
   Trace t;
+  t.supervised = true;  // the board runs its device state machine on every tick
   t.rows.reserve(c.records.size());
   for (const trace::TraceSample& s : c.records) {
     TraceRow row{};
-    row.t_s = static_cast<double>(s.tick) * core::kControlPeriodS;
+    row.t_s = tick_time_s(s.tick);
     row.r_m = static_cast<double>(s.setpoint_m);
     row.y_m = static_cast<double>(s.position_m);
     for (int i = 0; i < 3; ++i) row.xh[i] = static_cast<double>(s.estimate[i]);

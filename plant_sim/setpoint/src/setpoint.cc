@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <string>
+#include <vector>
 
 namespace aquaservo::plant_sim {
 namespace {
@@ -60,20 +62,41 @@ bool load_trajectory(const std::string& path, double lo_m, double hi_m,
   }
   std::vector<TrajectoryPoint> out;
   std::string line;
+  // Without a header: rows "t_s,r_m". With one (a first line that is not
+  // numbers): the columns named t (or t_s) and r (or r_m), in any order
+  // among others, so a run's CSV replays its reference.
+  std::size_t fields = 2, t_col = 0, r_col = 1;
   for (int n = 1; std::getline(in, line); ++n) {
     const std::string where = path + ":" + std::to_string(n) + ": ";
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    if (n == 1 && (line == "t,r" || line == "t_s,r_m")) continue;
-    const std::size_t comma = line.find(',');
-    if (comma == std::string::npos || line.find(',', comma + 1) != std::string::npos) {
-      err = where + "expected two values \"t_s,r_m\"";
+    std::vector<std::string> f(1);
+    for (char c : line) {
+      if (c == ',') f.emplace_back();
+      else f.back().push_back(c);
+    }
+    double probe = 0.0;
+    if (n == 1 && !number(f[0], probe)) {
+      t_col = r_col = f.size();
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        if (f[i] == "t" || f[i] == "t_s") t_col = i;
+        if (f[i] == "r" || f[i] == "r_m") r_col = i;
+      }
+      if (t_col == f.size() || r_col == f.size()) {
+        err = where + "no column '" + (t_col == f.size() ? "t" : "r") + "' in the header (t_s,r_m rows, or a run CSV)";
+        return false;
+      }
+      fields = f.size();
+      continue;
+    }
+    if (f.size() != fields) {
+      err = where + std::to_string(f.size()) + " values, expected " +
+            (fields == 2 ? std::string("two \"t_s,r_m\"") : std::to_string(fields) + " (the header's)");
       return false;
     }
     TrajectoryPoint p{};
-    if (!number(line.substr(0, comma), p.t_s) || !number(line.substr(comma + 1), p.r_m) ||
-        !std::isfinite(p.t_s) || !std::isfinite(p.r_m)) {
-      err = where + "not two finite numbers";
+    if (!number(f[t_col], p.t_s) || !number(f[r_col], p.r_m) || !std::isfinite(p.t_s) || !std::isfinite(p.r_m)) {
+      err = where + "t or r is not a finite number";
       return false;
     }
     if (p.t_s < 0.0 || (!out.empty() && !(p.t_s > out.back().t_s))) {

@@ -53,10 +53,11 @@ Trace run_sil(const RunSpec& spec) {
 
   Trace trace;
   trace.reference_rates = sp.kind != SetpointKind::kScenario && sp.kind != SetpointKind::kStep;
+  trace.supervised = spec.supervised;
   trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);
   for (std::int64_t k = 0; k <= spec.ticks; ++k) {
     const auto x = plant.state();
-    const double t_s = static_cast<double>(k) * core::kControlPeriodS;
+    const double t_s = tick_time_s(k);
     if (streamed && !control.set_reference(streamed_reference(sp, t_s)))
       throw std::invalid_argument("run_sil: the streamed reference left the stroke");
     for (; next_move < sp.moves.size() && sp.moves[next_move].at_tick == k; ++next_move)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <istream>
 #include <ostream>
 #include <string>
@@ -20,7 +21,7 @@ struct TraceRow {
   std::int32_t valve_code;  ///< DAC code written by the firmware
   double r_v;         ///< reference velocity at t_k (0 for a step)
   double r_a;         ///< reference acceleration at t_k (0 for a step)
-  // Supervised runs only (0 otherwise); not in the CSV.
+  // Supervised runs only (0 otherwise); the CSV's state, status, fault columns.
   std::uint8_t state;        ///< supervisor::DeviceState after the tick
   std::uint16_t status_word; ///< supervisor status word
   std::uint8_t fault_taken;  ///< supervisor::FaultCode that entered FAULT_REACTION, 0 if none
@@ -30,7 +31,17 @@ struct TraceRow {
 struct Trace {
   std::vector<TraceRow> rows;
   bool reference_rates = false;  ///< a moving reference: the CSV adds rv, ra
+  bool supervised = false;       ///< the device state machine ran: the CSV adds state, status, fault
+  /// read_csv(): bit c set when column c (CsvColumn) was in the file; the
+  /// fields of an absent column read as NaN (integers as 0).
+  std::uint32_t columns = 0;
+  /// True when read_csv() found column c.
+  bool has(int c) const { return (columns >> c & 1u) != 0; }
 };
+
+/// Time of tick k of the 1 kHz loop: k / 1000, the double nearest the
+/// decimal (k x 1e-3 is not: 478 x 1e-3 = 0.47800000000000004).
+inline double tick_time_s(std::int64_t k) { return static_cast<double>(k) / 1000.0; }
 
 /// Figures of merit printed after a run.
 struct Summary {
@@ -62,22 +73,39 @@ double max_tracking_error(const Trace& trace, double from_s, double to_s);
 /// residual oscillation.
 double peak_to_peak(const Trace& trace, double from_s, double to_s);
 
-/// Columns of the CSV that hold firmware values (floats, widened): r, y,
-/// xh1..xh3. The others (t, x1..x3, u) are host doubles.
-inline constexpr bool kCsvFloatColumn[10] = {false, true, true, false, false, false,
-                                             true, true, true, false};
+/// The columns of the run CSV, in the order write_csv() writes them: t, r,
+/// y, x1..x3, xh1..xh3, u always; rv, ra with reference rates; state,
+/// status, fault for a supervised run. docs/design.md, "The CSV schema".
+enum CsvColumn : int {
+  kColT, kColR, kColY, kColX1, kColX2, kColX3, kColXh1, kColXh2, kColXh3, kColU,
+  kColRv, kColRa, kColState, kColStatus, kColFault, kCsvColumnCount
+};
 
-/// Writes the header t,r,y,x1,x2,x3,xh1,xh2,xh3,u (then rv,ra, firmware
-/// floats, when trace.reference_rates) and one row per tick,
-/// each value as the shortest text that round-trips (std::to_chars): a
-/// double column read as double, a firmware column (kCsvFloatColumn) read
-/// as float, gives back exactly the traced value.
+/// Header name of each CsvColumn.
+inline constexpr const char* kCsvColumnName[kCsvColumnCount] = {
+    "t", "r", "y", "x1", "x2", "x3", "xh1", "xh2", "xh3", "u", "rv", "ra", "state", "status", "fault"};
+
+/// Columns that hold firmware values (floats, widened): r, y, xh1..xh3,
+/// rv, ra. t, x1..x3 and u are host doubles; state, status, fault integers.
+inline constexpr bool kCsvFloatColumn[kCsvColumnCount] = {
+    false, true, true, false, false, false, true, true, true, false, true, true, false, false, false};
+
+/// Writes the header (the columns trace.reference_rates and
+/// trace.supervised call for) and one row per tick, each value as the
+/// shortest text that round-trips (std::to_chars): a double column read as
+/// double, a firmware column (kCsvFloatColumn) read as float, gives back
+/// exactly the traced value.
 void write_csv(std::ostream& out, const Trace& trace);
 
-/// Reads what write_csv() wrote (header and rows, every value finite)
-/// back into trace: exactly the traced numbers (valve_code is not in the
-/// CSV and reads as 0). False with a one-line reason (naming the line) in why.
-bool read_csv(std::istream& in, Trace& trace, std::string& why);
+/// Reads a trace CSV by column name: the header names the columns, in any
+/// order; a known name (kCsvColumnName) fills its field, any other column
+/// is skipped (a later tool's additions), and each row must have one
+/// finite number per header field. Every column in `required` must be in
+/// the header. Exactly the traced numbers come back (valve_code is not in
+/// the CSV and reads as 0). False with a one-line reason in why: the
+/// missing column by name, or the line and column of a bad value.
+bool read_csv(std::istream& in, Trace& trace, std::string& why,
+              std::initializer_list<CsvColumn> required = {kColT});
 
 /// One-line human summary.
 void print_summary(std::ostream& out, const Summary& s);

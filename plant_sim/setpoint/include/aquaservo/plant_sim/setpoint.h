@@ -55,8 +55,9 @@ struct SetpointSpec {
 /// at its first row before and its last row after.
 core::Reference<float> streamed_reference(const SetpointSpec& s, double t_s);
 
-/// Reads a trajectory file: optional header line "t,r", then rows
-/// "t_s,r_m". Valid when every value is finite, t strictly increasing from
+/// Reads a trajectory file: rows "t_s,r_m", or a header line naming the
+/// columns (t or t_s, r or r_m, others ignored: a run's CSV) and rows of
+/// as many values. Valid when every value is finite, t strictly increasing from
 /// t >= 0, and r inside [lo_m, hi_m]. On error returns false with err one
 /// line naming the file's line; points untouched.
 bool load_trajectory(const std::string& path, double lo_m, double hi_m,
