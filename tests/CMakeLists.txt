@@ -36,5 +36,14 @@ aquaservo_add_test(test_flag_tables LABELS unit SOURCES cli/test_flag_tables.cc
 add_test(NAME test_help COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_help.sh
   $<TARGET_FILE:aquasim> $<TARGET_FILE:aquabench>)
 set_tests_properties(test_help PROPERTIES LABELS "unit" TIMEOUT 120)
+# Numbers as typed: every number in help, params, summaries and JSON is the
+# shortest text of its own type (issue 17).
+add_executable(test_number_text cli/test_number_text.cc)
+target_include_directories(test_number_text PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(test_number_text PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+add_dependencies(test_number_text aquasim aquabench)
+add_test(NAME test_number_text COMMAND test_number_text $<TARGET_FILE:aquasim> $<TARGET_FILE:aquabench>
+  ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(test_number_text PROPERTIES LABELS "sil" TIMEOUT 300)
 add_subdirectory(timing)
 add_subdirectory(target)
