@@ -29,6 +29,17 @@ namespace {
 
 using Poles = std::vector<std::complex<double>>;
 
+// The shortest text of v (cli::shortest) for a printf "%s": the JSON
+// prints each number as typed, not as "%.17g" (0.29999999999999999 for
+// 0.3). A ring of strings, so one printf may take up to 64 of them.
+const char* num(double v) {
+  static std::string ring[64];
+  static std::size_t next = 0;
+  std::string& s = ring[next++ % 64];
+  s = shortest(v);
+  return s.c_str();
+}
+
 template <std::size_t N>
 Poles to_poles(const core::Roots<N>& r) {
   Poles p;
@@ -53,7 +64,7 @@ std::string json_matrix(const core::Mat<double, R, C>& m, bool flat) {
   for (std::size_t r = 0; r < R; ++r) {
     if (!flat) s += r ? ", [" : "[";
     for (std::size_t c = 0; c < C; ++c) {
-      std::snprintf(buf, sizeof buf, "%.17g", m(r, c));
+      std::snprintf(buf, sizeof buf, "%s", num(m(r, c)));
       s += (c || (flat && r) ? ", " : "") + std::string(buf);
     }
     if (!flat) s += "]";
@@ -65,7 +76,7 @@ std::string json_poles(const Poles& p) {
   std::string s = "[";
   char buf[80];
   for (std::size_t i = 0; i < p.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g]", i ? ", " : "", p[i].real(), p[i].imag());
+    std::snprintf(buf, sizeof buf, "%s[%s, %s]", i ? ", " : "", num(p[i].real()), num(p[i].imag()));
     s += buf;
   }
   return s + "]";
@@ -110,8 +121,8 @@ EstimatorFigures figures(const core::DesignTables& d, const core::Mat<double, 1,
 
 std::string json_figures(const EstimatorFigures& f) {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "\"noise_gain_rms_v_per_m\": %.17g, \"noise_gain_peak_v_per_m\": %.17g",
-                f.noise.rms_v_per_m, f.noise.peak_v_per_m);
+  std::snprintf(buf, sizeof buf, "\"noise_gain_rms_v_per_m\": %s, \"noise_gain_peak_v_per_m\": %s",
+                num(f.noise.rms_v_per_m), num(f.noise.peak_v_per_m));
   return "{\"L\": " + json_matrix(f.l, true) + ", \"poles_z\": " + json_poles(f.z) +
          ", \"poles_s\": " + json_poles(f.s) + ", " + buf + "}";
 }
@@ -205,9 +216,9 @@ int cmd_design(int argc, char** argv) {
 
   if (json) {
     std::printf("{\n");
-    std::printf("  \"Ts\": %.17g,\n", ts);
-    std::printf("  \"plant\": {\"kqa_m_per_s_per_v\": %.17g, \"wn_rad_s\": %.17g, \"damping\": %.17g},\n",
-                set.plant_kqa_m_per_s_per_v, set.plant_wn_rad_s, set.plant_damping);
+    std::printf("  \"Ts\": %s,\n", num(ts));
+    std::printf("  \"plant\": {\"kqa_m_per_s_per_v\": %s, \"wn_rad_s\": %s, \"damping\": %s},\n",
+                num(set.plant_kqa_m_per_s_per_v), num(set.plant_wn_rad_s), num(set.plant_damping));
     std::printf("  \"A\": %s,\n  \"B\": %s,\n  \"C\": %s,\n", json_matrix(d.a, false).c_str(),
                 json_matrix(d.b, true).c_str(), json_matrix(d.c, true).c_str());
     std::printf("  \"ctrb\": %s,\n  \"phiA\": %s,\n  \"K\": %s,\n", json_matrix(d.ctrb, false).c_str(),
@@ -220,8 +231,8 @@ int cmd_design(int argc, char** argv) {
                 json_matrix(d.ld, true).c_str());
     std::printf("  \"design\": \"%s\",\n  \"estimator\": \"%s\",\n  \"K_used\": %s,\n", fbk, est,
                 json_matrix(chk.k_used, true).c_str());
-    std::printf("  \"kp_v_per_m\": %.17g,\n", kp);
-    std::printf("  \"differentiator_b\": %.17g,\n  \"differentiator_gain_per_s\": %.17g,\n", b, b / ts);
+    std::printf("  \"kp_v_per_m\": %s,\n", num(kp));
+    std::printf("  \"differentiator_b\": %s,\n  \"differentiator_gain_per_s\": %s,\n", num(b), num(b / ts));
     std::printf("  \"closed_loop_poles\": {\"state_feedback\": %s, \"state_feedback_with_kp\": %s, "
                 "\"observer\": %s, \"discrete_feedback_z\": %s, \"discrete_paper_k_z\": %s, "
                 "\"discrete_observer_z\": %s, \"discrete_loop_z\": %s, \"discrete_differentiator_loop_z\": %s},\n",
@@ -229,27 +240,27 @@ int cmd_design(int argc, char** argv) {
                 json_poles(z_kd).c_str(), json_poles(z_k).c_str(), json_poles(z_obs).c_str(),
                 json_poles(z_loop).c_str(), json_poles(z_diff).c_str());
     if (ok) {
-      std::printf("  \"noise_gain\": {\"valve_v_per_m\": %.17g, \"position_m_per_m\": %.17g},\n",
-                  noise.valve_v_per_m, noise.position_m_per_m);
-      std::printf("  \"margins\": {\"gain_margin\": %.17g, \"gain_margin_db\": %.17g, "
-                  "\"phase_crossover_rad_s\": %.17g, \"phase_margin_deg\": %.17g, "
-                  "\"gain_crossover_rad_s\": %.17g},\n",
-                  margins.has_gain_margin ? margins.gain_margin : -1.0,
-                  margins.has_gain_margin ? 20.0 * std::log10(margins.gain_margin) : -1.0,
-                  margins.phase_crossover_rad_s, margins.phase_margin_deg,
-                  margins.gain_crossover_rad_s);
+      std::printf("  \"noise_gain\": {\"valve_v_per_m\": %s, \"position_m_per_m\": %s},\n",
+                  num(noise.valve_v_per_m), num(noise.position_m_per_m));
+      std::printf("  \"margins\": {\"gain_margin\": %s, \"gain_margin_db\": %s, "
+                  "\"phase_crossover_rad_s\": %s, \"phase_margin_deg\": %s, "
+                  "\"gain_crossover_rad_s\": %s},\n",
+                  num(margins.has_gain_margin ? margins.gain_margin : -1.0),
+                  num(margins.has_gain_margin ? 20.0 * std::log10(margins.gain_margin) : -1.0),
+                  num(margins.phase_crossover_rad_s), num(margins.phase_margin_deg),
+                  num(margins.gain_crossover_rad_s));
     }
     std::printf("  \"verdict\": \"%s\",\n", params::describe(chk.code));
-    std::printf("  \"pf\": %.17g,\n  \"filter_loop_eigenvalues\": %s,\n", pf,
+    std::printf("  \"pf\": %s,\n  \"filter_loop_eigenvalues\": %s,\n", num(pf),
                 json_poles(filter).c_str());
     std::printf("  \"observer_poles\": %s,\n", json_figures(paper_obs).c_str());
     std::printf("  \"observer_kalman\": %s,\n", json_figures(kalman_obs).c_str());
-    std::printf("  \"kalman_design\": {\"sigma_m\": %.17g, \"q_m\": %.17g, \"R_m2\": %.17g, "
-                "\"disturbance_v_rt_hz\": %.17g, \"P\": %s, \"Qd\": %s, \"S_m2\": %.17g, "
+    std::printf("  \"kalman_design\": {\"sigma_m\": %s, \"q_m\": %s, \"R_m2\": %s, "
+                "\"disturbance_v_rt_hz\": %s, \"P\": %s, \"Qd\": %s, \"S_m2\": %s, "
                 "\"iterations\": %d, \"residual\": %.3g}\n}\n",
-                static_cast<double>(o.cfg.design_noise_std_m), static_cast<double>(o.cfg.design_resolution_m),
-                kg.r_m2, static_cast<double>(o.cfg.disturbance_v_rt_hz), json_matrix(kg.p, false).c_str(),
-                json_matrix(kg.qd, false).c_str(), kg.s_m2, kg.iterations, kg.residual);
+                num(o.cfg.design_noise_std_m), num(o.cfg.design_resolution_m),
+                num(kg.r_m2), num(o.cfg.disturbance_v_rt_hz), json_matrix(kg.p, false).c_str(),
+                json_matrix(kg.qd, false).c_str(), num(kg.s_m2), kg.iterations, kg.residual);
   } else {
     std::printf("Plant: Kqa = %g m/(s V), wn = %g rad/s, delta = %g; Ts = %g s\n",
                 set.plant_kqa_m_per_s_per_v, set.plant_wn_rad_s, set.plant_damping, ts);

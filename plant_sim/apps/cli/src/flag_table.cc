@@ -1,5 +1,6 @@
 #include "aquaservo/cli/flag_table.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -62,10 +63,14 @@ Flag numeric(std::string name, std::string value, std::string unit, double lo, d
              std::string fallback, std::string help, std::function<void(double)> store) {
   Flag f = entry(std::move(name), std::move(value), std::move(unit), std::move(fallback),
                  std::move(help), Kind::kNumber, shortest(lo), shortest(hi));
-  f.apply = [lo, hi, store = std::move(store)](const Flag& self, const std::string& text) {
+  // A bound that is a firmware float prints as the float ("0.01" for
+  // 0.01f, cli::shortest); typed as printed it is that bound, so the
+  // decimal is accepted and stored as the bound itself.
+  const double lo_shown = decimal(f.lo).value_or(lo), hi_shown = decimal(f.hi).value_or(hi);
+  f.apply = [lo, hi, lo_shown, hi_shown, store = std::move(store)](const Flag& self, const std::string& text) {
     const std::optional<double> v = decimal(text);
-    if (!v || *v < lo || *v > hi) refuse(self, text);
-    store(*v);
+    if (!v || *v < std::fmin(lo, lo_shown) || *v > std::fmax(hi, hi_shown)) refuse(self, text);
+    store(std::fmin(std::fmax(*v, lo), hi));
   };
   return f;
 }

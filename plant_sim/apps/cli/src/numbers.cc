@@ -68,6 +68,10 @@ std::optional<std::uint64_t> decimal_uint(const std::string& text) {
 }
 
 std::string shortest(double v) {
+  // A firmware value widened to double (exactly a float) prints as the
+  // float it is: "0.01", not "0.009999999776482582". Every other double
+  // prints as the shortest text that reads back as exactly itself.
+  if (static_cast<double>(static_cast<float>(v)) == v) return shortest(static_cast<float>(v));
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);

@@ -50,7 +50,10 @@ struct ParamSet {
 
   // position sensor
   std::uint8_t sensor_kind = 0;                     ///< SensorKind: board, analog or digital
-  double sensor_m_per_count = 0.5 / 1073741824.0;   ///< scale (analog/digital); 0.5 m over 2^30
+  /// Scale (analog/digital): 0.5 m over 2^30 counts, written as the decimal
+  /// of the float the axis stores (0.5 / 2^30 exactly as a float), so a
+  /// parameter file prints it as typed.
+  double sensor_m_per_count = 4.656613e-10;
   double sensor_offset_m = 0.0;                     ///< position at code 0
   double sensor_noise_std_m = 0.0;                  ///< expected white noise, 1 sigma
 
@@ -79,6 +82,9 @@ struct ParamSet {
   // Monitor and motion settings (issues 8 and 10) are added here, each
   // with one entry in kFields.
 };
+
+// The default sensor scale is 0.5 m / 2^30 counts in the axis's float.
+static_assert(static_cast<float>(ParamSet{}.sensor_m_per_count) == 0.5f / 1073741824.0f);
 
 /// The sensor kind of a validated set.
 constexpr SensorKind sensor_kind(const ParamSet& p) { return static_cast<SensorKind>(p.sensor_kind); }

@@ -21,7 +21,11 @@ std::optional<std::int64_t> decimal_int(const std::string& text);
 /// The unsigned integer written in text (digits only), or nothing.
 std::optional<std::uint64_t> decimal_uint(const std::string& text);
 
-/// Shortest text that reads back as exactly v (std::to_chars), e.g. "0.003".
+/// Shortest text of v in its own type (std::to_chars): a value exactly
+/// representable as a float (a firmware float widened) as the float's
+/// shortest text, read back as float it is exactly v ("0.01" for 0.01f);
+/// any other double as the shortest text that reads back as exactly v
+/// ("0.003"). Every number the tools print goes through here (issue 17).
 std::string shortest(double v);
 
 /// Shortest text that reads back as exactly the float v, e.g. "0.28".
