@@ -24,13 +24,28 @@ expect_usage_error() {
 
 csv="$work/out.csv"
 expect_usage_error "--scenario" run --scenario medium --csv "$csv"
-expect_usage_error "--scenario" run --csv "$csv"
+expect_usage_error "at most one setpoint source" run --scenario short --target 0.3 --csv "$csv"
 expect_usage_error "--kp" run --scenario short --kp abc --csv "$csv"
 expect_usage_error "--kp" run --scenario short --kp -5 --csv "$csv"
 expect_usage_error "--kp" run --scenario short --kp nan --csv "$csv"
 expect_usage_error "--kp" run --scenario short --kp 1e9 --csv "$csv"
 expect_usage_error "--pf" run --scenario short --pf inf --csv "$csv"
 expect_usage_error "unstable" run --scenario short --kp 30000 --design discrete --csv "$csv"
+# --allow-unstable: the paper's section 6 (ii) differentiator at p_f = 100 runs in SIL, says so on
+# stderr and in the JSON; a target never takes it (a usage error before any link).
+expect_usage_error "--allow-unstable" run --estimator differentiator --pf 100 --csv "$csv"
+printf '\177ELF\001\001\001\000\000\000\000\000\000\000\000\000\002\000\050\000' >"$work/fake.elf"
+expect_usage_error "simulation only" run --estimator differentiator --pf 100 --allow-unstable --pil "$work/fake.elf" --csv "$csv"
+"$sim" run --estimator differentiator --pf 100 --allow-unstable --duration 1 --json "$work/unstable.json" \
+  >/dev/null 2>"$work/unstable.err" || fail "run --allow-unstable failed"
+grep -q "warning: --allow-unstable: .*largest |eigenvalue| 1.0115.*simulation only" "$work/unstable.err" \
+  || fail "--allow-unstable does not say so on stderr: $(cat "$work/unstable.err")"
+grep -q '"allow_unstable": true, "loop_stable": false, "unstable_largest_eigenvalue": 1.0114' "$work/unstable.json" \
+  || fail "--allow-unstable not in the JSON"
+# No setpoint flag: the short step, exactly as --scenario short.
+"$sim" run --csv "$work/default.csv" >/dev/null 2>&1 || fail "run without a setpoint source failed"
+"$sim" run --scenario short --csv "$work/short.csv" >/dev/null
+cmp -s "$work/default.csv" "$work/short.csv" || fail "run without a setpoint source is not the short step"
 expect_usage_error "--fault" run --scenario short --fault bogus@0.1 --csv "$csv"
 expect_usage_error "--fault" run --scenario short --fault offset@0.1:5 --csv "$csv"
 expect_usage_error "--fault" run --scenario short --fault stuck@-1 --csv "$csv"
@@ -204,6 +219,25 @@ if command -v python3 >/dev/null; then python3 -m json.tool "$work/run.json" >/d
 "$sim" run --start 0.25 --target 0.3 --json "$work/move.json" >/dev/null || fail "move --json failed"
 grep -q '"scenario": null' "$work/move.json" && grep -q '"kind": "move", "start_m": 0.25, "target_m": 0.3' "$work/move.json" \
   && grep -q '"max_following_error_m": ' "$work/move.json" || fail "move --json: $(head -3 "$work/move.json")"
+# --json records every setting: the parameter file (path, length, FNV-1a 64 of its bytes), the
+# plant model, the estimator, the setpoint source's parameters, the faults.
+"$sim" params --out "$work/json.params"
+h=$(python3 -c 'import sys
+h=0xcbf29ce484222325
+for b in open(sys.argv[1],"rb").read(): h=((h^b)*0x100000001b3)&0xffffffffffffffff
+print("%016x"%h)' "$work/json.params" 2>/dev/null)
+"$sim" run --params "$work/json.params" --plant nonlinear --estimator differentiator --start 0.25 --target 0.3 \
+  --then 0.3:0.27 --max-velocity 0.05 --duration 0.6 --json "$work/set.json" >/dev/null || fail "--json --params failed"
+grep -q "\"params_file\": {\"path\": \"$work/json.params\", \"bytes\": $(wc -c <"$work/json.params"), \"fnv1a64\": \"${h:-}" \
+  "$work/set.json" || fail "--json lacks the parameter file and its hash: $(grep -o '"params_file[^}]*}' "$work/set.json")"
+grep -q '"plant": "nonlinear"' "$work/set.json" && grep -q '"estimator": "differentiator"' "$work/set.json" \
+  && grep -q '"max_velocity_mps": 0.05, .*"then": \[{"t_s": 0.3, "target_m": 0.27}\]' "$work/set.json" \
+  || fail "--json lacks plant, estimator or the move's parameters: $(head -4 "$work/set.json")"
+"$sim" run --start 0.25 --sine 0.01:2 --json - 2>/dev/null | grep -q '"kind": "sine", .*"amplitude_m": 0.01, "freq_hz": 2' \
+  || fail "--json lacks the sine's parameters"
+"$sim" run --scenario short --fault valve-stuck@0.02 --json - 2>/dev/null \
+  | grep -q '"supervised": true, "faults": \[{"kind": "valve-stuck", "t_s": 0.02' || fail "--json lacks the faults"
+if command -v python3 >/dev/null; then python3 -m json.tool "$work/set.json" >/dev/null || fail "--json --params not JSON"; fi
 expect_usage_error "--json" run --scenario short --json "$work/x.csv" --csv "$work/x.csv"
 
 # plot: overlays CSVs of run; bad inputs refused before any output.
@@ -231,6 +265,11 @@ head -c 200 "$work/a.csv" >"$work/cut.csv"
 expect_usage_error "cut.csv" identify --csv "$work/cut.csv" --params-out "$csv"
 "$sim" identify-run --noise-std 5e-6 --csv "$work/ident.csv" >/dev/null || fail "identify-run failed"
 "$sim" identify --csv "$work/ident.csv" --params-out "$work/ident.params" >/dev/null || fail "identify failed"
+# One sliding segment (one bias half-period): the other direction was not measured, not "0".
+"$sim" identify-run --duration 2 --bias-half-ticks 2000 --csv "$work/one_seg.csv" >/dev/null
+"$sim" identify --csv "$work/one_seg.csv" >"$work/one_seg.txt" || fail "identify of one segment failed"
+grep -q "1 sliding segment, .*extending 0.01[0-9]* m/(s V), retracting not measured" "$work/one_seg.txt" \
+  || fail "identify with one segment: $(tail -1 "$work/one_seg.txt")"
 for key in plant.kqa_m_per_s_per_v plant.wn_rad_s plant.damping; do
   grep -q "^$key = " "$work/ident.params" || fail "parameter file lacks $key"
 done
@@ -330,7 +369,7 @@ sed 's/^valve.sign = .*/valve.sign = -1/' "$work/p.txt" >"$work/rev.txt"
 "$sim" run --scenario long --params "$work/rev.txt" --csv "$work/r2.csv" >/dev/null || fail "run reversed failed"
 cut -d, -f1-9 "$work/r0.csv" | cmp -s - <(cut -d, -f1-9 "$work/r2.csv") || fail "reversed valve changes the motion"
 sed 's/^limits.soft_max_m = .*/limits.soft_max_m = 0.27/' "$work/p.txt" >"$work/soft.txt"
-expect_usage_error "soft_max_m" run --scenario long --params "$work/soft.txt" --csv "$csv"
+expect_usage_error "target 0.28 m > limits.soft_max_m 0.27 m" run --scenario long --params "$work/soft.txt" --csv "$csv"
 
 # The commissioning guide's reference table is the generated one.
 doc="$(dirname "$0")/../../docs/commissioning.md"

@@ -167,8 +167,14 @@ void check_parse() {
       return -1;
     }
   };
-  CHECK(run_full({"run", "--kp", "1"}, e) == -1 && contains(e, "--scenario"));
-  CHECK(run_full({"run", "--scenario", "short", "--target", "0.3"}, e) == -1 && contains(e, "exactly one"));
+  // No setpoint flag: the short step (the --scenario flag's default).
+  aquaservo::aquasim::RunOptions none;
+  char run_word[] = "run";
+  char* no_source[] = {run_word};
+  CHECK(aquaservo::aquasim::parse_run_options(1, no_source, none) &&
+        none.spec.setpoint.kind == aquaservo::plant_sim::SetpointKind::kScenario &&
+        none.spec.scenario == aquaservo::plant_sim::Scenario::kShort);
+  CHECK(run_full({"run", "--scenario", "short", "--target", "0.3"}, e) == -1 && contains(e, "at most one"));
   CHECK(run_full({"run", "--scenario", "short", "--then", "0.1:0.3"}, e) == -1 && contains(e, "--then"));
   CHECK(run_full({"run", "--target", "0.3", "--then", "0.2:0.3", "--then", "0.1:0.2"}, e) == -1 &&
         contains(e, "increasing"));

@@ -2,7 +2,7 @@
 # tests/cli/test_flag_tables.cc), main.cc is only the tool shell.
 add_library(aquasim_commands STATIC cmd_design.cc cmd_params.cc design_flags.cc cmd_run.cc cmd_paper.cc cmd_plot.cc
             paper_motion.cc run_options.cc setpoint_flags.cc paper_table.cc sensor_options.cc noise_study.cc
-            cmd_identify.cc cmd_faults.cc cmd_board.cc board_ident.cc board_telemetry.cc
+            cmd_identify.cc cmd_faults.cc cmd_board.cc board_ident.cc board_telemetry.cc run_settings_json.cc
             board_params.cc target_flags.cc)
 target_include_directories(aquasim_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(aquasim_commands PUBLIC aquaservo_cli aquaservo_sim aquaservo_analysis aquaservo_pil aquaservo_ident_host

@@ -160,10 +160,17 @@ int cmd_identify(int argc, char** argv) {
   std::printf("  Kqa   = %.6g +- %.2g m/(s V)\n", f.plant.kqa_mps_per_v, f.std_dev.kqa_mps_per_v);
   std::printf("  wn    = %.6g +- %.2g rad/s\n", f.plant.wn_rad_s, f.std_dev.wn_rad_s);
   std::printf("  delta = %.6g +- %.2g\n", f.plant.delta, f.std_dev.delta);
-  std::printf("  %zu sliding segment%s, %zu samples fitted; extending %.6g, retracting %.6g m/(s V); "
+  // A direction without a sliding segment was not measured: say so, not "0".
+  const auto direction = [](const char* name, double kqa) {
+    char b[96];
+    if (kqa > 0.0) std::snprintf(b, sizeof b, "%s %.6g m/(s V)", name, kqa);
+    else std::snprintf(b, sizeof b, "%s not measured (no sliding segment that way)", name);
+    return std::string(b);
+  };
+  std::printf("  %zu sliding segment%s, %zu samples fitted; %s, %s; "
               "damping per volt of opening %.4g, friction as valve volts %.4g\n",
-              f.segments, f.segments == 1 ? "" : "s", f.samples_fitted, f.kqa_extend, f.kqa_retract,
-              f.kappa_per_v, f.friction_offset_v);
+              f.segments, f.segments == 1 ? "" : "s", f.samples_fitted, direction("extending", f.kqa_extend).c_str(),
+              direction("retracting", f.kqa_retract).c_str(), f.kappa_per_v, f.friction_offset_v);
   // Only values the parameter set accepts are written.
   // The direction ratio only when both directions were fitted (a trace
   // with sliding segments both ways); else the file leaves it at 1.

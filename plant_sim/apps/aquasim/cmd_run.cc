@@ -12,6 +12,7 @@
 #include "aquaservo/plant_sim/svg.h"
 #include "commands.h"
 #include "run_options.h"
+#include "run_settings_json.h"
 #include "target_flags.h"
 
 namespace aquaservo::aquasim {
@@ -26,51 +27,11 @@ bool kalman_observer(const core::ControllerConfig& c) {
   return c.estimator == core::Estimator::kObserver && c.observer_gain == core::ObserverGain::kKalman;
 }
 
-// The sensor and observer-gain settings (issue 7), appended to "settings".
-std::string sensor_json(const RunOptions& o) {
-  const core::ControllerConfig& c = o.spec.controller;
-  const plant_sim::ConverterOptions& v = o.spec.converters;
-  const bool kalman = kalman_observer(c);
-  const bool analog = v.sensor == plant_sim::PositionSensor::kAnalog;
-  const bool ssi = v.sensor == plant_sim::PositionSensor::kSsi;
-  const std::string null = "null";
-  return ", \"sensor\": \"" + std::string(sensor_name(v.sensor)) + "\", \"oversampling\": " +
-         (analog ? std::to_string(v.oversampling) : null) + ", \"adc_noise_lsb\": " +
-         (analog ? shortest(v.adc_noise_lsb) : null) + ", \"ssi_bits\": " +
-         (ssi ? std::to_string(v.ssi_frame_bits) : null) + ", \"ssi_code\": " +
-         (ssi ? std::string(v.ssi_gray ? "\"gray\"" : "\"binary\"") : null) + ", \"ssi_resolution_m\": " +
-         (ssi ? shortest(v.ssi_resolution_m) : null) + ", \"ssi_latency_us\": " +
-         (ssi ? shortest(v.ssi_latency_us) : null) + ", \"observer\": \"" +
-         observer_gain_name(c.observer_gain) + "\", \"design_noise_std_m\": " +
-         (kalman ? shortest(c.design_noise_std_m) : null) + ", \"design_resolution_m\": " +
-         (kalman ? shortest(c.design_resolution_m) : null) + ", \"disturbance_v_rt_hz\": " +
-         (kalman ? shortest(c.disturbance_v_rt_hz) : null);
-}
-
 // The settings and the summary figures of one run, one JSON object.
 std::string run_json(const RunOptions& o, const plant_sim::Summary& s, const plant_sim::Trace& t) {
-  const core::ControllerConfig& c = o.spec.controller;
-  const plant_sim::ConverterOptions& v = o.spec.converters;
   char hash[24];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(plant_sim::command_hash(t)));
-  static const char* const kKinds[] = {"scenario", "step", "move", "sine", "trajectory"};
-  const plant_sim::SetpointKind kind = o.spec.setpoint.kind;
-  const plant_sim::StepTargets tg = plant_sim::run_targets(o.spec);
-  std::string j = "{\n  \"scenario\": ";
-  j += kind != plant_sim::SetpointKind::kScenario ? std::string("null")
-       : o.spec.scenario == plant_sim::Scenario::kShort ? std::string("\"short\"") : std::string("\"long\"");
-  j += ",\n  \"setpoint\": {\"kind\": \"" + std::string(kKinds[static_cast<int>(kind)]) +
-       "\", \"start_m\": " + shortest(tg.start_m) + ", \"target_m\": " + shortest(tg.setpoint_m) + "}";
-  j += ",\n  \"settings\": {\"estimator\": \"" + std::string(estimator_name(c.estimator)) +
-       "\", \"design\": \"" + (c.design == core::Design::kPaper ? "paper" : "discrete") +
-       "\", \"kp_v_per_m\": " + shortest(c.kp_v_per_m) + ", \"pf_rad_s\": " + shortest(c.pf_rad_s) +
-       ", \"observer_x0_m\": " + (c.observer_x0_given ? shortest(c.observer_x0_m) : std::string("null")) +
-       ", \"wn_scale\": " + shortest(o.spec.scales.wn) + ", \"kqa_scale\": " + shortest(o.spec.scales.kqa) +
-       ", \"delta_scale\": " + shortest(o.spec.scales.delta) + ", \"duration_s\": " + shortest(o.duration_s) +
-       ", \"adc_bits\": " + std::to_string(v.adc_bits) + ", \"dac_bits\": " + std::to_string(v.dac_bits) +
-       ", \"noise_std_m\": " + shortest(v.noise_std_m) + ", \"seed\": " + std::to_string(v.seed) +
-       ", \"target\": \"" + (!o.pil_elf.empty() ? "qemu" : !o.serial_device.empty() ? "serial" : "sil") + "\"" +
-       sensor_json(o) + "}";
+  std::string j = "{\n" + run_settings_json(o);
   j += ",\n  \"summary\": {\"settled\": " + std::string(s.settled ? "true" : "false") +
        ", \"settling_time_s\": " + (s.settled ? jnum(s.settling_time_s) : std::string("null")) +
        ", \"overshoot_pct\": " + jnum(s.overshoot_pct) + ", \"saturation_time_s\": " + jnum(s.saturation_time_s) +
@@ -99,6 +60,14 @@ int cmd_run(int argc, char** argv) {
            << cli::shortest(conv.adc_noise_lsb) << " LSB, seed " << conv.seed << "\n";
   if (conv.sensor != plant_sim::PositionSensor::kIdeal)
     report << "sensor " << sensor_name(conv.sensor) << "\n";
+  if (o.unstable_radius > 0.0) {
+    char warn[240];
+    std::snprintf(warn, sizeof warn,
+                  "aquasim run: warning: --allow-unstable: the nominal closed loop is unstable at 1 kHz "
+                  "(largest |eigenvalue| %.5f); the firmware refuses this loop: a simulation only\n",
+                  o.unstable_radius);
+    std::cerr << warn;
+  }
   const auto& cfg = o.spec.controller;
   if (kalman_observer(cfg))
     report << "kalman observer designed for sigma " << cli::shortest(cfg.design_noise_std_m)

@@ -14,6 +14,8 @@ cli::Flag params_flag(ParamFlags& p) {
                      const plant_sim::ParamFileResult r = plant_sim::read_param_file(v);
                      if (!r.ok) throw cli::UsageError(self.name + ": " + r.error);
                      p.from_file = r.params;
+                     p.file_fnv1a64 = r.fnv1a64;
+                     p.file_bytes = r.bytes;
                    })
       .defaults_to("the compiled-in defaults");
 }

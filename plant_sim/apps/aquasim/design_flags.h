@@ -5,6 +5,8 @@
 // target accept exactly the same values.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,8 @@ namespace aquaservo::aquasim {
 /// params_flag() / field_flag() bound to one instance, parse, then resolve().
 struct ParamFlags {
   std::string file;                 ///< --params; empty: the compiled-in defaults
+  std::uint64_t file_fnv1a64 = 0;   ///< FNV-1a 64 of the file's bytes as read
+  std::size_t file_bytes = 0;       ///< the file's length as read
   params::ParamSet from_file{};     ///< the file's set, read once when the flag is parsed
   params::ParamSet flagged{};       ///< values the field flags wrote
   std::vector<std::size_t> given;   ///< indices of the fields a flag set

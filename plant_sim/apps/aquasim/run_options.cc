@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "aquaservo/core/stability.h"
 #include "aquaservo/plant_sim/fault_campaign.h"
@@ -92,7 +93,8 @@ cli::Command run_command(RunOptions& o) {
   core::ControllerConfig& c = o.spec.controller;
   plant_sim::ConverterOptions& conv = o.spec.converters;
   std::vector<Flag> flags = {
-      cli::choice("--scenario", o.spec.scenario, {"short", "long"}, "step test to run (see scenarios below)")
+      cli::choice("--scenario", o.spec.scenario, {"short", "long"},
+                  "step test to run (see scenarios below); also what runs without a setpoint flag")
           .also([&o] { o.scenario_given = true; }),
       params_flag(o.params),
       field_flag("--estimator", "", "design.estimator", o.params,
@@ -117,7 +119,11 @@ cli::Command run_command(RunOptions& o) {
       cli::option("--supervise", o.spec.supervised,
                   "run the device state machine and monitors (docs/supervisor.md); the master requests ACTIVE"),
       fault_flag(o),
-      cli::output("--csv", o.csv_path, "trace as CSV (t,r,y,x1..3,xh1..3,u)", cli::kStdoutAllowed),
+      cli::option("--allow-unstable", o.allow_unstable,
+                  "simulation only: run a loop the firmware refuses as unstable (the paper's section 6, "
+                  "p_f = 100 rad/s, Fig. 23's limit cycle)"),
+      cli::output("--csv", o.csv_path, "trace as CSV (t,r,y,x1..3,xh1..3,u, more by run; docs/design.md)",
+                  cli::kStdoutAllowed),
       cli::output("--svg", o.svg_path, "figure of the run"),
       cli::output("--json", o.json_path, "settings and summary figures as JSON (docs/design.md)",
                   cli::kStdoutAllowed),
@@ -143,6 +149,8 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
     throw cli::UsageError("--wn-scale, --kqa-scale and --delta-scale apply to --plant linear only");
   if (!o.pil_elf.empty() && !o.serial_device.empty())
     throw cli::UsageError("--pil and --serial exclude each other (one target per run)");
+  if (o.allow_unstable && (!o.pil_elf.empty() || !o.serial_device.empty()))
+    throw cli::UsageError("--allow-unstable: simulation only; the firmware refuses an unstable loop (no --pil/--serial)");
   if (o.csv_path == "-" && o.json_path == "-")
     throw cli::UsageError("--json: --csv already writes to stdout");
   o.spec.ticks = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));
@@ -162,9 +170,15 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
     const params::DesignCheck chk = params::check_design(set);
     if (!chk.ok()) throw cli::UsageError(std::string("--params: design refused: ") + params::describe(chk.code));
     const plant_sim::StepTargets t = plant_sim::run_targets(o.spec);
-    const auto inside = [&set](double x) { return x >= set.soft_min_m && x <= set.soft_max_m; };
-    if (!inside(t.start_m) || !inside(t.setpoint_m))
-      throw cli::UsageError("--params: the run's start or target lies outside limits.soft_min_m..soft_max_m");
+    // Name the value and the limit it broke: "target 0.28 m > limits.soft_max_m 0.27 m".
+    for (const auto& [what, x] : {std::pair<const char*, double>{"start", t.start_m}, {"target", t.setpoint_m}}) {
+      if (x < set.soft_min_m)
+        throw cli::UsageError(std::string("--params: the run's ") + what + " " + cli::shortest(x) +
+                              " m < limits.soft_min_m " + cli::shortest(set.soft_min_m) + " m");
+      if (x > set.soft_max_m)
+        throw cli::UsageError(std::string("--params: the run's ") + what + " " + cli::shortest(x) +
+                              " m > limits.soft_max_m " + cli::shortest(set.soft_max_m) + " m");
+    }
     if (!o.noise_given) o.spec.converters.noise_std_m = set.sensor_noise_std_m;
     o.spec.axis = set;
   }
@@ -172,12 +186,13 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
   // Kalman design noise follows the set's sensor noise.
   finish_sensor_options(o.sensor);
   if (core::validate_design(c) == core::ConfigError::kUnstable) {
-    char buf[200];
+    o.unstable_radius = std::sqrt(core::spectral_radius_sq(c));
+    char buf[240];
     std::snprintf(buf, sizeof buf,
                   "--kp/--pf/--design/--estimator: the nominal closed loop is unstable at 1 kHz "
-                  "(largest |eigenvalue| %.5f >= 1); lower --kp",
-                  std::sqrt(core::spectral_radius_sq(c)));
-    throw cli::UsageError(buf);
+                  "(largest |eigenvalue| %.5f >= 1); lower --kp, or simulate it with --allow-unstable",
+                  o.unstable_radius);
+    if (!o.allow_unstable) throw cli::UsageError(buf);
   }
   // A supervised run with the Kalman observer: the innovation monitor
   // normalises by the filter's own S (docs/supervisor.md), as the loop does

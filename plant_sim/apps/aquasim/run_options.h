@@ -33,6 +33,8 @@ struct RunOptions {
   std::string trajectory_path;                ///< --trajectory FILE
   ParamFlags params;          ///< --params and the controller flags bound to its fields
   bool noise_given = false;   ///< --noise-std given (overrides sensor.noise_std_m)
+  bool allow_unstable = false;  ///< --allow-unstable: SIL may run a loop validate_design() refuses
+  double unstable_radius = 0.0; ///< largest |eigenvalue| of the refused loop; 0 when the loop is stable
 };
 
 /// The table of `aquasim run`, bound to o (defaults shown are o's values).

@@ -89,9 +89,9 @@ void finish_setpoint(RunOptions& o) {
   plant_sim::SetpointSpec& s = o.spec.setpoint;
   const int sources = int(o.scenario_given) + int(o.target_given) + int(o.sine_given) +
                       int(!o.trajectory_path.empty());
-  if (sources != 1)
-    refuse_line("run: give exactly one setpoint source: --scenario short|long, --target M, "
-                "--sine A:F or --trajectory FILE.csv");
+  if (sources > 1)
+    refuse_line("run: give at most one setpoint source: --scenario short|long, --target M, "
+                "--sine A:F or --trajectory FILE.csv (none: --scenario short)");
   const bool moving = o.target_given && !o.profile_step;
   if (o.start_given && !o.target_given && !o.sine_given)
     refuse_line("--start: only with --target or --sine (a scenario or a trajectory sets its own start)");
@@ -101,7 +101,7 @@ void finish_setpoint(RunOptions& o) {
                               s.limits.accel_mps2 != d.accel_mps2 || s.limits.jerk_mps3 != d.jerk_mps3;
   if (limits_changed && !moving)
     refuse_line("--max-velocity/--max-accel/--max-jerk: only with --target and the s-curve profile");
-  if (o.scenario_given) {
+  if (sources == 0 || o.scenario_given) {  // none given: the scenario flag's default, short
     s.kind = plant_sim::SetpointKind::kScenario;
   } else if (o.target_given) {
     s.kind = o.profile_step ? plant_sim::SetpointKind::kStep : plant_sim::SetpointKind::kMove;
@@ -126,14 +126,15 @@ void finish_setpoint(RunOptions& o) {
 }
 
 const char* setpoint_notes() {
-  return "setpoint sources (exactly one):\n"
+  return "setpoint sources (at most one; none given: --scenario short):\n"
          "  --scenario short|long   the paper's plain steps (paper law, no feedforward)\n"
          "  --start M --target M    a move: S-curve profile + feedforward on the firmware (--profile step: plain step),\n"
          "                          re-targeted with --then T_S:M (repeatable)\n"
          "  --sine A:F               --start + A sin(2 pi F t), streamed with feedforward (SIL only)\n"
          "  --trajectory FILE.csv    t_s,r_m rows, linear between rows, streamed with feedforward (SIL only)\n"
          "CSV columns: t,r,y,x1,x2,x3,xh1,xh2,xh3,u; for a move, sine or trajectory also rv,ra (reference\n"
-         "velocity and acceleration at the tick); r is always the reference the controller followed.";
+         "velocity and acceleration at the tick); supervised (--supervise, --fault) also state,status,fault\n"
+         "(device state, status word, fault code taken); readers take columns by name (docs/design.md).";
 }
 
 }  // namespace aquaservo::aquasim

@@ -140,7 +140,20 @@ ParamFileResult read_param_file(const std::string& path) {
   }
   std::ostringstream s;
   s << f.rdbuf();
-  return parse_param_text(s.str(), path);
+  const std::string text = s.str();
+  ParamFileResult r = parse_param_text(text, path);
+  r.fnv1a64 = fnv1a64(text);
+  r.bytes = text.size();
+  return r;
+}
+
+std::uint64_t fnv1a64(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char b : text) {
+    h ^= b;
+    h *= 0x100000001b3ull;
+  }
+  return h;
 }
 
 std::string format_param_file(const params::ParamSet& p) {

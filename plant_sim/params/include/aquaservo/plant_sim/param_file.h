@@ -4,6 +4,8 @@
 // so a file and a link frame are held to exactly the same rules.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "aquaservo/params/param_set.h"
@@ -15,7 +17,12 @@ struct ParamFileResult {
   params::ParamSet params{};  ///< the set read (defaults for keys not given)
   bool ok = false;            ///< false: error holds the one-line reason
   std::string error;          ///< "NAME:LINE: <reason>" naming the key and its accepted range
+  std::uint64_t fnv1a64 = 0;  ///< read_param_file(): FNV-1a 64 of the file's bytes (recorded in run --json)
+  std::size_t bytes = 0;      ///< read_param_file(): the file's length
 };
+
+/// FNV-1a 64 (offset 0xcbf29ce484222325, prime 0x100000001b3) of text's bytes.
+std::uint64_t fnv1a64(const std::string& text);
 
 /// Parses text (named `name` in messages). Keys not given keep their
 /// defaults; an unknown key, a duplicate, a malformed line or a bad value
