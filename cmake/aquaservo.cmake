@@ -4,6 +4,15 @@
 # fast-math, so the step rounds identically on x86-64 SSE and Cortex-M4F VFP.
 add_compile_options(-ffp-contract=off -fno-fast-math -Wall -Wextra -Wpedantic)
 
+# Warnings are errors in the project's own code (every target is defined
+# in this project; the toolchain's and the standard library's headers are
+# system headers, which GCC does not warn about). Off for a compiler the
+# project was not checked with: -DAQUASERVO_WERROR=OFF.
+option(AQUASERVO_WERROR "treat compiler warnings as errors" ON)
+if(AQUASERVO_WERROR)
+  add_compile_options(-Werror)
+endif()
+
 # Flags for code that runs as firmware (the loop and its backends).
 set(AQUASERVO_FIRMWARE_FLAGS -fno-exceptions -fno-rtti)
 

@@ -298,8 +298,9 @@ int main(int argc, char** argv) {
       exchange(b, a, protocol::encode(core::ControllerConfig{}));
       for (std::uint32_t k = 0; k < 6 && a.state() != State::kActive; ++k)
         exchange(b, a, protocol::encode(protocol::Tick{k, {kCode0275, 0, 0, true},
-                                                       supervisor::ControlWord::kRequestActive |
-                                                           (k == 0 ? supervisor::ControlWord::kFaultReset : 0),
+                                                       static_cast<std::uint16_t>(
+                                                           supervisor::ControlWord::kRequestActive |
+                                                           (k == 0 ? supervisor::ControlWord::kFaultReset : 0)),
                                                        true, true, 0.28f}));
       resync(b, a);
     };

@@ -53,8 +53,15 @@ std::string json_bins(const timing::HistogramData<>& h) {
   for (std::size_t i = 0; i < h.bins.size(); ++i) {
     if (h.bins[i] == 0) continue;
     if (out.size() > 1) out += ", ";
-    out += "[" + std::to_string(Bins::lower(i)) + ", " + std::to_string(Bins::upper(i)) + ", " +
-           std::to_string(h.bins[i]) + "]";
+    // Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive)
+    // on "[" + std::to_string(...), the const char* + string temporary.
+    out += '[';
+    out += std::to_string(Bins::lower(i));
+    out += ", ";
+    out += std::to_string(Bins::upper(i));
+    out += ", ";
+    out += std::to_string(h.bins[i]);
+    out += ']';
   }
   return out + "]";
 }

@@ -77,8 +77,11 @@ NoiseStudy run_noise_study() {
 }
 
 std::vector<plant_sim::Panel> noise_panels(const NoiseStudy& s) {
-  plant_sim::Series up{"paper observer (poles -600, -700, -800)", {}, {}, "#d62728"};
-  plant_sim::Series uk{"Kalman, designed for the noise", {}, {}, "#1f77b4"};
+  plant_sim::Series up, uk;
+  up.label = "paper observer (poles -600, -700, -800)";
+  up.color = "#d62728";
+  uk.label = "Kalman, designed for the noise";
+  uk.color = "#1f77b4";
   plant_sim::Series tp = up, tk = uk;
   tk.dashed = true;  // the Kalman curve lies on the paper's where both settle at once
   for (const NoisePoint& p : s.sweep) {

@@ -137,7 +137,7 @@ Panel locus_panel(const std::string& title, const std::vector<LocusPoint>& locus
   p.series.push_back(axis);
   Series open = line("open-loop poles (zero gain)", {}, {}, kEstimate);
   open.line = false;
-  open.symbol = "x";
+  open.symbol = 'x';  // a char: GCC 12 -Wrestrict misfires on the const char* assignment here
   open.symbol_px = 7;
   if (!locus.empty())
     for (const auto& z : locus.front().poles) open.x.push_back(z.real()), open.y.push_back(z.imag());
