@@ -4,7 +4,7 @@
 // command, then (second capture) by a fault (an open-wire code), downloads
 // both through the telemetry client and the CSV writer, and checks every
 // CSV value against what the host sent and received in the same session:
-// t = tick x Ts, r, y, xh1..3 bit for bit (read back as the run CSV reads
+// t = tick / 1000, r, y, xh1..3 and state, status, fault bit for bit (read back as the run CSV reads
 // them), u = the valve code's voltage, 0 V with the enable off. The timing
 // records' compute histogram must equal, bin for bin, the histogram of the
 // compute times the tick replies carried; latency and compute counts equal
@@ -62,7 +62,7 @@ int compare(const plant_sim::Trace& csv, const plant_sim::TraceCapture& cap, con
     const protocol::TickReply& r = s.reply;
     const double y = static_cast<double>(hal::counts_to_metres(s.code, adc));
     const double u = r.valve_enabled ? hal::counts_to_volts(r.valve_code, dac) : 0.0;
-    bool ok = same_bits(row.t_s, static_cast<double>(tick) * core::kControlPeriodS) &&
+    bool ok = same_bits(row.t_s, static_cast<double>(tick) / 1000.0) &&
               same_bits(row.r_m, static_cast<double>(r.setpoint_m)) && same_bits(row.u_v, u) &&
               same_bits(row.x[0], row.y_m) && same_bits(row.x[1], row.xh[1]) && same_bits(row.x[2], row.xh[2]);
     // y: the converted code of the tick; on the open-wire tick the loop
@@ -73,6 +73,10 @@ int compare(const plant_sim::Trace& csv, const plant_sim::TraceCapture& cap, con
     const trace::TraceSample& rec = cap.records[k];
     ok = ok && rec.status_word == r.status_word && rec.fault_taken == static_cast<std::uint8_t>(r.fault_taken) &&
          rec.valve_code == r.valve_code;
+    // The CSV's supervisor columns (state, status, fault) say the same.
+    ok = ok && csv.supervised && row.status_word == r.status_word &&
+         row.state == (r.status_word & supervisor::StatusWord::kStateMask) &&
+         row.fault_taken == static_cast<std::uint8_t>(r.fault_taken);
     if (!ok && ++bad <= 3)
       std::fprintf(stderr,
                    "trace row %zu (tick %u) differs from the session: t %.9g r %.9g/%.9g y %.9g/%.9g u %.9g/%.9g "

@@ -80,7 +80,7 @@ std::vector<Flag> setpoint_flags(RunOptions& o) {
                   return true;
                 }),
       cli::text("--trajectory", "FILE.csv", o.trajectory_path,
-                "a CSV of t_s,r_m rows (optional header t,r): finite, t >= 0 strictly increasing, r in [0, 0.5] m",
+                "t_s,r_m rows, or a CSV whose header names t and r (a run's): finite, t >= 0 increasing, r in [0, 0.5] m",
                 "follow the recorded reference (linear between rows), with feedforward", nullptr),
   };
 }
