@@ -53,6 +53,10 @@ void test_round_trip() {
   p.valve_sign = -1.0;
   p.sensor_kind = 2;
   p.design_observer_pole3_rad_s = -1234.5678901234567;
+  // Doubles that are also exactly floats (a float widened, a power of two)
+  // are written as doubles too, not as the float's shorter text.
+  p.sensor_m_per_count = 0.5 / 1073741824.0;
+  p.sensor_noise_std_m = static_cast<double>(2e-6f);
   const auto r2 = plant_sim::parse_param_text(plant_sim::format_param_file(p), "odd");
   CHECK(r2.ok);
   CHECK(same_set(r2.params, p));

@@ -190,7 +190,7 @@ int cmd_identify(int argc, char** argv) {
       throw cli::RunError(std::string("identify: ") + field.key + " = " + cli::shortest(values[i]) +
                           " is outside its accepted range [" + cli::shortest(field.min) + ", " +
                           cli::shortest(field.max) + "] " + field.unit);
-    file << field.key << " = " << cli::shortest(values[i]) << "\n";
+    file << field.key << " = " << cli::shortest_double(values[i]) << "\n";
   }
   if (!o.params_path.empty()) cli::write_output("--params-out", o.params_path, file.str());
   return 0;

@@ -73,7 +73,9 @@ std::string format_value(const params::ParamSet& p, std::size_t i) {
     case Kind::kSign: return v > 0 ? "+1" : "-1";
     case Kind::kReal: break;
   }
-  return cli::shortest(v);
+  // The set holds doubles: the text reads back as exactly this double, so
+  // a file written here and read back gives the identical set.
+  return cli::shortest_double(v);
 }
 
 ParamFileResult parse_param_text(const std::string& text, const std::string& name) {

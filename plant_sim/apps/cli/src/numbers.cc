@@ -72,6 +72,10 @@ std::string shortest(double v) {
   // float it is: "0.01", not "0.009999999776482582". Every other double
   // prints as the shortest text that reads back as exactly itself.
   if (static_cast<double>(static_cast<float>(v)) == v) return shortest(static_cast<float>(v));
+  return shortest_double(v);
+}
+
+std::string shortest_double(double v) {
   char buf[64];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);

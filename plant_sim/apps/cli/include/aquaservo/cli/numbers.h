@@ -28,6 +28,11 @@ std::optional<std::uint64_t> decimal_uint(const std::string& text);
 /// ("0.003"). Every number the tools print goes through here (issue 17).
 std::string shortest(double v);
 
+/// Shortest text that reads back as exactly the double v, even when v is
+/// also exactly a float: for a value stored and read back as a double (a
+/// parameter file's key), where shortest() could give the float's text.
+std::string shortest_double(double v);
+
 /// Shortest text that reads back as exactly the float v, e.g. "0.28".
 std::string shortest(float v);
 
