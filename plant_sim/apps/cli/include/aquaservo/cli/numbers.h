@@ -25,7 +25,8 @@ std::optional<std::uint64_t> decimal_uint(const std::string& text);
 /// representable as a float (a firmware float widened) as the float's
 /// shortest text, read back as float it is exactly v ("0.01" for 0.01f);
 /// any other double as the shortest text that reads back as exactly v
-/// ("0.003"). Every number the tools print goes through here (issue 17).
+/// ("0.003"). The numbers the tools print go through here (issue 17),
+/// but for parameter-file keys (shortest_double()).
 std::string shortest(double v);
 
 /// Shortest text that reads back as exactly the double v, even when v is
