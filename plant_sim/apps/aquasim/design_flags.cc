@@ -18,6 +18,8 @@ cli::Flag params_flag(ParamFlags& p) {
                      for (const std::string& w : r.warnings) std::cerr << "warning: " << w << "\n";
                      p.from_file = r.params;
                      p.physical = r.physical;
+                     p.file_fnv1a64 = r.fnv1a64;
+                     p.file_bytes = r.bytes;
                    })
       .defaults_to("the compiled-in defaults");
 }

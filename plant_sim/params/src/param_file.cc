@@ -79,7 +79,9 @@ std::string format_value(const params::ParamSet& p, std::size_t i) {
     case Kind::kSign: return v > 0 ? "+1" : "-1";
     case Kind::kReal: break;
   }
-  return cli::shortest(v);
+  // The set holds doubles: the text reads back as exactly this double, so
+  // a file written here and read back gives the identical set.
+  return cli::shortest_double(v);
 }
 
 ParamFileResult parse_param_text(const std::string& text, const std::string& name) {
@@ -196,7 +198,19 @@ ParamFileResult read_param_file(const std::string& path) {
     r.error = why + " (expected a parameter file)";
     return r;
   }
-  return parse_param_text(text, path);
+  ParamFileResult r = parse_param_text(text, path);
+  r.fnv1a64 = fnv1a64(text);
+  r.bytes = text.size();
+  return r;
+}
+
+std::uint64_t fnv1a64(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char b : text) {
+    h ^= b;
+    h *= 0x100000001b3ull;
+  }
+  return h;
 }
 
 std::string format_param_file(const params::ParamSet& p, const PhysicalSection* physical) {

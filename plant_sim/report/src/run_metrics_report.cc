@@ -1,8 +1,7 @@
 // The text and JSON forms of RunMetrics. Text: fixed small numbers of
 // digits (times %.4f s, errors %.3e m, positions %.6g m). JSON: the
 // shortest text that round-trips the value's type (std::to_chars); a
-// position that is exactly a float (a move target sent as float) as the
-// float's shortest text.
+// value that is exactly a float as the float's shortest text.
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -20,19 +19,15 @@ std::string fmt(const char* format, double v) {
   return buf;
 }
 
+// The shortest text of the value's own type, as cli::shortest(): a value
+// that is exactly a float (a firmware value widened, a target sent as
+// float) prints as the float ("0.03", not "0.030000001192092896").
 std::string jnum(double v) {
   if (!std::isfinite(v)) return "null";
   char buf[40];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-}
-
-// A position: the float's shortest text when v is exactly a float.
-std::string jpos(double v) {
-  if (!std::isfinite(v)) return "null";
   const float f = static_cast<float>(v);
-  if (static_cast<double>(f) != v) return jnum(v);
-  char buf[40];
-  return std::string(buf, std::to_chars(buf, buf + sizeof buf, f).ptr);
+  if (static_cast<double>(f) == v) return std::string(buf, std::to_chars(buf, buf + sizeof buf, f).ptr);
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
 }
 
 std::string jbool(bool b) { return b ? "true" : "false"; }
@@ -67,8 +62,8 @@ void print_move(std::ostream& out, const MoveMetrics& v, const std::string& labe
 }
 
 std::string move_json(const MoveMetrics& v) {
-  return "{\"from_s\": " + jnum(v.from_s) + ", \"to_s\": " + jnum(v.to_s) + ", \"start_m\": " + jpos(v.start_m) +
-         ", \"target_m\": " + jpos(v.target_m) + ", \"band_m\": " + jnum(v.band_m) +
+  return "{\"from_s\": " + jnum(v.from_s) + ", \"to_s\": " + jnum(v.to_s) + ", \"start_m\": " + jnum(v.start_m) +
+         ", \"target_m\": " + jnum(v.target_m) + ", \"band_m\": " + jnum(v.band_m) +
          ", \"settled\": " + jbool(v.settled) + ", \"move_time_s\": " + jnum(v.move_time_s) +
          ", \"overshoot_pct\": " + jnum(v.overshoot_pct) + ", \"error_at_end_m\": " + jnum(v.final_error_m) +
          ", \"peak_following_error_m\": " + jnum(v.peak_following_m) +
@@ -139,7 +134,7 @@ std::string run_metrics_json(const RunMetrics& m) {
                                                                                    : std::fmax(peak_following, v.peak_following_m);
   const ValveActivity& a = m.activity;
   const std::string null = "null";
-  std::string j = "{\"kind\": \"" + std::string(kind_name(m.kind)) + "\", \"target_m\": " + jpos(m.target_m) +
+  std::string j = "{\"kind\": \"" + std::string(kind_name(m.kind)) + "\", \"target_m\": " + jnum(m.target_m) +
                   ", \"final_error_m\": " + jnum(m.final_error_m);
   // The last move's figures at the top level (null where they do not apply).
   j += ", \"settled\": " + (move ? jbool(m.settled) : null) +
