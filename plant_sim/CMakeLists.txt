@@ -23,7 +23,7 @@ target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade
 add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
             report/src/svg.cc report/src/figures.cc report/src/output_file.cc report/src/input_file.cc
             report/src/state_diagram.cc
-            report/src/valve_activity.cc report/src/loop_margins.cc)
+            report/src/valve_activity.cc report/src/loop_margins.cc report/src/loop_check.cc)
 target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant aquaservo_params)
 

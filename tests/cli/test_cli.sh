@@ -307,6 +307,38 @@ cut -d, -f1-9 "$work/r0.csv" | cmp -s - <(cut -d, -f1-9 "$work/r2.csv") || fail 
 sed 's/^limits.soft_max_m = .*/limits.soft_max_m = 0.27/' "$work/p.txt" >"$work/soft.txt"
 expect_usage_error "soft_max_m" run --scenario long --params "$work/soft.txt" --csv "$csv"
 
+# Issue 18: the design check with the valve and the 1-tick delay names its
+# reason in one line, exit 2, for design and run --params alike; the
+# defaults scale to the plant, the paper's poles forced on a slow plant do not.
+printf 'plant.kqa_m_per_s_per_v = 0.005\nplant.wn_rad_s = 60\nplant.damping = 0.2\nsensor.noise_std_m = 5e-6\n' >"$work/slow.txt"
+"$sim" design --params "$work/slow.txt" | grep -q '^verdict: design accepted$' || fail "slow plant with the defaults refused"
+"$sim" design --params "$work/slow.txt" | grep -q '^  Kp 1666.67 V/m (default' || fail "default Kp of the slow plant not shown"
+{ cat "$work/slow.txt"
+  printf 'design.kp_v_per_m = 2500\ndesign.feedback_pole1_rad_s = -100\ndesign.feedback_pole2_rad_s = -300\n'
+  printf 'design.feedback_pole3_rad_s = 0\ndesign.observer_pole1_rad_s = -600\n'
+  printf 'design.observer_pole2_rad_s = -700\ndesign.observer_pole3_rad_s = -800\n'; } >"$work/forced.txt"
+"$sim" design --params "$work/forced.txt" 2>/dev/null | grep -q '^  feedback poles -100 (given), -300 (given), 0 (given)' \
+  || fail "given poles not marked"
+expect_usage_error "design refused: the slowest closed-loop pole decays at 1.531 rad/s, below check.min_dominant_per_wn x wn = 0.05 x 60" \
+  design --params "$work/forced.txt"
+expect_usage_error "^aquasim run: error: --params: design refused: the slowest closed-loop pole decays at 1.531 rad/s" \
+  run --scenario short --params "$work/forced.txt" --csv "$csv"
+printf 'valve.bandwidth_hz = 5\n' >"$work/v5.txt"
+expect_usage_error "design refused: the gain margin 1.68 dB at 15.74 rad/s is below check.min_gain_margin_db = 4 dB (with the 5 Hz valve" \
+  design --params "$work/v5.txt"
+expect_usage_error "design refused: the gain margin 1.68 dB" run --scenario short --params "$work/v5.txt" --csv "$csv"
+printf 'valve.bandwidth_hz = 50\n' >"$work/v50.txt"
+expect_usage_error "design refused: the phase margin 29.2 deg" design --params "$work/v50.txt"
+printf 'sensor.noise_std_m = 1e-5\n' >"$work/n10.txt"
+expect_usage_error "design refused: the valve noise 1.4 V rms at sensor.noise_std_m = 1e-05 m" design --params "$work/n10.txt"
+printf 'valve.bandwidth_hz = 100\n' >"$work/v100.txt"
+"$sim" design --params "$work/v100.txt" | grep -q '^verdict: design accepted$' || fail "100 Hz valve refused"
+"$sim" run --scenario short --params "$work/v100.txt" --csv "$work/v100.csv" >/dev/null || fail "run with a 100 Hz valve failed"
+cmp -s "$work/r0.csv" "$work/v100.csv" && fail "the 100 Hz valve does not change the run"
+printf 'valve.bandwidth_hz = 5\ncheck.min_gain_margin_db = 1\ncheck.min_phase_margin_deg = 10\ncheck.min_dominant_per_wn = 0\n' >"$work/v5ok.txt"
+"$sim" design --params "$work/v5ok.txt" >/dev/null || fail "check.* limits do not override"
+expect_usage_error "check.min_gain_margin_db = 'x'" design --params <(printf 'check.min_gain_margin_db = x\n')
+
 # The commissioning guide's reference table is the generated one.
 doc="$(dirname "$0")/../../docs/commissioning.md"
 sed -n '/^<!-- BEGIN aquasim params --reference -->$/,/^<!-- END aquasim params --reference -->$/p' "$doc" \

@@ -11,3 +11,4 @@ aquaservo_add_test(test_supervised_move LABELS sil SOURCES test_supervised_move.
 aquaservo_add_test(test_innovation_kalman LABELS sil SOURCES test_innovation_kalman.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_identification LABELS sil SOURCES test_identification.cc LIBS aquaservo_ident_host)
 aquaservo_add_test(test_montecarlo LABELS sil SOURCES test_montecarlo.cc LIBS aquaservo_montecarlo)
+aquaservo_add_test(test_scaled_design LABELS sil SOURCES test_scaled_design.cc LIBS aquaservo_sim)

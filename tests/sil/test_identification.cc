@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "aquaservo/params/design_check.h"
 #include "aquaservo/params/param_set.h"
 #include "aquaservo/plant_sim/identify_fit.h"
 #include "aquaservo/plant_sim/identify_run.h"
@@ -126,6 +127,13 @@ void test_nonlinear_plant() {
   set.plant_wn_rad_s = f.plant.wn_rad_s;
   set.plant_damping = f.plant.delta;
   set.valve_extend_retract_ratio = f.kqa_extend / f.kqa_retract;
+  // Issue 18: Kp "auto" scales to the identified plant, 2500 x 0.01/Kqa x
+  // wn/180 = 2544 V/m here (Kqa identified 1.8 % low), which lifts the short
+  // step's overshoot from 1.93 % to 2.07 %, just outside the 2 % band
+  // (settling 0.135 s). This check is issue 9's, with the paper's Kp.
+  CHECK(std::fabs(params::check_design(set).resolved.kp_v_per_m -
+                  2500.0 * 0.01 / set.plant_kqa_m_per_s_per_v * set.plant_wn_rad_s / 180.0) < 1e-9);
+  set.design_kp_v_per_m = 2500.0;
   for (plant_sim::Scenario sc : {plant_sim::Scenario::kShort, plant_sim::Scenario::kLong}) {
     plant_sim::RunSpec lin_spec;
     lin_spec.scenario = sc;

@@ -17,6 +17,7 @@ aquaservo_add_test(test_stm32f4_front_end LABELS unit SOURCES test_stm32f4_front
 aquaservo_add_test(test_motion LABELS unit SOURCES test_motion.cc LIBS aquaservo_motion)
 aquaservo_add_test(test_params LABELS unit SOURCES test_params.cc LIBS aquaservo_params)
 aquaservo_add_test(test_design_check LABELS unit SOURCES test_design_check.cc LIBS aquaservo_analysis)
+aquaservo_add_test(test_loop_check LABELS unit SOURCES test_loop_check.cc LIBS aquaservo_analysis aquaservo_plant)
 aquaservo_add_test(test_param_file LABELS unit SOURCES test_param_file.cc LIBS aquaservo_paramfile)
 aquaservo_add_test(test_param_storage LABELS unit SOURCES test_param_storage.cc LIBS aquaservo_params)
 aquaservo_add_test(test_supervisor LABELS unit SOURCES test_supervisor.cc LIBS aquaservo_supervisor)

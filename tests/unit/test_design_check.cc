@@ -115,14 +115,41 @@ void test_refusals() {
           p.design_feedback_pole3_rad_s = -3000.0;
           p.design_feedback = 1;
         }) == C::kOk);
-  // A plant 100x more sensitive than designed for, Kp unchanged.
-  CHECK(code([](auto& p) { p.plant_kqa_m_per_s_per_v = 1.0; }) == C::kLoopUnstable);
+  // A plant 100x more sensitive than designed for, Kp given as the paper's.
+  CHECK(code([](auto& p) {
+          p.plant_kqa_m_per_s_per_v = 1.0;
+          p.design_kp_v_per_m = 2500.0;
+        }) == C::kLoopUnstable);
+  // With Kp left to its default it is 2500 x 0.01 / 1 = 25 V/m: accepted.
+  CHECK(code([](auto& p) { p.plant_kqa_m_per_s_per_v = 1.0; }) == C::kOk);
+  CHECK(params::check_design([] {
+          params::ParamSet p = params::kDefaults;
+          p.plant_kqa_m_per_s_per_v = 1.0;
+          return p;
+        }()).resolved.kp_v_per_m == 25.0);
+  // A default Kp beyond the loop's 30000 V/m: Kqa 1e-4 (x 1/100) and wn
+  // 360 (lambda = 2, capped at 1.9635; Kp = 2500 x 100 x 1.9635^3 / 4).
+  CHECK(code([](auto& p) {
+          p.plant_kqa_m_per_s_per_v = 1e-4;
+          p.plant_wn_rad_s = 360.0;
+        }) == C::kKpOutOfRange);
   // Section 6: p_f = 100 rad/s is unstable (paper, eigenvalues 0.96 +/- 207.59j).
   CHECK(code([](auto& p) {
           p.design_estimator = 2;
           p.design_differentiator_bandwidth_rad_s = 100.0;
         }) == C::kDifferentiatorUnstable);
-  CHECK(code([](auto& p) { p.design_estimator = 2; }) == C::kOk);
+  // Section 6 at p_f = 30 rad/s is stable, but its slowest pole is at
+  // |z| = 0.998205 (-1.797 rad/s = 0.010 wn): refused as too slow for the
+  // plant (limit 0.05 wn); accepted with the limit at 0.
+  CHECK(code([](auto& p) { p.design_estimator = 2; }) == C::kDominantTooSlow);
+  CHECK(code([](auto& p) {
+          p.design_estimator = 2;
+          p.check_min_dominant_per_wn = 0.0;
+        }) == C::kOk);
+  // The limit is |z|^2 > e^(-2 f wn Ts): the paper's observer loop's slowest
+  // pole, -41.50 rad/s (|z| = 0.959350), passes f = 0.23 and fails f = 0.231.
+  CHECK(code([](auto& p) { p.check_min_dominant_per_wn = 0.23; }) == C::kOk);
+  CHECK(code([](auto& p) { p.check_min_dominant_per_wn = 0.231; }) == C::kDominantTooSlow);
   // The measured estimator ignores an unusable observer.
   CHECK(code([](auto& p) {
           p.design_estimator = 0;
@@ -169,6 +196,7 @@ void test_margins() {
   for (int est : {0, 1, 2}) {
     params::ParamSet p = params::kDefaults;
     p.design_estimator = static_cast<std::uint8_t>(est);
+    p.check_min_dominant_per_wn = 0.0;  // section 6 at p_f = 30 is slow (above)
     const auto c = params::check_design(p);
     CHECK(c.ok());
     const auto m = plant_sim::loop_margins(c, kTs);

@@ -19,6 +19,7 @@
 #include "aquaservo/core/noise_gain.h"
 #include "aquaservo/params/design_check.h"
 #include "aquaservo/plant_sim/analysis.h"
+#include "aquaservo/plant_sim/loop_check.h"
 #include "aquaservo/plant_sim/loop_margins.h"
 #include "commands.h"
 
@@ -125,6 +126,58 @@ void print_figures(const char* name, const EstimatorFigures& f, const char* fbk)
               fbk, f.noise.rms_v_per_m, f.noise.rms_v_per_m * 5e-6, f.noise.peak_v_per_m);
 }
 
+// Which of Kp and the poles are the set's own and which the plant-relative
+// defaults (design_defaults.h).
+void print_given(const params::ResolvedDesign& rd, const params::ParamSet& set) {
+  const auto tag = [](bool given) { return given ? "given" : "default"; };
+  std::printf("  defaults scale the paper's design by lambda = %.6g%s (wn / 180 rad/s)\n", rd.scale,
+              rd.scale_capped ? ", capped: the observer's fastest pole at half Nyquist" : "");
+  std::printf("  Kp %g V/m (%s%s)\n", rd.kp_v_per_m, tag(rd.kp_given),
+              rd.kp_given ? "" : ": 2500 x (0.01 / Kqa) x lambda^3 x (180 / wn)^2");
+  std::printf("  feedback poles %g (%s), %g (%s), %g (%s) rad/s%s\n", rd.feedback_rad_s[0],
+              tag(rd.feedback_given[0]), rd.feedback_rad_s[1], tag(rd.feedback_given[1]),
+              rd.feedback_rad_s[2], tag(rd.feedback_given[2]), "; defaults -100, -300, 0 x lambda");
+  std::printf("  observer poles %g (%s), %g (%s), %g (%s) rad/s%s\n", rd.observer_rad_s[0],
+              tag(rd.observer_given[0]), rd.observer_rad_s[1], tag(rd.observer_given[1]),
+              rd.observer_rad_s[2], tag(rd.observer_given[2]), "; defaults -600, -700, -800 x lambda");
+  (void)set;
+}
+
+// The design check's own figures: the loop with the valve and the delay.
+void print_check(const plant_sim::LoopVerdict& v, const params::ParamSet& set, double ts) {
+  if (v.plant.valve.dynamic())
+    std::printf("design check, loop with the %g Hz valve (damping %g, w_v = %.5g rad/s) and a "
+                "%d-tick delay:\n", set.valve_bandwidth_hz, set.valve_damping, v.plant.valve.w_rad_s,
+                v.plant.delay_ticks);
+  else
+    std::printf("design check, loop with the ideal valve and a %d-tick delay:\n", v.plant.delay_ticks);
+  if (v.poles_z.empty()) {
+    std::printf("  not judged (the firmware check refused first)\n");
+    return;
+  }
+  std::printf("  closed loop: largest |z| %.6f; slowest pole decays at %.4g rad/s = %.3g wn "
+              "(limit %.3g wn)\n", v.largest_z, v.slowest_decay_rad_s,
+              v.slowest_decay_rad_s / set.plant_wn_rad_s, set.check_min_dominant_per_wn);
+  if (v.largest_z >= 1.0) return;
+  if (v.margins.has_gain_margin)
+    std::printf("  gain margin %.2f dB at %.5g rad/s (limit %g dB)\n",
+                20.0 * std::log10(v.margins.gain_margin), v.margins.phase_crossover_rad_s,
+                set.check_min_gain_margin_db);
+  else
+    std::printf("  gain margin: none below Nyquist (limit %g dB)\n", set.check_min_gain_margin_db);
+  if (v.margins.has_phase_margin)
+    std::printf("  phase margin %.2f deg at %.5g rad/s (limit %g deg)\n", v.margins.phase_margin_deg,
+                v.margins.gain_crossover_rad_s, set.check_min_phase_margin_deg);
+  else
+    std::printf("  phase margin: no gain crossover below Nyquist (limit %g deg)\n",
+                set.check_min_phase_margin_deg);
+  std::printf("  valve noise %.4g V rms per m rms; at sensor.noise_std_m = %g m: %.3g V rms "
+              "(limit %g x %g V = %.3g V)\n", v.noise.valve_v_per_m, set.sensor_noise_std_m,
+              v.valve_noise_v_rms, set.check_max_valve_noise_fraction, set.valve_supply_limit_v,
+              set.check_max_valve_noise_fraction * set.valve_supply_limit_v);
+  (void)ts;
+}
+
 }  // namespace
 
 Command design_command(DesignOptions& o) {
@@ -176,7 +229,8 @@ int cmd_design(int argc, char** argv) {
     throw UsageError(std::string("design refused: ") + params::describe(chk.code));
 
   const core::DesignTables& d = chk.tables;
-  const double kp = set.design_kp_v_per_m;
+  const params::ResolvedDesign& rd = chk.resolved;
+  const double kp = rd.kp_v_per_m;
   const double pf = set.design_differentiator_bandwidth_rad_s;
   const Poles cl_k = plant_sim::eigenvalues(d.a - d.b * d.k);
   const Poles cl_kp = to_poles(chk.loop_s);
@@ -194,6 +248,9 @@ int cmd_design(int argc, char** argv) {
     margins = plant_sim::loop_margins(chk, ts);
     noise = plant_sim::noise_gain(chk, ts);
   }
+  // The verdict: the firmware's check, then the loop with the valve and the
+  // 1-tick delay (margins, noise, dominant pole).
+  const plant_sim::LoopVerdict verdict = plant_sim::judge_loop(set, chk, ts);
   const char* est = params::kEstimatorNames[set.design_estimator];
   const char* fbk = params::kFeedbackNames[set.design_feedback];
   const double b = 1.0 - core::filter_pole(pf, ts);
@@ -239,7 +296,23 @@ int cmd_design(int argc, char** argv) {
                   margins.phase_crossover_rad_s, margins.phase_margin_deg,
                   margins.gain_crossover_rad_s);
     }
-    std::printf("  \"verdict\": \"%s\",\n", params::describe(chk.code));
+    std::printf("  \"defaults\": {\"scale\": %.17g, \"scale_capped\": %s, \"kp_given\": %s, "
+                "\"feedback_given\": [%s, %s, %s], \"observer_given\": [%s, %s, %s], "
+                "\"observer_poles_rad_s\": [%.17g, %.17g, %.17g]},\n",
+                rd.scale, rd.scale_capped ? "true" : "false", rd.kp_given ? "true" : "false",
+                rd.feedback_given[0] ? "true" : "false", rd.feedback_given[1] ? "true" : "false",
+                rd.feedback_given[2] ? "true" : "false", rd.observer_given[0] ? "true" : "false",
+                rd.observer_given[1] ? "true" : "false", rd.observer_given[2] ? "true" : "false",
+                rd.observer_rad_s[0], rd.observer_rad_s[1], rd.observer_rad_s[2]);
+    std::printf("  \"check\": {\"valve_bandwidth_hz\": %.17g, \"valve_damping\": %.17g, "
+                "\"delay_ticks\": %d, \"largest_z\": %.17g, \"slowest_decay_rad_s\": %.17g, "
+                "\"gain_margin_db\": %.17g, \"phase_margin_deg\": %.17g, "
+                "\"valve_noise_v_rms\": %.17g},\n",
+                set.valve_bandwidth_hz, set.valve_damping, verdict.plant.delay_ticks,
+                verdict.largest_z, verdict.slowest_decay_rad_s,
+                verdict.margins.has_gain_margin ? 20.0 * std::log10(verdict.margins.gain_margin) : -1.0,
+                verdict.margins.phase_margin_deg, verdict.valve_noise_v_rms);
+    std::printf("  \"verdict\": \"%s\",\n", verdict.reason.c_str());
     std::printf("  \"pf\": %.17g,\n  \"filter_loop_eigenvalues\": %s,\n", pf,
                 json_poles(filter).c_str());
     std::printf("  \"observer_poles\": %s,\n", json_figures(paper_obs).c_str());
@@ -254,22 +327,20 @@ int cmd_design(int argc, char** argv) {
     std::printf("Plant: Kqa = %g m/(s V), wn = %g rad/s, delta = %g; Ts = %g s\n",
                 set.plant_kqa_m_per_s_per_v, set.plant_wn_rad_s, set.plant_damping, ts);
     std::printf("Design: %s feedback, poles %g, %g, %g rad/s; %s estimator; Kp = %g V/m\n", fbk,
-                set.design_feedback_pole1_rad_s, set.design_feedback_pole2_rad_s,
-                set.design_feedback_pole3_rad_s, est, kp);
+                rd.feedback_rad_s[0], rd.feedback_rad_s[1], rd.feedback_rad_s[2], est, kp);
+    print_given(rd, set);
     print_matrix("A (eq. 3)", d.a);
     print_matrix("B (eq. 3)", d.b);
     print_matrix("C", d.c);
     print_matrix("controllability M (eq. 4)", d.ctrb);
     char name[160];
-    std::snprintf(name, sizeof name, "phi(A) for poles %g, %g, %g (eq. 8)",
-                  set.design_feedback_pole1_rad_s, set.design_feedback_pole2_rad_s,
-                  set.design_feedback_pole3_rad_s);
+    std::snprintf(name, sizeof name, "phi(A) for poles %g, %g, %g (eq. 8)", rd.feedback_rad_s[0],
+                  rd.feedback_rad_s[1], rd.feedback_rad_s[2]);
     print_matrix(name, d.phi_a);
     print_matrix("K (eq. 9)", d.k);
     print_matrix("observability O (eq. 13)", d.obsv);
-    std::snprintf(name, sizeof name, "Ke for poles %g, %g, %g (eq. 14)",
-                  set.design_observer_pole1_rad_s, set.design_observer_pole2_rad_s,
-                  set.design_observer_pole3_rad_s);
+    std::snprintf(name, sizeof name, "Ke for poles %g, %g, %g (eq. 14)", rd.observer_rad_s[0],
+                  rd.observer_rad_s[1], rd.observer_rad_s[2]);
     print_matrix(name, d.ke);
     print_matrix("Phi = e^(A Ts)", d.phi);
     print_matrix("Gamma", d.gamma);
@@ -323,9 +394,10 @@ int cmd_design(int argc, char** argv) {
     // the paper's poles its rms agrees with the frequency-domain figure above.
     print_figures("observer gain, poles (paper)", paper_obs, fbk);
     print_figures("observer gain, kalman", kalman_obs, fbk);
-    std::printf("verdict: %s\n", params::describe(chk.code));
+    print_check(verdict, set, ts);
+    std::printf("verdict: %s\n", verdict.reason.c_str());
   }
-  if (!ok) throw UsageError(std::string("design refused: ") + params::describe(chk.code));
+  if (!verdict.ok()) throw UsageError("design refused: " + verdict.reason);
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include "aquaservo/core/stability.h"
 #include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/plant_sim/fault_spec.h"
+#include "aquaservo/plant_sim/loop_check.h"
 
 #include "setpoint_flags.h"
 #include "target_flags.h"
@@ -156,11 +157,16 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
   core::ControllerConfig& c = o.spec.controller;
   c.estimator = static_cast<core::Estimator>(set.design_estimator);
   c.design = static_cast<core::Design>(set.design_feedback);
-  c.kp_v_per_m = static_cast<float>(set.design_kp_v_per_m);
+  // Kp "auto" is the paper's 2500 V/m scaled to the set's plant (exactly
+  // 2500 for the paper's plant, so the runs without --params are unchanged).
+  c.kp_v_per_m = static_cast<float>(params::resolve_design(set, core::kControlPeriodS).kp_v_per_m);
   c.pf_rad_s = static_cast<float>(set.design_differentiator_bandwidth_rad_s);
   if (!o.params.file.empty()) {
+    // The whole design check: the firmware's, then the loop with the set's
+    // valve and the 1-tick delay (margins, valve noise, dominant pole).
     const params::DesignCheck chk = params::check_design(set);
-    if (!chk.ok()) throw cli::UsageError(std::string("--params: design refused: ") + params::describe(chk.code));
+    const plant_sim::LoopVerdict verdict = plant_sim::judge_loop(set, chk, core::kControlPeriodS);
+    if (!verdict.ok()) throw cli::UsageError("--params: design refused: " + verdict.reason);
     const plant_sim::StepTargets t = plant_sim::run_targets(o.spec);
     const auto inside = [&set](double x) { return x >= set.soft_min_m && x <= set.soft_max_m; };
     if (!inside(t.start_m) || !inside(t.setpoint_m))

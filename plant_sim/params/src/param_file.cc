@@ -36,10 +36,15 @@ bool parse_value(const Field& f, const std::string& text, double& out) {
       }
     return false;
   }
+  if (f.auto_ok && text == "auto") {
+    out = params::kAuto;
+    return true;
+  }
   // A sign may be written +1; every other number is a plain decimal.
   const std::string t = f.kind == Kind::kSign && text.size() > 1 && text[0] == '+' ? text.substr(1) : text;
   const std::optional<double> v = cli::decimal(t);
-  if (!v) return false;
+  if (!v || (f.auto_ok && *v == params::kAuto)) return false;  // auto only as "auto"
+
   out = *v;
   return true;
 }
@@ -62,6 +67,7 @@ std::string accepted_range(std::size_t i) {
   }
   std::string s = cli::shortest(f.min) + " to " + cli::shortest(f.max);
   if (std::string(f.unit) != "-") s += std::string(" ") + f.unit;
+  if (f.auto_ok) s += ", or auto";
   return s;
 }
 
@@ -73,6 +79,7 @@ std::string format_value(const params::ParamSet& p, std::size_t i) {
     case Kind::kSign: return v > 0 ? "+1" : "-1";
     case Kind::kReal: break;
   }
+  if (f.auto_ok && v == params::kAuto) return "auto";
   return cli::shortest(v);
 }
 

@@ -12,6 +12,15 @@
 //     (an eigenvalue on or outside the unit circle): the state loop
 //     Phi - Gamma (K + Kp C), the observer error Phi - Ld C Phi, or the
 //     5-state loop with the filtered differentiator.
+//   - the default Kp (auto, design_defaults.h) falls outside the loop's
+//     accepted 1..30000 V/m;
+//   - the slowest closed-loop pole of that loop decays slower than
+//     check.min_dominant_per_wn x wn (|z| > e^(-f wn Ts)): a design made
+//     for another plant.
+// The host adds the checks that need the valve's dynamics, the 1-tick
+// delay and a frequency sweep (plant_sim loop_check.h): the loop with the
+// valve stable, gain and phase margins, valve noise. Their codes live here
+// too so that one list names every refusal.
 // By the separation principle the observer-based loop's eigenvalues are
 // those of the state loop and of the observer error (u uses the measured y
 // in the Kp term, which does not break it: u = -(K + Kp C) x + K e).
@@ -24,6 +33,9 @@
 #include "aquaservo/core/gains.h"
 #include "aquaservo/core/kalman.h"
 #include "aquaservo/core/roots.h"
+#include "aquaservo/core/valve_model.h"
+#include "aquaservo/core/design.h"
+#include "aquaservo/params/design_defaults.h"
 #include "aquaservo/params/validate.h"
 
 namespace aquaservo::params {
@@ -39,6 +51,13 @@ enum class DesignCode : std::uint8_t {
   kObserverUnstable = 6,    ///< eig(Phi - Ld C Phi) on/outside the unit circle
   kDifferentiatorUnstable = 7,  ///< the 5-state differentiator loop is not stable
   kKalmanFailed = 8,        ///< the Riccati equation of the Kalman gain did not converge
+  kKpOutOfRange = 9,        ///< the default Kp lies outside 1..30000 V/m
+  kDominantTooSlow = 10,    ///< slowest closed-loop pole slower than check.min_dominant_per_wn x wn
+  // Host-only (plant_sim loop_check.h): need the valve, the delay, a sweep.
+  kValveLoopUnstable = 11,  ///< the loop with the valve dynamics and the 1-tick delay is not stable
+  kGainMargin = 12,         ///< gain margin below check.min_gain_margin_db
+  kPhaseMargin = 13,        ///< phase margin below check.min_phase_margin_deg
+  kValveNoise = 14,         ///< rms valve noise above check.max_valve_noise_fraction of the range
 };
 
 /// One line for each code.
@@ -59,6 +78,16 @@ constexpr const char* describe(DesignCode c) {
       return "the closed loop with the filtered differentiator is not stable at 1 kHz (|z| >= 1)";
     case DesignCode::kKalmanFailed:
       return "the Kalman gain's Riccati equation did not converge for these noise levels";
+    case DesignCode::kKpOutOfRange:
+      return "the default Kp for this plant lies outside 1..30000 V/m (give design.kp_v_per_m)";
+    case DesignCode::kDominantTooSlow:
+      return "the slowest closed-loop pole is slower than check.min_dominant_per_wn x wn";
+    case DesignCode::kValveLoopUnstable:
+      return "the loop with the valve dynamics and the 1-tick delay is not stable";
+    case DesignCode::kGainMargin: return "the gain margin is below check.min_gain_margin_db";
+    case DesignCode::kPhaseMargin: return "the phase margin is below check.min_phase_margin_deg";
+    case DesignCode::kValveNoise:
+      return "the valve noise at sensor.noise_std_m exceeds check.max_valve_noise_fraction of the range";
   }
   return "unknown design error";
 }
@@ -71,6 +100,8 @@ inline constexpr double kUnitCircleNorm2 = 1.0 - 2e-9;
 struct DesignCheck {
   DesignCode code = DesignCode::kOk;
   ParamError param{};              ///< the refusal of validate() for kInvalidSet
+  ResolvedDesign resolved{};       ///< poles and Kp designed with (defaults resolved)
+  double slowest_z_norm2 = 0.0;    ///< largest |z|^2 of the loop in use (ideal valve)
   core::PlantParams plant{};       ///< the plant of the set
   core::DesignTables tables{};     ///< every matrix of the design
   core::ControllerConfig config{}; ///< estimator, design, Kp, p_f for the loop
@@ -117,6 +148,11 @@ constexpr core::PlantParams plant_of(const ParamSet& p) {
   return {p.plant_kqa_m_per_s_per_v, p.plant_wn_rad_s, p.plant_damping};
 }
 
+/// The valve stage of a set (ideal when valve.bandwidth_hz = 0).
+constexpr core::ValveParams valve_of(const ParamSet& p) {
+  return core::valve_of(p.valve_bandwidth_hz, p.valve_damping);
+}
+
 /// Runs the design for p at period ts_s and checks it into r (in place, so
 /// a target keeps the ~2 kB result in static storage, off its stack).
 /// Pure, constexpr, no heap; design time only (about 10^5 flops).
@@ -127,10 +163,9 @@ constexpr void check_design(const ParamSet& p, DesignCheck& r, double ts_s = cor
     r.code = DesignCode::kInvalidSet;
     return;
   }
-  const double fb[3] = {p.design_feedback_pole1_rad_s, p.design_feedback_pole2_rad_s,
-                        p.design_feedback_pole3_rad_s};
-  const double ob[3] = {p.design_observer_pole1_rad_s, p.design_observer_pole2_rad_s,
-                        p.design_observer_pole3_rad_s};
+  r.resolved = resolve_design(p, ts_s);
+  const double(&fb)[3] = r.resolved.feedback_rad_s;
+  const double(&ob)[3] = r.resolved.observer_rad_s;
   const double nyquist = 3.14159265358979323846 / ts_s;
   for (int i = 0; i < 3; ++i)
     if (-fb[i] >= nyquist || -ob[i] >= nyquist) {
@@ -142,7 +177,7 @@ constexpr void check_design(const ParamSet& p, DesignCheck& r, double ts_s = cor
   const core::DesignTables& d = r.tables;
   r.config.estimator = static_cast<core::Estimator>(p.design_estimator);
   r.config.design = static_cast<core::Design>(p.design_feedback);
-  r.config.kp_v_per_m = static_cast<float>(p.design_kp_v_per_m);
+  r.config.kp_v_per_m = static_cast<float>(r.resolved.kp_v_per_m);
   r.config.pf_rad_s = static_cast<float>(p.design_differentiator_bandwidth_rad_s);
   r.config.setpoint_m = static_cast<float>(0.5 * (p.soft_min_m + p.soft_max_m));
   r.config.observer_gain = static_cast<core::ObserverGain>(p.design_observer_gain);
@@ -172,7 +207,12 @@ constexpr void check_design(const ParamSet& p, DesignCheck& r, double ts_s = cor
     }
     r.tables.ld = kg.l;
   }
-  const double kp = p.design_kp_v_per_m;
+  const double kp = r.resolved.kp_v_per_m;
+  if (!(kp >= static_cast<double>(core::ConfigLimits::kMinKpVPerM) &&
+        kp <= static_cast<double>(core::ConfigLimits::kMaxKpVPerM))) {
+    r.code = DesignCode::kKpOutOfRange;
+    return;
+  }
   r.k_used = r.config.design == core::Design::kDiscrete ? d.kd : d.k;
   core::RowVec<double, 3> kpc{};
   kpc(0, 0) = kp;
@@ -186,18 +226,27 @@ constexpr void check_design(const ParamSet& p, DesignCheck& r, double ts_s = cor
   const bool loop_stable = core::max_norm2(r.loop_z) < kUnitCircleNorm2;
   const bool observer_stable = core::max_norm2(r.observer_z) < kUnitCircleNorm2;
   const bool diff_stable = core::max_norm2(r.differentiator_z) < kUnitCircleNorm2;
+  const double loop_n2 = core::max_norm2(r.loop_z);
+  const double obs_n2 = core::max_norm2(r.observer_z);
   switch (r.config.estimator) {
     case core::Estimator::kMeasured:
       if (!loop_stable) r.code = DesignCode::kLoopUnstable;
+      r.slowest_z_norm2 = loop_n2;
       break;
     case core::Estimator::kObserver:
       if (!loop_stable) r.code = DesignCode::kLoopUnstable;
       else if (!observer_stable) r.code = DesignCode::kObserverUnstable;
+      r.slowest_z_norm2 = loop_n2 > obs_n2 ? loop_n2 : obs_n2;
       break;
     case core::Estimator::kDifferentiator:
       if (!diff_stable) r.code = DesignCode::kDifferentiatorUnstable;
+      r.slowest_z_norm2 = core::max_norm2(r.differentiator_z);
       break;
   }
+  // |z|^2 = e^(2 Re(s) Ts): slower than f wn when |z|^2 > e^(-2 f wn Ts).
+  if (r.code == DesignCode::kOk &&
+      r.slowest_z_norm2 > core::exp_scalar(-2.0 * p.check_min_dominant_per_wn * p.plant_wn_rad_s * ts_s))
+    r.code = DesignCode::kDominantTooSlow;
   return;
 }
 

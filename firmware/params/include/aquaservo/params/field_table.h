@@ -38,6 +38,7 @@ struct Field {
   double ParamSet::*real;              ///< member for kReal and kSign, else nullptr
   std::uint8_t ParamSet::*index;       ///< member for kChoice, else nullptr
   Choices choices;                     ///< names for kChoice
+  bool auto_ok = false;                ///< kReal that may also be kAuto ("auto"): plant-relative default
 };
 
 inline constexpr const char* kSensorKindNames[] = {"board", "analog", "digital"};
@@ -49,6 +50,13 @@ inline constexpr const char* kObserverGainNames[] = {"poles", "kalman"};
 constexpr Field real(const char* key, const char* unit, double lo, double hi,
                      double ParamSet::*m, const char* help) {
   return {key, unit, help, Kind::kReal, lo, hi, m, nullptr, {nullptr, 0}};
+}
+
+/// Builds a kReal entry that may also be "auto" (kAuto): its value is then
+/// the plant-relative default of design_defaults.h.
+constexpr Field real_or_auto(const char* key, const char* unit, double lo, double hi,
+                             double ParamSet::*m, const char* help) {
+  return {key, unit, help, Kind::kReal, lo, hi, m, nullptr, {nullptr, 0}, true};
 }
 
 /// Builds a kChoice entry.
@@ -100,28 +108,33 @@ inline constexpr Field kFields[] = {
     real("valve.extend_retract_ratio", "-", 0.5, 2.0, &ParamSet::valve_extend_retract_ratio,
          "flow gain extending / retracting (single rod: about sqrt(A1/A2)); the loop evens it out "
          "by scaling the valve command by direction (1: off)"),
+    real("valve.bandwidth_hz", "Hz", 0.0, 1000.0, &ParamSet::valve_bandwidth_hz,
+         "valve -90 deg frequency (data sheet); a second-order spool in the plant and in the "
+         "design check (0: ideal valve, the paper's)"),
+    real("valve.damping", "-", 0.1, 2.0, &ParamSet::valve_damping,
+         "valve damping ratio of the second-order spool (0.7: a typical servo valve's response)"),
     choice("design.feedback", &ParamSet::design_feedback, kFeedbackNames,
            "paper: continuous K on the sampled loop; discrete: K placed at z = e^(s Ts)"),
     choice("design.estimator", &ParamSet::design_estimator, kEstimatorNames,
            "source of velocity and acceleration"),
-    real("design.kp_v_per_m", "V/m", 1.0, 30000.0, &ParamSet::design_kp_v_per_m,
-         "outer proportional gain Kp"),
+    real_or_auto("design.kp_v_per_m", "V/m", 1.0, 30000.0, &ParamSet::design_kp_v_per_m,
+         "outer proportional gain Kp (auto: the paper's 2500 scaled to the plant's loop gain)"),
     real("design.integral_rad_s", "rad/s", 0.0, 20.0, &ParamSet::design_integral_rad_s,
          "outer-loop integral action wi: the setpoint is trimmed by wi x the integral of r - y "
          "while r - y is within 0.5 mm (0: off, the paper's P outer loop)"),
-    real("design.feedback_pole1_rad_s", "rad/s", -100000.0, 0.0,
-         &ParamSet::design_feedback_pole1_rad_s, "state-feedback pole 1 (real, s-plane)"),
-    real("design.feedback_pole2_rad_s", "rad/s", -100000.0, 0.0,
-         &ParamSet::design_feedback_pole2_rad_s, "state-feedback pole 2 (real, s-plane)"),
-    real("design.feedback_pole3_rad_s", "rad/s", -100000.0, 0.0,
+    real_or_auto("design.feedback_pole1_rad_s", "rad/s", -100000.0, 0.0,
+         &ParamSet::design_feedback_pole1_rad_s, "state-feedback pole 1 (real, s-plane; auto: -100 x wn/180)"),
+    real_or_auto("design.feedback_pole2_rad_s", "rad/s", -100000.0, 0.0,
+         &ParamSet::design_feedback_pole2_rad_s, "state-feedback pole 2 (real, s-plane; auto: -300 x wn/180)"),
+    real_or_auto("design.feedback_pole3_rad_s", "rad/s", -100000.0, 0.0,
          &ParamSet::design_feedback_pole3_rad_s,
-         "state-feedback pole 3 (real, s-plane; 0 keeps the integrator)"),
-    real("design.observer_pole1_rad_s", "rad/s", -100000.0, 0.0,
-         &ParamSet::design_observer_pole1_rad_s, "observer pole 1 (real, s-plane)"),
-    real("design.observer_pole2_rad_s", "rad/s", -100000.0, 0.0,
-         &ParamSet::design_observer_pole2_rad_s, "observer pole 2 (real, s-plane)"),
-    real("design.observer_pole3_rad_s", "rad/s", -100000.0, 0.0,
-         &ParamSet::design_observer_pole3_rad_s, "observer pole 3 (real, s-plane)"),
+         "state-feedback pole 3 (real, s-plane; 0 keeps the integrator; auto: 0)"),
+    real_or_auto("design.observer_pole1_rad_s", "rad/s", -100000.0, 0.0,
+         &ParamSet::design_observer_pole1_rad_s, "observer pole 1 (real, s-plane; auto: -600 x wn/180)"),
+    real_or_auto("design.observer_pole2_rad_s", "rad/s", -100000.0, 0.0,
+         &ParamSet::design_observer_pole2_rad_s, "observer pole 2 (real, s-plane; auto: -700 x wn/180)"),
+    real_or_auto("design.observer_pole3_rad_s", "rad/s", -100000.0, 0.0,
+         &ParamSet::design_observer_pole3_rad_s, "observer pole 3 (real, s-plane; auto: -800 x wn/180)"),
     real("design.differentiator_bandwidth_rad_s", "rad/s", 1.0, 3000.0,
          &ParamSet::design_differentiator_bandwidth_rad_s,
          "filtered-differentiator bandwidth p_f (below Nyquist, 3141 rad/s)"),
@@ -134,6 +147,15 @@ inline constexpr Field kFields[] = {
     real("design.kalman_disturbance_v_rt_hz", "V/sqrt(Hz)", 1e-6, 10.0,
          &ParamSet::design_kalman_disturbance_v_rt_hz,
          "Kalman: process noise, an equivalent valve-input disturbance density"),
+    real("check.min_gain_margin_db", "dB", 0.0, 40.0, &ParamSet::check_min_gain_margin_db,
+         "design check: smallest gain margin at the plant input (valve and 1-tick delay included)"),
+    real("check.min_phase_margin_deg", "deg", 0.0, 90.0, &ParamSet::check_min_phase_margin_deg,
+         "design check: smallest phase margin at the plant input (valve and 1-tick delay included)"),
+    real("check.max_valve_noise_fraction", "-", 0.001, 1.0, &ParamSet::check_max_valve_noise_fraction,
+         "design check: largest rms valve command from sensor.noise_std_m, fraction of "
+         "valve.supply_limit_v"),
+    real("check.min_dominant_per_wn", "-", 0.0, 1.0, &ParamSet::check_min_dominant_per_wn,
+         "design check: the slowest closed-loop pole's decay rate -Re(s) at least this x wn"),
 };
 
 /// Number of fields.

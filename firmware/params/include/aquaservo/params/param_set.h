@@ -12,6 +12,15 @@
 
 namespace aquaservo::params {
 
+/// Value of a design field left to its plant-relative default ("auto" in a
+/// file). A finite number outside every such field's range, so it travels
+/// over the link and into flash as any value does; the parser makes it only
+/// from the text "auto".
+inline constexpr double kAuto = 1e30;
+
+/// Default smallest gain margin of the design check, dB (docs/design.md).
+inline constexpr double kCheckMinGainMarginDb = 4.0;
+
 /// How the position sensor reports the piston position.
 enum class SensorKind : std::uint8_t {
   kBoard = 0,    ///< the board's own converter scaling (hal position_scale()); default
@@ -58,23 +67,34 @@ struct ParamSet {
   double valve_supply_limit_v = 10.0;  ///< command saturation, volts
   double valve_sign = 1.0;             ///< +1: positive volts extend; -1: wired reversed
   double valve_extend_retract_ratio = 1.0;  ///< flow gain extending / retracting (1: no compensation)
+  double valve_bandwidth_hz = 0.0;     ///< -90 deg frequency of the spool; 0: ideal valve
+  double valve_damping = 0.7;          ///< spool damping ratio (second-order valve)
 
   // design
   std::uint8_t design_feedback = 0;   ///< FeedbackDesign: paper or discrete K
   std::uint8_t design_estimator = 1;  ///< EstimatorKind: velocity/acceleration source
-  double design_kp_v_per_m = 2500.0;           ///< outer proportional gain
+  // Kp and the six poles default to kAuto: the paper's value scaled to the
+  // plant (design_defaults.h; exactly 2500, -100, -300, 0, -600, -700,
+  // -800 for the paper's plant).
+  double design_kp_v_per_m = kAuto;            ///< outer proportional gain
   double design_integral_rad_s = 0.0;          ///< outer-loop integral action wi (0: off)
-  double design_feedback_pole1_rad_s = -100.0; ///< state-feedback poles (real, s-plane)
-  double design_feedback_pole2_rad_s = -300.0;
-  double design_feedback_pole3_rad_s = 0.0;    ///< 0 keeps the integrator for the Kp loop
-  double design_observer_pole1_rad_s = -600.0; ///< Luenberger observer poles (real)
-  double design_observer_pole2_rad_s = -700.0;
-  double design_observer_pole3_rad_s = -800.0;
+  double design_feedback_pole1_rad_s = kAuto;  ///< state-feedback poles (real, s-plane)
+  double design_feedback_pole2_rad_s = kAuto;
+  double design_feedback_pole3_rad_s = kAuto;  ///< 0 keeps the integrator for the Kp loop
+  double design_observer_pole1_rad_s = kAuto;  ///< Luenberger observer poles (real)
+  double design_observer_pole2_rad_s = kAuto;
+  double design_observer_pole3_rad_s = kAuto;
   double design_differentiator_bandwidth_rad_s = 30.0;  ///< section 6 filter p_f
   std::uint8_t design_observer_gain = 0;       ///< core::ObserverGain: poles or kalman
   double design_kalman_noise_std_m = 0.0;      ///< Kalman: sensor noise sigma designed for
   double design_kalman_resolution_m = 0.0;     ///< Kalman: converter step q designed for
   double design_kalman_disturbance_v_rt_hz = 1e-3;  ///< Kalman: process noise density
+
+  // Limits of the design check (docs/design.md, "The design check").
+  double check_min_gain_margin_db = kCheckMinGainMarginDb;    ///< at the plant input
+  double check_min_phase_margin_deg = 45.0;                   ///< at the plant input
+  double check_max_valve_noise_fraction = 0.1;  ///< rms valve noise / valve.supply_limit_v
+  double check_min_dominant_per_wn = 0.05;      ///< slowest closed-loop decay -Re(s) / wn
 
   // Monitor and motion settings (issues 8 and 10) are added here, each
   // with one entry in kFields.

@@ -63,6 +63,7 @@ constexpr bool finite(double v) { return v == v && v <= 1.7976931348623157e308 &
 /// Checks value v for field f (a choice value is its index). Pure.
 constexpr ParamCode check_value(const Field& f, double v) {
   if (!finite(v)) return ParamCode::kNotANumber;
+  if (f.auto_ok && v == kAuto) return ParamCode::kOk;
   switch (f.kind) {
     case Kind::kReal:
       return v >= f.min && v <= f.max ? ParamCode::kOk : ParamCode::kOutOfRange;
