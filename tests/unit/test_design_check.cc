@@ -128,7 +128,7 @@ void test_refusals() {
           return p;
         }()).resolved.kp_v_per_m == 25.0);
   // A default Kp beyond the loop's 30000 V/m: Kqa 1e-4 (x 1/100) and wn
-  // 360 (lambda = 2, capped at 1.9635; Kp = 2500 x 100 x 1.9635^3 / 4).
+  // 360 (lambda = 2; Kp = 2500 x 100 x 2 = 5e5 V/m).
   CHECK(code([](auto& p) {
           p.plant_kqa_m_per_s_per_v = 1e-4;
           p.plant_wn_rad_s = 360.0;

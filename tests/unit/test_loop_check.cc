@@ -104,11 +104,12 @@ void test_defaults_relative() {
   CHECK_REL(s.feedback_rad_s[0], -100.0 / 3.0, 1e-15);
   CHECK_REL(s.observer_rad_s[2], -800.0 / 3.0, 1e-15);
   CHECK(s.observer_rad_s[1] == -150.0 && s.observer_given[1] && !s.observer_given[0]);
-  // Above wn = 353.4 rad/s the observer's fastest pole stays at Nyquist / 2.
+  // Above wn = 565.5 rad/s the observer's fastest pole stays at 0.8 Nyquist.
   p.plant_wn_rad_s = 1000.0;
   const params::ResolvedDesign c = params::resolve_design(p, kTs);
   CHECK(c.scale_capped);
-  CHECK_REL(c.observer_rad_s[2], -kPi / (2.0 * kTs), 1e-14);
+  CHECK_REL(c.observer_rad_s[2], -0.8 * kPi / kTs, 1e-14);
+  CHECK_REL(c.scale, 0.8 * kPi / kTs / 800.0, 1e-14);
 }
 
 // With an ideal valve and no delay the whole loop's poles are the

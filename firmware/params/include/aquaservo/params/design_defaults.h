@@ -4,8 +4,8 @@
 //
 // Every pole scales with lambda = wn / 180 (the paper's design is a shape
 // in units of wn), capped where the fastest default pole, the observer's
-// -800 lambda, would pass half the Nyquist frequency pi / (2 Ts): beyond
-// that the sampling rate, not the plant, binds. Kp keeps the loop gain of
+// -800 lambda, would pass 0.8 x the Nyquist frequency pi / Ts (wn = 565.5
+// rad/s at 1 kHz): beyond that the sampling rate, not the plant, binds. Kp keeps the loop gain of
 // the paper's closed loop in the same units: with K placing the scaled
 // poles, det(sI - A + B (K + Kp C)) = s^3 + 400 lambda s^2 + 3e4 lambda^2 s
 // + Kqa wn^2 Kp, so Kqa wn^2 Kp = 0.01 180^2 2500 lambda^3 scales the
@@ -32,7 +32,7 @@ inline constexpr double kPaperFeedbackPolesRadS[3] = {-100.0, -300.0, 0.0};
 /// The paper's observer poles, rad/s, in field order.
 inline constexpr double kPaperObserverPolesRadS[3] = {-600.0, -700.0, -800.0};
 /// The fastest default pole stays within this fraction of Nyquist.
-inline constexpr double kFastestDefaultPoleOfNyquist = 0.5;
+inline constexpr double kFastestDefaultPoleOfNyquist = 0.8;
 
 /// The poles and Kp a set designs with, and which of them were given.
 struct ResolvedDesign {
