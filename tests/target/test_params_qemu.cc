@@ -33,9 +33,11 @@ int main(int argc, char** argv) {
     return sent;
   };
 
-  // Boot on an erased flash: the defaults, flagged as such.
+  // Boot on an erased flash: the defaults, flagged as such (Kp is "auto",
+  // the plant-relative default: 2500 V/m for the paper's plant, issue 18).
   CHECK(ok(s.param_get(field("design.kp_v_per_m"), v)));
-  CHECK(v.active == 2500.0 && v.staged == 2500.0);
+  CHECK(v.active == params::kAuto && v.staged == params::kAuto);
+  CHECK(ok(s.param_get(field("valve.bandwidth_hz"), v)) && v.active == 0.0);
   CHECK(v.source == static_cast<std::uint8_t>(params::Source::kDefaults) && v.seq == 0);
 
   // Range refusal names the field and the code.
