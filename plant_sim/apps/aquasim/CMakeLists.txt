@@ -1,6 +1,6 @@
 # aquasim: commands in a library (their flag tables are tested directly,
 # tests/cli/test_flag_tables.cc), main.cc is only the tool shell.
-add_library(aquasim_commands STATIC cmd_design.cc cmd_params.cc design_flags.cc cmd_run.cc cmd_paper.cc cmd_plot.cc
+add_library(aquasim_commands STATIC cmd_design.cc design_report.cc cmd_params.cc design_flags.cc cmd_run.cc cmd_paper.cc cmd_plot.cc
             paper_motion.cc run_options.cc setpoint_flags.cc paper_table.cc sensor_options.cc noise_study.cc
             cmd_identify.cc cmd_faults.cc cmd_board.cc board_ident.cc board_telemetry.cc
             board_params.cc target_flags.cc)

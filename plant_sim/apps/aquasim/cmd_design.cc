@@ -1,7 +1,9 @@
 // `aquasim design`: runs the firmware's design check (check_design, the
 // same constexpr code the target runs) on a parameter set and prints every
 // matrix and gain, the closed-loop poles (continuous and discrete), the
-// noise gain and the stability margins. A design that cannot work is
+// noise gain and the stability margins, which of Kp and the poles are the
+// plant-relative defaults, and the host's design check (loop_check.h: the
+// loop with the valve and the 1-tick delay). A design that cannot work is
 // refused with the reason (one line on stderr, exit 2) after the report.
 // It also prints both observer gains the firmware can run (the paper's
 // poles and the Kalman gain for the sensor given by the shared sensor
@@ -22,6 +24,7 @@
 #include "aquaservo/plant_sim/loop_check.h"
 #include "aquaservo/plant_sim/loop_margins.h"
 #include "commands.h"
+#include "design_report.h"
 
 namespace aquaservo::aquasim {
 
@@ -124,58 +127,6 @@ void print_figures(const char* name, const EstimatorFigures& f, const char* fbk)
   std::printf("  noise gain (core::noise_gain), %s K, Kp: %.4g V/m rms (%.3g V at 5 um), "
               "peak %.4g V/m per m of bounded error\n",
               fbk, f.noise.rms_v_per_m, f.noise.rms_v_per_m * 5e-6, f.noise.peak_v_per_m);
-}
-
-// Which of Kp and the poles are the set's own and which the plant-relative
-// defaults (design_defaults.h).
-void print_given(const params::ResolvedDesign& rd, const params::ParamSet& set) {
-  const auto tag = [](bool given) { return given ? "given" : "default"; };
-  std::printf("  defaults scale the paper's design by lambda = %.6g%s (wn / 180 rad/s)\n", rd.scale,
-              rd.scale_capped ? ", capped: the observer's fastest pole at half Nyquist" : "");
-  std::printf("  Kp %g V/m (%s%s)\n", rd.kp_v_per_m, tag(rd.kp_given),
-              rd.kp_given ? "" : ": 2500 x (0.01 / Kqa) x lambda^3 x (180 / wn)^2");
-  std::printf("  feedback poles %g (%s), %g (%s), %g (%s) rad/s%s\n", rd.feedback_rad_s[0],
-              tag(rd.feedback_given[0]), rd.feedback_rad_s[1], tag(rd.feedback_given[1]),
-              rd.feedback_rad_s[2], tag(rd.feedback_given[2]), "; defaults -100, -300, 0 x lambda");
-  std::printf("  observer poles %g (%s), %g (%s), %g (%s) rad/s%s\n", rd.observer_rad_s[0],
-              tag(rd.observer_given[0]), rd.observer_rad_s[1], tag(rd.observer_given[1]),
-              rd.observer_rad_s[2], tag(rd.observer_given[2]), "; defaults -600, -700, -800 x lambda");
-  (void)set;
-}
-
-// The design check's own figures: the loop with the valve and the delay.
-void print_check(const plant_sim::LoopVerdict& v, const params::ParamSet& set, double ts) {
-  if (v.plant.valve.dynamic())
-    std::printf("design check, loop with the %g Hz valve (damping %g, w_v = %.5g rad/s) and a "
-                "%d-tick delay:\n", set.valve_bandwidth_hz, set.valve_damping, v.plant.valve.w_rad_s,
-                v.plant.delay_ticks);
-  else
-    std::printf("design check, loop with the ideal valve and a %d-tick delay:\n", v.plant.delay_ticks);
-  if (v.poles_z.empty()) {
-    std::printf("  not judged (the firmware check refused first)\n");
-    return;
-  }
-  std::printf("  closed loop: largest |z| %.6f; slowest pole decays at %.4g rad/s = %.3g wn "
-              "(limit %.3g wn)\n", v.largest_z, v.slowest_decay_rad_s,
-              v.slowest_decay_rad_s / set.plant_wn_rad_s, set.check_min_dominant_per_wn);
-  if (v.largest_z >= 1.0) return;
-  if (v.margins.has_gain_margin)
-    std::printf("  gain margin %.2f dB at %.5g rad/s (limit %g dB)\n",
-                20.0 * std::log10(v.margins.gain_margin), v.margins.phase_crossover_rad_s,
-                set.check_min_gain_margin_db);
-  else
-    std::printf("  gain margin: none below Nyquist (limit %g dB)\n", set.check_min_gain_margin_db);
-  if (v.margins.has_phase_margin)
-    std::printf("  phase margin %.2f deg at %.5g rad/s (limit %g deg)\n", v.margins.phase_margin_deg,
-                v.margins.gain_crossover_rad_s, set.check_min_phase_margin_deg);
-  else
-    std::printf("  phase margin: no gain crossover below Nyquist (limit %g deg)\n",
-                set.check_min_phase_margin_deg);
-  std::printf("  valve noise %.4g V rms per m rms; at sensor.noise_std_m = %g m: %.3g V rms "
-              "(limit %g x %g V = %.3g V)\n", v.noise.valve_v_per_m, set.sensor_noise_std_m,
-              v.valve_noise_v_rms, set.check_max_valve_noise_fraction, set.valve_supply_limit_v,
-              set.check_max_valve_noise_fraction * set.valve_supply_limit_v);
-  (void)ts;
 }
 
 }  // namespace
@@ -328,7 +279,7 @@ int cmd_design(int argc, char** argv) {
                 set.plant_kqa_m_per_s_per_v, set.plant_wn_rad_s, set.plant_damping, ts);
     std::printf("Design: %s feedback, poles %g, %g, %g rad/s; %s estimator; Kp = %g V/m\n", fbk,
                 rd.feedback_rad_s[0], rd.feedback_rad_s[1], rd.feedback_rad_s[2], est, kp);
-    print_given(rd, set);
+    print_given(rd);
     print_matrix("A (eq. 3)", d.a);
     print_matrix("B (eq. 3)", d.b);
     print_matrix("C", d.c);
@@ -374,15 +325,15 @@ int cmd_design(int argc, char** argv) {
                     noise.valve_v_per_m * set.sensor_noise_std_m);
       std::printf("\n");
       if (margins.has_gain_margin)
-        std::printf("gain margin: %.4g (%.2f dB) at %.5g rad/s\n", margins.gain_margin,
+        std::printf("gain margin (design model: ideal valve, no delay): %.4g (%.2f dB) at %.5g rad/s\n", margins.gain_margin,
                     20.0 * std::log10(margins.gain_margin), margins.phase_crossover_rad_s);
       else
-        std::printf("gain margin: none below Nyquist (no -180 deg crossing with |L| < 1)\n");
+        std::printf("gain margin (design model): none below Nyquist (no -180 deg crossing with |L| < 1)\n");
       if (margins.has_phase_margin)
-        std::printf("phase margin: %.2f deg at %.5g rad/s\n", margins.phase_margin_deg,
+        std::printf("phase margin (design model): %.2f deg at %.5g rad/s\n", margins.phase_margin_deg,
                     margins.gain_crossover_rad_s);
       else
-        std::printf("phase margin: no gain crossover below Nyquist\n");
+        std::printf("phase margin (design model): no gain crossover below Nyquist\n");
     }
     std::printf("Kalman design: sigma = %g m, q = %g m, R = sigma^2 + q^2/12 = %.6g m^2, "
                 "disturbance %g V/sqrt(Hz); %d doubling steps, residual %.2g\n",
@@ -394,7 +345,7 @@ int cmd_design(int argc, char** argv) {
     // the paper's poles its rms agrees with the frequency-domain figure above.
     print_figures("observer gain, poles (paper)", paper_obs, fbk);
     print_figures("observer gain, kalman", kalman_obs, fbk);
-    print_check(verdict, set, ts);
+    print_check(verdict, set);
     std::printf("verdict: %s\n", verdict.reason.c_str());
   }
   if (!verdict.ok()) throw UsageError("design refused: " + verdict.reason);
