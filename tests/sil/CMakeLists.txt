@@ -12,3 +12,7 @@ aquaservo_add_test(test_innovation_kalman LABELS sil SOURCES test_innovation_kal
 aquaservo_add_test(test_identification LABELS sil SOURCES test_identification.cc LIBS aquaservo_ident_host)
 aquaservo_add_test(test_montecarlo LABELS sil SOURCES test_montecarlo.cc LIBS aquaservo_montecarlo)
 aquaservo_add_test(test_scaled_design LABELS sil SOURCES test_scaled_design.cc LIBS aquaservo_sim)
+# Every figure family the tools draw, checked on its panels (issue 17).
+aquaservo_add_test(test_figures LABELS sil SOURCES test_figures.cc LIBS aquasim_commands aquabench_commands)
+target_include_directories(test_figures PRIVATE ${PROJECT_SOURCE_DIR}/plant_sim/apps)
+aquaservo_add_test(test_run_metrics LABELS sil SOURCES test_run_metrics.cc LIBS aquaservo_sim)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "aquaservo/plant_sim/run_metrics.h"
 #include "aquaservo/plant_sim/sil_run.h"
 #include "aquaservo/plant_sim/valve_activity.h"
 
@@ -25,10 +26,10 @@ NoiseRun run(plant_sim::ConverterOptions conv, bool kalman) {
     spec.controller.design_resolution_m = static_cast<float>(plant_sim::design_resolution_m(conv));
   }
   const plant_sim::Trace t = plant_sim::run_sil(spec);
-  const plant_sim::Summary s = plant_sim::summarize(t, plant_sim::targets(spec.scenario).start_m);
+  const plant_sim::RunMetrics s = plant_sim::run_metrics(spec, t);
   const plant_sim::ValveActivity a = plant_sim::valve_activity(t, kWindowS);
   return {a.u_std_v, a.u_peak_to_peak_v, a.travel_v_per_s, a.position_jitter_m,
-          s.settled ? s.settling_time_s : NAN};
+          s.settled ? t.rows[s.moves.back().settle_row].t_s : NAN};
 }
 
 std::string fmt(const char* f, double x) {
@@ -77,25 +78,36 @@ NoiseStudy run_noise_study() {
 }
 
 std::vector<plant_sim::Panel> noise_panels(const NoiseStudy& s) {
-  plant_sim::Series up{"paper observer (poles -600, -700, -800)", {}, {}, "#d62728"};
-  plant_sim::Series uk{"Kalman, designed for the noise", {}, {}, "#1f77b4"};
+  plant_sim::Series up;
+  up.label = "paper observer (poles -600, -700, -800)";
+  up.color = "#d62728";
+  up.symbol = "o";  // the seven noise levels run
+  up.symbol_px = 3;
+  plant_sim::Series uk;
+  uk.label = "Kalman, designed for the noise";
+  uk.color = "#1f77b4";
+  uk.symbol = "o";
+  uk.symbol_px = 3;
   plant_sim::Series tp = up, tk = uk;
   tk.dashed = true;  // the Kalman curve lies on the paper's where both settle at once
   for (const NoisePoint& p : s.sweep) {
-    const double x = std::log10(p.sigma_m * 1e6);
+    const double x = p.sigma_m * 1e6;  // um, on a decade axis
     up.x.push_back(x);
-    up.y.push_back(std::log10(p.poles.u_std_v));
+    up.y.push_back(p.poles.u_std_v);
     uk.x.push_back(x);
-    uk.y.push_back(std::log10(p.kalman.u_std_v));
+    uk.y.push_back(p.kalman.u_std_v);
     tp.x.push_back(x);
     tp.y.push_back(std::isnan(p.poles.settling_s) ? 1.0 : p.poles.settling_s);
     tk.x.push_back(x);
     tk.y.push_back(std::isnan(p.kalman.settling_s) ? 1.0 : p.kalman.settling_s);
   }
-  return {{"valve command std after 0.5 s (short step, 1 s, seed 1)",
-           "position noise std [log10 um] (0 = 1 um, 2 = 100 um)", "u std [log10 V]", {up, uk}},
-          {"2 % settling time of the 5 mm step (1 s = never settled)",
-           "position noise std [log10 um] (0 = 1 um, 2 = 100 um)", "settling time [s]", {tp, tk}}};
+  plant_sim::Panel u{"valve command std after 0.5 s (short step, 1 s, seed 1)",
+                     "position noise std [\u00b5m] (log scale)", "u std [V] (log scale)", {up, uk}};
+  u.log_x = u.log_y = true;
+  plant_sim::Panel t{"2 % settling time of the 5 mm step (1 s = never settled)",
+                     "position noise std [\u00b5m] (log scale)", "settling time [s]", {tp, tk}};
+  t.log_x = true;
+  return {u, t};
 }
 
 std::string noise_markdown(const NoiseStudy& s) {

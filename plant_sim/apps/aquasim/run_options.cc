@@ -42,8 +42,13 @@ std::string run_settings(const RunOptions& o) {
   if (v.sensor != plant_sim::PositionSensor::kIdeal) s += std::string(", sensor ") + sensor_name(v.sensor);
   if (c.estimator == core::Estimator::kObserver && c.observer_gain == core::ObserverGain::kKalman)
     s += ", Kalman gain for " + cli::shortest(c.design_noise_std_m) + " m";
-  if (p.wn == 1.0 && p.kqa == 1.0 && p.delta == 1.0) s += ", nominal plant";
-  else s += ", plant wn x" + cli::shortest(p.wn) + " Kqa x" + cli::shortest(p.kqa) + " delta x" + cli::shortest(p.delta);
+  // The plant simulated: a --params file's plant is not the nominal one.
+  const bool scaled = !(p.wn == 1.0 && p.kqa == 1.0 && p.delta == 1.0);
+  const std::string scales = " wn x" + cli::shortest(p.wn) + " Kqa x" + cli::shortest(p.kqa) + " delta x" +
+                             cli::shortest(p.delta);
+  if (o.spec.plant == plant_sim::PlantKind::kNonlinear) s += ", nonlinear plant";
+  else if (!o.params.file.empty()) s += ", plant of " + o.params.file + (scaled ? "," + scales : "");
+  else s += scaled ? ", plant" + scales : std::string(", nominal plant");
   s += !o.pil_elf.empty() ? ", PIL (QEMU)" : !o.serial_device.empty() ? ", PIL (board)" : ", SIL";
   return s;
 }
@@ -173,6 +178,14 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
       throw cli::UsageError("--params: the run's start or target lies outside limits.soft_min_m..soft_max_m");
     if (!o.noise_given) o.spec.converters.noise_std_m = set.sensor_noise_std_m;
     o.spec.axis = set;
+    // --plant nonlinear simulates the file's cylinder, never silently the default one.
+    if (o.spec.plant == plant_sim::PlantKind::kNonlinear) {
+      std::string why;
+      if (!plant_sim::nonlinear_cylinder_of(set, o.params.physical ? &*o.params.physical : nullptr,
+                                            o.spec.cylinder, o.plant_note, why))
+        throw cli::UsageError("--params: " + why);
+      o.spec.cylinder_given = true;
+    }
   }
   // After the parameter set: the sensor checks need the estimator, and the
   // Kalman design noise follows the set's sensor noise.
