@@ -1,7 +1,9 @@
 // `aquasim design`: runs the firmware's design check (check_design, the
 // same constexpr code the target runs) on a parameter set and prints every
 // matrix and gain, the closed-loop poles (continuous and discrete), the
-// noise gain and the stability margins. A design that cannot work is
+// noise gain and the stability margins, which of Kp and the poles are the
+// plant-relative defaults, and the host's design check (loop_check.h: the
+// loop with the valve and the 1-tick delay). A design that cannot work is
 // refused with the reason (one line on stderr, exit 2) after the report.
 // It also prints both observer gains the firmware can run (the paper's
 // poles and the Kalman gain for the sensor given by the shared sensor
@@ -19,8 +21,10 @@
 #include "aquaservo/core/noise_gain.h"
 #include "aquaservo/params/design_check.h"
 #include "aquaservo/plant_sim/analysis.h"
+#include "aquaservo/plant_sim/loop_check.h"
 #include "aquaservo/plant_sim/loop_margins.h"
 #include "commands.h"
+#include "design_report.h"
 
 namespace aquaservo::aquasim {
 
@@ -187,7 +191,8 @@ int cmd_design(int argc, char** argv) {
     throw UsageError(std::string("design refused: ") + params::describe(chk.code));
 
   const core::DesignTables& d = chk.tables;
-  const double kp = set.design_kp_v_per_m;
+  const params::ResolvedDesign& rd = chk.resolved;
+  const double kp = rd.kp_v_per_m;
   const double pf = set.design_differentiator_bandwidth_rad_s;
   const Poles cl_k = plant_sim::eigenvalues(d.a - d.b * d.k);
   const Poles cl_kp = to_poles(chk.loop_s);
@@ -205,6 +210,9 @@ int cmd_design(int argc, char** argv) {
     margins = plant_sim::loop_margins(chk, ts);
     noise = plant_sim::noise_gain(chk, ts);
   }
+  // The verdict: the firmware's check, then the loop with the valve and the
+  // 1-tick delay (margins, noise, dominant pole).
+  const plant_sim::LoopVerdict verdict = plant_sim::judge_loop(set, chk, ts);
   const char* est = params::kEstimatorNames[set.design_estimator];
   const char* fbk = params::kFeedbackNames[set.design_feedback];
   const double b = 1.0 - core::filter_pole(pf, ts);
@@ -250,7 +258,23 @@ int cmd_design(int argc, char** argv) {
                   num(margins.phase_crossover_rad_s), num(margins.phase_margin_deg),
                   num(margins.gain_crossover_rad_s));
     }
-    std::printf("  \"verdict\": \"%s\",\n", params::describe(chk.code));
+    std::printf("  \"defaults\": {\"scale\": %s, \"scale_capped\": %s, \"kp_given\": %s, "
+                "\"feedback_given\": [%s, %s, %s], \"observer_given\": [%s, %s, %s], "
+                "\"observer_poles_rad_s\": [%s, %s, %s]},\n",
+                num(rd.scale), rd.scale_capped ? "true" : "false", rd.kp_given ? "true" : "false",
+                rd.feedback_given[0] ? "true" : "false", rd.feedback_given[1] ? "true" : "false",
+                rd.feedback_given[2] ? "true" : "false", rd.observer_given[0] ? "true" : "false",
+                rd.observer_given[1] ? "true" : "false", rd.observer_given[2] ? "true" : "false",
+                num(rd.observer_rad_s[0]), num(rd.observer_rad_s[1]), num(rd.observer_rad_s[2]));
+    std::printf("  \"check\": {\"valve_bandwidth_hz\": %s, \"valve_damping\": %s, "
+                "\"delay_ticks\": %d, \"largest_z\": %s, \"slowest_decay_rad_s\": %s, "
+                "\"gain_margin_db\": %s, \"phase_margin_deg\": %s, "
+                "\"valve_noise_v_rms\": %s},\n",
+                num(set.valve_bandwidth_hz), num(set.valve_damping), verdict.plant.delay_ticks,
+                num(verdict.largest_z), num(verdict.slowest_decay_rad_s),
+                num(verdict.margins.has_gain_margin ? 20.0 * std::log10(verdict.margins.gain_margin) : -1.0),
+                num(verdict.margins.phase_margin_deg), num(verdict.valve_noise_v_rms));
+    std::printf("  \"verdict\": \"%s\",\n", verdict.reason.c_str());
     std::printf("  \"pf\": %s,\n  \"filter_loop_eigenvalues\": %s,\n", num(pf),
                 json_poles(filter).c_str());
     std::printf("  \"observer_poles\": %s,\n", json_figures(paper_obs).c_str());
@@ -265,22 +289,20 @@ int cmd_design(int argc, char** argv) {
     std::printf("Plant: Kqa = %g m/(s V), wn = %g rad/s, delta = %g; Ts = %g s\n",
                 set.plant_kqa_m_per_s_per_v, set.plant_wn_rad_s, set.plant_damping, ts);
     std::printf("Design: %s feedback, poles %g, %g, %g rad/s; %s estimator; Kp = %g V/m\n", fbk,
-                set.design_feedback_pole1_rad_s, set.design_feedback_pole2_rad_s,
-                set.design_feedback_pole3_rad_s, est, kp);
+                rd.feedback_rad_s[0], rd.feedback_rad_s[1], rd.feedback_rad_s[2], est, kp);
+    print_given(rd);
     print_matrix("A (eq. 3)", d.a);
     print_matrix("B (eq. 3)", d.b);
     print_matrix("C", d.c);
     print_matrix("controllability M (eq. 4)", d.ctrb);
     char name[160];
-    std::snprintf(name, sizeof name, "phi(A) for poles %g, %g, %g (eq. 8)",
-                  set.design_feedback_pole1_rad_s, set.design_feedback_pole2_rad_s,
-                  set.design_feedback_pole3_rad_s);
+    std::snprintf(name, sizeof name, "phi(A) for poles %g, %g, %g (eq. 8)", rd.feedback_rad_s[0],
+                  rd.feedback_rad_s[1], rd.feedback_rad_s[2]);
     print_matrix(name, d.phi_a);
     print_matrix("K (eq. 9)", d.k);
     print_matrix("observability O (eq. 13)", d.obsv);
-    std::snprintf(name, sizeof name, "Ke for poles %g, %g, %g (eq. 14)",
-                  set.design_observer_pole1_rad_s, set.design_observer_pole2_rad_s,
-                  set.design_observer_pole3_rad_s);
+    std::snprintf(name, sizeof name, "Ke for poles %g, %g, %g (eq. 14)", rd.observer_rad_s[0],
+                  rd.observer_rad_s[1], rd.observer_rad_s[2]);
     print_matrix(name, d.ke);
     print_matrix("Phi = e^(A Ts)", d.phi);
     print_matrix("Gamma", d.gamma);
@@ -314,15 +336,15 @@ int cmd_design(int argc, char** argv) {
                     noise.valve_v_per_m * set.sensor_noise_std_m);
       std::printf("\n");
       if (margins.has_gain_margin)
-        std::printf("gain margin: %.4g (%.2f dB) at %.5g rad/s\n", margins.gain_margin,
+        std::printf("gain margin (design model: ideal valve, no delay): %.4g (%.2f dB) at %.5g rad/s\n", margins.gain_margin,
                     20.0 * std::log10(margins.gain_margin), margins.phase_crossover_rad_s);
       else
-        std::printf("gain margin: none below Nyquist (no -180 deg crossing with |L| < 1)\n");
+        std::printf("gain margin (design model): none below Nyquist (no -180 deg crossing with |L| < 1)\n");
       if (margins.has_phase_margin)
-        std::printf("phase margin: %.2f deg at %.5g rad/s\n", margins.phase_margin_deg,
+        std::printf("phase margin (design model): %.2f deg at %.5g rad/s\n", margins.phase_margin_deg,
                     margins.gain_crossover_rad_s);
       else
-        std::printf("phase margin: no gain crossover below Nyquist\n");
+        std::printf("phase margin (design model): no gain crossover below Nyquist\n");
     }
     std::printf("Kalman design: sigma = %g m, q = %g m, R = sigma^2 + q^2/12 = %.6g m^2, "
                 "disturbance %g V/sqrt(Hz); %d doubling steps, residual %.2g\n",
@@ -334,9 +356,10 @@ int cmd_design(int argc, char** argv) {
     // the paper's poles its rms agrees with the frequency-domain figure above.
     print_figures("observer gain, poles (paper)", paper_obs, fbk);
     print_figures("observer gain, kalman", kalman_obs, fbk);
-    std::printf("verdict: %s\n", params::describe(chk.code));
+    print_check(verdict, set);
+    std::printf("verdict: %s\n", verdict.reason.c_str());
   }
-  if (!ok) throw UsageError(std::string("design refused: ") + params::describe(chk.code));
+  if (!verdict.ok()) throw UsageError("design refused: " + verdict.reason);
   return 0;
 }
 
