@@ -28,7 +28,8 @@ std::string run_figure_title(const RunOptions& o) {
 plant_sim::Figure run_figure(const RunOptions& o, const plant_sim::Trace& trace) {
   const core::ControllerConfig& c = o.spec.controller;
   const char* est = estimator_name(c.estimator);
-  std::vector<plant_sim::Panel> panels = plant_sim::response_panels(trace);
+  const double limit_v = o.spec.axis ? o.spec.axis->valve_supply_limit_v : core::kSupplyLimitV;
+  std::vector<plant_sim::Panel> panels = plant_sim::response_panels(trace, "", limit_v);
   // --observer-x0: the observer's state before its first correction at t = 0.
   const double x0[3] = {static_cast<double>(c.observer_x0_m), 0.0, 0.0};
   const bool from_x0 = c.observer_x0_given && c.estimator == core::Estimator::kObserver;

@@ -41,7 +41,7 @@ constexpr const char* kStateUnits[3] = {"[m]", "[m/s]", "[m/s^2]"};
 
 }  // namespace
 
-std::vector<Panel> response_panels(const Trace& t, const std::string& prefix) {
+std::vector<Panel> response_panels(const Trace& t, const std::string& prefix, double valve_limit_v) {
   const auto ts = times(t);
   Panel pos{prefix + "Position", "t [s]", "position [m]", {}};
   pos.series.push_back(line("x1 (piston)", ts, column(t, [](const TraceRow& r) { return r.x[0]; }), kTrue));
@@ -49,7 +49,9 @@ std::vector<Panel> response_panels(const Trace& t, const std::string& prefix) {
   Panel err{prefix + "Tracking error", "t [s]", "r - x1 [m]", {}};
   err.series.push_back(line("e = r - x1", ts, column(t, [](const TraceRow& r) { return r.r_m - r.x[0]; }), kTrue));
   Panel u{prefix + "Control signal", "t [s]", "u [V]", {}};
-  u.series.push_back(line("u (saturated at +/-10 V)", ts, column(t, [](const TraceRow& r) { return r.u_v; }), kEstimate));
+  char label[64];
+  std::snprintf(label, sizeof label, "u (saturated at +/-%g V)", valve_limit_v);
+  u.series.push_back(line(label, ts, column(t, [](const TraceRow& r) { return r.u_v; }), kEstimate));
   return {pos, err, u};
 }
 

@@ -13,8 +13,11 @@
 namespace aquaservo::plant_sim {
 
 /// Position with setpoint, tracking error r - x1, valve command (Figs. 3-4);
-/// each panel title starts with prefix (e.g. "Long step: ").
-std::vector<Panel> response_panels(const Trace& t, const std::string& prefix = "");
+/// each panel title starts with prefix (e.g. "Long step: "); the valve
+/// legend names the command's limit, valve_limit_v (a parameter set's
+/// valve.supply_limit_v; 10 V for the paper's card).
+std::vector<Panel> response_panels(const Trace& t, const std::string& prefix = "",
+                                   double valve_limit_v = 10.0);
 
 /// True states against the estimates the controller used (Figs. 5-8, 12, ...).
 /// initial_estimate (3 states, or null): the estimator's state before its
