@@ -20,11 +20,11 @@ target_include_directories(aquaservo_plant PUBLIC
 target_link_libraries(aquaservo_plant PUBLIC aquaservo_core aquaservo_hal_facade
                       aquaservo_hal_stm32f4_front_end)
 
-add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/analysis.cc
+add_library(aquaservo_analysis STATIC report/src/trace.cc report/src/trace_csv.cc report/src/analysis.cc
             report/src/svg.cc report/src/svg_layout.cc report/src/svg_check.cc report/src/figures.cc
             report/src/output_file.cc report/src/input_file.cc
             report/src/state_diagram.cc
-            report/src/valve_activity.cc report/src/loop_margins.cc report/src/move_metrics.cc)
+            report/src/valve_activity.cc report/src/loop_margins.cc report/src/loop_check.cc report/src/move_metrics.cc)
 target_include_directories(aquaservo_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/report/include)
 target_link_libraries(aquaservo_analysis PUBLIC aquaservo_plant aquaservo_params)
 

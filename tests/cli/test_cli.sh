@@ -24,13 +24,28 @@ expect_usage_error() {
 
 csv="$work/out.csv"
 expect_usage_error "--scenario" run --scenario medium --csv "$csv"
-expect_usage_error "--scenario" run --csv "$csv"
+expect_usage_error "at most one setpoint source" run --scenario short --target 0.3 --csv "$csv"
 expect_usage_error "--kp" run --scenario short --kp abc --csv "$csv"
 expect_usage_error "--kp" run --scenario short --kp -5 --csv "$csv"
 expect_usage_error "--kp" run --scenario short --kp nan --csv "$csv"
 expect_usage_error "--kp" run --scenario short --kp 1e9 --csv "$csv"
 expect_usage_error "--pf" run --scenario short --pf inf --csv "$csv"
 expect_usage_error "unstable" run --scenario short --kp 30000 --design discrete --csv "$csv"
+# --allow-unstable: the paper's section 6 (ii) differentiator at p_f = 100 runs in SIL, says so on
+# stderr and in the JSON; a target never takes it (a usage error before any link).
+expect_usage_error "--allow-unstable" run --estimator differentiator --pf 100 --csv "$csv"
+printf '\177ELF\001\001\001\000\000\000\000\000\000\000\000\000\002\000\050\000' >"$work/fake.elf"
+expect_usage_error "simulation only" run --estimator differentiator --pf 100 --allow-unstable --pil "$work/fake.elf" --csv "$csv"
+"$sim" run --estimator differentiator --pf 100 --allow-unstable --duration 1 --json "$work/unstable.json" \
+  >/dev/null 2>"$work/unstable.err" || fail "run --allow-unstable failed"
+grep -q "warning: --allow-unstable: .*largest |eigenvalue| 1.0115.*simulation only" "$work/unstable.err" \
+  || fail "--allow-unstable does not say so on stderr: $(cat "$work/unstable.err")"
+grep -q '"allow_unstable": true, "loop_stable": false, "unstable_largest_eigenvalue": 1.0114' "$work/unstable.json" \
+  || fail "--allow-unstable not in the JSON"
+# No setpoint flag: the short step, exactly as --scenario short.
+"$sim" run --csv "$work/default.csv" >/dev/null 2>&1 || fail "run without a setpoint source failed"
+"$sim" run --scenario short --csv "$work/short.csv" >/dev/null
+cmp -s "$work/default.csv" "$work/short.csv" || fail "run without a setpoint source is not the short step"
 expect_usage_error "--fault" run --scenario short --fault bogus@0.1 --csv "$csv"
 expect_usage_error "--fault" run --scenario short --fault offset@0.1:5 --csv "$csv"
 expect_usage_error "--fault" run --scenario short --fault stuck@-1 --csv "$csv"
@@ -204,6 +219,25 @@ if command -v python3 >/dev/null; then python3 -m json.tool "$work/run.json" >/d
 "$sim" run --start 0.25 --target 0.3 --json "$work/move.json" >/dev/null || fail "move --json failed"
 grep -q '"scenario": null' "$work/move.json" && grep -q '"kind": "move", "start_m": 0.25, "target_m": 0.3' "$work/move.json" \
   && grep -q '"max_following_error_m": ' "$work/move.json" || fail "move --json: $(head -3 "$work/move.json")"
+# --json records every setting: the parameter file (path, length, FNV-1a 64 of its bytes), the
+# plant model, the estimator, the setpoint source's parameters, the faults.
+"$sim" params --out "$work/json.params"
+h=$(python3 -c 'import sys
+h=0xcbf29ce484222325
+for b in open(sys.argv[1],"rb").read(): h=((h^b)*0x100000001b3)&0xffffffffffffffff
+print("%016x"%h)' "$work/json.params" 2>/dev/null)
+"$sim" run --params "$work/json.params" --plant nonlinear --estimator measured --start 0.25 --target 0.3 \
+  --then 0.3:0.27 --max-velocity 0.05 --duration 0.6 --json "$work/set.json" >/dev/null || fail "--json --params failed"
+grep -q "\"params_file\": {\"path\": \"$work/json.params\", \"bytes\": $(wc -c <"$work/json.params"), \"fnv1a64\": \"${h:-}" \
+  "$work/set.json" || fail "--json lacks the parameter file and its hash: $(grep -o '"params_file[^}]*}' "$work/set.json")"
+grep -q '"plant": "nonlinear"' "$work/set.json" && grep -q '"estimator": "measured"' "$work/set.json" \
+  && grep -q '"max_velocity_mps": 0.05, .*"then": \[{"t_s": 0.3, "target_m": 0.27}\]' "$work/set.json" \
+  || fail "--json lacks plant, estimator or the move's parameters: $(head -4 "$work/set.json")"
+"$sim" run --start 0.25 --sine 0.01:2 --json - 2>/dev/null | grep -q '"kind": "sine", .*"amplitude_m": 0.01, "freq_hz": 2' \
+  || fail "--json lacks the sine's parameters"
+"$sim" run --scenario short --fault valve-stuck@0.02 --json - 2>/dev/null \
+  | grep -q '"supervised": true, "faults": \[{"kind": "valve-stuck", "t_s": 0.02' || fail "--json lacks the faults"
+if command -v python3 >/dev/null; then python3 -m json.tool "$work/set.json" >/dev/null || fail "--json --params not JSON"; fi
 expect_usage_error "--json" run --scenario short --json "$work/x.csv" --csv "$work/x.csv"
 
 # plot: overlays CSVs of run; bad inputs refused before any output.
@@ -231,10 +265,51 @@ head -c 200 "$work/a.csv" >"$work/cut.csv"
 expect_usage_error "cut.csv" identify --csv "$work/cut.csv" --params-out "$csv"
 "$sim" identify-run --noise-std 5e-6 --csv "$work/ident.csv" >/dev/null || fail "identify-run failed"
 "$sim" identify --csv "$work/ident.csv" --params-out "$work/ident.params" >/dev/null || fail "identify failed"
+# One sliding segment (one bias half-period): the other direction was not measured, not "0".
+"$sim" identify-run --duration 2 --bias-half-ticks 2000 --csv "$work/one_seg.csv" >/dev/null
+"$sim" identify --csv "$work/one_seg.csv" >"$work/one_seg.txt" || fail "identify of one segment failed"
+grep -q "1 sliding segment, .*extending 0.01[0-9]* m/(s V), retracting not measured" "$work/one_seg.txt" \
+  || fail "identify with one segment: $(tail -1 "$work/one_seg.txt")"
 for key in plant.kqa_m_per_s_per_v plant.wn_rad_s plant.damping; do
   grep -q "^$key = " "$work/ident.params" || fail "parameter file lacks $key"
 done
 "$sim" run --scenario long --plant nonlinear >/dev/null || fail "run --plant nonlinear failed"
+
+# One CSV schema, read by name (issue 17): every CSV the tools write is
+# accepted by plot, and the experiments by identify; columns by name.
+printf 't_s,r_m\n0,0.25\n0.2,0.3\n0.6,0.28\n' >"$work/traj.csv"
+i=0
+while read -r header args; do
+  i=$((i + 1))
+  "$sim" run $args --csv "$work/src$i.csv" >/dev/null 2>&1 || fail "run $args failed"
+  [ "$(head -1 "$work/src$i.csv")" = "$header" ] || fail "run $args: header $(head -1 "$work/src$i.csv"), expected $header"
+  "$sim" plot "$work/src$i.csv" --svg "$work/src$i.svg" >/dev/null || fail "plot refused the CSV of run $args"
+  "$sim" identify --csv "$work/src$i.csv" >/dev/null 2>"$work/stderr"
+  [ $? -ne 2 ] || fail "identify refused the CSV of run $args as input: $(cat "$work/stderr")"
+done <<EOF2
+t,r,y,x1,x2,x3,xh1,xh2,xh3,u --scenario short
+t,r,y,x1,x2,x3,xh1,xh2,xh3,u,rv,ra --start 0.25 --target 0.3 --duration 1
+t,r,y,x1,x2,x3,xh1,xh2,xh3,u,rv,ra --start 0.25 --target 0.3 --then 0.4:0.27 --duration 1
+t,r,y,x1,x2,x3,xh1,xh2,xh3,u,rv,ra --start 0.25 --sine 0.01:1 --duration 1
+t,r,y,x1,x2,x3,xh1,xh2,xh3,u,rv,ra --trajectory $work/traj.csv
+t,r,y,x1,x2,x3,xh1,xh2,xh3,u,state,status,fault --scenario short --fault valve-stuck@0.02
+EOF2
+grep -q '^0.478,' "$work/src1.csv" || fail "CSV time of tick 478 is not 0.478: $(sed -n 480p "$work/src1.csv")"
+"$sim" plot "$work/ident.csv" --svg "$work/ident.svg" >/dev/null || fail "plot refused the identify-run CSV"
+# Columns in another order, an unknown column: read by name.
+awk -F, 'BEGIN{OFS=","} {print ($1=="t"?"scope_ch9":"7"), $10, $3, $1}' "$work/ident.csv" >"$work/reordered.csv"
+"$sim" identify --csv "$work/reordered.csv" >"$work/reordered.txt" || fail "identify refused reordered columns"
+"$sim" identify --csv "$work/ident.csv" >"$work/ident.txt"
+cmp -s "$work/reordered.txt" <(sed "s|ident.csv|reordered.csv|" "$work/ident.txt") || fail "identify by name differs from the original"
+cut -d, -f1,2,4- "$work/ident.csv" >"$work/no_y.csv"
+expect_usage_error "no column 'y'" identify --csv "$work/no_y.csv"
+cut -d, -f2- "$work/long.csv" >"$work/no_t.csv"
+expect_usage_error "no column 't'" plot "$work/no_t.csv" --svg "$work/out.csv"
+# A run's CSV replays as a trajectory (its t and r columns, by name).
+"$sim" run --trajectory "$work/src2.csv" --csv "$work/replay.csv" >/dev/null || fail "a run CSV refused as --trajectory"
+[ "$(sed -n 500p "$work/replay.csv" | cut -d, -f2)" = "$(sed -n 500p "$work/src2.csv" | cut -d, -f2)" ] \
+  || fail "the replayed reference differs at row 499"
+expect_usage_error "no column 't'" run --trajectory "$work/no_t.csv"
 
 # Out of memory (12 MB of address space; a 60 s trace needs more): one line,
 # exit 1 (a run-time failure, not a usage error), never an abort.
@@ -305,7 +380,39 @@ sed 's/^valve.sign = .*/valve.sign = -1/' "$work/p.txt" >"$work/rev.txt"
 "$sim" run --scenario long --params "$work/rev.txt" --csv "$work/r2.csv" >/dev/null || fail "run reversed failed"
 cut -d, -f1-9 "$work/r0.csv" | cmp -s - <(cut -d, -f1-9 "$work/r2.csv") || fail "reversed valve changes the motion"
 sed 's/^limits.soft_max_m = .*/limits.soft_max_m = 0.27/' "$work/p.txt" >"$work/soft.txt"
-expect_usage_error "soft_max_m" run --scenario long --params "$work/soft.txt" --csv "$csv"
+expect_usage_error "target 0.28 m > limits.soft_max_m 0.27 m" run --scenario long --params "$work/soft.txt" --csv "$csv"
+
+# Issue 18: the design check with the valve and the 1-tick delay names its
+# reason in one line, exit 2, for design and run --params alike; the
+# defaults scale to the plant, the paper's poles forced on a slow plant do not.
+printf 'plant.kqa_m_per_s_per_v = 0.005\nplant.wn_rad_s = 60\nplant.damping = 0.2\nsensor.noise_std_m = 5e-6\n' >"$work/slow.txt"
+"$sim" design --params "$work/slow.txt" | grep -q '^verdict: design accepted$' || fail "slow plant with the defaults refused"
+"$sim" design --params "$work/slow.txt" | grep -q '^  Kp 1666.67 V/m (default' || fail "default Kp of the slow plant not shown"
+{ cat "$work/slow.txt"
+  printf 'design.kp_v_per_m = 2500\ndesign.feedback_pole1_rad_s = -100\ndesign.feedback_pole2_rad_s = -300\n'
+  printf 'design.feedback_pole3_rad_s = 0\ndesign.observer_pole1_rad_s = -600\n'
+  printf 'design.observer_pole2_rad_s = -700\ndesign.observer_pole3_rad_s = -800\n'; } >"$work/forced.txt"
+"$sim" design --params "$work/forced.txt" 2>/dev/null | grep -q '^  feedback poles -100 (given), -300 (given), 0 (given)' \
+  || fail "given poles not marked"
+expect_usage_error "design refused: the slowest closed-loop pole decays at 1.531 rad/s, below check.min_dominant_per_wn x wn = 0.05 x 60" \
+  design --params "$work/forced.txt"
+expect_usage_error "^aquasim run: error: --params: design refused: the slowest closed-loop pole decays at 1.531 rad/s" \
+  run --scenario short --params "$work/forced.txt" --csv "$csv"
+printf 'valve.bandwidth_hz = 5\n' >"$work/v5.txt"
+expect_usage_error "design refused: the gain margin 1.68 dB at 15.74 rad/s is below check.min_gain_margin_db = 4 dB (with the 5 Hz valve" \
+  design --params "$work/v5.txt"
+expect_usage_error "design refused: the gain margin 1.68 dB" run --scenario short --params "$work/v5.txt" --csv "$csv"
+printf 'valve.bandwidth_hz = 50\n' >"$work/v50.txt"
+expect_usage_error "design refused: the phase margin 29.2 deg" design --params "$work/v50.txt"
+printf 'sensor.noise_std_m = 1e-5\n' >"$work/n10.txt"
+expect_usage_error "design refused: the valve noise 1.4 V rms at sensor.noise_std_m = 1e-05 m" design --params "$work/n10.txt"
+printf 'valve.bandwidth_hz = 100\n' >"$work/v100.txt"
+"$sim" design --params "$work/v100.txt" | grep -q '^verdict: design accepted$' || fail "100 Hz valve refused"
+"$sim" run --scenario short --params "$work/v100.txt" --csv "$work/v100.csv" >/dev/null || fail "run with a 100 Hz valve failed"
+cmp -s "$work/r0.csv" "$work/v100.csv" && fail "the 100 Hz valve does not change the run"
+printf 'valve.bandwidth_hz = 5\ncheck.min_gain_margin_db = 1\ncheck.min_phase_margin_deg = 10\ncheck.min_dominant_per_wn = 0\n' >"$work/v5ok.txt"
+"$sim" design --params "$work/v5ok.txt" >/dev/null || fail "check.* limits do not override"
+expect_usage_error "check.min_gain_margin_db = 'x'" design --params <(printf 'check.min_gain_margin_db = x\n')
 
 # The commissioning guide's reference table is the generated one.
 doc="$(dirname "$0")/../../docs/commissioning.md"

@@ -3,6 +3,7 @@ aquaservo_add_test(test_closed_loop LABELS sil SOURCES test_closed_loop.cc LIBS 
 aquaservo_add_test(test_reference LABELS sil SOURCES test_reference.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_golden LABELS sil SOURCES test_golden.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_csv_roundtrip LABELS sil SOURCES test_csv_roundtrip.cc LIBS aquaservo_sim)
+aquaservo_add_test(test_csv_schema LABELS sil SOURCES test_csv_schema.cc LIBS aquaservo_sim aquaservo_pil aquaservo_ident_host)
 aquaservo_add_test(test_noise_loop LABELS sil SOURCES test_noise_loop.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_motion_sil LABELS sil SOURCES test_motion_sil.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_fault_campaign LABELS sil SOURCES test_fault_campaign.cc LIBS aquaservo_sim)
@@ -11,6 +12,7 @@ aquaservo_add_test(test_supervised_move LABELS sil SOURCES test_supervised_move.
 aquaservo_add_test(test_innovation_kalman LABELS sil SOURCES test_innovation_kalman.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_identification LABELS sil SOURCES test_identification.cc LIBS aquaservo_ident_host)
 aquaservo_add_test(test_montecarlo LABELS sil SOURCES test_montecarlo.cc LIBS aquaservo_montecarlo)
+aquaservo_add_test(test_scaled_design LABELS sil SOURCES test_scaled_design.cc LIBS aquaservo_sim)
 # Every figure family the tools draw, checked on its panels (issue 17).
 aquaservo_add_test(test_figures LABELS sil SOURCES test_figures.cc LIBS aquasim_commands aquabench_commands)
 target_include_directories(test_figures PRIVATE ${PROJECT_SOURCE_DIR}/plant_sim/apps)

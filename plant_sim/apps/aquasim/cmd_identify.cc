@@ -125,7 +125,7 @@ int cmd_identify_run(int argc, char** argv) {
 
 cli::Command identify_command(IdentifyOptions& o) {
   return {"aquasim identify", "fit Kqa, wn, delta to an identification trace", {
-      cli::text("--csv", "TRACE.csv", o.csv_path, "a trace CSV (t,...,y,...,u)", "the trace to fit",
+      cli::text("--csv", "TRACE.csv", o.csv_path, "a trace CSV with columns t, y, u", "the trace to fit (columns read by name, others ignored)",
                 [](const cli::Flag& self, const std::string& v) {
                   std::ifstream f(v);
                   if (!f) throw cli::UsageError(self.name + ": cannot read '" + v + "'");
@@ -141,7 +141,7 @@ int cmd_identify(int argc, char** argv) {
   std::ifstream in(o.csv_path);
   plant_sim::Trace trace;
   std::string why;
-  if (!plant_sim::read_csv(in, trace, why)) throw cli::UsageError("--csv: " + o.csv_path + ": " + why);
+  if (!plant_sim::read_csv(in, trace, why, {plant_sim::kColT, plant_sim::kColY, plant_sim::kColU})) throw cli::UsageError("--csv: " + o.csv_path + ": " + why);
   if (trace.rows.size() < 100) throw cli::UsageError("--csv: " + o.csv_path + ": need at least 100 rows");
   IdentData data;
   data.ts_s = core::kControlPeriodS;
@@ -160,10 +160,17 @@ int cmd_identify(int argc, char** argv) {
   std::printf("  Kqa   = %.6g +- %.2g m/(s V)\n", f.plant.kqa_mps_per_v, f.std_dev.kqa_mps_per_v);
   std::printf("  wn    = %.6g +- %.2g rad/s\n", f.plant.wn_rad_s, f.std_dev.wn_rad_s);
   std::printf("  delta = %.6g +- %.2g\n", f.plant.delta, f.std_dev.delta);
-  std::printf("  %zu sliding segment%s, %zu samples fitted; extending %.6g, retracting %.6g m/(s V); "
+  // A direction without a sliding segment was not measured: say so, not "0".
+  const auto direction = [](const char* name, double kqa) {
+    char b[96];
+    if (kqa > 0.0) std::snprintf(b, sizeof b, "%s %.6g m/(s V)", name, kqa);
+    else std::snprintf(b, sizeof b, "%s not measured (no sliding segment that way)", name);
+    return std::string(b);
+  };
+  std::printf("  %zu sliding segment%s, %zu samples fitted; %s, %s; "
               "damping per volt of opening %.4g, friction as valve volts %.4g\n",
-              f.segments, f.segments == 1 ? "" : "s", f.samples_fitted, f.kqa_extend, f.kqa_retract,
-              f.kappa_per_v, f.friction_offset_v);
+              f.segments, f.segments == 1 ? "" : "s", f.samples_fitted, direction("extending", f.kqa_extend).c_str(),
+              direction("retracting", f.kqa_retract).c_str(), f.kappa_per_v, f.friction_offset_v);
   // Only values the parameter set accepts are written.
   // The direction ratio only when both directions were fitted (a trace
   // with sliding segments both ways); else the file leaves it at 1.
@@ -183,7 +190,7 @@ int cmd_identify(int argc, char** argv) {
       throw cli::RunError(std::string("identify: ") + field.key + " = " + cli::shortest(values[i]) +
                           " is outside its accepted range [" + cli::shortest(field.min) + ", " +
                           cli::shortest(field.max) + "] " + field.unit);
-    file << field.key << " = " << cli::shortest(values[i]) << "\n";
+    file << field.key << " = " << cli::shortest_double(values[i]) << "\n";
   }
   if (!o.params_path.empty()) cli::write_output("--params-out", o.params_path, file.str());
   return 0;

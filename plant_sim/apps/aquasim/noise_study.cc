@@ -81,12 +81,12 @@ std::vector<plant_sim::Panel> noise_panels(const NoiseStudy& s) {
   plant_sim::Series up;
   up.label = "paper observer (poles -600, -700, -800)";
   up.color = "#d62728";
-  up.symbol = "o";  // the seven noise levels run
+  up.symbol = 'o';  // the seven noise levels run (a char: GCC 12 -Wrestrict misfires on "o")
   up.symbol_px = 3;
   plant_sim::Series uk;
   uk.label = "Kalman, designed for the noise";
   uk.color = "#1f77b4";
-  uk.symbol = "o";
+  uk.symbol = 'o';
   uk.symbol_px = 3;
   plant_sim::Series tp = up, tk = uk;
   tk.dashed = true;  // the Kalman curve lies on the paper's where both settle at once

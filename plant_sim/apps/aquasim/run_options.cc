@@ -6,10 +6,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "aquaservo/core/stability.h"
 #include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/plant_sim/fault_spec.h"
+#include "aquaservo/plant_sim/loop_check.h"
 
 #include "setpoint_flags.h"
 #include "target_flags.h"
@@ -98,7 +100,8 @@ cli::Command run_command(RunOptions& o) {
   core::ControllerConfig& c = o.spec.controller;
   plant_sim::ConverterOptions& conv = o.spec.converters;
   std::vector<Flag> flags = {
-      cli::choice("--scenario", o.spec.scenario, {"short", "long"}, "step test to run (see scenarios below)")
+      cli::choice("--scenario", o.spec.scenario, {"short", "long"},
+                  "step test to run (see scenarios below); also what runs without a setpoint flag")
           .also([&o] { o.scenario_given = true; }),
       params_flag(o.params),
       field_flag("--estimator", "", "design.estimator", o.params,
@@ -125,7 +128,11 @@ cli::Command run_command(RunOptions& o) {
       cli::option("--supervise", o.spec.supervised,
                   "run the device state machine and monitors (docs/supervisor.md); the master requests ACTIVE"),
       fault_flag(o),
-      cli::output("--csv", o.csv_path, "trace as CSV (t,r,y,x1..3,xh1..3,u)", cli::kStdoutAllowed),
+      cli::option("--allow-unstable", o.allow_unstable,
+                  "simulation only: run a loop the firmware refuses as unstable (the paper's section 6, "
+                  "p_f = 100 rad/s, Fig. 23's limit cycle)"),
+      cli::output("--csv", o.csv_path, "trace as CSV (t,r,y,x1..3,xh1..3,u, more by run; docs/design.md)",
+                  cli::kStdoutAllowed),
       cli::output("--svg", o.svg_path, "figure of the run"),
       cli::output("--json", o.json_path, "settings and summary figures as JSON (docs/design.md)",
                   cli::kStdoutAllowed),
@@ -151,6 +158,8 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
     throw cli::UsageError("--wn-scale, --kqa-scale and --delta-scale apply to --plant linear only");
   if (!o.pil_elf.empty() && !o.serial_device.empty())
     throw cli::UsageError("--pil and --serial exclude each other (one target per run)");
+  if (o.allow_unstable && (!o.pil_elf.empty() || !o.serial_device.empty()))
+    throw cli::UsageError("--allow-unstable: simulation only; the firmware refuses an unstable loop (no --pil/--serial)");
   if (o.csv_path == "-" && o.json_path == "-")
     throw cli::UsageError("--json: --csv already writes to stdout");
   o.spec.ticks = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));
@@ -165,15 +174,26 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
   core::ControllerConfig& c = o.spec.controller;
   c.estimator = static_cast<core::Estimator>(set.design_estimator);
   c.design = static_cast<core::Design>(set.design_feedback);
-  c.kp_v_per_m = static_cast<float>(set.design_kp_v_per_m);
+  // Kp "auto" is the paper's 2500 V/m scaled to the set's plant (exactly
+  // 2500 for the paper's plant, so the runs without --params are unchanged).
+  c.kp_v_per_m = static_cast<float>(params::resolve_design(set, core::kControlPeriodS).kp_v_per_m);
   c.pf_rad_s = static_cast<float>(set.design_differentiator_bandwidth_rad_s);
   if (!o.params.file.empty()) {
+    // The whole design check: the firmware's, then the loop with the set's
+    // valve and the 1-tick delay (margins, valve noise, dominant pole).
     const params::DesignCheck chk = params::check_design(set);
-    if (!chk.ok()) throw cli::UsageError(std::string("--params: design refused: ") + params::describe(chk.code));
+    const plant_sim::LoopVerdict verdict = plant_sim::judge_loop(set, chk, core::kControlPeriodS);
+    if (!verdict.ok()) throw cli::UsageError("--params: design refused: " + verdict.reason);
     const plant_sim::StepTargets t = plant_sim::run_targets(o.spec);
-    const auto inside = [&set](double x) { return x >= set.soft_min_m && x <= set.soft_max_m; };
-    if (!inside(t.start_m) || !inside(t.setpoint_m))
-      throw cli::UsageError("--params: the run's start or target lies outside limits.soft_min_m..soft_max_m");
+    // Name the value and the limit it broke: "target 0.28 m > limits.soft_max_m 0.27 m".
+    for (const auto& [what, x] : {std::pair<const char*, double>{"start", t.start_m}, {"target", t.setpoint_m}}) {
+      if (x < set.soft_min_m)
+        throw cli::UsageError(std::string("--params: the run's ") + what + " " + cli::shortest(x) +
+                              " m < limits.soft_min_m " + cli::shortest(set.soft_min_m) + " m");
+      if (x > set.soft_max_m)
+        throw cli::UsageError(std::string("--params: the run's ") + what + " " + cli::shortest(x) +
+                              " m > limits.soft_max_m " + cli::shortest(set.soft_max_m) + " m");
+    }
     if (!o.noise_given) o.spec.converters.noise_std_m = set.sensor_noise_std_m;
     o.spec.axis = set;
     // The host sensors span the set's stroke (the loop reads them with the
@@ -198,12 +218,13 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
   // Kalman design noise follows the set's sensor noise.
   finish_sensor_options(o.sensor);
   if (core::validate_design(c) == core::ConfigError::kUnstable) {
-    char buf[200];
+    o.unstable_radius = std::sqrt(core::spectral_radius_sq(c));
+    char buf[240];
     std::snprintf(buf, sizeof buf,
                   "--kp/--pf/--design/--estimator: the nominal closed loop is unstable at 1 kHz "
-                  "(largest |eigenvalue| %.5f >= 1); lower --kp",
-                  std::sqrt(core::spectral_radius_sq(c)));
-    throw cli::UsageError(buf);
+                  "(largest |eigenvalue| %.5f >= 1); lower --kp, or simulate it with --allow-unstable",
+                  o.unstable_radius);
+    if (!o.allow_unstable) throw cli::UsageError(buf);
   }
   // A supervised run with the Kalman observer: the innovation monitor
   // normalises by the filter's own S (docs/supervisor.md), as the loop does

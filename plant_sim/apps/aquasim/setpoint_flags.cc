@@ -88,7 +88,8 @@ std::vector<Flag> setpoint_flags(RunOptions& o) {
                   return true;
                 }),
       cli::text("--trajectory", "FILE.csv", o.trajectory_path,
-                "a CSV of t_s,r_m rows (optional header t,r): finite, t >= 0 strictly increasing, r " + kSoftHelp,
+                "t_s,r_m rows, or a CSV whose header names t and r (a run's): finite, t >= 0 increasing, r " +
+                    kSoftHelp,
                 "follow the recorded reference (linear between rows), with feedforward", nullptr),
   };
 }
@@ -104,9 +105,9 @@ void finish_setpoint(RunOptions& o, double soft_min_m, double soft_max_m) {
   };
   const int sources = int(o.scenario_given) + int(o.target_given) + int(o.sine_given) +
                       int(!o.trajectory_path.empty());
-  if (sources != 1)
-    refuse_line("run: give exactly one setpoint source: --scenario short|long, --target M, "
-                "--sine A:F or --trajectory FILE.csv");
+  if (sources > 1)
+    refuse_line("run: give at most one setpoint source: --scenario short|long, --target M, "
+                "--sine A:F or --trajectory FILE.csv (none: --scenario short)");
   const bool moving = o.target_given && !o.profile_step;
   if (o.start_given && !o.target_given && !o.sine_given)
     refuse_line("--start: only with --target or --sine (a scenario or a trajectory sets its own start)");
@@ -120,7 +121,7 @@ void finish_setpoint(RunOptions& o, double soft_min_m, double soft_max_m) {
   check(o.target_given, "--target", s.target_m);
   for (const auto& tm : o.then) check(true, "--then", tm.second);
   check(o.spec.controller.observer_x0_given, "--observer-x0", o.spec.controller.observer_x0_m);
-  if (o.scenario_given) {
+  if (sources == 0 || o.scenario_given) {  // none given: the scenario flag's default, short
     s.kind = plant_sim::SetpointKind::kScenario;
   } else if (o.target_given) {
     s.kind = o.profile_step ? plant_sim::SetpointKind::kStep : plant_sim::SetpointKind::kMove;
@@ -145,14 +146,15 @@ void finish_setpoint(RunOptions& o, double soft_min_m, double soft_max_m) {
 }
 
 const char* setpoint_notes() {
-  return "setpoint sources (exactly one):\n"
+  return "setpoint sources (at most one; none given: --scenario short):\n"
          "  --scenario short|long   the paper's plain steps (paper law, no feedforward)\n"
          "  --start M --target M    a move: S-curve profile + feedforward on the firmware (--profile step: plain step),\n"
          "                          re-targeted with --then T_S:M (repeatable)\n"
          "  --sine A:F               --start + A sin(2 pi F t), streamed with feedforward (SIL only)\n"
          "  --trajectory FILE.csv    t_s,r_m rows, linear between rows, streamed with feedforward (SIL only)\n"
          "CSV columns: t,r,y,x1,x2,x3,xh1,xh2,xh3,u; for a move, sine or trajectory also rv,ra (reference\n"
-         "velocity and acceleration at the tick); r is always the reference the controller followed.";
+         "velocity and acceleration at the tick); supervised (--supervise, --fault) also state,status,fault\n"
+         "(device state, status word, fault code taken); readers take columns by name (docs/design.md).";
 }
 
 }  // namespace aquaservo::aquasim

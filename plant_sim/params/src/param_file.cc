@@ -42,10 +42,15 @@ bool parse_value(const Field& f, const std::string& text, double& out) {
       }
     return false;
   }
+  if (f.auto_ok && text == "auto") {
+    out = params::kAuto;
+    return true;
+  }
   // A sign may be written +1; every other number is a plain decimal.
   const std::string t = f.kind == Kind::kSign && text.size() > 1 && text[0] == '+' ? text.substr(1) : text;
   const std::optional<double> v = cli::decimal(t);
-  if (!v) return false;
+  if (!v || (f.auto_ok && *v == params::kAuto)) return false;  // auto only as "auto"
+
   out = *v;
   return true;
 }
@@ -68,6 +73,7 @@ std::string accepted_range(std::size_t i) {
   }
   std::string s = cli::shortest(f.min) + " to " + cli::shortest(f.max);
   if (std::string(f.unit) != "-") s += std::string(" ") + f.unit;
+  if (f.auto_ok) s += ", or auto";
   return s;
 }
 
@@ -79,7 +85,10 @@ std::string format_value(const params::ParamSet& p, std::size_t i) {
     case Kind::kSign: return v > 0 ? "+1" : "-1";
     case Kind::kReal: break;
   }
-  return cli::shortest(v);
+  if (f.auto_ok && v == params::kAuto) return "auto";
+  // The set holds doubles: the text reads back as exactly this double, so
+  // a file written here and read back gives the identical set.
+  return cli::shortest_double(v);
 }
 
 ParamFileResult parse_param_text(const std::string& text, const std::string& name) {
@@ -196,7 +205,19 @@ ParamFileResult read_param_file(const std::string& path) {
     r.error = why + " (expected a parameter file)";
     return r;
   }
-  return parse_param_text(text, path);
+  ParamFileResult r = parse_param_text(text, path);
+  r.fnv1a64 = fnv1a64(text);
+  r.bytes = text.size();
+  return r;
+}
+
+std::uint64_t fnv1a64(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char b : text) {
+    h ^= b;
+    h *= 0x100000001b3ull;
+  }
+  return h;
 }
 
 std::string format_param_file(const params::ParamSet& p, const PhysicalSection* physical) {

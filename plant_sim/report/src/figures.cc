@@ -41,7 +41,7 @@ constexpr const char* kStateUnits[3] = {"[m]", "[m/s]", "[m/s^2]"};
 
 }  // namespace
 
-std::vector<Panel> response_panels(const Trace& t, const std::string& prefix) {
+std::vector<Panel> response_panels(const Trace& t, const std::string& prefix, double valve_limit_v) {
   const auto ts = times(t);
   Panel pos{prefix + "Position", "t [s]", "position [m]", {}};
   pos.series.push_back(line("x1 (piston)", ts, column(t, [](const TraceRow& r) { return r.x[0]; }), kTrue));
@@ -49,7 +49,9 @@ std::vector<Panel> response_panels(const Trace& t, const std::string& prefix) {
   Panel err{prefix + "Tracking error", "t [s]", "r - x1 [m]", {}};
   err.series.push_back(line("e = r - x1", ts, column(t, [](const TraceRow& r) { return r.r_m - r.x[0]; }), kTrue));
   Panel u{prefix + "Control signal", "t [s]", "u [V]", {}};
-  u.series.push_back(line("u (saturated at +/-10 V)", ts, column(t, [](const TraceRow& r) { return r.u_v; }), kEstimate));
+  char label[64];
+  std::snprintf(label, sizeof label, "u (saturated at +/-%g V)", valve_limit_v);
+  u.series.push_back(line(label, ts, column(t, [](const TraceRow& r) { return r.u_v; }), kEstimate));
   return {pos, err, u};
 }
 
@@ -170,7 +172,7 @@ Panel locus_panel(const std::string& title, const std::vector<LocusPoint>& locus
   p.series.push_back(axis);
   Series open = line("open-loop poles (zero gain)", {}, {}, kEstimate);
   open.line = false;
-  open.symbol = "x";
+  open.symbol = 'x';  // a char: GCC 12 -Wrestrict misfires on the const char* assignment here
   open.symbol_px = 7;
   if (!locus.empty())
     for (const auto& z : locus.front().poles) open.x.push_back(z.real()), open.y.push_back(z.imag());
