@@ -56,7 +56,7 @@ n=$(grep -c '^[^#]' "$tmp/axis.txt")  # the file's key lines
 [ $rc -eq 0 ] || { echo "FAILED: params-show/apply/store exit $rc"; fail=1; }
 block() { awk -v n="$1" '/^# the board.s active set/{b++} b==n && !/^[0-9]+ fields sent/' <<<"$out"; }
 grep -q '^# the board.s active set: source defaults, sequence 0$' <<<"$(block 1)" || { echo "FAILED: boot set not defaults/0"; fail=1; }
-grep -q '^design.kp_v_per_m = 2500$' <<<"$(block 1)" || { echo "FAILED: boot Kp not 2500"; fail=1; }
+grep -q '^design.kp_v_per_m = auto$' <<<"$(block 1)" || { echo "FAILED: boot Kp not auto (the plant-relative default, 2500 V/m for the paper's plant)"; fail=1; }
 grep -q "^$n fields sent, applied (loop configured); active set: defaults, sequence 0$" <<<"$out" || { echo "FAILED: no applied line"; fail=1; }
 grep -q '^design.kp_v_per_m = 4000$' <<<"$(block 2)" || { echo "FAILED: applied Kp not 4000"; fail=1; }
 grep -q '^# the board.s active set: source defaults, sequence 0$' <<<"$(block 2)" || { echo "FAILED: apply changed the source"; fail=1; }
