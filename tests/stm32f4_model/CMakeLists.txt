@@ -6,8 +6,8 @@
 set(stm32_hal ${PROJECT_SOURCE_DIR}/hal/stm32f4)
 foreach(sensor analog ssi)
   add_library(aquaservo_stm32f4_model_${sensor} STATIC
-    ${stm32_hal}/src/stm32f4_backend.cc ${stm32_hal}/src/stm32f4_clock.cc ${stm32_hal}/src/stm32f4_serial.cc ${stm32_hal}/position_${sensor}/src/stm32f4_position.cc
-    stm32f4_model.cc stm32f4_model_regs.cc)
+    ${stm32_hal}/src/stm32f4_backend.cc ${stm32_hal}/src/stm32f4_clock.cc ${stm32_hal}/src/stm32f4_serial.cc ${stm32_hal}/src/stm32f4_valve.cc ${stm32_hal}/position_${sensor}/src/stm32f4_position.cc
+    stm32f4_model.cc stm32f4_model_regs.cc stm32f4_model_analog.cc)
   target_include_directories(aquaservo_stm32f4_model_${sensor} PUBLIC
     ${stm32_hal}/include ${stm32_hal}/position_${sensor}/include ${stm32_hal}/mmio_model/include
     ${CMAKE_CURRENT_SOURCE_DIR})
@@ -38,3 +38,8 @@ aquaservo_add_test(test_stm32f4_param_store_ssi LABELS unit SOURCES test_stm32f4
   LIBS aquaservo_stm32f4_model_ssi aquaservo_app)
 aquaservo_add_test(test_stm32f4_link_watchdog LABELS unit SOURCES test_stm32f4_link_watchdog.cc
   LIBS aquaservo_stm32f4_model_analog aquaservo_app)
+# The DAC read back through ADC2 on PA4, both images (the SSI image's ADC is otherwise free).
+aquaservo_add_test(test_stm32f4_dac_readback LABELS unit SOURCES test_stm32f4_dac_readback.cc
+  LIBS aquaservo_stm32f4_model_analog aquaservo_loop)
+aquaservo_add_test(test_stm32f4_dac_readback_ssi LABELS unit SOURCES test_stm32f4_dac_readback.cc
+  LIBS aquaservo_stm32f4_model_ssi aquaservo_loop)

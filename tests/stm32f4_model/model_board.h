@@ -41,6 +41,20 @@ inline bool run_one_tick(Model& m) {
   return m.entries(hal::stm32f4::kPositionIrq) == before + 1;
 }
 
+/// Starts the ticks and the watchdog, lets 5 ms of DISABLED ticks pass,
+/// then sets the master's control word to word (the tick masked for the
+/// write, as the application does) and lets run_s pass.
+inline void start_and_request(Model& m, hal::Stm32f4Backend& board, std::uint16_t& control_word,
+                              std::uint16_t word, double run_s) {
+  board.start_hardware_ticks();
+  board.start_watchdog();
+  m.advance_s(0.005);
+  board.mask_ticks(true);
+  control_word = word;
+  board.mask_ticks(false);
+  m.advance_s(run_s);
+}
+
 }  // namespace aquaservo::stm32model
 
 extern "C" inline void aquaservo_on_tick_model() {

@@ -31,6 +31,13 @@ void Model::power_on() {
   handlers = keep.handlers;
   adc_sequence = keep.adc_sequence;
   adc_source = keep.adc_source;
+  dac_offset_v = keep.dac_offset_v;
+  dac_gain_error = keep.dac_gain_error;
+  adc_error_lsb = keep.adc_error_lsb;
+  pa4_stuck_v = keep.pa4_stuck_v;
+  dac_output_open = keep.dac_output_open;
+  pa4_bias_v = keep.pa4_bias_v;
+  nmi_handler = keep.nmi_handler;
   flash_.fill(0xFFFFFFFFu);
   rcc_cr_ = 0x83;                 // HSION | HSIRDY
   rcc_pllcfgr_ = 0x24003010;
@@ -114,6 +121,7 @@ void Model::uart_receive(std::uint8_t b) {
 // (none while a handler runs: one priority level).
 void Model::run_to(std::uint64_t t) {
   for (;;) {
+    spi_feed();
     std::uint64_t next = t;
     // TIM2 update
     std::uint64_t tim_next = ~0ull;
@@ -122,7 +130,7 @@ void Model::run_to(std::uint64_t t) {
       tim_next = tim2_next_count_ + per_count * (static_cast<std::uint64_t>(tim2_arr_) + 1 - tim2_cnt_);
       next = std::min(next, tim_next);
     }
-    next = std::min({next, adc_next_done_, spi_next_done_, us_next_rx_});
+    next = std::min({next, adc_next_done_, adc2_next_done_, spi_next_done_, us_next_rx_});
     if (fl_busy_until_ > now_) next = std::min(next, fl_busy_until_);
     std::uint64_t wd = ~0ull;
     if (iwdg_running_ && !watchdog_expired) {
@@ -143,8 +151,12 @@ void Model::run_to(std::uint64_t t) {
       tim2_next_count_ = now_;
       tim2_psc_active_ = tim2_psc_;
       tim2_sr_ |= 1;
-      if (((tim2_cr2_ >> 4) & 7) == 2) adc_trigger();
+      if (((tim2_cr2_ >> 4) & 7) == 2) {
+        adc_trigger();
+        if (((adc2_cr2_ >> 28) & 3) == 1 && ((adc2_cr2_ >> 24) & 0xF) == 6) adc2_start();
+      }
     }
+    if (adc2_next_done_ <= now_) adc2_finish();
     if (adc_next_done_ <= now_) {
       adc_next_done_ = ~0ull;
       adc_dr_ = next_conversion();
@@ -194,7 +206,12 @@ void Model::run_to(std::uint64_t t) {
     if (!in_handler_) take_interrupts();
     if (now_ >= t) break;
   }
-  // SPI with TX DMA: keep the transmit side fed.
+  spi_feed();
+}
+
+// SPI with TX DMA: keep the transmit side fed (at every event, so a frame
+// armed while time runs in one long step is clocked out, as on the chip).
+void Model::spi_feed() {
   for (int i = 0; i < 2 && (spi_cr2_ & 2) && (dma_[1][3].cr & 1) && spi_words_queued_ < 2 && (spi_cr1_ & 64); ++i) {
     dma_write(3 + 8, 0);
     ++spi_words_queued_;
@@ -337,4 +354,5 @@ void model_write(std::uintptr_t a, std::uint32_t v, unsigned bytes) { stm32model
 std::uint32_t model_address_of(const volatile void* p) { return stm32model::model().address_of(p); }
 void model_barrier() { stm32model::model().barrier(); }
 void model_ram_code(bool enter) { stm32model::model().ram_code(enter); }
+void model_wait_for_reset() { stm32model::model().wait_for_reset(); }
 }  // namespace aquaservo::hal::mmio

@@ -58,6 +58,14 @@ class Model {
   /// ...unless set: conversion i of sequence n (0 = the first) returns adc_source(n, i)
   std::function<std::uint16_t(std::uint64_t, int)> adc_source;
   int force_dac_dor = -1;        ///< DAC output register stuck at this code (>= 0)
+  /// The pin PA4 (DAC1_OUT1 and ADC12_IN4, stm32f4_model_analog.cc): the
+  /// converters' errors of a healthy part, and pin faults.
+  double dac_offset_v = 0.0;     ///< DAC output offset, volts (DS8626: within +-10 mV, buffer on)
+  double dac_gain_error = 0.0;   ///< DAC gain error, fraction (DS8626: within +-0.5 %)
+  double adc_error_lsb = 0.0;    ///< ADC2 error added to every conversion, LSB (DS8626 TUE: within +-5)
+  double pa4_stuck_v = -1.0;     ///< >= 0: PA4 held at this voltage (a short, an amplifier fault)
+  bool dac_output_open = false;  ///< the DAC's buffer drives nothing (dead, disconnected)
+  double pa4_bias_v = 0.0;       ///< where the valve amplifier's input network pulls an undriven PA4
   std::uint32_t ssi_word = 0;    ///< the 32 bits the transducer shifts out per frame
   FlashTimes flash_times{};
   /// Handlers by NVIC line (the test registers Position_IRQHandler etc.).
@@ -78,6 +86,8 @@ class Model {
   std::uint64_t clock_errors = 0;         ///< a switch to a clock the flash wait states do not allow
   std::uint64_t uart_bytes_lost = 0;      ///< USART2 overruns (a byte arrived with RXNE set)
   std::uint64_t adc_sequences = 0;        ///< completed ADC sequences
+  std::uint64_t adc2_conversions = 0;     ///< completed ADC2 conversions (PA4)
+  bool nmi_taken = false;                 ///< the clock security system raised the NMI
   std::uint64_t accesses = 0;             ///< register accesses so far
   std::vector<std::uint8_t> uart_tx;      ///< bytes the firmware sent
 
@@ -111,6 +121,18 @@ class Model {
   void force_pin(char port, unsigned pin, int level) { forced_[port_index(port)][pin] = level; }
   /// The tick line's handler entries that ran.
   std::uint64_t entries(unsigned irq) const;
+  /// Voltage on PA4: the DAC's output (DOR1 through its errors, within the
+  /// buffer's 0.2 V .. VDDA - 0.2 V swing), or the fault the test set.
+  double pa4_volts() const;
+  /// The crystal stops now: with CSS on, the hardware switches SYSCLK to
+  /// HSI, stops the PLL and HSE, sets CSSF and runs nmi_handler (which on
+  /// the target never returns; here it returns once the chip resets).
+  void fail_crystal();
+  /// The NMI handler (NMI_Handler).
+  void (*nmi_handler)() = nullptr;
+  /// The seam's wait for a reset: time passes, no interrupt is taken,
+  /// until the IWDG expires (at most max_s). True when it did.
+  bool wait_for_reset(double max_s = 2.0);
 
   // ---- the seam (mmio_model/stm32f4_mmio.h) ----
   std::uint32_t read(std::uintptr_t a, unsigned bytes);
@@ -128,10 +150,15 @@ class Model {
   void flash_stall();
   bool line_level(unsigned irq) const;
   void adc_trigger();
+  void adc2_start();
+  void adc2_finish();
+  bool adc2_read(std::uintptr_t off, std::uint32_t& v);
+  bool adc2_write(std::uintptr_t off, std::uint32_t v);
   void adc_complete_sequence();
   void dma_write(unsigned stream, std::uint16_t v);
   void iwdg_advance(std::uint64_t t);
   void spi_start_word();
+  void spi_feed();
   std::uint64_t core_units() const;
   void* host_pointer(std::uint32_t bus);
   void erase_sector(unsigned sector);
@@ -156,6 +183,10 @@ class Model {
   std::uint16_t next_conversion();
   int adc_remaining_ = 0;              // conversions left in the running sequence
   std::uint64_t adc_next_done_ = ~0ull;
+  // ADC2 (one regular conversion of IN4 = PA4)
+  std::uint32_t adc2_sr_ = 0, adc2_cr1_ = 0, adc2_cr2_ = 0, adc2_smpr2_ = 0, adc2_sqr1_ = 0,
+                adc2_sqr3_ = 0, adc2_dr_ = 0;
+  std::uint64_t adc2_next_done_ = ~0ull;
   // DMA: 2 controllers x 8 streams
   struct Stream {
     std::uint32_t cr = 0, ndtr = 0, par = 0, m0ar = 0, m1ar = 0, fcr = 0x21, reload = 0;

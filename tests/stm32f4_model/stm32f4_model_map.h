@@ -11,7 +11,8 @@ namespace aquaservo::stm32model::detail {
 inline constexpr std::uintptr_t kRcc = 0x40023800, kFlash = 0x40023C00, kPwr = 0x40007000;
 inline constexpr std::uintptr_t kGpio[3] = {0x40020000, 0x40020400, 0x40020800};
 inline constexpr std::uintptr_t kTim2 = 0x40000000, kDac = 0x40007400, kIwdg = 0x40003000;
-inline constexpr std::uintptr_t kUsart2 = 0x40004400, kSpi1 = 0x40013000, kAdc1 = 0x40012000;
+inline constexpr std::uintptr_t kUsart2 = 0x40004400, kSpi1 = 0x40013000, kAdc1 = 0x40012000,
+                                 kAdc2 = 0x40012100;
 inline constexpr std::uintptr_t kDma[2] = {0x40026000, 0x40026400};
 inline constexpr std::uintptr_t kNvic = 0xE000E100, kDwt = 0xE0001000, kDemcr = 0xE000EDFC;
 inline constexpr std::uintptr_t kFlashMem = 0x08000000;

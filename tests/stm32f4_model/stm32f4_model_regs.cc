@@ -96,6 +96,7 @@ std::uint32_t Model::read(std::uintptr_t a, unsigned bytes) {
       case 0x0C: v = spi_dr_rx_; spi_sr_ &= ~1u; break;
       default: v = regs_[a]; break;
     }
+  } else if (in(kAdc2, 0x100) && adc2_read(a - kAdc2, v)) {
   } else if (in(kAdc1, 0x400)) {
     switch (a - kAdc1) {
       case 0x00: v = adc_sr_; break;
@@ -279,6 +280,7 @@ void Model::write(std::uintptr_t a, std::uint32_t v, unsigned bytes) {
         break;
       default: regs_[a] = v; break;
     }
+  } else if (in(kAdc2, 0x100) && adc2_write(a - kAdc2, v)) {
   } else if (in(kAdc1, 0x400)) {
     switch (a - kAdc1) {
       case 0x00: adc_sr_ &= v; break;  // rc_w0

@@ -41,13 +41,7 @@ int main() {
   m.adc_sequence = stm32model::conversions_for(
       static_cast<std::int32_t>((0.28f - adc.offset_m) / adc.metres_per_count), hal::stm32f4::kOversampling);
   CHECK(loop.configure(core::ControllerConfig{}) == core::ConfigError::kOk);
-  CHECK(board.start_hardware_ticks());
-  board.start_watchdog();
-  m.advance_s(0.005);
-  board.mask_ticks(true);
-  g_word = W::kRequestActive;
-  board.mask_ticks(false);
-  m.advance_s(0.005);
+  stm32model::start_and_request(m, board, g_word, W::kRequestActive, 0.005);
   CHECK(g_fault == supervisor::FaultCode::kNone);
   CHECK(g_out.state == supervisor::DeviceState::kHold || g_out.state == supervisor::DeviceState::kActive);
   CHECK(board.valve_readback().valve_enabled);

@@ -5,6 +5,7 @@
 #include "aquaservo/hal/stm32f4_clock.h"
 #include "aquaservo/hal/stm32f4_core.h"
 #include "aquaservo/hal/stm32f4_serial.h"
+#include "aquaservo/hal/stm32f4_valve.h"
 
 namespace aquaservo::hal {
 namespace {
@@ -17,13 +18,11 @@ constexpr std::uintptr_t kRccAhb1enr = kRcc + 0x30, kRccApb1enr = kRcc + 0x40,
                          kRccApb2enr = kRcc + 0x44;
 constexpr std::uint32_t kGpioaEn = 1u << 0, kGpiobEn = 1u << 1;
 constexpr std::uint32_t kTim2En = 1u << 0, kUsart2En = 1u << 17, kDacEn = 1u << 29;
+constexpr std::uint32_t kAdc2En = 1u << 9;  // RCC_APB2ENR: the valve read-back's converter
 
-// GPIO (8.4)
-constexpr std::uintptr_t kGpioa = 0x40020000, kGpiob = 0x40020400;
-constexpr std::uintptr_t kIdr = 0x10, kBsrr = 0x18;
-constexpr std::uint32_t kModeOutput = 1, kModeAnalog = 3;
-constexpr unsigned kValveEnablePin = 0;  // PB0
-
+// GPIO (8.4): PB0, the valve enable.
+constexpr std::uintptr_t kGpiob = 0x40020400, kBsrr = 0x18;
+constexpr unsigned kValveEnablePin = 0;
 
 // TIM2 (18.4): the APB1 timer clock (64 MHz) / (PSC + 1) = 1 MHz, / (ARR + 1) = 1 kHz.
 constexpr std::uintptr_t kTim2 = 0x40000000;
@@ -36,17 +35,9 @@ static_assert(Stm32f4Backend::kCoreHz % kTicksPerSecond == 0, "a tick is a whole
 constexpr std::int32_t kTickAfterTrigger = static_cast<std::int32_t>(
     static_cast<std::uint64_t>(stm32f4::kTickAfterTriggerNs) * Stm32f4Backend::kCoreHz / 1000000000u);
 
-// DAC (14.5)
+// DAC (14.5): the holding register and the output register behind it.
 constexpr std::uintptr_t kDac = 0x40007400;
-constexpr std::uintptr_t kDacCr = 0x00, kDacDhr12r1 = 0x08, kDacDor1 = 0x2C;
-constexpr std::uint32_t kDacEn1 = 1u << 0;
-
-// The safe state: valve enable low, DAC data at the valve's closed centre.
-// Used at init and by the fault handler; any context.
-void drive_safe() {
-  reg(kGpiob + kBsrr) = 1u << (kValveEnablePin + 16);
-  reg(kDac + kDacDhr12r1) = static_cast<std::uint32_t>(stm32f4::kValveDac.zero_code);
-}
+constexpr std::uintptr_t kDacDhr12r1 = 0x08, kDacDor1 = 0x2C;
 
 // IWDG (19.4): timeout = 4 x 2^PR x (RLR + 1) / f_LSI, and the LSI is
 // anywhere in 17-47 kHz (DS8626, LSI oscillator characteristics). PR /4,
@@ -140,20 +131,16 @@ void Stm32f4Backend::init() {
   if (!clk.running) {
     // The PLL did not lock: every rate would be wrong (the link too).
     // Stay safe; there is nothing useful to run.
-    drive_safe();
+    stm32f4::valve_safe();
     for (;;) {
     }
   }
   reg(kRccAhb1enr) |= kGpioaEn | kGpiobEn | kDma1En;
   reg(kRccApb1enr) |= kTim2En | kUsart2En | kDacEn;
+  reg(kRccApb2enr) |= kAdc2En;
   mmio::barrier();  // clocks on before the first peripheral access
 
-  // Safe state first: the valve enable is low before the pin becomes an
-  // output, and the DAC holds the closed centre before it is enabled.
-  drive_safe();
-  stm32f4::gpio_mode(kGpiob, kValveEnablePin, kModeOutput);
-  stm32f4::gpio_mode(kGpioa, 4, kModeAnalog);
-  reg(kDac + kDacCr) = kDacEn1;
+  stm32f4::valve_init();  // PB0 low, DAC at its centre, ADC2 reading PA4 back
 
   stm32f4::serial_init();  // USART2 on PA2/PA3 and its receive ring
 
@@ -197,17 +184,18 @@ void Stm32f4Backend::service_watchdog() {
   if (watchdog_started_) reg(kIwdg + kIwdgKr) = kIwdgRefresh;
 }
 
-// The enable from PB0's input register: the pin's level, which a short or
-// a dead driver pulls away from what ODR says. The DAC code is still DOR1,
-// the register (the board does not route PA4 back to an ADC input here).
+// The observe reply: the command as the DAC holds it (DOR1, this tick's
+// write) and the enable at the pin (PB0's input register).
 protocol::ObserveReply Stm32f4Backend::valve_readback() const {
-  return {static_cast<std::int32_t>(reg(kDac + kDacDor1) & 0xFFFu),
-          (reg(kGpiob + kIdr) & (1u << kValveEnablePin)) != 0, watchdog_refreshes_};
+  return {static_cast<std::int32_t>(reg(kDac + kDacDor1) & 0xFFFu), stm32f4::valve_enable_pin(),
+          watchdog_refreshes_};
 }
 
+// The supervisor's: both from the pins (stm32f4_valve.cc). PA4 as ADC2
+// measured it at this tick's trigger, i.e. the previous tick's write.
 ValveReadback Stm32f4Backend::output_readback() const {
-  const protocol::ObserveReply r = valve_readback();
-  return {r.valve_code, r.valve_enabled};
+  return {stm32f4::valve_readback_code(link_mode_), stm32f4::valve_enable_pin(),
+          stm32f4::kValveReadbackToleranceCodes};
 }
 
 std::uint32_t Stm32f4Backend::timestamp() const { return reg(stm32f4::kDwtCyccnt); }
@@ -241,7 +229,7 @@ bool Stm32f4Backend::enter_link_mode() {
     hardware_ticks_ = false;
   }
   link_mode_ = true;
-  drive_safe();  // enable low, DAC at the centre: the plant is on the host now
+  stm32f4::valve_safe();  // enable low, DAC at the centre: the plant is on the host now
   return true;
 }
 
@@ -249,6 +237,7 @@ void Stm32f4Backend::inject_sample(const SensorSample& s) {
   if (!link_mode_) return;
   injected_ = s;
   ++ticks_;
+  stm32f4::valve_readback_start();  // TIM2 is stopped: the tick's read-back conversion
 }
 
 bool Stm32f4Backend::start_hardware_ticks() {
@@ -300,7 +289,3 @@ void position_ready(std::int32_t code) {
 }
 
 }  // namespace aquaservo::hal
-
-// Any fault or unexpected interrupt: valve disabled, DAC at its centre;
-// the watchdog (if started) then resets the chip into the same state.
-extern "C" void aquaservo_fault_stop() { aquaservo::hal::drive_safe(); }

@@ -75,6 +75,5 @@ extern "C" void NMI_Handler() {
   reg(aquaservo::hal::stm32f4::kRccCir) = aquaservo::hal::stm32f4::kCssc;
   aquaservo_fault_stop();
   reg(0x40003000) = 0xCCCC;  // IWDG_KR: start
-  for (;;) {
-  }
+  aquaservo::hal::mmio::wait_for_reset();
 }

@@ -37,6 +37,11 @@ struct SensorSample {
 struct ValveReadback {
   std::int32_t code;  ///< DAC output code as read back
   bool enabled;       ///< enable acknowledge as read back
+  /// Counts by which a healthy read-back may differ from the code written:
+  /// 0 for a register read-back; a measured one (an ADC sampling the DAC's
+  /// pin) states its converters' worst-case error. The valve-output monitor
+  /// adds it to its configured threshold.
+  std::int32_t tolerance = 0;
 };
 
 /// What a backend must provide. Every call is made from the loop's context

@@ -239,7 +239,12 @@ class ControlLoop {
     const bool valid = in.position_input == supervisor::PositionInput::kValid;
     if (valid) measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
     in.position_m = measurement_.position_m;
-    in.dac_readback_code = rb.code;
+    // A measured read-back (an ADC on the DAC's pin) within its converters'
+    // worst-case error of the code written is that code: the tolerance is
+    // a floor under the monitor's configured threshold, and a healthy tick
+    // stays the supervisor's quiet tick.
+    const std::int32_t rb_diff = rb.code - in.dac_written_code;
+    in.dac_readback_code = rb_diff <= rb.tolerance && rb_diff >= -rb.tolerance ? in.dac_written_code : rb.code;
     in.enable_readback = rb.enabled;
     in.compute_stamps = last_compute_stamps_;
     in.missed_in_row = m.missed_in_row;

@@ -57,6 +57,31 @@ inline constexpr std::int32_t kDacMaxCode = volts_to_dac_code(kDacMaxV);  ///< c
 inline constexpr DacScale kValveDac{static_cast<float>(kDacMaxCode - kDacMinCode) / 20.0f, 2048,
                                     kDacMinCode, kDacMaxCode};
 
+// Valve read-back: PA4 is DAC1_OUT1 and also ADC12_IN4 (DS8626 pin
+// table), so ADC2 converts the voltage the DAC actually puts on the pin.
+// A healthy pair differs from the code written by at most the sum of the
+// converters' worst-case errors (DS8626, DAC and ADC characteristics,
+// 12 bit, VREF+ = 3.3 V), in DAC counts:
+inline constexpr std::int32_t kDacOffsetLsb = 12;     ///< DAC offset, buffer on: +-10 mV (+-12 LSB)
+inline constexpr float kDacGainError = 0.005f;       ///< DAC gain error +-0.5 % (of the code)
+inline constexpr std::int32_t kDacInlLsb = 4;         ///< DAC integral non-linearity, 12 bit
+inline constexpr std::int32_t kAdcTotalErrorLsb = 5;  ///< ADC total unadjusted error (offset, gain, INL)
+/// ADC and DAC LSBs differ (VREF+/4096 against VREF+/4095) and both codes
+/// are rounded: one count.
+inline constexpr std::int32_t kReadbackRoundingLsb = 1;
+/// DAC code (of the DAC's VREF+/4095 step) of an ADC conversion of PA4
+/// (VREF+/4096 step), rounded; pure, interrupt-safe: one multiply, one shift.
+constexpr std::int32_t adc_to_dac_code(std::uint32_t adc_code) {
+  return static_cast<std::int32_t>(((adc_code & 0xFFFu) * 4095u + 2048u) >> 12);
+}
+/// Worst-case |read-back - written| of a healthy part over the valve's
+/// code range (the gain error at the highest code, rounded up): 42 counts,
+/// 0.23 V at the valve card. A stuck, open or shorted output is further off.
+inline constexpr std::int32_t kValveReadbackToleranceCodes =
+    kDacOffsetLsb + static_cast<std::int32_t>(kDacGainError * static_cast<float>(kDacMaxCode) + 0.999f) +
+    kDacInlLsb + kAdcTotalErrorLsb + kReadbackRoundingLsb;
+static_assert(kValveReadbackToleranceCodes == 42);
+
 static_assert(kPositionAdc.min_code > 0 && kPositionAdc.max_code < 4095);
 static_assert(kValveDac.min_code == 248 && kValveDac.max_code == 3847);
 

@@ -18,6 +18,7 @@ void model_write(std::uintptr_t address, std::uint32_t value, unsigned bytes);
 std::uint32_t model_address_of(const volatile void* p);
 void model_barrier();
 void model_ram_code(bool enter);
+void model_wait_for_reset();
 
 /// A register as an lvalue: reads and writes go to the model.
 template <unsigned Bytes, class T>
@@ -41,6 +42,11 @@ inline Reg<1, std::uint8_t> reg8(std::uintptr_t address) { return Reg<1, std::ui
 inline std::uint32_t address_of(const volatile void* p) { return model_address_of(p); }
 /// A barrier costs the model a few cycles (and lets a pending interrupt in).
 inline void barrier() { model_barrier(); }
+
+/// Waits for the reset that ends a fatal handler (the NMI's): the model
+/// lets time pass, taking no interrupt, until its IWDG expires, then
+/// returns to the test (the target never returns).
+inline void wait_for_reset() { model_wait_for_reset(); }
 
 /// While alive, the code runs from RAM: the model does not stall it on a
 /// busy flash.

@@ -36,6 +36,13 @@ inline std::uint32_t address_of(const volatile void* p) {
 /// code it protects).
 [[gnu::always_inline]] inline void barrier() { asm volatile("dsb\n isb" ::: "memory"); }
 
+/// Waits for the reset that ends a fatal handler (the NMI's): spins
+/// without refreshing anything until the started IWDG resets the chip.
+[[noreturn]] inline void wait_for_reset() {
+  for (;;) {
+  }
+}
+
 /// Marks a scope whose code runs from RAM (for the host model, which
 /// stalls flash-resident code while the flash is busy); nothing here: the
 /// function carries AQUASERVO_RAMFUNC.
