@@ -43,3 +43,6 @@ aquaservo_add_test(test_stm32f4_dac_readback LABELS unit SOURCES test_stm32f4_da
   LIBS aquaservo_stm32f4_model_analog aquaservo_loop)
 aquaservo_add_test(test_stm32f4_dac_readback_ssi LABELS unit SOURCES test_stm32f4_dac_readback.cc
   LIBS aquaservo_stm32f4_model_ssi aquaservo_loop)
+# The clock security system's NMI: valve off, watchdog reset, the history after it.
+aquaservo_add_test(test_stm32f4_css LABELS unit SOURCES test_stm32f4_css.cc
+  LIBS aquaservo_stm32f4_model_analog aquaservo_app)

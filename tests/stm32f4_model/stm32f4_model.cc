@@ -311,7 +311,7 @@ bool Model::line_level(unsigned irq) const {
 }
 
 void Model::take_interrupts() {
-  while (!in_handler_) {
+  while (!in_handler_ && !in_reset) {
     unsigned take = 96;
     for (unsigned i = 0; i < 96; ++i) {
       if (line_level(i)) nvic_latch_[i] = true;  // level-sensitive: pends while asserted

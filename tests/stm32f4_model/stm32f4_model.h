@@ -88,6 +88,10 @@ class Model {
   std::uint64_t adc_sequences = 0;        ///< completed ADC sequences
   std::uint64_t adc2_conversions = 0;     ///< completed ADC2 conversions (PA4)
   bool nmi_taken = false;                 ///< the clock security system raised the NMI
+  /// wait_for_reset() saw the IWDG expire: the chip is in reset, no
+  /// interrupt is taken (the registers stay as they were, for the test to
+  /// read) until reset() or power_on().
+  bool in_reset = false;
   std::uint64_t accesses = 0;             ///< register accesses so far
   std::vector<std::uint8_t> uart_tx;      ///< bytes the firmware sent
 

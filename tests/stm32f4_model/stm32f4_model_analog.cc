@@ -112,6 +112,7 @@ bool Model::wait_for_reset(double max_s) {
   const std::uint64_t end = now_ + static_cast<std::uint64_t>(max_s * kUnitsPerSecond);
   while (!watchdog_expired && now_ < end) run_to(std::min(end, now_ + kUnitsPerSecond / 1000));
   in_handler_ = was;
+  in_reset = watchdog_expired;
   return watchdog_expired;
 }
 
