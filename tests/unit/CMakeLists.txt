@@ -23,6 +23,7 @@ target_compile_definitions(test_physical_axis PRIVATE
   AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")
 aquaservo_add_test(test_param_storage LABELS unit SOURCES test_param_storage.cc LIBS aquaservo_params)
 aquaservo_add_test(test_supervisor LABELS unit SOURCES test_supervisor.cc LIBS aquaservo_supervisor)
+aquaservo_add_test(test_fault_code_names LABELS unit SOURCES test_fault_code_names.cc LIBS aquaservo_sim)
 aquaservo_add_test(test_nonlinear_plant LABELS unit SOURCES test_nonlinear_plant.cc LIBS aquaservo_plant)
 aquaservo_add_test(test_ident_experiment LABELS unit SOURCES test_ident_experiment.cc LIBS aquaservo_ident aquaservo_analysis)
 aquaservo_add_test(test_stability LABELS unit SOURCES test_stability.cc LIBS aquaservo_plant)

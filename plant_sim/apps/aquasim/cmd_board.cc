@@ -13,6 +13,7 @@
 
 #include "aquaservo/cli/cli.h"
 #include "aquaservo/ident/start_check.h"
+#include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/plant_sim/pil_run.h"
 #include "aquaservo/trace/trace_ring.h"
 #include "commands.h"
@@ -170,8 +171,9 @@ int cmd_board(int argc, char** argv) {
       std::printf("fault history: %u held, %u since the last clear\n", f.size, f.total);
       for (std::uint8_t i = 0; i < f.size; ++i) {
         if (i > 0 && !s.fault_read(i, f)) return fail(name);
-        std::printf("  %u: code %u at tick %u, value %.9g\n", i, static_cast<unsigned>(f.code), f.tick,
-                    static_cast<double>(f.value));
+        const auto code = static_cast<std::uint8_t>(f.code);
+        std::printf("  %u: code %u (%s) at tick %u, value %.9g\n", i, static_cast<unsigned>(code),
+                    plant_sim::fault_code_name(code), f.tick, static_cast<double>(f.value));
       }
     } else if (a == "clear-faults") {
       if (!s.fault_clear()) return fail(name);

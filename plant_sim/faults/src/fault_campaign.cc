@@ -27,6 +27,11 @@ const char* fault_code_name(std::uint8_t code) {
       "none",          "position-range", "position-live-zero", "position-ssi-error", "rates-invalid",
       "sensor-frozen", "innovation",     "following-error",    "stroke-limit",       "dac-readback",
       "enable-readback", "overrun",      "missed-ticks",       "link-timeout",       "valve-direction"};
+  // The boot entries a board records first after a reset (fault_code.h).
+  static constexpr const char* kBootNames[] = {"watchdog-reset", "brown-out-reset", "power-on-reset",
+                                               "pin-or-software-reset", "backup-clock"};
+  static_assert(std::size(kBootNames) == supervisor::kBootBackupClock - supervisor::kResetWatchdog + 1);
+  if (supervisor::is_reset_code(code)) return kBootNames[code - supervisor::kResetWatchdog];
   return code < std::size(kNames) ? kNames[code] : "?";
 }
 

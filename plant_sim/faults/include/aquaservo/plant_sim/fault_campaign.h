@@ -56,7 +56,10 @@ struct FaultOutcome {
 /// Name of a supervisor::DeviceState wire value ("FAULT_DISABLED").
 const char* device_state_name(std::uint8_t state);
 
-/// Name of a supervisor::FaultCode wire value ("position-range").
+/// Name of a fault-history code: a supervisor::FaultCode wire value
+/// ("position-range") or a boot entry 0x40..0x44 ("watchdog-reset",
+/// "brown-out-reset", "power-on-reset", "pin-or-software-reset",
+/// "backup-clock"); "?" for any other value.
 const char* fault_code_name(std::uint8_t code);
 
 /// One line for a supervised run: every fault taken (tick, code) and the
