@@ -29,6 +29,8 @@
 #include <map>
 #include <vector>
 
+#include "aquaservo/hal/stm32f4_flash_times.h"
+
 namespace aquaservo::stm32model {
 
 /// Model time unit: 1/256 MHz.
@@ -39,10 +41,10 @@ inline constexpr std::uint64_t kAccessCycles = 4;
 /// Flash timings used by the model: DS8626 "Flash memory programming",
 /// x32 parallelism, maximum values (typical: 250 ms, 550 ms, 1 s, 16 us).
 struct FlashTimes {
-  double erase_16k_s = 0.5;
-  double erase_64k_s = 1.1;
-  double erase_128k_s = 2.0;
-  double program_word_s = 100e-6;
+  double erase_16k_s = hal::stm32f4::kErase16kMaxS;
+  double erase_64k_s = hal::stm32f4::kErase64kMaxS;
+  double erase_128k_s = hal::stm32f4::kErase128kMaxS;
+  double program_word_s = hal::stm32f4::kProgramWordMaxS;
 };
 
 /// The whole chip. One instance (model()), reset with power_on().

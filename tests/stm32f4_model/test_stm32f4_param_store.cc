@@ -11,6 +11,8 @@
 #include "aquaservo/app/firmware_app.h"
 #include "aquaservo/hal/param_flash.h"
 #include "aquaservo/protocol/param_codec.h"
+#include "aquaservo/hal/stm32f4_flash_times.h"
+#include "aquaservo/params/record.h"
 #include "check.h"
 #include "link_host.h"
 #include "model_board.h"
@@ -74,6 +76,11 @@ void store_survives(double lsi_hz) {
                 lsi_hz, took_s, m.watchdog_expired ? "EXPIRED" : "never expired",
                 static_cast<double>(m.watchdog_min_left_units) / stm32model::kUnitsPerSecond * 1e3);
     CHECK(took_s > 0.5 && took_s < 1.0);  // one 16 KiB erase at 0.5 s max, not a 128 KiB one
+    // The time the host's "storing" line states (aquasim board params-store)
+    // covers the store at the datasheet maxima, the reply's frame included
+    // (its 0.5 s erase + 63 words x 100 us, and a few ms of link bytes).
+    CHECK(took_s >= hal::stm32f4::store_time_max_s(params::kRecordWords) &&
+          took_s <= hal::stm32f4::store_time_max_s(params::kRecordWords) + 0.005);
     m.advance_s(0.01);                   // ticks run again afterwards
     CHECK(!m.watchdog_expired);
   }

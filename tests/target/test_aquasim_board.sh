@@ -60,18 +60,25 @@ grep -q '^design.kp_v_per_m = 2500$' <<<"$(block 1)" || { echo "FAILED: boot Kp 
 grep -q "^$n fields sent, applied (loop configured); active set: defaults, sequence 0$" <<<"$out" || { echo "FAILED: no applied line"; fail=1; }
 grep -q '^design.kp_v_per_m = 4000$' <<<"$(block 2)" || { echo "FAILED: applied Kp not 4000"; fail=1; }
 grep -q '^# the board.s active set: source defaults, sequence 0$' <<<"$(block 2)" || { echo "FAILED: apply changed the source"; fail=1; }
-grep -q "^$n fields sent, stored; active set: flash slot 0, sequence 1$" <<<"$out" || { echo "FAILED: no stored line"; fail=1; }
+# The store says what it does before the wait (QEMU: emulated flash), then
+# the result with the time it took.
+grep -q "^storing: design check, erase one flash sector, program [0-9]* words (emulated flash: no erase time)$" <<<"$out" ||
+  { echo "FAILED: no storing line"; fail=1; }
+grep -A1 '^storing: ' <<<"$out" | grep -q "^$n fields sent, stored in [0-9]*\.[0-9][0-9][0-9] s; active set: flash slot 0, sequence 1$" ||
+  { echo "FAILED: no stored line (with its time) after the storing line"; fail=1; }
 grep -q '^# the board.s active set: source flash slot 0, sequence 1$' <<<"$(block 3)" || { echo "FAILED: stored set not slot 0/1"; fail=1; }
 diff <(block 3 | tail -n +2) "$tmp/axis.txt" || { echo "FAILED: the stored set differs from the file"; fail=1; }
 # A design the board's design check refuses (the filtered differentiator
 # at p_f = 100 rad/s, as tests/target/test_params_qemu.cc): exit 1, the
-# board's reason in one line, nothing after it (the show never runs).
+# storing line, then the board's reason in one line, nothing after it
+# (the show never runs).
 printf 'design.estimator = differentiator\ndesign.differentiator_bandwidth_rad_s = 100\n' >"$tmp/unstable.txt"
 out=$("$aquasim" board params-store params-show --params "$tmp/unstable.txt" --pil "$image" 2>&1); rc=$?
 echo "$out"
 [ $rc -eq 1 ] || { echo "FAILED: refused design exit $rc (expected 1)"; fail=1; }
-[ "$out" = "aquasim board params-store: design refused by the board: the closed loop with the filtered differentiator is not stable at 1 kHz (|z| >= 1)" ] ||
-  { echo "FAILED: not the board's one-line reason"; fail=1; }
+[ "$(tail -n +2 <<<"$out")" = "aquasim board params-store: design refused by the board: the closed loop with the filtered differentiator is not stable at 1 kHz (|z| >= 1)" ] ||
+  { echo "FAILED: not the board's one-line reason after the storing line"; fail=1; }
+[ "$(wc -l <<<"$out")" -eq 2 ] && grep -q '^storing: ' <<<"$(head -1 <<<"$out")" || { echo "FAILED: not storing + reason"; fail=1; }
 # Bad files and flags: one line, exit 2, nothing sent (the status action
 # before them would have printed the board's state).
 printf 'design.kp_v_per_m = 40000\n' >"$tmp/range.txt"

@@ -8,8 +8,12 @@
 // active set in the format `aquasim params` writes, so it diffs against
 // the file. The file was read and validated when the flag was parsed; the
 // board checks every value again and its refusal is printed with its reason.
+#include <chrono>
 #include <cstdio>
 #include <string>
+
+#include "aquaservo/hal/stm32f4_flash_times.h"
+#include "aquaservo/params/record.h"
 
 #include "aquaservo/params/design_check.h"
 #include "aquaservo/params/field_table.h"
@@ -61,9 +65,24 @@ std::string refusal(const protocol::ParamReply& r) {
   return "unknown outcome " + std::to_string(static_cast<int>(r.outcome));
 }
 
+// What a store is about to do and how long it may take on this board: the
+// STM32F407's datasheet maxima (stm32f4_flash_times.h), or none for a
+// board whose flash is emulated (QEMU).
+std::string storing_line(protocol::BoardId board) {
+  std::string line = "storing: design check, erase one flash sector, program " +
+                     std::to_string(params::kRecordWords) + " words";
+  if (board != protocol::BoardId::kStm32f407) return line + " (emulated flash: no erase time)";
+  char n[96];
+  std::snprintf(n, sizeof n, " (STM32F407: typically %.2f s, up to %.2f s)",
+                hal::stm32f4::store_time_typ_s(params::kRecordWords),
+                hal::stm32f4::store_time_max_s(params::kRecordWords));
+  return line + n;
+}
+
 // Stages every field of set, then sends op; the first refusal ends it
 // (nothing sent after it but a revert, so no half-staged set is left).
-int send_set(const char* action, plant_sim::PilSession& s, const params::ParamSet& set, protocol::ParamOp op) {
+int send_set(const char* action, plant_sim::PilSession& s, const params::ParamSet& set, protocol::ParamOp op,
+             protocol::BoardId board) {
   protocol::ParamReply r{};
   const auto link_fail = [&] { return board_failed(action, s.error()); };
   const auto refused = [&] {
@@ -77,12 +96,22 @@ int send_set(const char* action, plant_sim::PilSession& s, const params::ParamSe
     if (!s.param_set(field, params::get(set, params::kFields[i]), r)) return link_fail();
     if (r.outcome != ParamOutcome::kOk || r.field != field) return refused();
   }
+  // A store says so before the wait: the board answers only once the
+  // sector is erased and the record programmed.
+  const bool store = op == protocol::ParamOp::kStore;
+  if (store) {
+    std::printf("%s\n", storing_line(board).c_str());
+    std::fflush(stdout);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
   // A design or a flash erase takes milliseconds to about a second.
   if (!s.param_command(op, r, 5000)) return link_fail();
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (r.outcome != ParamOutcome::kOk) return refused();
+  char stored[48];
+  std::snprintf(stored, sizeof stored, "stored in %.3f s", took_s);
   std::printf("%zu fields sent, %s; active set: %s, sequence %u\n", params::kFieldCount,
-              op == protocol::ParamOp::kApply ? "applied (loop configured)" : "stored",
-              source_name(r.source).c_str(), r.seq);
+              store ? stored : "applied (loop configured)", source_name(r.source).c_str(), r.seq);
   return 0;
 }
 
@@ -118,9 +147,10 @@ int show(plant_sim::PilSession& s) {
 
 }  // namespace
 
-int board_params_action(const std::string& action, plant_sim::PilSession& s, const params::ParamSet& set) {
-  if (action == "params-apply") return send_set("params-apply", s, set, protocol::ParamOp::kApply);
-  if (action == "params-store") return send_set("params-store", s, set, protocol::ParamOp::kStore);
+int board_params_action(const std::string& action, plant_sim::PilSession& s, const params::ParamSet& set,
+                        protocol::BoardId board) {
+  if (action == "params-apply") return send_set("params-apply", s, set, protocol::ParamOp::kApply, board);
+  if (action == "params-store") return send_set("params-store", s, set, protocol::ParamOp::kStore, board);
   if (action == "params-show") return show(s);
   return -1;
 }

@@ -159,7 +159,7 @@ int cmd_board(int argc, char** argv) {
     const int id = board_ident_action(a, s, o);
     if (id > 0) return 1;
     if (id == 0) continue;
-    const int pa = board_params_action(a, s, set);
+    const int pa = board_params_action(a, s, set, target.hello().board);
     if (pa > 0) return 1;
     if (pa == 0) continue;
     if (a == "status") {

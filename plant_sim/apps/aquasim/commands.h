@@ -141,8 +141,10 @@ int board_ident_action(const std::string& action, plant_sim::PilSession& s, cons
 /// params-store: stage every field of set, then apply / store; params-show:
 /// print the board's active set as a parameter file) on an open session:
 /// 0 done, 1 refused or failed (the board's reason printed), -1 not a
-/// parameter action.
-int board_params_action(const std::string& action, plant_sim::PilSession& s, const params::ParamSet& set);
+/// parameter action. A store first prints a "storing" line with the
+/// board's datasheet store time, then the result with the time it took.
+int board_params_action(const std::string& action, plant_sim::PilSession& s, const params::ParamSet& set,
+                        protocol::BoardId board);
 /// `aquasim board ACTION... --serial DEV|--pil IMAGE`: drive a board over the link.
 int cmd_board(int argc, char** argv);
 /// `aquasim identify-run --csv FILE [...]`: the identification experiment in SIL.

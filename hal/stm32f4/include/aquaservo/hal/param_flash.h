@@ -11,10 +11,11 @@
 //   lock     CR.LOCK <- 1 after each operation
 //   cache    after an erase, reset the data cache (ACR DCEN off, DCRST, DCEN on)
 //
-// Times (DS8626, "Flash memory programming", x32 parallelism, VDD 2.7-3.6 V):
+// Times (DS8626, "Flash memory programming", x32 parallelism, VDD 2.7-3.6 V;
+// the constants are in stm32f4_flash_times.h):
 // 16 KiB sector erase 250 ms typical, 500 ms max; word program 16 us
 // typical, 100 us max. A store (one erase, kRecordWords programs) therefore
-// takes at most about 0.5 s + 64 x 100 us. PSIZE x32 needs VDD >= 2.7 V:
+// takes at most 0.5 s + 63 x 100 us = 0.506 s. PSIZE x32 needs VDD >= 2.7 V:
 // the backend sets the brown-out reset to level 3 (2.7 V) at boot.
 //
 // The flash is single-bank: while it erases or programs, every fetch from
