@@ -10,8 +10,9 @@
 // transfer-complete interrupt decodes it. The backend tracks every tick's
 // due time in DWT cycles, so late and skipped ticks are measured. Valve:
 // DAC channel 1 (PA4), valve-card enable on PB0 (push-pull, external
-// pull-down: off while the pin floats at reset), read back from its input
-// register. IWDG: 3.4-9.4 ms over the LSI's range, started before the
+// pull-down: off while the pin floats at reset), both read back from the
+// pins for the supervisor: PB0's input register, PA4 converted by ADC2
+// on every TIM2 trigger (stm32f4_valve.cc). IWDG: 3.4-9.4 ms over the LSI's range, started before the
 // valve can first be enabled, refreshed by ticks that met their deadline;
 // in link mode (host-paced ticks, entered only on the master's request)
 // the valve-enable line stays low for good and the main loop services the
@@ -77,7 +78,8 @@ class Stm32f4Backend {
   /// Stops TIM2 and the tick interrupts for good and drives the valve
   /// enable low; from now on ticks come from host samples. True.
   bool enter_link_mode();
-  /// Link mode only: stores the host's sample for the coming tick.
+  /// Link mode only: stores the host's sample for the coming tick and
+  /// starts the valve read-back's conversion (TIM2 is stopped).
   void inject_sample(const SensorSample& s);
   /// Reloads a started IWDG from the main context (link mode, bench); not
   /// counted as a loop refresh.
@@ -90,11 +92,15 @@ class Stm32f4Backend {
   void mask_ticks(bool masked);
   /// Starts the IWDG (3.4-9.4 ms over the LSI's range); it cannot be stopped again.
   void start_watchdog();
-  /// DAC output register (DOR1), PB0's pin level (IDR) and the refresh count.
+  /// The observe reply: DAC output register (DOR1: this tick's write, one
+  /// APB1 cycle after it), PB0's pin level (IDR) and the refresh count.
   protocol::ObserveReply valve_readback() const;
-  /// The same registers as the supervisor's valve read-back (DAC output
-  /// monitor): DOR1 follows DHR12R1 one APB1 cycle after a write (no
-  /// trigger), PB0's input register follows the pin. Interrupt-safe (reads only).
+  /// The supervisor's valve read-back (valve-output monitor), from the
+  /// pins: PA4 as ADC2 converted it at this tick's trigger (the previous
+  /// tick's write), in DAC counts, with the converters' worst-case error
+  /// as its tolerance (kValveReadbackToleranceCodes); PB0's input
+  /// register. Tick context; in link mode it waits for the conversion
+  /// inject_sample() started (4.25 us).
   ValveReadback output_readback() const;
   /// Why the chip reset, from RCC_CSR as init() found it (init() then
   /// clears the flags with RMVF, so the next reset reports its own).
