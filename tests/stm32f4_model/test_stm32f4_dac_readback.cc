@@ -11,6 +11,8 @@
 //    the amplifier's input network pulls the pin to 0 V) and PA4 held at
 //    VDDA each trip the DAC read-back fault within two ticks of an
 //    enabled loop, which then goes FAULT_DISABLED: PB0 low, DAC at 2048.
+//  - In link mode (TIM2 stopped) each host sample converts PA4 once by
+//    software; a short is seen at the next host tick.
 // Reading DOR1 (the register), as before, none of the faults is seen.
 #include <cstdio>
 #include <cstdlib>
@@ -121,6 +123,42 @@ FaultCode run_with(void (*fault)(stm32model::Model&)) {
   return g_fault;
 }
 
+// Link mode (TIM2 stopped): each host sample starts the conversion by
+// software, and the tick's read-back waits for it. A healthy pin raises
+// nothing over 50 host ticks; PA4 shorted to 0 V trips the fault at the
+// next one. Returns the fault taken.
+FaultCode link_mode_case() {
+  stm32model::Model& m = stm32model::fresh_model();
+  m.pa4_stuck_v = -1.0;
+  m.dac_output_open = false;
+  m.dac_offset_v = 0.010;
+  hal::Stm32f4Backend board;
+  board.init();
+  loop::ControlLoop<hal::Stm32f4Backend> loop(board);
+  g_loop = &loop;
+  g_word = W::kRequestDisabled;
+  g_fault = FaultCode::kNone;
+  stm32model::g_on_tick = nullptr;
+  CHECK(loop.configure(core::ControllerConfig{}) == core::ConfigError::kOk);
+  CHECK(board.enter_link_mode());
+  const hal::AdcScale adc = board.position_scale();
+  const hal::SensorSample s{static_cast<std::int32_t>((0.28f - adc.offset_m) / adc.metres_per_count), 0.0f, 0.0f,
+                            false};
+  const std::uint64_t before = m.adc2_conversions;
+  for (int k = 0; k < 50; ++k) {
+    board.inject_sample(s);
+    on_tick();
+    m.advance_s(0.001);
+  }
+  CHECK(m.adc2_conversions == before + 50);  // one per host tick, none of TIM2's
+  CHECK(g_fault == FaultCode::kNone);
+  m.pa4_stuck_v = 0.0;
+  board.inject_sample(s);
+  on_tick();
+  CHECK(m.unmodelled_accesses == 0);
+  return g_fault;
+}
+
 }  // namespace
 
 int main() {
@@ -136,5 +174,8 @@ int main() {
   CHECK(shorted == FaultCode::kDacReadback);
   CHECK(open == FaultCode::kDacReadback);
   CHECK(high == FaultCode::kDacReadback);
+  const FaultCode link = link_mode_case();
+  std::printf("link mode, PA4 shorted to 0 V: fault %d\n", static_cast<int>(link));
+  CHECK(link == FaultCode::kDacReadback);
   return test::finish("test_stm32f4_dac_readback");
 }
