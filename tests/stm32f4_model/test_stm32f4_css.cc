@@ -15,9 +15,8 @@
 
 #include "aquaservo/app/firmware_app.h"
 #include "aquaservo/hal/stm32f4_clock.h"
-#include "aquaservo/loop/control_loop.h"
 #include "check.h"
-#include "model_board.h"
+#include "supervised_board.h"
 
 using namespace aquaservo;
 using W = supervisor::ControlWord;
@@ -25,15 +24,6 @@ using W = supervisor::ControlWord;
 extern "C" void aquaservo::hal::aquaservo_on_tick() { aquaservo_on_tick_model(); }
 
 namespace {
-
-loop::ControlLoop<hal::Stm32f4Backend>* g_loop = nullptr;
-std::uint16_t g_word = W::kRequestDisabled;
-supervisor::FaultCode g_fault = supervisor::FaultCode::kNone;
-
-void on_tick() {
-  const supervisor::TickOutputs out = g_loop->tick(loop::MasterInputs{g_word, true, false, 0.28f, 0});
-  if (out.fault_taken != supervisor::FaultCode::kNone) g_fault = out.fault_taken;
-}
 
 constexpr std::uintptr_t kGpiobIdr = 0x40020410, kDacDor1 = 0x4000742C, kRccCir = 0x4002380C;
 
@@ -48,22 +38,18 @@ double crystal_fails(bool drive) {
   board.init();
   CHECK((m.read(0x40023800, 4) & (1u << 19)) != 0);  // CSS on: the crystal runs
   loop::ControlLoop<hal::Stm32f4Backend> loop(board);
-  g_loop = &loop;
-  g_word = W::kRequestDisabled;
-  g_fault = supervisor::FaultCode::kNone;
-  stm32model::g_on_tick = on_tick;
-  const hal::AdcScale adc = board.position_scale();
-  m.adc_sequence = stm32model::conversions_for(
-      static_cast<std::int32_t>((0.28f - adc.offset_m) / adc.metres_per_count), hal::stm32f4::kOversampling);
+  stm32model::Supervised& sup = stm32model::g_supervised;
+  sup.start(loop);
+  stm32model::hold_position(m, board.position_scale());
   CHECK(loop.configure(core::ControllerConfig{}) == core::ConfigError::kOk);
   if (drive) {
-    stm32model::start_and_request(m, board, g_word, W::kRequestActive, 0.010);
+    stm32model::start_and_request(m, board, sup.word, W::kRequestActive, 0.010);
     CHECK(board.valve_readback().valve_enabled);
   } else {
     CHECK(board.start_hardware_ticks());
     m.advance_s(0.010);
   }
-  CHECK(g_fault == supervisor::FaultCode::kNone);
+  CHECK(sup.fault == supervisor::FaultCode::kNone);
   const std::uint64_t ticks_before = m.entries(hal::stm32f4::kPositionIrq);
   const double t_fail = m.now_s();
   m.fail_crystal();  // returns once the watchdog has reset the chip

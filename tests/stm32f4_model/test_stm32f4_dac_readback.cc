@@ -17,10 +17,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "aquaservo/hal/ssi_frame.h"
-#include "aquaservo/loop/control_loop.h"
 #include "check.h"
-#include "model_board.h"
+#include "supervised_board.h"
 
 using namespace aquaservo;
 using W = supervisor::ControlWord;
@@ -31,26 +29,8 @@ extern "C" void aquaservo::hal::aquaservo_on_tick() { aquaservo_on_tick_model();
 
 namespace {
 
-loop::ControlLoop<hal::Stm32f4Backend>* g_loop = nullptr;
-std::uint16_t g_word = W::kRequestDisabled;
-FaultCode g_fault = FaultCode::kNone;
-int g_ticks_to_fault = -1, g_ticks = 0;
-
-void on_tick() {
-  const supervisor::TickOutputs out = g_loop->tick(loop::MasterInputs{g_word, true, false, 0.28f, 0});
-  ++g_ticks;
-  if (out.fault_taken != FaultCode::kNone && g_fault == FaultCode::kNone) {
-    g_fault = out.fault_taken;
-    g_ticks_to_fault = g_ticks;
-  }
-}
-
-// The axis at 0.28 m for whichever front end the image has.
-void hold_position(stm32model::Model& m, const hal::AdcScale& adc) {
-  const auto code = static_cast<std::int32_t>((0.28f - adc.offset_m) / adc.metres_per_count);
-  m.adc_sequence = stm32model::conversions_for(code, s4::kOversampling);
-  m.ssi_word = hal::ssi_word(static_cast<std::uint32_t>(code), false, s4::kSsiFormat);
-}
+using stm32model::hold_position;
+stm32model::Supervised& sup = stm32model::g_supervised;
 
 // The converters at their limits, both signs: the read-back of each code
 // stays within the tolerance; returns the largest difference seen.
@@ -98,29 +78,25 @@ FaultCode run_with(void (*fault)(stm32model::Model&)) {
   hal::Stm32f4Backend board;
   board.init();
   loop::ControlLoop<hal::Stm32f4Backend> loop(board);
-  g_loop = &loop;
-  g_word = W::kRequestDisabled;
-  g_fault = FaultCode::kNone;
-  g_ticks_to_fault = -1;
-  stm32model::g_on_tick = on_tick;
+  sup.start(loop);
   hold_position(m, board.position_scale());
   CHECK(loop.configure(core::ControllerConfig{}) == core::ConfigError::kOk);
-  stm32model::start_and_request(m, board, g_word, W::kRequestActive, 0.020);
-  if (g_fault != FaultCode::kNone) std::printf("healthy run: fault %d after %d ticks\n", static_cast<int>(g_fault), g_ticks_to_fault);
-  CHECK(g_fault == FaultCode::kNone);  // healthy at the limits: no fault
+  stm32model::start_and_request(m, board, sup.word, W::kRequestActive, 0.020);
+  if (sup.fault != FaultCode::kNone) std::printf("healthy run: fault %d after %d ticks\n", static_cast<int>(sup.fault), sup.ticks_to_fault);
+  CHECK(sup.fault == FaultCode::kNone);  // healthy at the limits: no fault
   CHECK(board.valve_readback().valve_enabled);
-  if (fault == nullptr) return g_fault;
-  g_ticks = 0;
+  if (fault == nullptr) return sup.fault;
+  sup.ticks = 0;
   fault(m);
   m.advance_s(0.005);
-  if (g_fault != FaultCode::kNone) {
-    CHECK(g_ticks_to_fault >= 1 && g_ticks_to_fault <= 2);
+  if (sup.fault != FaultCode::kNone) {
+    CHECK(sup.ticks_to_fault >= 1 && sup.ticks_to_fault <= 2);
     CHECK(!board.valve_readback().valve_enabled);      // PB0 low at the pin
     CHECK(board.valve_readback().valve_code == 2048);  // DOR1 at the closed centre
   }
   CHECK(!m.watchdog_expired);
   CHECK(m.unmodelled_accesses == 0);
-  return g_fault;
+  return sup.fault;
 }
 
 // Link mode (TIM2 stopped): each host sample starts the conversion by
@@ -135,28 +111,26 @@ FaultCode link_mode_case() {
   hal::Stm32f4Backend board;
   board.init();
   loop::ControlLoop<hal::Stm32f4Backend> loop(board);
-  g_loop = &loop;
-  g_word = W::kRequestDisabled;
-  g_fault = FaultCode::kNone;
-  stm32model::g_on_tick = nullptr;
+  sup.start(loop);
+  stm32model::g_on_tick = nullptr;  // the host paces the ticks
   CHECK(loop.configure(core::ControllerConfig{}) == core::ConfigError::kOk);
   CHECK(board.enter_link_mode());
   const hal::AdcScale adc = board.position_scale();
-  const hal::SensorSample s{static_cast<std::int32_t>((0.28f - adc.offset_m) / adc.metres_per_count), 0.0f, 0.0f,
+  const hal::SensorSample s{static_cast<std::int32_t>((stm32model::kHeldPositionM - adc.offset_m) / adc.metres_per_count), 0.0f, 0.0f,
                             false};
   const std::uint64_t before = m.adc2_conversions;
   for (int k = 0; k < 50; ++k) {
     board.inject_sample(s);
-    on_tick();
+    sup.tick();
     m.advance_s(0.001);
   }
   CHECK(m.adc2_conversions == before + 50);  // one per host tick, none of TIM2's
-  CHECK(g_fault == FaultCode::kNone);
+  CHECK(sup.fault == FaultCode::kNone);
   m.pa4_stuck_v = 0.0;
   board.inject_sample(s);
-  on_tick();
+  sup.tick();
   CHECK(m.unmodelled_accesses == 0);
-  return g_fault;
+  return sup.fault;
 }
 
 }  // namespace
