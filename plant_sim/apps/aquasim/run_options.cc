@@ -163,6 +163,13 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
   if (o.csv_path == "-" && o.json_path == "-")
     throw cli::UsageError("--json: --csv already writes to stdout");
   o.spec.ticks = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));
+  // A fault that would act after the last row never happens: a usage
+  // error, not a run that reports "no fault" (or indexes past the trace).
+  for (const plant_sim::FaultSpec& f : o.spec.faults)
+    if (f.tick() > o.spec.ticks)
+      throw cli::UsageError("--fault: " + std::string(plant_sim::fault_name(f.kind)) + "@" +
+                            cli::shortest(f.t_s) + " acts after the run's end (--duration " +
+                            cli::shortest(o.duration_s) + " s); inject earlier or run longer");
   // The controller flags are fields of the parameter set; without --params
   // the run keeps the compiled-in design (every paper result unchanged).
   // Its soft limits bound every position the line gives.
