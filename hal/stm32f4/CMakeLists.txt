@@ -18,6 +18,7 @@ target_sources(aquaservo_hal_stm32f4 INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/stm32f4_valve.cc
   ${position_dir}/src/stm32f4_position.cc
   ${PROJECT_SOURCE_DIR}/toolchain/startup/reset.cc
+  ${PROJECT_SOURCE_DIR}/toolchain/startup/reset_fpu.cc
   ${PROJECT_SOURCE_DIR}/toolchain/startup/memset.cc
   ${PROJECT_SOURCE_DIR}/toolchain/startup/vectors_stm32f407.cc)
 target_link_libraries(aquaservo_hal_stm32f4 INTERFACE aquaservo_hal_facade aquaservo_hal_stm32f4_front_end

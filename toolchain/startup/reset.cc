@@ -1,4 +1,7 @@
-// Reset handler shared by every Cortex-M4F image.
+// Reset path shared by every Cortex-M image: the core-specific
+// Reset_Handler (reset_fpu.cc on the M4F, reset_armv6m.cc on the M0) ends
+// in reset_continue(), which copies .data, zeroes .bss, runs the static
+// constructors and calls main().
 #include <cstdint>
 
 #include "cortex_m.h"
@@ -11,27 +14,6 @@ extern InitFn __init_array_start[], __init_array_end[];
 // C++ forbids calling main(); the application's main under another name.
 int application_main() asm("main");
 [[noreturn]] void reset_continue();
-}
-
-// The FPU must be on before the first floating-point instruction, and the
-// compiler may schedule one anywhere in C++ code, so this part is assembly:
-// CPACR CP10/CP11 full access, barriers, then FPSCR = 0 (round to nearest,
-// no flush-to-zero, no default NaN) so float rounds exactly as on the host.
-// The register address is an "i" operand (%c prints it bare): no register
-// is allocated, which a naked function could not provide.
-extern "C" [[gnu::naked, gnu::used]] void Reset_Handler() {
-  asm volatile(
-      "ldr r0, =%c0\n"
-      "ldr r1, [r0]\n"
-      "orr r1, r1, #(0xF << 20)\n"
-      "str r1, [r0]\n"
-      "dsb\n"
-      "isb\n"
-      "movs r1, #0\n"
-      "vmsr fpscr, r1\n"
-      "b reset_continue\n"
-      :
-      : "i"(aquaservo::cortex_m::kCpacr));
 }
 
 extern "C" [[gnu::used]] void reset_continue() {

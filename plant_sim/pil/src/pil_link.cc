@@ -134,7 +134,7 @@ bool QemuProcess::running() {
 bool QemuProcess::start(const std::string& binary, const std::string& elf_path,
                         const std::vector<std::string>& extra_args, int timeout_ms,
                         std::string& err) {
-  std::vector<std::string> args = {binary,   "-M",      "mps2-an386", "-display", "none",
+  std::vector<std::string> args = {binary,   "-M",      machine_,     "-display", "none",
                                    "-monitor", "none",  "-serial",    "pty",      "-kernel",
                                    elf_path};
   args.insert(args.end(), extra_args.begin(), extra_args.end());

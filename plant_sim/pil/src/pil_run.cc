@@ -23,7 +23,13 @@ bool PilTarget::open(const PilLink& link, bool icount, std::string& err) {
       err = "--pil: cannot read the image: " + why;
       return false;
     }
+    std::string machine = link.qemu_machine;
+    if (machine.empty() && !qemu_machine_of(link.path, machine, why)) {
+      err = "--pil: " + why;
+      return false;
+    }
     qemu_ = std::make_unique<QemuProcess>();
+    qemu_->set_machine(machine);
     std::vector<std::string> extra;
     if (icount) extra = {"-icount", "shift=0"};
     if (!qemu_->start(link.qemu_binary, link.path, extra, link.connect_timeout_ms, err))

@@ -14,8 +14,8 @@
 namespace aquaservo::plant_sim {
 
 std::string supervised_pil_refusal(const RunSpec& spec, const protocol::HelloReply& hello) {
-  if (hello.board != protocol::BoardId::kQemuMps2An386)
-    return "--fault/--supervise with a target: the QEMU image only (a real board in link mode "
+  if (hello.board != protocol::BoardId::kQemuMps2An386 && hello.board != protocol::BoardId::kQemuMicrobit)
+    return "--fault/--supervise with a target: the QEMU images only (a real board in link mode "
            "never enables its valve and reads back its own converters)";
   if (spec.axis || spec.design_plant_given)
     return "--fault/--supervise with a target: the compiled-in design only (no --params)";

@@ -41,6 +41,10 @@ namespace aquaservo::app {
 template <Board B, params::FlashDriver F = NoParamFlash>
 class FirmwareApp {
  public:
+  /// Trace capture and timing download, sized for the board (hal::memory_sizes).
+  using Telemetry = BasicTelemetryService<hal::memory_sizes<B>::kTraceDepth,
+                                          typename loop::ControlLoop<B>::TimingRecorder>;
+
   /// Binds to the board; call after board.init(). The valve stays disabled.
   /// The parameter set boots from the flash (newest valid copy, else the
   /// defaults; params().source() says which); the loop is configured from
@@ -77,7 +81,7 @@ class FirmwareApp {
 
   /// The loop's timing records (latency from tick_due_timestamp(), period,
   /// compute), in timestamp() units. read() them from the main context.
-  const timing::TimingRecorder& timing() const { return loop_.timing(); }
+  const typename loop::ControlLoop<B>::TimingRecorder& timing() const { return loop_.timing(); }
 
   /// Present device state (the supervisor's); main context.
   supervisor::DeviceState state() const { return loop_.supervisor().state(); }
@@ -96,7 +100,7 @@ class FirmwareApp {
   /// What the next supervised tick will be told the master sent; main context.
   const loop::MasterInputs& master() const { return master_; }
   /// Trace capture and timing download (for tests); main context.
-  const TelemetryService& telemetry() const { return telemetry_; }
+  const Telemetry& telemetry() const { return telemetry_; }
 
   /// Drains the link: every complete frame gets exactly one reply. Main
   /// context; never blocks beyond the UART transmit of the replies. Where
@@ -204,7 +208,7 @@ class FirmwareApp {
 
   void handle(const protocol::Frame& f) {
     if (ParamService<F>::handles(f.type)) return on_param(f);
-    if (TelemetryService::handles(f.type)) return telemetry_.handle(f, board_, loop_.timing());
+    if (Telemetry::handles(f.type)) return telemetry_.handle(f, board_, loop_.timing());
     if (IdentService<loop::ControlLoop<B>>::handles(f.type)) return on_ident(f);
     const Type t = static_cast<Type>(f.type);
     switch (t) {
@@ -547,7 +551,7 @@ class FirmwareApp {
   bool ticked_ = false;        // last_ holds a supervised tick's outputs
   bool link_lost_ = false;     // link mode: the host fell silent; reset to clear
   ParamService<F> params_;     // after flash_: it boots from it
-  TelemetryService telemetry_{};  // trace capture, timing download
+  Telemetry telemetry_{};  // trace capture, timing download
   IdentService<loop::ControlLoop<B>> ident_{};  // the identification experiment
 };
 

@@ -26,13 +26,15 @@ static_assert(int(protocol::TimingHistogram::kLatency) == int(timing::TimingReco
 /// Ticks the target's trace capture holds (trace::kTargetDepth).
 inline constexpr std::size_t kTraceDepth = trace::kTargetDepth;
 
-/// Trace capture and timing download for one FirmwareApp. record() runs in
-/// the tick; handle() in the main context (it masks the tick where it
-/// touches what the tick writes).
-class TelemetryService {
+/// Trace capture and timing download for one FirmwareApp, with a ring of
+/// kDepth ticks and the loop's timing Recorder (the board's sizes,
+/// hal::MemorySizes). record() runs in the tick; handle() in the main
+/// context (it masks the tick where it touches what the tick writes).
+template <std::size_t kDepth = kTraceDepth, class Recorder = timing::TimingRecorder>
+class BasicTelemetryService {
  public:
-  /// The ring type (capacity kTraceDepth).
-  using Ring = trace::TraceRing<kTraceDepth>;
+  /// The ring type (capacity kDepth).
+  using Ring = trace::TraceRing<kDepth>;
 
   /// True when type is a telemetry request this service answers.
   static constexpr bool handles(std::uint8_t type) { return protocol::telemetry::is_request(type); }
@@ -51,7 +53,7 @@ class TelemetryService {
   /// replies: kStatus, an info or summary, or `count` records). timing:
   /// the loop's live records. Main context.
   template <class B>
-  void handle(const protocol::Frame& f, B& board, const timing::TimingRecorder& timing) {
+  void handle(const protocol::Frame& f, B& board, const Recorder& timing) {
     namespace t = protocol::telemetry;
     const protocol::Type type = static_cast<protocol::Type>(f.type);
     if (type == t::kTraceArm) return on_arm(f, board);
@@ -71,7 +73,7 @@ class TelemetryService {
       board.mask_ticks(false);
       return send(board, protocol::encode(i));
     }
-    // kTimingSnapshot: a copy off the stack (it is 14 KB), one histogram at
+    // kTimingSnapshot: a copy off the stack (14 KB at 5 sub-bucket bits), one histogram at
     // a time, each consistent in itself (the recorder's sequence counter;
     // the tick never waits). On a board timing its own ticks one
     // histogram's copy (about 3 600 instructions, under 0.3 ms at 16 MHz)
@@ -103,8 +105,8 @@ class TelemetryService {
  private:
   // The binning of the histograms served: the recorder's own (the summary
   // tells the host its sub-bucket bits).
-  using Bins = timing::HistogramData<>::Bins;
-  static constexpr std::uint8_t kSubBits = 5;
+  using Bins = typename Recorder::Histogram::Bins;
+  static constexpr std::uint8_t kSubBits = Recorder::kSubBucketBits;
   static_assert(Bins::kSub == 1u << kSubBits);
 
   template <class Loop>
@@ -181,7 +183,7 @@ class TelemetryService {
     if (q.from >= Bins::kCount)
       return status(board, f.type, protocol::Status::kBadValue,
                     static_cast<std::uint8_t>(protocol::TelemetryRefusal::kHistogram));
-    const timing::HistogramData<>& h = pick(snapshot_, q.histogram);
+    const typename Recorder::Histogram& h = pick(snapshot_, q.histogram);
     protocol::TimingBins b{};
     b.snapshot = snapshot_id_;
     b.histogram = q.histogram;
@@ -201,8 +203,8 @@ class TelemetryService {
   }
 
   template <class B>
-  static bool copy_part(B& board, const timing::TimingRecorder& timing, protocol::TimingHistogram which,
-                        timing::HistogramData<>& out) {
+  static bool copy_part(B& board, const Recorder& timing, protocol::TimingHistogram which,
+                        typename Recorder::Histogram& out) {
     const auto part = part_of(which);
     if (timing.try_read_part(part, out)) return true;
     const std::uint32_t period = board.timestamp_hz() / 1000u;
@@ -220,10 +222,10 @@ class TelemetryService {
   // as the recorder's parts.
   template <class Snapshot>
   static auto& pick(Snapshot& snap, protocol::TimingHistogram h) {
-    return timing::TimingRecorder::histogram(snap, part_of(h));
+    return Recorder::histogram(snap, part_of(h));
   }
-  static constexpr timing::TimingRecorder::Part part_of(protocol::TimingHistogram h) {
-    return static_cast<timing::TimingRecorder::Part>(h);
+  static constexpr timing::TimingPart part_of(protocol::TimingHistogram h) {
+    return static_cast<timing::TimingPart>(h);
   }
 
   template <class B>
@@ -237,9 +239,12 @@ class TelemetryService {
 
   Ring ring_{};
   std::uint16_t capture_ = 0;
-  timing::TimingSnapshot snapshot_{};  // the copy kTimingRead serves (14 KB, static storage)
+  typename Recorder::Snapshot snapshot_{};  // the copy kTimingRead serves (static storage)
   std::uint16_t snapshot_id_ = 0;
   bool snapshot_taken_ = false;
 };
+
+/// The telemetry of a board with the default sizes (512 ticks, 5 sub-bucket bits).
+using TelemetryService = BasicTelemetryService<>;
 
 }  // namespace aquaservo::app

@@ -11,6 +11,7 @@
 #include "aquaservo/core/controller.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/hal/memory_sizes.h"
 #include "aquaservo/ident/experiment.h"
 #include "aquaservo/motion/generator.h"
 #include "aquaservo/loop/axis.h"
@@ -38,6 +39,9 @@ enum class Fault : std::uint8_t {
 template <hal::Backend B>
 class ControlLoop {
  public:
+  /// The timing records, at the resolution the board's RAM allows.
+  using TimingRecorder = timing::BasicTimingRecorder<hal::memory_sizes<B>::kTimingSubBits>;
+
   /// Binds the loop to its backend; the valve stays disabled until a
   /// successful configure() and the first valid sample.
   explicit ControlLoop(B& backend)
@@ -280,8 +284,8 @@ class ControlLoop {
 
   /// Timing records of the timed ticks. read() them from any context that
   /// does not preempt the tick; add_missed()/reset() from the tick's context.
-  timing::TimingRecorder& timing() { return timing_; }
-  const timing::TimingRecorder& timing() const { return timing_; }
+  TimingRecorder& timing() { return timing_; }
+  const TimingRecorder& timing() const { return timing_; }
 
   /// Command and estimate of the last healthy tick.
   const core::Command<float>& last_command() const { return last_; }
@@ -469,7 +473,7 @@ class ControlLoop {
   core::Command<float> last_{};
   std::int32_t valve_code_ = 0;
   std::uint32_t last_compute_stamps_ = 0;  // backend timestamp() units
-  timing::TimingRecorder timing_{period_stamps_};
+  TimingRecorder timing_{period_stamps_};
   supervisor::Supervisor supervisor_{supervisor::default_config(),
                                      {adc_.metres_per_count, period_stamps_}};
   // The innovation scale a Kalman design wrote into the supervisor, and

@@ -40,7 +40,7 @@ enum class Status : std::uint8_t {
 };
 
 /// Board identities reported in kHelloReply.
-enum class BoardId : std::uint8_t { kQemuMps2An386 = 1, kStm32f407 = 2 };
+enum class BoardId : std::uint8_t { kQemuMps2An386 = 1, kStm32f407 = 2, kQemuMicrobit = 3 };
 
 /// Host -> target: who is there? Empty payload.
 struct Hello {};

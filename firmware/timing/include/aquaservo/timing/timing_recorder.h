@@ -24,22 +24,39 @@
 namespace aquaservo::timing {
 
 /// A consistent copy of the records, in the backend's timestamp units
-/// (ns on a host, CPU cycles on a target). Plain data: copy, keep, compare.
-struct TimingSnapshot {
-  HistogramData<> latency;  ///< actual start minus planned start
-  DeviationHistogramData<> period;  ///< actual start minus previous actual start,
-                                    ///< binned around the nominal period
-  HistogramData<> compute;  ///< end of write minus start of read
+/// (ns on a host, CPU cycles on a target), with kSubBits sub-bucket bits
+/// per power of two (5: 896 bins per histogram; a board short of RAM
+/// chooses fewer, hal::MemorySizes). Plain data: copy, keep, compare.
+template <unsigned kSubBits = 5>
+struct BasicTimingSnapshot {
+  HistogramData<kSubBits> latency;  ///< actual start minus planned start
+  DeviationHistogramData<kSubBits> period;  ///< actual start minus previous actual start,
+                                            ///< binned around the nominal period
+  HistogramData<kSubBits> compute;  ///< end of write minus start of read
   std::uint32_t missed = 0; ///< deadlines missed (periods skipped)
 };
 
+/// The snapshot of the default (host, Cortex-M4F) resolution.
+using TimingSnapshot = BasicTimingSnapshot<>;
+
+/// The four histograms of the records (one type for every resolution).
+enum class TimingPart : std::uint8_t { kLatency = 0, kPeriodEarly = 1, kPeriodLate = 2, kCompute = 3 };
+
 /// The loop's timing records. One writer (the tick context), lock-free
 /// readers. Fixed size, no heap.
-class TimingRecorder {
+template <unsigned kSubBits = 5>
+class BasicTimingRecorder {
  public:
+  /// Sub-bucket bits of every histogram.
+  static constexpr unsigned kSubBucketBits = kSubBits;
+  /// This recorder's snapshot type.
+  using Snapshot = BasicTimingSnapshot<kSubBits>;
+  /// This recorder's histogram type.
+  using Histogram = HistogramData<kSubBits>;
+
   /// nominal_period: the tick period in timestamp units; periods are
   /// binned by their deviation from it (0 bins them as plain values).
-  explicit TimingRecorder(std::uint32_t nominal_period = 0) {
+  explicit BasicTimingRecorder(std::uint32_t nominal_period = 0) {
     data_.period.reference = nominal_period;
   }
 
@@ -50,9 +67,9 @@ class TimingRecorder {
   void record(std::uint32_t planned, std::uint32_t start, std::uint32_t end) {
     begin_write();
     const std::uint32_t late = start - planned;
-    data_.latency.add<RelaxedWords>(static_cast<std::int32_t>(late) < 0 ? 0u : late);
-    if (has_prev_) data_.period.add<RelaxedWords>(start - prev_start_);
-    data_.compute.add<RelaxedWords>(end - start);
+    data_.latency.template add<RelaxedWords>(static_cast<std::int32_t>(late) < 0 ? 0u : late);
+    if (has_prev_) data_.period.template add<RelaxedWords>(start - prev_start_);
+    data_.compute.template add<RelaxedWords>(end - start);
     end_write();
     prev_start_ = start;
     has_prev_ = true;
@@ -82,12 +99,12 @@ class TimingRecorder {
 
   /// One attempt at a consistent copy; false if the writer was active.
   /// Any context; never blocks the writer.
-  bool try_read(TimingSnapshot& out) const {
+  bool try_read(Snapshot& out) const {
     return try_copy([&] { copy_into(out); });
   }
 
   /// The four histograms of the records, for try_read_part().
-  enum class Part : std::uint8_t { kLatency = 0, kPeriodEarly = 1, kPeriodLate = 2, kCompute = 3 };
+  using Part = TimingPart;
 
   /// Histogram p of snapshot s (a TimingSnapshot, const or not): the one
   /// place a Part is mapped to its histogram. Pure.
@@ -105,7 +122,7 @@ class TimingRecorder {
   /// One attempt at a consistent copy of one histogram (a quarter of
   /// try_read()'s work: short enough to fit between two ticks on a slow
   /// board); false if the writer was active. Any context.
-  bool try_read_part(Part p, HistogramData<>& out) const {
+  bool try_read_part(Part p, Histogram& out) const {
     return try_copy([&] { copy_hist(histogram(data_, p), out); });
   }
 
@@ -117,8 +134,8 @@ class TimingRecorder {
   /// Copies the records, retrying while the writer is mid-update. The
   /// reader must never preempt the writer (on a target: call it below the
   /// tick interrupt's priority), else it would spin on an odd counter.
-  TimingSnapshot read() const {
-    TimingSnapshot out;
+  Snapshot read() const {
+    Snapshot out;
     while (!try_read(out)) {
     }
     return out;
@@ -149,7 +166,7 @@ class TimingRecorder {
 
   template <class F>
   void for_each_word(F f) {
-    for (HistogramData<>* h :
+    for (Histogram* h :
          {&data_.latency, &data_.period.early, &data_.period.late, &data_.compute}) {
       for (std::uint32_t& b : h->bins) f(b);
       f(h->count);
@@ -170,13 +187,13 @@ class TimingRecorder {
     return seq_.load(std::memory_order_relaxed) == s1;
   }
 
-  static void copy_hist(const HistogramData<>& from, HistogramData<>& to) {
+  static void copy_hist(const Histogram& from, Histogram& to) {
     for (std::size_t i = 0; i < from.bins.size(); ++i) to.bins[i] = load(from.bins[i]);
     to.count = load(from.count);
     to.min = load(from.min);
     to.max = load(from.max);
   }
-  void copy_into(TimingSnapshot& out) const {
+  void copy_into(Snapshot& out) const {
     copy_hist(data_.latency, out.latency);
     copy_hist(data_.period.early, out.period.early);
     copy_hist(data_.period.late, out.period.late);
@@ -185,10 +202,13 @@ class TimingRecorder {
     out.missed = load(data_.missed);
   }
 
-  TimingSnapshot data_{};
+  Snapshot data_{};
   std::atomic<std::uint32_t> seq_{0};
   std::uint32_t prev_start_ = 0;  // writer-only
   bool has_prev_ = false;         // writer-only
 };
+
+/// The recorder of the default (host, Cortex-M4F) resolution.
+using TimingRecorder = BasicTimingRecorder<>;
 
 }  // namespace aquaservo::timing

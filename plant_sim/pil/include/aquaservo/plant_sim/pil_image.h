@@ -27,6 +27,14 @@ struct ImageFootprint {
 /// for a usage error. Reads 20 bytes; never throws.
 bool check_arm_elf(const std::string& path, std::string& why);
 
+/// The QEMU machine an image was built for, from its Tag_CPU_arch build
+/// attribute (.ARM.attributes, "aeabi" subsection): ARMv6-M (v6-M, v6S-M)
+/// is the Cortex-M0 microbit image ("microbit"), ARMv7E-M the Cortex-M4F
+/// mps2-an386 image ("mps2-an386"). False with a one-line reason in why
+/// for any other architecture or an image without the attribute
+/// (check_arm_elf first). Never throws.
+bool qemu_machine_of(const std::string& elf_path, std::string& machine, std::string& why);
+
 /// Reads the section headers of a 32-bit little-endian ARM ELF image
 /// (check_arm_elf first). Never throws: an unreadable or malformed file is
 /// ok = false with the reason in error.

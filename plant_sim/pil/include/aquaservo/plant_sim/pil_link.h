@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace aquaservo::plant_sim {
@@ -45,8 +46,8 @@ class SerialLink {
   int fd_ = -1;
 };
 
-/// A qemu-system-arm process running an mps2-an386 image with UART0 on a
-/// pseudo-terminal. The destructor sends SIGTERM (and SIGCONT, for a
+/// A qemu-system-arm process running a target image (machine mps2-an386
+/// unless set_machine() says otherwise) with UART0 on a pseudo-terminal. The destructor sends SIGTERM (and SIGCONT, for a
 /// stopped QEMU), waits up to kTermWaitMs, then SIGKILLs and reaps it.
 class QemuProcess {
  public:
@@ -60,6 +61,9 @@ class QemuProcess {
   /// a one-line reason in err when QEMU cannot be started or says nothing.
   bool start(const std::string& binary, const std::string& elf_path,
              const std::vector<std::string>& extra_args, int timeout_ms, std::string& err);
+  /// The -M machine of the next start(): "mps2-an386" (the default) or
+  /// "microbit" (qemu_machine_of() tells which an image needs).
+  void set_machine(std::string machine) { machine_ = std::move(machine); }
   /// The pty QEMU connected UART0 to, e.g. /dev/pts/3.
   const std::string& pty() const { return pty_; }
   /// Whatever QEMU printed so far (for error messages).
@@ -70,6 +74,7 @@ class QemuProcess {
   static constexpr int kTermWaitMs = 1000;
 
  private:
+  std::string machine_ = "mps2-an386";
   pid_t pid_ = -1;
   int out_fd_ = -1;
   std::string pty_;

@@ -19,12 +19,14 @@ namespace aquaservo::plant_sim {
 /// Where the target is.
 struct PilLink {
   enum class Kind : std::uint8_t {
-    kQemu,    ///< path is an mps2-an386 ELF image; QEMU is started on it
+    kQemu,    ///< path is a QEMU image (mps2-an386 or microbit); QEMU is started on it
     kSerial,  ///< path is a serial device (a board, or an existing pty)
   };
   Kind kind = Kind::kQemu;
   std::string path;
   std::string qemu_binary = "qemu-system-arm";
+  /// QEMU -M machine; empty: the one the image was built for (qemu_machine_of()).
+  std::string qemu_machine;
   int reply_timeout_ms = 2000;  ///< per reply; a silent target fails after this
   int connect_timeout_ms = 5000;  ///< first hello (QEMU start-up, board reset)
 };
