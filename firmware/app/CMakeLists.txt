@@ -18,4 +18,15 @@ if(CMAKE_CROSSCOMPILING)
     COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${image}> $<TARGET_FILE_DIR:${image}>/${image}.bin
     COMMAND ${CMAKE_SIZE} -A $<TARGET_FILE:${image}>
     COMMENT "${image}: raw binary for flashing, section sizes")
+  # An FPU-less board (its backend sets AQUASERVO_TICK_NO_FLOAT, e.g.
+  # hal/qemu_microbit): the build fails, and the image is deleted, when a
+  # float or soft-float routine is reachable from the tick entry in the
+  # linked image's call graph (toolchain/check_tick_float.py).
+  if(AQUASERVO_TICK_NO_FLOAT)
+    find_package(Python3 REQUIRED COMPONENTS Interpreter)
+    add_custom_command(TARGET ${image} POST_BUILD
+      COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/toolchain/check_tick_float.py ${CMAKE_OBJDUMP}
+              $<TARGET_FILE:${image}> aquaservo_on_tick --delete-on-failure
+      COMMENT "${image}: no float or soft-float routine reachable from aquaservo_on_tick")
+  endif()
 endif()
