@@ -18,7 +18,7 @@ target_link_options(aquaservo_hal_qemu_microbit INTERFACE
 # boards) and the timing histograms' sub-bucket bits (four histograms in
 # the recorder and four in the download snapshot, (33 - bits) * 2^bits
 # bins of 4 B each; 5 on the other boards).
-set(AQUASERVO_M0_TRACE_DEPTH 64 CACHE STRING "microbit: trace capture depth, ticks (16..512)")
+set(AQUASERVO_M0_TRACE_DEPTH 32 CACHE STRING "microbit: trace capture depth, ticks (16..512)")
 set(AQUASERVO_M0_TIMING_SUB_BITS 2 CACHE STRING "microbit: timing histogram sub-bucket bits (1..5)")
 if(NOT AQUASERVO_M0_TRACE_DEPTH MATCHES "^[0-9]+$" OR AQUASERVO_M0_TRACE_DEPTH LESS 16
    OR AQUASERVO_M0_TRACE_DEPTH GREATER 512)

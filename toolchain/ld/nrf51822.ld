@@ -8,8 +8,10 @@ MEMORY
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 16K
 }
 REGION_ALIAS("VECTORS", FLASH);
-/* 2 KiB main stack: the tick path's worst case is measured against it
- * (tests/target, test_stack_budget_microbit), the rest is the main
- * context's (frame handling, configure-time design). */
-__stack_size = 2K;
+/* 6 KiB main stack: the main context's deepest path is the configure-time
+ * Kalman design (soft double, mat_exp of a 6x6 matrix): 4 664 B of the
+ * project's frames plus libgcc's leaf routines, measured from the
+ * -fcallgraph-info files (docs/target.md, "Cortex-M0"). The tick path
+ * needs far less (test_stack_budget_microbit). */
+__stack_size = 6K;
 INCLUDE sections.ld
