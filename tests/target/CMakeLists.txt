@@ -146,3 +146,23 @@ set_tests_properties(test_telemetry_liar PROPERTIES LABELS target TIMEOUT 120)
 add_test(NAME test_motion_cost_qemu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_cost.sh 80)
 set_tests_properties(test_motion_cost_qemu PROPERTIES LABELS target TIMEOUT 300
                      FIXTURES_REQUIRED target_images)
+
+# ---- The Cortex-M0 image (preset qemu-m0, QEMU microbit, issue 20) ----
+# The same link tests as the M4F image where the M0 runs the same protocol:
+# the backend contract, no heap, the tick stack, and the PIL runs of
+# test_aquasim_pil.sh (SIL and PIL CSVs byte for byte).
+set(m0_dir ${PROJECT_SOURCE_DIR}/build/qemu-m0)
+set(m0_elf ${m0_dir}/bin/aquaservo_qemu_microbit.elf)
+aquaservo_add_target_test(test_contract_microbit SOURCES test_contract_qemu.cc LIBS aquaservo_pil
+                          ARGS ${m0_elf})
+set_tests_properties(test_contract_microbit PROPERTIES LABELS "target;contract")
+aquaservo_add_target_test(test_no_heap_microbit SOURCES test_no_heap.cc ARGS arm-none-eabi-nm ${m0_elf})
+# The M0 has no FP context: the exception entry pushes 8 words (32 B, +4
+# alignment) when a tick interrupt is its source; the link-paced image
+# enters from the main loop (0).
+aquaservo_add_target_test(test_stack_budget_microbit SOURCES test_stack_budget.cc LIBS aquaservo_pil
+                          ARGS ${m0_dir} aquaservo_on_tick 0 ${AQUASERVO_TICK_STACK_BUDGET_BYTES})
+add_test(NAME test_aquasim_pil_microbit
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_aquasim_pil.sh $<TARGET_FILE:aquasim> ${m0_elf})
+set_tests_properties(test_aquasim_pil_microbit PROPERTIES LABELS target TIMEOUT 600
+                     FIXTURES_REQUIRED target_images)

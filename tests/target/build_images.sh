@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Builds the target images (presets cortex-m4f, cortex-m4f-ssi, qemu-m4f) from the
+# Builds the target images (presets cortex-m4f, cortex-m4f-ssi, qemu-m4f, qemu-m0) from the
 # source tree given as $1. Used as the CTest fixture of the target tests,
 # so `ctest -L target` always tests images built from this source.
 set -euo pipefail
 src=${1:?usage: build_images.sh SOURCE_DIR}
 cd "$src"
 bash tests/ensure_packages.sh
-for preset in cortex-m4f cortex-m4f-ssi qemu-m4f; do
+for preset in cortex-m4f cortex-m4f-ssi qemu-m4f qemu-m0; do
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset" >"build/$preset/build.log" 2>&1 || {
     cat "build/$preset/build.log" >&2

@@ -37,6 +37,8 @@ struct TargetOptions {
   std::string json_path;
   std::string build_dir;
   std::string board_elf;
+  std::string m0_elf;   ///< the qemu-m0 (microbit, Cortex-M0) image, measured beside
+  bool census = false;  ///< also the supervised tick census of each QEMU image
   std::uint32_t iterations = 20000;
 };
 

@@ -27,6 +27,7 @@ std::string supervised_pil_refusal(const RunSpec& spec, const protocol::HelloRep
 
 PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
   PilResult result;
+  result.timestamp_hz = target.hello().timestamp_hz;
   PilSession& session = target.session();
   const hal::AdcScale adc = target.hello().adc;
   const hal::DacScale dac = target.hello().dac;
@@ -99,6 +100,7 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
       row.x[i] = x(i, 0);
       row.xh[i] = static_cast<double>(r.estimate[i]);
     }
+    result.compute_stamps.push_back(r.compute);
     written = r.valve_code;
     output = faults.dac_output(written);
     row.u_v = r.valve_enabled ? faults.valve_volts(hal::counts_to_volts(output, dac)) : 0.0;

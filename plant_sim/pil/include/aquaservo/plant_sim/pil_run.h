@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "aquaservo/plant_sim/pil_link.h"
 #include "aquaservo/plant_sim/pil_session.h"
@@ -26,7 +27,7 @@ struct PilLink {
   std::string path;
   std::string qemu_binary = "qemu-system-arm";
   /// QEMU -M machine; empty: the one the image was built for (qemu_machine_of()).
-  std::string qemu_machine;
+  std::string qemu_machine = "";
   int reply_timeout_ms = 2000;  ///< per reply; a silent target fails after this
   int connect_timeout_ms = 5000;  ///< first hello (QEMU start-up, board reset)
 };
@@ -60,6 +61,11 @@ struct PilResult {
   std::string error;  ///< one line, set when !ok
   bool refused = false;  ///< the request does not fit the target (usage error, exit 2); nothing ran
   int slowest_reply_ms = 0;  ///< supervised runs: the longest wait for a tick reply, ms
+  /// Supervised runs: each tick's compute time as the target reported it,
+  /// in its timestamp units (timestamp_hz); under -icount shift=0 one
+  /// count is 1e9 / timestamp_hz instructions (aquabench target's census).
+  std::vector<std::uint32_t> compute_stamps;
+  std::uint32_t timestamp_hz = 0;  ///< the target's timestamp clock (hello), Hz
   Trace trace;
 };
 
