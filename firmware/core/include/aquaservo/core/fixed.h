@@ -1,0 +1,153 @@
+// Fixed-point scalar for FPU-less cores: the step's T without a float op.
+//
+// Fixed<F> is a signed 64-bit two's-complement integer read as raw / 2^F
+// (Q(63-F).F). Its arithmetic is stated once, here:
+//  * + and -: exact, then saturated.
+//  * *: the exact 128-bit product of the raw values, rounded to F fraction
+//    bits to nearest with ties away from zero (on the magnitude, so
+//    (-a) * b == -(a * b) bit for bit), then saturated.
+//  * saturation: every result is clamped to [-kMaxRaw, kMaxRaw]
+//    (kMaxRaw = 2^63 - 1; the symmetric range keeps negation exact), never
+//    wrapped. The formats (fixed_format.h) leave headroom so that a healthy
+//    loop never reaches it: saturation is the proof of no wrap, not a mode.
+// There is no division: the step has none (gains are precomputed).
+// Conversion from double (design constants, configure time) rounds the
+// same way; to_double() is for host reports only, never in a tick.
+#pragma once
+
+#include <cstdint>
+
+#include "aquaservo/core/scalar.h"
+
+namespace aquaservo::core {
+
+/// Largest raw magnitude of every Fixed<F>: results clamp to +-this.
+inline constexpr std::int64_t kFixedMaxRaw = INT64_MAX;
+
+/// Saturating sum of two raw values (exact when it fits).
+constexpr std::int64_t fixed_add_raw(std::int64_t a, std::int64_t b) {
+  // Two's-complement sum computed unsigned (no signed-overflow UB); it
+  // overflowed iff both operands share a sign the sum does not.
+  const std::int64_t s = static_cast<std::int64_t>(static_cast<std::uint64_t>(a) + static_cast<std::uint64_t>(b));
+  if (a >= 0 && b >= 0 && s < 0) return kFixedMaxRaw;
+  if (a < 0 && b < 0 && s >= 0) return -kFixedMaxRaw;
+  return s < -kFixedMaxRaw ? -kFixedMaxRaw : s;
+}
+
+/// Saturating negation (exact on the symmetric range).
+constexpr std::int64_t fixed_neg_raw(std::int64_t a) { return a < -kFixedMaxRaw ? kFixedMaxRaw : -a; }
+
+/// Product of raw values a and b rounded to f fraction bits (0 < f < 64):
+/// round(a b / 2^f), ties away from zero, saturated. Exact 128-bit
+/// intermediate from four 32 x 32 -> 64 products, no __int128 (which
+/// 32-bit targets lack).
+constexpr std::int64_t fixed_mul_raw(std::int64_t a, std::int64_t b, int f) {
+  const bool negative = (a < 0) != (b < 0);
+  const std::uint64_t ma = a < 0 ? 0u - static_cast<std::uint64_t>(a) : static_cast<std::uint64_t>(a);
+  const std::uint64_t mb = b < 0 ? 0u - static_cast<std::uint64_t>(b) : static_cast<std::uint64_t>(b);
+  const std::uint64_t a0 = ma & 0xffffffffu, a1 = ma >> 32;
+  const std::uint64_t b0 = mb & 0xffffffffu, b1 = mb >> 32;
+  const std::uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+  // (hi, lo) = p11 2^64 + (p01 + p10) 2^32 + p00, carries tracked by hand.
+  const std::uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
+  std::uint64_t lo = (p00 & 0xffffffffu) | (mid << 32);
+  std::uint64_t hi = p11 + (p01 >> 32) + (p10 >> 32) + (mid >> 32);
+  // Round half away from zero: add 2^(f-1) to the magnitude, then shift.
+  const std::uint64_t half = std::uint64_t{1} << (f - 1);
+  const std::uint64_t lo_r = lo + half;
+  if (lo_r < lo) ++hi;
+  lo = lo_r;
+  const std::uint64_t q_hi = hi >> f;                        // bits 64+ of the quotient
+  const std::uint64_t q = (lo >> f) | (hi << (64 - f));      // low 64 bits of the quotient
+  if (q_hi != 0 || q > static_cast<std::uint64_t>(kFixedMaxRaw)) return negative ? -kFixedMaxRaw : kFixedMaxRaw;
+  const std::int64_t m = static_cast<std::int64_t>(q);
+  return negative ? -m : m;
+}
+
+/// x 2^f rounded to the nearest integer, ties away from zero, saturated;
+/// NaN gives 0. Configure time (double).
+constexpr std::int64_t fixed_raw_from_double(double x, int f) {
+  if (!(x == x)) return 0;
+  double v = x;
+  for (int i = 0; i < f; ++i) v *= 2.0;  // exact: a power-of-two scaling
+  const double limit = 9223372036854775807.0;  // 2^63 as a double
+  if (v >= limit) return kFixedMaxRaw;
+  if (v <= -limit) return -kFixedMaxRaw;
+  const double mag = v < 0.0 ? -v : v;
+  // From 2^52 on every double is an integer, and adding 0.5 could round
+  // to even: truncate instead.
+  const double rounded = mag >= 4503599627370496.0 ? mag : mag + 0.5;
+  const std::int64_t m = static_cast<std::int64_t>(rounded);
+  return v < 0.0 ? -m : m;
+}
+
+/// Signed Q(63-F).F fixed-point value; see the file comment for the
+/// arithmetic. A plain 8-byte aggregate-like value: safe to copy from an
+/// interrupt, no heap, no float op in any operator.
+template <int F>
+class Fixed {
+  static_assert(F > 0 && F < 63, "Fixed<F>: 1..62 fraction bits");
+
+ public:
+  /// Fraction bits of the format.
+  static constexpr int kFractionBits = F;
+  /// Integer bits (sign excluded): the range is +-2^kIntegerBits.
+  static constexpr int kIntegerBits = 63 - F;
+
+  /// Zero.
+  constexpr Fixed() = default;
+  /// The integer n (saturated), e.g. T(0), T(1) in generic code.
+  constexpr explicit Fixed(int n) : raw_(shift_int(n)) {}
+  /// Nearest value to design constant x (configure time: a double op).
+  constexpr explicit Fixed(double x) : raw_(fixed_raw_from_double(x, F)) {}
+
+  /// The value with raw integer r (r / 2^F); r = -2^63 saturates.
+  static constexpr Fixed from_raw(std::int64_t r) {
+    Fixed v;
+    v.raw_ = r < -kFixedMaxRaw ? -kFixedMaxRaw : r;
+    return v;
+  }
+  /// The raw integer, value x 2^F.
+  constexpr std::int64_t raw() const { return raw_; }
+  /// The value as a double: host reports and tests only, never in a tick.
+  constexpr double to_double() const {
+    double v = static_cast<double>(raw_);
+    for (int i = 0; i < F; ++i) v *= 0.5;
+    return v;
+  }
+  /// The largest representable value, 2^(63-F) - 2^-F.
+  static constexpr Fixed max() { return from_raw(kFixedMaxRaw); }
+
+  friend constexpr Fixed operator+(Fixed a, Fixed b) { return from_raw(fixed_add_raw(a.raw_, b.raw_)); }
+  friend constexpr Fixed operator-(Fixed a, Fixed b) { return from_raw(fixed_add_raw(a.raw_, fixed_neg_raw(b.raw_))); }
+  friend constexpr Fixed operator-(Fixed a) { return from_raw(fixed_neg_raw(a.raw_)); }
+  friend constexpr Fixed operator*(Fixed a, Fixed b) { return from_raw(fixed_mul_raw(a.raw_, b.raw_, F)); }
+  /// Accumulates in place (saturating), as generic code's x += y.
+  constexpr Fixed& operator+=(Fixed b) { return *this = *this + b; }
+  constexpr Fixed& operator-=(Fixed b) { return *this = *this - b; }
+  friend constexpr bool operator==(Fixed a, Fixed b) { return a.raw_ == b.raw_; }
+  friend constexpr bool operator!=(Fixed a, Fixed b) { return a.raw_ != b.raw_; }
+  friend constexpr bool operator<(Fixed a, Fixed b) { return a.raw_ < b.raw_; }
+  friend constexpr bool operator<=(Fixed a, Fixed b) { return a.raw_ <= b.raw_; }
+  friend constexpr bool operator>(Fixed a, Fixed b) { return a.raw_ > b.raw_; }
+  friend constexpr bool operator>=(Fixed a, Fixed b) { return a.raw_ >= b.raw_; }
+
+ private:
+  static constexpr std::int64_t shift_int(int n) {
+    const std::int64_t lim = kFixedMaxRaw >> F;  // largest integer that fits
+    if (n > lim) return kFixedMaxRaw;
+    if (n < -lim) return -kFixedMaxRaw;
+    return static_cast<std::int64_t>(static_cast<std::uint64_t>(static_cast<std::int64_t>(n)) << F);
+  }
+
+  std::int64_t raw_ = 0;
+};
+
+/// Design constants reach a Fixed<F> step by the rounding above.
+template <int F>
+struct ScalarTraits<Fixed<F>> {
+  /// Nearest Fixed<F> to x, ties away from zero (configure time).
+  static constexpr Fixed<F> from_double(double x) { return Fixed<F>(x); }
+};
+
+}  // namespace aquaservo::core
