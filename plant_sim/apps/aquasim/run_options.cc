@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "aquaservo/core/stability.h"
+#include "aquaservo/loop/fixed_step.h"
 #include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/plant_sim/fault_spec.h"
 #include "aquaservo/plant_sim/loop_check.h"
@@ -52,6 +53,8 @@ std::string run_settings(const RunOptions& o) {
   if (o.spec.plant == plant_sim::PlantKind::kNonlinear) s += ", nonlinear plant";
   else if (!o.params.file.empty()) s += ", plant of " + o.params.file + (scaled ? "," + scales : "");
   else s += scaled ? ", plant" + scales : std::string(", nominal plant");
+  if (o.spec.arithmetic == plant_sim::Arithmetic::kFixed) s += ", fixed point";
+  if (o.spec.arithmetic == plant_sim::Arithmetic::kDouble) s += ", double";
   s += !o.pil_elf.empty() ? ", PIL (QEMU)" : !o.serial_device.empty() ? ", PIL (board)" : ", SIL";
   return s;
 }
@@ -82,6 +85,24 @@ Flag fault_flag(RunOptions& o) {
     o.spec.supervised = true;
   };
   return std::move(f).repeats();
+}
+
+// --arithmetic: the PIL images run float; a fixed-point loop must hold the
+// run's design inside the compiled format (loop::step_fits), checked here
+// so a refusal is a usage error (a --params design is checked by the loop).
+void check_arithmetic(const RunOptions& o) {
+  if (o.spec.arithmetic == plant_sim::Arithmetic::kFloat) return;
+  if (!o.pil_elf.empty() || !o.serial_device.empty())
+    throw cli::UsageError("--arithmetic fixed|double: SIL only (the target images run float)");
+  if (o.spec.arithmetic != plant_sim::Arithmetic::kFixed || o.spec.axis) return;
+  const core::DesignTables d = o.spec.design_plant_given
+                                   ? core::make_design(o.spec.design_plant, core::kControlPeriodS)
+                                   : core::kDesign;
+  const core::ControllerConfig& c = o.spec.controller;
+  if (d.ok && !loop::step_fits(core::make_step_gains<double>(c, d), static_cast<double>(c.kp_v_per_m)))
+    throw cli::UsageError("--arithmetic fixed: this design's signal bounds exceed the Q" +
+                          std::to_string(loop::kStepIntegerBits) + "." + std::to_string(loop::kStepFractionBits) +
+                          " format's headroom (aquasim design --arithmetic fixed)");
 }
 
 std::string scenario_notes() {
@@ -125,6 +146,9 @@ cli::Command run_command(RunOptions& o) {
       cli::number("--duration", "S", "s", o.duration_s, 0.001, 60.0, "simulated time"),
       cli::integer("--seed", "N", "", conv.seed, 0, UINT64_MAX, "seed of the sensor noise (logged)"),
       converter_bits("--dac-bits", conv.dac_bits, "valve DAC resolution over +-10 V"),
+      cli::choice("--arithmetic", o.spec.arithmetic, {"float", "fixed", "double"},
+                  "the loop's scalar: float (the M4F image), fixed (Q22.41 integer, FPU-less cores; "
+                  "docs/design.md), double (the host reference)"),
       cli::option("--supervise", o.spec.supervised,
                   "run the device state machine and monitors (docs/supervisor.md); the master requests ACTIVE"),
       fault_flag(o),
@@ -236,6 +260,7 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
   // A supervised run with the Kalman observer: the innovation monitor
   // normalises by the filter's own S (docs/supervisor.md), as the loop does
   // on the target; the pole-placement default stays as it was.
+  check_arithmetic(o);
   if (o.spec.supervised && c.observer_gain == core::ObserverGain::kKalman)
     o.spec.supervisor = plant_sim::supervisor_config_for(c, o.spec.converters.noise_std_m);
   // The supervisor watches the set's stroke and soft limits (SIL and PIL).

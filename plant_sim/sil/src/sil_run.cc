@@ -39,14 +39,18 @@ supervisor::SupervisorConfig supervisor_of(const RunSpec& spec) {
   return spec.axis ? loop::with_stroke(spec.supervisor, stroke_axis(*spec.axis)) : spec.supervisor;
 }
 
-Trace run_sil(const RunSpec& spec) {
+namespace {
+
+// The run over the loop instantiated with scalar T (RunSpec::arithmetic).
+template <class T>
+Trace run_sil_as(const RunSpec& spec) {
   const core::ControllerConfig cfg = controller_config(spec);
   const std::unique_ptr<PlantModel> owned = make_plant(spec);
   PlantModel& plant = *owned;
   hal::HostSimBackend backend(plant, converters_of(spec));
   FaultInjector faults(spec.faults, backend.position_scale(), spec.fault_seed);
   if (spec.supervised) backend.set_faults(&faults);
-  loop::ControlLoop<hal::HostSimBackend> control(backend);
+  loop::ControlLoop<hal::HostSimBackend, T> control(backend);
   core::ConfigError err = core::ConfigError::kOk;
   if (spec.axis) {
     const params::Applied a = params::apply(*spec.axis, cfg);
@@ -63,6 +67,8 @@ Trace run_sil(const RunSpec& spec) {
     if (!design.ok) throw std::invalid_argument("run_sil: the design for the given plant failed");
     err = control.configure(cfg, design);
   }
+  if (err == core::ConfigError::kFixedRange)
+    throw std::invalid_argument("run_sil: the design's bounds exceed the fixed-point format (aquasim design --arithmetic fixed)");
   if (err != core::ConfigError::kOk)
     throw std::invalid_argument("run_sil: the run's controller configuration does not validate");
   if (spec.supervised && !control.supervisor().configure(supervisor_of(spec)))
@@ -109,10 +115,10 @@ Trace run_sil(const RunSpec& spec) {
       row.r_a = static_cast<double>(ref.accel_mps2);
     }
     const auto& cmd = control.last_command();
-    row.y_m = static_cast<double>(control.last_measurement().position_m);
+    row.y_m = core::scalar_to_double(control.last_measurement().position_m);
     for (int i = 0; i < 3; ++i) {
       row.x[i] = x(i, 0);
-      row.xh[i] = static_cast<double>(cmd.estimate(i, 0));
+      row.xh[i] = core::scalar_to_double(cmd.estimate(i, 0));
     }
     row.u_v = backend.applied_volts();
     row.valve_code = backend.valve_code();
@@ -120,6 +126,17 @@ Trace run_sil(const RunSpec& spec) {
     backend.advance();
   }
   return trace;
+}
+
+}  // namespace
+
+Trace run_sil(const RunSpec& spec) {
+  switch (spec.arithmetic) {
+    case Arithmetic::kFixed: return run_sil_as<loop::StepFixed>(spec);
+    case Arithmetic::kDouble: return run_sil_as<double>(spec);
+    case Arithmetic::kFloat: break;
+  }
+  return run_sil_as<float>(spec);
 }
 
 }  // namespace aquaservo::plant_sim

@@ -79,6 +79,7 @@ enum class ConfigError : std::uint8_t {
   kKalmanDesign,  ///< the Riccati solution did not converge (configure() only)
   kUnstable,    ///< fields in range, but the nominal closed loop is not stable at 1 kHz (stability.h)
   kSensorSpan,  ///< the position sensor's codes do not reach the axis's end stops (configure() with an axis only)
+  kFixedRange,  ///< fixed-point loop: a bound of this design exceeds the compiled format's headroom (configure() only)
 };
 
 /// True when lo <= x <= hi; false for NaN, which fails every comparison.

@@ -78,6 +78,35 @@ constexpr StepGains<T> make_step_gains(const ControllerConfig& cfg,
   return g;
 }
 
+/// m's entries in To through double (configure time).
+template <class To, class From, std::size_t R, std::size_t C>
+constexpr Mat<To, R, C> convert(const Mat<From, R, C>& m) {
+  Mat<To, R, C> out{};
+  for (std::size_t r = 0; r < R; ++r)
+    for (std::size_t c = 0; c < C; ++c) out(r, c) = scalar_from<To>(scalar_to_double(m(r, c)));
+  return out;
+}
+
+/// Step gains g in another scalar, each value rounded once through double
+/// (a parameter set's float gains for a double or fixed-point loop).
+template <class To, class From>
+constexpr StepGains<To> cast_gains(const StepGains<From>& g) {
+  const auto s = [](From x) { return scalar_from<To>(scalar_to_double(x)); };
+  StepGains<To> o{};
+  o.k = convert<To>(g.k);
+  o.kp_v_per_m = s(g.kp_v_per_m);
+  o.limit_v = s(g.limit_v);
+  o.observer.phi = convert<To>(g.observer.phi);
+  o.observer.gamma = convert<To>(g.observer.gamma);
+  o.observer.l = convert<To>(g.observer.l);
+  o.differentiator.b = s(g.differentiator.b);
+  o.differentiator.gain_per_s = s(g.differentiator.gain_per_s);
+  o.ok = g.ok;
+  o.feedforward = {s(g.feedforward.per_velocity), s(g.feedforward.per_accel), s(g.feedforward.per_jerk)};
+  o.innovation_var_m2 = g.innovation_var_m2;
+  return o;
+}
+
 /// State-feedback position controller of Duarte & Cunha.
 /// Not interrupt-safe to share: one instance belongs to one loop.
 template <class T>

@@ -115,6 +115,18 @@ class Fixed {
     for (int i = 0; i < F; ++i) v *= 0.5;
     return v;
   }
+  /// This times the integer n (|n| < 2^62), exact then saturated: a
+  /// converter code times its scaling, where the code itself may lie far
+  /// outside the format's integer range.
+  constexpr Fixed times(std::int64_t n) const { return from_raw(fixed_mul_raw(raw_, 2 * n, 1)); }
+  /// The integer nearest value x 2^s (0 <= s < F), ties away from zero:
+  /// a DAC code from volts times a counts-per-volt scaling stored / 2^s.
+  constexpr std::int64_t round_scaled(int s) const {
+    const int shift = F - s;
+    const std::uint64_t mag = raw_ < 0 ? 0u - static_cast<std::uint64_t>(raw_) : static_cast<std::uint64_t>(raw_);
+    const std::int64_t q = static_cast<std::int64_t>((mag + (std::uint64_t{1} << (shift - 1))) >> shift);
+    return raw_ < 0 ? -q : q;
+  }
   /// The largest representable value, 2^(63-F) - 2^-F.
   static constexpr Fixed max() { return from_raw(kFixedMaxRaw); }
 
@@ -148,6 +160,8 @@ template <int F>
 struct ScalarTraits<Fixed<F>> {
   /// Nearest Fixed<F> to x, ties away from zero (configure time).
   static constexpr Fixed<F> from_double(double x) { return Fixed<F>(x); }
+  /// The value as a double (host reports only).
+  static constexpr double to_double(Fixed<F> x) { return x.to_double(); }
 };
 
 }  // namespace aquaservo::core

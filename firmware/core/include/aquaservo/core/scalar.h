@@ -14,12 +14,20 @@ template <class T>
 struct ScalarTraits {
   /// Rounds a design constant to T. For float: IEEE round-to-nearest.
   static constexpr T from_double(double x) { return static_cast<T>(x); }
+  /// The value as a double, for host reports (exact for float).
+  static constexpr double to_double(T x) { return static_cast<double>(x); }
 };
 
 /// Shorthand for ScalarTraits<T>::from_double.
 template <class T>
 constexpr T scalar_from(double x) {
   return ScalarTraits<T>::from_double(x);
+}
+
+/// Shorthand for ScalarTraits<T>::to_double (reports, never in a tick).
+template <class T>
+constexpr double scalar_to_double(T x) {
+  return ScalarTraits<T>::to_double(x);
 }
 
 /// Clamps x into [-limit, limit]. A NaN (which only corrupted state could

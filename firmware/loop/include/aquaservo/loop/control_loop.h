@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/controller.h"
@@ -14,6 +15,7 @@
 #include "aquaservo/ident/experiment.h"
 #include "aquaservo/motion/generator.h"
 #include "aquaservo/loop/axis.h"
+#include "aquaservo/loop/fixed_step.h"
 #include "aquaservo/loop/supervisor_io.h"
 #include "aquaservo/supervisor/defaults.h"
 #include "aquaservo/supervisor/innovation_bound.h"
@@ -34,9 +36,16 @@ enum class Fault : std::uint8_t {
 
 /// Control loop bound to one HAL backend. Single-context: tick() runs in the
 /// tick interrupt (target) or the simulator's step (host); configure() and
-/// set_setpoint() must not preempt it.
-template <hal::Backend B>
+/// set_setpoint() must not preempt it. T is the controller's scalar: float
+/// (the M4F's FPU, the default), double (the host reference) or StepFixed
+/// (fixed_step.h, FPU-less cores); the interface stays in float SI units.
+template <hal::Backend B, class T = float>
 class ControlLoop {
+  static constexpr bool kFloat = std::is_same_v<T, float>;
+  // StepFixed: configure() checks the design's bounds against the derived
+  // format (fixed_step.h); float and double hold any design's numbers.
+  static constexpr bool kFixed = std::is_same_v<T, StepFixed>;
+
  public:
   /// Binds the loop to its backend; the valve stays disabled until a
   /// successful configure() and the first valid sample.
@@ -45,6 +54,7 @@ class ControlLoop {
         period_stamps_(backend.timestamp_hz() / hal::kTicksPerSecond) {
     backend_.set_valve_enabled(false);
     backend_.write_valve(dac_.zero_code);
+    set_scalings();
   }
 
   /// Validates cfg and (re)starts the controller with it. Clears a latched
@@ -58,8 +68,12 @@ class ControlLoop {
   core::ConfigError configure(const core::ControllerConfig& cfg, const core::DesignTables& design) {
     const core::ConfigError err = core::validate(cfg);
     if (err != core::ConfigError::kOk) return err;
-    const core::StepGains<float> gains = core::make_step_gains<float>(cfg, design);
+    const core::StepGains<T> gains = core::make_step_gains<T>(cfg, design);
     if (!gains.ok) return core::ConfigError::kKalmanDesign;
+    if constexpr (kFixed) {
+      if (!step_fits(core::make_step_gains<double>(cfg, design), static_cast<double>(cfg.kp_v_per_m)))
+        return core::ConfigError::kFixedRange;
+    }
     return configure(cfg, gains, Axis{}, false);
   }
 
@@ -69,7 +83,17 @@ class ControlLoop {
   /// axis's end stops and soft limits (apply_stroke()).
   core::ConfigError configure(const core::ControllerConfig& cfg, const core::StepGains<float>& gains,
                               const Axis& axis) {
-    return configure(cfg, gains, axis, true);
+    if constexpr (kFloat) {
+      return configure(cfg, gains, axis, true);
+    } else {
+      // The set's float gains in T: the step then runs the very gains the
+      // float loop would (configure time, a float -> T rounding).
+      if constexpr (kFixed) {
+        if (!step_fits(core::cast_gains<double>(gains), static_cast<double>(cfg.kp_v_per_m)))
+          return core::ConfigError::kFixedRange;
+      }
+      return configure(cfg, core::cast_gains<T>(gains), axis, true);
+    }
   }
 
   /// The axis of the last successful configure().
@@ -103,7 +127,7 @@ class ControlLoop {
   /// plain step: the paper's law, any profiled move is abandoned.
   bool set_setpoint(float r_m) {
     if (!in_stroke(r_m)) return false;
-    controller_.set_setpoint(r_m);
+    controller_.set_setpoint(to_t(r_m));
     set_mode_setpoint(r_m);
     setpoint_m_ = r_m;
     return true;
@@ -179,8 +203,8 @@ class ControlLoop {
     in.position_input = sample_verdict(s, adc_, estimator_);
     in.position_code = s.position_code;
     const bool valid = in.position_input == supervisor::PositionInput::kValid;
-    if (valid) measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
-    in.position_m = measurement_.position_m;
+    if (valid) measurement_ = measure(s);
+    in.position_m = position_float();
     // A measured read-back (an ADC on the DAC's pin) within its converters'
     // worst-case error of the code written is that code: the tolerance is
     // a floor under the monitor's configured threshold, and a healthy tick
@@ -201,7 +225,7 @@ class ControlLoop {
       // (HOLD/ACTIVE only; a fault reaction is the controller's again).
       // No estimator runs: the monitors get its command (the valve
       // direction is checked on it too) and no velocity or innovation.
-      const float u_v = experiment_->step(measurement_.position_m).valve_v;
+      const float u_v = experiment_->step(position_float()).valve_v;
       valve_code_ = hal::volts_to_counts(axis_.valve_sign * u_v, dac_);
       experiment_drove_ = true;
       in.valve_v = u_v;
@@ -216,18 +240,18 @@ class ControlLoop {
         // A move_to() whose target the supervisor drives on: follow it
         // (paced by the position read), and let the following-error
         // monitor compare against r(t).
-        last_ = controller_.step(measurement_, generator_.step(measurement_.position_m));
+        last_ = controller_.step(measurement_, to_t(generator_.step(position_float())));
         in.move_running = generator_.moving();  // at rest on the target: the setpoint again
         in.move_reference_m = generator_.reference().position_m;
       } else {
         if (mode_ != Mode::kSetpoint) set_mode_setpoint(out.setpoint_m);  // HOLD, a new setpoint
-        controller_.set_setpoint(trimmed(out.setpoint_m));
+        controller_.set_setpoint(to_t(trimmed(out.setpoint_m)));
         last_ = controller_.step(measurement_);
       }
-      in.valve_v = last_.valve_v;
-      in.velocity_est_mps = last_.estimate(1, 0);
-      in.innovation_m = last_.innovation_m;
-      valve_code_ = hal::volts_to_counts(valve_out(last_.valve_v), dac_);
+      in.valve_v = to_float(last_.valve_v);
+      in.velocity_est_mps = to_float(last_.estimate(1, 0));
+      in.innovation_m = to_float(last_.innovation_m);
+      valve_code_ = to_counts(valve_out(last_.valve_v));
     }
     in.innovation_valid = !experiment_drove_ && estimator_ == core::Estimator::kObserver;
     in.dac_written_code = valve_code_;
@@ -256,7 +280,7 @@ class ControlLoop {
   /// context with ticks masked, or from the tick context between ticks.
   void set_experiment(ident::IdentExperiment* e) {
     experiment_ = e;
-    if (e != nullptr) last_ = core::Command<float>{};
+    if (e != nullptr) last_ = core::Command<T>{};
   }
 
   /// Supervised ticks run so far.
@@ -284,9 +308,9 @@ class ControlLoop {
   const timing::TimingRecorder& timing() const { return timing_; }
 
   /// Command and estimate of the last healthy tick.
-  const core::Command<float>& last_command() const { return last_; }
+  const core::Command<T>& last_command() const { return last_; }
   /// Converted sample the last healthy tick used.
-  const core::Measurement<float>& last_measurement() const { return measurement_; }
+  const core::Measurement<T>& last_measurement() const { return measurement_; }
   /// DAC code written by the last tick.
   std::int32_t last_valve_code() const { return valve_code_; }
   /// Compute time of the last healthy tick, in backend timestamp units.
@@ -297,7 +321,7 @@ class ControlLoop {
  private:
   // configure(cfg, gains, axis); set_stroke: the supervisor takes the
   // axis's stroke and soft limits (a parameter set's axis).
-  core::ConfigError configure(const core::ControllerConfig& cfg, const core::StepGains<float>& gains,
+  core::ConfigError configure(const core::ControllerConfig& cfg, const core::StepGains<T>& gains,
                               const Axis& axis, bool set_stroke) {
     const core::ConfigError err = core::validate(cfg, axis.setpoint_min_m, axis.setpoint_max_m);
     if (err != core::ConfigError::kOk) return err;
@@ -313,7 +337,8 @@ class ControlLoop {
     if (set_stroke && !spans(adc, axis)) return core::ConfigError::kSensorSpan;
     axis_ = axis;
     adc_ = adc;
-    controller_ = core::Controller<float>(cfg, gains);
+    set_scalings();
+    controller_ = core::Controller<T>(cfg, gains);
     supervisor::SupervisorConfig sc = supervisor_.config();
     // The stroke the supervisor watches is the axis's. A plain configure()
     // (the compiled-in axis) keeps soft limits a master has set, unless a
@@ -373,7 +398,7 @@ class ControlLoop {
       hold_safe(f);
       return false;
     }
-    measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
+    measurement_ = measure(s);
     if (!drive_) {
       valve_code_ = dac_.zero_code;
       backend_.write_valve(valve_code_);
@@ -382,14 +407,14 @@ class ControlLoop {
     }
     switch (mode_) {
       case Mode::kSetpoint:
-        if (axis_.integral_per_tick != 0.0f) controller_.set_setpoint(trimmed(setpoint_m_));
+        if (integral_on_) controller_.set_setpoint(to_t(trimmed(setpoint_m_)));
         last_ = controller_.step(measurement_);
         break;
-      case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step(measurement_.position_m)); break;
-      case Mode::kStreamed: last_ = controller_.step(measurement_, streamed_); break;
+      case Mode::kProfiled: last_ = controller_.step(measurement_, to_t(generator_.step(position_float()))); break;
+      case Mode::kStreamed: last_ = controller_.step(measurement_, to_t(streamed_)); break;
     }
     // The sign is exact (x 1 or x -1): with the default +1 no bit changes.
-    valve_code_ = hal::volts_to_counts(valve_out(last_.valve_v), dac_);
+    valve_code_ = to_counts(valve_out(last_.valve_v));
     backend_.write_valve(valve_code_);
     backend_.set_valve_enabled(enable_allowed_);
     return finish(t0);
@@ -397,14 +422,97 @@ class ControlLoop {
 
   // The controller's command as the valve gets it: the direction
   // compensation (exact x 1 by default), then the wiring sign (x 1 or x -1).
-  float valve_out(float u_v) const {
-    return axis_.valve_sign * (u_v * (u_v > 0.0f ? axis_.valve_extend_scale : axis_.valve_retract_scale));
+  T valve_out(T u_v) const {
+    if constexpr (kFloat) {
+      return axis_.valve_sign * (u_v * (u_v > 0.0f ? axis_.valve_extend_scale : axis_.valve_retract_scale));
+    } else {
+      return sign_t_ * (u_v * (u_v > T(0) ? extend_t_ : retract_t_));
+    }
   }
+
+  // Volts to DAC code, rounded half away from zero and clamped, in T:
+  // hal::volts_to_counts for float; the same rule on T otherwise.
+  std::int32_t to_counts(T u_v) const {
+    if constexpr (kFloat) {
+      return hal::volts_to_counts(u_v, dac_);
+    } else {
+      std::int64_t code = static_cast<std::int64_t>(dac_.zero_code) + round_int(u_v * counts_per_volt_t_);
+      // (counts_per_volt_t_ holds counts_per_volt / 2^cpv_shift_: the
+      // product stays inside the format; round_int scales it back.)
+      if (code > dac_.max_code) code = dac_.max_code;
+      if (code < dac_.min_code) code = dac_.min_code;
+      return static_cast<std::int32_t>(code);
+    }
+  }
+  std::int64_t round_int(T x) const {
+    if constexpr (std::is_floating_point_v<T>) {
+      return static_cast<std::int64_t>(x >= T(0) ? x + T(0.5) : x - T(0.5));
+    } else {
+      return x.round_scaled(cpv_shift_);
+    }
+  }
+
+  // The sample in T: the converter's named scaling, in T arithmetic
+  // (hal::counts_to_metres itself for float).
+  core::Measurement<T> measure(const hal::SensorSample& s) const {
+    if constexpr (kFloat) {
+      return {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
+    } else {
+      const T y = offset_t_ + code_times_scale(s.position_code);
+      // Rate sensors (measured estimator only) deliver float SI values.
+      if (estimator_ != core::Estimator::kMeasured) return {y, T(0), T(0)};
+      return {y, to_t(s.velocity_mps), to_t(s.accel_mps2)};
+    }
+  }
+
+  // code x metres per count, exact in T (a code may exceed Fixed's
+  // integer range; the product does not).
+  T code_times_scale(std::int32_t code) const {
+    if constexpr (std::is_floating_point_v<T>) return static_cast<T>(code) * metres_per_count_t_;
+    else return metres_per_count_t_.times(code);
+  }
+
+  // float <-> T at the float interface (identity for float).
+  static constexpr T to_t(float x) {
+    if constexpr (kFloat) return x; else return core::scalar_from<T>(static_cast<double>(x));
+  }
+  static core::Reference<T> to_t(const core::Reference<float>& r) {
+    if constexpr (kFloat) {
+      return r;
+    } else {
+      return {to_t(r.position_m), to_t(r.velocity_mps), to_t(r.accel_mps2), to_t(r.jerk_mps3)};
+    }
+  }
+  static constexpr float to_float(T x) {
+    if constexpr (kFloat) return x; else return static_cast<float>(core::scalar_to_double(x));
+  }
+  float position_float() const { return to_float(measurement_.position_m); }
+
+  // T copies of the float scalings the tick multiplies by (configure time).
+  void set_scalings() {
+    integral_on_ = axis_.integral_per_tick != 0.0f;
+    if constexpr (!kFloat) {
+      metres_per_count_t_ = to_t(adc_.metres_per_count);
+      offset_t_ = to_t(adc_.offset_m);
+      // An ideal DAC's scaling (~2^28 counts/V) exceeds the format's range:
+      // store it / 2^cpv_shift_ (exact, a power of two), below 1.
+      if constexpr (std::is_floating_point_v<T>) {
+        counts_per_volt_t_ = to_t(dac_.counts_per_volt);
+      } else {
+        cpv_shift_ = core::integer_bits_for(static_cast<double>(dac_.counts_per_volt));
+        counts_per_volt_t_ = core::scalar_from<T>(static_cast<double>(dac_.counts_per_volt) / core::pow2(cpv_shift_));
+      }
+      sign_t_ = to_t(axis_.valve_sign);
+      extend_t_ = to_t(axis_.valve_extend_scale);
+      retract_t_ = to_t(axis_.valve_retract_scale);
+    }
+  }
+
 
   // The setpoint the controller gets: r itself, or r + the integral trim.
   float trimmed(float r_m) {
     if (axis_.integral_per_tick == 0.0f) return r_m;
-    const float e = r_m - measurement_.position_m;
+    const float e = r_m - position_float();
     if (e < axis_.integral_band_m && e > -axis_.integral_band_m) trim_m_ += axis_.integral_per_tick * e;
     if (trim_m_ > axis_.integral_limit_m) trim_m_ = axis_.integral_limit_m;
     if (trim_m_ < -axis_.integral_limit_m) trim_m_ = -axis_.integral_limit_m;
@@ -452,7 +560,7 @@ class ControlLoop {
   hal::AdcScale adc_;
   hal::DacScale dac_;
   std::uint32_t period_stamps_;  // one control period in backend timestamp() units
-  core::Controller<float> controller_{core::ControllerConfig{}};
+  core::Controller<T> controller_{core::ControllerConfig{}};
   // What the controller follows: its setpoint (the paper's law), the
   // generator's reference, or the last streamed reference.
   enum class Mode : std::uint8_t { kSetpoint, kProfiled, kStreamed };
@@ -465,8 +573,12 @@ class ControlLoop {
   float trim_m_ = 0.0f;      // integral action's setpoint trim (Axis::integral_per_tick)
   bool drive_ = true;
   bool enable_allowed_ = true;
-  core::Measurement<float> measurement_{};
-  core::Command<float> last_{};
+  core::Measurement<T> measurement_{};
+  core::Command<T> last_{};
+  bool integral_on_ = false;  // axis_.integral_per_tick != 0
+  // T copies of the scalings (set_scalings(); unused for float).
+  T metres_per_count_t_{}, offset_t_{}, counts_per_volt_t_{}, sign_t_{}, extend_t_{}, retract_t_{};
+  int cpv_shift_ = 0;  // Fixed: counts_per_volt_t_ = counts_per_volt / 2^cpv_shift_
   std::int32_t valve_code_ = 0;
   std::uint32_t last_compute_stamps_ = 0;  // backend timestamp() units
   timing::TimingRecorder timing_{period_stamps_};

@@ -50,6 +50,13 @@ struct MasterStep {
   float setpoint_m;           ///< setpoint sent with it, metres
 };
 
+/// The scalar the SIL loop runs in (aquasim run --arithmetic, issue 20).
+enum class Arithmetic : std::uint8_t {
+  kFloat = 0,  ///< float, as the M4F image (default; the golden hashes)
+  kFixed,      ///< loop::StepFixed, as an FPU-less image
+  kDouble,     ///< double: the host reference for both others
+};
+
 /// Everything that defines one closed-loop run.
 struct RunSpec {
   Scenario scenario = Scenario::kShort;
@@ -81,6 +88,7 @@ struct RunSpec {
   /// Supervised: the master's script, steps in increasing from_tick; empty
   /// (default): it requests ACTIVE on the run's setpoint from tick 0.
   std::vector<MasterStep> master_script;
+  Arithmetic arithmetic = Arithmetic::kFloat;  ///< the loop's scalar (issue 20)
 };
 
 /// Where the plant starts at rest and where the run's reference ends.
