@@ -149,8 +149,8 @@ set_tests_properties(test_motion_cost_qemu PROPERTIES LABELS target TIMEOUT 300
 
 # ---- The Cortex-M0 image (preset qemu-m0, QEMU microbit, issue 20) ----
 # The same link tests as the M4F image where the M0 runs the same protocol:
-# the backend contract, no heap, the tick stack, and the PIL runs of
-# test_aquasim_pil.sh (SIL and PIL CSVs byte for byte).
+# the backend contract, no heap, the tick stack; and its PIL runs against
+# the fixed-point SIL runs (the image's loop is fixed point).
 set(m0_dir ${PROJECT_SOURCE_DIR}/build/qemu-m0)
 set(m0_elf ${m0_dir}/bin/aquaservo_qemu_microbit.elf)
 aquaservo_add_target_test(test_contract_microbit SOURCES test_contract_qemu.cc LIBS aquaservo_pil
@@ -162,7 +162,11 @@ aquaservo_add_target_test(test_no_heap_microbit SOURCES test_no_heap.cc ARGS arm
 # enters from the main loop (0).
 aquaservo_add_target_test(test_stack_budget_microbit SOURCES test_stack_budget.cc LIBS aquaservo_pil
                           ARGS ${m0_dir} aquaservo_on_tick 0 ${AQUASERVO_TICK_STACK_BUDGET_BYTES})
-add_test(NAME test_aquasim_pil_microbit
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_aquasim_pil.sh $<TARGET_FILE:aquasim> ${m0_elf})
-set_tests_properties(test_aquasim_pil_microbit PROPERTIES LABELS target TIMEOUT 600
-                     FIXTURES_REQUIRED target_images)
+# M0 PIL against fixed-point SIL, byte for byte (issue 20).
+foreach(group steps moves)
+  add_test(NAME test_aquasim_pil_fixed_${group}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_aquasim_pil_fixed.sh $<TARGET_FILE:aquasim> ${m0_elf}
+                   ${qemu_elf} ${group})
+  set_tests_properties(test_aquasim_pil_fixed_${group} PROPERTIES LABELS target TIMEOUT 300
+                       FIXTURES_REQUIRED target_images)
+endforeach()

@@ -87,13 +87,19 @@ Flag fault_flag(RunOptions& o) {
   return std::move(f).repeats();
 }
 
-// --arithmetic: the PIL images run float; a fixed-point loop must hold the
-// run's design inside the compiled format (loop::step_fits), checked here
-// so a refusal is a usage error (a --params design is checked by the loop).
+// --arithmetic: no image runs the double loop, and a board on a serial line
+// runs float; with --pil the arithmetic must be the image's own (fixed for
+// the qemu-m0 image, float for qemu-m4f: run_pil() checks it against the
+// board the image reports). A fixed-point loop must hold the run's design
+// inside the compiled format (loop::step_fits), checked here so a refusal
+// is a usage error (a --params design is checked by the loop).
 void check_arithmetic(const RunOptions& o) {
   if (o.spec.arithmetic == plant_sim::Arithmetic::kFloat) return;
-  if (!o.pil_elf.empty() || !o.serial_device.empty())
-    throw cli::UsageError("--arithmetic fixed|double: SIL only (the target images run float)");
+  if (o.spec.arithmetic == plant_sim::Arithmetic::kDouble && (!o.pil_elf.empty() || !o.serial_device.empty()))
+    throw cli::UsageError("--arithmetic double: SIL only (no target image runs the double loop)");
+  if (!o.serial_device.empty())
+    throw cli::UsageError("--arithmetic fixed with --serial: a board on a serial line runs float "
+                          "(the fixed-point image is qemu-m0's, --pil)");
   if (o.spec.arithmetic != plant_sim::Arithmetic::kFixed || o.spec.axis) return;
   const core::DesignTables d = o.spec.design_plant_given
                                    ? core::make_design(o.spec.design_plant, core::kControlPeriodS)

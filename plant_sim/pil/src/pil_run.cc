@@ -88,6 +88,19 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   // sees what a host-sim run sees (far below the period, or the injected stall).
   if (!target.open(link, spec.supervised, result.error)) return result;
 
+  // The image's arithmetic is its board's (app::StepScalar): fixed point
+  // on the FPU-less microbit, float on every other board.
+  const Arithmetic image_arithmetic =
+      target.hello().board == protocol::BoardId::kQemuMicrobit ? Arithmetic::kFixed : Arithmetic::kFloat;
+  if (spec.arithmetic != image_arithmetic) {
+    result.refused = true;
+    result.error = image_arithmetic == Arithmetic::kFixed
+                       ? "--arithmetic: the target (qemu-m0 image, Cortex-M0) runs the fixed-point loop; "
+                         "compare it with --arithmetic fixed"
+                       : "--arithmetic fixed: the target runs the float loop (only the qemu-m0 image runs "
+                         "fixed point)";
+    return result;
+  }
   const hal::AdcScale& adc = target.hello().adc;
   const hal::DacScale& dac = target.hello().dac;
   const bool same_converters =

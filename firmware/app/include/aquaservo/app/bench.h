@@ -1,15 +1,18 @@
 // On-target cost of one control step, in timestamp units.
 //
-// The batch runs the real Controller<float>::step through a call the
+// The batch runs the real Controller<T>::step (T: the image's step scalar,
+// float or fixed point, step_scalar.h) through a call the
 // compiler may not inline or drop, on a position sequence that keeps the
 // observer and differentiator busy; a second batch around an empty step of
 // the same shape is the baseline, so loop and call overhead cancel. Under
 // QEMU -icount shift=0 one timestamp count of the 25 MHz timer is exactly
-// 40 instructions.
+// 40 instructions (62.5 for the microbit's 16 MHz timer).
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
+#include "aquaservo/app/step_scalar.h"
 #include "aquaservo/core/controller.h"
 #include "aquaservo/motion/generator.h"
 #include "aquaservo/protocol/messages.h"
@@ -19,31 +22,59 @@ namespace aquaservo::app {
 /// One step, kept out of line so its cost is what the batch measures.
 /// noipa: no inlining and no interprocedural cloning, so this and
 /// bench_empty() are called exactly alike.
-[[gnu::noipa]] inline core::Command<float> bench_step(core::Controller<float>& c,
-                                                      const core::Measurement<float>& m) {
+template <class T>
+[[gnu::noipa]] core::Command<T> bench_step(core::Controller<T>& c, const core::Measurement<T>& m) {
   return c.step(m);
+}
+
+/// The generator's float reference in T, as the loop converts it.
+template <class T>
+core::Reference<T> reference_in(const core::Reference<float>& r) {
+  if constexpr (std::is_same_v<T, float>) return r;
+  else
+    return {core::scalar_from<T>(r.position_m), core::scalar_from<T>(r.velocity_mps),
+            core::scalar_from<T>(r.accel_mps2), core::scalar_from<T>(r.jerk_mps3)};
 }
 
 /// One profiled step as the loop runs it during a move: the generator's
 /// next reference, then the step following it with feedforward.
-[[gnu::noipa]] inline core::Command<float> bench_motion_step(motion::Generator& g,
-                                                             core::Controller<float>& c,
-                                                             const core::Measurement<float>& m) {
-  return c.step(m, g.step(m.position_m));
+template <class T>
+[[gnu::noipa]] core::Command<T> bench_motion_step(motion::Generator& g, core::Controller<T>& c,
+                                                  const core::Measurement<T>& m) {
+  return c.step(m, reference_in<T>(g.step(as_float(m.position_m))));
 }
 
 /// The baseline of the profiled bench: the same call shape, no work.
-[[gnu::noipa]] inline core::Command<float> bench_motion_empty(motion::Generator&,
-                                                              core::Controller<float>&,
-                                                              const core::Measurement<float>& m) {
+template <class T>
+[[gnu::noipa]] core::Command<T> bench_motion_empty(motion::Generator&, core::Controller<T>&,
+                                                   const core::Measurement<T>& m) {
   return {m.position_m, {}};
 }
 
 /// The baseline: the same call, arguments and result registers, no work
 /// beyond loading the position and zeroing the estimate.
-[[gnu::noipa]] inline core::Command<float> bench_empty(core::Controller<float>&,
-                                                       const core::Measurement<float>& m) {
+template <class T>
+[[gnu::noipa]] core::Command<T> bench_empty(core::Controller<T>&, const core::Measurement<T>& m) {
   return {m.position_m, {}};
+}
+
+/// The i-th position of the bench's sequence, 0.275 m + 1 um x (i mod
+/// 1024), in T (both batches compute it alike, so its cost cancels).
+template <class T>
+T bench_position(std::uint32_t i) {
+  if constexpr (std::is_same_v<T, float>) {
+    return 0.275f + 1e-6f * static_cast<float>(i & 1023u);
+  } else {
+    static constexpr T kStart = core::scalar_from<T>(0.275), kStep = core::scalar_from<T>(1e-6);
+    return kStart + kStep * T(static_cast<int>(i & 1023u));
+  }
+}
+
+/// What the batch keeps of each step's command so that it is not dropped.
+template <class T>
+auto bench_sink(T v) {
+  if constexpr (std::is_same_v<T, float>) return v;
+  else return v.raw();
 }
 
 /// Batch steps between two service_watchdog() calls: 64 steps of at most
@@ -57,21 +88,21 @@ inline constexpr std::uint32_t kBenchStepsPerWatchdogService = 64;
 /// kBenchStepsPerWatchdogService steps (a started watchdog cannot be
 /// stopped, and the bench masks the ticks that would refresh it); returns
 /// the reply for req.
-template <class Clock, class Step, class Empty, class... Args>
+template <class T, class Clock, class Step, class Empty, class... Args>
 protocol::BenchReply time_batches(const protocol::Bench& req, Clock& clock, Step step,
                                   Empty empty, Args&... args) {
-  volatile float sink = 0.0f;
-  core::Measurement<float> m{0.275f, 0.0f, 0.0f};
+  volatile decltype(bench_sink(T{})) sink{};
+  core::Measurement<T> m{bench_position<T>(0), T{}, T{}};
   const std::uint32_t t0 = clock.timestamp();
   for (std::uint32_t i = 0; i < req.iterations; ++i) {
-    m.position_m = 0.275f + 1e-6f * static_cast<float>(i & 1023u);
-    sink = step(args..., m).valve_v;
+    m.position_m = bench_position<T>(i);
+    sink = bench_sink(step(args..., m).valve_v);
     if (i % kBenchStepsPerWatchdogService == 0) clock.service_watchdog();
   }
   const std::uint32_t t1 = clock.timestamp();
   for (std::uint32_t i = 0; i < req.iterations; ++i) {
-    m.position_m = 0.275f + 1e-6f * static_cast<float>(i & 1023u);
-    sink = empty(args..., m).valve_v;
+    m.position_m = bench_position<T>(i);
+    sink = bench_sink(empty(args..., m).valve_v);
     if (i % kBenchStepsPerWatchdogService == 0) clock.service_watchdog();
   }
   const std::uint32_t t2 = clock.timestamp();
@@ -81,25 +112,25 @@ protocol::BenchReply time_batches(const protocol::Bench& req, Clock& clock, Step
 
 /// Runs both batches of the paper's step and returns the reply. req must
 /// carry a validated estimator and 1..kMaxBenchIterations.
-template <class Clock>
+template <class T = float, class Clock>
 protocol::BenchReply run_bench(const protocol::Bench& req, Clock& clock) {
   core::ControllerConfig cfg{};
   cfg.estimator = req.estimator;
-  core::Controller<float> ctrl(cfg);
-  return time_batches(req, clock, bench_step, bench_empty, ctrl);
+  core::Controller<T> ctrl(cfg);
+  return time_batches<T>(req, clock, bench_step<T>, bench_empty<T>, ctrl);
 }
 
 /// The same for the profiled step: a move slow enough (1 mm/s over the
 /// stroke, 500 s) that every timed step evaluates a segment, as mid-move.
-template <class Clock>
+template <class T = float, class Clock>
 protocol::BenchReply run_bench_motion(const protocol::Bench& req, Clock& clock) {
   core::ControllerConfig cfg{};
   cfg.estimator = req.estimator;
-  core::Controller<float> ctrl(cfg);
+  core::Controller<T> ctrl(cfg);
   motion::Generator gen(0.0f);
   const motion::Limits slow{motion::LimitRanges::kMinVelocityMps, 9.0f, 1620.0f};
   gen.move_to(0.5f, slow);
-  return time_batches(req, clock, bench_motion_step, bench_motion_empty, gen, ctrl);
+  return time_batches<T>(req, clock, bench_motion_step<T>, bench_motion_empty<T>, gen, ctrl);
 }
 
 }  // namespace aquaservo::app

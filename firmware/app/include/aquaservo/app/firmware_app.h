@@ -23,6 +23,7 @@
 #include "aquaservo/app/ident_service.h"
 #include "aquaservo/app/param_service.h"
 #include "aquaservo/app/plant_side.h"
+#include "aquaservo/app/step_scalar.h"
 #include "aquaservo/app/supervisor_settings.h"
 #include "aquaservo/app/telemetry_service.h"
 #include "aquaservo/core/config.h"
@@ -37,13 +38,16 @@
 
 namespace aquaservo::app {
 
-/// Firmware application bound to one board. One instance per image.
-template <Board B, params::FlashDriver F = NoParamFlash>
+/// Firmware application bound to one board. One instance per image. T
+/// is the control step's scalar: float, or fixed point on a board without
+/// an FPU (StepScalar<B>).
+template <Board B, params::FlashDriver F = NoParamFlash, class T = StepScalar<B>>
 class FirmwareApp {
  public:
+  /// The loop this application runs.
+  using Loop = loop::ControlLoop<B, T>;
   /// Trace capture and timing download, sized for the board (hal::memory_sizes).
-  using Telemetry = BasicTelemetryService<hal::memory_sizes<B>::kTraceDepth,
-                                          typename loop::ControlLoop<B>::TimingRecorder>;
+  using Telemetry = BasicTelemetryService<hal::memory_sizes<B>::kTraceDepth, typename Loop::TimingRecorder>;
 
   /// Binds to the board; call after board.init(). The valve stays disabled.
   /// The parameter set boots from the flash (newest valid copy, else the
@@ -65,7 +69,7 @@ class FirmwareApp {
   const ParamService<F>& params() const { return params_; }
 
   /// The identification experiment service (its phase), for tests.
-  const IdentService<loop::ControlLoop<B>>& ident() const { return ident_; }
+  const IdentService<Loop>& ident() const { return ident_; }
 
   /// Starts the board's own tick source when it has one.
   void start() { hardware_ticks_ = board_.start_hardware_ticks(); }
@@ -81,7 +85,7 @@ class FirmwareApp {
 
   /// The loop's timing records (latency from tick_due_timestamp(), period,
   /// compute), in timestamp() units. read() them from the main context.
-  const typename loop::ControlLoop<B>::TimingRecorder& timing() const { return loop_.timing(); }
+  const typename Loop::TimingRecorder& timing() const { return loop_.timing(); }
 
   /// Present device state (the supervisor's); main context.
   supervisor::DeviceState state() const { return loop_.supervisor().state(); }
@@ -96,7 +100,7 @@ class FirmwareApp {
 
   /// The loop (setpoint, supervisor configuration and state, outputs), for
   /// status and tests; main context.
-  const loop::ControlLoop<B>& loop() const { return loop_; }
+  const Loop& loop() const { return loop_; }
   /// What the next supervised tick will be told the master sent; main context.
   const loop::MasterInputs& master() const { return master_; }
   /// Trace capture and timing download (for tests); main context.
@@ -209,7 +213,7 @@ class FirmwareApp {
   void handle(const protocol::Frame& f) {
     if (ParamService<F>::handles(f.type)) return on_param(f);
     if (Telemetry::handles(f.type)) return telemetry_.handle(f, board_, loop_.timing());
-    if (IdentService<loop::ControlLoop<B>>::handles(f.type)) return on_ident(f);
+    if (IdentService<Loop>::handles(f.type)) return on_ident(f);
     const Type t = static_cast<Type>(f.type);
     switch (t) {
       case Type::kHello: return on_hello(f);
@@ -314,10 +318,10 @@ class FirmwareApp {
     unsupervised_ = true;
     board_.inject_sample(s.sensors);
     aquaservo_on_tick();
-    const core::Command<float>& c = loop_.last_command();
+    const core::Command<T>& c = loop_.last_command();
     send(protocol::encode(protocol::CommandReply{
         s.seq, loop_.last_valve_code(),
-        {c.estimate(0, 0), c.estimate(1, 0), c.estimate(2, 0)},
+        {as_float(c.estimate(0, 0)), as_float(c.estimate(1, 0)), as_float(c.estimate(2, 0))},
         static_cast<std::uint8_t>(loop_.fault()), loop_.last_compute()}));
   }
 
@@ -333,10 +337,10 @@ class FirmwareApp {
     master_.setpoint_m = t.setpoint_m;
     board_.inject_sample(t.sensors);
     aquaservo_on_tick();
-    const core::Command<float>& c = loop_.last_command();
+    const core::Command<T>& c = loop_.last_command();
     send(protocol::encode(protocol::TickReply{
         t.seq, loop_.last_valve_code(), loop_.valve_enabled(),
-        {c.estimate(0, 0), c.estimate(1, 0), c.estimate(2, 0)}, last_.setpoint_m,
+        {as_float(c.estimate(0, 0)), as_float(c.estimate(1, 0)), as_float(c.estimate(2, 0))}, last_.setpoint_m,
         status_word(), last_.fault_taken, loop_.last_compute()}));
   }
 
@@ -456,7 +460,7 @@ class FirmwareApp {
 
   protocol::DeviceStatus device_status() const {
     return {status_word(), loop_.supervised_ticks(), loop_.setpoint(),
-            loop_.last_measurement().position_m, loop_.last_valve_code(),
+            as_float(loop_.last_measurement().position_m), loop_.last_valve_code(),
             static_cast<std::uint8_t>(loop_.supervisor().history().size())};
   }
 
@@ -465,14 +469,14 @@ class FirmwareApp {
   void on_bench(const protocol::Frame& f) {
     protocol::Bench b{};
     if (!protocol::decode(f, b)) return reply_status(f.type, Status::kBadFrame, 0);
-    bench(f.type, b, [this](const protocol::Bench& req) { return run_bench(req, board_); });
+    bench(f.type, b, [this](const protocol::Bench& req) { return run_bench<T>(req, board_); });
   }
 
   void on_bench_motion(const protocol::Frame& f) {
     protocol::BenchMotion b{};
     if (!protocol::decode(f, b)) return reply_status(f.type, Status::kBadFrame, 0);
     bench(f.type, b.bench,
-          [this](const protocol::Bench& req) { return run_bench_motion(req, board_); });
+          [this](const protocol::Bench& req) { return run_bench_motion<T>(req, board_); });
   }
 
   // The bench owns the CPU: only while the valve cannot be driven, with
@@ -538,7 +542,7 @@ class FirmwareApp {
   void send(const protocol::Wire& w) { board_.serial_write(w.bytes, w.size); }
 
   B& board_;
-  loop::ControlLoop<B> loop_;
+  Loop loop_;
   F flash_{};
   protocol::FrameParser parser_{};
   std::uint32_t stamps_per_tick_;
@@ -552,7 +556,7 @@ class FirmwareApp {
   bool link_lost_ = false;     // link mode: the host fell silent; reset to clear
   ParamService<F> params_;     // after flash_: it boots from it
   Telemetry telemetry_{};  // trace capture, timing download
-  IdentService<loop::ControlLoop<B>> ident_{};  // the identification experiment
+  IdentService<Loop> ident_{};  // the identification experiment
 };
 
 }  // namespace aquaservo::app

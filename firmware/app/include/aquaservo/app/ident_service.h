@@ -29,6 +29,8 @@
 
 #include <cstdint>
 
+#include "aquaservo/app/step_scalar.h"
+
 #include "aquaservo/ident/experiment.h"
 #include "aquaservo/ident/start_check.h"
 #include "aquaservo/loop/supervisor_io.h"
@@ -79,7 +81,7 @@ class IdentService {
       return status(f.type, protocol::kBadState, static_cast<std::uint8_t>(st));
     const supervisor::SupervisorConfig& cfg = loop.supervisor().config();
     const ident::IdentError e =
-        ident::check_start(s.config, cfg.soft_min_m, cfg.soft_max_m, loop.last_measurement().position_m);
+        ident::check_start(s.config, cfg.soft_min_m, cfg.soft_max_m, as_float(loop.last_measurement().position_m));
     if (e != ident::IdentError::kOk)
       return status(f.type, Status::kBadValue, static_cast<std::uint8_t>(e));
     restore(loop);  // a previous run's monitors, if no poll restored them yet

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "aquaservo/app/step_scalar.h"
 #include "aquaservo/protocol/device_messages.h"
 #include "aquaservo/protocol/message_codec.h"
 #include "aquaservo/protocol/telemetry_codec.h"
@@ -114,10 +115,10 @@ class BasicTelemetryService {
                                     std::uint16_t status_word) {
     ring_.record_with([&](trace::TraceSample& s) {
       s.tick = loop.supervised_ticks() - 1u;
-      s.position_m = loop.last_measurement().position_m;
+      s.position_m = as_float(loop.last_measurement().position_m);
       s.setpoint_m = out.setpoint_m;  // what the supervisor decided (the run CSV's r, the tick reply's)
       s.valve_code = loop.last_valve_code();
-      for (int i = 0; i < 3; ++i) s.estimate[i] = loop.last_command().estimate(i, 0);
+      for (int i = 0; i < 3; ++i) s.estimate[i] = as_float(loop.last_command().estimate(i, 0));
       s.cause_mask = static_cast<std::uint16_t>(out.cause_mask);
       s.status_word = status_word;
       s.fault_taken = static_cast<std::uint8_t>(out.fault_taken);

@@ -82,6 +82,8 @@ struct MicrobitPeripherals {
 /// microbit processor-in-the-loop board. Main context only (no interrupts).
 class QemuMicrobitBackend : public QemuLinkBoard<MicrobitPeripherals, protocol::BoardId::kQemuMicrobit> {
  public:
+  /// No FPU: the image's control step runs in fixed point (app::StepScalar).
+  static constexpr bool kHasFpu = false;
   /// What 16 KiB of RAM leaves the loop's records (hal::memory_sizes; the
   /// values are CMake cache variables of hal/qemu_microbit, docs/target.md
   /// "Cortex-M0": what was cut).
