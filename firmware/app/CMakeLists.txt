@@ -18,11 +18,15 @@ if(CMAKE_CROSSCOMPILING)
     COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${image}> $<TARGET_FILE_DIR:${image}>/${image}.bin
     COMMAND ${CMAKE_SIZE} -A $<TARGET_FILE:${image}>
     COMMENT "${image}: raw binary for flashing, section sizes")
-  # An FPU-less board (its backend sets AQUASERVO_TICK_NO_FLOAT, e.g.
-  # hal/qemu_microbit): the build fails, and the image is deleted, when a
-  # float or soft-float routine is reachable from the tick entry in the
-  # linked image's call graph (toolchain/check_tick_float.py).
-  if(AQUASERVO_TICK_NO_FLOAT)
+  # An FPU-less board (its backend target has the property
+  # AQUASERVO_TICK_NO_FLOAT, e.g. hal/qemu_microbit): the build fails, and
+  # the image is deleted, when a float or soft-float routine is reachable
+  # from the tick entry in the linked image's call graph
+  # (toolchain/check_tick_float.py). AQUASERVO_TICK_FLOAT_CHECK=OFF skips
+  # it (a local experiment; CI builds with it on).
+  option(AQUASERVO_TICK_FLOAT_CHECK "check FPU-less images' tick path for float routines" ON)
+  get_target_property(no_float aquaservo_hal_${AQUASERVO_TARGET_BACKEND} AQUASERVO_TICK_NO_FLOAT)
+  if(no_float AND AQUASERVO_TICK_FLOAT_CHECK)
     find_package(Python3 REQUIRED COMPONENTS Interpreter)
     add_custom_command(TARGET ${image} POST_BUILD
       COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/toolchain/check_tick_float.py ${CMAKE_OBJDUMP}

@@ -31,6 +31,6 @@ target_compile_definitions(aquaservo_hal_qemu_microbit INTERFACE
   AQUASERVO_M0_TRACE_DEPTH=${AQUASERVO_M0_TRACE_DEPTH}
   AQUASERVO_M0_TIMING_SUB_BITS=${AQUASERVO_M0_TIMING_SUB_BITS})
 
-# The Cortex-M0 has no FPU: the image build checks that the tick path
+# The Cortex-M0 has no FPU: its image build checks that the tick path
 # reaches no float or soft-float routine (firmware/app/CMakeLists.txt).
-option(AQUASERVO_TICK_NO_FLOAT "fail the image build when the tick path reaches a float routine" ON)
+set_property(TARGET aquaservo_hal_qemu_microbit PROPERTY AQUASERVO_TICK_NO_FLOAT ON)
