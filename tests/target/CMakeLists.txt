@@ -170,3 +170,6 @@ foreach(group steps moves)
   set_tests_properties(test_aquasim_pil_fixed_${group} PROPERTIES LABELS target TIMEOUT 300
                        FIXTURES_REQUIRED target_images)
 endforeach()
+# The QEMU machine read from each image's build attributes.
+aquaservo_add_target_test(test_qemu_machine SOURCES test_qemu_machine.cc LIBS aquaservo_pil
+                          ARGS ${m0_elf} ${qemu_elf} ${CMAKE_CURRENT_BINARY_DIR})

@@ -69,10 +69,23 @@ int CallGraph::load_dir(const std::string& dir) {
 
 namespace {
 
-// Library routines the compiler calls for aggregate copies/zeroing, which
-// have no .su entry: newlib's Thumb-2 memset (arm-none-eabi 12.2) is a leaf
-// that pushes {r4, r5, lr}, 12 bytes (read from its disassembly).
-long library_leaf_bytes(const std::string& name) { return name == "memset" ? 12 : -1; }
+// Library routines the compiler calls, which have no .su entry; each
+// frame read from its disassembly (arm-none-eabi 12.2). newlib's Thumb-2
+// memset is a leaf that pushes {r4, r5, lr}, 12 bytes. The Cortex-M0
+// image's integer helpers (ARMv6-M multilib, the fixed-point step's):
+// memcpy pushes {r4-r7, lr} (20); __aeabi_lmul {r4-r7, lr} then {r7, lr}
+// (28); __aeabi_uidiv (__udivsi3) {r0, lr} on its divide-by-zero path,
+// whose __aeabi_idiv0 only returns (8); __clzsi2 and __ctzsi2 use no stack.
+// The soft-float routines are deliberately absent: on the M0's tick path
+// they are an error of their own (toolchain/check_tick_float.py).
+long library_leaf_bytes(const std::string& name) {
+  if (name == "memset") return 12;
+  if (name == "memcpy") return 20;
+  if (name == "__aeabi_lmul") return 28;
+  if (name == "__aeabi_uidiv" || name == "__udivsi3") return 8;
+  if (name == "__clzsi2" || name == "__ctzsi2") return 0;
+  return -1;
+}
 
 StackDepth search(const CallGraph& g, const std::string& name, std::set<std::string>& on_path) {
   StackDepth d;
