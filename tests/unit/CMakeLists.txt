@@ -34,3 +34,5 @@ aquaservo_add_test(test_fuzz_frames LABELS fuzz SOURCES test_fuzz_frames.cc LIBS
 aquaservo_add_test(test_trace_capture LABELS unit SOURCES test_trace_capture.cc LIBS aquaservo_app)
 # Issue 20: the fixed-point scalar against exact 128-bit arithmetic.
 aquaservo_add_test(test_fixed LABELS unit SOURCES test_fixed.cc LIBS aquaservo_core)
+# Issue 20: the fixed-point step at the edge of every derived range.
+aquaservo_add_test(test_fixed_range LABELS unit SOURCES test_fixed_range.cc LIBS aquaservo_loop)

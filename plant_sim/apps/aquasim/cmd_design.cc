@@ -10,6 +10,7 @@
 // flags): L, error poles in z and s, core::noise_gain, and the Kalman
 // design (R, P, S, iterations, residual).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -20,6 +21,8 @@
 #include "aquaservo/core/kalman.h"
 #include "aquaservo/core/noise_gain.h"
 #include "aquaservo/params/design_check.h"
+#include "aquaservo/loop/fixed_step.h"
+#include "fixed_report.h"
 #include "aquaservo/plant_sim/analysis.h"
 #include "aquaservo/plant_sim/loop_check.h"
 #include "aquaservo/plant_sim/loop_margins.h"
@@ -140,12 +143,30 @@ void print_figures(const char* name, const EstimatorFigures& f, const char* fbk)
               fbk, f.noise.rms_v_per_m, f.noise.rms_v_per_m * 5e-6, f.noise.peak_v_per_m);
 }
 
+
+// --arithmetic fixed: the compile-time envelope, and this set's design with
+// its pole-placement and its Kalman observer gain.
+std::array<FixedDesign, 3> fixed_designs_of(core::ControllerConfig c, const core::DesignTables& d,
+                                            const core::KalmanGain& kg, double kp) {
+  c.observer_gain = core::ObserverGain::kPoles;
+  c.kp_v_per_m = static_cast<float>(kp);
+  core::StepGains<double> g = core::make_step_gains<double>(c, d);
+  const core::FixedBounds poles = core::fixed_bounds(g, loop::fixed_inputs(kp));
+  g.observer.l = kg.l;
+  const core::FixedBounds kalman = core::fixed_bounds(g, loop::fixed_inputs(kp));
+  return {FixedDesign{"compiled-in envelope (static_assert)", loop::kNominalFixedBounds},
+          FixedDesign{"this design, pole-placement observer", poles},
+          FixedDesign{"this design, Kalman observer for the sensor", kalman}};
+}
+
 }  // namespace
 
 Command design_command(DesignOptions& o) {
   std::vector<Flag> flags = {
       params_flag(o.params),
       option("--json", o.json, "print JSON instead of text"),
+      choice("--arithmetic", o.arithmetic, {"float", "fixed", "double"},
+             "fixed: also report each step signal's bound and headroom in the fixed-point format"),
       field_flag("--kp", "V_PER_M", "design.kp_v_per_m", o.params, "outer-loop position gain Kp"),
       field_flag("--pf", "RAD_S", "design.differentiator_bandwidth_rad_s", o.params,
                  "differentiator filter pole (section 6)"),
@@ -221,6 +242,8 @@ int cmd_design(int argc, char** argv) {
   if (!kg.ok) throw RunError("the Kalman design did not converge for this sensor");
   const EstimatorFigures paper_obs = figures(d, chk.k_used, d.ld, kp, ts);
   const EstimatorFigures kalman_obs = figures(d, chk.k_used, kg.l, kp, ts);
+  const bool fixed = o.arithmetic == plant_sim::Arithmetic::kFixed;
+  const std::array<FixedDesign, 3> fixed_designs = fixed_designs_of(chk.config, d, kg, kp);
 
   if (json) {
     std::printf("{\n");
@@ -281,10 +304,11 @@ int cmd_design(int argc, char** argv) {
     std::printf("  \"observer_kalman\": %s,\n", json_figures(kalman_obs).c_str());
     std::printf("  \"kalman_design\": {\"sigma_m\": %s, \"q_m\": %s, \"R_m2\": %s, "
                 "\"disturbance_v_rt_hz\": %s, \"P\": %s, \"Qd\": %s, \"S_m2\": %s, "
-                "\"iterations\": %d, \"residual\": %.3g}\n}\n",
+                "\"iterations\": %d, \"residual\": %.3g}%s\n}\n",
                 num(o.cfg.design_noise_std_m), num(o.cfg.design_resolution_m),
                 num(kg.r_m2), num(o.cfg.disturbance_v_rt_hz), json_matrix(kg.p, false).c_str(),
-                json_matrix(kg.qd, false).c_str(), num(kg.s_m2), kg.iterations, kg.residual);
+                json_matrix(kg.qd, false).c_str(), num(kg.s_m2), kg.iterations, kg.residual,
+                fixed ? (",\n  \"fixed_point\": " + json_fixed_report(fixed_designs.data(), 3)).c_str() : "");
   } else {
     std::printf("Plant: Kqa = %g m/(s V), wn = %g rad/s, delta = %g; Ts = %g s\n",
                 set.plant_kqa_m_per_s_per_v, set.plant_wn_rad_s, set.plant_damping, ts);
@@ -358,6 +382,7 @@ int cmd_design(int argc, char** argv) {
     print_figures("observer gain, kalman", kalman_obs, fbk);
     print_check(verdict, set);
     std::printf("verdict: %s\n", verdict.reason.c_str());
+    if (fixed) print_fixed_report(fixed_designs.data(), 3);
   }
   if (!verdict.ok()) throw UsageError("design refused: " + verdict.reason);
   return 0;

@@ -27,6 +27,7 @@ struct DesignOptions {
   plant_sim::ConverterOptions conv;  ///< the sensor the Kalman gain is designed for
   core::ControllerConfig cfg;        ///< Kalman design noise (filled from the sensor)
   SensorChoice sensor;               ///< the shared sensor flags
+  plant_sim::Arithmetic arithmetic = plant_sim::Arithmetic::kFloat;  ///< --arithmetic: fixed adds the format report
 };
 
 /// Options of `aquasim params`.
