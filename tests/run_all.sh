@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The full test run: installs missing Debian packages, builds the host and
-# the Cortex-M4F presets (QEMU, STM32 analog and SSI front ends), and runs every CTest label (unit, sil, contract,
+# the Cortex-M4F presets (QEMU, STM32 analog and SSI front ends) and the Cortex-M0 one (QEMU microbit), and runs every CTest label (unit, sil, contract,
 # timing, target). This is the README's test command and what .ci/run calls.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,6 +13,10 @@ cmake --preset cortex-m4f
 cmake --build --preset cortex-m4f
 cmake --preset cortex-m4f-ssi
 cmake --build --preset cortex-m4f-ssi
+# The Cortex-M0 image (QEMU microbit, fixed-point loop; issue 20). Its
+# build fails when a float routine is reachable from the tick entry.
+cmake --preset qemu-m0
+cmake --build --preset qemu-m0
 ctest --preset host
 # The unit and fuzz tests again under AddressSanitizer + UndefinedBehaviorSanitizer
 # (build/host-asan, only the aquaservo_unit_tests target: about 6 CPU-minutes
