@@ -46,6 +46,21 @@ target_compile_definitions(aquaservo_hal_stm32f4_front_end INTERFACE
   AQUASERVO_SSI_RESOLUTION_NM=${AQUASERVO_SSI_RESOLUTION_NM}
   AQUASERVO_SSI_CLOCK_KHZ=${AQUASERVO_SSI_CLOCK_KHZ})
 
+# The microbit (Cortex-M0) image: what its 16 KiB of RAM leaves the loop's
+# records (docs/target.md, "What 16 KiB of RAM cut"): the trace capture's
+# depth (36 B a tick; 512 on the other boards) and the timing histograms'
+# sub-bucket bits (four histograms in the recorder and four in the
+# download snapshot, (33 - bits) * 2^bits bins of 4 B each; 5 on the other
+# boards). Host builds see them too (tests/target checks the image's).
+set(AQUASERVO_M0_TRACE_DEPTH 32 CACHE STRING "microbit: trace capture depth, ticks (16..512)")
+set(AQUASERVO_M0_TIMING_SUB_BITS 2 CACHE STRING "microbit: timing histogram sub-bucket bits (1..5)")
+if(NOT AQUASERVO_M0_TRACE_DEPTH MATCHES "^[0-9]+$" OR AQUASERVO_M0_TRACE_DEPTH LESS 16
+   OR AQUASERVO_M0_TRACE_DEPTH GREATER 512)
+  message(FATAL_ERROR "AQUASERVO_M0_TRACE_DEPTH must be 16..512, got '${AQUASERVO_M0_TRACE_DEPTH}'")
+endif()
+if(NOT AQUASERVO_M0_TIMING_SUB_BITS MATCHES "^[1-5]$")
+  message(FATAL_ERROR "AQUASERVO_M0_TIMING_SUB_BITS must be 1..5, got '${AQUASERVO_M0_TIMING_SUB_BITS}'")
+endif()
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(host_sim)
 else()

@@ -14,9 +14,11 @@ cmake --build --preset cortex-m4f
 cmake --preset cortex-m4f-ssi
 cmake --build --preset cortex-m4f-ssi
 # The Cortex-M0 image (QEMU microbit, fixed-point loop; issue 20). Its
-# build fails when a float routine is reachable from the tick entry.
+# build fails when a float routine is reachable from the tick entry; that
+# failure is the ctest target_images_m0's (the run goes on, so the other
+# tiers still report, and ctest then fails).
 cmake --preset qemu-m0
-cmake --build --preset qemu-m0
+cmake --build --preset qemu-m0 || echo "run_all: the qemu-m0 image did not build; ctest target_images_m0 reports why" >&2
 ctest --preset host
 # The unit and fuzz tests again under AddressSanitizer + UndefinedBehaviorSanitizer
 # (build/host-asan, only the aquaservo_unit_tests target: about 6 CPU-minutes

@@ -13,20 +13,7 @@ target_link_libraries(aquaservo_hal_qemu_microbit INTERFACE aquaservo_hal_facade
 target_link_options(aquaservo_hal_qemu_microbit INTERFACE
   -L${PROJECT_SOURCE_DIR}/toolchain/ld -T${PROJECT_SOURCE_DIR}/toolchain/ld/nrf51822.ld)
 
-# What the 16 KiB of RAM leaves the loop's records (docs/target.md,
-# "Cortex-M0"): the trace capture's depth (36 B a tick; 512 on the other
-# boards) and the timing histograms' sub-bucket bits (four histograms in
-# the recorder and four in the download snapshot, (33 - bits) * 2^bits
-# bins of 4 B each; 5 on the other boards).
-set(AQUASERVO_M0_TRACE_DEPTH 32 CACHE STRING "microbit: trace capture depth, ticks (16..512)")
-set(AQUASERVO_M0_TIMING_SUB_BITS 2 CACHE STRING "microbit: timing histogram sub-bucket bits (1..5)")
-if(NOT AQUASERVO_M0_TRACE_DEPTH MATCHES "^[0-9]+$" OR AQUASERVO_M0_TRACE_DEPTH LESS 16
-   OR AQUASERVO_M0_TRACE_DEPTH GREATER 512)
-  message(FATAL_ERROR "AQUASERVO_M0_TRACE_DEPTH must be 16..512, got '${AQUASERVO_M0_TRACE_DEPTH}'")
-endif()
-if(NOT AQUASERVO_M0_TIMING_SUB_BITS MATCHES "^[1-5]$")
-  message(FATAL_ERROR "AQUASERVO_M0_TIMING_SUB_BITS must be 1..5, got '${AQUASERVO_M0_TIMING_SUB_BITS}'")
-endif()
+# The sizes (hal/CMakeLists.txt: host builds and tests see them too).
 target_compile_definitions(aquaservo_hal_qemu_microbit INTERFACE
   AQUASERVO_M0_TRACE_DEPTH=${AQUASERVO_M0_TRACE_DEPTH}
   AQUASERVO_M0_TIMING_SUB_BITS=${AQUASERVO_M0_TIMING_SUB_BITS})

@@ -151,25 +151,41 @@ set_tests_properties(test_motion_cost_qemu PROPERTIES LABELS target TIMEOUT 300
 # The same link tests as the M4F image where the M0 runs the same protocol:
 # the backend contract, no heap, the tick stack; and its PIL runs against
 # the fixed-point SIL runs (the image's loop is fixed point).
+# Its own fixture: the image build fails while a float routine is
+# reachable from the tick entry (toolchain/check_tick_float.py), which
+# must not hide the M4F tier's results.
 set(m0_dir ${PROJECT_SOURCE_DIR}/build/qemu-m0)
 set(m0_elf ${m0_dir}/bin/aquaservo_qemu_microbit.elf)
-aquaservo_add_target_test(test_contract_microbit SOURCES test_contract_qemu.cc LIBS aquaservo_pil
-                          ARGS ${m0_elf})
+add_test(NAME target_images_m0
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/build_images.sh ${PROJECT_SOURCE_DIR} qemu-m0)
+set_tests_properties(target_images_m0 PROPERTIES LABELS target TIMEOUT 900 FIXTURES_SETUP target_images_m0)
+# aquaservo_add_m0_test(<name> SOURCES ... LIBS ... ARGS ...): a target
+# test of the M0 image (it needs both fixtures: the M4F image is the
+# reference of some).
+function(aquaservo_add_m0_test name)
+  aquaservo_add_target_test(${name} ${ARGN})
+  set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED "target_images;target_images_m0")
+endfunction()
+aquaservo_add_m0_test(test_contract_microbit SOURCES test_contract_qemu.cc LIBS aquaservo_pil
+                       ARGS ${m0_elf} icount)
 set_tests_properties(test_contract_microbit PROPERTIES LABELS "target;contract")
-aquaservo_add_target_test(test_no_heap_microbit SOURCES test_no_heap.cc ARGS arm-none-eabi-nm ${m0_elf})
+aquaservo_add_m0_test(test_no_heap_microbit SOURCES test_no_heap.cc ARGS arm-none-eabi-nm ${m0_elf})
 # The M0 has no FP context: the exception entry pushes 8 words (32 B, +4
 # alignment) when a tick interrupt is its source; the link-paced image
 # enters from the main loop (0).
-aquaservo_add_target_test(test_stack_budget_microbit SOURCES test_stack_budget.cc LIBS aquaservo_pil
-                          ARGS ${m0_dir} aquaservo_on_tick 0 ${AQUASERVO_TICK_STACK_BUDGET_BYTES})
+aquaservo_add_m0_test(test_stack_budget_microbit SOURCES test_stack_budget.cc LIBS aquaservo_pil
+                       ARGS ${m0_dir} aquaservo_on_tick 0 ${AQUASERVO_TICK_STACK_BUDGET_BYTES})
 # M0 PIL against fixed-point SIL, byte for byte (issue 20).
 foreach(group steps moves)
   add_test(NAME test_aquasim_pil_fixed_${group}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_aquasim_pil_fixed.sh $<TARGET_FILE:aquasim> ${m0_elf}
                    ${qemu_elf} ${group})
   set_tests_properties(test_aquasim_pil_fixed_${group} PROPERTIES LABELS target TIMEOUT 300
-                       FIXTURES_REQUIRED target_images)
+                       FIXTURES_REQUIRED "target_images;target_images_m0")
 endforeach()
 # The QEMU machine read from each image's build attributes.
-aquaservo_add_target_test(test_qemu_machine SOURCES test_qemu_machine.cc LIBS aquaservo_pil
-                          ARGS ${m0_elf} ${qemu_elf} ${CMAKE_CURRENT_BINARY_DIR})
+aquaservo_add_m0_test(test_qemu_machine SOURCES test_qemu_machine.cc LIBS aquaservo_pil
+                       ARGS ${m0_elf} ${qemu_elf} ${CMAKE_CURRENT_BINARY_DIR})
+# Its cut-down trace ring and coarser timing histograms over the link.
+aquaservo_add_m0_test(test_timing_microbit SOURCES test_timing_microbit.cc LIBS aquaservo_pil
+                       ARGS ${m0_elf} ${AQUASERVO_M0_TRACE_DEPTH} ${AQUASERVO_M0_TIMING_SUB_BITS})

@@ -99,9 +99,19 @@ int main(int argc, char** argv) {
   const protocol::MonitorWire watch{supervisor::Monitor::kLinkTimeout, true,
                                     supervisor::Reaction::kDisable, 0.0f,
                                     plant_sim::kPilLinkTimeoutTicks};
+  // A second argument "icount" runs the unsupervised clauses under
+  // -icount too: the Cortex-M0 image's fixed-point tick is long enough that
+  // a loaded host stretches it past the 1 ms period in wall time, and the
+  // watchdog clause would time the host.
+  const bool icount_all = argc == 3 && std::string(argv[2]) == "icount";
+  if (argc == 3 && !icount_all) {
+    std::fprintf(stderr, "usage: %s IMAGE.elf [icount]\n", argv[0]);
+    return 2;
+  }
+  const int image_argc = icount_all ? 2 : argc;
   // Starts the image into t in link mode with that watch; 0 or the exit code.
   const auto start_image = [&](plant_sim::PilTarget& t, bool icount) {
-    if (const int rc = test::open_qemu_target(argc, argv, "test_contract_qemu", icount, t)) return rc;
+    if (const int rc = test::open_qemu_target(image_argc, argv, "test_contract_qemu", icount, t)) return rc;
     if (!t.session().link_mode() || !t.session().monitor_set(watch)) {
       std::fprintf(stderr, "test_contract_qemu: %s\n", t.session().error().c_str());
       return 1;
@@ -109,7 +119,7 @@ int main(int argc, char** argv) {
     return 0;
   };
   plant_sim::PilTarget target;
-  if (const int rc = start_image(target, false)) return rc;
+  if (const int rc = start_image(target, icount_all)) return rc;
   QemuBoard board(target);
   test::run_backend_contract(board);
 

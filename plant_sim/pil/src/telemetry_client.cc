@@ -219,14 +219,47 @@ bool TelemetryClient::download(TraceCapture& out, int wait_ms) {
   return true;
 }
 
+namespace {
+
+// The target's bin layout, `bits` sub-bucket bits (1..5; a board short of
+// RAM serves fewer than the host's 5, hal::memory_sizes): bin count, a
+// value's bin, a bin's lower edge.
+template <unsigned kBits>
+using Layout = timing::LogBins<kBits>;
+template <class F>
+auto with_layout(unsigned bits, F f) {
+  switch (bits) {
+    case 1: return f(Layout<1>{});
+    case 2: return f(Layout<2>{});
+    case 3: return f(Layout<3>{});
+    case 4: return f(Layout<4>{});
+    default: break;
+  }
+  return f(Layout<5>{});
+}
+std::size_t layout_count(unsigned bits) {
+  return with_layout(bits, [](auto l) { return decltype(l)::kCount; });
+}
+std::size_t layout_index(unsigned bits, std::uint32_t v) {
+  return with_layout(bits, [v](auto l) { return decltype(l)::index(v); });
+}
+std::uint32_t layout_lower(unsigned bits, std::size_t i) {
+  return with_layout(bits, [i](auto l) { return decltype(l)::lower(i); });
+}
+
+}  // namespace
+
 bool TelemetryClient::read_histogram(const protocol::TimingSummary& sum, protocol::TimingHistogram h,
                                      timing::HistogramData<>& out, int& frames) {
-  using Bins = timing::LogBins<5>;
+  // Each of the target's bins lands on the host bin of its lower edge (a
+  // coarser layout's edges are edges of the 5-bit one): the same counts,
+  // read to the target's own resolution.
+  const unsigned bits = sum.sub_bits;
   out = timing::HistogramData<>{};
   std::uint16_t from = 0;
   bool first = true;
   std::uint64_t total = 0;
-  std::size_t lowest = Bins::kCount, highest = 0;
+  std::size_t lowest = layout_count(bits), highest = 0;
   const std::string name = "timing histogram " + std::to_string(static_cast<int>(h));
   while (from < sum.bins) {
     if (!s_.send_frame(protocol::encode(protocol::TimingRead{sum.snapshot, h, from}))) return false;
@@ -252,7 +285,7 @@ bool TelemetryClient::read_histogram(const protocol::TimingSummary& sum, protoco
                          std::to_string(b.value[k]) + " out of order, outside " + std::to_string(from) + ".." +
                          std::to_string(b.next) + " or empty; session refused");
       prev = b.bin[k];
-      out.bins[b.bin[k]] = b.value[k];
+      out.bins[timing::LogBins<5>::index(layout_lower(bits, b.bin[k]))] += b.value[k];
       total += b.value[k];
       lowest = std::min<std::size_t>(lowest, b.bin[k]);
       highest = std::max<std::size_t>(highest, b.bin[k]);
@@ -265,7 +298,8 @@ bool TelemetryClient::read_histogram(const protocol::TimingSummary& sum, protoco
   if (saturated ? total < out.count : total != out.count)
     return s_.refuse(name + ": target's bins sum to " + std::to_string(total) + " but its count is " +
                      std::to_string(out.count) + "; session refused");
-  if (out.count > 0 && (out.min > out.max || Bins::index(out.min) != lowest || Bins::index(out.max) != highest))
+  if (out.count > 0 &&
+      (out.min > out.max || layout_index(bits, out.min) != lowest || layout_index(bits, out.max) != highest))
     return s_.refuse(name + ": target's min " + std::to_string(out.min) + " / max " + std::to_string(out.max) +
                      " do not fall in its lowest / highest bins; session refused");
   return true;
@@ -277,8 +311,9 @@ bool TelemetryClient::timing(TimingDownload& out) {
   if (!s_.await_frame(protocol::telemetry::kTimingSummary, f, s_.reply_timeout_ms())) return false;
   protocol::TimingSummary sum{};
   if (!protocol::decode(f, sum)) return s_.refuse("malformed timing snapshot reply; session refused");
-  if (sum.sub_bits != 5 || sum.bins != timing::LogBins<5>::kCount)
-    return s_.refuse(line("target's timing histograms have %.0f sub-bucket bits and %.0f bins; this host reads 5 and 896",
+  if (sum.sub_bits < 1 || sum.sub_bits > 5 || sum.bins != layout_count(sum.sub_bits))
+    return s_.refuse(line("target's timing histograms have %.0f sub-bucket bits and %.0f bins; this host reads "
+                          "1..5 bits with (33 - bits) x 2^bits bins (896 at 5)",
                           sum.sub_bits, sum.bins));
   const std::uint32_t period = hello_.timestamp_hz / hal::kTicksPerSecond;
   if (sum.reference != period)

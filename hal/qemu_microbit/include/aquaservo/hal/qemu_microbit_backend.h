@@ -85,8 +85,8 @@ class QemuMicrobitBackend : public QemuLinkBoard<MicrobitPeripherals, protocol::
   /// No FPU: the image's control step runs in fixed point (app::StepScalar).
   static constexpr bool kHasFpu = false;
   /// What 16 KiB of RAM leaves the loop's records (hal::memory_sizes; the
-  /// values are CMake cache variables of hal/qemu_microbit, docs/target.md
-  /// "Cortex-M0": what was cut).
+  /// values are CMake cache variables, hal/CMakeLists.txt; docs/target.md,
+  /// "What 16 KiB of RAM cut").
   struct MemorySizes {
     /// Trace capture depth, ticks (AQUASERVO_M0_TRACE_DEPTH).
     static constexpr std::size_t kTraceDepth = AQUASERVO_M0_TRACE_DEPTH;

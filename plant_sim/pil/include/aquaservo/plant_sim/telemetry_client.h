@@ -29,7 +29,10 @@ struct TraceCapture {
 /// The target's timing records, downloaded from one consistent copy.
 struct TimingDownload {
   protocol::TimingSummary summary{};
-  timing::TimingSnapshot records{};  ///< exactly what the target's copy held
+  /// What the target's copy held, in the host's 5-bit layout: exactly, or
+  /// (a target with fewer sub-bucket bits, the Cortex-M0 image) each of
+  /// its bins on the host bin of the same lower edge.
+  timing::TimingSnapshot records{};
   int frames = 0;                    ///< bin frames received
 };
 
