@@ -63,9 +63,9 @@ int main() {
       {"long/observer", step(plant_sim::Scenario::kLong, core::Estimator::kObserver), 0x9d4bcdc561e72155ull},
       {"long/differentiator", step(plant_sim::Scenario::kLong, core::Estimator::kDifferentiator), 0x6cfbee475d836716ull},
       {"short/kalman 5 um", kalman_5um(), 0x416385f0a8f38a06ull},
-      {"short move", move(0.275, 0.280, 0.6), 0x2b2fcbb5bbbf500full},
-      {"long move", move(0.250, 0.280, 0.6), 0x335594025ddf2401ull},
-      {"50 mm move", move(0.250, 0.300, 1.5), 0xf7e7863b1c5771d9ull},
+      {"short move", move(0.275, 0.280, 0.6), 0x95394b6047c614b2ull},
+      {"long move", move(0.250, 0.280, 0.6), 0x38abb97603e22222ull},
+      {"50 mm move", move(0.250, 0.300, 1.5), 0x5afdb2c25d80c12bull},
   };
   double worst_float_u = 0.0;
   for (const Case& c : cases) {

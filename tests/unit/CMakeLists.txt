@@ -36,3 +36,5 @@ aquaservo_add_test(test_trace_capture LABELS unit SOURCES test_trace_capture.cc 
 aquaservo_add_test(test_fixed LABELS unit SOURCES test_fixed.cc LIBS aquaservo_core)
 # Issue 20: the fixed-point step at the edge of every derived range.
 aquaservo_add_test(test_fixed_range LABELS unit SOURCES test_fixed_range.cc LIBS aquaservo_loop)
+# Issue 20: the motion generator in fixed point against double.
+aquaservo_add_test(test_motion_fixed LABELS unit SOURCES test_motion_fixed.cc LIBS aquaservo_loop)

@@ -37,6 +37,15 @@ constexpr std::int64_t fixed_add_raw(std::int64_t a, std::int64_t b) {
 /// Saturating negation (exact on the symmetric range).
 constexpr std::int64_t fixed_neg_raw(std::int64_t a) { return a < -kFixedMaxRaw ? kFixedMaxRaw : -a; }
 
+/// a x b exactly, from four 16 x 16 -> 32 products: a core without a
+/// 32 x 32 -> 64 multiply (ARMv6-M: MULS only) would otherwise call a
+/// 64 x 64 library multiply for each of fixed_mul_raw()'s four products.
+constexpr std::uint64_t fixed_mul_32x32(std::uint32_t a, std::uint32_t b) {
+  const std::uint32_t a0 = a & 0xffffu, a1 = a >> 16, b0 = b & 0xffffu, b1 = b >> 16;
+  const std::uint64_t mid = static_cast<std::uint64_t>(a0 * b1) + (a1 * b0);  // < 2^33
+  return (static_cast<std::uint64_t>(a1 * b1) << 32) + (mid << 16) + (a0 * b0);
+}
+
 /// Product of raw values a and b rounded to f fraction bits (0 < f < 64):
 /// round(a b / 2^f), ties away from zero, saturated. Exact 128-bit
 /// intermediate from four 32 x 32 -> 64 products, no __int128 (which
@@ -45,9 +54,10 @@ constexpr std::int64_t fixed_mul_raw(std::int64_t a, std::int64_t b, int f) {
   const bool negative = (a < 0) != (b < 0);
   const std::uint64_t ma = a < 0 ? 0u - static_cast<std::uint64_t>(a) : static_cast<std::uint64_t>(a);
   const std::uint64_t mb = b < 0 ? 0u - static_cast<std::uint64_t>(b) : static_cast<std::uint64_t>(b);
-  const std::uint64_t a0 = ma & 0xffffffffu, a1 = ma >> 32;
-  const std::uint64_t b0 = mb & 0xffffffffu, b1 = mb >> 32;
-  const std::uint64_t p00 = a0 * b0, p01 = a0 * b1, p10 = a1 * b0, p11 = a1 * b1;
+  const auto a0 = static_cast<std::uint32_t>(ma), a1 = static_cast<std::uint32_t>(ma >> 32);
+  const auto b0 = static_cast<std::uint32_t>(mb), b1 = static_cast<std::uint32_t>(mb >> 32);
+  const std::uint64_t p00 = fixed_mul_32x32(a0, b0), p01 = fixed_mul_32x32(a0, b1);
+  const std::uint64_t p10 = fixed_mul_32x32(a1, b0), p11 = fixed_mul_32x32(a1, b1);
   // (hi, lo) = p11 2^64 + (p01 + p10) 2^32 + p00, carries tracked by hand.
   const std::uint64_t mid = (p00 >> 32) + (p01 & 0xffffffffu) + (p10 & 0xffffffffu);
   std::uint64_t lo = (p00 & 0xffffffffu) | (mid << 32);

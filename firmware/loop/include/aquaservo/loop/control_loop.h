@@ -143,9 +143,9 @@ class ControlLoop {
   bool move_to(float target_m, const motion::Limits& l) {
     if (!in_stroke(target_m) || !motion::valid(l)) return false;
     if (mode_ != Mode::kProfiled) generator_.hold(streamed_.position_m);
-    const core::Reference<float>& r = generator_.reference();
-    if (!core::in_range(r.velocity_mps, -l.velocity_mps, l.velocity_mps) ||
-        !core::in_range(r.accel_mps2, -l.accel_mps2, l.accel_mps2))
+    const core::Reference<T>& r = generator_.reference();
+    if (!core::in_range(to_float(r.velocity_mps), -l.velocity_mps, l.velocity_mps) ||
+        !core::in_range(to_float(r.accel_mps2), -l.accel_mps2, l.accel_mps2))
       return false;
     generator_.move_to(target_m, l);
     mode_ = Mode::kProfiled;
@@ -162,6 +162,7 @@ class ControlLoop {
         !finite(ref.jerk_mps3))
       return false;
     streamed_ = ref;
+    if constexpr (!kFloat) streamed_t_ = to_t(ref);
     mode_ = Mode::kStreamed;
     setpoint_m_ = ref.position_m;
     return true;
@@ -169,12 +170,19 @@ class ControlLoop {
 
   /// Reference state the last tick followed (the setpoint at rest for the
   /// paper's law).
-  const core::Reference<float>& reference() const {
-    return mode_ == Mode::kProfiled ? generator_.reference() : streamed_;
+  /// (For T other than float: a float copy.)
+  std::conditional_t<kFloat, const core::Reference<float>&, core::Reference<float>> reference() const {
+    if constexpr (kFloat) {
+      return mode_ == Mode::kProfiled ? generator_.reference() : streamed_;
+    } else {
+      if (mode_ != Mode::kProfiled) return streamed_;
+      const core::Reference<T>& r = generator_.reference();
+      return {to_float(r.position_m), to_float(r.velocity_mps), to_float(r.accel_mps2), to_float(r.jerk_mps3)};
+    }
   }
 
   /// The generator (its reference, plan and limits) for reports.
-  const motion::Generator& generator() const { return generator_; }
+  const motion::GeneratorT<T>& generator() const { return generator_; }
 
   /// The setpoint the controller follows, metres.
   float setpoint() const { return setpoint_m_; }
@@ -240,9 +248,9 @@ class ControlLoop {
         // A move_to() whose target the supervisor drives on: follow it
         // (paced by the position read), and let the following-error
         // monitor compare against r(t).
-        last_ = controller_.step(measurement_, to_t(generator_.step(position_float())));
+        last_ = controller_.step(measurement_, generator_.step(measurement_.position_m));
         in.move_running = generator_.moving();  // at rest on the target: the setpoint again
-        in.move_reference_m = generator_.reference().position_m;
+        in.move_reference_m = to_float(generator_.reference().position_m);
       } else {
         if (mode_ != Mode::kSetpoint) set_mode_setpoint(out.setpoint_m);  // HOLD, a new setpoint
         controller_.set_setpoint(to_t(trimmed(out.setpoint_m)));
@@ -410,8 +418,8 @@ class ControlLoop {
         if (integral_on_) controller_.set_setpoint(to_t(trimmed(setpoint_m_)));
         last_ = controller_.step(measurement_);
         break;
-      case Mode::kProfiled: last_ = controller_.step(measurement_, to_t(generator_.step(position_float()))); break;
-      case Mode::kStreamed: last_ = controller_.step(measurement_, to_t(streamed_)); break;
+      case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step(measurement_.position_m)); break;
+      case Mode::kStreamed: last_ = controller_.step(measurement_, streamed_ref()); break;
     }
     // The sign is exact (x 1 or x -1): with the default +1 no bit changes.
     valve_code_ = to_counts(valve_out(last_.valve_v));
@@ -487,6 +495,10 @@ class ControlLoop {
     if constexpr (kFloat) return x; else return static_cast<float>(core::scalar_to_double(x));
   }
   float position_float() const { return to_float(measurement_.position_m); }
+  // The streamed reference in T (converted when it arrives, not per tick).
+  const core::Reference<T>& streamed_ref() const {
+    if constexpr (kFloat) return streamed_; else return streamed_t_;
+  }
 
   // T copies of the float scalings the tick multiplies by (configure time).
   void set_scalings() {
@@ -531,6 +543,7 @@ class ControlLoop {
   void set_mode_setpoint(float r_m) {
     generator_.hold(r_m);
     streamed_ = {r_m, 0.0f, 0.0f, 0.0f};
+    if constexpr (!kFloat) streamed_t_ = to_t(streamed_);
     mode_ = Mode::kSetpoint;
   }
 
@@ -565,8 +578,9 @@ class ControlLoop {
   // generator's reference, or the last streamed reference.
   enum class Mode : std::uint8_t { kSetpoint, kProfiled, kStreamed };
   Mode mode_ = Mode::kSetpoint;
-  motion::Generator generator_{};
+  motion::GeneratorT<T> generator_{};
   core::Reference<float> streamed_{};  // kStreamed: the reference; kSetpoint: the setpoint at rest
+  core::Reference<T> streamed_t_{};    // T != float: streamed_ in T
   core::Estimator estimator_ = core::Estimator::kObserver;
   Fault fault_ = Fault::kNotConfigured;
   float setpoint_m_ = 0.0f;
