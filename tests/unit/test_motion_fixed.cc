@@ -27,13 +27,23 @@ void compare(const core::Reference<Fx>& f, const core::Reference<double>& d, Wor
   w.accel_mps2 = std::fmax(w.accel_mps2, std::fabs(f.accel_mps2.to_double() - d.accel_mps2));
 }
 
+// The same move planned in both generators at the default limits.
+struct Pair {
+  motion::Limits l = motion::default_limits();
+  motion::GeneratorT<Fx> f;
+  motion::GeneratorT<double> d;
+  Pair(float start_m, float target_m) : f(start_m, l), d(start_m, l) {
+    f.move_to(target_m, l);
+    d.move_to(target_m, l);
+  }
+};
+
 // A 50 mm move at the default limits, unpaced, then re-targeted mid-move.
 void test_unpaced() {
-  const motion::Limits l = motion::default_limits();
-  motion::GeneratorT<Fx> gf(0.25f, l);
-  motion::GeneratorT<double> gd(0.25f, l);
-  gf.move_to(0.30f, l);
-  gd.move_to(0.30f, l);
+  Pair p(0.25f, 0.30f);
+  const motion::Limits l = p.l;
+  motion::GeneratorT<Fx>& gf = p.f;
+  motion::GeneratorT<double>& gd = p.d;
   Worst w;
   for (int k = 0; k < 1500; ++k) {
     if (k == 400) {
@@ -56,11 +66,9 @@ void test_unpaced() {
 // cruise (above Pacing::kSlowAboveM), then follows; time slows and
 // recovers, and the rest runs at the frozen scale.
 void test_paced() {
-  const motion::Limits l = motion::default_limits();
-  motion::GeneratorT<Fx> gf(0.25f, l);
-  motion::GeneratorT<double> gd(0.25f, l);
-  gf.move_to(0.35f, l);
-  gd.move_to(0.35f, l);
+  Pair p(0.25f, 0.35f);
+  motion::GeneratorT<Fx>& gf = p.f;
+  motion::GeneratorT<double>& gd = p.d;
   Worst w;
   int scaled_ticks = 0;
   for (int k = 0; k < 3000; ++k) {
