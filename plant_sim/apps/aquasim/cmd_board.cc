@@ -2,16 +2,20 @@
 // at the bench needs to drive a board over the link (protocol version 2):
 // read its status and fault history, enable / hold / disable, reset a
 // fault, move to a setpoint, keep the link alive, put a parameter set on
-// it. Actions run in the order given, in one session; the first refusal
-// ends the command (exit 1); bad flags or files are refused before
-// anything is sent (exit 2).
+// it. Actions run in the order given, in one session; an action's value
+// is the word after it (`wait 0.3`, `move 0.31`), so any action may
+// appear any number of times; the first refusal ends the command (exit
+// 1); bad flags, values or files are refused before anything is sent
+// (exit 2).
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "aquaservo/cli/cli.h"
+#include "aquaservo/cli/numbers.h"
 #include "aquaservo/ident/start_check.h"
 #include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/plant_sim/pil_run.h"
@@ -51,6 +55,42 @@ const char* state_name(std::uint16_t status_word) {
   return "?";
 }
 
+// One action of the command line with its value: the number written after
+// move/wait, else the --setpoint/--seconds flag's.
+struct Step {
+  std::string action;
+  double value = 0.0;
+};
+
+// The actions with their values; refuses an unknown action, a value after
+// an action that takes none, and a value outside its range (exit 2).
+std::vector<Step> board_steps(const BoardOptions& o) {
+  std::vector<Step> steps;
+  for (std::size_t i = 0; i < o.actions.size(); ++i) {
+    const std::string& a = o.actions[i];
+    bool known = false;
+    for (const char* k : kActions) known = known || a == k;
+    if (!known) {
+      if (cli::decimal(a)) throw UsageError("'" + a + "': a value follows only move (metres) or wait (seconds)");
+      throw UsageError("unknown action '" + a + "' (expected " + action_list("|") + ")");
+    }
+    Step st{a, a == "move" ? static_cast<double>(o.setpoint_m) : o.seconds};
+    if ((a == "move" || a == "wait") && i + 1 < o.actions.size()) {
+      const std::string& w = o.actions[i + 1];
+      if (const std::optional<double> v = cli::decimal(w)) {
+        const double hi = a == "move" ? 0.5 : 3600.0;
+        if (*v < 0.0 || *v > hi)
+          throw UsageError(a + ": expected [0, " + cli::shortest(hi) + "] " + (a == "move" ? "m" : "s") +
+                           ", got '" + w + "'");
+        st.value = *v;
+        ++i;
+      }
+    }
+    steps.push_back(st);
+  }
+  return steps;
+}
+
 void print_status(const protocol::DeviceStatus& s) {
   std::printf("state %s, status word 0x%04x, tick %u, setpoint %.6f m, position %.6f m, valve code %d, %u faults held\n",
               state_name(s.status_word), s.status_word, s.tick, static_cast<double>(s.setpoint_m),
@@ -63,8 +103,10 @@ Command board_command(BoardOptions& o) {
   return {"aquasim board", "drive a board over the link: status, faults, enable/hold/disable, move, trace, timing", {
       serial_flag(o.serial_device, "the board on this serial device"),
       pil_flag(o.pil_elf, "the QEMU image instead of a board"),
-      number("--setpoint", "METRES", "m", o.setpoint_m, 0.0, 0.5, "target of the move action (stroke 0..0.5 m)"),
-      number("--seconds", "S", "s", o.seconds, 0.0, 3600.0, "how long the wait action keeps the link alive (heartbeat every 10 ms)"),
+      number("--setpoint", "METRES", "m", o.setpoint_m, 0.0, 0.5,
+             "target of a move written without its own value (stroke 0..0.5 m)"),
+      number("--seconds", "S", "s", o.seconds, 0.0, 3600.0,
+             "length of a wait written without its own value (heartbeat every 10 ms)"),
       integer("--link-timeout-ms", "MS", "ms", o.link_timeout_ms, 0, 10000,
               "set the board's link monitor first (0: leave it; 2..10000 ms)"),
       integer("--post-ticks", "TICKS", "ticks", o.post_ticks, 0, static_cast<int>(trace::kTargetDepth) - 1,
@@ -87,7 +129,9 @@ Command board_command(BoardOptions& o) {
   },
   "actions, in order: status (state, status word, position), faults (the fault history),\n"
   "clear-faults, enable (ACTIVE), hold (HOLD), disable (DISABLED), reset (fault reset with\n"
-  "the request lowered), move (setpoint --setpoint, ACTIVE only), wait (heartbeat for --seconds).\n"
+  "the request lowered), move METRES (setpoint, ACTIVE only), wait SECONDS (heartbeats).\n"
+  "The value is the word after move/wait (`enable wait 0.3 move 0.31 wait 1.5 status`);\n"
+  "written without one they take --setpoint / --seconds. Any action may repeat.\n"
   "A control word takes effect at the board's next tick. Without heartbeats the board's link\n"
   "monitor takes its reaction after its timeout (default 50 ms): use wait, or --link-timeout-ms.\n"
   "With --pil the QEMU image has no ticks of its own (its ticks come from a PIL run), so\n"
@@ -115,12 +159,7 @@ int cmd_board(int argc, char** argv) {
   if (o.serial_device.empty() == o.pil_elf.empty())
     throw UsageError("give exactly one of --serial DEVICE and --pil IMAGE");
   if (o.link_timeout_ms == 1) throw UsageError("--link-timeout-ms: expected 0 or [2, 10000] ms, got '1'");
-  for (const std::string& a : o.actions) {
-    bool known = false;
-    for (const char* k : kActions) known = known || a == k;
-    if (!known)
-      throw UsageError("unknown action '" + a + "' (expected " + action_list("|") + ")");
-  }
+  const std::vector<Step> steps = board_steps(o);
   bool downloads = false, timing = false, sends_params = false;
   for (const std::string& a : o.actions) {
     downloads = downloads || a == "trace-download";
@@ -151,7 +190,8 @@ int cmd_board(int argc, char** argv) {
   }
   using CW = supervisor::ControlWord;
   protocol::DeviceStatus st{};
-  for (const std::string& a : o.actions) {
+  for (const Step& step : steps) {
+    const std::string& a = step.action;
     const char* name = a.c_str();
     const int t = board_telemetry_action(a, s, target.hello(), o);
     if (t > 0) return 1;
@@ -187,10 +227,11 @@ int cmd_board(int argc, char** argv) {
       std::printf("%s requested; ", name);
       print_status(st);
     } else if (a == "move") {
-      if (!s.setpoint(o.setpoint_m)) return fail(name);
-      std::printf("setpoint %.6f m accepted\n", static_cast<double>(o.setpoint_m));
+      const float target_m = static_cast<float>(step.value);
+      if (!s.setpoint(target_m)) return fail(name);
+      std::printf("setpoint %.6f m accepted\n", static_cast<double>(target_m));
     } else {  // wait: heartbeats (host wall time: this is the bench master, not firmware)
-      const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.seconds);
+      const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(step.value);
       while (std::chrono::steady_clock::now() < end) {
         if (!s.heartbeat(st)) return fail(name);
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
