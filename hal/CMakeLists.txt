@@ -48,6 +48,7 @@ target_compile_definitions(aquaservo_hal_stm32f4_front_end INTERFACE
 
 if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(host_sim)
+  add_subdirectory(virtual_axis)
 else()
   add_subdirectory(stm32f4)
   add_subdirectory(qemu_mps2)

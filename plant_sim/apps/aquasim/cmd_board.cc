@@ -41,19 +41,6 @@ std::string action_list(const char* sep) {
   return out;
 }
 
-const char* state_name(std::uint16_t status_word) {
-  using S = supervisor::DeviceState;
-  switch (static_cast<S>(status_word & supervisor::StatusWord::kStateMask)) {
-    case S::kInit: return "INIT";
-    case S::kDisabled: return "DISABLED";
-    case S::kHold: return "HOLD";
-    case S::kActive: return "ACTIVE";
-    case S::kFaultDisabled: return "FAULT_DISABLED";
-    case S::kFaultHold: return "FAULT_HOLD";
-    case S::kFaultReaction: return "FAULT_REACTION";
-  }
-  return "?";
-}
 
 // One action of the command line with its value: the number written after
 // move/wait, else the --setpoint/--seconds flag's.
@@ -98,6 +85,20 @@ void print_status(const protocol::DeviceStatus& s) {
 }
 
 }  // namespace
+
+const char* state_name(std::uint16_t status_word) {
+  using S = supervisor::DeviceState;
+  switch (static_cast<S>(status_word & supervisor::StatusWord::kStateMask)) {
+    case S::kInit: return "INIT";
+    case S::kDisabled: return "DISABLED";
+    case S::kHold: return "HOLD";
+    case S::kActive: return "ACTIVE";
+    case S::kFaultDisabled: return "FAULT_DISABLED";
+    case S::kFaultHold: return "FAULT_HOLD";
+    case S::kFaultReaction: return "FAULT_REACTION";
+  }
+  return "?";
+}
 
 Command board_command(BoardOptions& o) {
   return {"aquasim board", "drive a board over the link: status, faults, enable/hold/disable, move, trace, timing", {

@@ -145,6 +145,11 @@ int board_ident_action(const std::string& action, plant_sim::PilSession& s, cons
 /// board's datasheet store time, then the result with the time it took.
 int board_params_action(const std::string& action, plant_sim::PilSession& s, const params::ParamSet& set,
                         protocol::BoardId board);
+/// The device state's name in a status word ("ACTIVE", "FAULT_HOLD", ...).
+const char* state_name(std::uint16_t status_word);
+/// `aquasim virtual-axis [...]`: the firmware application against the
+/// plant simulator, served as a board on a pseudo-terminal.
+int cmd_virtual_axis(int argc, char** argv);
 /// `aquasim board ACTION... --serial DEV|--pil IMAGE`: drive a board over the link.
 int cmd_board(int argc, char** argv);
 /// `aquasim identify-run --csv FILE [...]`: the identification experiment in SIL.

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
        {"identify", "fit Kqa, wn, delta to an identification trace", cmd_identify},
        {"faults", "the fault campaign: every injected fault, its detection and reaction", cmd_faults},
        {"plot", "overlay runs written by run --csv in one SVG", cmd_plot},
-       {"board", "drive a board over the link: status, faults, enable/hold/disable, move", cmd_board}},
+       {"board", "drive a board over the link: status, faults, enable/hold/disable, move", cmd_board},
+       {"virtual-axis", "the firmware against the plant simulator, as a board on a pseudo-terminal", cmd_virtual_axis}},
       argc, argv);
 }

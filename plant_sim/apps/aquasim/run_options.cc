@@ -153,6 +153,11 @@ cli::Command run_command(RunOptions& o) {
 
 bool parse_run_options(int argc, char** argv, RunOptions& o) {
   if (!cli::parse(run_command(o), argc, argv)) return false;
+  finish_run_options(o);
+  return true;
+}
+
+void finish_run_options(RunOptions& o) {
   const plant_sim::PlantScales& sc = o.spec.scales;
   if (o.spec.plant == plant_sim::PlantKind::kNonlinear && (sc.wn != 1.0 || sc.kqa != 1.0 || sc.delta != 1.0))
     throw cli::UsageError("--wn-scale, --kqa-scale and --delta-scale apply to --plant linear only");
@@ -240,7 +245,6 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
     o.spec.supervisor = plant_sim::supervisor_config_for(c, o.spec.converters.noise_std_m);
   // The supervisor watches the set's stroke and soft limits (SIL and PIL).
   o.spec.supervisor = plant_sim::supervisor_of(o.spec);
-  return true;
 }
 
 }  // namespace aquaservo::aquasim

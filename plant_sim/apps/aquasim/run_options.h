@@ -45,6 +45,11 @@ cli::Command run_command(RunOptions& o);
 /// --help was printed. Raises UsageError on the first problem.
 bool parse_run_options(int argc, char** argv, RunOptions& o);
 
+/// The checks and derived options of a parsed line (the second half of
+/// parse_run_options(), for commands that take a subset of its flags, e.g.
+/// `aquasim virtual-axis`). Raises UsageError on the first problem.
+void finish_run_options(RunOptions& o);
+
 /// The settings that tell one run from another, for figure titles:
 /// "observer, paper K, Kp 2500 V/m, ideal converters, nominal plant, SIL".
 std::string run_settings(const RunOptions& o);

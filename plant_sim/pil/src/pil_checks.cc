@@ -66,7 +66,8 @@ bool check_dac(const hal::DacScale& d, std::string& why) {
 
 bool check_hello(const protocol::HelloReply& h, std::string& why) {
   using L = TargetLimits;
-  if (h.board != protocol::BoardId::kQemuMps2An386 && h.board != protocol::BoardId::kStm32f407)
+  if (h.board != protocol::BoardId::kQemuMps2An386 && h.board != protocol::BoardId::kStm32f407 &&
+      h.board != protocol::BoardId::kVirtualAxis)
     return fail(why, "target reports an unknown board id %.0f", static_cast<double>(h.board));
   if (h.timestamp_hz < L::kMinTimestampHz || h.timestamp_hz > L::kMaxTimestampHz)
     return fail(why, "target reports a timestamp clock of %.0f Hz (accepted 1e3..1e9 Hz)",

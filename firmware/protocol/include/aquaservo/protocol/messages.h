@@ -40,7 +40,11 @@ enum class Status : std::uint8_t {
 };
 
 /// Board identities reported in kHelloReply.
-enum class BoardId : std::uint8_t { kQemuMps2An386 = 1, kStm32f407 = 2 };
+enum class BoardId : std::uint8_t {
+  kQemuMps2An386 = 1,
+  kStm32f407 = 2,
+  kVirtualAxis = 3,  ///< `aquasim virtual-axis`: the application on the host against the plant simulator
+};
 
 /// Host -> target: who is there? Empty payload.
 struct Hello {};

@@ -25,6 +25,10 @@ class FaultInjector {
   /// drives the noise burst (logged by the caller).
   FaultInjector(std::vector<FaultSpec> faults, const hal::AdcScale& adc, std::uint64_t seed);
 
+  /// Adds an injection while the run goes on (the virtual axis's control
+  /// file); it acts at its tick() like those given at construction.
+  void add(const FaultSpec& f) { faults_.push_back(f); }
+
   /// Call first in each tick: activates what is due at tick.
   void begin_tick(std::int64_t tick);
 
