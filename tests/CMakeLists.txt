@@ -33,6 +33,10 @@ set_tests_properties(test_cli PROPERTIES LABELS "sil" TIMEOUT 300)
 # The run summary by kind of run: a move cut short is flagged, one that settled is not.
 add_test(NAME test_run_summary COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_run_summary.sh $<TARGET_FILE:aquasim>)
 set_tests_properties(test_run_summary PROPERTIES LABELS "sil" TIMEOUT 120)
+# The virtual axis (issue 19): the firmware application on a pty, driven by
+# aquasim board; flash survives a restart and a kill -9 inside a store.
+add_test(NAME test_virtual_axis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_virtual_axis.sh $<TARGET_FILE:aquasim>)
+set_tests_properties(test_virtual_axis PROPERTIES LABELS "sil" TIMEOUT 120)
 # Flag tables against their own help and validation (both tools).
 aquaservo_add_test(test_flag_tables LABELS unit SOURCES cli/test_flag_tables.cc
   LIBS aquasim_commands aquabench_commands)

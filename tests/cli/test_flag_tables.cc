@@ -14,6 +14,7 @@
 #include "aquabench/commands.h"
 #include "aquasim/commands.h"
 #include "aquasim/run_options.h"
+#include "aquasim/virtual_axis_options.h"
 
 namespace cli = aquaservo::cli;
 
@@ -207,6 +208,10 @@ int main() {
     check_command(aquaservo::aquasim::identify_run_command(ir));
     aquaservo::aquasim::IdentifyOptions id;
     check_command(aquaservo::aquasim::identify_command(id));
+    aquaservo::aquasim::BoardOptions bo;
+    check_command(aquaservo::aquasim::board_command(bo));
+    aquaservo::aquasim::VirtualAxisOptions va;
+    check_command(aquaservo::aquasim::virtual_axis_command(va));
   }
   {
     aquaservo::aquabench::JitterOptions j;

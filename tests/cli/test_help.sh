@@ -42,7 +42,7 @@ check_tool() {
   "$exe" help no-such-command >/dev/null 2>&1; [ $? -eq 2 ] || fail "$tool help no-such-command did not exit 2"
 }
 
-check_tool "$sim" design params run paper identify-run identify faults plot board
+check_tool "$sim" design params run paper identify-run identify faults plot board virtual-axis
 check_tool "$bench" jitter step sim montecarlo target alarms
 rm -f /tmp/help.$$
 echo "test_help: $fails failed"

@@ -25,6 +25,7 @@
 #include "aquaservo/realtime/rt_setup.h"
 #include "commands.h"
 #include "run_options.h"
+#include "virtual_axis_options.h"
 #include "virtual_axis_shell.h"
 
 namespace aquaservo::aquasim {
@@ -32,17 +33,6 @@ namespace {
 
 using App = app::FirmwareApp<hal::VirtualAxisBoard, hal::FileParamFlash>;
 App* g_app = nullptr;  // set before the first tick; the tick entry's target
-
-struct VirtualAxisOptions {
-  RunOptions run;             ///< the plant, sensor and fault flags of `aquasim run`
-  double speed = 1.0;         ///< ticks per wall millisecond; 0: as fast as possible
-  double position_m = 0.25;   ///< where the piston starts, at rest
-  double duration_s = 0.0;    ///< stop after this much axis time (0: run until a signal)
-  std::string link_path, flash_path, control_path;
-  int flash_erase_ms = 0, flash_word_us = 0;
-  bool lateness = false;      ///< print the ticks' lateness at exit
-  int priority = 50;          ///< SCHED_FIFO priority while paced at <= 10x (0: SCHED_OTHER)
-};
 
 // The flags of `aquasim run` that describe the plant side, by name.
 const std::set<std::string> kPlantFlags = {
@@ -70,6 +60,19 @@ cli::Flag speed_flag(double& speed) {
   };
   return f;
 }
+
+
+// The status line: state, position, setpoint, faults held.
+std::string status_text(const App& app, std::int64_t tick) {
+  char line[200];
+  std::snprintf(line, sizeof line, "tick %lld (%.1f s)  %-14s position %.6f m  setpoint %.6f m  faults %zu",
+                static_cast<long long>(tick), static_cast<double>(tick) * core::kControlPeriodS,
+                state_name(app.status_word()), static_cast<double>(app.loop().last_measurement().position_m),
+                static_cast<double>(app.loop().setpoint()), app.loop().supervisor().history().size());
+  return line;
+}
+
+}  // namespace
 
 cli::Command virtual_axis_command(VirtualAxisOptions& o) {
   std::vector<cli::Flag> flags;
@@ -108,18 +111,6 @@ cli::Command virtual_axis_command(VirtualAxisOptions& o) {
           "SIGINT/SIGTERM: valve off, flash file closed consistent, pty and --link removed, exit 0.\n"
           "On a terminal one status line (state, position, setpoint, faults), else quiet.\n"};
 }
-
-// The status line: state, position, setpoint, faults held.
-std::string status_text(const App& app, std::int64_t tick) {
-  char line[200];
-  std::snprintf(line, sizeof line, "tick %lld (%.1f s)  %-14s position %.6f m  setpoint %.6f m  faults %zu",
-                static_cast<long long>(tick), static_cast<double>(tick) * core::kControlPeriodS,
-                state_name(app.status_word()), static_cast<double>(app.loop().last_measurement().position_m),
-                static_cast<double>(app.loop().setpoint()), app.loop().supervisor().history().size());
-  return line;
-}
-
-}  // namespace
 
 int cmd_virtual_axis(int argc, char** argv) {
   VirtualAxisOptions o;
