@@ -85,27 +85,26 @@ out=$("$sim" board disable reset wait 0.1 status --serial "$pty" 2>&1) || fail "
 grep -q '^state DISABLED' <<<"$out" || fail "reset did not reach DISABLED: $out"
 stop b
 
-# kill -9 inside a store: erase 100 ms, 20 ms per word (75 words, commit last).
-start c --speed max --flash "$tmp/flash.bin" --flash-erase-ms 100 --flash-word-us 20000
-"$sim" board params-store --params "$tmp/kp2100.txt" --serial "$tmp/c.pty" >/dev/null 2>&1 & store=$!
+# kill -9 inside a store (erase and word times modelled: 75 words, commit
+# last). cut NAME WHEN FLAGS... -- SLOT SEQ KP: store Kp 2100, kill -9 the
+# axis once WHEN holds, restart: the active set must be SLOT/SEQ with KP.
 mid() { [ "$(word "$tmp/flash.bin" 1 10)" != ffffffff ] && [ "$(word "$tmp/flash.bin" 1 0)" = ffffffff ]; }
-until_true mid || fail "store never reached the middle of slot 1"
-kill -9 "$pid"; wait "$pid" 2>/dev/null; wait "$store" 2>/dev/null
-start d --speed max --flash "$tmp/flash.bin"
-out=$("$sim" board params-show --serial "$tmp/d.pty" 2>&1)
-grep -q 'source flash slot 0, sequence 1$' <<<"$out" || fail "cut before the commit: previous set not active: $(head -1 <<<"$out")"
-grep -qx 'design.kp_v_per_m = 2000' <<<"$out" || fail "cut before the commit: Kp not the previous 2000"
-kill -TERM "$pid"; wait "$pid"
-start e --speed max --flash "$tmp/flash.bin" --flash-word-us 20000
-"$sim" board params-store --params "$tmp/kp2100.txt" --serial "$tmp/e.pty" >/dev/null 2>&1 & store=$!
 committed() { [ "$(word "$tmp/flash.bin" 1 0)" != ffffffff ]; }
-until_true committed || fail "store never committed"
-kill -9 "$pid"; wait "$pid" 2>/dev/null; wait "$store" 2>/dev/null
-start f --speed max --flash "$tmp/flash.bin"
-out=$("$sim" board params-show --serial "$tmp/f.pty" 2>&1)
-grep -q 'source flash slot 1, sequence 2$' <<<"$out" || fail "cut after the commit: new set not active: $(head -1 <<<"$out")"
-grep -qx 'design.kp_v_per_m = 2100' <<<"$out" || fail "cut after the commit: Kp not the new 2100"
-stop f
+cut() {
+  local name="$1" when="$2"; shift 2
+  local flags=(); while [ "$1" != -- ]; do flags+=("$1"); shift; done; shift
+  start "$name" --speed max --flash "$tmp/flash.bin" "${flags[@]}"
+  "$sim" board params-store --params "$tmp/kp2100.txt" --serial "$tmp/$name.pty" >/dev/null 2>&1 & local store=$!
+  until_true "$when" || fail "$name: the store never reached '$when'"
+  kill -9 "$pid"; wait "$pid" 2>/dev/null; wait "$store" 2>/dev/null
+  start "$name-after" --speed max --flash "$tmp/flash.bin"
+  out=$("$sim" board params-show --serial "$tmp/$name-after.pty" 2>&1)
+  grep -q "source flash slot $1, sequence $2\$" <<<"$out" || fail "$name: not slot $1 / sequence $2: $(head -1 <<<"$out")"
+  grep -qx "design.kp_v_per_m = $3" <<<"$out" || fail "$name: Kp not $3"
+  stop "$name-after"
+}
+cut before-commit mid --flash-erase-ms 100 --flash-word-us 20000 -- 0 1 2000
+cut after-commit committed --flash-word-us 20000 -- 1 2 2100
 
 echo "test_virtual_axis: $fails failed"
 [ "$fails" -eq 0 ]
