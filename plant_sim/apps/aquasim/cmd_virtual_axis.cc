@@ -107,7 +107,8 @@ cli::Command virtual_axis_command(VirtualAxisOptions& o) {
           "  aquasim board status faults --serial /dev/pts/N\n"
           "The board boots as a board does: parameter set from --flash (else defaults), loop not\n"
           "configured until params-apply; own ticks at 1 kHz of axis time, paced by --speed.\n"
-          "Link mode is refused (the plant is the axis's own: `aquasim run --serial` does not apply).\n"
+          "Link mode (`aquasim run --serial PTY`) as on a board: its own ticks stop for good, the valve\n"
+          "stays off, the ticks come from the host's frames; restart the axis to leave it.\n"
           "SIGINT/SIGTERM: valve off, flash file closed consistent, pty and --link removed, exit 0.\n"
           "On a terminal one status line (state, position, setpoint, faults), else quiet.\n"};
 }
@@ -164,6 +165,10 @@ int cmd_virtual_axis(int argc, char** argv) {
   std::int64_t tick = 0, next_status_ns = 0;
   while (!stop_requested() && (end_tick == 0 || tick < end_tick)) {
     app.poll();
+    if (board.link_mode()) {  // the host's frames tick the application now
+      Pacer::wait_input(pty.fd());
+      continue;
+    }
     if (pacer.paced() && !pacer.wait(tick, pty.fd())) continue;
     if (pacer.paced()) late.add(Pacer::now_ns() - pacer.due_ns(tick));
     board.begin_tick();

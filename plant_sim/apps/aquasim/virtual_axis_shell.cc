@@ -111,6 +111,11 @@ bool Pacer::wait(std::int64_t tick, int fd) const {
   return due_ns(tick) <= now_ns();
 }
 
+void Pacer::wait_input(int fd) {
+  pollfd p{fd, POLLIN, 0};
+  ::poll(&p, 1, 10);
+}
+
 void Lateness::add(std::int64_t late_ns) {
   if (late_ns < 0) late_ns = 0;
   const std::size_t bin = static_cast<std::size_t>(late_ns / 1000);

@@ -67,6 +67,9 @@ class Pacer {
   /// Waits until tick k is due or fd has input (ppoll, so link requests
   /// are answered between ticks) or a signal arrives; true when it is due.
   bool wait(std::int64_t tick, int fd) const;
+  /// Waits up to 10 ms for input on fd (or a signal): link mode, where
+  /// the host's frames are the ticks.
+  static void wait_input(int fd);
   /// True when ticks are paced (speed > 0).
   bool paced() const { return period_ns_ > 0.0; }
 

@@ -10,12 +10,18 @@
 // simulator's (HostSimBackend), so time inside is the tick count: the
 // timestamp is the simulated nanosecond of the tick (compute time 0, plus
 // an injected overrun), whatever the pacing. Ticks and polls run in one
-// thread, so mask_ticks() has nothing to mask. Link mode is refused: the
-// plant is the board's own, as on a board at the rig.
+// thread, so mask_ticks() has nothing to mask.
+//
+// Link mode (processor in the loop, `aquasim run --serial`) is what a
+// board with its own sensors does: the shell stops its own ticks for good,
+// each tick reads the host's sample, the application holds the valve
+// enable off (the plant is on the host now), and the timestamp becomes the
+// wall clock's, so the application's watch for a silent host works.
 #pragma once
 
 #include <fcntl.h>
 #include <poll.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -42,8 +48,8 @@ class VirtualAxisBoard {
   VirtualAxisBoard& operator=(const VirtualAxisBoard&) = delete;
 
   // --- the loop's backend (hal::Backend) ---
-  /// The simulated sensors (plant-side faults applied).
-  SensorSample read_sensors() { return sim_.read_sensors(); }
+  /// The simulated sensors (plant-side faults applied); in link mode the host's sample.
+  SensorSample read_sensors() { return link_mode_ ? injected_ : sim_.read_sensors(); }
   /// Latches the DAC code for the coming period.
   void write_valve(std::int32_t code) { sim_.write_valve(code); }
   /// Valve-card enable line.
@@ -52,8 +58,9 @@ class VirtualAxisBoard {
   void refresh_watchdog() { ++refreshes_; }
   /// Ticks run so far.
   Tick now_ticks() const { return sim_.now_ticks(); }
-  /// Simulated nanoseconds: the tick count times 1 ms (plus an injected overrun).
-  std::uint32_t timestamp() const { return sim_.timestamp(); }
+  /// Simulated nanoseconds: the tick count times 1 ms (plus an injected
+  /// overrun); in link mode CLOCK_MONOTONIC's nanoseconds.
+  std::uint32_t timestamp() const { return link_mode_ ? wall_ns() : sim_.timestamp(); }
   /// Nanoseconds.
   std::uint32_t timestamp_hz() const { return sim_.timestamp_hz(); }
   /// The simulated position converter.
@@ -100,10 +107,13 @@ class VirtualAxisBoard {
       if (::poll(&p, 1, 100) <= 0) return;
     }
   }
-  /// Refused: the virtual axis simulates its plant itself.
-  bool enter_link_mode() { return false; }
-  /// Never called (no link mode).
-  void inject_sample(const SensorSample&) {}
+  /// For good (until the process ends): the shell stops its ticks.
+  bool enter_link_mode() {
+    link_mode_ = true;
+    return true;
+  }
+  /// Link mode: the next read_sensors() returns s.
+  void inject_sample(const SensorSample& s) { injected_ = s; }
   /// Nothing to service: the shell's ticks never stop while it runs.
   void service_watchdog() {}
   /// Yes: the shell ticks it.
@@ -113,7 +123,7 @@ class VirtualAxisBoard {
   /// Records that the application armed it (the shell reports it).
   void start_watchdog() { watchdog_started_ = true; }
   /// Ticks are due when they run, in simulated time (latency 0).
-  std::uint32_t tick_due_timestamp() const { return sim_.timestamp(); }
+  std::uint32_t tick_due_timestamp() const { return timestamp(); }
   /// The valve outputs for the master's observe request.
   protocol::ObserveReply valve_readback() const {
     return {sim_.valve_code(), sim_.valve_enabled(), refreshes_};
@@ -131,6 +141,8 @@ class VirtualAxisBoard {
     sim_.set_valve_enabled(false);
     sim_.write_valve(sim_.valve_scale().zero_code);
   }
+  /// True once the master switched the board to link mode.
+  bool link_mode() const { return link_mode_; }
   /// Enable line as the valve card sees it.
   bool valve_enabled() const { return sim_.valve_enabled(); }
   /// True once the application started the watchdog (first drive request).
@@ -144,6 +156,15 @@ class VirtualAxisBoard {
   std::size_t pos_ = 0, len_ = 0;
   std::uint32_t refreshes_ = 0;
   bool watchdog_started_ = false;
+  bool link_mode_ = false;
+  SensorSample injected_{};
+
+  static std::uint32_t wall_ns() {
+    timespec t{};
+    ::clock_gettime(CLOCK_MONOTONIC, &t);
+    return static_cast<std::uint32_t>(static_cast<std::uint64_t>(t.tv_sec) * 1000000000u +
+                                      static_cast<std::uint64_t>(t.tv_nsec));
+  }
 };
 
 static_assert(Board<VirtualAxisBoard>);
