@@ -37,6 +37,12 @@ set_tests_properties(test_run_summary PROPERTIES LABELS "sil" TIMEOUT 120)
 # aquasim board; flash survives a restart and a kill -9 inside a store.
 add_test(NAME test_virtual_axis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_virtual_axis.sh $<TARGET_FILE:aquasim>)
 set_tests_properties(test_virtual_axis PROPERTIES LABELS "sil" TIMEOUT 120)
+# Docs as tests (issue 19): every command line of README.md and docs/*.md,
+# in document order; board lines on a real-time virtual axis, QEMU/STM32
+# lines only when that build exists. About 45 s here without the QEMU lines.
+add_test(NAME test_docs COMMAND bash ${PROJECT_SOURCE_DIR}/tests/docs/test_docs.sh ${PROJECT_SOURCE_DIR}
+  ${CMAKE_BINARY_DIR})
+set_tests_properties(test_docs PROPERTIES LABELS "docs" TIMEOUT 300)
 # Flag tables against their own help and validation (both tools).
 aquaservo_add_test(test_flag_tables LABELS unit SOURCES cli/test_flag_tables.cc
   LIBS aquasim_commands aquabench_commands)

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The full test run: installs missing Debian packages, builds the host and
 # the Cortex-M4F presets (QEMU, STM32 analog and SSI front ends), and runs every CTest label (unit, sil, contract,
-# timing, target). This is the README's test command and what .ci/run calls.
+# timing, target, docs: every command line of README.md and docs/*.md). This is the README's test command and what .ci/run calls.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tests/ensure_packages.sh

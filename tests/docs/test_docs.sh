@@ -55,7 +55,7 @@ axis() {  # (re)starts the shared virtual axis with the defaults applied
 check_quoted() {
   while IFS= read -r q; do
     local pat; pat=$(printf '%s' "$q" | sed 's/[][\.*^$/]/\\&/g; s/…/.*/g')
-    grep -qx -- "$pat" "$1" || { echo "    quoted line not printed: $q" >&2; return 1; }
+    sed 's/^[ \t]*//' "$1" | grep -qx -- "$pat" || { echo "    quoted line not printed: $q" >&2; return 1; }
   done <"$2"
 }
 PRE
@@ -93,7 +93,7 @@ for doc in "$@"; do
         link=$(grep -oE -- '--link [^ ]+' <<<"$run" | cut -d' ' -f2)
         [ -n "$link" ] && printf 'until_exists %q || fail %q\n' "$link" "$where: no $link"
       else
-        printf '( %s ) >"$WORK/out.%d" 2>&1; rc=$?\n' "$run" "$n"
+        printf '{ %s\n} >"$WORK/out.%d" 2>&1; rc=$?\n' "$run" "$n"
         printf 'if [ $rc -ne 0 ]; then fail "exit $rc:" %q; sed "s/^/    /" "$WORK/out.%d" | tail -5 >&2; fi\n' \
           "$where: $cmd" "$n"
         printf '[ -e %q ] && { check_quoted "$WORK/out.%d" %q || fail %q; }\n' "$q" "$n" "$q" "$where: output differs"

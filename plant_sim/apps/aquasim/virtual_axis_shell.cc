@@ -170,20 +170,21 @@ std::vector<std::string> ControlFile::poll(std::int64_t next_tick, plant_sim::Fa
     partial_.erase(0, nl + 1);
     while (!line.empty() && (line.back() == ' ' || line.back() == '\r')) line.pop_back();
     if (line.empty() || line[0] == '#') continue;
-    // KIND[:PARAM] is --fault's KIND@T[:PARAM] with T = the next tick.
+    // KIND[:PARAM] is --fault's KIND@T[:PARAM] with T = 0; either way T
+    // counts from the next tick.
     const std::size_t colon = line.find(':');
-    const double t_s = static_cast<double>(next_tick) * core::kControlPeriodS;
-    char at[48];
-    std::snprintf(at, sizeof at, "@%.17g", t_s);
-    const std::string spec_text = colon == std::string::npos
-                                      ? line + at
-                                      : line.substr(0, colon) + at + line.substr(colon);
+    const bool timed = line.find('@') != std::string::npos;
+    const std::string spec_text = timed ? line
+                                  : colon == std::string::npos ? line + "@0"
+                                                               : line.substr(0, colon) + "@0" + line.substr(colon);
     std::string why;
-    std::optional<plant_sim::FaultSpec> spec = plant_sim::parse_fault(spec_text, 1e12, why);
+    std::optional<plant_sim::FaultSpec> spec = plant_sim::parse_fault(spec_text, 3600.0, why);
     if (!spec) {
       notes.push_back("control file: '" + line + "' ignored: " + why);
       continue;
     }
+    // Whole ticks from now: the delay's own ticks plus the next tick.
+    spec->t_s = static_cast<double>(spec->tick() + next_tick) * core::kControlPeriodS;
     faults.add(*spec);
     notes.push_back("control file: " + line + " injected at tick " + std::to_string(spec->tick()));
   }

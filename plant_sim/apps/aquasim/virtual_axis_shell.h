@@ -97,8 +97,9 @@ class Lateness {
 };
 
 /// `--control FILE`: lines appended to FILE while the axis runs inject a
-/// plant-side fault at the next tick: `KIND[:PARAM]`, the kinds and
-/// parameters of `--fault` (without the @T: now). Read every 10 ticks;
+/// plant-side fault: `KIND[:PARAM]` at the next tick, or `KIND@T[:PARAM]`
+/// T seconds of axis time after it (the kinds and parameters of
+/// `--fault`; T up to 3600 s). Read every 10 ticks;
 /// lines present when the axis starts are skipped (an old session's). A
 /// bad line is reported on stderr and ignored: the axis keeps running.
 class ControlFile {
