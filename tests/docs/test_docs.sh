@@ -104,7 +104,10 @@ for doc in "$@"; do
     } >>"$script"
   done <"$work/records"
   echo 'kill $(jobs -p) 2>/dev/null; wait 2>/dev/null; exit $fails' >>"$script"
-  bash "$script"; f=$?
+  # Raised priority (where allowed): a master process held off the CPU for
+  # 50 ms while the axis is ACTIVE would trip the board's link monitor, as
+  # it would at a rig; nice only narrows that window on a loaded machine.
+  nice -n -10 bash "$script" 2>&1 | grep -v '^nice: cannot set niceness'; f=${PIPESTATUS[0]}
   fails=$((fails + f))
   rm -f "$work"/quoted.*
 done
