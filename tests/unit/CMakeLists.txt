@@ -32,3 +32,6 @@ aquaservo_add_test(test_stability LABELS unit SOURCES test_stability.cc LIBS aqu
 # Fuzz: >= 1e6 random and mutated frames through the application (label fuzz).
 aquaservo_add_test(test_fuzz_frames LABELS fuzz SOURCES test_fuzz_frames.cc LIBS aquaservo_app)
 aquaservo_add_test(test_trace_capture LABELS unit SOURCES test_trace_capture.cc LIBS aquaservo_app)
+# The virtual axis's flash file under the A/B storage, killed after every operation (issue 19).
+aquaservo_add_test(test_file_param_flash LABELS unit SOURCES test_file_param_flash.cc
+  LIBS aquaservo_params aquaservo_hal_virtual_axis)
