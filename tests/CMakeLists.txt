@@ -38,11 +38,15 @@ set_tests_properties(test_run_summary PROPERTIES LABELS "sil" TIMEOUT 120)
 add_test(NAME test_virtual_axis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_virtual_axis.sh $<TARGET_FILE:aquasim>)
 set_tests_properties(test_virtual_axis PROPERTIES LABELS "sil" TIMEOUT 120)
 # Docs as tests (issue 19): every command line of README.md and docs/*.md,
-# in document order; board lines on a real-time virtual axis, QEMU/STM32
-# lines only when that build exists. About 45 s here without the QEMU lines.
+# in document order; board lines on a real-time virtual axis; the lines
+# needing the QEMU/STM32 images in test_docs_images. About 45 s here.
 add_test(NAME test_docs COMMAND bash ${PROJECT_SOURCE_DIR}/tests/docs/test_docs.sh ${PROJECT_SOURCE_DIR}
   ${CMAKE_BINARY_DIR})
 set_tests_properties(test_docs PROPERTIES LABELS "docs" TIMEOUT 300)
+# The same with the lines that need the QEMU/STM32 images (where built).
+add_test(NAME test_docs_images COMMAND bash ${PROJECT_SOURCE_DIR}/tests/docs/test_docs.sh --with-images
+  ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(test_docs_images PROPERTIES LABELS "target" TIMEOUT 900)
 # Flag tables against their own help and validation (both tools).
 aquaservo_add_test(test_flag_tables LABELS unit SOURCES cli/test_flag_tables.cc
   LIBS aquasim_commands aquabench_commands)

@@ -5,7 +5,13 @@
 # or comments), each quoted line must be a line of what it printed ("…"
 # stands for any text). doc_commands.awk says what a command line is.
 #
-#   test_docs.sh SOURCE_DIR HOST_BUILD_DIR [DOC...]   (default: README.md docs/*.md)
+#   test_docs.sh [--with-images] SOURCE_DIR HOST_BUILD_DIR [DOC...]   (default: README.md docs/*.md)
+#
+# Without --with-images (ctest test_docs, label docs, about 45 s here) the
+# lines that need the QEMU or STM32 image are not run; with it (ctest
+# test_docs_images, label target) they run too, where that build exists:
+# a PIL run on QEMU costs 10-20 s on this loaded 2-core machine, so they
+# are the target label's, like the other QEMU tests.
 #
 # Where they run: a scratch directory with a copy of README.md and docs/
 # (commands that regenerate a committed figure write the copy) and
@@ -21,8 +27,10 @@
 # or STM32 image when that build does not exist; build commands (cmake,
 # bash tests/run_all.sh: this test runs inside that build). Shortened, each
 # reported: `aquabench montecarlo --plants 10000` (2 min) runs 100 plants,
-# `aquabench jitter` 1 s instead of 10 s.
+# `aquabench jitter` 1 s instead of 10 s, `identify-run --pil` 0.5 s.
 set -u
+images=0
+[ "${1:-}" = --with-images ] && { images=1; shift; }
 src="$1"; build="$2"; shift 2
 [ $# -gt 0 ] || set -- README.md $(cd "$src" && ls docs/*.md)
 work=$(mktemp -d)
@@ -74,12 +82,22 @@ for doc in "$@"; do
     fi
     n=$((n + 1))
     if [[ "$cmd" == *" [--"* ]]; then echo "skip $where (a synopsis): $cmd"; skipped=$((skipped + 1)); continue; fi
-    img=$(grep -oE 'build/(qemu-m4f|cortex-m4f|cortex-m4f-ssi)/bin/[A-Za-z0-9_]+\.elf' <<<"$cmd" | head -1)
-    if [ -n "$img" ] && [ ! -e "$work/$img" ]; then
-      echo "skip $where (needs $img, not built): $cmd"; skipped=$((skipped + 1)); continue
+    imgs=$(grep -oE 'build/(qemu-m4f|cortex-m4f|cortex-m4f-ssi)/bin/[A-Za-z0-9_]+\.elf' <<<"$cmd")
+    if [ -n "$imgs" ] && [ $images -eq 0 ]; then
+      echo "skip $where (needs an image: test_docs_images runs it): $cmd"; skipped=$((skipped + 1)); continue
+    fi
+    missing=""
+    for img in $imgs; do [ -e "$work/$img" ] || missing="$missing $img"; done
+    if [ -n "$missing" ]; then
+      echo "skip $where (needs$missing, not built): $cmd"; skipped=$((skipped + 1)); continue
     fi
     run="$cmd"
     run=${run//--plants 10000/--plants 100}
+    # The identification experiment on the QEMU image: 0.5 s of it (20 s,
+    # its default, is 5 minutes of QEMU here).
+    if [[ "$run" == *"identify-run --pil"* ]]; then
+      run=$(sed -E 's/--duration [0-9.]+//' <<<"$run"); run="$run --duration 0.5"
+    fi
     if [[ "$run" == *"aquabench jitter"* ]]; then
       run=$(sed -E 's/--seconds [0-9]+//' <<<"$run"); run="$run --seconds 1"
     fi
