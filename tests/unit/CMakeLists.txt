@@ -38,3 +38,6 @@ aquaservo_add_test(test_fixed LABELS unit SOURCES test_fixed.cc LIBS aquaservo_c
 aquaservo_add_test(test_fixed_range LABELS unit SOURCES test_fixed_range.cc LIBS aquaservo_loop)
 # Issue 20: the motion generator in fixed point against double.
 aquaservo_add_test(test_motion_fixed LABELS unit SOURCES test_motion_fixed.cc LIBS aquaservo_loop)
+# The virtual axis's flash file under the A/B storage, killed after every operation (issue 19).
+aquaservo_add_test(test_file_param_flash LABELS unit SOURCES test_file_param_flash.cc
+  LIBS aquaservo_params aquaservo_hal_virtual_axis)

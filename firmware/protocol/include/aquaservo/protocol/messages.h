@@ -40,7 +40,12 @@ enum class Status : std::uint8_t {
 };
 
 /// Board identities reported in kHelloReply.
-enum class BoardId : std::uint8_t { kQemuMps2An386 = 1, kStm32f407 = 2, kQemuMicrobit = 3 };
+enum class BoardId : std::uint8_t {
+  kQemuMps2An386 = 1,
+  kStm32f407 = 2,
+  kQemuMicrobit = 3,  ///< the Cortex-M0 image on QEMU's -M microbit (nRF51822)
+  kVirtualAxis = 4,   ///< `aquasim virtual-axis`: the application on the host against the plant simulator
+};
 
 /// Host -> target: who is there? Empty payload.
 struct Hello {};
