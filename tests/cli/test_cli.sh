@@ -423,5 +423,21 @@ doc="$(dirname "$0")/../../docs/commissioning.md"
 sed -n '/^<!-- BEGIN aquasim params --reference -->$/,/^<!-- END aquasim params --reference -->$/p' "$doc" \
   | sed '1d;$d' | cmp -s - <("$sim" params --reference) || fail "docs/commissioning.md reference table is stale"
 
+# Issue 20: --arithmetic. A design beyond the fixed-point format is a usage
+# error (no CSV written), PIL with fixed/double too; fixed and double runs
+# differ from float and from each other, and name their arithmetic.
+expect_usage_error "^aquasim run: error: --arithmetic fixed: this design's signal bounds exceed the Q22.41 format" \
+  run --arithmetic fixed --observer kalman --noise-std 1e-9 --disturbance 10 --csv "$work/fx_refused.csv"
+[ -e "$work/fx_refused.csv" ] && fail "a refused fixed-point run wrote its CSV"
+expect_usage_error "^aquasim run: error: --arithmetic fixed|double: SIL only" \
+  run --arithmetic double --pil "$work/fake.elf" --csv "$csv"
+for a in float fixed double; do
+  "$sim" run --arithmetic "$a" --csv "$work/ar_$a.csv" >/dev/null 2>&1 || fail "--arithmetic $a failed"
+done
+cmp -s "$work/ar_float.csv" "$work/ar_fixed.csv" && fail "--arithmetic fixed gives the float trace"
+cmp -s "$work/ar_fixed.csv" "$work/ar_double.csv" && fail "--arithmetic fixed gives the double trace"
+"$sim" run --arithmetic fixed --json - 2>/dev/null | grep -q '"arithmetic": "fixed"' || fail "JSON lacks the arithmetic"
+"$sim" design --arithmetic fixed | grep -q '^fixed point: every design fits the format$' || fail "design --arithmetic fixed"
+
 echo "test_cli: $fails failed"
 [ "$fails" -eq 0 ]

@@ -147,8 +147,9 @@ cli::Command run_command(RunOptions& o) {
       cli::integer("--seed", "N", "", conv.seed, 0, UINT64_MAX, "seed of the sensor noise (logged)"),
       converter_bits("--dac-bits", conv.dac_bits, "valve DAC resolution over +-10 V"),
       cli::choice("--arithmetic", o.spec.arithmetic, {"float", "fixed", "double"},
-                  "the loop's scalar: float (the M4F image), fixed (Q22.41 integer, FPU-less cores; "
-                  "docs/design.md), double (the host reference)"),
+                  "the loop's scalar: float (the M4F image), fixed (Q" + std::to_string(loop::kStepIntegerBits) + "." +
+                      std::to_string(loop::kStepFractionBits) +
+                      " integer, FPU-less cores; docs/design.md), double (the host reference)"),
       cli::option("--supervise", o.spec.supervised,
                   "run the device state machine and monitors (docs/supervisor.md); the master requests ACTIVE"),
       fault_flag(o),

@@ -91,6 +91,16 @@ std::string faults_json(const RunOptions& o) {
   return j + "]";
 }
 
+// --arithmetic as given on the command line.
+const char* arithmetic_name(plant_sim::Arithmetic a) {
+  switch (a) {
+    case plant_sim::Arithmetic::kFixed: return "fixed";
+    case plant_sim::Arithmetic::kDouble: return "double";
+    case plant_sim::Arithmetic::kFloat: break;
+  }
+  return "float";
+}
+
 }  // namespace
 
 std::string run_settings_json(const RunOptions& o) {
@@ -126,6 +136,7 @@ std::string run_settings_json(const RunOptions& o) {
        ", \"unstable_largest_eigenvalue\": " + (o.unstable_radius > 0.0 ? shortest(o.unstable_radius) : kNull) +
        ", \"target\": \"" + (!o.pil_elf.empty() ? "qemu" : !o.serial_device.empty() ? "serial" : "sil") + "\"" +
        ", \"target_path\": " + (!o.pil_elf.empty() ? quoted(o.pil_elf) : !o.serial_device.empty() ? quoted(o.serial_device) : kNull) +
+       ", \"arithmetic\": \"" + arithmetic_name(o.spec.arithmetic) + "\"" +
        sensor_json(o) + "}";
   return j;
 }
