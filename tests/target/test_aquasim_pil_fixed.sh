@@ -24,11 +24,12 @@ same() {
   check "[ $? -eq 0 ]"
   "$aquasim" run "$@" --arithmetic fixed --pil "$elf" --csv "$tmp/pil.csv" >"$tmp/pil.txt"
   check "[ $? -eq 0 ]"
-  check "cmp -s '$tmp/sil.csv' '$tmp/pil.csv'"
+  local same=identical
+  cmp -s "$tmp/sil.csv" "$tmp/pil.csv" || { same=DIFFERENT; echo "FAILED: $name: the CSVs differ"; fail=1; }
   local rows
   rows=$(wc -l <"$tmp/pil.csv")
   check "[ $rows -ge 602 ]"  # header + at least ticks 0..600
-  echo "$name: $((rows - 1)) ticks, CSV identical; $(tail -1 "$tmp/pil.txt")"
+  echo "$name: $((rows - 1)) ticks, CSV $same; $(tail -1 "$tmp/pil.txt")"
   rm -f "$tmp/sil.csv" "$tmp/pil.csv"
 }
 

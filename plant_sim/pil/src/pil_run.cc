@@ -7,6 +7,7 @@
 
 #include "aquaservo/core/model.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/loop/fixed_step.h"
 #include "aquaservo/motion/generator.h"
 #include "aquaservo/plant_sim/pil_image.h"
 #include "aquaservo/plant_sim/pil_supervised.h"
@@ -146,11 +147,21 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   }
   // The target runs the generator; this copy of the same code, fed the
   // same moves, gives the trace its reference column (it does not cross
-  // the link). The CSV then equals the SIL run's byte for byte.
+  // the link). The CSV then equals the SIL run's byte for byte. A
+  // fixed-point image runs GeneratorT<StepFixed>, paced by the position in
+  // StepFixed as ControlLoop::measure() converts the code (offset + code x
+  // metres per count, both scalings taken into T from float), its
+  // reference reported through double as ControlLoop::reference() does.
+  const bool fixed = image_arithmetic == Arithmetic::kFixed;
   motion::Generator reference(cfg.setpoint_m);
+  motion::GeneratorT<loop::StepFixed> reference_fixed(cfg.setpoint_m);
+  const auto to_fixed = [](float x) { return core::scalar_from<loop::StepFixed>(static_cast<double>(x)); };
+  const loop::StepFixed offset_fixed = to_fixed(adc.offset_m), scale_fixed = to_fixed(adc.metres_per_count);
+  const auto to_float = [](loop::StepFixed x) { return static_cast<float>(core::scalar_to_double(x)); };
   const auto start_move = [&](float target_m) {
     if (!session.move_to({target_m, sp.limits})) return false;
     reference.move_to(target_m, sp.limits);
+    reference_fixed.move_to(target_m, sp.limits);
     return true;
   };
   if (sp.kind == SetpointKind::kMove && !start_move(static_cast<float>(sp.target_m))) {
@@ -188,7 +199,12 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
     // float here keeps this replica's reference the target's.
     const float y = hal::counts_to_metres(s.position_code, adc);
     core::Reference<float> ref{cfg.setpoint_m, 0.0f, 0.0f, 0.0f};
-    if (sp.kind == SetpointKind::kMove) ref = reference.step(y);
+    if (sp.kind == SetpointKind::kMove && !fixed) ref = reference.step(y);
+    if (sp.kind == SetpointKind::kMove && fixed) {
+      const core::Reference<loop::StepFixed>& r =
+          reference_fixed.step(offset_fixed + scale_fixed.times(s.position_code));
+      ref = {to_float(r.position_m), to_float(r.velocity_mps), to_float(r.accel_mps2), to_float(r.jerk_mps3)};
+    }
     row.r_m = static_cast<double>(ref.position_m);
     row.r_v = static_cast<double>(ref.velocity_mps);
     row.r_a = static_cast<double>(ref.accel_mps2);
