@@ -1,6 +1,7 @@
 // Issue 20: the fixed-point loop (loop::StepFixed) against the loop over
 // double on the paper's short and long steps, the Kalman run at 5 um noise
-// and the profiled moves of the motion tests. At every tick the plant
+// and the profiled moves of the motion tests, plus the measured estimator
+// and a parameter set's integral trim (the shell's other T paths). At every tick the plant
 // position may differ by at most 1 um and the valve command by at most
 // 2 mV (float itself is 5.9 mV off double on the short step: the observer
 // amplifies one float ulp of innovation). Plus golden hashes of the fixed
@@ -10,6 +11,7 @@
 #include <cstdio>
 
 #include "check.h"
+#include "aquaservo/plant_sim/sil_run.h"
 #include "sil_helpers.h"
 
 using namespace aquaservo;
@@ -50,6 +52,20 @@ RunSpec move(double start_m, double target_m, double seconds) {
   return s;
 }
 
+// A parameter set with the outer loop's integral trim (5 rad/s) on a
+// plant 20 % slower than designed for, so the trim has work to do.
+RunSpec integral_trim() {
+  RunSpec r;
+  r.scenario = plant_sim::Scenario::kLong;
+  r.ticks = 1000;
+  params::ParamSet set{};
+  set.design_integral_rad_s = 5.0;
+  r.axis = set;
+  r.scales.kqa = 0.8;
+  r.converters = plant_sim::converters_of(r);
+  return r;
+}
+
 plant_sim::Trace run_as(RunSpec s, Arithmetic a) {
   s.arithmetic = a;
   return plant_sim::run_sil(s);
@@ -66,6 +82,8 @@ int main() {
       {"short move", move(0.275, 0.280, 0.6), 0x95394b6047c614b2ull},
       {"long move", move(0.250, 0.280, 0.6), 0x38abb97603e22222ull},
       {"50 mm move", move(0.250, 0.300, 1.5), 0x5afdb2c25d80c12bull},
+      {"long/measured", step(plant_sim::Scenario::kLong, core::Estimator::kMeasured), 0x3ec40053f98164c5ull},
+      {"long/integral trim", integral_trim(), 0xe2e6bb23352e7976ull},
   };
   double worst_float_u = 0.0;
   for (const Case& c : cases) {

@@ -158,6 +158,35 @@ void test_values() {
   static_assert((Q(2) * Q(0.25)).raw() == Q(0.5).raw(), "constexpr arithmetic");
 }
 
+// Float interface conversions in integer operations: from a float exactly
+// as from its double (every float is a double), to the float nearest (as
+// the double-to-float conversion of the exact value, which the value's 64
+// bits hold exactly in a double only up to 2^53: checked on values that do
+// and on a random set against a long double reference).
+void test_float_conversions() {
+  using Q = Fixed<41>;
+  Lcg g{99};
+  int from_mismatch = 0, to_mismatch = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const auto bits = static_cast<std::uint32_t>(g.next() >> 32);
+    float x = 0;
+    __builtin_memcpy(&x, &bits, 4);
+    if (x != x) continue;  // NaN: 0 by both (checked below)
+    if (Q::from_float(x).raw() != Q(static_cast<double>(x)).raw()) ++from_mismatch;
+    const Q v = Q::from_raw(g.operand(1 + static_cast<int>(g.next() % 63)));
+    const float want = static_cast<float>(static_cast<long double>(v.raw()) / static_cast<long double>(1ull << 41));
+    if (v.to_float() != want) ++to_mismatch;
+  }
+  CHECK(from_mismatch == 0);
+  CHECK(to_mismatch == 0);
+  CHECK(Q::from_float(__builtin_nanf("")).raw() == 0);
+  CHECK(Q::from_float(__builtin_inff()).raw() == kMax);
+  CHECK(Q::from_float(-__builtin_inff()).raw() == -kMax);
+  CHECK(Q::from_float(1e-30f).raw() == 0);
+  CHECK(Q::from_float(0.28f).to_float() == 0.28f);  // a float survives the round trip
+  CHECK(Q(0.0).to_float() == 0.0f);
+}
+
 }  // namespace
 
 int main() {
@@ -166,5 +195,6 @@ int main() {
   test_saturate();
   test_accumulate();
   test_values();
+  test_float_conversions();
   return test::finish("test_fixed");
 }

@@ -15,6 +15,7 @@
 // same way; to_double() is for host reports only, never in a tick.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 
 #include "aquaservo/core/scalar.h"
@@ -91,6 +92,57 @@ constexpr std::int64_t fixed_raw_from_double(double x, int f) {
   return v < 0.0 ? -m : m;
 }
 
+/// The IEEE-754 binary32 value with bits b as raw / 2^f (0 < f < 63):
+/// integer operations only (a float arriving from a float interface, on a
+/// core with no FPU). Exact when it fits; finer bits rounded half away
+/// from zero like fixed_raw_from_double(); saturated; NaN gives 0.
+constexpr std::int64_t fixed_raw_from_float_bits(std::uint32_t b, int f) {
+  const bool negative = (b >> 31) != 0;
+  const int exp = static_cast<int>((b >> 23) & 0xffu);
+  const std::uint32_t frac = b & 0x7fffffu;
+  if (exp == 0xff) return frac != 0 ? 0 : (negative ? -kFixedMaxRaw : kFixedMaxRaw);
+  // value = m 2^e with m < 2^24; raw = m 2^(e + f).
+  const std::uint64_t m = exp == 0 ? frac : (frac | 0x800000u);
+  const int shift = (exp == 0 ? -149 : exp - 150) + f;
+  std::uint64_t mag = 0;
+  if (shift >= 0) {
+    if (m != 0 && shift > 63 - 24) {  // m 2^shift may pass 2^63: check exactly
+      if (shift >= 63 || (m >> (63 - shift)) != 0) return negative ? -kFixedMaxRaw : kFixedMaxRaw;
+    }
+    mag = m << shift;
+  } else if (-shift < 40) {
+    mag = (m + (std::uint64_t{1} << (-shift - 1))) >> -shift;
+  }
+  const std::int64_t r = static_cast<std::int64_t>(mag > static_cast<std::uint64_t>(kFixedMaxRaw) ? kFixedMaxRaw : mag);
+  return negative ? -r : r;
+}
+
+/// Bits of the binary32 nearest raw / 2^f (ties to even, as a float
+/// conversion rounds): integer operations only.
+constexpr std::uint32_t fixed_raw_to_float_bits(std::int64_t raw, int f) {
+  const std::uint32_t sign = raw < 0 ? 0x80000000u : 0u;
+  std::uint64_t mag = raw < 0 ? 0u - static_cast<std::uint64_t>(raw) : static_cast<std::uint64_t>(raw);
+  if (mag == 0) return sign;
+  int n = 64 - std::countl_zero(mag);  // bit length, 1..64
+  std::uint64_t m = 0;
+  if (n > 24) {
+    const int sh = n - 24;
+    m = mag >> sh;
+    const std::uint64_t rem = mag & ((std::uint64_t{1} << sh) - 1u), half = std::uint64_t{1} << (sh - 1);
+    if (rem > half || (rem == half && (m & 1u) != 0)) ++m;
+    if (m == (std::uint64_t{1} << 24)) {
+      m >>= 1;
+      ++n;
+    }
+  } else {
+    m = mag << (24 - n);
+  }
+  // value = m 2^(n - 24 - f), m in [2^23, 2^24): exponent n - 1 - f, always
+  // normal for 0 < f < 63 and a 64-bit raw.
+  const auto biased = static_cast<std::uint32_t>(n - 1 - f + 127);
+  return sign | (biased << 23) | (static_cast<std::uint32_t>(m) & 0x7fffffu);
+}
+
 /// Signed Q(63-F).F fixed-point value; see the file comment for the
 /// arithmetic. A plain 8-byte aggregate-like value: safe to copy from an
 /// interrupt, no heap, no float op in any operator.
@@ -117,6 +169,11 @@ class Fixed {
     v.raw_ = r < -kFixedMaxRaw ? -kFixedMaxRaw : r;
     return v;
   }
+  /// The float x exactly when it fits (integer operations only: a
+  /// float-interface value reaching the tick of an FPU-less core).
+  static constexpr Fixed from_float(float x) { return from_raw(fixed_raw_from_float_bits(std::bit_cast<std::uint32_t>(x), F)); }
+  /// The nearest float, ties to even (integer operations only).
+  constexpr float to_float() const { return std::bit_cast<float>(fixed_raw_to_float_bits(raw_, F)); }
   /// The raw integer, value x 2^F.
   constexpr std::int64_t raw() const { return raw_; }
   /// The value as a double: host reports and tests only, never in a tick.
@@ -172,6 +229,10 @@ struct ScalarTraits<Fixed<F>> {
   static constexpr Fixed<F> from_double(double x) { return Fixed<F>(x); }
   /// The value as a double (host reports only).
   static constexpr double to_double(Fixed<F> x) { return x.to_double(); }
+  /// A float-interface value, exactly, in integer operations.
+  static constexpr Fixed<F> from_float(float x) { return Fixed<F>::from_float(x); }
+  /// The nearest float, in integer operations.
+  static constexpr float to_float(Fixed<F> x) { return x.to_float(); }
 };
 
 }  // namespace aquaservo::core

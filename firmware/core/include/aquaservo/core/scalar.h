@@ -16,6 +16,10 @@ struct ScalarTraits {
   static constexpr T from_double(double x) { return static_cast<T>(x); }
   /// The value as a double, for host reports (exact for float).
   static constexpr double to_double(T x) { return static_cast<double>(x); }
+  /// A float-interface value in T (a setpoint, a rate sample).
+  static constexpr T from_float(float x) { return static_cast<T>(x); }
+  /// The value for a float interface (the supervisor's inputs, reports).
+  static constexpr float to_float(T x) { return static_cast<float>(x); }
 };
 
 /// Shorthand for ScalarTraits<T>::from_double.
@@ -28,6 +32,18 @@ constexpr T scalar_from(double x) {
 template <class T>
 constexpr double scalar_to_double(T x) {
   return ScalarTraits<T>::to_double(x);
+}
+
+/// Shorthand for ScalarTraits<T>::from_float.
+template <class T>
+constexpr T scalar_from_float(float x) {
+  return ScalarTraits<T>::from_float(x);
+}
+
+/// Shorthand for ScalarTraits<T>::to_float.
+template <class T>
+constexpr float scalar_to_float(T x) {
+  return ScalarTraits<T>::to_float(x);
 }
 
 /// Clamps x into [-limit, limit]. A NaN (which only corrupted state could

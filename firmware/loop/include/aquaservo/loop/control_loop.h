@@ -5,6 +5,7 @@
 // backend's named scalings, and owns the valve-enable and watchdog policy.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 #include <type_traits>
 
@@ -253,7 +254,7 @@ class ControlLoop {
         in.move_reference_m = to_float(generator_.reference().position_m);
       } else {
         if (mode_ != Mode::kSetpoint) set_mode_setpoint(out.setpoint_m);  // HOLD, a new setpoint
-        controller_.set_setpoint(to_t(trimmed(out.setpoint_m)));
+        controller_.set_setpoint(trim(out.setpoint_m));
         last_ = controller_.step(measurement_);
       }
       in.valve_v = to_float(last_.valve_v);
@@ -384,6 +385,7 @@ class ControlLoop {
     setpoint_m_ = cfg.setpoint_m;
     fault_ = Fault::kNone;
     trim_m_ = 0.0f;
+    trim_t_ = T(0);
     return err;
   }
 
@@ -415,7 +417,7 @@ class ControlLoop {
     }
     switch (mode_) {
       case Mode::kSetpoint:
-        if (integral_on_) controller_.set_setpoint(to_t(trimmed(setpoint_m_)));
+        if (integral_on_) controller_.set_setpoint(trim(setpoint_m_));
         last_ = controller_.step(measurement_);
         break;
       case Mode::kProfiled: last_ = controller_.step(measurement_, generator_.step(measurement_.position_m)); break;
@@ -481,9 +483,8 @@ class ControlLoop {
   }
 
   // float <-> T at the float interface (identity for float).
-  static constexpr T to_t(float x) {
-    if constexpr (kFloat) return x; else return core::scalar_from<T>(static_cast<double>(x));
-  }
+  // (For Fixed both are integer operations: fixed.h.)
+  static constexpr T to_t(float x) { return core::scalar_from_float<T>(x); }
   static core::Reference<T> to_t(const core::Reference<float>& r) {
     if constexpr (kFloat) {
       return r;
@@ -491,9 +492,7 @@ class ControlLoop {
       return {to_t(r.position_m), to_t(r.velocity_mps), to_t(r.accel_mps2), to_t(r.jerk_mps3)};
     }
   }
-  static constexpr float to_float(T x) {
-    if constexpr (kFloat) return x; else return static_cast<float>(core::scalar_to_double(x));
-  }
+  static constexpr float to_float(T x) { return core::scalar_to_float(x); }
   float position_float() const { return to_float(measurement_.position_m); }
   // The streamed reference in T (converted when it arrives, not per tick).
   const core::Reference<T>& streamed_ref() const {
@@ -517,9 +516,28 @@ class ControlLoop {
       sign_t_ = to_t(axis_.valve_sign);
       extend_t_ = to_t(axis_.valve_extend_scale);
       retract_t_ = to_t(axis_.valve_retract_scale);
+      integral_t_ = to_t(axis_.integral_per_tick);
+      band_t_ = to_t(axis_.integral_band_m);
+      limit_t_ = to_t(axis_.integral_limit_m);
     }
   }
 
+
+  // The setpoint the controller gets in T: trimmed() for float; the same
+  // rule in T otherwise.
+  T trim(float r_m) {
+    if constexpr (kFloat) {
+      return trimmed(r_m);
+    } else {
+      const T r = to_t(r_m);
+      if (!integral_on_) return r;
+      const T e = r - measurement_.position_m;
+      if (e < band_t_ && e > -band_t_) trim_t_ = trim_t_ + integral_t_ * e;
+      if (trim_t_ > limit_t_) trim_t_ = limit_t_;
+      if (trim_t_ < -limit_t_) trim_t_ = -limit_t_;
+      return r + trim_t_;
+    }
+  }
 
   // The setpoint the controller gets: r itself, or r + the integral trim.
   float trimmed(float r_m) {
@@ -556,10 +574,21 @@ class ControlLoop {
     if (!hal::code_valid(s.position_code, adc_)) return Fault::kPositionRange;
     if (estimator_ != core::Estimator::kMeasured) return Fault::kNone;
     if (!s.rates_valid) return Fault::kRatesMissing;
-    if (!core::in_range(s.velocity_mps, -kMaxSensedVelocityMps, kMaxSensedVelocityMps) ||
-        !core::in_range(s.accel_mps2, -kMaxSensedAccelMps2, kMaxSensedAccelMps2))
+    if constexpr (kFloat) {
+      if (!core::in_range(s.velocity_mps, -kMaxSensedVelocityMps, kMaxSensedVelocityMps) ||
+          !core::in_range(s.accel_mps2, -kMaxSensedAccelMps2, kMaxSensedAccelMps2))
+        return Fault::kRatesInvalid;
+    } else if (!within(s.velocity_mps, kMaxSensedVelocityMps) || !within(s.accel_mps2, kMaxSensedAccelMps2)) {
       return Fault::kRatesInvalid;
+    }
     return Fault::kNone;
+  }
+
+  // |x| <= m for a finite m > 0 from the bits alone (integer operations, no
+  // FPU): the magnitudes order as their bits with the sign shifted out, and
+  // NaN lies above infinity, so it fails as in_range() fails it.
+  static constexpr bool within(float x, float m) {
+    return (std::bit_cast<std::uint32_t>(x) << 1) <= (std::bit_cast<std::uint32_t>(m) << 1);
   }
 
   void hold_safe(Fault f) {
@@ -593,6 +622,7 @@ class ControlLoop {
   // T copies of the scalings (set_scalings(); unused for float).
   T metres_per_count_t_{}, offset_t_{}, counts_per_volt_t_{}, sign_t_{}, extend_t_{}, retract_t_{};
   int cpv_shift_ = 0;  // Fixed: counts_per_volt_t_ = counts_per_volt / 2^cpv_shift_
+  T integral_t_{}, band_t_{}, limit_t_{}, trim_t_{};  // the integral trim in T (unused for float)
   std::int32_t valve_code_ = 0;
   std::uint32_t last_compute_stamps_ = 0;  // backend timestamp() units
   timing::TimingRecorder timing_{period_stamps_};

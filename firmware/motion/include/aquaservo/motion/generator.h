@@ -142,9 +142,7 @@ class GeneratorT {
   constexpr T direction() const {
     if constexpr (kFloat) return plan_.direction; else return tp_.direction;
   }
-  static constexpr float to_float(T x) {
-    if constexpr (kFloat) return x; else return static_cast<float>(core::scalar_to_double(x));
-  }
+  static constexpr float to_float(T x) { return core::scalar_to_float(x); }
 
 
   // The tick: kPaced, measured_m paces the cruise; otherwise it never

@@ -15,10 +15,11 @@
 
 namespace aquaservo::motion {
 
-/// A float constant of the tick in T: for float the constant itself.
+/// A float constant of the tick in T: for float the constant itself
+/// (for Fixed: exact, integer operations: hold() may run in the tick).
 template <class T>
 constexpr T tick_constant(float x) {
-  return core::scalar_from<T>(static_cast<double>(x));
+  return core::scalar_from_float<T>(x);
 }
 
 /// A plan segment in the tick's scalar T (Segment's fields, same names).
