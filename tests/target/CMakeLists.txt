@@ -146,3 +146,9 @@ set_tests_properties(test_telemetry_liar PROPERTIES LABELS target TIMEOUT 120)
 add_test(NAME test_motion_cost_qemu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_cost.sh 80)
 set_tests_properties(test_motion_cost_qemu PROPERTIES LABELS target TIMEOUT 300
                      FIXTURES_REQUIRED target_images)
+
+# aquasim virtual-axis --image: the QEMU image as a virtual axis (issue 19).
+add_test(NAME test_virtual_axis_image
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/test_virtual_axis_image.sh $<TARGET_FILE:aquasim> ${qemu_elf})
+set_tests_properties(test_virtual_axis_image PROPERTIES LABELS target TIMEOUT 120
+                     FIXTURES_REQUIRED target_images)

@@ -25,6 +25,7 @@
 #include "aquaservo/realtime/rt_setup.h"
 #include "commands.h"
 #include "run_options.h"
+#include "target_flags.h"
 #include "virtual_axis_options.h"
 #include "virtual_axis_shell.h"
 
@@ -72,6 +73,28 @@ std::string status_text(const App& app, std::int64_t tick) {
   return line;
 }
 
+// The --image axis: the same shell around the QEMU image (no flash file:
+// the image's parameter flash is its emulated region, lost with QEMU).
+int image_axis(const VirtualAxisOptions& o, plant_sim::PlantModel& plant, plant_sim::FaultInjector& faults,
+               const plant_sim::ConverterOptions& conv, const VirtualPty& pty, LinkSymlink& link,
+               ControlFile& control) {
+  std::printf("virtual axis (QEMU image %s) on %s%s%s\n", o.image.c_str(), pty.path().c_str(),
+              o.link_path.empty() ? "" : " (link ", o.link_path.empty() ? "" : (o.link_path + ")").c_str());
+  std::fflush(stdout);
+  const Pacer pacer(o.speed);
+  Lateness late;
+  std::string err;
+  const auto end_tick = static_cast<std::int64_t>(std::llround(o.duration_s / core::kControlPeriodS));
+  const std::int64_t ticks = run_image_axis(o.image, plant, faults, conv, pty.fd(), pacer, late, control, end_tick, err);
+  link.remove();
+  if (!err.empty()) {
+    std::fprintf(stderr, "aquasim virtual-axis: %s\n", err.c_str());
+    return 1;
+  }
+  std::printf("virtual axis stopped at tick %lld: QEMU stopped\n", static_cast<long long>(ticks));
+  return 0;
+}
+
 }  // namespace
 
 cli::Command virtual_axis_command(VirtualAxisOptions& o) {
@@ -98,6 +121,8 @@ cli::Command virtual_axis_command(VirtualAxisOptions& o) {
                             "append KIND[:PARAM] lines to inject a plant-side fault at the next tick"));
   flags.push_back(cli::integer("--priority", "P", "", o.priority, 0, 99,
                                "SCHED_FIFO priority of the tick thread when paced at --speed <= 10 (0: none)"));
+  flags.push_back(pil_flag(o.image, "run the firmware on this QEMU image (plant on the host) instead of on the host"));
+  flags.back().name = "--image";
   flags.push_back(cli::option("--lateness", o.lateness,
                               "at exit, print the ticks' lateness against the wall clock (p50, p99, max)"));
   return {"aquasim virtual-axis",
@@ -124,6 +149,8 @@ int cmd_virtual_axis(int argc, char** argv) {
   plant->reset_at_rest(o.position_m);
   plant_sim::FaultInjector faults(spec.faults, plant_sim::adc_scale_for(conv), spec.fault_seed);
 
+  if (!o.image.empty() && !o.flash_path.empty())
+    throw cli::UsageError("--flash: with --image the parameter flash is the QEMU image's emulated region");
   std::string err;
   if (!o.flash_path.empty() && !hal::FileParamFlash::attach(o.flash_path, err))
     throw cli::UsageError("--flash: " + err);
@@ -140,6 +167,7 @@ int cmd_virtual_axis(int argc, char** argv) {
   if (!o.link_path.empty() && !link.make(pty.path(), o.link_path, err)) throw cli::UsageError(err);
   install_stop_signals();
 
+  if (!o.image.empty()) return image_axis(o, *plant, faults, conv, pty, link, control);
   hal::VirtualAxisBoard board(*plant, conv, faults, pty.fd());
   board.init();
   App app(board);

@@ -4,7 +4,11 @@
 #include <string>
 
 #include "aquaservo/cli/cli.h"
+#include "aquaservo/plant_sim/fault_injector.h"
+#include "aquaservo/plant_sim/plant_model.h"
+#include "aquaservo/plant_sim/sensors.h"
 #include "run_options.h"
+#include "virtual_axis_shell.h"
 
 namespace aquaservo::aquasim {
 
@@ -18,10 +22,20 @@ struct VirtualAxisOptions {
   int flash_erase_ms = 0, flash_word_us = 0;
   bool lateness = false;      ///< print the ticks' lateness at exit
   int priority = 50;          ///< SCHED_FIFO priority while paced at <= 10x (0: SCHED_OTHER)
+  std::string image;          ///< --image: the firmware on this QEMU image instead of the host
 };
 
 /// The table of `aquasim virtual-axis`: the plant-side flags of `aquasim
 /// run` (bound to o.run) and the shell's own.
 cli::Command virtual_axis_command(VirtualAxisOptions& o);
+
+/// The `--image` axis (cmd_virtual_axis_image.cc): QEMU runs elf in link
+/// mode, the shell ticks it with the plant's samples and relays the bench
+/// master's frames from pty_fd. Returns the ticks run; on a link failure
+/// err holds one line.
+std::int64_t run_image_axis(const std::string& elf, plant_sim::PlantModel& plant,
+                            plant_sim::FaultInjector& faults, const plant_sim::ConverterOptions& conv,
+                            int pty_fd, const Pacer& pacer, Lateness& late, ControlFile& control,
+                            std::int64_t end_tick, std::string& err);
 
 }  // namespace aquaservo::aquasim

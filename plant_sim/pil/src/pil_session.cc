@@ -128,6 +128,23 @@ bool PilSession::await(protocol::Type want, protocol::Frame& out, int timeout_ms
   return fail(line);
 }
 
+bool PilSession::relay(const protocol::Frame& request, protocol::Frame& reply, int timeout_ms) {
+  if (!send(protocol::encode_frame(request.type, request.payload, request.length, request.version))) return false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+  std::uint8_t byte = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          deadline - std::chrono::steady_clock::now()).count();
+    const long n = link_.read_some(&byte, 1, static_cast<int>(left > 0 ? left : 1));
+    if (n < 0) return fail("target link closed while relaying a request");
+    if (n == 1 && parser_.push(byte) == protocol::ParseResult::kFrame) {
+      reply = parser_.frame();
+      return true;
+    }
+  }
+  return fail("target did not answer a relayed request in time");
+}
+
 bool PilSession::timed_out() const {
   return error_.rfind("target did not send", 0) == 0;  // await()'s line for a missed deadline
 }

@@ -47,6 +47,10 @@ class PilSession {
   /// Link mode: one supervised tick; out is what it decided, checked
   /// against the board's DAC.
   bool tick(const protocol::Tick& t, protocol::TickReply& out);
+  /// Forwards one frame as received from another master and returns the
+  /// first frame the target sends back, whatever its type (the virtual
+  /// axis's relay for `--image`: every request gets exactly one reply).
+  bool relay(const protocol::Frame& request, protocol::Frame& reply, int timeout_ms);
   /// The plant side of the next tick (DAC read-back, compute stall): PIL
   /// fault injection; true when the target accepted it.
   bool plant_side(const protocol::PlantSide& p);
