@@ -189,3 +189,9 @@ aquaservo_add_m0_test(test_qemu_machine SOURCES test_qemu_machine.cc LIBS aquase
 # Its cut-down trace ring and coarser timing histograms over the link.
 aquaservo_add_m0_test(test_timing_microbit SOURCES test_timing_microbit.cc LIBS aquaservo_pil
                        ARGS ${m0_elf} ${AQUASERVO_M0_TRACE_DEPTH} ${AQUASERVO_M0_TIMING_SUB_BITS})
+
+# aquasim virtual-axis --image: the QEMU image as a virtual axis (issue 19).
+add_test(NAME test_virtual_axis_image
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/test_virtual_axis_image.sh $<TARGET_FILE:aquasim> ${qemu_elf})
+set_tests_properties(test_virtual_axis_image PROPERTIES LABELS target TIMEOUT 120
+                     FIXTURES_REQUIRED target_images)
