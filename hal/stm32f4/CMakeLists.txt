@@ -16,6 +16,7 @@ target_sources(aquaservo_hal_stm32f4 INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/src/stm32f4_clock.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/src/stm32f4_serial.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/src/stm32f4_valve.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/stm32f4_end_switches.cc
   ${position_dir}/src/stm32f4_position.cc
   ${PROJECT_SOURCE_DIR}/toolchain/startup/reset.cc
   ${PROJECT_SOURCE_DIR}/toolchain/startup/memset.cc

@@ -12,6 +12,7 @@
 #include "aquaservo/core/config.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/hal/end_switches.h"
 #include "aquaservo/supervisor/device_state.h"
 #include "aquaservo/supervisor/fault_code.h"
 #include "check.h"
@@ -167,6 +168,7 @@ struct SupervisedObservation {
 struct ReadbackOverride {
   std::optional<std::int32_t> code;  ///< DAC output code read back
   std::optional<bool> enabled;       ///< enable acknowledge read back
+  hal::EndSwitches switches{};       ///< the end-of-stroke switches this tick (default: both open)
 };
 
 /// A board running supervised ticks (device state machine and monitors,
@@ -254,6 +256,60 @@ inline void run_readback_contract(SupervisedBoardUnderTest& board) {
   o = board.tick(sample(0.28), W::kRequestActive, r, ReadbackOverride{std::nullopt, false});
   CHECK(o.fault_taken == F::kEnableReadback);
   CHECK(o.state == S::kFaultReaction && !o.valve_enabled && o.valve_code == dac.zero_code);
+}
+
+/// The end-of-stroke switches (hal/end_switches.h) as the supervisor uses
+/// them: a tripped switch while the valve is driven is the stroke fault in
+/// that tick, the valve off and centred at once, whatever the position
+/// sensor says (here mid-stroke, 0.28 m); a tripped switch with the valve
+/// off is no fault (an axis may rest on its end stop), and the reset is
+/// accepted once the valve is off.
+inline void run_end_switch_contract(SupervisedBoardUnderTest& board) {
+  using S = supervisor::DeviceState;
+  using F = supervisor::FaultCode;
+  using W = supervisor::ControlWord;
+  const hal::AdcScale adc = board.position_scale();
+  const hal::DacScale dac = board.valve_scale();
+  const auto sample = [&](double pos_m) { return hal::SensorSample{code_of(pos_m, adc), 0.0f, 0.0f, true}; };
+  const float r = 0.28f;
+  ReadbackOverride low{}, high{}, none{};
+  low.switches.low = true;
+  high.switches.high = true;
+  core::ControllerConfig cfg;
+  CHECK(board.configure(cfg));
+
+  // S1. DISABLED: either switch tripped is no fault, the valve stays off.
+  SupervisedObservation o = board.tick(sample(0.28), W::kRequestDisabled, r, none);
+  CHECK(o.state == S::kDisabled);
+  o = board.tick(sample(0.28), W::kRequestDisabled, r, low);
+  CHECK(o.state == S::kDisabled && o.fault_taken == F::kNone && !o.valve_enabled);
+  o = board.tick(sample(0.28), W::kRequestDisabled, r, high);
+  CHECK(o.state == S::kDisabled && o.fault_taken == F::kNone && !o.valve_enabled);
+
+  // S2. Driven (HOLD, then ACTIVE) with the sensor at mid-stroke: the high
+  //     switch trips the stroke fault, off and centred in the same tick.
+  o = board.tick(sample(0.28), W::kRequestActive, r, none);
+  CHECK(o.state == S::kHold && o.valve_enabled);
+  o = board.tick(sample(0.28), W::kRequestActive, r, none);
+  CHECK(o.state == S::kActive && o.valve_enabled && o.fault_taken == F::kNone);
+  o = board.tick(sample(0.28), W::kRequestActive, r, high);
+  CHECK(o.fault_taken == F::kStrokeLimit);
+  CHECK(o.state == S::kFaultReaction && !o.valve_enabled && o.valve_code == dac.zero_code);
+  o = board.tick(sample(0.28), W::kRequestActive, r, high);
+  CHECK(o.state == S::kFaultDisabled && !o.valve_enabled);
+
+  // S3. The valve off, the switch still tripped: the reset is accepted.
+  o = board.tick(sample(0.28), W::kRequestDisabled | W::kFaultReset, r, high);
+  CHECK(o.state == S::kDisabled && o.fault_taken == F::kNone);
+
+  // S4. Driven again (HOLD): the low switch trips it too.
+  o = board.tick(sample(0.28), W::kRequestActive, r, none);
+  CHECK(o.state == S::kHold && o.valve_enabled);
+  o = board.tick(sample(0.28), W::kRequestActive, r, low);
+  CHECK(o.fault_taken == F::kStrokeLimit && !o.valve_enabled && o.valve_code == dac.zero_code);
+  o = board.tick(sample(0.28), W::kRequestDisabled, r, none);
+  o = board.tick(sample(0.28), W::kRequestDisabled | W::kFaultReset, r, none);
+  CHECK(o.state == S::kDisabled);
 }
 
 }  // namespace aquaservo::test

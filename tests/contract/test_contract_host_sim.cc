@@ -58,6 +58,7 @@ class HostSimSupervisedBoard final : public test::SupervisedBoardUnderTest {
                                    const test::ReadbackOverride& readback) override {
     backend_.override_next_sample(s);
     const hal::ValveReadback healthy = backend_.valve_readback();
+    if (readback.switches.low || readback.switches.high) backend_.override_next_switches(readback.switches);
     const bool overridden = readback.code || readback.enabled;
     if (overridden)
       backend_.override_next_readback({readback.code.value_or(healthy.code),
@@ -90,5 +91,24 @@ int main() {
   test::run_backend_contract(coarse);
   HostSimSupervisedBoard supervised;
   test::run_readback_contract(supervised);
+  HostSimSupervisedBoard switched;
+  test::run_end_switch_contract(switched);
+  // The plant's own switches (kEndSwitchInsetM inside the converters'
+  // 0..0.5 m stroke) at the true piston position.
+  {
+    plant_sim::Plant p(core::kNominalPlant, core::kControlPeriodS);
+    hal::HostSimBackend b(p, {});
+    p.reset_at_rest(0.4989);
+    CHECK(!b.end_switches().low && !b.end_switches().high);
+    p.reset_at_rest(0.4991);
+    CHECK(!b.end_switches().low && b.end_switches().high);
+    p.reset_at_rest(0.0009);
+    CHECK(b.end_switches().low && !b.end_switches().high);
+    p.reset_at_rest(0.0011);
+    CHECK(!b.end_switches().low && !b.end_switches().high);
+    b.set_end_switches(plant_sim::EndSwitchModel::none());
+    p.reset_at_rest(0.5);
+    CHECK(!b.end_switches().high);
+  }
   return test::finish("test_contract_host_sim");
 }

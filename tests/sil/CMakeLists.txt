@@ -20,3 +20,5 @@ aquaservo_add_test(test_run_metrics LABELS sil SOURCES test_run_metrics.cc LIBS 
 # Axes with their own stroke (1 m, 0.1 m, 0.283 m) on both plants (issue 16).
 aquaservo_add_test(test_stroke_axes LABELS sil SOURCES test_stroke_axes.cc LIBS aquaservo_sim aquaservo_paramfile)
 target_compile_definitions(test_stroke_axes PRIVATE AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")
+# Issue 16: a sensor drifting 1 mm/s is stopped by the end-of-stroke switch.
+aquaservo_add_test(test_end_switch_drift LABELS sil SOURCES test_end_switch_drift.cc LIBS aquaservo_sim)

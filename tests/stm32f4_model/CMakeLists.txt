@@ -6,7 +6,7 @@
 set(stm32_hal ${PROJECT_SOURCE_DIR}/hal/stm32f4)
 foreach(sensor analog ssi)
   add_library(aquaservo_stm32f4_model_${sensor} STATIC
-    ${stm32_hal}/src/stm32f4_backend.cc ${stm32_hal}/src/stm32f4_clock.cc ${stm32_hal}/src/stm32f4_serial.cc ${stm32_hal}/src/stm32f4_valve.cc ${stm32_hal}/position_${sensor}/src/stm32f4_position.cc
+    ${stm32_hal}/src/stm32f4_backend.cc ${stm32_hal}/src/stm32f4_clock.cc ${stm32_hal}/src/stm32f4_serial.cc ${stm32_hal}/src/stm32f4_valve.cc ${stm32_hal}/src/stm32f4_end_switches.cc ${stm32_hal}/position_${sensor}/src/stm32f4_position.cc
     stm32f4_model.cc stm32f4_model_regs.cc stm32f4_model_analog.cc)
   target_include_directories(aquaservo_stm32f4_model_${sensor} PUBLIC
     ${stm32_hal}/include ${stm32_hal}/position_${sensor}/include ${stm32_hal}/mmio_model/include
@@ -46,3 +46,6 @@ aquaservo_add_test(test_stm32f4_dac_readback_ssi LABELS unit SOURCES test_stm32f
 # The clock security system's NMI: valve off, watchdog reset, the history after it.
 aquaservo_add_test(test_stm32f4_css LABELS unit SOURCES test_stm32f4_css.cc
   LIBS aquaservo_stm32f4_model_analog aquaservo_app)
+# Issue 16: the end-of-stroke switches on PC0/PC1 trip the stroke fault.
+aquaservo_add_test(test_stm32f4_end_switches LABELS unit SOURCES test_stm32f4_end_switches.cc
+  LIBS aquaservo_stm32f4_model_analog aquaservo_loop)

@@ -34,6 +34,8 @@ void Model::power_on() {
   dac_offset_v = keep.dac_offset_v;
   dac_gain_error = keep.dac_gain_error;
   adc_error_lsb = keep.adc_error_lsb;
+  end_switch_low_open = keep.end_switch_low_open;
+  end_switch_high_open = keep.end_switch_high_open;
   pa4_stuck_v = keep.pa4_stuck_v;
   dac_output_open = keep.dac_output_open;
   pa4_bias_v = keep.pa4_bias_v;

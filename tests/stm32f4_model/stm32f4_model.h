@@ -68,6 +68,12 @@ class Model {
   double pa4_stuck_v = -1.0;     ///< >= 0: PA4 held at this voltage (a short, an amplifier fault)
   bool dac_output_open = false;  ///< the DAC's buffer drives nothing (dead, disconnected)
   double pa4_bias_v = 0.0;       ///< where the valve amplifier's input network pulls an undriven PA4
+  /// The end-of-stroke switches on PC0 (stroke_min_m) and PC1 (stroke_max_m):
+  /// normally-closed contacts to ground, so a healthy switch holds its pin
+  /// at 0 whatever the pull; true = actuated or its wire broken (the pin
+  /// floats: the pull decides).
+  bool end_switch_low_open = false;
+  bool end_switch_high_open = false;  ///< see end_switch_low_open
   std::uint32_t ssi_word = 0;    ///< the 32 bits the transducer shifts out per frame
   FlashTimes flash_times{};
   /// Handlers by NVIC line (the test registers Position_IRQHandler etc.).

@@ -39,6 +39,9 @@ std::uint32_t Model::read(std::uintptr_t a, unsigned bytes) {
         for (unsigned pin = 0; pin < 16; ++pin) {
           const std::uint32_t mode = (g.moder >> (2 * pin)) & 3, pull = (g.pupdr >> (2 * pin)) & 3;
           int level = mode == 1 ? static_cast<int>((g.odr >> pin) & 1) : pull == 1 ? 1 : 0;
+          // PC0/PC1: the end switches' closed contacts pull an input to 0.
+          if (p == 2 && pin < 2 && mode != 1 && !(pin == 0 ? end_switch_low_open : end_switch_high_open))
+            level = 0;
           if (forced_[p][pin] >= 0) level = forced_[p][pin];
           v |= static_cast<std::uint32_t>(level) << pin;
         }

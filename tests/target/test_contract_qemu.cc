@@ -72,9 +72,10 @@ class QemuSupervisedBoard final : public test::SupervisedBoardUnderTest {
   test::SupervisedObservation tick(const hal::SensorSample& s, std::uint16_t word, float r_m,
                                    const test::ReadbackOverride& readback) override {
     plant_sim::PilSession& session = t_.session();
-    if (readback.code || readback.enabled)
+    if (readback.code || readback.enabled || readback.switches.low || readback.switches.high)
       CHECK(session.plant_side({readback.code.has_value(), readback.code.value_or(0), 0,
-                                readback.enabled.has_value(), readback.enabled.value_or(false)}));
+                                readback.enabled.has_value(), readback.enabled.value_or(false),
+                                readback.switches.low, readback.switches.high}));
     protocol::TickReply r{};
     const bool ok = session.tick({seq_++, s, word, true, true, r_m}, r);
     if (!ok) std::fprintf(stderr, "tick: %s\n", session.error().c_str());
@@ -120,5 +121,12 @@ int main(int argc, char** argv) {
   if (const int rc = start_image(supervised_target, true)) return rc;
   QemuSupervisedBoard supervised(supervised_target);
   test::run_readback_contract(supervised);
+
+  // The end-of-stroke switches arrive in the plant-side message: a third
+  // image, from INIT (the read-back clauses leave the second in a fault).
+  plant_sim::PilTarget switched_target;
+  if (const int rc = start_image(switched_target, true)) return rc;
+  QemuSupervisedBoard switched(switched_target);
+  test::run_end_switch_contract(switched);
   return test::finish("test_contract_qemu");
 }

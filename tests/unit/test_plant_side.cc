@@ -58,8 +58,17 @@ int main() {
   // The enable read-back flags; a flag bit beyond them, or a wrong length, is malformed.
   CHECK(protocol::decode(reparse(protocol::encode(protocol::PlantSide{false, 5, 0, true, true})), q));
   CHECK(!q.readback_given && q.enable_given && q.enable_readback && q.readback_code == 5);
+  // The end-of-stroke switch flags (bits 3, 4).
+  protocol::PlantSide sw{};
+  sw.end_switch_high = true;
+  CHECK(protocol::decode(reparse(protocol::encode(sw)), q));
+  CHECK(!q.end_switch_low && q.end_switch_high && !q.readback_given && !q.enable_given);
+  sw = {};
+  sw.end_switch_low = true;
+  CHECK(protocol::decode(reparse(protocol::encode(sw)), q));
+  CHECK(q.end_switch_low && !q.end_switch_high);
   protocol::Frame f = reparse(w);
-  f.payload[0] = 8;
+  f.payload[0] = 32;
   CHECK(!protocol::decode(f, q));
   f = reparse(w);
   f.length = 8;

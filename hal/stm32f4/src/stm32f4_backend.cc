@@ -4,6 +4,7 @@
 
 #include "aquaservo/hal/stm32f4_clock.h"
 #include "aquaservo/hal/stm32f4_core.h"
+#include "aquaservo/hal/stm32f4_end_switches.h"
 #include "aquaservo/hal/stm32f4_serial.h"
 #include "aquaservo/hal/stm32f4_valve.h"
 
@@ -17,6 +18,7 @@ constexpr std::uintptr_t kRcc = 0x40023800;
 constexpr std::uintptr_t kRccAhb1enr = kRcc + 0x30, kRccApb1enr = kRcc + 0x40,
                          kRccApb2enr = kRcc + 0x44;
 constexpr std::uint32_t kGpioaEn = 1u << 0, kGpiobEn = 1u << 1;
+constexpr std::uint32_t kGpiocEn = 1u << 2;  // the end-of-stroke switches (stm32f4_end_switches.h)
 constexpr std::uint32_t kTim2En = 1u << 0, kUsart2En = 1u << 17, kDacEn = 1u << 29;
 constexpr std::uint32_t kAdc2En = 1u << 9;  // RCC_APB2ENR: the valve read-back's converter
 
@@ -136,6 +138,7 @@ void Stm32f4Backend::init() {
     }
   }
   reg(kRccAhb1enr) |= kGpioaEn | kGpiobEn | kDma1En;
+  reg(kRccAhb1enr) |= kGpiocEn;
   reg(kRccApb1enr) |= kTim2En | kUsart2En | kDacEn;
   reg(kRccApb2enr) |= kAdc2En;
   mmio::barrier();  // clocks on before the first peripheral access
@@ -143,6 +146,8 @@ void Stm32f4Backend::init() {
   stm32f4::valve_init();  // PB0 low, DAC at its centre, ADC2 reading PA4 back
 
   stm32f4::serial_init();  // USART2 on PA2/PA3 and its receive ring
+
+  stm32f4::end_switches_init();  // PC0/PC1 inputs, pulled up
 
   // The position front end (stm32f4_position.h): ADC1 + DMA2 on TIM2 TRGO,
   // or SPI1 read by the TIM2 update interrupt.
@@ -174,6 +179,8 @@ void Stm32f4Backend::set_valve_enabled(bool on) {
   const bool drive = on && !link_mode_;
   reg(kGpiob + kBsrr) = drive ? (1u << kValveEnablePin) : (1u << (kValveEnablePin + 16));
 }
+
+EndSwitches Stm32f4Backend::end_switches() const { return stm32f4::end_switches_read(link_mode_); }
 
 void Stm32f4Backend::refresh_watchdog() {
   ++watchdog_refreshes_;

@@ -6,6 +6,7 @@
 #include "aquaservo/core/model.h"
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/loop/supervisor_io.h"
+#include "aquaservo/plant_sim/end_switch_model.h"
 #include "aquaservo/plant_sim/fault_injector.h"
 #include "aquaservo/plant_sim/plant_factory.h"
 #include "aquaservo/plant_sim/scenario_master.h"
@@ -52,6 +53,8 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
   const std::unique_ptr<PlantModel> owned = make_plant(spec);
   PlantModel& plant = *owned;
   SensorModel sensors(spec.converters);
+  // The plant's end-of-stroke switches, as the host-sim backend places them.
+  const EndSwitchModel switches(spec.converters.stroke_min_m, spec.converters.stroke_max_m);
   FaultInjector faults(spec.faults, adc, spec.fault_seed);
   // The loop's constructor writes the closed centre once (host-sim: the
   // injector sees that write first).
@@ -69,12 +72,16 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
     const hal::SensorSample s = faults.sensor(sensors.sample(plant));
     const std::string at = " (tick " + std::to_string(k) + ")";
     // What a healthy board shows needs no message: the read-back equals
-    // the code written, the compute time is the target's own.
+    // the code written, the compute time is the target's own, both end
+    // switches are open (a run in which no switch trips sends what it did
+    // before the switches existed, byte for byte).
     const auto stall_ns = static_cast<std::uint64_t>(faults.compute_stall_s() * 1e9);
-    if (output != written || stall_ns != 0) {
+    const hal::EndSwitches sw = switches.read(plant.position_m());
+    if (output != written || stall_ns != 0 || sw.low || sw.high) {
       if (stall_ns > protocol::kMaxPlantStallNs)
         return failed("--fault overrun: a stall above 0.1 s cannot be sent to the target" + at);
-      if (!session.plant_side({output != written, output, static_cast<std::uint32_t>(stall_ns), false, false}))
+      if (!session.plant_side({output != written, output, static_cast<std::uint32_t>(stall_ns), false, false,
+                               sw.low, sw.high}))
         return failed(session.error() + at);
     }
     const loop::MasterInputs m = scenario_master(spec, faults, k);

@@ -10,6 +10,7 @@
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/controller.h"
 #include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/hal/end_switches.h"
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/ident/experiment.h"
 #include "aquaservo/motion/generator.h"
@@ -178,6 +179,7 @@ class ControlLoop {
     in.setpoint_m = m.setpoint_m;
     in.position_input = sample_verdict(s, adc_, estimator_);
     in.position_code = s.position_code;
+    in.end_switches = hal::end_switch_bits(hal::read_end_switches(backend_));  // with the sample
     const bool valid = in.position_input == supervisor::PositionInput::kValid;
     if (valid) measurement_ = {hal::counts_to_metres(s.position_code, adc_), s.velocity_mps, s.accel_mps2};
     in.position_m = measurement_.position_m;

@@ -32,16 +32,21 @@ struct PlantSide {
   std::uint32_t stall_ns;         ///< extra compute time of the tick, ns (overrun), 0: none
   bool enable_given = false;      ///< true: the enable acknowledge reads back as enable_readback
   bool enable_readback = false;   ///< enable acknowledge the valve card shows
+  bool end_switch_low = false;    ///< the end-of-stroke switch at stroke_min_m is tripped
+  bool end_switch_high = false;   ///< the end-of-stroke switch at stroke_max_m is tripped
 };
 
-/// Flag byte: bit 0 readback_given, bit 1 enable_given, bit 2 enable_readback.
-inline constexpr std::uint8_t kPlantSideFlags = 0x07;
+/// Flag byte: bit 0 readback_given, bit 1 enable_given, bit 2 enable_readback,
+/// bit 3 end_switch_low, bit 4 end_switch_high (the plant's switches, at the
+/// true piston position; a tick without a plant-side message has both open).
+inline constexpr std::uint8_t kPlantSideFlags = 0x1F;
 
 /// Frames a PlantSide message; pure, interrupt-safe.
 constexpr Wire encode(const PlantSide& p) {
   return pack(kPlantSideType, [&](Writer& w) {
     w.u8(static_cast<std::uint8_t>((p.readback_given ? 1 : 0) | (p.enable_given ? 2 : 0) |
-                                   (p.enable_readback ? 4 : 0)));
+                                   (p.enable_readback ? 4 : 0) | (p.end_switch_low ? 8 : 0) |
+                                   (p.end_switch_high ? 16 : 0)));
     w.i32(p.readback_code);
     w.u32(p.stall_ns);
   });
@@ -56,6 +61,8 @@ constexpr bool decode(const Frame& f, PlantSide& out) {
   out.readback_given = (flags & 1) != 0;
   out.enable_given = (flags & 2) != 0;
   out.enable_readback = (flags & 4) != 0;
+  out.end_switch_low = (flags & 8) != 0;
+  out.end_switch_high = (flags & 16) != 0;
   out.readback_code = r.i32();
   out.stall_ns = r.u32();
   return r.done() && (flags & ~kPlantSideFlags) == 0;

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "aquaservo/supervisor/device_state.h"
+#include "aquaservo/supervisor/end_switch.h"
 #include "aquaservo/supervisor/fault_code.h"
 #include "aquaservo/supervisor/fault_history.h"
 #include "aquaservo/supervisor/monitor_config.h"
@@ -45,7 +46,8 @@ class Supervisor {
     // load (their bytes are adjacent, tick_io.h): the word must be the
     // quiet key's, and in ACTIVE a command must have come.
     const std::uint32_t w = master_bytes(in);
-    if (((w ^ quiet_key_) & quiet_mask_) == 0 &&
+    if (in.end_switches == 0 &&  // a tripped switch is evaluated in full (end_switch.h)
+        ((w ^ quiet_key_) & quiet_mask_) == 0 &&
         ((w & kSetpointReceivedBit) == 0 || std::bit_cast<std::uint32_t>(in.setpoint_m) == seen_setpoint_bits_) &&
         monitors_.quiet(in, out_.setpoint_m))
       return out_;
@@ -132,7 +134,8 @@ constexpr void Supervisor::enter(DeviceState s, float y_m) {
   const S req = requested_state(in.control_word);
 
   // Monitors run on the state this tick starts in.
-  const Verdict v = state_ == S::kInit ? Verdict{} : monitors_.evaluate(in, state_);
+  const Verdict v = with_end_switches(state_ == S::kInit ? Verdict{} : monitors_.evaluate(in, state_), in,
+                                      drove_ && state_ != S::kInit, cfg_);
   TickOutputs& out = out_;
   out.fault_taken = FaultCode::kNone;
 

@@ -53,6 +53,8 @@ struct TickInputs {
   // Timing of the previous tick.
   std::uint32_t compute_stamps = 0;  ///< compute time, timestamp units
   std::uint32_t missed_in_row = 0;   ///< ticks missed in a row before this one
+  // End-of-stroke switches of this tick (hal/end_switches.h, end_switch.h).
+  std::uint8_t end_switches = 0;     ///< bit 0: the stroke_min_m switch tripped, bit 1: stroke_max_m's
 };
 
 /// The tick's control word (bits 0-15), "command received" (bit 16) and

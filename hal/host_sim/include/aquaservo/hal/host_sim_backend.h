@@ -9,6 +9,8 @@
 #include <cstdint>
 
 #include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/hal/end_switches.h"
+#include "aquaservo/plant_sim/end_switch_model.h"
 #include "aquaservo/plant_sim/fault_injector.h"
 #include "aquaservo/plant_sim/plant.h"
 #include "aquaservo/plant_sim/sensors.h"
@@ -22,7 +24,7 @@ class HostSimBackend {
   /// converter models.
   HostSimBackend(plant_sim::PlantModel& plant, const plant_sim::ConverterOptions& converters)
       : plant_(plant), sensors_(converters), dac_(plant_sim::dac_scale_for(converters)),
-        valve_code_(dac_.zero_code) {}
+        valve_code_(dac_.zero_code), switches_(converters.stroke_min_m, converters.stroke_max_m) {}
 
   /// The plant's position as an ADC code (quantised, with noise if set)
   /// and its true velocity and acceleration as rate sensors.
@@ -83,6 +85,7 @@ class HostSimBackend {
     ++tick_;
     in_tick_ = false;
     readback_pending_ = false;
+    switches_pending_ = false;
   }
 
   /// What the converter outputs and the enable acknowledge, as a board's
@@ -112,6 +115,21 @@ class HostSimBackend {
     readback_pending_ = true;
   }
 
+  /// The end-of-stroke switches at the plant's true position (switches
+  /// kEndSwitchInsetM inside the converters' stroke), or what
+  /// override_next_switches() set for this tick.
+  EndSwitches end_switches() const {
+    return switches_pending_ ? switches_override_ : switches_.read(plant_.position_m());
+  }
+  /// Replaces the switch model (EndSwitchModel::none(): no switches).
+  void set_end_switches(const plant_sim::EndSwitchModel& m) { switches_ = m; }
+  /// Makes the switches of the next tick (until advance()) read s: the
+  /// contract tests' seam for a switch that trips whatever the plant does.
+  void override_next_switches(const EndSwitches& s) {
+    switches_override_ = s;
+    switches_pending_ = true;
+  }
+
   /// Enable-line state, for contract tests.
   bool valve_enabled() const { return enabled_; }
   /// Last written DAC code.
@@ -134,10 +152,14 @@ class HostSimBackend {
   SensorSample override_{};
   Tick tick_ = 0;
   std::uint64_t watchdog_refreshes_ = 0;
+  plant_sim::EndSwitchModel switches_;
+  bool switches_pending_ = false;  // override_next_switches() until advance()
+  EndSwitches switches_override_{};
   std::uint32_t (*time_source_)(const void*) = nullptr;
   const void* time_context_ = nullptr;
 };
 
 static_assert(Backend<HostSimBackend>);
+static_assert(HasEndSwitches<HostSimBackend>);
 
 }  // namespace aquaservo::hal

@@ -15,6 +15,7 @@
 #include "aquaservo/hal/board_concept.h"
 #include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/hal/end_switches.h"
 #include "aquaservo/protocol/messages.h"
 #include "aquaservo/protocol/plant_side_codec.h"
 #include "cortex_m.h"
@@ -113,6 +114,9 @@ class QemuMps2Backend {
     return {plant_.readback_given ? plant_.readback_code : valve_code_,
             plant_.enable_given ? plant_.enable_readback : valve_enabled_};
   }
+  /// The end-of-stroke switches the host's plant reported for this tick
+  /// (both open on a tick without a plant-side message).
+  EndSwitches end_switches() const { return {plant_.end_switch_low, plant_.end_switch_high}; }
   /// No sensors of its own: every tick comes from a host sample.
   bool start_hardware_ticks() { return false; }
   /// Nothing to mask: there is no tick interrupt.
@@ -152,6 +156,7 @@ class QemuMps2Backend {
 };
 
 static_assert(Backend<QemuMps2Backend>);
+static_assert(HasEndSwitches<QemuMps2Backend>);
 static_assert(Board<QemuMps2Backend>);
 
 }  // namespace aquaservo::hal

@@ -12,7 +12,9 @@
 // DAC channel 1 (PA4), valve-card enable on PB0 (push-pull, external
 // pull-down: off while the pin floats at reset), both read back from the
 // pins for the supervisor: PB0's input register, PA4 converted by ADC2
-// on every TIM2 trigger (stm32f4_valve.cc). IWDG: 3.4-9.4 ms over the LSI's range, started before the
+// on every TIM2 trigger (stm32f4_valve.cc). End-of-stroke switches: PC0/PC1,
+// pulled-up inputs on normally-closed contacts (stm32f4_end_switches.h).
+// IWDG: 3.4-9.4 ms over the LSI's range, started before the
 // valve can first be enabled, refreshed by ticks that met their deadline;
 // in link mode (host-paced ticks, entered only on the master's request)
 // the valve-enable line stays low for good and the main loop services the
@@ -27,6 +29,7 @@
 
 #include "aquaservo/hal/board_concept.h"
 #include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/hal/end_switches.h"
 #include "aquaservo/hal/stm32f4_clock_tree.h"
 #include "aquaservo/hal/stm32f4_position.h"
 #include "aquaservo/hal/stm32f4_scaling.h"
@@ -56,6 +59,9 @@ class Stm32f4Backend {
   void set_valve_enabled(bool on);
   /// Reloads the IWDG, once it has been started.
   void refresh_watchdog();
+  /// The end-of-stroke switches on PC0/PC1 (stm32f4_end_switches.h): 1 at
+  /// the pin is tripped; both open in link mode.
+  EndSwitches end_switches() const;
   /// ADC conversions (or link samples) since reset.
   Tick now_ticks() const { return ticks_; }
   /// DWT cycle counter at the core clock.
@@ -147,6 +153,7 @@ class Stm32f4Backend {
 void position_ready(std::int32_t code);
 
 static_assert(Backend<Stm32f4Backend>);
+static_assert(HasEndSwitches<Stm32f4Backend>);
 static_assert(Board<Stm32f4Backend>);
 
 }  // namespace aquaservo::hal
