@@ -7,14 +7,20 @@
 #include <optional>
 
 #include "aquaservo/protocol/frame.h"
+#include "aquaservo/protocol/frame_sequence.h"
 #include "stm32f4_model.h"
 
 namespace aquaservo::stm32model {
 
-/// Sends w and runs poll() (with model time passing) until a reply frame
+/// Sends raw (numbered when it commands) and runs poll() (with model time passing) until a reply frame
 /// arrives or timeout_s of model time pass.
+/// The host's frame sequence number (protocol/frame_sequence.h): every
+/// commanding frame exchange() sends carries the next one.
+inline std::uint32_t g_host_sequence = 0;
+
 template <class App>
-std::optional<protocol::Frame> exchange(Model& m, App& app, const protocol::Wire& w, double timeout_s) {
+std::optional<protocol::Frame> exchange(Model& m, App& app, const protocol::Wire& raw, double timeout_s) {
+  const protocol::Wire w = protocol::with_sequence(raw, ++g_host_sequence);
   for (std::size_t i = 0; i < w.size; ++i) m.uart_receive(w.bytes[i]);
   protocol::FrameParser parser;
   std::size_t seen = m.uart_tx.size();

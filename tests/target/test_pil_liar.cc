@@ -20,6 +20,7 @@
 #include "aquaservo/plant_sim/pil_checks.h"
 #include "aquaservo/plant_sim/pil_run.h"
 #include "aquaservo/protocol/device_codec.h"
+#include "aquaservo/protocol/frame_sequence.h"
 #include "check.h"
 #include "raw_pty.h"
 
@@ -61,7 +62,9 @@ void serve(int fd, const Lie& lie, std::atomic<bool>& stop) {
     const ssize_t n = ::read(fd, buf, sizeof buf);
     for (ssize_t i = 0; i < n; ++i) {
       if (p.push(buf[i]) != protocol::ParseResult::kFrame) continue;
-      const protocol::Frame& f = p.frame();
+      protocol::Frame f = p.frame();
+      std::uint32_t number = 0;  // the host's sequence number (frame_sequence.h): off before decoding
+      if (protocol::sequenced(f.type)) protocol::take_sequence(f, number);
       protocol::Sample s{};
       protocol::Tick tick{};
       if (f.type == std::uint8_t(protocol::Type::kHello)) {

@@ -32,3 +32,5 @@ aquaservo_add_test(test_stability LABELS unit SOURCES test_stability.cc LIBS aqu
 # Fuzz: >= 1e6 random and mutated frames through the application (label fuzz).
 aquaservo_add_test(test_fuzz_frames LABELS fuzz SOURCES test_fuzz_frames.cc LIBS aquaservo_app)
 aquaservo_add_test(test_trace_capture LABELS unit SOURCES test_trace_capture.cc LIBS aquaservo_app)
+# Issue 16: fresh frames only (sequence numbers) and the state rules of 0x30 and 0x03.
+aquaservo_add_test(test_frame_sequence LABELS unit SOURCES test_frame_sequence.cc LIBS aquaservo_app)

@@ -12,6 +12,7 @@
 #include "aquaservo/app/board.h"
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/protocol/frame.h"
+#include "aquaservo/protocol/frame_sequence.h"
 #include "aquaservo/protocol/messages.h"
 #include "aquaservo/protocol/message_codec.h"
 #include "check.h"
@@ -24,6 +25,7 @@ struct FakeBoard {
   bool has_sensors = false;
   std::vector<std::uint8_t> rx, tx;
   std::size_t rx_pos = 0;
+  std::uint32_t host_sequence = 0;  ///< the last sequence number exchange_all() sent
   hal::SensorSample sample{};
   std::int32_t valve_code = -1;
   bool valve_enabled = true;  // must be driven off by the loop before anything else
@@ -76,7 +78,9 @@ static_assert(app::Board<FakeBoard>);
 /// Sends one wire to application a over board b (one poll) and returns
 /// every reply frame it sent, in order.
 template <class App>
-std::vector<protocol::Frame> exchange_all(FakeBoard& b, App& a, const protocol::Wire& w) {
+std::vector<protocol::Frame> exchange_all(FakeBoard& b, App& a, const protocol::Wire& raw) {
+  // A commanding frame carries the host's next sequence number (frame_sequence.h).
+  const protocol::Wire w = protocol::with_sequence(raw, ++b.host_sequence);
   b.rx.assign(w.bytes, w.bytes + w.size);
   b.rx_pos = 0;
   b.tx.clear();

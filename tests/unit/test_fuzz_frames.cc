@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <optional>
+#include <vector>
 
 #include "aquaservo/app/firmware_app.h"
 #include "check.h"
@@ -210,6 +211,7 @@ struct Counts {
   long frames = 0, refused = 0, accepted = 0, changed_after_refusal = 0;
   long telemetry = 0, telemetry_accepted = 0;  // frames of the telemetry group (0x50..0x5F)
   long ident_armed = 0, ident_ran = 0;  // fuzz frames that armed / ran an identification
+  long replayed = 0, replay_accepted = 0;  // commanding fuzz frames with a used sequence number
 };
 
 // Runs n fuzz frames against app a on board b; situation is re-entered
@@ -219,7 +221,13 @@ template <class Restore>
 void fuzz(const char* name, FakeBoard& b, App& a, Rng& r, long n, Restore restore, Counts& c) {
   Snapshot before = take(a, b);
   for (long i = 0; i < n; ++i) {
-    const protocol::Wire w = fuzz_frame(r);
+    // Most frames carry the next sequence number, so that the mutated
+    // payloads reach the decoders; one in eight repeats a number already
+    // used (a duplicate or an older frame), which must always be refused.
+    const std::uint32_t last = a.sequence().last();  // the last number the target executed
+    const bool replayed = r.below(8) == 0 && last > 4;
+    const std::uint32_t seq = replayed ? last - r.below(4) : ++b.host_sequence;
+    const protocol::Wire w = protocol::with_sequence(fuzz_frame(r), seq);
     b.rx.assign(w.bytes, w.bytes + w.size);
     b.rx_pos = 0;
     b.tx.clear();
@@ -231,6 +239,11 @@ void fuzz(const char* name, FakeBoard& b, App& a, Rng& r, long n, Restore restor
     const bool tele = w.size > 3 && w.bytes[0] == protocol::kSync && protocol::telemetry::is_request(w.bytes[2]);
     c.telemetry += tele ? 1 : 0;
     c.telemetry_accepted += tele && rep.accepted ? 1 : 0;
+    const bool numbered = w.size > 3 && w.bytes[0] == protocol::kSync && protocol::sequenced(w.bytes[2]);
+    if (replayed && numbered) {
+      ++c.replayed;
+      if (rep.accepted) ++c.replay_accepted;
+    }
     if (rep.accepted) {
       ++c.accepted;
       const protocol::IdentPhase p = a.ident().phase();
@@ -260,17 +273,92 @@ void resync(FakeBoard& b, App& a) {
   b.tx.clear();
 }
 
-protocol::Frame exchange(FakeBoard& b, App& a, const protocol::Wire& w) {
+// Sends w exactly as given (a sequence number already in it, or none) after
+// a resync; every reply frame, in order.
+std::vector<protocol::Frame> send_as_is(FakeBoard& b, App& a, const protocol::Wire& w) {
   resync(b, a);
   b.rx.assign(w.bytes, w.bytes + w.size);
   b.rx_pos = 0;
   b.tx.clear();
   a.poll();
   protocol::FrameParser p;
-  protocol::Frame f{};
+  std::vector<protocol::Frame> out;
   for (std::uint8_t byte : b.tx)
-    if (p.push(byte) == protocol::ParseResult::kFrame) f = p.frame();
-  return f;
+    if (p.push(byte) == protocol::ParseResult::kFrame) out.push_back(p.frame());
+  return out;
+}
+
+protocol::Frame exchange(FakeBoard& b, App& a, const protocol::Wire& raw) {
+  const std::vector<protocol::Frame> f = send_as_is(b, a, protocol::with_sequence(raw, ++b.host_sequence));
+  return f.empty() ? protocol::Frame{} : f.back();
+}
+
+// Commanding frames of every kind, with the setpoint moved to 0.45 m where
+// the message has one (the replayed 0.45 m frame after 0.28).
+protocol::Wire command_frame(std::uint32_t i, std::uint32_t tick) {
+  switch (i % 12) {
+    case 0: return protocol::encode(protocol::Setpoint{0.45f});
+    case 1:
+      return protocol::encode(protocol::Tick{tick, {kCode0275, 0.0f, 0.0f, true},
+                                             supervisor::ControlWord::kRequestActive, true, true, 0.45f});
+    case 2: return protocol::encode(protocol::Control{supervisor::ControlWord::kRequestActive});
+    case 3: return protocol::encode(protocol::MoveTo{0.45f, motion::default_limits()});
+    case 4: return protocol::encode(core::ControllerConfig{});
+    case 5:
+      return protocol::encode(protocol::MonitorWire{supervisor::Monitor::kLinkTimeout, true,
+                                                    supervisor::Reaction::kDisable, 0.0f, 80});
+    case 6: return protocol::encode_empty(protocol::device::kHeartbeat);
+    case 7: return protocol::encode_empty(protocol::device::kFaultClear);
+    case 8: return protocol::encode_empty(protocol::device::kLinkMode);
+    case 9: return protocol::encode(protocol::Sample{tick, {kCode0275, 0.0f, 0.0f, true}});
+    case 10: return protocol::encode(protocol::Control{supervisor::ControlWord::kRequestDisabled});
+    default: return protocol::encode(protocol::IdentStart{ident::IdentConfig{}});
+  }
+}
+
+// Whether the one reply to w (sent as it is) was the stale-frame refusal.
+bool refused_stale(FakeBoard& b, App& a, const protocol::Wire& w) {
+  const std::vector<protocol::Frame> f = send_as_is(b, a, w);
+  protocol::StatusReply st{};
+  return f.size() == 1 && protocol::decode(f[0], st) && st.status == protocol::kStaleFrame &&
+         st.request == static_cast<protocol::Type>(w.bytes[2]);
+}
+
+// Replayed, duplicated and reordered commanding frames in the present
+// state: for each kind, a fresh frame A then B (both handled as the state
+// allows), then B again (duplicate), A again (replay), and C (number + 2)
+// before D (number + 1, out of order): B, A and D must each be refused as
+// stale with nothing of the device changed (state, setpoint, master's
+// side, configuration, valve). restore() brings the state back after a
+// fresh frame moved it.
+template <class Restore>
+void replay_cases(const char* name, FakeBoard& b, App& a, Restore restore, Counts& c) {
+  for (std::uint32_t i = 0; i < 24; ++i) {
+    restore();
+    const std::uint32_t n = b.host_sequence;
+    const protocol::Wire wa = protocol::with_sequence(command_frame(i, 100 + i), n + 1);
+    const protocol::Wire wb = protocol::with_sequence(command_frame(i + 1, 200 + i), n + 2);
+    const protocol::Wire wd = protocol::with_sequence(command_frame(i + 2, 300 + i), n + 3);
+    const protocol::Wire wc = protocol::with_sequence(command_frame(i + 3, 400 + i), n + 4);
+    b.host_sequence = n + 4;
+    for (const protocol::Wire* fresh : {&wa, &wb}) send_as_is(b, a, *fresh);
+    const protocol::Wire* stale[] = {&wb, &wa};
+    for (const protocol::Wire* w : stale) {
+      const Snapshot before = take(a, b);
+      ++c.replayed;
+      if (!refused_stale(b, a, *w) || !same(before, take(a, b))) {
+        ++c.replay_accepted;
+        std::fprintf(stderr, "%s: replay of type 0x%02x not refused as stale\n", name, w->bytes[2]);
+      }
+    }
+    send_as_is(b, a, wc);  // the later frame first
+    const Snapshot before = take(a, b);
+    ++c.replayed;
+    if (!refused_stale(b, a, wd) || !same(before, take(a, b))) {
+      ++c.replay_accepted;
+      std::fprintf(stderr, "%s: reordered type 0x%02x not refused as stale\n", name, wd.bytes[2]);
+    }
+  }
 }
 
 }  // namespace
@@ -307,6 +395,7 @@ int main(int argc, char** argv) {
     to_active();
     CHECK(a.state() == State::kActive && b.valve_enabled);
     fuzz("link ACTIVE", b, a, r, n, [&] { resync(b, a); }, c);
+    replay_cases("link ACTIVE", b, a, [&] { if (a.state() != State::kActive) to_active(); }, c);
   }
   // 2. A board on its own ticks in ACTIVE, watchdog running.
   {
@@ -322,11 +411,12 @@ int main(int argc, char** argv) {
     CHECK(a.state() == State::kActive && b.valve_enabled && b.watchdog);
     fuzz("board ACTIVE", b, a, r, n, [&] { resync(b, a); }, c);
     CHECK(b.hw_ticks);  // no frame ever switched it to link ticks
+    replay_cases("board ACTIVE", b, a, [&] { resync(b, a); }, c);
   }
   // 3. A link-mode board in DISABLED at 0.275 m, configured: where an
   // identification start is accepted (and a valid one is, then aborted).
-  // An accepted sample frame makes the board unsupervised for good (the
-  // paper's PIL ticks); the board is then made anew.
+  // Supervised tick frames have run, so no sample frame switches the
+  // board to unsupervised ticks (a board that got there anyway is made anew).
   {
     FakeBoard b;
     std::optional<App> a;
@@ -357,6 +447,7 @@ int main(int argc, char** argv) {
     to_disabled();
     CHECK(a->ident().phase() == protocol::IdentPhase::kAborted);
     fuzz("link DISABLED", b, *a, r, n, to_disabled, c);
+    replay_cases("link DISABLED", b, *a, to_disabled, c);
   }
   // 4. A fresh board (INIT): nothing configured, nothing driven.
   {
@@ -366,12 +457,16 @@ int main(int argc, char** argv) {
     g_app = &a;
     a.start();
     fuzz("board INIT", b, a, r, n, [&] { resync(b, a); }, c);
+    replay_cases("board INIT", b, a, [&] { resync(b, a); }, c);
   }
   std::printf("%ld frames: %ld refused or read-only, %ld accepted; %ld refusals changed the device\n",
               c.frames, c.refused, c.accepted, c.changed_after_refusal);
   std::printf("telemetry group: %ld frames, %ld accepted (arm, trigger)\n", c.telemetry, c.telemetry_accepted);
   CHECK(c.frames >= 4 * n);
   CHECK(c.changed_after_refusal == 0);
+  std::printf("replayed, duplicated or reordered commanding frames: %ld, %ld not refused as stale\n",
+              c.replayed, c.replay_accepted);
+  CHECK(c.replayed > 10000 && c.replay_accepted == 0);
   std::printf("identification: %ld starts accepted, %ld runs driven by fuzz frames\n", c.ident_armed, c.ident_ran);
   CHECK(c.ident_armed > 0 && c.ident_ran > 0);
   CHECK(c.accepted > 0 && c.refused > c.accepted);  // the generator reaches both sides

@@ -62,6 +62,7 @@ const char* type_name(protocol::Type t) {
 const char* status_name(protocol::Status s) {
   if (s == protocol::kBadState) return "not allowed in the device's present state";
   if (s == protocol::kBadVersion) return "frame of another protocol version";
+  if (s == protocol::kStaleFrame) return "stale frame (duplicate, old or out-of-order sequence number)";
   switch (s) {
     case protocol::Status::kOk: return "ok";
     case protocol::Status::kBadConfig: return "configuration rejected";
@@ -78,8 +79,14 @@ bool PilSession::fail(std::string why) {
   return false;
 }
 
+// Every commanding frame leaves with the session's next sequence number
+// (protocol/frame_sequence.h); reads go as they are.
 bool PilSession::send(const protocol::Wire& w) {
-  if (!link_.write_all(w.bytes, w.size)) return fail("target link write failed");
+  const bool numbered = w.size >= protocol::kHeaderBytes && protocol::sequenced(w.bytes[2]);
+  const protocol::Wire out = numbered ? protocol::with_sequence(w, next_sequence_) : w;
+  if (out.size == 0) return fail("frame too long for its sequence number");
+  if (!link_.write_all(out.bytes, out.size)) return fail("target link write failed");
+  if (numbered) ++next_sequence_;
   return true;
 }
 
@@ -148,6 +155,7 @@ bool PilSession::hello(protocol::HelloReply& out, int connect_ms) {
       if (!check_hello(out, why)) return fail(why + "; session refused");
       dac_ = out.dac;
       hello_ok_ = true;
+      next_sequence_ = out.last_sequence + 1;  // continue where the target's count stands
       return true;
     }
     if (!timed_out()) return false;  // a real failure

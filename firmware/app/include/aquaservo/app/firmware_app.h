@@ -22,6 +22,7 @@
 #include "aquaservo/app/board.h"
 #include "aquaservo/app/ident_service.h"
 #include "aquaservo/app/param_service.h"
+#include "aquaservo/app/frame_sequence.h"
 #include "aquaservo/app/plant_side.h"
 #include "aquaservo/app/supervisor_settings.h"
 #include "aquaservo/app/telemetry_service.h"
@@ -97,6 +98,8 @@ class FirmwareApp {
   const loop::MasterInputs& master() const { return master_; }
   /// Trace capture and timing download (for tests); main context.
   const TelemetryService& telemetry() const { return telemetry_; }
+  /// The commanding frames' sequence check (frame_sequence.h); main context.
+  const FrameSequence& sequence() const { return sequence_; }
 
   /// Drains the link: every complete frame gets exactly one reply. Main
   /// context; never blocks beyond the UART transmit of the replies. Where
@@ -202,7 +205,13 @@ class FirmwareApp {
     master_.control_word = word;
   }
 
-  void handle(const protocol::Frame& f) {
+  void handle(const protocol::Frame& raw) {
+    // Fresh frames only (frame_sequence.h): a stale or unnumbered
+    // commanding frame is refused before anything looks at it.
+    protocol::Frame f = raw;
+    const SequenceVerdict sv = sequence_.check(f);
+    if (sv == SequenceVerdict::kStale) return reply_status(f.type, protocol::kStaleFrame, 0);
+    if (sv == SequenceVerdict::kMissing) return reply_status(f.type, Status::kBadFrame, 0);
     if (ParamService<F>::handles(f.type)) return on_param(f);
     if (TelemetryService::handles(f.type)) return telemetry_.handle(f, board_, loop_.timing());
     if (IdentService<loop::ControlLoop<B>>::handles(f.type)) return on_ident(f);
@@ -239,8 +248,12 @@ class FirmwareApp {
   // version, which the old host reports as a version mismatch; anything
   // else of version 1 is refused. Nothing changes here either way.
   void refuse_legacy(const protocol::Frame& f) {
-    if (f.type == static_cast<std::uint8_t>(Type::kHello) && f.length == 0)
-      return send(protocol::reframed(protocol::encode(hello_reply()), protocol::kLegacyVersion));
+    if (f.type == static_cast<std::uint8_t>(Type::kHello) && f.length == 0) {
+      // The version-1 layout: without the sequence fields (frame_sequence.h).
+      const protocol::Wire w = protocol::encode(hello_reply());
+      return send(protocol::encode_frame(w.bytes[2], w.bytes + protocol::kHeaderBytes,
+                                         w.bytes[3] - 2 * sizeof(std::uint32_t), protocol::kLegacyVersion));
+    }
     send(protocol::reframed(
         protocol::encode(protocol::StatusReply{static_cast<Type>(f.type), protocol::kBadVersion,
                                                protocol::kVersion}),
@@ -255,7 +268,7 @@ class FirmwareApp {
 
   protocol::HelloReply hello_reply() const {
     return {protocol::kVersion, board_.board_id(), board_.timestamp_hz(), board_.position_scale(),
-            board_.valve_scale()};
+            board_.valve_scale(), sequence_.last(), sequence_.refused()};
   }
 
   void on_hello(const protocol::Frame& f) {
@@ -303,8 +316,9 @@ class FirmwareApp {
   void on_sample(const protocol::Frame& f) {
     protocol::Sample s{};
     if (!protocol::decode(f, s)) return reply_status(f.type, Status::kBadFrame, 0);
-    if (!link_mode_ || (!unsupervised_ && loop_.supervisor().state() != State::kInit &&
-                        loop_.supervisor().state() != State::kDisabled))
+    if (!link_mode_ || supervised_session_ ||
+        (!unsupervised_ && loop_.supervisor().state() != State::kInit &&
+         loop_.supervisor().state() != State::kDisabled))
       return reply_status(f.type, protocol::kBadState, state_byte());
     heard();
     unsupervised_ = true;
@@ -322,6 +336,7 @@ class FirmwareApp {
     protocol::Tick t{};
     if (!protocol::decode(f, t)) return reply_status(f.type, Status::kBadFrame, 0);
     if (!link_mode_ || unsupervised_) return reply_status(f.type, protocol::kBadState, state_byte());
+    supervised_session_ = true;  // no sample frame switches this session now
     last_heard_ = board_.timestamp();
     take_control_word(t.control_word);
     master_.command_received = t.command_received;
@@ -391,8 +406,9 @@ class FirmwareApp {
     protocol::MoveTo m{};
     if (!protocol::decode(f, m)) return reply_status(f.type, Status::kBadFrame, 0);
     const bool unsupervised =
-        link_mode_ && (unsupervised_ || loop_.supervisor().state() == State::kInit ||
-                       loop_.supervisor().state() == State::kDisabled);
+        link_mode_ && !supervised_session_ &&
+        (unsupervised_ || loop_.supervisor().state() == State::kInit ||
+         loop_.supervisor().state() == State::kDisabled);
     if (!unsupervised && state() != State::kActive)
       return reply_status(f.type, protocol::kBadState, state_byte());
     board_.mask_ticks(true);
@@ -546,6 +562,8 @@ class FirmwareApp {
   bool unsupervised_ = false;  // link mode with kSample ticks (the paper's runs)
   bool ticked_ = false;        // last_ holds a supervised tick's outputs
   bool link_lost_ = false;     // link mode: the host fell silent; reset to clear
+  bool supervised_session_ = false;  // link mode: a supervised tick frame ran; samples refused
+  FrameSequence sequence_{};   // fresh commanding frames only (frame_sequence.h)
   ParamService<F> params_;     // after flash_: it boots from it
   TelemetryService telemetry_{};  // trace capture, timing download
   IdentService<loop::ControlLoop<B>> ident_{};  // the identification experiment

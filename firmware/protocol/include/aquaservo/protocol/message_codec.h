@@ -119,6 +119,8 @@ constexpr Wire encode(const HelloReply& h) {
     w.i32(h.dac.zero_code);
     w.i32(h.dac.min_code);
     w.i32(h.dac.max_code);
+    w.u32(h.last_sequence);
+    w.u32(h.stale_frames);
   });
 }
 
@@ -200,7 +202,12 @@ constexpr bool decode(const Frame& f, Bench& out) {
   return r.done();
 }
 
-/// Decodes a HelloReply payload; false for another type or a wrong length.
+/// Payload bytes of a HelloReply; the version-1 layout has 8 fewer (no
+/// last_sequence, stale_frames).
+inline constexpr std::uint8_t kHelloReplyBytes = 46;
+
+/// Decodes a HelloReply payload (either layout); false for another type or
+/// a wrong length.
 constexpr bool decode(const Frame& f, HelloReply& out) {
   if (f.type != std::uint8_t(Type::kHelloReply)) return false;
   Reader r(f.payload, f.length);
@@ -215,6 +222,10 @@ constexpr bool decode(const Frame& f, HelloReply& out) {
   out.dac.zero_code = r.i32();
   out.dac.min_code = r.i32();
   out.dac.max_code = r.i32();
+  // The version-1 layout (a legacy reply) ends before the sequence fields.
+  const bool numbered = f.length == kHelloReplyBytes;
+  out.last_sequence = numbered ? r.u32() : 0;
+  out.stale_frames = numbered ? r.u32() : 0;
   return r.done();
 }
 

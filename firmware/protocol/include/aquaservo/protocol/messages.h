@@ -52,6 +52,8 @@ struct HelloReply {
   std::uint32_t timestamp_hz;  ///< unit of compute times and bench counts
   hal::AdcScale adc;           ///< how the board reads position codes
   hal::DacScale dac;           ///< how the board writes valve codes
+  std::uint32_t last_sequence = 0;  ///< last executed commanding frame's number (frame_sequence.h)
+  std::uint32_t stale_frames = 0;   ///< commanding frames refused as stale or unnumbered since boot
 };
 
 /// Outcome of a request that has no data reply, or a refusal.

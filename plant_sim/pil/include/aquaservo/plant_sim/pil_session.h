@@ -15,6 +15,7 @@
 #include "aquaservo/protocol/message_codec.h"
 #include "aquaservo/protocol/motion_codec.h"
 #include "aquaservo/protocol/param_codec.h"
+#include "aquaservo/protocol/frame_sequence.h"
 #include "aquaservo/protocol/plant_side_codec.h"
 #include "aquaservo/protocol/supervisor_settings_codec.h"
 
@@ -131,6 +132,9 @@ class PilSession {
   std::string error_;
   hal::DacScale dac_{};    // the checked hello's DAC, for checking replies
   bool hello_ok_ = false;  // a hello passed check_hello()
+  // Fresh frames only (protocol/frame_sequence.h): the number the next
+  // commanding frame carries; set from the hello reply's last_sequence.
+  std::uint32_t next_sequence_ = 1;
   int slowest_reply_ms_ = 0;  // see slowest_reply_ms()
 };
 
