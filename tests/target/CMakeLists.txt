@@ -104,23 +104,17 @@ set_tests_properties(test_aquasim_board PROPERTIES LABELS target TIMEOUT 120
 aquaservo_add_target_test(test_supervisor_cost_qemu SOURCES test_supervisor_cost_qemu.cc LIBS aquaservo_pil
                           ARGS ${qemu_elf})
 
-# Issue 8's budget: state machine and monitors add at most 60 Cortex-M4F
-# instructions to a fault-free ACTIVE tick. Supervisor::step alone, built
-# with the target's flags into a bare-metal image and counted instruction
-# by instruction under QEMU (tests/target/supervisor_cost.sh), less an
-# empty call of the same shape.
-add_test(NAME test_supervisor_cost COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_cost.sh 60)
-set_tests_properties(test_supervisor_cost PROPERTIES LABELS target TIMEOUT 120)
-
-# The same cost over every tick of closed-loop scenarios (steps, quiet
-# hold, streamed setpoints, HOLD<->ACTIVE, six faults and their resets),
-# with the plant and controller in the image: per tick class count,
+# Issue 16's budget: the whole supervised tick (loop shell, supervisor,
+# controller, profiled move, timing record, trace record) at most 1 000
+# Cortex-M4F instructions, over every tick of closed-loop scenarios (steps,
+# a re-targeted profiled move, quiet hold, streamed setpoints,
+# HOLD<->ACTIVE, six faults and their resets): per tick class count,
 # median, p99 and maximum, and the worst tick
-# (tests/target/supervisor_census.sh). Report only (LIMIT 0) until the
-# per-tick bound is set; it still fails when a scenario does not do what
-# it was built to show (settle, take its fault, reset to DISABLED).
-add_test(NAME test_supervisor_census COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_census.sh 0)
-set_tests_properties(test_supervisor_census PROPERTIES LABELS target TIMEOUT 180)
+# (tests/target/supervisor_census.sh). Fails above 1 000, or when a
+# scenario does not do what it was built to show (settle, take its fault,
+# reset to DISABLED).
+add_test(NAME test_supervisor_census COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor_census.sh 1000)
+set_tests_properties(test_supervisor_census PROPERTIES LABELS target TIMEOUT 900)
 
 # Supervised PIL: the state machine and every fault kind over the link,
 # byte-identical to the host run (QEMU -icount).

@@ -10,7 +10,7 @@ bare_metal_build() {
   local root="$1" out="$2"
   shift 2
   local inc="" d
-  for d in core motion app protocol supervisor loop timing trace params; do inc="$inc -I$root/firmware/$d/include"; done
+  for d in core motion app protocol supervisor loop timing trace params ident; do inc="$inc -I$root/firmware/$d/include"; done
   # shellcheck disable=SC2086
   arm-none-eabi-g++ -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -ffp-contract=off \
     -fno-fast-math -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-unwind-tables \

@@ -1,14 +1,22 @@
-// The closed loop of tests/target/supervisor_census.cc: plant, sensor,
-// the project's controller and the supervisor, with the loop shell's part
-// rebuilt from firmware/loop's ControlLoop::tick(MasterInputs) field by
-// field (it cannot be used itself: it is bound to a HAL backend), the
-// faults the scenarios inject, and the class of each tick.
+// The closed loop of tests/target/supervisor_census.cc: plant, sensor and
+// faults on the census side, and on the firmware side the whole supervised
+// tick as the target's FirmwareApp::tick_supervised() runs it: the real
+// loop::ControlLoop (sample verdict, supervisor, controller, profiled moves,
+// timing record, valve write) on a census backend, then the trace ring's
+// record (app::TelemetryService, armed for every scenario). Each scenario's
+// ticks are classed for the census.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
+#include "aquaservo/app/telemetry_service.h"
 #include "aquaservo/core/controller.h"
+#include "aquaservo/hal/backend_concept.h"
 #include "aquaservo/hal/converters.h"
+#include "aquaservo/loop/control_loop.h"
+#include "aquaservo/motion/limits.h"
+#include "aquaservo/protocol/telemetry_codec.h"
 #include "aquaservo/supervisor/defaults.h"
 #include "aquaservo/supervisor/innovation_bound.h"
 #include "aquaservo/supervisor/supervisor.h"
@@ -21,7 +29,7 @@
 #define CENSUS_NOISE_UM 5
 #endif
 
-// Markers and the measured call, defined in supervisor_census.cc.
+// Markers, defined in supervisor_census.cc.
 extern "C" {
 [[gnu::noinline]] void mark_begin();
 [[gnu::noinline]] void mark_end();
@@ -32,8 +40,6 @@ extern "C" {
 [[gnu::noinline]] void kind_fault();
 [[gnu::noinline]] void kind_other();
 }
-[[gnu::noipa]] const aquaservo::supervisor::TickOutputs* sup_step(aquaservo::supervisor::Supervisor& s,
-                                                   const aquaservo::supervisor::TickInputs& in);
 
 namespace census {
 
@@ -50,7 +56,6 @@ constexpr hal::AdcScale kAdc = hal::kIdealAdc;  // the QEMU board's converters
 constexpr hal::DacScale kDac = hal::kIdealDac;
 constexpr std::uint32_t kPeriodStamps = 25000;  // 25 MHz timestamps, 1 kHz
 constexpr core::ControllerConfig kControllerCfg{};
-constexpr core::StepGains<float> kGains = core::make_step_gains<float>(kControllerCfg);
 constexpr Zoh kPlant = zoh(core::kControlPeriodS);
 
 // The census plant's own discretisation agrees with the design code's
@@ -90,14 +95,62 @@ struct Inject {
 
 enum class Kind { kQuiet, kMoving, kSetpoint, kTransition, kFault, kOther };
 
-// One axis: plant, converters, controller, supervisor and the loop shell's
-// bookkeeping between ticks. Everything restarts with the scenario.
+// The census board: what the firmware's HAL facade asks for, fed by the rig
+// before each tick (the sample, the read-back) and read by it after (the
+// valve code and enable). Time stamps advance by the tick's compute time
+// per call, so the loop measures (end - start) the compute time the rig chose.
+struct CensusBackend {
+  hal::SensorSample sample{};
+  std::int32_t code = kDac.zero_code;
+  bool enabled = false;
+  bool readback_given = false;    // the read-back shows readback_code instead of code
+  std::int32_t readback_code = 0;
+  mutable std::uint32_t stamp = 0;
+  std::uint32_t compute = 5000;  // stamps each timestamp() call moves on: the loop's compute time
+  hal::SensorSample read_sensors() { return sample; }
+  void write_valve(std::int32_t c) { code = c; }
+  void set_valve_enabled(bool on) { enabled = on; }
+  void refresh_watchdog() {}
+  hal::Tick now_ticks() const { return 0; }
+  std::uint32_t timestamp() const { return stamp += compute; }
+  std::uint32_t timestamp_hz() const { return 25000000; }
+  hal::AdcScale position_scale() const { return kAdc; }
+  hal::DacScale valve_scale() const { return kDac; }
+  hal::ValveReadback valve_readback() const { return {readback_given ? readback_code : code, enabled}; }
+};
+static_assert(hal::Backend<CensusBackend>);
+
+// The trace capture's link for arming it: nothing is sent anywhere.
+struct NullLink {
+  void serial_write(const std::uint8_t*, std::size_t) {}
+  void mask_ticks(bool) {}
+  std::uint32_t timestamp() const { return 0; }
+  std::uint32_t timestamp_hz() const { return 25000000; }
+};
+
+using Loop = loop::ControlLoop<CensusBackend>;
+
+// The firmware's part of one tick, measured: FirmwareApp::tick_supervised()
+// without the identification hooks (no experiment runs here): the loop's
+// supervised tick with its timing record, then the trace ring's record.
+struct Firmware {
+  CensusBackend board{};
+  Loop loop{board};
+  app::TelemetryService telemetry{};
+  TickOutputs last{};
+};
+
+[[gnu::noipa]] inline void whole_tick(Firmware& f, const loop::MasterInputs& m) {
+  f.last = f.loop.tick(m, f.board.stamp);
+  if (f.telemetry.ring().recording()) f.telemetry.record(f.loop, f.last, f.last.status_word);
+}
+
+// One axis: plant, converters, the firmware and the master. Everything
+// restarts with the scenario.
 struct Rig {
   Plant plant{};
   Lcg noise{CENSUS_SEED};
-  core::Controller<float> controller{kControllerCfg, kGains};
-  Supervisor sup{supervisor_cfg(), {kAdc.metres_per_count, kPeriodStamps}};
-  TickInputs in{};
+  Firmware fw{};
   bool configured = false;
   // The master: control word, heartbeat, setpoint sent this tick.
   std::uint16_t control_word = 0;
@@ -105,11 +158,6 @@ struct Rig {
   float setpoint_m = 0.0f;
   float last_sent_m = -1.0f;
   Inject inject{};
-  // Loop shell state carried to the next tick.
-  float measured_m = 0.0f;
-  std::int32_t valve_code = kDac.zero_code;
-  bool enabled = false;
-  std::uint32_t compute_stamps = 0;
   std::int32_t stuck_code = 0;
   std::uint16_t last_word = 0;
   std::uint32_t ticks = 0;
@@ -117,8 +165,31 @@ struct Rig {
   FaultCode first_fault = FaultCode::kNone;
   std::uint32_t first_fault_tick = 0;
 
-  explicit Rig(float x0_m) { plant.x[0] = x0_m; }
-
+  explicit Rig(float x0_m) {
+    plant.x[0] = x0_m;
+    // The trace capture armed, triggered by a fault, as a master would leave it.
+    NullLink link;
+    const protocol::Wire w = protocol::encode(protocol::TraceArm{100, true});
+    protocol::Frame f{};
+    f.type = w.bytes[2];
+    f.length = w.bytes[3];
+    for (std::size_t i = 0; i < f.length; ++i) f.payload[i] = w.bytes[protocol::kHeaderBytes + i];
+    fw.telemetry.handle(f, link, fw.loop.timing());
+  }
+  // The configuration, then the monitors for the census's sensor noise.
+  bool configure() {
+    return fw.loop.configure(kControllerCfg) == core::ConfigError::kOk &&
+           fw.loop.supervisor().configure(supervisor_cfg());
+  }
+  // A profiled move to target_m under motion::default_limits(), as the link's
+  // 0x30 takes it: the loop plans it, the master's setpoint is its target.
+  bool move_to(float target_m) {
+    if (!fw.loop.move_to(target_m, motion::default_limits())) return false;
+    setpoint_m = target_m;
+    send_setpoint = true;
+    return true;
+  }
+  const supervisor::Supervisor& sup() const { return fw.loop.supervisor(); }
   void tick();
   void run(std::uint32_t n) {
     for (std::uint32_t i = 0; i < n; ++i) tick();
@@ -126,59 +197,32 @@ struct Rig {
   float error_m() const { return plant.x[0] - setpoint_m; }
 };
 
-// One supervised tick as ControlLoop::tick(MasterInputs) runs it.
+// One tick: the sample and the master's side, the firmware's tick
+// measured, then the plant over the period and the class of the tick.
 inline void Rig::tick() {
-  // Read: the position code of the true position plus noise; then the faults.
   const float x_m = plant.x[0], v_mps = plant.x[1];  // the axis at the sample
   std::int32_t code = code_of(x_m + noise.gauss(kNoiseStdM), kAdc);
   if (inject.stuck) code = stuck_code;
   stuck_code = code;
   if (inject.open_wire) code = kAdc.min_code - 5;
-  in.tick = ticks;
-  in.configured = configured;
-  in.control_word = control_word;
-  in.command_received = !inject.link_lost;  // a heartbeat every tick
-  in.setpoint_received = send_setpoint;
-  in.setpoint_m = setpoint_m;
-  const bool valid = hal::code_valid(code, kAdc);
-  in.position_input = valid ? supervisor::PositionInput::kValid : supervisor::PositionInput::kRange;
-  in.position_code = code;
-  if (valid) measured_m = hal::counts_to_metres(code, kAdc);
-  in.position_m = measured_m;
-  in.dac_readback_code = inject.dac_mismatch ? valve_code + 4096 : valve_code;
-  in.enable_readback = enabled;
-  in.compute_stamps = inject.overrun ? kPeriodStamps + 5000 : compute_stamps;
-  in.missed_in_row = 0;
-  const DeviceState before = sup.state();
+  CensusBackend& b = fw.board;
+  b.sample = {code, 0.0f, 0.0f, false};
+  b.readback_given = inject.dac_mismatch;
+  b.readback_code = b.code + 4096;
+  // The tick's compute time as the timer would give it: 20-24 % of the
+  // period, or beyond it (overrun).
+  b.compute = inject.overrun ? kPeriodStamps + 5000 : 5000 + (noise.next() >> 22);
+  const loop::MasterInputs m{control_word, !inject.link_lost, send_setpoint, setpoint_m, 0};
+  const DeviceState before = sup().state();
+  if (configured && before == DeviceState::kInit) configure();
 
   mark_begin();
-  const TickOutputs* o = sup_step(sup, in);
+  whole_tick(fw, m);
   mark_end();
-  const TickOutputs out = *o;
-
-  // Step and write, as the loop does with the supervisor's decision.
-  const bool drive = out.drive && valid;
-  enabled = drive;
-  valve_code = kDac.zero_code;
-  in.valve_v = 0.0f;
-  in.move_running = false;
-  if (drive) {
-    if (out.restart_estimator) controller.restart();
-    controller.set_setpoint(out.setpoint_m);
-    const core::Command<float> c = controller.step({measured_m, 0.0f, 0.0f});
-    in.valve_v = c.valve_v;
-    in.velocity_est_mps = c.estimate(1, 0);
-    in.innovation_m = c.innovation_m;
-    valve_code = hal::volts_to_counts(c.valve_v, kDac);
-  }
-  in.innovation_valid = true;
-  in.dac_written_code = valve_code;
-  in.enable_written = enabled;
-  // The tick's compute time as the timer would give it: 20-24 % of the period.
-  compute_stamps = 5000 + (noise.next() >> 22);
+  const TickOutputs out = fw.last;
 
   // The plant over the period under the valve's held voltage (closed centre when disabled).
-  float u_v = enabled ? volts_of(valve_code, kDac) : 0.0f;
+  float u_v = b.enabled ? volts_of(b.code, kDac) : 0.0f;
   if (inject.valve_reversed) u_v = -u_v;
   plant.step(kPlant, u_v);
 

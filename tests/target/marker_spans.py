@@ -1,4 +1,4 @@
-"""The count both marker scripts (supervisor_cost.sh, trace_cost.sh) take
+"""The count the marker scripts (trace_cost.sh) take
 from QEMU's exec log of a bare-metal image: for each of the first N calls
 of mark_begin(), the instructions executed strictly between entering it
 and entering the next mark_end(), less mark_begin's own body (bx lr) and

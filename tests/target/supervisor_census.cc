@@ -1,19 +1,21 @@
-// Bare-metal census of Supervisor::step on the Cortex-M4F: every tick of
-// several closed-loop scenarios is counted, not a few hand-made ticks
-// (docs/supervisor.md, "Cost per tick"). The image closes the loop itself:
-// the plant G(s) = 324 / (s^3 + 36 s^2 + 32400 s) (census_plant.h: exact
-// zero-order-hold discretisation computed at compile time), the project's
-// controller (firmware/core, pole-placement observer, Kp 2500 V/m) and the
-// tick shell of firmware/loop's ControlLoop::tick(MasterInputs) rebuilt
-// field by field (census_rig.h: position code through the QEMU board's
-// converter, read-back, compute time, the last step's estimate and
-// innovation), with Gaussian sensor noise (5 um by default) from a seeded
-// LCG. Each Supervisor::step runs between mark_begin() and mark_end();
-// after each tick a kind_*() marker names its class and a
-// scen_begin() marker opens each scenario. tests/target/supervisor_census.sh
-// counts the instructions between the markers under QEMU; the image prints
+// Bare-metal census of the whole supervised tick on the Cortex-M4F (issue
+// 16): every tick of several closed-loop scenarios is counted, not a few
+// hand-made ticks (docs/supervisor.md, "Cost per tick"). The image closes
+// the loop itself: the plant G(s) = 324 / (s^3 + 36 s^2 + 32400 s)
+// (census_plant.h: exact zero-order-hold discretisation computed at
+// compile time), and the firmware's tick as the target runs it
+// (census_rig.h): loop::ControlLoop's supervised tick (sample verdict,
+// supervisor, the project's controller with the pole-placement observer,
+// Kp 2500 V/m, profiled moves, the timing record, the valve write) and the
+// trace ring's record, with Gaussian sensor noise (5 um by default) from a
+// seeded LCG. Each tick runs between mark_begin() and mark_end(); after
+// each tick a kind_*() marker names its class and a scen_begin() marker
+// opens each scenario. tests/target/supervisor_census.sh counts the
+// instructions between the markers under QEMU; the image prints
 // (semihosting) the seed and, per scenario, what happened and whether it is
 // what the scenario was built to show ("ok"/"FAIL"), then exits.
+#include <new>
+
 #include "census_rig.h"
 #include "semihosting.h"
 
@@ -32,22 +34,18 @@ extern "C" {
 [[gnu::noinline, gnu::used]] void kind_baseline() { asm volatile(""); }
 }
 
-// The measured call and its empty twin of the same shape, a call taking
-// the same arguments and returning a pointer (its body: the address load
-// and the return), subtracted from every tick as
-// tests/target/supervisor_cost.sh subtracts its empty call. noipa: the
-// caller may assume nothing about either.
-[[gnu::noipa]] const TickOutputs* sup_step(Supervisor& s, const TickInputs& in) { return &s.step(in); }
-TickOutputs g_empty_out;
-[[gnu::noipa]] const TickOutputs* sup_empty(Supervisor&, const TickInputs&) { return &g_empty_out; }
+// The empty twin of the measured call (whole_tick(), census_rig.h): the
+// same arguments, no body, subtracted from every tick. noipa: the caller
+// may assume nothing about either.
+[[gnu::noipa]] void empty_tick(Firmware&, const aquaservo::loop::MasterInputs&) { asm volatile(""); }
 
 namespace {
 
 void baseline(Rig& r) {
+  const aquaservo::loop::MasterInputs m{};
   mark_begin();
-  const TickOutputs* o = sup_empty(r.sup, r.in);
+  empty_tick(r.fw, m);
   mark_end();
-  asm volatile("" ::"r"(o));
   kind_baseline();
 }
 
@@ -68,7 +66,8 @@ const char* state_name(DeviceState s) {
 // control word, then 150 ticks at rest on 0.28 m.
 Rig& start(Rig& r) {
   const Lcg noise = r.noise;  // one noise sequence through every scenario
-  r = Rig(0.28f);
+  r.~Rig();  // the loop holds its board by reference: made anew in place
+  new (&r) Rig(0.28f);
   r.noise = noise;
   scen_begin();
   baseline(r);
@@ -103,7 +102,7 @@ void report(const char* name, const Rig& r, bool ok) {
   semi::put(" ticks ");
   semi::put_uint(r.ticks);
   semi::put(" state ");
-  semi::put(state_name(r.sup.state()));
+  semi::put(state_name(r.sup().state()));
   semi::put(" faults ");
   semi::put_uint(r.faults_taken);
   semi::put(" first ");
@@ -116,7 +115,7 @@ void report(const char* name, const Rig& r, bool ok) {
 }
 
 bool settled_on(const Rig& r, float target_m) {
-  return r.sup.state() == DeviceState::kActive && r.faults_taken == 0 && r.setpoint_m == target_m &&
+  return r.sup().state() == DeviceState::kActive && r.faults_taken == 0 && r.setpoint_m == target_m &&
          r.error_m() < 50e-6f && r.error_m() > -50e-6f;
 }
 
@@ -143,7 +142,7 @@ void fault_scenario(Rig& r, const char* name, bool Inject::*what, FaultCode code
   r.inject = Inject{};
   r.run(30);
   fault_reset(r);
-  report(name, r, r.first_fault == code && r.sup.state() == DeviceState::kDisabled);
+  report(name, r, r.first_fault == code && r.sup().state() == DeviceState::kDisabled);
 }
 
 Rig g_rig{0.28f};
@@ -160,6 +159,14 @@ int main() {
   step_scenario(r, "short_step", 0.30f, 800);
   step_scenario(r, "long_step", 0.45f, 2600);
 
+  // A profiled move (default limits) re-targeted in mid-move.
+  start(r);
+  bool planned = r.move_to(0.40f);
+  r.run(200);
+  planned = planned && r.move_to(0.33f);
+  r.run(1300);
+  report("profiled_move", r, planned && settled_on(r, 0.33f));
+
   // Quiet: ACTIVE, HOLD and DISABLED at rest, no setpoint sent.
   start(r);
   r.run(500);
@@ -167,7 +174,7 @@ int main() {
   r.run(200);
   r.control_word = ControlWord::kRequestDisabled;
   r.run(100);
-  report("quiet", r, r.faults_taken == 0 && r.sup.state() == DeviceState::kDisabled);
+  report("quiet", r, r.faults_taken == 0 && r.sup().state() == DeviceState::kDisabled);
 
   // A PLC sending a setpoint every tick: the same value, a 20 mm/s ramp of
   // new values to 0.30 m, the same value again.

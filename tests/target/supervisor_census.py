@@ -1,5 +1,5 @@
 """Reads the QEMU exec log of tests/target/supervisor_census.cc and prints
-the census of Supervisor::step (see supervisor_census.sh). Arguments: the
+the census of the whole supervised tick (see supervisor_census.sh). Arguments: the
 image, its exec log, its console output, LIMIT (0: report only). With
 CENSUS_CSV=FILE in the environment every tick is also written to FILE
 (run tick, scenario, its tick, class, instructions)."""
@@ -76,7 +76,7 @@ names = [s[1] for s in scenarios]
 if sum(int(s[3]) for s in scenarios) != len(ticks):
     fail('%d ticks reported, %d counted' % (sum(int(s[3]) for s in scenarios), len(ticks)))
 
-print('Supervisor::step census on the Cortex-M4F (QEMU mps2-an386, qemu-m4f flags), seed %s,'
+print('Whole supervised tick census on the Cortex-M4F (QEMU mps2-an386, qemu-m4f flags), seed %s,'
       ' %d ticks in %d scenarios;' % (seed[0], len(ticks), len(names)))
 print('instructions per tick, the empty call (%d) subtracted:' % base)
 print('| class | ticks | median | p99 | max |')

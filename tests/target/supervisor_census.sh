@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Census of Supervisor::step's cost on the Cortex-M4F over closed-loop
-# scenarios, every tick counted exactly (docs/supervisor.md, "Cost per
-# tick"): builds tests/target/supervisor_census.cc (plant, controller,
-# loop shell and scenarios in one bare-metal mps2-an386 image) with the
+# Census of the whole supervised tick's cost on the Cortex-M4F over
+# closed-loop scenarios, every tick counted exactly (docs/supervisor.md,
+# "Cost per tick"): builds tests/target/supervisor_census.cc (plant,
+# loop::ControlLoop with supervisor, controller and profiled moves, the
+# trace ring, and scenarios in one bare-metal mps2-an386 image) with the
 # qemu-m4f image's flags, runs it under QEMU one instruction per block with
 # the exec log, and counts the instructions between mark_begin() and
-# mark_end() around each step call, less an empty call of the same shape.
+# mark_end() around each tick, less an empty call of the same shape.
 # Prints per tick class (quiet, moving, setpoint change, state transition,
 # fault taken, other) the count, median, p99 and maximum, and the worst
 # tick. Exit 1 when a scenario did not do what it was built to show, or
@@ -27,5 +28,5 @@ trap 'rm -rf "$work"' EXIT
 # shellcheck source=tests/target/bare_metal.sh
 source "$root/tests/target/bare_metal.sh"
 bare_metal_build "$root" "$work/census.elf" "-DCENSUS_SEED=${seed}u" "-DCENSUS_NOISE_UM=${noise_um}" "$root/tests/target/supervisor_census.cc"
-bare_metal_run "$work/census.elf" "$work/exec.log" "$work/console.txt" 120
+bare_metal_run "$work/census.elf" "$work/exec.log" "$work/console.txt" 600
 python3 "$root/tests/target/supervisor_census.py" "$work/census.elf" "$work/exec.log" "$work/console.txt" "$limit"
