@@ -22,3 +22,5 @@ aquaservo_add_test(test_stroke_axes LABELS sil SOURCES test_stroke_axes.cc LIBS 
 target_compile_definitions(test_stroke_axes PRIVATE AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")
 # Issue 20: fixed point against the double loop, golden hashes of the fixed runs.
 aquaservo_add_test(test_fixed_point LABELS sil SOURCES test_fixed_point.cc LIBS aquaservo_sim)
+# Issue 16: a sensor drifting 1 mm/s is stopped by the end-of-stroke switch.
+aquaservo_add_test(test_end_switch_drift LABELS sil SOURCES test_end_switch_drift.cc LIBS aquaservo_sim)

@@ -41,3 +41,5 @@ aquaservo_add_test(test_motion_fixed LABELS unit SOURCES test_motion_fixed.cc LI
 # The virtual axis's flash file under the A/B storage, killed after every operation (issue 19).
 aquaservo_add_test(test_file_param_flash LABELS unit SOURCES test_file_param_flash.cc
   LIBS aquaservo_params aquaservo_hal_virtual_axis)
+# Issue 16: fresh frames only (sequence numbers) and the state rules of 0x30 and 0x03.
+aquaservo_add_test(test_frame_sequence LABELS unit SOURCES test_frame_sequence.cc LIBS aquaservo_app)

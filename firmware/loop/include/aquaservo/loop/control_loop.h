@@ -12,6 +12,7 @@
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/controller.h"
 #include "aquaservo/hal/backend_concept.h"
+#include "aquaservo/hal/end_switches.h"
 #include "aquaservo/hal/converters.h"
 #include "aquaservo/hal/memory_sizes.h"
 #include "aquaservo/ident/experiment.h"
@@ -215,6 +216,7 @@ class ControlLoop {
     in.setpoint_m = m.setpoint_m;
     in.position_input = sample_verdict(s, adc_, estimator_);
     in.position_code = s.position_code;
+    in.end_switches = hal::end_switch_bits(hal::read_end_switches(backend_));  // with the sample
     const bool valid = in.position_input == supervisor::PositionInput::kValid;
     if (valid) measurement_ = measure(s);
     in.position_m = position_float();
