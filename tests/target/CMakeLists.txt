@@ -146,3 +146,11 @@ set_tests_properties(test_telemetry_liar PROPERTIES LABELS target TIMEOUT 120)
 add_test(NAME test_motion_cost_qemu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_cost.sh 80)
 set_tests_properties(test_motion_cost_qemu PROPERTIES LABELS target TIMEOUT 300
                      FIXTURES_REQUIRED target_images)
+
+# Issue 20: the fixed-point loop's unsupervised tick, compiled for an
+# FPU-less Cortex-M0, calls no soft-float routine (the float tick, as a
+# control, does).
+add_test(NAME test_fixed_tick_no_float
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_fixed_tick_no_float.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_fixed_tick_no_float PROPERTIES LABELS target TIMEOUT 300
+                     FIXTURES_REQUIRED target_images)
