@@ -189,3 +189,11 @@ add_test(NAME test_virtual_axis_image
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/test_virtual_axis_image.sh $<TARGET_FILE:aquasim> ${qemu_elf})
 set_tests_properties(test_virtual_axis_image PROPERTIES LABELS target TIMEOUT 120
                      FIXTURES_REQUIRED target_images)
+
+# Issue 20: the fixed-point loop's unsupervised tick, compiled for an
+# FPU-less Cortex-M0, calls no soft-float routine (the float tick, as a
+# control, does).
+add_test(NAME test_fixed_tick_no_float
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_fixed_tick_no_float.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_fixed_tick_no_float PROPERTIES LABELS target TIMEOUT 300
+                     FIXTURES_REQUIRED target_images)
