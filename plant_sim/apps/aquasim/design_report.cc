@@ -18,6 +18,10 @@ void print_given(const params::ResolvedDesign& rd) {
   std::printf("  observer poles %g (%s), %g (%s), %g (%s) rad/s%s\n", rd.observer_rad_s[0],
               tag(rd.observer_given[0]), rd.observer_rad_s[1], tag(rd.observer_given[1]),
               rd.observer_rad_s[2], tag(rd.observer_given[2]), "; defaults -600, -700, -800 x lambda");
+  std::printf("  Kalman disturbance %g V/sqrt(Hz) (%s%s)\n", rd.disturbance_v_rt_hz,
+              tag(rd.disturbance_given), rd.disturbance_given ? "" : ": 1e-3 x (0.01 / Kqa)");
+  std::printf("  reach %g rad/s = min(wn, 565.5 rad/s, 2 pi valve.bandwidth_hz): the dominant-pole "
+              "limit's unit\n", rd.reach_rad_s);
 }
 
 // The design check's own figures: the loop with the valve and the delay.
@@ -32,9 +36,10 @@ void print_check(const plant_sim::LoopVerdict& v, const params::ParamSet& set) {
     std::printf("  not judged (the firmware check refused first)\n");
     return;
   }
-  std::printf("  closed loop: largest |z| %.6f; slowest pole decays at %.4g rad/s = %.3g wn "
-              "(limit %.3g wn)\n", v.largest_z, v.slowest_decay_rad_s,
-              v.slowest_decay_rad_s / set.plant_wn_rad_s, set.check_min_dominant_per_wn);
+  std::printf("  closed loop: largest |z| %.6f; slowest pole decays at %.4g rad/s = %.3g x the "
+              "reach %.4g rad/s = min(wn, 565.5 rad/s, valve) (limit %.3g)\n", v.largest_z,
+              v.slowest_decay_rad_s, v.slowest_decay_rad_s / v.reach_rad_s, v.reach_rad_s,
+              set.check_min_dominant_per_wn);
   if (v.largest_z >= 1.0) return;
   if (v.margins.has_gain_margin)
     std::printf("  gain margin %.2f dB at %.5g rad/s (limit %g dB)\n",

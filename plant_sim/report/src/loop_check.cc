@@ -23,13 +23,14 @@ LoopVerdict judge_loop(const params::ParamSet& p, const params::DesignCheck& d, 
   LoopVerdict v;
   v.plant = judged_plant(p);
   v.code = d.code;
-  const double wn = p.plant_wn_rad_s;
+  v.reach_rad_s = d.resolved.reach_rad_s;
+  const double wn = d.resolved.reach_rad_s;  // the design's reach (design_defaults.h)
   const double frac = p.check_min_dominant_per_wn;
   if (!d.ok()) {
     v.reason = params::describe(d.code);
     if (d.code == C::kDominantTooSlow)
       v.reason = fmt("the slowest closed-loop pole decays at %.4g rad/s, below "
-                     "check.min_dominant_per_wn x wn = %.3g x %.4g rad/s",
+                     "check.min_dominant_per_wn x reach = %.3g x %.4g rad/s",
                      -std::log(d.slowest_z_norm2) / (2.0 * ts_s), frac, wn) +
                  " (ideal valve): a design for another plant";
     return v;
@@ -79,7 +80,7 @@ LoopVerdict judge_loop(const params::ParamSet& p, const params::DesignCheck& d, 
   if (v.slowest_decay_rad_s < frac * wn) {
     v.code = C::kDominantTooSlow;
     v.reason = fmt("the slowest closed-loop pole decays at %.4g rad/s, below "
-                   "check.min_dominant_per_wn x wn = %.3g x %.4g rad/s",
+                   "check.min_dominant_per_wn x reach = %.3g x %.4g rad/s",
                    v.slowest_decay_rad_s, frac, wn) + " (" + with + ")";
     return v;
   }

@@ -15,8 +15,9 @@
 //   - the default Kp (auto, design_defaults.h) falls outside the loop's
 //     accepted 1..30000 V/m;
 //   - the slowest closed-loop pole of that loop decays slower than
-//     check.min_dominant_per_wn x wn (|z| > e^(-f wn Ts)): a design made
-//     for another plant.
+//     check.min_dominant_per_wn x the design's reach (|z| > e^(-f reach Ts);
+//     reach = min(wn, 565.5 rad/s, 2 pi valve.bandwidth_hz),
+//     design_defaults.h): a design made for another plant.
 // The host adds the checks that need the valve's dynamics, the 1-tick
 // delay and a frequency sweep (plant_sim loop_check.h): the loop with the
 // valve stable, gain and phase margins, valve noise. Their codes live here
@@ -52,7 +53,7 @@ enum class DesignCode : std::uint8_t {
   kDifferentiatorUnstable = 7,  ///< the 5-state differentiator loop is not stable
   kKalmanFailed = 8,        ///< the Riccati equation of the Kalman gain did not converge
   kKpOutOfRange = 9,        ///< the default Kp lies outside 1..30000 V/m
-  kDominantTooSlow = 10,    ///< slowest closed-loop pole slower than check.min_dominant_per_wn x wn
+  kDominantTooSlow = 10,    ///< slowest closed-loop pole slower than check.min_dominant_per_wn x reach
   // Host-only (plant_sim loop_check.h): need the valve, the delay, a sweep.
   kValveLoopUnstable = 11,  ///< the loop with the valve dynamics and the 1-tick delay is not stable
   kGainMargin = 12,         ///< gain margin below check.min_gain_margin_db
@@ -81,7 +82,7 @@ constexpr const char* describe(DesignCode c) {
     case DesignCode::kKpOutOfRange:
       return "the default Kp for this plant lies outside 1..30000 V/m (give design.kp_v_per_m)";
     case DesignCode::kDominantTooSlow:
-      return "the slowest closed-loop pole is slower than check.min_dominant_per_wn x wn";
+      return "the slowest closed-loop pole is slower than check.min_dominant_per_wn x the design's reach";
     case DesignCode::kValveLoopUnstable:
       return "the loop with the valve dynamics and the 1-tick delay is not stable";
     case DesignCode::kGainMargin: return "the gain margin is below check.min_gain_margin_db";
@@ -183,7 +184,7 @@ constexpr void check_design(const ParamSet& p, DesignCheck& r, double ts_s = cor
   r.config.observer_gain = static_cast<core::ObserverGain>(p.design_observer_gain);
   r.config.design_noise_std_m = static_cast<float>(p.design_kalman_noise_std_m);
   r.config.design_resolution_m = static_cast<float>(p.design_kalman_resolution_m);
-  r.config.disturbance_v_rt_hz = static_cast<float>(p.design_kalman_disturbance_v_rt_hz);
+  r.config.disturbance_v_rt_hz = static_cast<float>(r.resolved.disturbance_v_rt_hz);
 
   if (!core::inverse(core::ctrb(d.phi, d.gamma)).ok || !core::inverse(d.ctrb).ok) {
     r.code = DesignCode::kUncontrollable;
@@ -199,7 +200,7 @@ constexpr void check_design(const ParamSet& p, DesignCheck& r, double ts_s = cor
     const core::KalmanGain kg = core::design_kalman(
         d.a, d.b, d.phi,
         {p.design_kalman_noise_std_m, p.design_kalman_resolution_m,
-         p.design_kalman_disturbance_v_rt_hz},
+         r.resolved.disturbance_v_rt_hz},
         ts_s);
     if (!kg.ok) {
       r.code = DesignCode::kKalmanFailed;
@@ -243,9 +244,9 @@ constexpr void check_design(const ParamSet& p, DesignCheck& r, double ts_s = cor
       r.slowest_z_norm2 = core::max_norm2(r.differentiator_z);
       break;
   }
-  // |z|^2 = e^(2 Re(s) Ts): slower than f wn when |z|^2 > e^(-2 f wn Ts).
+  // |z|^2 = e^(2 Re(s) Ts): slower than f x reach when |z|^2 > e^(-2 f reach Ts).
   if (r.code == DesignCode::kOk &&
-      r.slowest_z_norm2 > core::exp_scalar(-2.0 * p.check_min_dominant_per_wn * p.plant_wn_rad_s * ts_s))
+      r.slowest_z_norm2 > core::exp_scalar(-2.0 * p.check_min_dominant_per_wn * r.resolved.reach_rad_s * ts_s))
     r.code = DesignCode::kDominantTooSlow;
   return;
 }
@@ -265,7 +266,7 @@ constexpr core::StepGains<T> step_gains(const DesignCheck& c, const ParamSet& p,
   // tables.ld already holds the observer gain in use (Kalman or poles).
   core::ControllerConfig cfg = c.config;
   cfg.observer_gain = core::ObserverGain::kPoles;
-  return core::make_step_gains<T>(cfg, c.tables, ts_s, p.valve_supply_limit_v);
+  return core::make_step_gains<T>(cfg, c.tables, ts_s, p.valve_supply_limit_v, valve_of(p));
 }
 
 }  // namespace aquaservo::params

@@ -13,6 +13,18 @@
 // paper's plant lambda = 180/180 = 1 and 0.01/Kqa = 1 exactly, so each
 // default is exactly the paper's value (every golden hash stays).
 //
+// The Kalman design's process noise (an equivalent disturbance at the
+// valve input) defaults to the paper's 1e-3 V/sqrt(Hz) at its Kqa as the
+// same velocity disturbance, 1e-5 (m/s)/sqrt(Hz): 1e-3 x (0.01 / Kqa). A
+// plant with a 4.7x larger Kqa (table_125_water) otherwise gets a Kalman
+// gain 4.7x too eager for its own sensor noise, and its gain margin falls
+// to 3.5 dB (docs/design.md, "Default poles and Kp").
+//
+// The design's reach, min(wn, the sampling cap 180 x lambda_max = 565.5
+// rad/s, the valve's 2 pi bandwidth_hz), is what the check's dominant-pole
+// rule measures against: a loop cannot be asked to be faster than its
+// plant, its sampling rate or its valve.
+//
 // A field holding kAuto ("auto" in a file) takes its default; any other
 // value is the user's and is used as given. Pure, constexpr, no libm.
 #pragma once
@@ -33,6 +45,8 @@ inline constexpr double kPaperFeedbackPolesRadS[3] = {-100.0, -300.0, 0.0};
 inline constexpr double kPaperObserverPolesRadS[3] = {-600.0, -700.0, -800.0};
 /// The fastest default pole stays within this fraction of Nyquist.
 inline constexpr double kFastestDefaultPoleOfNyquist = 0.8;
+/// The paper's Kalman process-noise density at its Kqa, V/sqrt(Hz).
+inline constexpr double kPaperDisturbanceVRtHz = 1e-3;
 
 /// The poles and Kp a set designs with, and which of them were given.
 struct ResolvedDesign {
@@ -44,6 +58,9 @@ struct ResolvedDesign {
   bool kp_given = false;
   double scale = 1.0;             ///< lambda the defaults use
   bool scale_capped = false;      ///< lambda is the sampling-rate cap, not wn/180
+  double disturbance_v_rt_hz = kPaperDisturbanceVRtHz;  ///< Kalman process noise used
+  bool disturbance_given = false; ///< true: the set's value; false: the default
+  double reach_rad_s = kPaperWnRadS;  ///< design_reach_rad_s() of the set
 };
 
 /// lambda for the set's plant at period ts_s (see above).
@@ -53,6 +70,18 @@ constexpr double default_scale(const ParamSet& p, double ts_s, bool* capped = nu
   const double lambda = p.plant_wn_rad_s / kPaperWnRadS;
   if (capped != nullptr) *capped = lambda > cap;
   return lambda > cap ? cap : lambda;
+}
+
+/// The fastest the loop can be asked to be, rad/s: the smallest of wn, the
+/// sampling cap (180 x the largest lambda) and the valve's 2 pi f (when it
+/// has dynamics).
+constexpr double design_reach_rad_s(const ParamSet& p, double ts_s) {
+  const double cap = kFastestDefaultPoleOfNyquist * (3.14159265358979323846 / ts_s) /
+                     -kPaperObserverPolesRadS[2] * kPaperWnRadS;
+  double r = p.plant_wn_rad_s < cap ? p.plant_wn_rad_s : cap;
+  const double wv = 2.0 * 3.14159265358979323846 * p.valve_bandwidth_hz;
+  if (wv > 0.0 && wv < r) r = wv;
+  return r;
 }
 
 /// Resolves every kAuto field of p to its plant-relative default.
@@ -69,6 +98,11 @@ constexpr ResolvedDesign resolve_design(const ParamSet& p, double ts_s) {
     r.feedback_rad_s[i] = r.feedback_given[i] ? fb[i] : kPaperFeedbackPolesRadS[i] * r.scale;
     r.observer_rad_s[i] = r.observer_given[i] ? ob[i] : kPaperObserverPolesRadS[i] * r.scale;
   }
+  r.reach_rad_s = design_reach_rad_s(p, ts_s);
+  r.disturbance_given = p.design_kalman_disturbance_v_rt_hz != kAuto;
+  r.disturbance_v_rt_hz = r.disturbance_given
+                              ? p.design_kalman_disturbance_v_rt_hz
+                              : kPaperDisturbanceVRtHz * (kPaperKqaMPerSPerV / p.plant_kqa_m_per_s_per_v);
   r.kp_given = p.design_kp_v_per_m != kAuto;
   // Kqa wn^2 Kp = Kqa0 wn0^2 Kp0 lambda^3; each ratio is exactly 1 for the
   // paper's plant.

@@ -144,9 +144,10 @@ inline constexpr Field kFields[] = {
          "Kalman: position noise sigma designed for"),
     real("design.kalman_resolution_m", "m", 0.0, 0.01, &ParamSet::design_kalman_resolution_m,
          "Kalman: converter step q designed for (R = sigma^2 + q^2/12 >= (1 nm)^2)"),
-    real("design.kalman_disturbance_v_rt_hz", "V/sqrt(Hz)", 1e-6, 10.0,
+    real_or_auto("design.kalman_disturbance_v_rt_hz", "V/sqrt(Hz)", 1e-6, 10.0,
          &ParamSet::design_kalman_disturbance_v_rt_hz,
-         "Kalman: process noise, an equivalent valve-input disturbance density"),
+         "Kalman: process noise, an equivalent valve-input disturbance density "
+         "(auto: 1e-3 x 0.01 / Kqa, the paper's velocity disturbance)"),
     real("check.min_gain_margin_db", "dB", 0.0, 40.0, &ParamSet::check_min_gain_margin_db,
          "design check: smallest gain margin at the plant input (valve and 1-tick delay included)"),
     real("check.min_phase_margin_deg", "deg", 0.0, 90.0, &ParamSet::check_min_phase_margin_deg,
@@ -155,7 +156,8 @@ inline constexpr Field kFields[] = {
          "design check: largest rms valve command from sensor.noise_std_m, fraction of "
          "valve.supply_limit_v"),
     real("check.min_dominant_per_wn", "-", 0.0, 1.0, &ParamSet::check_min_dominant_per_wn,
-         "design check: the slowest closed-loop pole's decay rate -Re(s) at least this x wn"),
+         "design check: the slowest closed-loop pole's decay rate -Re(s) at least this x the "
+         "design's reach min(wn, 565.5 rad/s, 2 pi valve.bandwidth_hz)"),
 };
 
 /// Number of fields.

@@ -21,6 +21,12 @@ inline constexpr double kAuto = 1e30;
 /// Default smallest gain margin of the design check, dB (docs/design.md).
 inline constexpr double kCheckMinGainMarginDb = 4.0;
 
+/// Default smallest decay of the slowest closed-loop pole, as a fraction
+/// of the design's reach (design_defaults.h design_reach_rad_s()); the
+/// family's slowest accepted design decays at 0.043 x its reach
+/// (docs/design.md).
+inline constexpr double kCheckMinDominantPerReach = 0.04;
+
 /// How the position sensor reports the piston position.
 enum class SensorKind : std::uint8_t {
   kBoard = 0,    ///< the board's own converter scaling (hal position_scale()); default
@@ -91,13 +97,18 @@ struct ParamSet {
   std::uint8_t design_observer_gain = 0;       ///< core::ObserverGain: poles or kalman
   double design_kalman_noise_std_m = 0.0;      ///< Kalman: sensor noise sigma designed for
   double design_kalman_resolution_m = 0.0;     ///< Kalman: converter step q designed for
-  double design_kalman_disturbance_v_rt_hz = 1e-3;  ///< Kalman: process noise density
+  /// Kalman: process noise density; auto: 1e-3 x (0.01 / Kqa) V/sqrt(Hz),
+  /// the paper's density at its Kqa as the same velocity disturbance
+  /// (design_defaults.h).
+  double design_kalman_disturbance_v_rt_hz = kAuto;
 
   // Limits of the design check (docs/design.md, "The design check").
   double check_min_gain_margin_db = kCheckMinGainMarginDb;    ///< at the plant input
   double check_min_phase_margin_deg = 45.0;                   ///< at the plant input
   double check_max_valve_noise_fraction = 0.1;  ///< rms valve noise / valve.supply_limit_v
-  double check_min_dominant_per_wn = 0.05;      ///< slowest closed-loop decay -Re(s) / wn
+  /// Slowest closed-loop decay -Re(s) / the design's reach (the smallest of
+  /// wn, the sampling cap 565.5 rad/s and the valve's 2 pi bandwidth_hz).
+  double check_min_dominant_per_wn = kCheckMinDominantPerReach;
 
   // Monitor and motion settings (issues 8 and 10) are added here, each
   // with one entry in kFields.

@@ -29,6 +29,7 @@ struct LoopVerdict {
   std::vector<std::complex<double>> poles_z;  ///< closed_loop_poles() (|z| > 1e-6)
   double largest_z = 0.0;                ///< largest |z| of them
   double slowest_decay_rad_s = 0.0;      ///< smallest -ln|z|/Ts of them
+  double reach_rad_s = 0.0;              ///< the design's reach the decay is judged against
   LoopMargins margins{};                 ///< valid when the loop is stable
   NoiseGain noise{};                     ///< valid when the loop is stable
   double valve_noise_v_rms = 0.0;        ///< noise.valve_v_per_m x sensor.noise_std_m
