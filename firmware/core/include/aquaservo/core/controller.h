@@ -56,7 +56,8 @@ template <class T>
 constexpr StepGains<T> make_step_gains(const ControllerConfig& cfg,
                                        const DesignTables& d = kDesign,
                                        double ts_s = kControlPeriodS,
-                                       double limit_v = kSupplyLimitV) {
+                                       double limit_v = kSupplyLimitV,
+                                       const ValveParams& valve = {}) {
   StepGains<T> g{};
   g.k = cast<T>(cfg.design == Design::kDiscrete ? d.kd : d.k);
   g.kp_v_per_m = scalar_from<T>(static_cast<double>(cfg.kp_v_per_m));
@@ -74,7 +75,8 @@ constexpr StepGains<T> make_step_gains(const ControllerConfig& cfg,
   const double b = 1.0 - filter_pole(static_cast<double>(cfg.pf_rad_s), ts_s);
   g.differentiator.b = scalar_from<T>(b);
   g.differentiator.gain_per_s = scalar_from<T>(b / ts_s);
-  g.feedforward = make_feedforward<T>(kNominalPlant);
+  // The feedforward inverts the plant the design is for (and its valve).
+  g.feedforward = make_feedforward<T>(d.plant, ts_s, valve);
   return g;
 }
 

@@ -11,10 +11,19 @@
 // still three coefficients, and no half-tick lag (which left 0.045 mm
 // behind a 0.09 m/s move). The feedback then only corrects what the model
 // gets wrong.
+//
+// A valve with dynamics (valve_model.h, w_v'' + 2 z w_v x_v' + w_v^2 x_v =
+// w_v^2 u) is inverted too, to the same order: u = x_v + (2 z / w_v) x_v' +
+// x_v'' / w_v^2 applied to x_v = u_ff (the reference has no snap) adds
+// 2 z / (Kqa w_v) per m/s^2 and 2 z ka / w_v + 1 / (Kqa w_v^2) per m/s^3
+// (ka = 2 delta / (Kqa wn)). Without it a 20 Hz valve lags the
+// feedforward by about 2 z / w_v = 11 ms: 1.1 mm behind a 0.09 m/s move.
+// The ideal valve (w_v = 0) adds nothing.
 #pragma once
 
 #include "aquaservo/core/model.h"
 #include "aquaservo/core/scalar.h"
+#include "aquaservo/core/valve_model.h"
 
 namespace aquaservo::core {
 
@@ -37,14 +46,19 @@ struct FeedforwardGains {
   T per_jerk;      ///< 1 / (Kqa wn^2) + delta Ts / (Kqa wn) + Ts^2 / (6 Kqa), V per m/s^3
 };
 
-/// Feedforward coefficients of the model p held over ts_s (configure
-/// time, double). ts_s = 0 gives the continuous inverse.
+/// Feedforward coefficients of the model p behind valve v, held over ts_s
+/// (configure time, double). ts_s = 0 gives the continuous inverse.
 template <class T>
 constexpr FeedforwardGains<T> make_feedforward(const PlantParams& p = kNominalPlant,
-                                               double ts_s = kControlPeriodS) {
+                                               double ts_s = kControlPeriodS,
+                                               const ValveParams& v = {}) {
   const double kv = 1.0 / p.kqa_mps_per_v;
-  const double ka = 2.0 * p.delta / (p.kqa_mps_per_v * p.wn_rad_s);
-  const double kj = 1.0 / (p.kqa_mps_per_v * p.wn_rad_s * p.wn_rad_s);
+  double ka = 2.0 * p.delta / (p.kqa_mps_per_v * p.wn_rad_s);
+  double kj = 1.0 / (p.kqa_mps_per_v * p.wn_rad_s * p.wn_rad_s);
+  if (v.dynamic()) {
+    kj = kj + 2.0 * v.damping * ka / v.w_rad_s + kv / (v.w_rad_s * v.w_rad_s);
+    ka = ka + 2.0 * v.damping * kv / v.w_rad_s;
+  }
   return {scalar_from<T>(kv), scalar_from<T>(ka + kv * ts_s / 2.0),
           scalar_from<T>(kj + ka * ts_s / 2.0 + kv * ts_s * ts_s / 6.0)};
 }

@@ -31,6 +31,7 @@ struct DesignTables {
   Vec<double, 3> gamma;     ///< ZOH input vector
   RowVec<double, 3> kd;     ///< K placing eig(Phi - Gamma Kd) at e^(mu Ts)
   Vec<double, 3> ld;        ///< current-form observer gain: eig(Phi - Ld C Phi) at e^(mu Ts)
+  PlantParams plant;        ///< the plant designed for (the feedforward inverts it)
   bool ok;                  ///< every inversion succeeded
 };
 
@@ -44,6 +45,7 @@ constexpr DesignTables make_design(const PlantParams& p, double ts_s,
                                    const double (&feedback_poles)[3] = kFeedbackPoles,
                                    const double (&observer_poles)[3] = kObserverPoles) {
   DesignTables d{};
+  d.plant = p;
   d.a = system_matrix(p);
   d.b = input_matrix(p);
   d.c = output_matrix();
