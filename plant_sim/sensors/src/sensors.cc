@@ -39,7 +39,8 @@ double design_resolution_m(const ConverterOptions& o) {
   const double q = o.sensor == PositionSensor::kAnalog
                        ? static_cast<double>(hal::stm32f4::kPositionAdc.metres_per_count)
                        : static_cast<double>(adc_scale_for(o).metres_per_count);
-  return q > kFloatPositionStepM ? q : kFloatPositionStepM;
+  const double f = float_position_step_m(o.stroke_min_m, o.stroke_max_m);
+  return q > f ? q : f;
 }
 
 double design_noise_std_m(const ConverterOptions& o) {

@@ -50,13 +50,32 @@ hal::AdcScale adc_scale_for(const ConverterOptions& o);
 /// mid-code is 0 V and whose span is +/-10 V.
 hal::DacScale dac_scale_for(const ConverterOptions& o);
 
-/// Float resolution of a position in the stroke's upper half [0.25, 0.5) m:
-/// 2^-25 m, the finest step the firmware's float position can take. The
-/// ideal converter is finer, so this is the ideal sensor's resolution.
+/// Float resolution of a position in the default stroke's upper half
+/// [0.25, 0.5) m: 2^-25 m, the finest step the firmware's float position
+/// can take there. The ideal converter is finer, so this is the ideal
+/// sensor's resolution on the default stroke (float_position_step_m()).
 inline constexpr double kFloatPositionStepM = 1.0 / 33554432.0;
 
+/// The float step of a position anywhere in [stroke_min_m, stroke_max_m]:
+/// 2^-24 x the smallest power of two >= the largest |end| (a float has 24
+/// significant bits). kFloatPositionStepM for the default 0..0.5 m; 2^-24 m
+/// for a 1 m stroke (lift_125_oil), whose upper half [0.5, 1) m has twice
+/// the default's step.
+constexpr double float_position_step_m(double stroke_min_m, double stroke_max_m) {
+  const double a = stroke_min_m < 0.0 ? -stroke_min_m : stroke_min_m;
+  const double b = stroke_max_m < 0.0 ? -stroke_max_m : stroke_max_m;
+  const double m = a > b ? a : b;
+  double p = 1.0;
+  while (p < m) p *= 2.0;
+  while (p / 2.0 >= m && p > 1e-30) p /= 2.0;
+  return p / 16777216.0;
+}
+static_assert(float_position_step_m(0.0, 0.5) == kFloatPositionStepM);
+static_assert(float_position_step_m(0.0, 1.0) == 2.0 * kFloatPositionStepM);
+
 /// Resolution q the Kalman design assumes for the options' position
-/// reading: the converter step, at least kFloatPositionStepM.
+/// reading: the converter step, at least the float step over the options'
+/// stroke (float_position_step_m()).
 double design_resolution_m(const ConverterOptions& o);
 
 /// Standard deviation sigma the Kalman design assumes: the position noise
