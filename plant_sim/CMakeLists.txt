@@ -66,3 +66,9 @@ target_link_libraries(aquaservo_ident_host PUBLIC aquaservo_sim aquaservo_ident 
 add_library(aquaservo_montecarlo STATIC montecarlo/src/montecarlo.cc)
 target_include_directories(aquaservo_montecarlo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/montecarlo/include)
 target_link_libraries(aquaservo_montecarlo PUBLIC aquaservo_sim)
+
+# issue 18: the data-sheet family's runs and table (aquasim family, test_family_runs)
+target_sources(aquaservo_sim PRIVATE report/src/family.cc)
+target_link_libraries(aquaservo_sim PUBLIC aquaservo_paramfile)
+# issue 18: Monte Carlo over the data-sheet family (aquabench family-mc)
+target_sources(aquaservo_montecarlo PRIVATE montecarlo/src/family_montecarlo.cc)

@@ -51,3 +51,8 @@ add_test(NAME test_number_text COMMAND test_number_text $<TARGET_FILE:aquasim> $
 set_tests_properties(test_number_text PROPERTIES LABELS "sil" TIMEOUT 300)
 add_subdirectory(timing)
 add_subdirectory(target)
+
+# issue 18: the committed family table is what `aquasim family` prints
+add_test(NAME test_family_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_family_table.sh $<TARGET_FILE:aquasim>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_family_table PROPERTIES LABELS "sil" TIMEOUT 120)

@@ -398,7 +398,7 @@ printf 'plant.kqa_m_per_s_per_v = 0.005\nplant.wn_rad_s = 60\nplant.damping = 0.
   printf 'design.observer_pole2_rad_s = -700\ndesign.observer_pole3_rad_s = -800\n'; } >"$work/forced.txt"
 "$sim" design --params "$work/forced.txt" 2>/dev/null | grep -q '^  feedback poles -100 (given), -300 (given), 0 (given)' \
   || fail "given poles not marked"
-expect_usage_error "design refused: the slowest closed-loop pole decays at 1.531 rad/s, below check.min_dominant_per_wn x wn = 0.05 x 60" \
+expect_usage_error "design refused: the slowest closed-loop pole decays at 1.531 rad/s, below check.min_dominant_per_wn x reach = 0.04 x 60" \
   design --params "$work/forced.txt"
 expect_usage_error "^aquasim run: error: --params: design refused: the slowest closed-loop pole decays at 1.531 rad/s" \
   run --scenario short --params "$work/forced.txt" --csv "$csv"

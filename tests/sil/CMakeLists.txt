@@ -20,3 +20,8 @@ aquaservo_add_test(test_run_metrics LABELS sil SOURCES test_run_metrics.cc LIBS 
 # Axes with their own stroke (1 m, 0.1 m, 0.283 m) on both plants (issue 16).
 aquaservo_add_test(test_stroke_axes LABELS sil SOURCES test_stroke_axes.cc LIBS aquaservo_sim aquaservo_paramfile)
 target_compile_definitions(test_stroke_axes PRIVATE AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")
+# issue 18: the data-sheet family's default designs and runs
+aquaservo_add_test(test_family_runs LABELS sil SOURCES test_family_runs.cc LIBS aquaservo_sim aquaservo_paramfile)
+target_compile_definitions(test_family_runs PRIVATE AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")
+aquaservo_add_test(test_family_montecarlo LABELS sil SOURCES test_family_montecarlo.cc LIBS aquaservo_montecarlo aquaservo_sim aquaservo_paramfile)
+target_compile_definitions(test_family_montecarlo PRIVATE AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")

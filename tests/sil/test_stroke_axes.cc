@@ -10,10 +10,10 @@
 //    past the compiled-in 0.5 m stroke: refused before this change).
 //  - lab_25_water (0.1 m stroke, soft 0.002..0.098 m), supervised step
 //    0.02 -> 0.08 m at Kp = 500 V/m, both plants: within 0.1 mm, no fault.
-//    Its design is refused at every Kp (slowest pole 65.8 rad/s at the
-//    default Kp, below check.min_dominant_per_wn 0.05 x wn = 81 rad/s; the
-//    host's check with a 1-tick delay finds |z| = 1.19): the design's
-//    matter, not this test's, so the test relaxes that one limit to 0.03.
+//    Kp 500 V/m and check.min_dominant_per_wn 0.03 are kept from before
+//    the family's valves and Kalman observer (issue 18), when the lab's
+//    default design was refused; its default design is accepted now
+//    (test_family_runs), and the stroke is what this test pins.
 //  - the issue's axis (stroke.max_m 0.283, soft_max 0.2805), Kp 20000 V/m
 //    (gain margin 3.71 dB: check.min_gain_margin_db lowered to 3 to run the
 //    issue's case), scenario short, supervised: the piston passes the soft
@@ -27,6 +27,7 @@
 #include "aquaservo/hal/host_sim_backend.h"
 #include "aquaservo/loop/control_loop.h"
 #include "aquaservo/params/axis.h"
+#include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/plant_sim/param_file.h"
 #include "aquaservo/plant_sim/plant_factory.h"
 #include "aquaservo/plant_sim/sensors.h"
@@ -60,6 +61,10 @@ plant_sim::RunSpec step_spec(const plant_sim::ParamFileResult& f, bool nonlinear
     CHECK(plant_sim::nonlinear_cylinder_of(f.params, f.physical ? &*f.physical : nullptr, spec.cylinder, note, why));
     spec.cylinder_given = true;
   }
+  // A Kalman set (the family files): the innovation monitor normalised by
+  // the filter's own S, as aquasim run configures it.
+  if (f.params.design_observer_gain == static_cast<std::uint8_t>(core::ObserverGain::kKalman))
+    spec.supervisor = plant_sim::supervisor_config_for(params::check_design(f.params).config, 0.0);
   return spec;
 }
 
@@ -113,7 +118,16 @@ void expect_reached(const char* what, const plant_sim::RunSpec& spec, double tar
 
 int main() {
   // The 1 m lift.
-  const plant_sim::ParamFileResult lift = cylinder("lift_125_oil.params");
+  plant_sim::ParamFileResult lift = cylinder("lift_125_oil.params");
+  // The stroke is what this pins: the lift as it ran before its file gained
+  // the 40 Hz valve and the Kalman observer (issue 18). With them a
+  // supervised 0.5 m plain step trips the innovation monitor at its start
+  // (code 6; on the nonlinear plant even with the ideal valve: the Kalman
+  // floor of 350 um does not cover a saturated half-metre step's model
+  // error; docs/design.md, "The family's runs"), a supervisor matter the
+  // family's 1 % steps do not reach.
+  lift.params.valve_bandwidth_hz = 0.0;
+  lift.params.design_observer_gain = static_cast<std::uint8_t>(core::ObserverGain::kPoles);
   CHECK(lift.params.stroke_max_m == 1.0);
   for (bool nonlinear : {false, true}) {
     const plant_sim::RunSpec spec = step_spec(lift, nonlinear, 0.1, 0.6, true, 4.0);
@@ -131,10 +145,8 @@ int main() {
   // The 0.1 m laboratory slide, Kp 500 V/m.
   plant_sim::ParamFileResult lab = cylinder("lab_25_water.params");
   lab.params.design_kp_v_per_m = 500.0;
-  // Its design is refused at every Kp (slowest pole 65.8 rad/s at the
-  // default Kp, under check.min_dominant_per_wn 0.05 x 1628 rad/s; with the
-  // 1-tick delay the host's check finds |z| = 1.19): the design's matter.
-  // Relaxed here so that the stroke's part can be run at all.
+  // Kp and the relaxed limit as before the family's default design was
+  // accepted (issue 18): the stroke, not the design, is what runs here.
   lab.params.check_min_dominant_per_wn = 0.03;
   {
     const plant_sim::RunSpec spec = step_spec(lab, false, 0.02, 0.08, true, 4.0);

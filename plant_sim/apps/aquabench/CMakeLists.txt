@@ -8,3 +8,5 @@ target_link_libraries(aquabench_commands PUBLIC aquaservo_cli aquaservo_sim aqua
                       aquaservo_realtime aquaservo_pil aquaservo_hal_host_sim)
 aquaservo_add_executable(aquabench BACKEND host_sim SOURCES main.cc)
 target_link_libraries(aquabench PRIVATE aquabench_commands)
+# issue 18: aquabench family-mc
+target_sources(aquabench_commands PRIVATE cmd_family_mc.cc)

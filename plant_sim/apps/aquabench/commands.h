@@ -70,6 +70,9 @@ int cmd_sim(int argc, char** argv);
 /// fraction settled and the settling-time distribution.
 int cmd_montecarlo(int argc, char** argv);
 
+/// `aquabench family-mc`: Monte Carlo over the data-sheet family (cmd_family_mc.cc).
+int cmd_family_mc(int argc, char** argv);
+
 /// The control step's cost on the Cortex-M4F instruction set (QEMU
 /// mps2-an386 under -icount shift=0) and the image's flash, RAM and stack.
 int cmd_target(int argc, char** argv);

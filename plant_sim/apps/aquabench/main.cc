@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
        {"step", "nanoseconds per control step and per plant period", cmd_step},
        {"sim", "lockstep simulation speed", cmd_sim},
        {"montecarlo", "nonlinear plants drawn in stated ranges: fraction settled, settling times", cmd_montecarlo},
+       {"family-mc", "the data-sheet family drawn +-20 %: designs accepted, runs stable, settle times, margins", cmd_family_mc},
        {"target", "instructions per step on the Cortex-M4F (QEMU), flash, RAM, stack", cmd_target},
        {"alarms", "no-false-alarm sweep: 10,000 seeded fault-free supervised runs", cmd_alarms}},
       argc, argv);

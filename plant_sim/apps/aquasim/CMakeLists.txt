@@ -10,3 +10,5 @@ target_link_libraries(aquasim_commands PUBLIC aquaservo_cli aquaservo_sim aquase
                       aquaservo_hal_host_sim)
 aquaservo_add_executable(aquasim BACKEND host_sim SOURCES main.cc)
 target_link_libraries(aquasim PRIVATE aquasim_commands)
+# issue 18: aquasim family
+target_sources(aquasim_commands PRIVATE cmd_family.cc)

@@ -156,4 +156,7 @@ int cmd_identify(int argc, char** argv);
 /// `aquasim paper --out DIR`: every simulated figure plus the results table.
 int cmd_paper(int argc, char** argv);
 
+/// `aquasim family`: the data-sheet family's table (cmd_family.cc).
+int cmd_family(int argc, char** argv);
+
 }  // namespace aquaservo::aquasim

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
       "aquasim", "host simulator: the firmware control loop against the plant model",
       {{"design", "design and check a parameter set: gains, poles, noise gain, margins", cmd_design},
        {"params", "print a parameter file (the defaults, or --params FILE with overrides)", cmd_params},
+       {"family", "the data-sheet family's table: derivations, default designs, margins, settle times", cmd_family},
        {"run", "one closed-loop run (SIL, or PIL with --pil/--serial)", cmd_run},
        {"paper", "regenerate the paper's figures and results table", cmd_paper},
        {"identify-run", "the plant-identification experiment in SIL, as a trace CSV", cmd_identify_run},
