@@ -13,11 +13,7 @@
 namespace aquaservo::plant_sim {
 namespace {
 
-std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, f, a, b, c);
-  return buf;
-}
+std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) { return format_numbers(f, a, b, c); }
 
 double noise_of(const params::ParamSet& p) {
   return p.sensor_noise_std_m > 0.0 ? p.sensor_noise_std_m : kFamilyNoiseM;

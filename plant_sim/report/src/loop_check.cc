@@ -4,13 +4,16 @@
 #include <cstdio>
 
 namespace aquaservo::plant_sim {
-namespace {
 
-std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) {
+std::string format_numbers(const char* f, double a, double b, double c) {
   char buf[240];
   std::snprintf(buf, sizeof buf, f, a, b, c);
   return buf;
 }
+
+namespace {
+
+std::string fmt(const char* f, double a, double b = 0.0, double c = 0.0) { return format_numbers(f, a, b, c); }
 
 }  // namespace
 

@@ -37,6 +37,10 @@ struct LoopVerdict {
   bool ok() const { return code == params::DesignCode::kOk; }
 };
 
+/// snprintf of up to three doubles into a string (the check's and the
+/// family table's one-line texts; at most 239 characters).
+std::string format_numbers(const char* f, double a, double b = 0.0, double c = 0.0);
+
 /// The loop the check judges for set p: its valve, kCheckDelayTicks.
 LoopPlant judged_plant(const params::ParamSet& p);
 
