@@ -24,3 +24,8 @@ target_compile_definitions(test_stroke_axes PRIVATE AQUASERVO_CYLINDERS_DIR="${P
 aquaservo_add_test(test_fixed_point LABELS sil SOURCES test_fixed_point.cc LIBS aquaservo_sim)
 # Issue 16: a sensor drifting 1 mm/s is stopped by the end-of-stroke switch.
 aquaservo_add_test(test_end_switch_drift LABELS sil SOURCES test_end_switch_drift.cc LIBS aquaservo_sim)
+# issue 18: the data-sheet family's default designs and runs
+aquaservo_add_test(test_family_runs LABELS sil SOURCES test_family_runs.cc LIBS aquaservo_sim aquaservo_paramfile)
+target_compile_definitions(test_family_runs PRIVATE AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")
+aquaservo_add_test(test_family_montecarlo LABELS sil SOURCES test_family_montecarlo.cc LIBS aquaservo_montecarlo aquaservo_sim aquaservo_paramfile)
+target_compile_definitions(test_family_montecarlo PRIVATE AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")

@@ -29,12 +29,17 @@ struct LoopVerdict {
   std::vector<std::complex<double>> poles_z;  ///< closed_loop_poles() (|z| > 1e-6)
   double largest_z = 0.0;                ///< largest |z| of them
   double slowest_decay_rad_s = 0.0;      ///< smallest -ln|z|/Ts of them
+  double reach_rad_s = 0.0;              ///< the design's reach the decay is judged against
   LoopMargins margins{};                 ///< valid when the loop is stable
   NoiseGain noise{};                     ///< valid when the loop is stable
   double valve_noise_v_rms = 0.0;        ///< noise.valve_v_per_m x sensor.noise_std_m
   /// True when the design may be used.
   bool ok() const { return code == params::DesignCode::kOk; }
 };
+
+/// snprintf of up to three doubles into a string (the check's and the
+/// family table's one-line texts; at most 239 characters).
+std::string format_numbers(const char* f, double a, double b = 0.0, double c = 0.0);
 
 /// The loop the check judges for set p: its valve, kCheckDelayTicks.
 LoopPlant judged_plant(const params::ParamSet& p);
