@@ -26,6 +26,14 @@ add_library(aquaservo_trace INTERFACE)
 target_include_directories(aquaservo_trace INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/trace/include)
 target_compile_features(aquaservo_trace INTERFACE cxx_std_20)
 
+# Technician functions (issue 19): valve test, fault context. Pure,
+# header-only, no heap, no libm; the loop runs the valve test in place of
+# the controller (set_valve_test).
+add_library(aquaservo_technician INTERFACE)
+target_include_directories(aquaservo_technician INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/technician/include)
+target_compile_features(aquaservo_technician INTERFACE cxx_std_20)
+target_link_libraries(aquaservo_loop INTERFACE aquaservo_technician)
+
 # Host <-> target link frames (processor in the loop, board link).
 add_subdirectory(protocol)
 

@@ -146,3 +146,8 @@ set_tests_properties(test_telemetry_liar PROPERTIES LABELS target TIMEOUT 120)
 add_test(NAME test_motion_cost_qemu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/motion_cost.sh 80)
 set_tests_properties(test_motion_cost_qemu PROPERTIES LABELS target TIMEOUT 300
                      FIXTURES_REQUIRED target_images)
+
+# Technician functions (issue 19) on the QEMU image, against the same firmware in-process.
+aquaservo_add_target_test(test_technician_qemu SOURCES test_technician_qemu.cc
+                          LIBS aquaservo_pil aquaservo_app aquaservo_plant ARGS ${qemu_elf})
+target_link_libraries(test_technician_qemu PRIVATE util)

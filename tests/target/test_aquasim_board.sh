@@ -11,8 +11,8 @@ fail=0
 out=$("$aquasim" board status faults --pil "$image" 2>&1); rc=$?
 echo "$out"
 [ $rc -eq 0 ] || { echo "FAILED: status faults exit $rc"; fail=1; }
-grep -q '^state INIT, status word 0x0008, tick 0' <<<"$out" || { echo "FAILED: no INIT status line"; fail=1; }
-grep -q '^fault history: 0 held, 0 since the last clear' <<<"$out" || { echo "FAILED: no history line"; fail=1; }
+grep -q '^status: state INIT, 0.000 s since boot, .* (status word 0x0008)$' <<<"$out" || { echo "FAILED: no INIT status line"; fail=1; }
+grep -q '^faults: 0 held (newest first)$' <<<"$out" || { echo "FAILED: no history line"; fail=1; }
 out=$("$aquasim" board enable --pil "$image" 2>&1); rc=$?
 echo "$out"
 [ $rc -eq 1 ] || { echo "FAILED: enable on QEMU exit $rc (expected 1)"; fail=1; }
@@ -23,6 +23,16 @@ grep -q 'not allowed in the device.s present state' <<<"$out" || { echo "FAILED:
 [ $rc -eq 2 ] || { echo "FAILED: no target exit $rc (expected 2)"; fail=1; }
 "$aquasim" board move --setpoint 0.7 --pil "$image" >/dev/null 2>&1; rc=$?
 [ $rc -eq 2 ] || { echo "FAILED: setpoint outside the stroke exit $rc (expected 2)"; fail=1; }
+# The valve test (docs/technician.md): refused by the QEMU image, which is
+# in INIT without ticks of its own, with the board's reason, exit 1; a
+# voltage beyond 2 V is a usage error before the link.
+out=$("$aquasim" board valve-test --pil "$image" 2>&1); rc=$?
+echo "$out"
+[ $rc -eq 1 ] || { echo "FAILED: valve-test on QEMU exit $rc (expected 1)"; fail=1; }
+grep -q '^aquasim board valve-test: target refused the valve test: not allowed in the device.s present state (detail 8)$' <<<"$out" ||
+  { echo "FAILED: no valve-test refusal line"; fail=1; }
+"$aquasim" board valve-test --test-volts 2.5 --pil "$image" >/dev/null 2>&1; rc=$?
+[ $rc -eq 2 ] || { echo "FAILED: --test-volts 2.5 exit $rc (expected 2)"; fail=1; }
 # Telemetry: arm, trigger, timing answer on the QEMU image; a download of
 # a capture that never freezes (no ticks) ends with one line, exit 1, and
 # no CSV; bad telemetry flags are usage errors with no file either.
@@ -88,7 +98,7 @@ for bad in "status params-store --params $tmp/range.txt" "status params-apply --
   out=$("$aquasim" board $bad --pil "$image" 2>&1); rc=$?
   [ $rc -eq 2 ] || { echo "FAILED: '$bad' exit $rc (expected 2)"; fail=1; }
   [ "$(wc -l <<<"$out")" -eq 1 ] || { echo "FAILED: '$bad' printed more than one line: $out"; fail=1; }
-  ! grep -q '^state ' <<<"$out" || { echo "FAILED: '$bad' reached the board"; fail=1; }
+  ! grep -q '^status: ' <<<"$out" || { echo "FAILED: '$bad' reached the board"; fail=1; }
   echo "$bad: $out"
 done
 rm -rf "$tmp"

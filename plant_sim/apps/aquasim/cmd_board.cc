@@ -27,7 +27,8 @@ namespace {
 const char* kActions[] = {"status", "faults", "clear-faults", "enable", "hold", "disable", "reset",
                           "move", "wait", "trace-arm", "trace-trigger", "trace-download", "timing",
                           "ident-start", "ident-abort", "ident-status", "params-apply", "params-store",
-                          "params-show"};
+                          "params-show",
+                          "valve-test"};
 
 // The actions joined by sep: the help's operand line and the error of an
 // unknown action, both from kActions so they cannot drift from it.
@@ -35,26 +36,6 @@ std::string action_list(const char* sep) {
   std::string out;
   for (const char* k : kActions) out += (out.empty() ? "" : sep) + std::string(k);
   return out;
-}
-
-const char* state_name(std::uint16_t status_word) {
-  using S = supervisor::DeviceState;
-  switch (static_cast<S>(status_word & supervisor::StatusWord::kStateMask)) {
-    case S::kInit: return "INIT";
-    case S::kDisabled: return "DISABLED";
-    case S::kHold: return "HOLD";
-    case S::kActive: return "ACTIVE";
-    case S::kFaultDisabled: return "FAULT_DISABLED";
-    case S::kFaultHold: return "FAULT_HOLD";
-    case S::kFaultReaction: return "FAULT_REACTION";
-  }
-  return "?";
-}
-
-void print_status(const protocol::DeviceStatus& s) {
-  std::printf("state %s, status word 0x%04x, tick %u, setpoint %.6f m, position %.6f m, valve code %d, %u faults held\n",
-              state_name(s.status_word), s.status_word, s.tick, static_cast<double>(s.setpoint_m),
-              static_cast<double>(s.position_m), s.valve_code, s.history_size);
 }
 
 }  // namespace
@@ -84,6 +65,9 @@ Command board_command(BoardOptions& o) {
       number("--ident-bias-ratio", "R", "x bias", o.ident.bias_level_ratio, 1.0, 10.0,
              "ident-start: every second bias period at this multiple of --ident-bias"),
       params_flag(o.params),
+      number("--test-volts", "V", "V", o.test_volts, -2.0, 2.0, "valve-test: open-loop command (0.05..2 V in magnitude; its sign the direction)"),
+      number("--test-seconds", "S", "s", o.test_seconds, 0.1, 2.0, "valve-test: how long it drives (the gain is measured after the first 3/7)"),
+      number("--test-travel", "METRES", "m", o.test_travel_m, 0.0005, 0.02, "valve-test: the piston stays within this of its start"),
   },
   "actions, in order: status (state, status word, position), faults (the fault history),\n"
   "clear-faults, enable (ACTIVE), hold (HOLD), disable (DISABLED), reset (fault reset with\n"
@@ -162,20 +146,10 @@ int cmd_board(int argc, char** argv) {
     const int pa = board_params_action(a, s, set, target.hello().board);
     if (pa > 0) return 1;
     if (pa == 0) continue;
-    if (a == "status") {
-      if (!s.heartbeat(st)) return fail(name);
-      print_status(st);
-    } else if (a == "faults") {
-      protocol::FaultReply f{};
-      if (!s.fault_read(0, f)) return fail(name);
-      std::printf("fault history: %u held, %u since the last clear\n", f.size, f.total);
-      for (std::uint8_t i = 0; i < f.size; ++i) {
-        if (i > 0 && !s.fault_read(i, f)) return fail(name);
-        const auto code = static_cast<std::uint8_t>(f.code);
-        std::printf("  %u: code %u (%s) at tick %u, value %.9g\n", i, static_cast<unsigned>(code),
-                    plant_sim::fault_code_name(code), f.tick, static_cast<double>(f.value));
-      }
-    } else if (a == "clear-faults") {
+    const int tc = board_technician_action(a, s, o);
+    if (tc > 0) return 1;
+    if (tc == 0) continue;
+    if (a == "clear-faults") {
       if (!s.fault_clear()) return fail(name);
       std::printf("fault history cleared\n");
     } else if (a == "enable" || a == "hold" || a == "disable" || a == "reset") {
@@ -184,8 +158,7 @@ int cmd_board(int argc, char** argv) {
                               : a == "disable" ? CW::kRequestDisabled
                                                : static_cast<std::uint16_t>(CW::kRequestDisabled | CW::kFaultReset);
       if (!s.control(w, st)) return fail(name);
-      std::printf("%s requested; ", name);
-      print_status(st);
+      board_print_status((a + " requested").c_str(), st);
     } else if (a == "move") {
       if (!s.setpoint(o.setpoint_m)) return fail(name);
       std::printf("setpoint %.6f m accepted\n", static_cast<double>(o.setpoint_m));
@@ -195,7 +168,7 @@ int cmd_board(int argc, char** argv) {
         if (!s.heartbeat(st)) return fail(name);
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
-      print_status(st);
+      board_print_status("after wait", st);
     }
   }
   return 0;

@@ -120,6 +120,10 @@ struct BoardOptions {
   ident::IdentConfig ident{};  ///< ident-start: amplitude, bias, bias ratio (the rest: defaults, hold = position)
   // Parameter actions (board_params.cc).
   ParamFlags params;           ///< params-apply/params-store: --params FILE
+  // Technician actions (board_technician.cc, docs/technician.md).
+  double test_volts = 0.5;      ///< valve-test: open-loop command, V (sign: the direction asked)
+  double test_seconds = 0.7;    ///< valve-test: how long it drives
+  double test_travel_m = 0.005; ///< valve-test: the piston stays within this of its start
 };
 
 /// The table of `aquasim board`.
@@ -145,6 +149,12 @@ int board_ident_action(const std::string& action, plant_sim::PilSession& s, cons
 /// board's datasheet store time, then the result with the time it took.
 int board_params_action(const std::string& action, plant_sim::PilSession& s, const params::ParamSet& set,
                         protocol::BoardId board);
+/// Runs one technician action of `aquasim board` (status, faults in
+/// words, valve-test) on an open session: 0 done, 1 refused, failed or
+/// (valve-test) a reversed valve or a fault, -1 not a technician action.
+int board_technician_action(const std::string& action, plant_sim::PilSession& s, const BoardOptions& o);
+/// Prints one labelled status line (`label: state NAME, T s since boot, ...`).
+void board_print_status(const char* label, const protocol::DeviceStatus& s);
 /// `aquasim board ACTION... --serial DEV|--pil IMAGE`: drive a board over the link.
 int cmd_board(int argc, char** argv);
 /// `aquasim identify-run --csv FILE [...]`: the identification experiment in SIL.

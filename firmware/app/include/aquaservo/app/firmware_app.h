@@ -24,6 +24,7 @@
 #include "aquaservo/app/param_service.h"
 #include "aquaservo/app/plant_side.h"
 #include "aquaservo/app/supervisor_settings.h"
+#include "aquaservo/app/technician_service.h"
 #include "aquaservo/app/telemetry_service.h"
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/stability.h"
@@ -55,6 +56,7 @@ class FirmwareApp {
       loop_.supervisor().record_reset(reset_code(board.reset_cause()));
     if constexpr (requires(const B& b) { { b.on_backup_clock() } -> std::same_as<bool>; })
       if (board.on_backup_clock()) loop_.supervisor().record_reset(supervisor::kBootBackupClock);
+    technician_.boot(loop_);
   }
 
   /// The parameter service (active set, its source), for tests and the shell.
@@ -62,6 +64,9 @@ class FirmwareApp {
 
   /// The identification experiment service (its phase), for tests.
   const IdentService<loop::ControlLoop<B>>& ident() const { return ident_; }
+
+  /// The technician functions (valve test phase), for tests.
+  const TechnicianService<loop::ControlLoop<B>>& technician() const { return technician_; }
 
   /// Starts the board's own tick source when it has one.
   void start() { hardware_ticks_ = board_.start_hardware_ticks(); }
@@ -119,6 +124,11 @@ class FirmwareApp {
       ident_.restore(loop_);
       board_.mask_ticks(false);
     }
+    if (technician_.restore_due()) {
+      board_.mask_ticks(true);
+      technician_.restore(loop_);
+      board_.mask_ticks(false);
+    }
     if (!hardware_ticks_) {
       if (link_mode_) board_.service_watchdog();
       if (board_.timestamp() - last_heard_ >= link_timeout_stamps()) on_link_silence();
@@ -139,8 +149,9 @@ class FirmwareApp {
       master_.missed_in_row = board_.missed_ticks();
       if (master_.missed_in_row != 0) loop_.timing().add_missed(master_.missed_in_row);
     }
-    last_ = loop_.tick(ident_.before_tick(master_, loop_), due);
+    last_ = loop_.tick(technician_.before_tick(ident_.before_tick(master_, loop_), loop_), due);
     ident_.after_tick(last_, loop_);
+    technician_.after_tick(last_, loop_);
     ticked_ = true;
     // The status word is made only for a tick the trace records (the test
     // is record()'s own, folded into one).
@@ -206,6 +217,7 @@ class FirmwareApp {
     if (ParamService<F>::handles(f.type)) return on_param(f);
     if (TelemetryService::handles(f.type)) return telemetry_.handle(f, board_, loop_.timing());
     if (IdentService<loop::ControlLoop<B>>::handles(f.type)) return on_ident(f);
+    if (TechnicianService<loop::ControlLoop<B>>::handles(f.type)) return on_technician(f);
     const Type t = static_cast<Type>(f.type);
     switch (t) {
       case Type::kHello: return on_hello(f);
@@ -517,7 +529,18 @@ class FirmwareApp {
   // supervised ticks, never while one is pending or the link is lost.
   void on_ident(const protocol::Frame& f) {
     board_.mask_ticks(true);
-    const protocol::Wire w = ident_.handle(f, loop_, !unsupervised_ && !link_lost_ && !master_requests_drive());
+    const protocol::Wire w =
+        ident_.handle(f, loop_, !unsupervised_ && !link_lost_ && !master_requests_drive() && !technician_.busy());
+    board_.mask_ticks(false);
+    send(w);
+  }
+
+  // Technician functions: a valve test starts under the same conditions
+  // as an identification experiment, and not while one is armed.
+  void on_technician(const protocol::Frame& f) {
+    board_.mask_ticks(true);
+    const protocol::Wire w =
+        technician_.handle(f, loop_, !unsupervised_ && !link_lost_ && !master_requests_drive() && !ident_.busy());
     board_.mask_ticks(false);
     send(w);
   }
@@ -549,6 +572,7 @@ class FirmwareApp {
   ParamService<F> params_;     // after flash_: it boots from it
   TelemetryService telemetry_{};  // trace capture, timing download
   IdentService<loop::ControlLoop<B>> ident_{};  // the identification experiment
+  TechnicianService<loop::ControlLoop<B>> technician_{};  // valve test, fault context
 };
 
 }  // namespace aquaservo::app

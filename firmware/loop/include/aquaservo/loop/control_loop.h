@@ -18,6 +18,7 @@
 #include "aquaservo/supervisor/defaults.h"
 #include "aquaservo/supervisor/innovation_bound.h"
 #include "aquaservo/supervisor/supervisor.h"
+#include "aquaservo/technician/valve_test.h"
 #include "aquaservo/timing/timing_recorder.h"
 
 namespace aquaservo::loop {
@@ -196,12 +197,14 @@ class ControlLoop {
     valve_code_ = dac_.zero_code;
     in.valve_v = 0.0f;
     in.move_running = false;
-    if (drive && experiment_ != nullptr && !supervisor::is_fault(out.state)) {
-      // The identification experiment stands in for the controller
-      // (HOLD/ACTIVE only; a fault reaction is the controller's again).
-      // No estimator runs: the monitors get its command (the valve
-      // direction is checked on it too) and no velocity or innovation.
-      const float u_v = experiment_->step(measurement_.position_m).valve_v;
+    if (drive && (experiment_ != nullptr || valve_test_ != nullptr) && !supervisor::is_fault(out.state)) {
+      // The identification experiment (or the technician's valve test)
+      // stands in for the controller (HOLD/ACTIVE only; a fault reaction
+      // is the controller's again). No estimator runs: the monitors get
+      // its command (the valve direction is checked on it too) and no
+      // velocity or innovation.
+      const float u_v = experiment_ != nullptr ? experiment_->step(measurement_.position_m).valve_v
+                                               : valve_test_->step(measurement_.position_m);
       valve_code_ = hal::volts_to_counts(axis_.valve_sign * u_v, dac_);
       experiment_drove_ = true;
       in.valve_v = u_v;
@@ -257,6 +260,14 @@ class ControlLoop {
   void set_experiment(ident::IdentExperiment* e) {
     experiment_ = e;
     if (e != nullptr) last_ = core::Command<float>{};
+  }
+
+  /// The technician's valve test (app::TechnicianService) in place of the
+  /// controller, exactly as set_experiment() (an experiment set wins).
+  /// nullptr ends it. Main context with ticks masked, or the tick context.
+  void set_valve_test(technician::ValveTest* t) {
+    valve_test_ = t;
+    if (t != nullptr) last_ = core::Command<float>{};
   }
 
   /// Supervised ticks run so far.
@@ -482,6 +493,7 @@ class ControlLoop {
   bool enabled_ = false;     // enable line as the supervised tick drove it
   Axis axis_{};              // soft limits, valve sign, sensor scaling (parameter set)
   ident::IdentExperiment* experiment_ = nullptr;  // set_experiment(): drives instead of the controller
+  technician::ValveTest* valve_test_ = nullptr;   // set_valve_test(): drives instead of the controller
   bool experiment_drove_ = false;                 // the last driving tick was the experiment's
 };
 
