@@ -34,3 +34,5 @@ aquaservo_add_test(test_fuzz_frames LABELS fuzz SOURCES test_fuzz_frames.cc LIBS
 aquaservo_add_test(test_trace_capture LABELS unit SOURCES test_trace_capture.cc LIBS aquaservo_app)
 # Technician functions (issue 19) on the application with a plant behind it (plant_rig.h).
 aquaservo_add_test(test_valve_test LABELS unit SOURCES test_valve_test.cc LIBS aquaservo_app aquaservo_plant)
+aquaservo_add_test(test_null_offset LABELS unit SOURCES test_null_offset.cc LIBS aquaservo_app aquaservo_plant)
+aquaservo_add_test(test_jog LABELS unit SOURCES test_jog.cc LIBS aquaservo_app aquaservo_plant)

@@ -56,7 +56,10 @@ struct PlantRig {
         exchange(board, app, protocol::encode(protocol::Tick{seq++, s, word, heartbeat, setpoint_given, setpoint_m})),
         t));
     last_v = t.valve_enabled ? static_cast<double>(hal::counts_to_volts(t.valve_code, hal::kIdealDac)) : 0.0;
-    plant.advance(reversed_ ? -last_v : last_v);
+    // The valve's own null offset acts only while it is enabled (a
+    // disabled valve card centres the spool).
+    const double at_valve_v = last_v + (t.valve_enabled ? valve_offset_v : 0.0);
+    plant.advance(reversed_ ? -at_valve_v : at_valve_v);
     return t;
   }
 
@@ -76,7 +79,8 @@ struct PlantRig {
   std::uint16_t word = supervisor::ControlWord::kRequestDisabled;  ///< the master's control word
   bool heartbeat = true;   ///< false: the master is silent in the tick frames
   std::uint32_t seq = 0;
-  double last_v = 0.0;     ///< valve volts the last tick applied to the plant
+  double last_v = 0.0;     ///< valve volts the last tick wrote
+  double valve_offset_v = 0.0;  ///< the valve's null offset: flow as if this were added to its command
 
  private:
   static plant_sim::ConverterOptions options(double noise_m, std::uint64_t seed) {

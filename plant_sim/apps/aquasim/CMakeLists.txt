@@ -5,7 +5,7 @@ add_library(aquasim_commands STATIC cmd_design.cc design_report.cc cmd_params.cc
             cmd_identify.cc cmd_faults.cc fault_figure.cc cmd_board.cc board_ident.cc board_telemetry.cc run_settings_json.cc
             board_params.cc target_flags.cc)
 # Technician functions (issue 19, docs/technician.md).
-target_sources(aquasim_commands PRIVATE board_technician.cc)
+target_sources(aquasim_commands PRIVATE board_technician.cc board_jog.cc)
 target_include_directories(aquasim_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(aquasim_commands PUBLIC aquaservo_cli aquaservo_sim aquaservo_analysis aquaservo_pil aquaservo_ident_host
                       aquaservo_paramfile

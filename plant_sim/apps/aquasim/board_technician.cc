@@ -12,12 +12,19 @@
 //               the direction, the measured velocity gain and, for a
 //               reversed valve, the parameter to change. Exit 1 when the
 //               valve is reversed or a monitor stopped the test.
+//   null-offset in ACTIVE at rest: the board averages the valve command
+//               that holds the axis for --null-seconds; if it was at rest,
+//               the request is lowered to DISABLED and the mean is applied
+//               and stored as valve.null_offset_v (the board's parameter
+//               set otherwise unchanged). Ends DISABLED.
+//   jog         board_jog.cc.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <thread>
 
+#include "aquaservo/params/field_table.h"
 #include "aquaservo/plant_sim/fault_campaign.h"
 #include "aquaservo/protocol/technician_codec.h"
 #include "aquaservo/supervisor/fault_history.h"
@@ -159,6 +166,72 @@ int valve_test(plant_sim::PilSession& s, const BoardOptions& o) {
   return v.phase == P::kFault ? 1 : 0;
 }
 
+bool null_offset_get(plant_sim::PilSession& s, protocol::NullOffsetReply& out) {
+  protocol::Frame f{};
+  if (!s.send_frame(protocol::encode_empty(tm::kNullOffsetGet)) ||
+      !s.await_frame(tm::kNullOffsetReply, f, s.reply_timeout_ms()))
+    return false;
+  if (!protocol::decode(f, out)) return s.refuse("malformed null offset reply");
+  if (static_cast<std::uint8_t>(out.phase) > static_cast<std::uint8_t>(protocol::NullOffsetPhase::kAborted) ||
+      !(std::fabs(out.result.mean_v) <= 10.0f) || !(std::fabs(out.offset_now_v) <= 1.0f) ||
+      !std::isfinite(out.result.drift_m))
+    return s.refuse("target reports an impossible null offset; session refused");
+  return true;
+}
+
+// One parameter request that must come back kOk.
+bool param_ok(plant_sim::PilSession& s, protocol::ParamOp op, protocol::ParamReply& r) {
+  if (!s.param_command(op, r, 5000)) return false;
+  return r.outcome == protocol::ParamOutcome::kOk ||
+         s.refuse("the board refused the parameter request (outcome " + std::to_string(static_cast<int>(r.outcome)) +
+                  ", detail " + std::to_string(r.detail) + ")");
+}
+
+int null_offset(plant_sim::PilSession& s, const BoardOptions& o) {
+  const auto fail = [&] { return board_failed("null-offset", s.error()); };
+  const auto ticks = static_cast<std::uint32_t>(std::llround(o.null_seconds / core::kControlPeriodS));
+  protocol::Frame f{};
+  if (!s.send_frame(protocol::encode(protocol::NullOffsetStart{ticks})) ||
+      !s.await_frame(protocol::Type::kStatus, f, s.reply_timeout_ms()))
+    return fail();
+  protocol::StatusReply st{};
+  if (!protocol::decode(f, st)) return board_failed("null-offset", "malformed status reply");
+  if (st.status != protocol::Status::kOk)
+    return board_failed("null-offset", std::string("target refused the measurement: ") +
+                                           (st.status == protocol::Status::kBadValue
+                                                ? technician::describe(static_cast<technician::NullOffsetError>(st.detail))
+                                                : plant_sim::status_name(st.status)) +
+                                           " (detail " + std::to_string(st.detail) + ")");
+  protocol::NullOffsetReply v{};
+  protocol::DeviceStatus ds{};
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.null_seconds + 2.0);
+  do {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!s.heartbeat(ds) || !null_offset_get(s, v)) return fail();
+  } while (v.phase == protocol::NullOffsetPhase::kRunning && std::chrono::steady_clock::now() < end);
+  if (v.phase != protocol::NullOffsetPhase::kDone)
+    return board_failed("null-offset", v.phase == protocol::NullOffsetPhase::kAborted
+                                           ? "aborted: the axis left ACTIVE or a move started"
+                                           : "the measurement did not end in time");
+  std::printf("null offset: %.5f V holds the axis at rest (mean over %.3f s, drift %.3f um; was %.5f V)\n",
+              static_cast<double>(v.result.mean_v), v.result.ticks * core::kControlPeriodS,
+              1e6 * static_cast<double>(v.result.drift_m), static_cast<double>(v.offset_now_v));
+  if (!v.result.at_rest)
+    return board_failed("null-offset", "the axis drifted more than 0.1 mm: not at rest, nothing stored");
+  // Apply and store need DISABLED: the request is lowered first.
+  protocol::ParamReply r{};
+  const auto field = static_cast<std::uint8_t>(params::find_field("valve.null_offset_v"));
+  if (!s.control(supervisor::ControlWord::kRequestDisabled, ds)) return fail();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the board's next ticks take it
+  if (!param_ok(s, protocol::ParamOp::kRevert, r) || !s.param_set(field, static_cast<double>(v.result.mean_v), r) ||
+      (r.outcome != protocol::ParamOutcome::kOk && !s.refuse("the board refused the value")) ||
+      !param_ok(s, protocol::ParamOp::kApply, r) || !param_ok(s, protocol::ParamOp::kStore, r))
+    return fail();
+  std::printf("null offset: valve.null_offset_v = %.6g applied and stored (sequence %u); the axis is DISABLED\n",
+              static_cast<double>(v.result.mean_v), r.seq);
+  return 0;
+}
+
 }  // namespace
 
 void board_print_status(const char* label, const protocol::DeviceStatus& s) {
@@ -185,6 +258,8 @@ int board_technician_action(const std::string& action, plant_sim::PilSession& s,
   }
   if (action == "faults") return faults_in_words(s);
   if (action == "valve-test") return valve_test(s, o);
+  if (action == "null-offset") return null_offset(s, o);
+  if (action == "jog") return board_jog(s, o);
   return -1;
 }
 

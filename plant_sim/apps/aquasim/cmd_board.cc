@@ -28,7 +28,7 @@ const char* kActions[] = {"status", "faults", "clear-faults", "enable", "hold", 
                           "move", "wait", "trace-arm", "trace-trigger", "trace-download", "timing",
                           "ident-start", "ident-abort", "ident-status", "params-apply", "params-store",
                           "params-show",
-                          "valve-test"};
+                          "valve-test", "null-offset", "jog"};
 
 // The actions joined by sep: the help's operand line and the error of an
 // unknown action, both from kActions so they cannot drift from it.
@@ -68,6 +68,9 @@ Command board_command(BoardOptions& o) {
       number("--test-volts", "V", "V", o.test_volts, -2.0, 2.0, "valve-test: open-loop command (0.05..2 V in magnitude; its sign the direction)"),
       number("--test-seconds", "S", "s", o.test_seconds, 0.1, 2.0, "valve-test: how long it drives (the gain is measured after the first 3/7)"),
       number("--test-travel", "METRES", "m", o.test_travel_m, 0.0005, 0.02, "valve-test: the piston stays within this of its start"),
+      number("--null-seconds", "S", "s", o.null_seconds, 0.2, 10.0, "null-offset: how long the board averages the command holding the axis"),
+      number("--jog-velocity", "MPS", "m/s", o.jog_velocity_mps, -0.09, 0.09, "jog: velocity (0.001..0.09 m/s in magnitude; sign: direction)"),
+      number("--jog-seconds", "S", "s", o.jog_seconds, 0.0, 60.0, "jog: how long the jog frames keep coming (then the release)"),
   },
   "actions, in order: status (state, status word, position), faults (the fault history),\n"
   "clear-faults, enable (ACTIVE), hold (HOLD), disable (DISABLED), reset (fault reset with\n"
@@ -84,7 +87,12 @@ Command board_command(BoardOptions& o) {
   "Parameters: params-apply (every field of --params FILE, then apply: the board designs the\n"
   "gains and configures the loop; DISABLED only), params-store (every field, then store: the\n"
   "board's design check, flash, the active set), params-show (the active set as the file\n"
-  "`aquasim params` writes, with its source and sequence number).\n",
+  "`aquasim params` writes, with its source and sequence number).\n"
+  "Technician (docs/technician.md): status and faults in words; valve-test (DISABLED only: an\n"
+  "open-loop --test-volts for --test-seconds within --test-travel; direction, velocity gain,\n"
+  "reversed valve: exit 1); null-offset (ACTIVE at rest: measures for --null-seconds, then\n"
+  "applies and stores valve.null_offset_v; ends DISABLED); jog (ACTIVE: --jog-velocity for\n"
+  "--jog-seconds, frames every 10 ms; the board stops the axis if they stop coming).\n",
   {"ACTION...", action_list(" | "), &o.actions, 1}};
 }
 

@@ -124,6 +124,9 @@ struct BoardOptions {
   double test_volts = 0.5;      ///< valve-test: open-loop command, V (sign: the direction asked)
   double test_seconds = 0.7;    ///< valve-test: how long it drives
   double test_travel_m = 0.005; ///< valve-test: the piston stays within this of its start
+  double null_seconds = 3.0;    ///< null-offset: how long the board averages the holding command
+  double jog_velocity_mps = 0.01;  ///< jog: velocity, m/s (sign: direction)
+  double jog_seconds = 0.5;        ///< jog: how long the jog frames keep coming
 };
 
 /// The table of `aquasim board`.
@@ -153,6 +156,8 @@ int board_params_action(const std::string& action, plant_sim::PilSession& s, con
 /// words, valve-test) on an open session: 0 done, 1 refused, failed or
 /// (valve-test) a reversed valve or a fault, -1 not a technician action.
 int board_technician_action(const std::string& action, plant_sim::PilSession& s, const BoardOptions& o);
+/// The jog action (board_jog.cc): 0 done, 1 refused or failed.
+int board_jog(plant_sim::PilSession& s, const BoardOptions& o);
 /// Prints one labelled status line (`label: state NAME, T s since boot, ...`).
 void board_print_status(const char* label, const protocol::DeviceStatus& s);
 /// `aquasim board ACTION... --serial DEV|--pil IMAGE`: drive a board over the link.

@@ -21,6 +21,7 @@
 #include "aquaservo/app/bench.h"
 #include "aquaservo/app/board.h"
 #include "aquaservo/app/ident_service.h"
+#include "aquaservo/app/jog_service.h"
 #include "aquaservo/app/param_service.h"
 #include "aquaservo/app/plant_side.h"
 #include "aquaservo/app/supervisor_settings.h"
@@ -129,6 +130,11 @@ class FirmwareApp {
       technician_.restore(loop_);
       board_.mask_ticks(false);
     }
+    if (jog_.release_due()) {  // the master fell silent during a jog
+      board_.mask_ticks(true);
+      jog_.release(loop_, [this](float target_m) { take_move_target(target_m, false); });
+      board_.mask_ticks(false);
+    }
     if (!hardware_ticks_) {
       if (link_mode_) board_.service_watchdog();
       if (board_.timestamp() - last_heard_ >= link_timeout_stamps()) on_link_silence();
@@ -152,6 +158,7 @@ class FirmwareApp {
     last_ = loop_.tick(technician_.before_tick(ident_.before_tick(master_, loop_), loop_), due);
     ident_.after_tick(last_, loop_);
     technician_.after_tick(last_, loop_);
+    jog_.tick(last_.state, loop_);
     ticked_ = true;
     // The status word is made only for a tick the trace records (the test
     // is record()'s own, folded into one).
@@ -218,6 +225,7 @@ class FirmwareApp {
     if (TelemetryService::handles(f.type)) return telemetry_.handle(f, board_, loop_.timing());
     if (IdentService<loop::ControlLoop<B>>::handles(f.type)) return on_ident(f);
     if (TechnicianService<loop::ControlLoop<B>>::handles(f.type)) return on_technician(f);
+    if (JogService<loop::ControlLoop<B>>::handles(f.type)) return on_jog(f);
     const Type t = static_cast<Type>(f.type);
     switch (t) {
       case Type::kHello: return on_hello(f);
@@ -337,8 +345,12 @@ class FirmwareApp {
     last_heard_ = board_.timestamp();
     take_control_word(t.control_word);
     master_.command_received = t.command_received;
-    master_.setpoint_received = t.setpoint_received;
-    master_.setpoint_m = t.setpoint_m;
+    // A target a request planned since the last tick (a move, a jog) stays
+    // pending unless the frame brings a setpoint of its own.
+    if (t.setpoint_received || !master_.setpoint_received) {
+      master_.setpoint_received = t.setpoint_received;
+      master_.setpoint_m = t.setpoint_m;
+    }
     board_.inject_sample(t.sensors);
     aquaservo_on_tick();
     const core::Command<float>& c = loop_.last_command();
@@ -535,6 +547,27 @@ class FirmwareApp {
     send(w);
   }
 
+  // Jog: ACTIVE only, no experiment or test armed; its moves' targets
+  // reach the supervisor as the master's setpoint, as a move's do, and a
+  // jog frame counts as the master heard (a release frame too). The
+  // deadman is half the link monitor's timeout: a silent master's jog stops
+  // with the profile's deceleration before the link monitor reacts.
+  void on_jog(const protocol::Frame& f) {
+    board_.mask_ticks(true);
+    const protocol::Wire w = jog_.handle(f, loop_, !unsupervised_ && !link_lost_ && !ident_.busy() && !technician_.busy(),
+                                         link_timeout_stamps() / stamps_per_tick_ / 2,
+                                         [this](float target_m) { take_move_target(target_m, true); });
+    board_.mask_ticks(false);
+    send(w);
+  }
+
+  // A planned move's target as the master's setpoint; heard: the master spoke.
+  void take_move_target(float target_m, bool heard_now) {
+    if (heard_now) heard();
+    master_.setpoint_received = true;
+    master_.setpoint_m = target_m;
+  }
+
   // Technician functions: a valve test starts under the same conditions
   // as an identification experiment, and not while one is armed.
   void on_technician(const protocol::Frame& f) {
@@ -573,6 +606,7 @@ class FirmwareApp {
   TelemetryService telemetry_{};  // trace capture, timing download
   IdentService<loop::ControlLoop<B>> ident_{};  // the identification experiment
   TechnicianService<loop::ControlLoop<B>> technician_{};  // valve test, fault context
+  JogService<loop::ControlLoop<B>> jog_{};                // jog with its deadman
 };
 
 }  // namespace aquaservo::app

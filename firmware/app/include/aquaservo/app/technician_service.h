@@ -1,6 +1,8 @@
 // The board's side of the technician functions (firmware/technician): the
 // valve and polarity test's start / abort / get requests and its course
-// through the supervised ticks, and the fault detail request (a fault
+// through the supervised ticks, the null-offset measurement (ACTIVE, at
+// rest, no move running: the mean valve command over its length; aborted
+// when the axis leaves ACTIVE or a move starts), and the fault detail request (a fault
 // history entry with the position the axis was at and its monitor's
 // threshold and reaction now).
 //
@@ -47,7 +49,8 @@ class TechnicianService {
   static constexpr bool handles(std::uint8_t type) {
     namespace t = protocol::technician_msg;
     return type == std::uint8_t(t::kValveTestStart) || type == std::uint8_t(t::kValveTestAbort) ||
-           type == std::uint8_t(t::kValveTestGet) || type == std::uint8_t(t::kFaultDetail);
+           type == std::uint8_t(t::kValveTestGet) || type == std::uint8_t(t::kFaultDetail) ||
+           type == std::uint8_t(t::kNullOffsetStart) || type == std::uint8_t(t::kNullOffsetGet);
   }
 
   /// The fault history's entries recorded before the first tick (boot
@@ -61,6 +64,8 @@ class TechnicianService {
     namespace t = protocol::technician_msg;
     using protocol::Status;
     if (f.type == std::uint8_t(t::kFaultDetail)) return fault_detail(f, loop);
+    if (f.type == std::uint8_t(t::kNullOffsetStart) || f.type == std::uint8_t(t::kNullOffsetGet))
+      return null_offset(f, loop);
     if (f.type == std::uint8_t(t::kValveTestGet)) {
       if (f.length != 0) return status(f.type, Status::kBadFrame, 0);
       return protocol::encode(protocol::ValveTestReply{phase_, test_.result(), config_.voltage_v,
@@ -111,6 +116,14 @@ class TechnicianService {
   void after_tick(const supervisor::TickOutputs& out, Loop& loop) {
     const supervisor::FaultHistory& h = loop.supervisor().history();
     faults_.observe(h.total(), h.at(0).tick, loop.last_measurement().position_m);
+    if (null_phase_ == protocol::NullOffsetPhase::kRunning) {
+      if (out.state != supervisor::DeviceState::kActive || loop.generator().moving()) {
+        null_phase_ = protocol::NullOffsetPhase::kAborted;
+      } else {
+        meter_.add(loop.last_output_v(), loop.last_measurement().position_m);
+        if (meter_.result().done) null_phase_ = protocol::NullOffsetPhase::kDone;
+      }
+    }
     if (!busy()) return;
     if (supervisor::is_fault(out.state)) {
       fault_ = static_cast<std::uint8_t>(out.fault_taken);
@@ -155,6 +168,30 @@ class TechnicianService {
     return protocol::encode(d);
   }
 
+  // Null offset: a start in ACTIVE with no move running, no valve test.
+  protocol::Wire null_offset(const protocol::Frame& f, const Loop& loop) {
+    using protocol::Status;
+    if (f.type == std::uint8_t(protocol::technician_msg::kNullOffsetGet)) {
+      if (f.length != 0) return status(f.type, Status::kBadFrame, 0);
+      return protocol::encode(
+          protocol::NullOffsetReply{null_phase_, null_ticks_, meter_.result(), loop.axis().valve_null_offset_v});
+    }
+    protocol::NullOffsetStart s{};
+    if (!protocol::decode(f, s)) return status(f.type, Status::kBadFrame, 0);
+    using R = technician::NullOffsetRanges;
+    if (!(s.ticks >= R::kMinTicks && s.ticks <= R::kMaxTicks))
+      return status(f.type, Status::kBadValue, static_cast<std::uint8_t>(technician::NullOffsetError::kTicks));
+    const supervisor::DeviceState st = loop.supervisor().state();
+    if (st != supervisor::DeviceState::kActive || busy())
+      return status(f.type, protocol::kBadState, static_cast<std::uint8_t>(st));
+    if (loop.generator().moving())
+      return status(f.type, Status::kBadValue, static_cast<std::uint8_t>(technician::NullOffsetError::kMoving));
+    meter_ = technician::NullOffsetMeter(s.ticks);
+    null_ticks_ = s.ticks;
+    null_phase_ = protocol::NullOffsetPhase::kRunning;
+    return status(f.type, Status::kOk, 0);
+  }
+
   // lower: hold the request at DISABLED until the master's own is.
   void stop(Phase p, Loop& loop, bool lower) {
     phase_ = p;
@@ -170,6 +207,9 @@ class TechnicianService {
   technician::ValveTestConfig config_{};
   technician::FaultContext faults_{};
   MonitorLease<Loop> lease_{};
+  technician::NullOffsetMeter meter_{};
+  std::uint32_t null_ticks_ = 0;
+  protocol::NullOffsetPhase null_phase_ = protocol::NullOffsetPhase::kIdle;
   Phase phase_ = Phase::kIdle;
   std::uint8_t fault_ = 0;   // supervisor::FaultCode that ended the test
   bool lowered_ = false;     // request held at DISABLED until the master's is

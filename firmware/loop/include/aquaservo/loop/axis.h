@@ -25,6 +25,14 @@ struct Axis {
   /// u < 0 x valve_retract_scale. 1 and 1 (the default) change no bit.
   float valve_extend_scale = 1.0f;
   float valve_retract_scale = 1.0f;  ///< see valve_extend_scale
+  /// Null offset, volts, added to the command after the direction
+  /// compensation (the command that holds the axis at rest; measured by the
+  /// technician's null-offset function). 0 (the default) changes no bit.
+  float valve_null_offset_v = 0.0f;
+  /// Overlap compensation, volts: a command u != 0 becomes u + sign(u) x
+  /// this before the null offset, so the spool jumps the valve's deadband.
+  /// 0 (the default, a zero-lap valve) changes no bit.
+  float valve_deadband_v = 0.0f;
   /// Optional integral action of the outer loop, as a setpoint trim: each
   /// setpoint-mode tick with |r - y| < integral_band_m the trim grows by
   /// integral_per_tick (r - y), bounded by +-integral_limit_m, and the

@@ -294,6 +294,11 @@ class ControlLoop {
   timing::TimingRecorder& timing() { return timing_; }
   const timing::TimingRecorder& timing() const { return timing_; }
 
+  /// The last controller command as the valve got it before the wiring
+  /// sign: direction and overlap compensation and the null offset applied
+  /// (what the technician's null-offset measurement averages). Volts.
+  float last_output_v() const { return axis_.valve_sign * valve_out(last_.valve_v); }
+
   /// Command and estimate of the last healthy tick.
   const core::Command<float>& last_command() const { return last_; }
   /// Converted sample the last healthy tick used.
@@ -407,9 +412,14 @@ class ControlLoop {
   }
 
   // The controller's command as the valve gets it: the direction
-  // compensation (exact x 1 by default), then the wiring sign (x 1 or x -1).
+  // compensation (exact x 1 by default), the overlap compensation and the
+  // null offset (skipped at their default 0, so no bit changes), then the
+  // wiring sign (x 1 or x -1).
   float valve_out(float u_v) const {
-    return axis_.valve_sign * (u_v * (u_v > 0.0f ? axis_.valve_extend_scale : axis_.valve_retract_scale));
+    float v = u_v * (u_v > 0.0f ? axis_.valve_extend_scale : axis_.valve_retract_scale);
+    if (axis_.valve_deadband_v != 0.0f) v += v > 0.0f ? axis_.valve_deadband_v : (v < 0.0f ? -axis_.valve_deadband_v : 0.0f);
+    if (axis_.valve_null_offset_v != 0.0f) v += axis_.valve_null_offset_v;
+    return axis_.valve_sign * v;
   }
 
   // The setpoint the controller gets: r itself, or r + the integral trim.

@@ -45,6 +45,8 @@ constexpr void apply(const ParamSet& p, const core::ControllerConfig& run, Appli
   const double r = p.valve_extend_retract_ratio;
   a.axis.valve_extend_scale = static_cast<float>((1.0 + r) / (2.0 * r));
   a.axis.valve_retract_scale = static_cast<float>((1.0 + r) / 2.0);
+  a.axis.valve_null_offset_v = static_cast<float>(p.valve_null_offset_v);
+  a.axis.valve_deadband_v = static_cast<float>(p.valve_deadband_v);
   // Integral action: wi Ts per tick, only within 0.5 mm of the setpoint
   // (a step's transient does not wind it up), trim bounded to 0.5 mm
   // (1.25 V at the default Kp: several times any holding command).

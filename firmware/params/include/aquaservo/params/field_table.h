@@ -113,6 +113,12 @@ inline constexpr Field kFields[] = {
          "design check (0: ideal valve, the paper's)"),
     real("valve.damping", "-", 0.1, 2.0, &ParamSet::valve_damping,
          "valve damping ratio of the second-order spool (0.7: a typical servo valve's response)"),
+    real("valve.null_offset_v", "V", -1.0, 1.0, &ParamSet::valve_null_offset_v,
+         "added to the loop's valve command: the command that holds the axis at rest "
+         "(aquasim board null-offset measures it; 0: off)"),
+    real("valve.deadband_v", "V", 0.0, 2.0, &ParamSet::valve_deadband_v,
+         "overlap compensation of a valve with a deadband around its null: a non-zero command is "
+         "pushed out by this many volts in its own direction (0: off, for a zero-lap valve)"),
     choice("design.feedback", &ParamSet::design_feedback, kFeedbackNames,
            "paper: continuous K on the sampled loop; discrete: K placed at z = e^(s Ts)"),
     choice("design.estimator", &ParamSet::design_estimator, kEstimatorNames,

@@ -72,6 +72,8 @@ struct ParamSet {
   double valve_extend_retract_ratio = 1.0;  ///< flow gain extending / retracting (1: no compensation)
   double valve_bandwidth_hz = 0.0;     ///< -90 deg frequency of the spool; 0: ideal valve
   double valve_damping = 0.7;          ///< spool damping ratio (second-order valve)
+  double valve_null_offset_v = 0.0;    ///< added at the loop's output, volts (0: off)
+  double valve_deadband_v = 0.0;       ///< overlap compensation, volts (0: off)
 
   // design
   std::uint8_t design_feedback = 0;   ///< FeedbackDesign: paper or discrete K

@@ -13,6 +13,11 @@
 //   kFaultDetailReply 0xF4 {u8 index, u8 size, u8 code, u32 tick, f32 value,
 //                         u8 position_known, f32 position, u8 monitor_enabled,
 //                         f32 threshold, u8 reaction}
+//   kNullOffsetStart 0x76 {u32 ticks}                            -> kStatus
+//   kNullOffsetGet   0x77 {}                                     -> kNullOffsetReply
+//   kNullOffsetReply 0xF7 {u8 phase, u32 ticks, u32 length, f32 mean, f32 drift,
+//                         u8 at_rest, f32 offset_now}
+//   kJog            0x78 {f32 velocity}                          -> kStatus
 //
 // Pure, constexpr; decoders check the layout only, the board validates the
 // values (technician::check_start) and refuses with the reason.
@@ -21,6 +26,8 @@
 #include <cstdint>
 
 #include "aquaservo/protocol/message_codec.h"
+#include "aquaservo/technician/jog.h"
+#include "aquaservo/technician/null_offset.h"
 #include "aquaservo/technician/valve_test.h"
 
 namespace aquaservo::protocol {
@@ -31,7 +38,11 @@ inline constexpr Type kValveTestStart{0x70};  ///< arm the valve test (DISABLED 
 inline constexpr Type kValveTestAbort{0x71};  ///< stop it (valve to 0 V, DISABLED); reply kStatus
 inline constexpr Type kValveTestGet{0x72};    ///< how it stands and what it measured; reply kValveTestReply
 inline constexpr Type kFaultDetail{0x74};     ///< one fault entry with its context; reply kFaultDetailReply
+inline constexpr Type kNullOffsetStart{0x76};  ///< measure the null offset (ACTIVE, at rest); reply kStatus
+inline constexpr Type kNullOffsetGet{0x77};    ///< how it stands and what it found; reply kNullOffsetReply
+inline constexpr Type kJog{0x78};  ///< jog at a velocity (0: release); the master repeats it; reply kStatus
 inline constexpr Type kValveTestReply{0xF2};
+inline constexpr Type kNullOffsetReply{0xF7};
 inline constexpr Type kFaultDetailReply{0xF4};
 }  // namespace technician_msg
 
@@ -81,6 +92,32 @@ struct FaultDetail {
   std::uint8_t reaction;        ///< supervisor::Reaction
 };
 
+/// Where the null-offset measurement stands (kNullOffsetReply phase byte).
+enum class NullOffsetPhase : std::uint8_t {
+  kIdle = 0,     ///< none since reset
+  kRunning = 1,  ///< measuring
+  kDone = 2,     ///< measured (at_rest says whether it is usable)
+  kAborted = 3,  ///< the axis left ACTIVE (or a move started) before the end
+};
+
+/// kNullOffsetStart payload.
+struct NullOffsetStart {
+  std::uint32_t ticks;  ///< measurement length, NullOffsetRanges
+};
+
+/// kNullOffsetReply.
+struct NullOffsetReply {
+  NullOffsetPhase phase;
+  std::uint32_t length_ticks;         ///< as started
+  technician::NullOffsetResult result;
+  float offset_now_v;                 ///< the active valve.null_offset_v (included in the mean)
+};
+
+/// kJog payload: the jog velocity, m/s (sign: direction; 0: release).
+struct JogRequest {
+  float velocity_mps;
+};
+
 /// Encoders; pure, interrupt-safe.
 constexpr Wire encode(const ValveTestStart& s) {
   return pack(technician_msg::kValveTestStart, [&](Writer& w) {
@@ -121,7 +158,32 @@ constexpr Wire encode(const FaultDetail& d) {
   });
 }
 
+constexpr Wire encode(const NullOffsetStart& s) {
+  return pack(technician_msg::kNullOffsetStart, [&](Writer& w) { w.u32(s.ticks); });
+}
+constexpr Wire encode(const NullOffsetReply& r) {
+  return pack(technician_msg::kNullOffsetReply, [&](Writer& w) {
+    w.u8(static_cast<std::uint8_t>(r.phase));
+    w.u32(r.result.ticks);
+    w.u32(r.length_ticks);
+    w.f32(r.result.mean_v);
+    w.f32(r.result.drift_m);
+    w.u8(static_cast<std::uint8_t>((r.result.done ? 1 : 0) | (r.result.at_rest ? 2 : 0)));
+    w.f32(r.offset_now_v);
+  });
+}
+
+constexpr Wire encode(const JogRequest& j) {
+  return pack(technician_msg::kJog, [&](Writer& w) { w.f32(j.velocity_mps); });
+}
+
 /// Decoders: false for another type or a wrong length; values unchecked.
+constexpr bool decode(const Frame& f, JogRequest& out) {
+  if (f.type != std::uint8_t(technician_msg::kJog)) return false;
+  Reader r(f.payload, f.length);
+  out.velocity_mps = r.f32();
+  return r.done();
+}
 constexpr bool decode(const Frame& f, ValveTestStart& out) {
   if (f.type != std::uint8_t(technician_msg::kValveTestStart)) return false;
   Reader r(f.payload, f.length);
@@ -165,6 +227,27 @@ constexpr bool decode(const Frame& f, FaultDetail& out) {
   out.threshold = r.f32();
   out.reaction = r.u8();
   return r.done();
+}
+
+constexpr bool decode(const Frame& f, NullOffsetStart& out) {
+  if (f.type != std::uint8_t(technician_msg::kNullOffsetStart)) return false;
+  Reader r(f.payload, f.length);
+  out.ticks = r.u32();
+  return r.done();
+}
+constexpr bool decode(const Frame& f, NullOffsetReply& out) {
+  if (f.type != std::uint8_t(technician_msg::kNullOffsetReply)) return false;
+  Reader r(f.payload, f.length);
+  out.phase = static_cast<NullOffsetPhase>(r.u8());
+  out.result.ticks = r.u32();
+  out.length_ticks = r.u32();
+  out.result.mean_v = r.f32();
+  out.result.drift_m = r.f32();
+  const std::uint8_t flags = r.u8();
+  out.result.done = (flags & 1) != 0;
+  out.result.at_rest = (flags & 2) != 0;
+  out.offset_now_v = r.f32();
+  return r.done() && (flags & ~3u) == 0;
 }
 
 }  // namespace aquaservo::protocol
