@@ -29,6 +29,7 @@
 
 #include <cstdint>
 
+#include "aquaservo/app/monitor_lease.h"
 #include "aquaservo/ident/experiment.h"
 #include "aquaservo/ident/start_check.h"
 #include "aquaservo/loop/supervisor_io.h"
@@ -154,14 +155,6 @@ class IdentService {
   bool lowering() const { return lowered_; }
 
  private:
-  // cfg with the following-error and innovation monitors switched as given.
-  static supervisor::SupervisorConfig with_controller_monitors(supervisor::SupervisorConfig cfg,
-                                                               bool following, bool innovation) {
-    cfg.monitors[static_cast<std::size_t>(supervisor::Monitor::kFollowingError)].enabled = following;
-    cfg.monitors[static_cast<std::size_t>(supervisor::Monitor::kInnovation)].enabled = innovation;
-    return cfg;
-  }
-
   void stop(Phase p, Loop& loop) {
     phase_ = p;
     loop.set_experiment(nullptr);

@@ -5,7 +5,9 @@
 // switches them off; give_back() restores them once the valve is no
 // longer driven (the supervisor refuses a configuration while it is),
 // keeping any other change the master made meanwhile. Used by the
-// technician's valve test (technician_service.h).
+// technician's valve test (technician_service.h); the identification
+// experiment (ident_service.h) switches the same two with
+// with_controller_monitors().
 #pragma once
 
 #include <cstddef>
