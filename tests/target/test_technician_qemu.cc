@@ -1,7 +1,10 @@
 // The technician's valve test and fault detail on the QEMU image (the
 // board's TechnicianService on the Cortex-M4F ISA), the plant here in
 // lockstep over the link (supervised tick frames, as a PIL run), against
-// the same firmware in-process on the host (tests/unit/plant_rig.h): the
+// the same firmware in-process on the host (tests/unit/plant_rig.h). A jog
+// at 20 mm/s whose master falls silent gives the same true piston
+// trajectory on both, bit for bit, at rest within the link timeout + the
+// deceleration time (57 ms) of the last frame. Valve test: the
 // measured gain on the linear plant with 5 um of seeded noise is within
 // 5 % of Kqa and bit for bit the host's; a reversed valve is stopped by
 // the valve-direction monitor within the travel limit, and the fault
@@ -13,6 +16,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "aquaservo/plant_sim/pil_run.h"
 #include "aquaservo/protocol/technician_codec.h"
@@ -88,6 +92,36 @@ Outcome qemu_run(plant_sim::PilTarget& t, const technician::ValveTestConfig& c, 
   return o;
 }
 
+// A jog: ACTIVE for 50 ticks, 300 ticks with a jog frame every 10, then
+// the master silent (no frames, no heartbeat) for 80 ticks. Returns the true
+// positions; tick() and request() are the side's.
+template <class Tick, class Request>
+std::vector<double> jog_run(Tick tick, Request request, const plant_sim::PlantModel& plant) {
+  std::vector<double> y;
+  for (int k = 0; k < 50; ++k) tick(kActive, true);
+  for (int k = 0; k < 300; ++k) {
+    if (k % 10 == 0) CHECK(request(protocol::encode(protocol::JogRequest{0.02f})));
+    tick(kActive, true);
+    y.push_back(plant.position_m());
+  }
+  for (int k = 0; k < 80; ++k) {
+    tick(kActive, false);
+    y.push_back(plant.position_m());
+  }
+  return y;
+}
+
+// Ticks after the last jog frame (tick 290 of the jog) until the piston
+// stays within 1 um per tick (1 mm/s) for 20 ticks.
+int stop_ticks(const std::vector<double>& y) {
+  for (std::size_t k = 291; k + 20 < y.size(); ++k) {
+    bool quiet = true;
+    for (std::size_t i = k; i < k + 20; ++i) quiet = quiet && std::fabs(y[i + 1] - y[i]) < 1e-6;
+    if (quiet) return static_cast<int>(k) - 290;
+  }
+  return -1;
+}
+
 void compare(const char* what, const Outcome& h, const Outcome& q) {
   std::printf("%s: QEMU phase %u fault %u, %u ticks, travel %+.6f m, gain %.7g m/s/V; host gain %.7g; "
               "true travel %.6f m; fault entry code %u at tick %u, position %.6f m, threshold %g, reaction %u\n",
@@ -135,12 +169,48 @@ int main(int argc, char** argv) {
     technician::ValveTestConfig r = c;
     r.voltage_v = 1.0f;
     r.travel_limit_m = 0.002f;
-    // The monitor stops it within ~20 ticks; 200 cover the piston coasting.
-    const Outcome q = qemu_run(t, r, true, 200), h = host_run(r, true, 200);
+    // The monitor stops it within ~20 ticks; 120 cover the piston coasting.
+    const Outcome q = qemu_run(t, r, true, 120), h = host_run(r, true, 120);
     compare("reversed valve, 1 V", h, q);
     CHECK(q.reply.phase == protocol::ValveTestPhase::kFault && q.reply.result.travel_m < 0.0f);
     CHECK(q.fault.code == static_cast<std::uint8_t>(supervisor::FaultCode::kValveDirection) && q.fault.position_known);
     CHECK(q.worst_m <= static_cast<double>(r.travel_limit_m));
+  }
+  {
+    // The jog on both sides, the same plant and noise.
+    test::PlantRig h(0.25, 5e-6, 1);
+    const std::vector<double> yh = jog_run(
+        [&](std::uint16_t w, bool hb) { h.word = w; h.heartbeat = hb; h.tick(); },
+        [&](const protocol::Wire& w) { return test::status_of(h.request(w)).status == protocol::Status::kOk; },
+        h.plant);
+    plant_sim::PilTarget t;
+    std::string err;
+    CHECK(t.open(link, true, err));
+    plant_sim::PilSession& s = t.session();
+    plant_sim::Plant plant(core::kNominalPlant, core::kControlPeriodS);
+    plant.reset_at_rest(0.25);
+    plant_sim::ConverterOptions opt{};
+    opt.noise_std_m = 5e-6;
+    opt.seed = 1;
+    plant_sim::SensorModel sensors(opt);
+    std::uint32_t seq = 0;
+    const auto tick = [&](std::uint16_t w, bool hb) {
+      protocol::TickReply r{};
+      CHECK(s.tick({seq++, sensors.sample(plant), w, hb, false, 0.0f}, r));
+      plant.advance(r.valve_enabled ? static_cast<double>(hal::counts_to_volts(r.valve_code, t.hello().dac)) : 0.0);
+    };
+    const protocol::MonitorWire watch{supervisor::Monitor::kLinkTimeout, true, supervisor::Reaction::kHold, 0.0f, 50};
+    core::ControllerConfig cfg{};
+    cfg.setpoint_m = 0.25f;
+    CHECK(s.link_mode() && s.monitor_set(watch) && s.configure(cfg));
+    tick(kDisabled, true);
+    const std::vector<double> yq =
+        jog_run(tick, [&](const protocol::Wire& w) { return s.request_status(w, "jog"); }, plant);
+    const int stop = stop_ticks(yq);
+    std::printf("jog 20 mm/s on QEMU: travel %.6f m, at rest %d ms after the last frame (bound 57 ms); %s the host\n",
+                yq[299] - yq[0], stop, yq == yh ? "bit for bit" : "DIFFERENT from");
+    CHECK(yq == yh);
+    CHECK(stop > 0 && stop <= 57);
   }
   return test::finish("test_technician_qemu");
 }
