@@ -53,30 +53,47 @@ Outcome host_run(const technician::ValveTestConfig& c, bool reversed, int ticks)
   return o;
 }
 
-// The QEMU run: the same plant, sensor and seed, ticks over the link.
-Outcome qemu_run(plant_sim::PilTarget& t, const technician::ValveTestConfig& c, bool reversed, int ticks) {
-  plant_sim::PilSession& s = t.session();
-  Outcome o;
-  const protocol::MonitorWire watch{supervisor::Monitor::kLinkTimeout, true, supervisor::Reaction::kDisable, 0.0f,
-                                    plant_sim::kPilLinkTimeoutTicks};
-  core::ControllerConfig cfg{};
-  cfg.setpoint_m = 0.25f;
-  plant_sim::Plant plant(core::kNominalPlant, core::kControlPeriodS);
-  plant.reset_at_rest(0.25);
-  plant_sim::ConverterOptions opt{};
-  opt.noise_std_m = 5e-6;
-  opt.seed = 1;
-  plant_sim::SensorModel sensors(opt);
-  std::uint32_t seq = 0;
-  std::uint16_t word = kDisabled;
-  auto tick = [&] {
+// The QEMU side: the rig's plant, sensor and seed, ticks over the link
+// (link mode, the link monitor as given, configured at 0.25 m, one
+// DISABLED tick).
+struct QemuSide {
+  QemuSide(plant_sim::PilTarget& target, supervisor::Reaction link_reaction, std::uint16_t link_ticks, bool rev)
+      : t(target), s(target.session()), sensors(options()), reversed(rev) {
+    plant.reset_at_rest(0.25);
+    core::ControllerConfig cfg{};
+    cfg.setpoint_m = 0.25f;
+    CHECK(s.link_mode() && s.monitor_set({supervisor::Monitor::kLinkTimeout, true, link_reaction, 0.0f, link_ticks}) &&
+          s.configure(cfg));
+    tick(kDisabled, true);
+  }
+  void tick(std::uint16_t word, bool heartbeat) {
     protocol::TickReply r{};
-    CHECK(s.tick({seq++, sensors.sample(plant), word, true, false, 0.0f}, r));
+    CHECK(s.tick({seq++, sensors.sample(plant), word, heartbeat, false, 0.0f}, r));
     const double v = r.valve_enabled ? static_cast<double>(hal::counts_to_volts(r.valve_code, t.hello().dac)) : 0.0;
     plant.advance(reversed ? -v : v);
-  };
-  CHECK(s.link_mode() && s.monitor_set(watch) && s.configure(cfg));
-  tick();
+  }
+  static plant_sim::ConverterOptions options() {
+    plant_sim::ConverterOptions o{};
+    o.noise_std_m = 5e-6;
+    o.seed = 1;
+    return o;
+  }
+  plant_sim::PilTarget& t;
+  plant_sim::PilSession& s;
+  plant_sim::Plant plant{core::kNominalPlant, core::kControlPeriodS};
+  plant_sim::SensorModel sensors;
+  bool reversed;
+  std::uint32_t seq = 0;
+};
+
+// The QEMU run of the valve test.
+Outcome qemu_run(plant_sim::PilTarget& t, const technician::ValveTestConfig& c, bool reversed, int ticks) {
+  QemuSide q(t, supervisor::Reaction::kDisable, plant_sim::kPilLinkTimeoutTicks, reversed);
+  plant_sim::PilSession& s = q.s;
+  const plant_sim::Plant& plant = q.plant;
+  Outcome o;
+  std::uint16_t word = kDisabled;
+  const auto tick = [&] { q.tick(word, true); };
   protocol::Frame f{};
   CHECK(s.request_status(protocol::encode(protocol::ValveTestStart{c}), "valve test start"));
   const double x0 = plant.position_m();
@@ -186,26 +203,9 @@ int main(int argc, char** argv) {
     plant_sim::PilTarget t;
     std::string err;
     CHECK(t.open(link, true, err));
-    plant_sim::PilSession& s = t.session();
-    plant_sim::Plant plant(core::kNominalPlant, core::kControlPeriodS);
-    plant.reset_at_rest(0.25);
-    plant_sim::ConverterOptions opt{};
-    opt.noise_std_m = 5e-6;
-    opt.seed = 1;
-    plant_sim::SensorModel sensors(opt);
-    std::uint32_t seq = 0;
-    const auto tick = [&](std::uint16_t w, bool hb) {
-      protocol::TickReply r{};
-      CHECK(s.tick({seq++, sensors.sample(plant), w, hb, false, 0.0f}, r));
-      plant.advance(r.valve_enabled ? static_cast<double>(hal::counts_to_volts(r.valve_code, t.hello().dac)) : 0.0);
-    };
-    const protocol::MonitorWire watch{supervisor::Monitor::kLinkTimeout, true, supervisor::Reaction::kHold, 0.0f, 50};
-    core::ControllerConfig cfg{};
-    cfg.setpoint_m = 0.25f;
-    CHECK(s.link_mode() && s.monitor_set(watch) && s.configure(cfg));
-    tick(kDisabled, true);
-    const std::vector<double> yq =
-        jog_run(tick, [&](const protocol::Wire& w) { return s.request_status(w, "jog"); }, plant);
+    QemuSide q(t, supervisor::Reaction::kHold, 50, false);  // the default link monitor, as the rig's
+    const std::vector<double> yq = jog_run([&](std::uint16_t w, bool hb) { q.tick(w, hb); },
+                                           [&](const protocol::Wire& w) { return q.s.request_status(w, "jog"); }, q.plant);
     const int stop = stop_ticks(yq);
     std::printf("jog 20 mm/s on QEMU: travel %.6f m, at rest %d ms after the last frame (bound 57 ms); %s the host\n",
                 yq[299] - yq[0], stop, yq == yh ? "bit for bit" : "DIFFERENT from");
