@@ -197,3 +197,7 @@ add_test(NAME test_fixed_tick_no_float
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_fixed_tick_no_float.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_fixed_tick_no_float PROPERTIES LABELS target TIMEOUT 300
                      FIXTURES_REQUIRED target_images)
+# Technician functions (issue 19) on the QEMU image, against the same firmware in-process.
+aquaservo_add_target_test(test_technician_qemu SOURCES test_technician_qemu.cc
+                          LIBS aquaservo_pil aquaservo_app aquaservo_plant ARGS ${qemu_elf})
+target_link_libraries(test_technician_qemu PRIVATE util)

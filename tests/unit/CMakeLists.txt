@@ -43,3 +43,7 @@ aquaservo_add_test(test_file_param_flash LABELS unit SOURCES test_file_param_fla
   LIBS aquaservo_params aquaservo_hal_virtual_axis)
 # Issue 16: fresh frames only (sequence numbers) and the state rules of 0x30 and 0x03.
 aquaservo_add_test(test_frame_sequence LABELS unit SOURCES test_frame_sequence.cc LIBS aquaservo_app)
+# Technician functions (issue 19) on the application with a plant behind it (plant_rig.h).
+aquaservo_add_test(test_valve_test LABELS unit SOURCES test_valve_test.cc LIBS aquaservo_app aquaservo_plant)
+aquaservo_add_test(test_null_offset LABELS unit SOURCES test_null_offset.cc LIBS aquaservo_app aquaservo_plant)
+aquaservo_add_test(test_jog LABELS unit SOURCES test_jog.cc LIBS aquaservo_app aquaservo_plant)

@@ -31,7 +31,8 @@ namespace {
 const char* kActions[] = {"status", "faults", "clear-faults", "enable", "hold", "disable", "reset",
                           "move", "wait", "trace-arm", "trace-trigger", "trace-download", "timing",
                           "ident-start", "ident-abort", "ident-status", "params-apply", "params-store",
-                          "params-show"};
+                          "params-show",
+                          "valve-test", "null-offset", "jog"};
 
 // The actions joined by sep: the help's operand line and the error of an
 // unknown action, both from kActions so they cannot drift from it.
@@ -78,12 +79,6 @@ std::vector<Step> board_steps(const BoardOptions& o) {
   return steps;
 }
 
-void print_status(const protocol::DeviceStatus& s) {
-  std::printf("state %s, status word 0x%04x, tick %u, setpoint %.6f m, position %.6f m, valve code %d, %u faults held\n",
-              state_name(s.status_word), s.status_word, s.tick, static_cast<double>(s.setpoint_m),
-              static_cast<double>(s.position_m), s.valve_code, s.history_size);
-}
-
 }  // namespace
 
 const char* state_name(std::uint16_t status_word) {
@@ -127,6 +122,12 @@ Command board_command(BoardOptions& o) {
       number("--ident-bias-ratio", "R", "x bias", o.ident.bias_level_ratio, 1.0, 10.0,
              "ident-start: every second bias period at this multiple of --ident-bias"),
       params_flag(o.params),
+      number("--test-volts", "V", "V", o.test_volts, -2.0, 2.0, "valve-test: open-loop command (0.05..2 V in magnitude; its sign the direction)"),
+      number("--test-seconds", "S", "s", o.test_seconds, 0.1, 2.0, "valve-test: how long it drives (the gain is measured after the first 3/7)"),
+      number("--test-travel", "METRES", "m", o.test_travel_m, 0.0005, 0.02, "valve-test: the piston stays within this of its start"),
+      number("--null-seconds", "S", "s", o.null_seconds, 0.2, 10.0, "null-offset: how long the board averages the command holding the axis"),
+      number("--jog-velocity", "MPS", "m/s", o.jog_velocity_mps, -0.09, 0.09, "jog: velocity (0.001..0.09 m/s in magnitude; sign: direction)"),
+      number("--jog-seconds", "S", "s", o.jog_seconds, 0.0, 60.0, "jog: how long the jog frames keep coming (then the release)"),
   },
   "actions, in order: status (state, status word, position), faults (the fault history),\n"
   "clear-faults, enable (ACTIVE), hold (HOLD), disable (DISABLED), reset (fault reset with\n"
@@ -145,7 +146,12 @@ Command board_command(BoardOptions& o) {
   "Parameters: params-apply (every field of --params FILE, then apply: the board designs the\n"
   "gains and configures the loop; DISABLED only), params-store (every field, then store: the\n"
   "board's design check, flash, the active set), params-show (the active set as the file\n"
-  "`aquasim params` writes, with its source and sequence number).\n",
+  "`aquasim params` writes, with its source and sequence number).\n"
+  "Technician (docs/technician.md): status and faults in words; valve-test (DISABLED only: an\n"
+  "open-loop --test-volts for --test-seconds within --test-travel; direction, velocity gain,\n"
+  "reversed valve: exit 1); null-offset (ACTIVE at rest: measures for --null-seconds, then\n"
+  "applies and stores valve.null_offset_v; ends DISABLED); jog (ACTIVE: --jog-velocity for\n"
+  "--jog-seconds, frames every 10 ms; the board stops the axis if they stop coming).\n",
   {"ACTION...", action_list(" | "), &o.actions, 1}};
 }
 
@@ -203,20 +209,10 @@ int cmd_board(int argc, char** argv) {
     const int pa = board_params_action(a, s, set, target.hello().board);
     if (pa > 0) return 1;
     if (pa == 0) continue;
-    if (a == "status") {
-      if (!s.heartbeat(st)) return fail(name);
-      print_status(st);
-    } else if (a == "faults") {
-      protocol::FaultReply f{};
-      if (!s.fault_read(0, f)) return fail(name);
-      std::printf("fault history: %u held, %u since the last clear\n", f.size, f.total);
-      for (std::uint8_t i = 0; i < f.size; ++i) {
-        if (i > 0 && !s.fault_read(i, f)) return fail(name);
-        const auto code = static_cast<std::uint8_t>(f.code);
-        std::printf("  %u: code %u (%s) at tick %u, value %.9g\n", i, static_cast<unsigned>(code),
-                    plant_sim::fault_code_name(code), f.tick, static_cast<double>(f.value));
-      }
-    } else if (a == "clear-faults") {
+    const int tc = board_technician_action(a, s, o);
+    if (tc > 0) return 1;
+    if (tc == 0) continue;
+    if (a == "clear-faults") {
       if (!s.fault_clear()) return fail(name);
       std::printf("fault history cleared\n");
     } else if (a == "enable" || a == "hold" || a == "disable" || a == "reset") {
@@ -225,8 +221,7 @@ int cmd_board(int argc, char** argv) {
                               : a == "disable" ? CW::kRequestDisabled
                                                : static_cast<std::uint16_t>(CW::kRequestDisabled | CW::kFaultReset);
       if (!s.control(w, st)) return fail(name);
-      std::printf("%s requested; ", name);
-      print_status(st);
+      board_print_status((a + " requested").c_str(), st);
     } else if (a == "move") {
       const float target_m = static_cast<float>(step.value);
       if (!s.setpoint(target_m)) return fail(name);
@@ -237,7 +232,7 @@ int cmd_board(int argc, char** argv) {
         if (!s.heartbeat(st)) return fail(name);
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
-      print_status(st);
+      board_print_status("after wait", st);
     }
   }
   return 0;

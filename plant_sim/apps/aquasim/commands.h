@@ -121,6 +121,13 @@ struct BoardOptions {
   ident::IdentConfig ident{};  ///< ident-start: amplitude, bias, bias ratio (the rest: defaults, hold = position)
   // Parameter actions (board_params.cc).
   ParamFlags params;           ///< params-apply/params-store: --params FILE
+  // Technician actions (board_technician.cc, docs/technician.md).
+  double test_volts = 0.5;      ///< valve-test: open-loop command, V (sign: the direction asked)
+  double test_seconds = 0.7;    ///< valve-test: how long it drives
+  double test_travel_m = 0.005; ///< valve-test: the piston stays within this of its start
+  double null_seconds = 3.0;    ///< null-offset: how long the board averages the holding command
+  double jog_velocity_mps = 0.01;  ///< jog: velocity, m/s (sign: direction)
+  double jog_seconds = 0.5;        ///< jog: how long the jog frames keep coming
 };
 
 /// The table of `aquasim board`.
@@ -151,6 +158,14 @@ const char* state_name(std::uint16_t status_word);
 /// `aquasim virtual-axis [...]`: the firmware application against the
 /// plant simulator, served as a board on a pseudo-terminal.
 int cmd_virtual_axis(int argc, char** argv);
+/// Runs one technician action of `aquasim board` (status, faults in
+/// words, valve-test) on an open session: 0 done, 1 refused, failed or
+/// (valve-test) a reversed valve or a fault, -1 not a technician action.
+int board_technician_action(const std::string& action, plant_sim::PilSession& s, const BoardOptions& o);
+/// The jog action (board_jog.cc): 0 done, 1 refused or failed.
+int board_jog(plant_sim::PilSession& s, const BoardOptions& o);
+/// Prints one labelled status line (`label: state NAME, T s since boot, ...`).
+void board_print_status(const char* label, const protocol::DeviceStatus& s);
 /// `aquasim board ACTION... --serial DEV|--pil IMAGE`: drive a board over the link.
 int cmd_board(int argc, char** argv);
 /// `aquasim identify-run --csv FILE [...]`: the identification experiment in SIL.

@@ -21,11 +21,13 @@
 #include "aquaservo/app/bench.h"
 #include "aquaservo/app/board.h"
 #include "aquaservo/app/ident_service.h"
+#include "aquaservo/app/jog_service.h"
 #include "aquaservo/app/param_service.h"
 #include "aquaservo/app/frame_sequence.h"
 #include "aquaservo/app/plant_side.h"
 #include "aquaservo/app/step_scalar.h"
 #include "aquaservo/app/supervisor_settings.h"
+#include "aquaservo/app/technician_service.h"
 #include "aquaservo/app/telemetry_service.h"
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/stability.h"
@@ -64,6 +66,7 @@ class FirmwareApp {
       loop_.supervisor().record_reset(reset_code(board.reset_cause()));
     if constexpr (requires(const B& b) { { b.on_backup_clock() } -> std::same_as<bool>; })
       if (board.on_backup_clock()) loop_.supervisor().record_reset(supervisor::kBootBackupClock);
+    technician_.boot(loop_);
   }
 
   /// The parameter service (active set, its source), for tests and the shell.
@@ -71,6 +74,9 @@ class FirmwareApp {
 
   /// The identification experiment service (its phase), for tests.
   const IdentService<Loop>& ident() const { return ident_; }
+
+  /// The technician functions (valve test phase), for tests.
+  const TechnicianService<Loop>& technician() const { return technician_; }
 
   /// Starts the board's own tick source when it has one.
   void start() { hardware_ticks_ = board_.start_hardware_ticks(); }
@@ -130,6 +136,16 @@ class FirmwareApp {
       ident_.restore(loop_);
       board_.mask_ticks(false);
     }
+    if (technician_.restore_due()) {
+      board_.mask_ticks(true);
+      technician_.restore(loop_);
+      board_.mask_ticks(false);
+    }
+    if (jog_.release_due()) {  // the master fell silent during a jog
+      board_.mask_ticks(true);
+      jog_.release(loop_, [this](float target_m) { take_move_target(target_m, false); });
+      board_.mask_ticks(false);
+    }
     if (!hardware_ticks_) {
       if (link_mode_) board_.service_watchdog();
       if (board_.timestamp() - last_heard_ >= link_timeout_stamps()) on_link_silence();
@@ -150,8 +166,10 @@ class FirmwareApp {
       master_.missed_in_row = board_.missed_ticks();
       if (master_.missed_in_row != 0) loop_.timing().add_missed(master_.missed_in_row);
     }
-    last_ = loop_.tick(ident_.before_tick(master_, loop_), due);
+    last_ = loop_.tick(technician_.before_tick(ident_.before_tick(master_, loop_), loop_), due);
     ident_.after_tick(last_, loop_);
+    technician_.after_tick(last_, loop_);
+    jog_.tick(last_.state, loop_);
     ticked_ = true;
     // The status word is made only for a tick the trace records (the test
     // is record()'s own, folded into one).
@@ -223,6 +241,8 @@ class FirmwareApp {
     if (ParamService<F>::handles(f.type)) return on_param(f);
     if (Telemetry::handles(f.type)) return telemetry_.handle(f, board_, loop_.timing());
     if (IdentService<Loop>::handles(f.type)) return on_ident(f);
+    if (TechnicianService<Loop>::handles(f.type)) return on_technician(f);
+    if (JogService<Loop>::handles(f.type)) return on_jog(f);
     const Type t = static_cast<Type>(f.type);
     switch (t) {
       case Type::kHello: return on_hello(f);
@@ -348,8 +368,12 @@ class FirmwareApp {
     last_heard_ = board_.timestamp();
     take_control_word(t.control_word);
     master_.command_received = t.command_received;
-    master_.setpoint_received = t.setpoint_received;
-    master_.setpoint_m = t.setpoint_m;
+    // A target a request planned since the last tick (a move, a jog) stays
+    // pending unless the frame brings a setpoint of its own.
+    if (t.setpoint_received || !master_.setpoint_received) {
+      master_.setpoint_received = t.setpoint_received;
+      master_.setpoint_m = t.setpoint_m;
+    }
     board_.inject_sample(t.sensors);
     aquaservo_on_tick();
     const core::Command<T>& c = loop_.last_command();
@@ -541,7 +565,39 @@ class FirmwareApp {
   // supervised ticks, never while one is pending or the link is lost.
   void on_ident(const protocol::Frame& f) {
     board_.mask_ticks(true);
-    const protocol::Wire w = ident_.handle(f, loop_, !unsupervised_ && !link_lost_ && !master_requests_drive());
+    const protocol::Wire w =
+        ident_.handle(f, loop_, !unsupervised_ && !link_lost_ && !master_requests_drive() && !technician_.busy());
+    board_.mask_ticks(false);
+    send(w);
+  }
+
+  // Jog: ACTIVE only, no experiment or test armed; its moves' targets
+  // reach the supervisor as the master's setpoint, as a move's do, and a
+  // jog frame counts as the master heard (a release frame too). The
+  // deadman is half the link monitor's timeout: a silent master's jog stops
+  // with the profile's deceleration before the link monitor reacts.
+  void on_jog(const protocol::Frame& f) {
+    board_.mask_ticks(true);
+    const protocol::Wire w = jog_.handle(f, loop_, !unsupervised_ && !link_lost_ && !ident_.busy() && !technician_.busy(),
+                                         link_timeout_stamps() / stamps_per_tick_ / 2,
+                                         [this](float target_m) { take_move_target(target_m, true); });
+    board_.mask_ticks(false);
+    send(w);
+  }
+
+  // A planned move's target as the master's setpoint; heard: the master spoke.
+  void take_move_target(float target_m, bool heard_now) {
+    if (heard_now) heard();
+    master_.setpoint_received = true;
+    master_.setpoint_m = target_m;
+  }
+
+  // Technician functions: a valve test starts under the same conditions
+  // as an identification experiment, and not while one is armed.
+  void on_technician(const protocol::Frame& f) {
+    board_.mask_ticks(true);
+    const protocol::Wire w =
+        technician_.handle(f, loop_, !unsupervised_ && !link_lost_ && !master_requests_drive() && !ident_.busy());
     board_.mask_ticks(false);
     send(w);
   }
@@ -575,6 +631,8 @@ class FirmwareApp {
   ParamService<F> params_;     // after flash_: it boots from it
   Telemetry telemetry_{};  // trace capture, timing download
   IdentService<Loop> ident_{};  // the identification experiment
+  TechnicianService<Loop> technician_{};  // valve test, fault context
+  JogService<Loop> jog_{};                // jog with its deadman
 };
 
 }  // namespace aquaservo::app

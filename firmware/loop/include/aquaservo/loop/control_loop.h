@@ -23,6 +23,7 @@
 #include "aquaservo/supervisor/defaults.h"
 #include "aquaservo/supervisor/innovation_bound.h"
 #include "aquaservo/supervisor/supervisor.h"
+#include "aquaservo/technician/valve_test.h"
 #include "aquaservo/timing/timing_recorder.h"
 
 namespace aquaservo::loop {
@@ -235,12 +236,14 @@ class ControlLoop {
     valve_code_ = dac_.zero_code;
     in.valve_v = 0.0f;
     in.move_running = false;
-    if (drive && experiment_ != nullptr && !supervisor::is_fault(out.state)) {
-      // The identification experiment stands in for the controller
-      // (HOLD/ACTIVE only; a fault reaction is the controller's again).
-      // No estimator runs: the monitors get its command (the valve
-      // direction is checked on it too) and no velocity or innovation.
-      const float u_v = experiment_->step(position_float()).valve_v;
+    if (drive && (experiment_ != nullptr || valve_test_ != nullptr) && !supervisor::is_fault(out.state)) {
+      // The identification experiment (or the technician's valve test)
+      // stands in for the controller (HOLD/ACTIVE only; a fault reaction
+      // is the controller's again). No estimator runs: the monitors get
+      // its command (the valve direction is checked on it too) and no
+      // velocity or innovation.
+      const float u_v = experiment_ != nullptr ? experiment_->step(position_float()).valve_v
+                                               : valve_test_->step(position_float());
       valve_code_ = hal::volts_to_counts(axis_.valve_sign * u_v, dac_);
       experiment_drove_ = true;
       in.valve_v = u_v;
@@ -298,6 +301,14 @@ class ControlLoop {
     if (e != nullptr) last_ = core::Command<T>{};
   }
 
+  /// The technician's valve test (app::TechnicianService) in place of the
+  /// controller, exactly as set_experiment() (an experiment set wins).
+  /// nullptr ends it. Main context with ticks masked, or the tick context.
+  void set_valve_test(technician::ValveTest* t) {
+    valve_test_ = t;
+    if (t != nullptr) last_ = core::Command<T>{};
+  }
+
   /// Supervised ticks run so far.
   std::uint32_t supervised_ticks() const { return ticks_; }
   /// Enable line as the last supervised tick drove it.
@@ -321,6 +332,11 @@ class ControlLoop {
   /// does not preempt the tick; add_missed()/reset() from the tick's context.
   TimingRecorder& timing() { return timing_; }
   const TimingRecorder& timing() const { return timing_; }
+
+  /// The last controller command as the valve got it before the wiring
+  /// sign: direction and overlap compensation and the null offset applied
+  /// (what the technician's null-offset measurement averages). Volts.
+  float last_output_v() const { return axis_.valve_sign * to_float(valve_out(last_.valve_v)); }
 
   /// Command and estimate of the last healthy tick.
   const core::Command<T>& last_command() const { return last_; }
@@ -437,12 +453,20 @@ class ControlLoop {
   }
 
   // The controller's command as the valve gets it: the direction
-  // compensation (exact x 1 by default), then the wiring sign (x 1 or x -1).
+  // compensation (exact x 1 by default), the overlap compensation and the
+  // null offset (skipped at their default 0, so no bit changes), then the
+  // wiring sign (x 1 or x -1).
   T valve_out(T u_v) const {
     if constexpr (kFloat) {
-      return axis_.valve_sign * (u_v * (u_v > 0.0f ? axis_.valve_extend_scale : axis_.valve_retract_scale));
+      float v = u_v * (u_v > 0.0f ? axis_.valve_extend_scale : axis_.valve_retract_scale);
+      if (axis_.valve_deadband_v != 0.0f) v += v > 0.0f ? axis_.valve_deadband_v : (v < 0.0f ? -axis_.valve_deadband_v : 0.0f);
+      if (axis_.valve_null_offset_v != 0.0f) v += axis_.valve_null_offset_v;
+      return axis_.valve_sign * v;
     } else {
-      return sign_t_ * (u_v * (u_v > T(0) ? extend_t_ : retract_t_));
+      T v = u_v * (u_v > T(0) ? extend_t_ : retract_t_);
+      if (deadband_on_) v = v + (v > T(0) ? deadband_t_ : (v < T(0) ? T(0) - deadband_t_ : T(0)));
+      if (null_on_) v = v + null_t_;
+      return sign_t_ * v;
     }
   }
 
@@ -508,6 +532,8 @@ class ControlLoop {
   // T copies of the float scalings the tick multiplies by (configure time).
   void set_scalings() {
     integral_on_ = axis_.integral_per_tick != 0.0f;
+    deadband_on_ = axis_.valve_deadband_v != 0.0f;
+    null_on_ = axis_.valve_null_offset_v != 0.0f;
     if constexpr (!kFloat) {
       metres_per_count_t_ = to_t(adc_.metres_per_count);
       offset_t_ = to_t(adc_.offset_m);
@@ -522,6 +548,8 @@ class ControlLoop {
       sign_t_ = to_t(axis_.valve_sign);
       extend_t_ = to_t(axis_.valve_extend_scale);
       retract_t_ = to_t(axis_.valve_retract_scale);
+      deadband_t_ = to_t(axis_.valve_deadband_v);
+      null_t_ = to_t(axis_.valve_null_offset_v);
       integral_t_ = to_t(axis_.integral_per_tick);
       band_t_ = to_t(axis_.integral_band_m);
       limit_t_ = to_t(axis_.integral_limit_m);
@@ -625,6 +653,9 @@ class ControlLoop {
   core::Measurement<T> measurement_{};
   core::Command<T> last_{};
   bool integral_on_ = false;  // axis_.integral_per_tick != 0
+  bool deadband_on_ = false;  // axis_.valve_deadband_v != 0 (T path)
+  bool null_on_ = false;      // axis_.valve_null_offset_v != 0 (T path)
+  T deadband_t_{}, null_t_{};  // T copies of the overlap compensation and null offset
   // T copies of the scalings (set_scalings(); unused for float).
   T metres_per_count_t_{}, offset_t_{}, counts_per_volt_t_{}, sign_t_{}, extend_t_{}, retract_t_{};
   int cpv_shift_ = 0;  // Fixed: counts_per_volt_t_ = counts_per_volt / 2^cpv_shift_
@@ -644,6 +675,7 @@ class ControlLoop {
   bool enabled_ = false;     // enable line as the supervised tick drove it
   Axis axis_{};              // soft limits, valve sign, sensor scaling (parameter set)
   ident::IdentExperiment* experiment_ = nullptr;  // set_experiment(): drives instead of the controller
+  technician::ValveTest* valve_test_ = nullptr;   // set_valve_test(): drives instead of the controller
   bool experiment_drove_ = false;                 // the last driving tick was the experiment's
 };
 

@@ -2,7 +2,8 @@
 // a controller configuration, a sample or a supervised tick, a setpoint, a
 // move, the control word and heartbeat, a monitor, supervisor-settings or
 // parameter write, the fault-history clear, link mode, an identification
-// start or abort -- carries a 32-bit
+// start or abort, a valve test start or abort, a null-offset measurement,
+// a jog -- carries a 32-bit
 // sequence number after its payload (little-endian, the last 4 payload
 // bytes). The target executes it only when the number is newer than the
 // last one it executed (serial-number order, RFC 1982: (int32)(seq - last)
@@ -24,6 +25,7 @@
 #include "aquaservo/protocol/motion_codec.h"
 #include "aquaservo/protocol/param_codec.h"
 #include "aquaservo/protocol/supervisor_settings_codec.h"
+#include "aquaservo/protocol/technician_codec.h"
 
 namespace aquaservo::protocol {
 
@@ -58,6 +60,10 @@ constexpr std::uint8_t command_length(std::uint8_t type) {
     case 0x40: return n(encode(IdentStart{}));                               // identification start
     case 0x41: return 0;                                                     // identification abort
     case 0x61: return n(encode(SupervisorSettings{}));                       // supervisor settings
+    case 0x70: return n(encode(ValveTestStart{}));                           // valve test start (issue 19)
+    case 0x71: return 0;                                                     // valve test abort
+    case 0x76: return n(encode(NullOffsetStart{}));                          // null-offset measurement
+    case 0x78: return n(encode(JogRequest{}));                               // jog (the master repeats it)
     default: return kNotSequenced;
   }
 }
