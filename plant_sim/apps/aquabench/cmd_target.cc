@@ -165,8 +165,8 @@ double max_motion_added(const ImageBench& b) {
 
 // Runs and prints one image's census into its JSON member; false with the
 // error printed.
-bool census_of(const std::string& elf, const ImageBench& b, std::string& json) {
-  const TickCensus c = tick_census(elf);
+bool census_of(const std::string& elf, plant_sim::Arithmetic arithmetic, const ImageBench& b, std::string& json) {
+  const TickCensus c = tick_census(elf, arithmetic);
   if (!c.ok) {
     std::fprintf(stderr, "aquabench target: %s\n", c.error.c_str());
     return false;
@@ -243,7 +243,7 @@ int cmd_target(int argc, char** argv) {
               stack_text(stack).c_str());
   std::string stack_problem = stack.ok ? "" : o.elf + ": tick stack " + stack_text(stack);
   std::string census_json;
-  if (o.census && !census_of(o.elf, m4f, census_json)) return 1;
+  if (o.census && !census_of(o.elf, plant_sim::Arithmetic::kFloat, m4f, census_json)) return 1;
 
   std::string board_json;
   if (!o.board_elf.empty()) {
@@ -273,7 +273,7 @@ int cmd_target(int argc, char** argv) {
                 stack_text(ms).c_str());
     if (!ms.ok && stack_problem.empty()) stack_problem = o.m0_elf + ": tick stack " + stack_text(ms);
     std::string m0_census;
-    if (o.census && !census_of(o.m0_elf, m0, m0_census)) return 1;
+    if (o.census && !census_of(o.m0_elf, plant_sim::Arithmetic::kFixed, m0, m0_census)) return 1;
     m0_json = ",\n  \"m0_image\": {\"board\": \"qemu-microbit\",\n  " + json_bench(m0) + ",\n  " +
               json_footprint(mf, ms) + m0_census + "}";
   }

@@ -52,13 +52,15 @@ std::vector<CensusRun> census_runs() {
 
 }  // namespace
 
-TickCensus tick_census(const std::string& elf) {
+TickCensus tick_census(const std::string& elf, plant_sim::Arithmetic arithmetic) {
   TickCensus c;
   std::vector<std::uint32_t> all;
   std::uint32_t worst = 0;
   for (const CensusRun& run : census_runs()) {
     plant_sim::PilLink link{plant_sim::PilLink::Kind::kQemu, elf};
-    const plant_sim::PilResult r = plant_sim::run_pil(run.spec, link);
+    RunSpec spec = run.spec;
+    spec.arithmetic = arithmetic;
+    const plant_sim::PilResult r = plant_sim::run_pil(spec, link);
     if (!r.ok) {
       c.error = "census run '" + run.name + "': " + r.error;
       return c;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "aquaservo/plant_sim/scenario.h"
+
 namespace aquaservo::aquabench {
 
 /// One image's census.
@@ -29,8 +31,9 @@ struct TickCensus {
   std::int64_t worst_tick = 0;
 };
 
-/// Runs the census on the QEMU image at elf (machine from the image).
-/// The overrun fault is left out: its compute time is the injected stall.
-TickCensus tick_census(const std::string& elf);
+/// Runs the census on the QEMU image at elf (machine from the image),
+/// whose loop runs in `arithmetic` (fixed for the qemu-m0 image). The
+/// overrun fault is left out: its compute time is the injected stall.
+TickCensus tick_census(const std::string& elf, plant_sim::Arithmetic arithmetic);
 
 }  // namespace aquaservo::aquabench

@@ -27,26 +27,17 @@ template <class T>
   return c.step(m);
 }
 
-/// The generator's float reference in T, as the loop converts it.
-template <class T>
-core::Reference<T> reference_in(const core::Reference<float>& r) {
-  if constexpr (std::is_same_v<T, float>) return r;
-  else
-    return {core::scalar_from<T>(r.position_m), core::scalar_from<T>(r.velocity_mps),
-            core::scalar_from<T>(r.accel_mps2), core::scalar_from<T>(r.jerk_mps3)};
-}
-
 /// One profiled step as the loop runs it during a move: the generator's
 /// next reference, then the step following it with feedforward.
 template <class T>
-[[gnu::noipa]] core::Command<T> bench_motion_step(motion::Generator& g, core::Controller<T>& c,
+[[gnu::noipa]] core::Command<T> bench_motion_step(motion::GeneratorT<T>& g, core::Controller<T>& c,
                                                   const core::Measurement<T>& m) {
-  return c.step(m, reference_in<T>(g.step(as_float(m.position_m))));
+  return c.step(m, g.step(m.position_m));
 }
 
 /// The baseline of the profiled bench: the same call shape, no work.
 template <class T>
-[[gnu::noipa]] core::Command<T> bench_motion_empty(motion::Generator&, core::Controller<T>&,
+[[gnu::noipa]] core::Command<T> bench_motion_empty(motion::GeneratorT<T>&, core::Controller<T>&,
                                                    const core::Measurement<T>& m) {
   return {m.position_m, {}};
 }
@@ -127,7 +118,7 @@ protocol::BenchReply run_bench_motion(const protocol::Bench& req, Clock& clock) 
   core::ControllerConfig cfg{};
   cfg.estimator = req.estimator;
   core::Controller<T> ctrl(cfg);
-  motion::Generator gen(0.0f);
+  motion::GeneratorT<T> gen(0.0f);
   const motion::Limits slow{motion::LimitRanges::kMinVelocityMps, 9.0f, 1620.0f};
   gen.move_to(0.5f, slow);
   return time_batches<T>(req, clock, bench_motion_step<T>, bench_motion_empty<T>, gen, ctrl);

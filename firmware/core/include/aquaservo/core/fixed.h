@@ -79,7 +79,10 @@ constexpr std::int64_t fixed_mul_raw(std::int64_t a, std::int64_t b, int f) {
 constexpr std::int64_t fixed_raw_from_double(double x, int f) {
   if (!(x == x)) return 0;
   double v = x;
-  for (int i = 0; i < f; ++i) v *= 2.0;  // exact: a power-of-two scaling
+  // Exact (a power of two; an overflow is inf, saturated below): one
+  // multiply, not f doublings, which on an FPU-less core are f soft-double
+  // calls (~4 000 instructions for f = 41 on the Cortex-M0).
+  v *= static_cast<double>(std::uint64_t{1} << f);
   const double limit = 9223372036854775807.0;  // 2^63 as a double
   if (v >= limit) return kFixedMaxRaw;
   if (v <= -limit) return -kFixedMaxRaw;
@@ -122,7 +125,9 @@ class Fixed {
   /// The value as a double: host reports and tests only, never in a tick.
   constexpr double to_double() const {
     double v = static_cast<double>(raw_);
-    for (int i = 0; i < F; ++i) v *= 0.5;
+    // Exact: 2^-F is a double and the product stays normal (|raw| >= 1);
+    // one multiply instead of F halvings, the same bits.
+    v *= 1.0 / static_cast<double>(std::uint64_t{1} << F);
     return v;
   }
   /// This times the integer n (|n| < 2^62), exact then saturated: a
