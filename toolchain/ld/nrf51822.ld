@@ -8,10 +8,11 @@ MEMORY
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 16K
 }
 REGION_ALIAS("VECTORS", FLASH);
-/* 5.5 KiB main stack: the main context's deepest path is the
- * configure-time Kalman design (soft double, mat_exp of a 6x6 matrix):
- * 5 004 B of the project's frames plus libgcc's leaf routines, measured
- * from the -fcallgraph-info files (docs/target.md, "What 16 KiB of RAM
- * cut"). The tick path needs far less (test_stack_budget_microbit). */
+/* 5.5 KiB main stack: the main context's deepest path is the motion
+ * bench planning a move (the fixed-point generator in its frame, then
+ * move_to and the planner: 5 344 B of the project's frames plus libgcc's
+ * soft-float leaves), the configure-time Kalman design next (5 004 B),
+ * measured from the -fcallgraph-info files (docs/target.md, "What 16 KiB
+ * of RAM cut"). The tick path needs far less (test_stack_budget_microbit). */
 __stack_size = 5632;
 INCLUDE sections.ld

@@ -111,6 +111,19 @@ protocol::BenchReply run_bench(const protocol::Bench& req, Clock& clock) {
   return time_batches<T>(req, clock, bench_step<T>, bench_empty<T>, ctrl);
 }
 
+/// The profiled batches on controller ctrl: the generator lives in this
+/// frame, so it is never on the stack beside the design's deep path (the
+/// controller's gains, computed by the caller first): on the 16 KiB
+/// Cortex-M0 the two together would exceed its main stack.
+template <class T, class Clock>
+[[gnu::noinline]] protocol::BenchReply time_motion_batches(const protocol::Bench& req, Clock& clock,
+                                                           core::Controller<T>& ctrl) {
+  motion::GeneratorT<T> gen(0.0f);
+  const motion::Limits slow{motion::LimitRanges::kMinVelocityMps, 9.0f, 1620.0f};
+  gen.move_to(0.5f, slow);
+  return time_batches<T>(req, clock, bench_motion_step<T>, bench_motion_empty<T>, gen, ctrl);
+}
+
 /// The same for the profiled step: a move slow enough (1 mm/s over the
 /// stroke, 500 s) that every timed step evaluates a segment, as mid-move.
 template <class T = float, class Clock>
@@ -118,10 +131,17 @@ protocol::BenchReply run_bench_motion(const protocol::Bench& req, Clock& clock) 
   core::ControllerConfig cfg{};
   cfg.estimator = req.estimator;
   core::Controller<T> ctrl(cfg);
-  motion::GeneratorT<T> gen(0.0f);
-  const motion::Limits slow{motion::LimitRanges::kMinVelocityMps, 9.0f, 1620.0f};
-  gen.move_to(0.5f, slow);
-  return time_batches<T>(req, clock, bench_motion_step<T>, bench_motion_empty<T>, gen, ctrl);
+  if constexpr (std::is_same_v<T, float>) {
+    // Inline, as it always was on the M4F (its 4 KiB stack holds both; an
+    // out-of-line call here moves GCC's inlining of the plain bench by an
+    // instruction, docs/target.md's figures).
+    motion::GeneratorT<T> gen(0.0f);
+    const motion::Limits slow{motion::LimitRanges::kMinVelocityMps, 9.0f, 1620.0f};
+    gen.move_to(0.5f, slow);
+    return time_batches<T>(req, clock, bench_motion_step<T>, bench_motion_empty<T>, gen, ctrl);
+  } else {
+    return time_motion_batches<T>(req, clock, ctrl);
+  }
 }
 
 }  // namespace aquaservo::app
