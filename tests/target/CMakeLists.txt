@@ -189,3 +189,11 @@ aquaservo_add_m0_test(test_qemu_machine SOURCES test_qemu_machine.cc LIBS aquase
 # Its cut-down trace ring and coarser timing histograms over the link.
 aquaservo_add_m0_test(test_timing_microbit SOURCES test_timing_microbit.cc LIBS aquaservo_pil
                        ARGS ${m0_elf} ${AQUASERVO_M0_TRACE_DEPTH} ${AQUASERVO_M0_TIMING_SUB_BITS})
+
+# Issue 20: the fixed-point loop's unsupervised tick, compiled for an
+# FPU-less Cortex-M0, calls no soft-float routine (the float tick, as a
+# control, does).
+add_test(NAME test_fixed_tick_no_float
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_fixed_tick_no_float.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_fixed_tick_no_float PROPERTIES LABELS target TIMEOUT 300
+                     FIXTURES_REQUIRED target_images)

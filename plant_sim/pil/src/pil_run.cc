@@ -151,13 +151,13 @@ PilResult run_pil(const RunSpec& spec, const PilLink& link) {
   // fixed-point image runs GeneratorT<StepFixed>, paced by the position in
   // StepFixed as ControlLoop::measure() converts the code (offset + code x
   // metres per count, both scalings taken into T from float), its
-  // reference reported through double as ControlLoop::reference() does.
+  // reference reported as ControlLoop::reference() does (scalar_to_float).
   const bool fixed = image_arithmetic == Arithmetic::kFixed;
   motion::Generator reference(cfg.setpoint_m);
   motion::GeneratorT<loop::StepFixed> reference_fixed(cfg.setpoint_m);
-  const auto to_fixed = [](float x) { return core::scalar_from<loop::StepFixed>(static_cast<double>(x)); };
+  const auto to_fixed = [](float x) { return core::scalar_from_float<loop::StepFixed>(x); };
   const loop::StepFixed offset_fixed = to_fixed(adc.offset_m), scale_fixed = to_fixed(adc.metres_per_count);
-  const auto to_float = [](loop::StepFixed x) { return static_cast<float>(core::scalar_to_double(x)); };
+  const auto to_float = [](loop::StepFixed x) { return core::scalar_to_float(x); };
   const auto start_move = [&](float target_m) {
     if (!session.move_to({target_m, sp.limits})) return false;
     reference.move_to(target_m, sp.limits);

@@ -26,13 +26,13 @@ inline constexpr bool kBoardHasFpu<B> = B::kHasFpu;
 template <class B>
 using StepScalar = std::conditional_t<kBoardHasFpu<B>, float, loop::StepFixed>;
 
-/// x as the float the link and the trace carry (exact for float; a fixed
-/// value rounds through double, which is main-context work on an FPU-less
-/// core, or the trace's own recording).
+/// x as the float the link and the trace carry: the loop's own conversion
+/// (core::scalar_to_float; for fixed point integer operations only, round
+/// to nearest even from the raw value), so a PIL reply says what the loop
+/// reports through its float interface, and the tick path stays integer.
 template <class T>
 constexpr float as_float(T x) {
-  if constexpr (std::is_same_v<T, float>) return x;
-  else return static_cast<float>(core::scalar_to_double(x));
+  return core::scalar_to_float(x);
 }
 
 }  // namespace aquaservo::app
