@@ -52,11 +52,10 @@ target_compile_definitions(aquaservo_hal_stm32f4_front_end INTERFACE
 # sub-bucket bits (four histograms in the recorder and four in the
 # download snapshot, (33 - bits) * 2^bits bins of 4 B each; 5 on the other
 # boards). Host builds see them too (tests/target checks the image's).
-set(AQUASERVO_M0_TRACE_DEPTH 32 CACHE STRING "microbit: trace capture depth, ticks (16..512)")
+set(AQUASERVO_M0_TRACE_DEPTH 16 CACHE STRING "microbit: trace capture depth, ticks (16, 32, ... 512: a power of two)")
 set(AQUASERVO_M0_TIMING_SUB_BITS 2 CACHE STRING "microbit: timing histogram sub-bucket bits (1..5)")
-if(NOT AQUASERVO_M0_TRACE_DEPTH MATCHES "^[0-9]+$" OR AQUASERVO_M0_TRACE_DEPTH LESS 16
-   OR AQUASERVO_M0_TRACE_DEPTH GREATER 512)
-  message(FATAL_ERROR "AQUASERVO_M0_TRACE_DEPTH must be 16..512, got '${AQUASERVO_M0_TRACE_DEPTH}'")
+if(NOT AQUASERVO_M0_TRACE_DEPTH MATCHES "^(16|32|64|128|256|512)$")
+  message(FATAL_ERROR "AQUASERVO_M0_TRACE_DEPTH must be 16, 32, 64, 128, 256 or 512 (the ring's capacity is a power of two), got '${AQUASERVO_M0_TRACE_DEPTH}'")
 endif()
 if(NOT AQUASERVO_M0_TIMING_SUB_BITS MATCHES "^[1-5]$")
   message(FATAL_ERROR "AQUASERVO_M0_TIMING_SUB_BITS must be 1..5, got '${AQUASERVO_M0_TIMING_SUB_BITS}'")

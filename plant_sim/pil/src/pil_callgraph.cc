@@ -75,7 +75,8 @@ namespace {
 // image's integer helpers (ARMv6-M multilib, the fixed-point step's):
 // memcpy pushes {r4-r7, lr} (20); __aeabi_lmul {r4-r7, lr} then {r7, lr}
 // (28); __aeabi_uidiv (__udivsi3) {r0, lr} on its divide-by-zero path,
-// whose __aeabi_idiv0 only returns (8); __clzsi2 and __ctzsi2 use no stack.
+// whose __aeabi_idiv0 only returns (8); __clzdi2 {r4, lr} around its
+// calls of __clzsi2 (8, their total); __clzsi2 and __ctzsi2 use no stack.
 // The soft-float routines are deliberately absent: on the M0's tick path
 // they are an error of their own (toolchain/check_tick_float.py).
 long library_leaf_bytes(const std::string& name) {
@@ -83,6 +84,7 @@ long library_leaf_bytes(const std::string& name) {
   if (name == "memcpy") return 20;
   if (name == "__aeabi_lmul") return 28;
   if (name == "__aeabi_uidiv" || name == "__udivsi3") return 8;
+  if (name == "__clzdi2") return 8;
   if (name == "__clzsi2" || name == "__ctzsi2") return 0;
   return -1;
 }
