@@ -53,7 +53,7 @@ target_compile_definitions(aquaservo_hal_stm32f4_front_end INTERFACE
 # download snapshot, (33 - bits) * 2^bits bins of 4 B each; 5 on the other
 # boards). Host builds see them too (tests/target checks the image's).
 set(AQUASERVO_M0_TRACE_DEPTH 16 CACHE STRING "microbit: trace capture depth, ticks (16, 32, ... 512: a power of two)")
-set(AQUASERVO_M0_TIMING_SUB_BITS 2 CACHE STRING "microbit: timing histogram sub-bucket bits (1..5)")
+set(AQUASERVO_M0_TIMING_SUB_BITS 1 CACHE STRING "microbit: timing histogram sub-bucket bits (1..5; 1 since the technician functions: 16 KiB of RAM)")
 if(NOT AQUASERVO_M0_TRACE_DEPTH MATCHES "^(16|32|64|128|256|512)$")
   message(FATAL_ERROR "AQUASERVO_M0_TRACE_DEPTH must be 16, 32, 64, 128, 256 or 512 (the ring's capacity is a power of two), got '${AQUASERVO_M0_TRACE_DEPTH}'")
 endif()

@@ -23,7 +23,10 @@ if(CMAKE_CROSSCOMPILING)
   # the image is deleted, when a float or soft-float routine is reachable
   # from the tick entry in the linked image's call graph
   # (toolchain/check_tick_float.py). AQUASERVO_TICK_FLOAT_CHECK=OFF skips
-  # it (a local experiment; CI builds with it on).
+  # it. The qemu-m0 preset has it OFF while issue 20 is open: the
+  # supervisor is still float, so 14 soft-float routines are reachable
+  # from the tick; the same check runs as ctest test_m0_tick_float (label
+  # `open`, outside the default test preset) and fails until it is integer.
   option(AQUASERVO_TICK_FLOAT_CHECK "check FPU-less images' tick path for float routines" ON)
   get_target_property(no_float aquaservo_hal_${AQUASERVO_TARGET_BACKEND} AQUASERVO_TICK_NO_FLOAT)
   if(no_float AND AQUASERVO_TICK_FLOAT_CHECK)

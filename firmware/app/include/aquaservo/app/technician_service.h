@@ -29,6 +29,7 @@
 #include <cstdint>
 
 #include "aquaservo/app/monitor_lease.h"
+#include "aquaservo/app/step_scalar.h"
 #include "aquaservo/loop/supervisor_io.h"
 #include "aquaservo/protocol/device_messages.h"
 #include "aquaservo/protocol/technician_codec.h"
@@ -84,7 +85,7 @@ class TechnicianService {
       return status(f.type, protocol::kBadState, static_cast<std::uint8_t>(st));
     const supervisor::SupervisorConfig& cfg = loop.supervisor().config();
     const technician::ValveTestError e =
-        technician::check_start(s.config, cfg.soft_min_m, cfg.soft_max_m, loop.last_measurement().position_m);
+        technician::check_start(s.config, cfg.soft_min_m, cfg.soft_max_m, as_float(loop.last_measurement().position_m));
     if (e != technician::ValveTestError::kOk)
       return status(f.type, Status::kBadValue, static_cast<std::uint8_t>(e));
     if (!lease_.take(loop)) return status(f.type, protocol::kBadState, static_cast<std::uint8_t>(st));
@@ -115,12 +116,12 @@ class TechnicianService {
   /// position of a fault the tick recorded. Tick context.
   void after_tick(const supervisor::TickOutputs& out, Loop& loop) {
     const supervisor::FaultHistory& h = loop.supervisor().history();
-    faults_.observe(h.total(), h.at(0).tick, loop.last_measurement().position_m);
+    faults_.observe(h.total(), h.at(0).tick, as_float(loop.last_measurement().position_m));
     if (null_phase_ == protocol::NullOffsetPhase::kRunning) {
       if (out.state != supervisor::DeviceState::kActive || loop.generator().moving()) {
         null_phase_ = protocol::NullOffsetPhase::kAborted;
       } else {
-        meter_.add(loop.last_output_v(), loop.last_measurement().position_m);
+        meter_.add(loop.last_output_v(), as_float(loop.last_measurement().position_m));
         if (meter_.result().done) null_phase_ = protocol::NullOffsetPhase::kDone;
       }
     }
