@@ -58,7 +58,7 @@ for bad in "move 0.9" "enable 0.3" "wait -1" "wait 4000"; do
   "$sim" board $bad --serial "$pty" >/dev/null 2>&1; [ $? -eq 2 ] || fail "board $bad not a usage error"
 done
 out=$("$sim" board status faults params-show --serial "$pty" 2>&1) || fail "status at max speed: $out"
-grep -q '^state INIT' <<<"$out" || fail "a fresh axis is not in INIT: $out"
+grep -q '^status: state INIT' <<<"$out" || fail "a fresh axis is not in INIT: $out"
 grep -q '^# the board.s active set: source defaults, sequence 0$' <<<"$out" || fail "fresh flash not defaults"
 out=$("$sim" board params-store --params "$tmp/kp2000.txt" --serial "$pty" 2>&1) || fail "store: $out"
 grep -q 'active set: flash slot 0, sequence 1' <<<"$out" || fail "store: $out"
@@ -74,15 +74,15 @@ grep -qx 'design.kp_v_per_m = 2000' <<<"$out" || fail "restart: stored Kp not 20
 "$sim" board params-apply --params "$tmp/kp2000.txt" --serial "$pty" >/dev/null || fail "params-apply refused"
 out=$("$sim" board --link-timeout-ms 2000 enable wait 0.3 move 0.31 wait 0.3 status disable --serial "$pty" 2>&1) \
   || fail "move: $out"
-pos=$(grep '^state ACTIVE' <<<"$out" | tail -1 | sed 's/.*position \([0-9.]*\) m.*/\1/')
+pos=$(grep '^after wait: state ACTIVE' <<<"$out" | tail -1 | sed 's/.*position \([0-9.]*\) m.*/\1/')
 awk -v p="$pos" 'BEGIN { exit !(p > 0.3098 && p < 0.3102) }' || fail "move to 0.31 m ended at '$pos' m"
 echo "move 0.25 -> 0.31 m at --speed 10: position $pos m"
 echo valve-sign >>"$tmp/ctl"
 until_true grep -q 'valve-sign injected at tick' "$tmp/b.err" || fail "control file line not taken"
 out=$("$sim" board enable wait 0.2 move 0.28 wait 0.3 faults --serial "$pty" 2>&1) || fail "fault run: $out"
-grep -q 'code 14 (valve-direction)' <<<"$out" || fail "reversed valve not caught: $out"
+grep -q 'valve-direction at .* reaction FAULT_DISABLED' <<<"$out" || fail "reversed valve not caught: $out"
 out=$("$sim" board disable reset wait 0.1 status --serial "$pty" 2>&1) || fail "reset: $out"
-grep -q '^state DISABLED' <<<"$out" || fail "reset did not reach DISABLED: $out"
+grep -q '^status: state DISABLED' <<<"$out" || fail "reset did not reach DISABLED: $out"
 stop b
 
 # kill -9 inside a store (erase and word times modelled: 75 words, commit
