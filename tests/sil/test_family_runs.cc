@@ -5,15 +5,12 @@
 // supervisor running. Bounds (the issue's "Numbers to reach"):
 //  - design: check_design() and the host check (valve + 1-tick delay)
 //    accept it;
-//  - profiled moves of 50 % of the stroke from 25 % of it: settle (2 %
-//    band, 0.1 mm floor: move_metrics) within 1.3x the move's own profile
-//    duration (the time its reference takes to reach the target),
-//    overshoot <= 1 % (the issue's numbers);
-//  - profiled moves of 5 % of the stroke: the issue's 1.3x and 1 % are NOT
-//    reached on every cylinder yet (measured: overshoot up to 1.44 % on
-//    lab_25, settle up to 1.62x on lab_25, both from the valve stage the
-//    observer's model lacks: docs/design.md, "The family's runs"); this
-//    test holds them to 1.7x and 2 % so that a regression shows;
+//  - profiled moves of 50 % and of 5 % of the stroke from 25 % of it,
+//    under the set's default limits (motion::default_limits with the
+//    set's valve: behind a valve with dynamics the cruise is 0.63 Kqa U):
+//    settle (2 % band, 0.1 mm floor: move_metrics) within 1.3x the move's
+//    own profile duration (the time its reference takes to reach the
+//    target), overshoot <= 1 % (the issue's numbers, on every member);
 //  - a step of 1 % of the stroke (the paper's law, no profile): settled
 //    (its overshoot, 3-16 % through the valve stage, is printed, not
 //    bounded: the issue bounds moves);
@@ -33,10 +30,8 @@ using namespace aquaservo;
 
 namespace {
 
-constexpr double kSettleFactor = 1.3;       // the issue's, 50 % moves
-constexpr double kMaxOvershootPct = 1.0;    // the issue's, 50 % moves
-constexpr double kShortSettleFactor = 1.7;  // 5 % moves: measured worst 1.62x (lab_25)
-constexpr double kShortOvershootPct = 2.0;  // 5 % moves: measured worst 1.44 %
+constexpr double kSettleFactor = 1.3;     // the issue's, every profiled move
+constexpr double kMaxOvershootPct = 1.0;  // the issue's, every profiled move
 constexpr double kMaxTailPpM = 20e-6;
 
 }  // namespace
@@ -65,12 +60,9 @@ int main() {
                   kSettleFactor * j.profile_s, j.overshoot_pct, j.tail_pp_m * 1e6, j.tail_max_u_v, j.faults,
                   j.first_fault);
       CHECK(std::isfinite(j.settle_s));
-      if (k.fraction == 0.5) {
+      if (!k.step) {
         CHECK(j.settle_s <= kSettleFactor * j.profile_s);
         CHECK(j.overshoot_pct <= kMaxOvershootPct);
-      } else if (!k.step) {
-        CHECK(j.settle_s <= kShortSettleFactor * j.profile_s);
-        CHECK(j.overshoot_pct <= kShortOvershootPct);
       }
       CHECK(j.tail_pp_m <= kMaxTailPpM);
       CHECK(j.tail_max_u_v < p.valve_supply_limit_v);

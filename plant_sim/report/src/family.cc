@@ -70,7 +70,7 @@ RunSpec family_spec(const params::ParamSet& p, const CylinderParams& cyl, const 
   spec.setpoint.kind = k.step ? SetpointKind::kStep : SetpointKind::kMove;
   spec.setpoint.start_m = p.stroke_min_m + 0.25 * stroke;
   spec.setpoint.target_m = spec.setpoint.start_m + k.fraction * stroke;
-  spec.setpoint.limits = motion::default_limits(params::plant_of(p), p.valve_supply_limit_v);
+  spec.setpoint.limits = motion::default_limits(params::plant_of(p), p.valve_supply_limit_v, params::valve_of(p));
   // Inside the generator's accepted ranges (a fast drawn rig's default
   // velocity can pass 0.5 m/s, its jerk 1e6 m/s^3).
   using R = motion::LimitRanges;

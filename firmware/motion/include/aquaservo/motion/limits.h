@@ -13,10 +13,22 @@
 // 0.25 + 0.10 + 0.50 = 0.85 at the end of the first jerk phase and 0.9 at
 // cruise, its peak; so the nominal move never saturates the valve and at
 // least 1 V stays for the feedback.
+//
+// Behind a valve with dynamics (a second-order spool, valve_model.h) the
+// velocity uses 0.63 Kqa U instead (0.7 of the ideal valve's): measured on
+// the data-sheet family (docs/design.md, "The family's runs"), the
+// overshoot of a short profiled move on the nonlinear plant grows with the
+// cruise speed, not with the acceleration or jerk (halving those changed
+// it by < 0.3 points; 0.7x the speed took the worst from 1.44 % to 0.98 %),
+// so the spool's and the column's lag at the end of the cruise is what the
+// feedforward leaves; the slower cruise keeps every member inside the
+// issue's 1 % and 1.3x. Acceleration and jerk stay as above. The ideal
+// valve (the paper's plant) keeps exactly the limits above.
 #pragma once
 
 #include "aquaservo/core/config.h"
 #include "aquaservo/core/model.h"
+#include "aquaservo/core/valve_model.h"
 
 namespace aquaservo::motion {
 
@@ -29,17 +41,21 @@ struct Limits {
 
 /// Fraction of the full-opening speed Kqa U the default velocity uses.
 inline constexpr double kVelocityFraction = 0.9;
+/// Fraction of Kqa U the default velocity uses behind a valve with
+/// dynamics (0.7 kVelocityFraction, measured: see the file comment).
+inline constexpr double kVelocityFractionValve = 0.63;
 /// Fraction of the column's acceleration scale Kqa U wn the default uses.
 inline constexpr double kAccelFraction = 0.5;
 /// Fraction of the full-step jerk Kqa U wn^2 the default uses.
 inline constexpr double kJerkFraction = 0.5;
 
-/// Default limits of plant p behind a +/- limit_v valve card (configure
-/// time, double arithmetic, constexpr).
+/// Default limits of plant p behind a +/- limit_v valve card and valve v
+/// (ideal by default) (configure time, double arithmetic, constexpr).
 constexpr Limits default_limits(const core::PlantParams& p = core::kNominalPlant,
-                                double limit_v = core::kSupplyLimitV) {
+                                double limit_v = core::kSupplyLimitV, const core::ValveParams& v = {}) {
   const double speed = p.kqa_mps_per_v * limit_v;  // full-opening speed
-  return {static_cast<float>(kVelocityFraction * speed),
+  const double velocity_fraction = v.dynamic() ? kVelocityFractionValve : kVelocityFraction;
+  return {static_cast<float>(velocity_fraction * speed),
           static_cast<float>(kAccelFraction * speed * p.wn_rad_s),
           static_cast<float>(kJerkFraction * speed * p.wn_rad_s * p.wn_rad_s)};
 }
