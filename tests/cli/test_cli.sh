@@ -244,6 +244,14 @@ grep -q '"plant": "nonlinear"' "$work/set.json" && grep -q '"estimator": "measur
 if command -v python3 >/dev/null; then python3 -m json.tool "$work/set.json" >/dev/null || fail "--json --params not JSON"; fi
 expect_usage_error "--json" run --scenario short --json "$work/x.csv" --csv "$work/x.csv"
 
+# --supervise with a Kalman set (issue 18): the loop runs the set's observer
+# (params::apply), so the innovation monitor is normalised by its Kalman S;
+# configured from --observer's default (poles) it tripped at tick 13 here.
+kalman_set="$(dirname "$(realpath "$0")")/../../docs/cylinders/table_125_water.params"
+"$sim" run --params "$kalman_set" --plant nonlinear --supervise --scenario short --duration 1 \
+  --csv "$work/kalman.csv" 2>/dev/null | grep -q "supervisor: no fault" \
+  || fail "--supervise with a Kalman set faults: the monitor is not configured for the set's observer"
+
 # plot: overlays CSVs of run; bad inputs refused before any output.
 "$sim" run --scenario long --csv "$work/long.csv" >/dev/null
 "$sim" plot "$work/a.csv" "$work/long.csv" --label short --label long --svg "$work/plot.svg" >/dev/null \

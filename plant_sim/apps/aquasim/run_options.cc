@@ -272,10 +272,14 @@ void finish_run_options(RunOptions& o) {
   }
   // A supervised run with the Kalman observer: the innovation monitor
   // normalises by the filter's own S (docs/supervisor.md), as the loop does
-  // on the target; the pole-placement default stays as it was.
+  // on the target; the pole-placement default stays as it was. With
+  // --params the loop runs the set's estimator and observer (params::apply),
+  // not --observer's, so the monitor is configured for the set's.
   check_arithmetic(o);
-  if (o.spec.supervised && c.observer_gain == core::ObserverGain::kKalman)
-    o.spec.supervisor = plant_sim::supervisor_config_for(c, o.spec.converters.noise_std_m);
+  const core::ControllerConfig run_cfg = o.spec.axis ? params::check_design(*o.spec.axis).config : c;
+  if (o.spec.supervised && run_cfg.estimator == core::Estimator::kObserver &&
+      run_cfg.observer_gain == core::ObserverGain::kKalman)
+    o.spec.supervisor = plant_sim::supervisor_config_for(run_cfg, o.spec.converters.noise_std_m);
   // The supervisor watches the set's stroke and soft limits (SIL and PIL).
   o.spec.supervisor = plant_sim::supervisor_of(o.spec);
 }
