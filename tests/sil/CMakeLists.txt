@@ -20,3 +20,5 @@ aquaservo_add_test(test_run_metrics LABELS sil SOURCES test_run_metrics.cc LIBS 
 # Axes with their own stroke (1 m, 0.1 m, 0.283 m) on both plants (issue 16).
 aquaservo_add_test(test_stroke_axes LABELS sil SOURCES test_stroke_axes.cc LIBS aquaservo_sim aquaservo_paramfile)
 target_compile_definitions(test_stroke_axes PRIVATE AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")
+# The supervision observer: the issue-16 reproductions judged by the true position.
+aquaservo_add_test(test_supervision_observer LABELS sil SOURCES test_supervision_observer.cc LIBS aquaservo_sim)

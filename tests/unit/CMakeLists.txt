@@ -32,3 +32,5 @@ aquaservo_add_test(test_stability LABELS unit SOURCES test_stability.cc LIBS aqu
 # Fuzz: >= 1e6 random and mutated frames through the application (label fuzz).
 aquaservo_add_test(test_fuzz_frames LABELS fuzz SOURCES test_fuzz_frames.cc LIBS aquaservo_app)
 aquaservo_add_test(test_trace_capture LABELS unit SOURCES test_trace_capture.cc LIBS aquaservo_app)
+# FAULT_HOLD stays supervised; the supervision observer's residual (issue 16).
+aquaservo_add_test(test_supervisor_hold LABELS unit SOURCES test_supervisor_hold.cc LIBS aquaservo_supervisor)

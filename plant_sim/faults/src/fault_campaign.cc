@@ -18,6 +18,10 @@ namespace {
 // campaign's 2 um sensor noise.
 constexpr double kObservableCommandV = 2.0;
 
+// Travel of the true piston after which a fault has had an effect (a
+// stuck reading that far wrong), metres.
+constexpr double kObservableTravelM = 1.0e-4;
+
 const char* scenario_name(Scenario s) { return s == Scenario::kShort ? "short" : "long"; }
 
 }  // namespace
@@ -62,11 +66,22 @@ const char* device_state_name(std::uint8_t s) {
 
 supervisor::SupervisorConfig supervisor_config_for(const core::ControllerConfig& controller, double noise_m) {
   supervisor::SupervisorConfig c = supervisor::default_config();
-  c.sensor_noise_m = static_cast<float>(noise_m);
+  // The declared noise: the run's, never below the default assumption.
+  c.sensor_noise_m = static_cast<float>(noise_m) > supervisor::kDeclaredNoiseM ? static_cast<float>(noise_m)
+                                                                             : supervisor::kDeclaredNoiseM;
   c.innovation_sigma_m = static_cast<float>(
       supervisor::innovation_sigma_for(controller, noise_m, supervisor::kInnovationModelFloorM,
                                        supervisor::kKalmanInnovationModelFloorM));
   return c;
+}
+
+supervisor::SupervisorConfig supervisor_config_for(const core::ControllerConfig& controller,
+                                                   const ConverterOptions& sensor) {
+  // The noise the supervisor is told: the sensor's noise with its
+  // resolution's quantisation (q / sqrt(12)); an analog input without
+  // converter noise moves in whole conversions, however many are summed.
+  const double q_m = design_resolution_m(sensor), n_m = design_noise_std_m(sensor);
+  return supervisor_config_for(controller, std::sqrt(n_m * n_m + q_m * q_m / 12.0));
 }
 
 RunSpec campaign_spec(FaultKind k, Scenario s, double t_s) {
@@ -104,13 +119,17 @@ FaultOutcome evaluate_fault_run(const RunSpec& spec, const Trace& trace) {
     std::int64_t k = o.inject_tick;
     while (k < static_cast<std::int64_t>(rows.size()) && at(k).valve_code == frozen) ++k;
     o.observable_tick = k;
-  } else if (f.kind == FaultKind::kLoadJam || f.kind == FaultKind::kValveSign) {
-    // A jam, or a reversed valve, changes nothing while the loop asks the
-    // valve for (almost) nothing: observable from the first tick the
-    // command reaches kObservableCommandV (the step itself, the return
-    // move, or a noise-driven oscillation that has grown).
+  } else if (f.kind == FaultKind::kLoadJam || f.kind == FaultKind::kValveSign || f.kind == FaultKind::kStuck) {
+    // A jam, a reversed valve or a frozen reading changes nothing while
+    // the loop asks the valve for (almost) nothing: observable from the
+    // first tick the command reaches kObservableCommandV (the step itself,
+    // the return move, or a noise-driven oscillation that has grown) or
+    // the true piston has moved kObservableTravelM since the injection
+    // (a reversed valve's runaway, a stuck reading now that far wrong).
     std::int64_t k = o.inject_tick;
-    while (k < static_cast<std::int64_t>(rows.size()) && std::fabs(at(k).u_v) < kObservableCommandV) ++k;
+    while (k < static_cast<std::int64_t>(rows.size()) && std::fabs(at(k).u_v) < kObservableCommandV &&
+           std::fabs(at(k).x[0] - x_inject) < kObservableTravelM)
+      ++k;
     o.observable_tick = k;
   }
   for (std::size_t k = 0; k < rows.size(); ++k) {

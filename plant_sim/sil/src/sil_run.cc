@@ -71,12 +71,17 @@ Trace run_sil(const RunSpec& spec) {
     throw std::invalid_argument("run_sil: fault injection needs a supervised run");
 
   const SetpointSpec& sp = spec.setpoint;
-  if (spec.supervised && sp.kind != SetpointKind::kScenario && sp.kind != SetpointKind::kStep)
-    throw std::invalid_argument("run_sil: a supervised run follows a step setpoint only");
-  if (sp.kind == SetpointKind::kMove && !control.move_to(static_cast<float>(sp.target_m), sp.limits))
+  // A supervised move starts once the supervisor is ACTIVE (HOLD on the
+  // way there ends any move); its master then sends the move's target.
+  const bool deferred_move = spec.supervised && sp.kind == SetpointKind::kMove;
+  bool move_started = !deferred_move;
+  if (sp.kind == SetpointKind::kMove && !deferred_move &&
+      !control.move_to(static_cast<float>(sp.target_m), sp.limits))
     throw std::invalid_argument("run_sil: the move's target or limits do not validate");
   std::size_t next_move = 0;
   const bool streamed = sp.kind == SetpointKind::kSine || sp.kind == SetpointKind::kTrajectory;
+  float master_r_m = controller_config(spec).setpoint_m;  // supervised: what the master sends
+  bool active = false;  // supervised: the last tick ended in ACTIVE
 
   double held_r_m = 0.0;  // supervised: the reference of the last driven tick
   Trace trace;
@@ -86,17 +91,30 @@ Trace run_sil(const RunSpec& spec) {
   for (std::int64_t k = 0; k <= spec.ticks; ++k) {
     const auto x = plant.state();
     const double t_s = tick_time_s(k);
-    if (streamed && !control.set_reference(streamed_reference(sp, t_s)))
-      throw std::invalid_argument("run_sil: the streamed reference left the stroke");
-    for (; next_move < sp.moves.size() && sp.moves[next_move].at_tick == k; ++next_move)
+    if (streamed) {
+      const core::Reference<float> ref = streamed_reference(sp, t_s);
+      if (!control.set_reference(ref)) throw std::invalid_argument("run_sil: the streamed reference left the stroke");
+      master_r_m = ref.position_m;
+    }
+    if (!move_started && active) {
+      if (!control.move_to(static_cast<float>(sp.target_m), sp.limits))
+        throw std::invalid_argument("run_sil: the move's target or limits do not validate");
+      move_started = true;
+      master_r_m = static_cast<float>(sp.target_m);
+    }
+    // Re-targets: at their tick, or (supervised) once the first move runs.
+    for (; move_started && next_move < sp.moves.size() && sp.moves[next_move].at_tick <= k; ++next_move) {
       if (!control.move_to(sp.moves[next_move].target_m, sp.limits))
         throw std::invalid_argument("run_sil: a move of the sequence does not validate");
+      master_r_m = sp.moves[next_move].target_m;
+    }
     TraceRow row{};
     row.t_s = t_s;
     if (spec.supervised) {
       // The scenario's master: ACTIVE, the setpoint as heartbeat every tick.
       faults.begin_tick(k);
-      const supervisor::TickOutputs out = control.tick(scenario_master(spec, faults, k));
+      const supervisor::TickOutputs out = control.tick(scenario_master(spec, faults, k, master_r_m));
+      active = out.state == supervisor::DeviceState::kActive;
       row.r_m = supervised_reference(out.setpoint_m, control.valve_enabled(), k == 0, held_r_m);
       row.state = static_cast<std::uint8_t>(out.state);
       row.status_word = out.status_word;

@@ -219,6 +219,13 @@ class ControlLoop {
         last_ = controller_.step(measurement_, generator_.step(measurement_.position_m));
         in.move_running = generator_.moving();  // at rest on the target: the setpoint again
         in.move_reference_m = generator_.reference().position_m;
+      } else if (mode_ == Mode::kStreamed && out.setpoint_m == streamed_.position_m) {
+        // A streamed reference (set_reference()) whose position the master
+        // sent as the setpoint the supervisor accepted: follow it with its
+        // feedforward; the following-error monitor compares against it.
+        last_ = controller_.step(measurement_, streamed_);
+        in.move_running = true;
+        in.move_reference_m = streamed_.position_m;
       } else {
         if (mode_ != Mode::kSetpoint) set_mode_setpoint(out.setpoint_m);  // HOLD, a new setpoint
         controller_.set_setpoint(trimmed(out.setpoint_m));
@@ -314,6 +321,11 @@ class ControlLoop {
     axis_ = axis;
     adc_ = adc;
     controller_ = core::Controller<float>(cfg, gains);
+    // The supervision observer runs the model of this design, whatever the
+    // estimator (issue 16); a Kalman design's assumed noise joins the
+    // declared one in the residual's noise floor.
+    supervisor_.set_model(supervisor::plant_model(
+        gains, cfg.observer_gain == core::ObserverGain::kKalman ? static_cast<double>(cfg.design_noise_std_m) : 0.0));
     supervisor::SupervisorConfig sc = supervisor_.config();
     // The stroke the supervisor watches is the axis's. A plain configure()
     // (the compiled-in axis) keeps soft limits a master has set, unless a

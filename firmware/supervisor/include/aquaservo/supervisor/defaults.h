@@ -19,6 +19,22 @@ inline constexpr double kInnovationModelFloorM = 15.0e-6;
 /// disturbance). The CUSUM grows only beyond |nu| = 2 sigma >= 700 um.
 inline constexpr double kKalmanInnovationModelFloorM = 350.0e-6;
 
+/// Frozen sensor: model travel with an unchanged code that trips, metres
+/// (plus 1.5 LSB). The model leads a real piston by at most its lag
+/// uncertainty times the speed (0.1 mm at full speed) and a real piston
+/// covers at least 75 % of the model's travel, so 0.4 mm is a moved code
+/// for any resolution up to 0.15 mm; at 75 mm/s it is 5 ms of travel.
+inline constexpr float kFrozenTravelM = 4.0e-4f;
+
+/// Residual test: the noise floor in standard deviations of the sensor
+/// noise (6 sigma: 2e-9 per tick for Gaussian noise).
+inline constexpr float kResidualSigmas = 6.0f;
+
+/// Sensor noise std dev assumed when none is declared, metres: the upper end
+/// of the fault-free sweep's 0..10 um (a magnetostrictive transducer's
+/// jitter). A master or the host declares more (aquasim run: --noise-std).
+inline constexpr float kDeclaredNoiseM = 10.0e-6f;
+
 /// The configuration a device starts with.
 constexpr SupervisorConfig default_config() {
   SupervisorConfig c{};
@@ -26,8 +42,8 @@ constexpr SupervisorConfig default_config() {
     c.monitors[static_cast<std::size_t>(m)] = MonitorConfig{true, threshold, debounce, r};
   };
   set(Monitor::kPositionInput, 0.0f, 1, Reaction::kDisable);
-  set(Monitor::kFrozenSensor, 0.002f, 3, Reaction::kDisable);
-  set(Monitor::kInnovation, 50.0f, 1, Reaction::kDisable);
+  set(Monitor::kFrozenSensor, kFrozenTravelM, 1, Reaction::kDisable);
+  set(Monitor::kInnovation, kResidualSigmas, 1, Reaction::kDisable);
   set(Monitor::kFollowingError, 0.0015f, 10, Reaction::kDisable);
   set(Monitor::kStrokeLimit, 0.0f, 1, Reaction::kDisable);
   set(Monitor::kValveOutput, 0.0f, 1, Reaction::kDisable);
@@ -42,7 +58,7 @@ constexpr SupervisorConfig default_config() {
   c.following_speed_mps = 0.05f;
   c.innovation_sigma_m = 2.0e-5f;
   c.innovation_drift = 4.0f;
-  c.sensor_noise_m = 0.0f;
+  c.sensor_noise_m = kDeclaredNoiseM;
   return c;
 }
 

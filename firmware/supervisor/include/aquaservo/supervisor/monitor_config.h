@@ -29,8 +29,9 @@ struct MonitorConfig {
 struct SupervisorConfig {
   /// Per monitor, indexed by Monitor. Threshold units:
   ///   kPositionInput  unused (0)
-  ///   kFrozenSensor   metres the estimate travels while the code stays unchanged
-  ///   kInnovation     CUSUM alarm level h on z = (nu / innovation_sigma_m)^2
+  ///   kFrozenSensor   metres the supervision observer travels while the code stays unchanged
+  ///   kInnovation     noise floor of the supervision observer's residual test, in
+  ///                   std devs of the sensor noise (motion_model.h)
   ///   kFollowingError window half-width, metres
   ///   kStrokeLimit    metres beyond a soft limit tolerated (0: at the limit);
   ///                   at most half the way from either soft limit to its end stop
@@ -45,9 +46,11 @@ struct SupervisorConfig {
   float soft_min_m = 0.0f;              ///< lower soft stroke limit, metres
   float soft_max_m = 0.5f;              ///< upper soft stroke limit, metres
   float following_speed_mps = 0.05f;    ///< slowest speed the tube reference moves toward r
-  float innovation_sigma_m = 1e-6f;     ///< innovation standard deviation sqrt(S), metres
-  float innovation_drift = 4.0f;        ///< CUSUM drift k subtracted from z each tick
-  float sensor_noise_m = 0.0f;          ///< sensor noise std dev, metres; >= 2 LSB: an unchanged code is itself a violation
+  float innovation_sigma_m = 1e-6f;     ///< kept for the wire; no monitor uses it since issue 16
+  float innovation_drift = 4.0f;        ///< kept for the wire; no monitor uses it since issue 16
+  /// Declared sensor noise std dev, metres (an upper bound): the residual
+  /// test's noise floor. At most SupervisorLimits::kMaxSupervisedNoiseM.
+  float sensor_noise_m = 0.0f;
 };
 
 /// Outcome of validate(): kOk or what is wrong, with the monitor it concerns.
@@ -60,7 +63,7 @@ enum class SupervisorConfigError : std::uint8_t {
   kSoftLimits,      ///< stroke or soft limits NaN, out of order or outside the stroke
   kFollowingSpeed,  ///< following_speed_mps NaN or outside (0, valve speed limit]
   kInnovationScale, ///< innovation_sigma_m or innovation_drift NaN or out of range
-  kSensorNoise,     ///< sensor_noise_m NaN or outside [0, 10 mm]
+  kSensorNoise,     ///< sensor_noise_m NaN or outside [0, kMaxSupervisedNoiseM]
 };
 
 /// Validation result: error and, for per-monitor errors, which monitor.
@@ -78,6 +81,10 @@ struct SupervisorLimits {
   static constexpr float kStrokeLowestM = -2.0f;
   static constexpr float kStrokeHighestM = 2.0f;  ///< see kStrokeLowestM
   static constexpr float kValveSpeedLimitMps = 0.1f;         ///< Kqa * 10 V at the nominal plant
+  /// Largest declared sensor noise that can be supervised, metres: 6 sigma
+  /// of it (the residual test's floor) stays under 0.3 mm, so an offset of
+  /// 0.5 mm is still told from noise (issue 16).
+  static constexpr float kMaxSupervisedNoiseM = 50.0e-6f;
   /// Upper bound of each monitor's threshold. The lower bound is 0, or 1
   /// for kOverrun and kMissedTicks; an upper bound of 0 means "unused,
   /// must be 0".
@@ -138,7 +145,7 @@ constexpr SupervisorConfigCheck validate(const SupervisorConfig& c) {
     return {E::kFollowingSpeed, Monitor::kFollowingError};
   if (!within(c.innovation_sigma_m, 1e-9f, 0.01f) || !within(c.innovation_drift, 1.0f, 100.0f))
     return {E::kInnovationScale, Monitor::kInnovation};
-  if (!within(c.sensor_noise_m, 0.0f, 0.01f)) return {E::kSensorNoise, Monitor::kFrozenSensor};
+  if (!within(c.sensor_noise_m, 0.0f, L::kMaxSupervisedNoiseM)) return {E::kSensorNoise, Monitor::kInnovation};
   return {};
 }
 

@@ -4,12 +4,12 @@
 #pragma once
 
 #include <array>
-#include <bit>
 #include <cstdint>
 
 #include "aquaservo/supervisor/device_state.h"
 #include "aquaservo/supervisor/fault_code.h"
 #include "aquaservo/supervisor/monitor_config.h"
+#include "aquaservo/supervisor/motion_model.h"
 #include "aquaservo/supervisor/persistence.h"
 #include "aquaservo/supervisor/tick_io.h"
 
@@ -18,9 +18,11 @@ namespace aquaservo::supervisor {
 /// The control period in seconds, for the travel and tube integrations.
 inline constexpr float kTickS = 0.001f;
 
-/// Cap on one tick's normalised innovation z: a single wild sample trips the
-/// CUSUM at any sane level, and an inf or NaN innovation counts as the cap.
-inline constexpr float kInnovationCap = 1.0e6f;
+/// Model floor of the residual test, metres, added to the noise floor:
+/// what the supervision observer's float arithmetic, the DAC's quantisation
+/// and the plant's unmodelled nonlinearity leave in a fault-free residual
+/// (docs/supervisor.md, "Supervision observer").
+inline constexpr float kResidualFloorM = 25.0e-6f;
 
 /// Valve-direction monitor: the command counts once it has kept one sign
 /// at |u| >= kDirectionMinV for kDirectionRunTicks ticks in a row. 1 V
@@ -37,16 +39,6 @@ constexpr std::int32_t next_run(std::int32_t run, bool up) {
   if (up) return run > 0 ? (run < kDirectionRunTicks ? run + 1 : run) : 1;
   return run < 0 ? (run > -kDirectionRunTicks ? run - 1 : run) : -1;
 }
-
-/// A float's magnitude as ordered bits: the sign shifted out, so for two
-/// finite floats |a| <= |b| exactly when magnitude_bits(a) <=
-/// magnitude_bits(b); inf and NaN compare above every finite value. Two
-/// integer instructions where a float compare takes four.
-constexpr std::uint32_t magnitude_bits(float x) { return std::bit_cast<std::uint32_t>(x) << 1; }
-
-/// magnitude_bits(kDirectionMinV), and of infinity (above it: NaN).
-inline constexpr std::uint32_t kDirectionMinBits = magnitude_bits(kDirectionMinV);
-inline constexpr std::uint32_t kInfinityBits = 0xFF000000u;
 
 /// Square root from below for configure time (Newton, no libm): x >= 0.
 constexpr float sqrt_below(float x) {
@@ -86,27 +78,22 @@ class Monitors {
   constexpr void configure(const SupervisorConfig& cfg) {
     cfg_ = cfg;
     const auto& m = cfg.monitors;
-    inv_sigma2_ = 1.0f / (cfg.innovation_sigma_m * cfg.innovation_sigma_m);
     overrun_limit_ = static_cast<std::uint32_t>(
         m[idx(Monitor::kOverrun)].threshold * static_cast<float>(platform_.period_stamps));
     dac_tolerance_ = static_cast<std::int64_t>(m[idx(Monitor::kValveOutput)].threshold);
     missed_limit_ = static_cast<std::uint32_t>(m[idx(Monitor::kMissedTicks)].threshold);
-    frozen_m_ = m[idx(Monitor::kFrozenSensor)].threshold;
-    cusum_h_ = m[idx(Monitor::kInnovation)].threshold;
+    // A code may stay unchanged while the piston moves less than one
+    // resolution step: the frozen travel allows 1.5 LSB beyond its threshold.
+    frozen_m_ = m[idx(Monitor::kFrozenSensor)].threshold + 1.5f * platform_.position_lsb_m;
+    residual_floor_m_ = residual_floor_m(cfg);
     window_m_ = m[idx(Monitor::kFollowingError)].threshold;
     direction_h_m_ = m[idx(Monitor::kValveDirection)].threshold;
     stroke_lo_m_ = cfg.soft_min_m - m[idx(Monitor::kStrokeLimit)].threshold;
     stroke_hi_m_ = cfg.soft_max_m + m[idx(Monitor::kStrokeLimit)].threshold;
     tube_step_m_ = cfg.following_speed_mps * kTickS;
-    // nu^2 below this keeps z = nu^2 / sigma^2 under the drift (1e-5 spare
-    // for rounding); compute times below 2^overrun_shift_ are below the
-    // overrun limit.
-    quiet_nu_bits_ = magnitude_bits(sqrt_below(cfg.innovation_drift / inv_sigma2_) * (1.0f - 1e-4f));
+    // Compute times below 2^overrun_shift_ are below the overrun limit.
     overrun_shift_ = 0;
     while (overrun_shift_ < 31 && (std::uint64_t{2} << overrun_shift_) - 1u <= overrun_limit_) ++overrun_shift_;
-    quiet_lo_bits_ = kNoWindowBits;
-    quiet_span_bits_ = 0;
-    noise_check_ = platform_.position_lsb_m > 0.0f && cfg.sensor_noise_m >= 2.0f * platform_.position_lsb_m;
     enabled_mask_ = 0;
     disable_cfg_mask_ = 0;
     for (std::uint8_t c = 1; c <= kMaxFaultCode; ++c) {
@@ -119,22 +106,30 @@ class Monitors {
     for (auto& c : counters_) c.clear();
     live_mask_ = 0;
     tripped_ = 0;
-    cusum_ = 0.0f;
     travel_m_ = 0.0f;
     direction_run_ = 0;
     direction_m_ = 0.0f;
   }
+
+  /// Takes the model of the design the loop runs (the loop's configure());
+  /// the residual's noise floor and the tube rate follow from it.
+  constexpr void set_model(const PlantModel& model) {
+    model_ = model;
+    residual_floor_m_ = residual_floor_m(cfg_);
+  }
+
+  /// The model in use.
+  constexpr const PlantModel& model() const { return model_; }
 
   /// Evaluates every monitor that applies in state s.
   constexpr Verdict evaluate(const TickInputs& in, DeviceState s);
 
   /// The quiet tick: true when every monitor is clean this tick and would
   /// stay at rest, having done what evaluate() and commit() do on such a
-  /// tick (the frozen sensor's travel, the code, where an undriven axis
-  /// is); false, with nothing changed, when evaluate() must run. Only
-  /// valid after at_rest() held at the end of the previous tick; need_command:
-  /// the link monitor counts (ACTIVE). Every test is conservative: it may
-  /// send a clean tick to evaluate(), never a violating one past it.
+  /// tick (where an undriven axis is); false, with nothing changed, when
+  /// evaluate() must run. Only valid after at_rest() held at the end of the
+  /// previous tick. A driven tick is never quiet: the supervision observer
+  /// steps on every one (issue 16), which is evaluate()'s work.
   constexpr bool quiet(const TickInputs& in, float& undriven_setpoint_m) {
     // The digital checks folded into one word, one branch for all: a
     // read-back mismatch, an unusable sample, a profiled move, any missed
@@ -145,57 +140,26 @@ class Monitors {
         static_cast<std::uint32_t>(in.enable_readback ^ in.enable_written) |
         static_cast<std::uint32_t>(in.position_input) | static_cast<std::uint32_t>(in.move_running) |
         in.missed_in_row | (in.compute_stamps >> overrun_shift_);
-    if (odd != 0) return false;
+    if (odd != 0 || drove_) return false;
+    // Motion monitors off: only remember where the axis is.
     const float y = in.position_m;
-    if (!drove_) {  // motion monitors off: only remember where the axis is
-      setpoint_m_ = y;
-      tube_m_ = y;
-      last_code_ = in.position_code;
-      direction_run_ = 0;
-      undriven_setpoint_m = y;  // the supervisor's setpoint of an undriven axis
-      return true;
-    }
-    // Tube at rest on r: y inside 0.999 of the window around r, as bits
-    // (positive floats order as their bits; a negative y, inf or NaN falls
-    // outside). Empty (a NaN pattern, for which the full evaluation finds
-    // nothing either) when r lies so close to a soft limit that the stroke
-    // monitor could see something inside the window.
-    if (std::bit_cast<std::uint32_t>(y) - quiet_lo_bits_ > quiet_span_bits_) return false;
-    // The CUSUM stays at 0 (also false for NaN and inf; an estimator
-    // without innovation passes 0).
-    if (magnitude_bits(in.innovation_m) > quiet_nu_bits_) return false;
-    // The valve-direction monitor's run: a command of kDirectionMinV or
-    // more starts or continues it; the tick before the CUSUM starts
-    // (kDirectionRunTicks - 1) and every later one are evaluated in full
-    // (that tick stores y_prev_m_). A NaN command: in full.
-    const std::uint32_t u_mag = magnitude_bits(in.valve_v);
-    std::int32_t run = 0;
-    if (u_mag >= kDirectionMinBits) {
-      if (u_mag > kInfinityBits) return false;
-      run = next_run(direction_run_, (std::bit_cast<std::uint32_t>(in.valve_v) >> 31) == 0);
-      if (run >= kDirectionRunTicks - 1 || run <= 1 - kDirectionRunTicks) return false;
-    }
-    float travel = 0.0f;
-    if (in.position_code == last_code_) {
-      if (noise_check_) return false;
-      const float speed = in.velocity_est_mps < 0.0f ? -in.velocity_est_mps : in.velocity_est_mps;
-      travel = travel_m_ + speed * kTickS;
-      if (travel > frozen_m_) return false;
-    }
-    travel_m_ = travel;
+    setpoint_m_ = y;
+    tube_m_ = y;
     last_code_ = in.position_code;
-    direction_run_ = run;
+    direction_run_ = 0;
+    motion_.reset(y);
+    undriven_setpoint_m = y;  // the supervisor's setpoint of an undriven axis
     return true;
   }
 
   /// True when nothing is pending for the next tick: no counter above 0,
-  /// no fault tripped, the CUSUM, the direction CUSUM and the link count at
-  /// 0, the direction run short of the CUSUM, the code known, and (driven)
-  /// the tube reference at rest on the setpoint.
+  /// no fault tripped, the direction CUSUM and the link count at 0, the
+  /// direction run short of the CUSUM, the code known, and the valve not
+  /// driven (a driven tick steps the supervision observer).
   constexpr bool at_rest() const {
     return (live_mask_ | tripped_ | link_silent_) == 0 && direction_run_ < kDirectionRunTicks - 1 &&
            direction_run_ > 1 - kDirectionRunTicks &&
-           cusum_ == 0.0f && direction_m_ == 0.0f && have_code_ && (!drove_ || tube_m_ == setpoint_m_);
+           direction_m_ == 0.0f && have_code_ && !drove_;
   }
 
   /// The monitored value at the last violating tick of fault c, in the
@@ -207,15 +171,9 @@ class Monitors {
   constexpr void commit(float setpoint_m, const TickInputs& in, bool drive) {
     setpoint_m_ = setpoint_m;
     if (!drive) tube_m_ = in.position_m;
-    // The quiet window: |y - r| within it keeps y strictly inside the soft
-    // limits (1 um spare for rounding), else no driven tick is quiet.
-    if (setpoint_m - window_m_ - 1e-6f > cfg_.soft_min_m && setpoint_m + window_m_ + 1e-6f < cfg_.soft_max_m) {
-      quiet_lo_bits_ = std::bit_cast<std::uint32_t>(setpoint_m - 0.999f * window_m_);
-      quiet_span_bits_ = std::bit_cast<std::uint32_t>(setpoint_m + 0.999f * window_m_) - quiet_lo_bits_;
-    } else {
-      quiet_lo_bits_ = kNoWindowBits;
-      quiet_span_bits_ = 0;
-    }
+    // The supervision observer starts at rest where the axis is on every
+    // tick that was not driven before (the valve was closed).
+    if (!drive || !drove_) motion_.reset(in.position_m);
     last_code_ = in.position_code;
     have_code_ = in.position_input == PositionInput::kValid;
     drove_ = drive;
@@ -224,6 +182,16 @@ class Monitors {
 
  private:
   static constexpr std::size_t idx(Monitor m) { return static_cast<std::size_t>(m); }
+
+  // Residual noise floor: the innovation monitor's threshold x the noise
+  // std dev (the declared sensor noise or the Kalman design's, whichever is
+  // larger, with the quantisation's LSB / sqrt(12)) plus the model floor.
+  constexpr float residual_floor_m(const SupervisorConfig& cfg) const {
+    const float noise_m = cfg.sensor_noise_m > model_.design_noise_m ? cfg.sensor_noise_m : model_.design_noise_m;
+    const float lsb_m = platform_.position_lsb_m;
+    return cfg.monitors[idx(Monitor::kInnovation)].threshold *
+               sqrt_below(noise_m * noise_m + lsb_m * lsb_m / 12.0f) + kResidualFloorM;
+  }
   static constexpr std::uint32_t bit(FaultCode c) { return fault_bit(c); }
 
   // Motion-monitor bits: their counters restart whenever they do not apply.
@@ -242,26 +210,21 @@ class Monitors {
   std::uint32_t live_mask_ = 0;         // counters above 0
   std::uint32_t tripped_ = 0;           // counters at their top
   std::uint16_t link_top_ = 0;
-  float inv_sigma2_ = 1.0f;
   std::uint32_t overrun_limit_ = 0;
   std::int64_t dac_tolerance_ = 0;
   std::uint32_t missed_limit_ = 0;
   float frozen_m_ = 0.0f;
-  float cusum_h_ = 0.0f;
+  float residual_floor_m_ = 0.0f;  // noise floor of the residual test, metres
   float window_m_ = 0.0f;
   float stroke_lo_m_ = 0.0f;
   float stroke_hi_m_ = 0.0f;
   float tube_step_m_ = 0.0f;
   float direction_h_m_ = 0.0f;
-  bool noise_check_ = false;
-  static constexpr std::uint32_t kNoWindowBits = 0x7FC00001u;  // a NaN pattern: the empty window
-  std::uint32_t quiet_lo_bits_ = kNoWindowBits;  // quiet(): bits of the window's low end
-  std::uint32_t quiet_span_bits_ = 0;            // quiet(): bits from the low to the high end
-  std::uint32_t quiet_nu_bits_ = 0;  // quiet(): magnitude_bits() bound of the innovation
+  PlantModel model_{};   // the design's model (set_model())
+  MotionModel motion_{};  // the supervision observer's state
   std::uint32_t overrun_shift_ = 0;  // quiet(): compute >> shift == 0 is no overrun
   // Integrator states.
-  float cusum_ = 0.0f;       // innovation CUSUM
-  float travel_m_ = 0.0f;    // estimated travel since the code last changed
+  float travel_m_ = 0.0f;    // the model's travel since the code last changed (signed)
   float tube_m_ = 0.0f;      // following-error tube reference, moves toward the setpoint
   float setpoint_m_ = 0.0f;  // setpoint the loop followed last tick
   std::int32_t last_code_ = 0;
@@ -314,12 +277,17 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
   // Motion monitors: only while the loop drove the valve last tick and the
   // sample is usable.
   if (drove_ && valid) {
-    // Frozen sensor: the code has not changed while the estimate travelled,
-    // or (with a noisy sensor) has not changed at all.
+    // The supervision observer: what last tick's command must have done.
+    const ModelTick mt = model_.valid ? motion_.step(model_, in.valve_v, y) : ModelTick{y, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    motion_.keep(mt);
+
+    // Frozen sensor: the code has not changed while the model, driven by
+    // the command alone, travelled more than the threshold (whatever the
+    // estimator believes: an observer trusting the frozen reading pulls
+    // its own speed to zero).
     if (have_code_ && in.position_code == last_code_) {
-      const float speed = in.velocity_est_mps < 0.0f ? -in.velocity_est_mps : in.velocity_est_mps;
-      travel_m_ += speed * kTickS;
-      if (noise_check_ || travel_m_ > frozen_m_) {
+      travel_m_ += mt.travel_m;
+      if (__builtin_fabsf(travel_m_) > frozen_m_) {
         viol |= bit(FaultCode::kSensorFrozen);
         value_[static_cast<std::size_t>(FaultCode::kSensorFrozen)] = travel_m_;
       }
@@ -327,36 +295,37 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
       travel_m_ = 0.0f;
     }
 
-    // Innovation: CUSUM of the normalised innovation squared.
-    if (in.innovation_valid) {
-      float z = in.innovation_m * in.innovation_m * inv_sigma2_;
-      if (!(z < kInnovationCap)) z = kInnovationCap;
-      cusum_ += z - cfg_.innovation_drift;
-      if (cusum_ < 0.0f) cusum_ = 0.0f;
-      if (cusum_ > cusum_h_) {
-        viol |= bit(FaultCode::kInnovation);
-        value_[static_cast<std::size_t>(FaultCode::kInnovation)] = cusum_;
-      }
+    // Residual (fault code "innovation"): the reading against the model,
+    // beyond the model-error bound and the noise floor. An offset jumps
+    // it at once, a jam or a stuck valve lets it grow with the command.
+    if (model_.valid && !(__builtin_fabsf(mt.residual_m) <= mt.bound_m + residual_floor_m_)) {
+      viol |= bit(FaultCode::kInnovation);
+      value_[static_cast<std::size_t>(FaultCode::kInnovation)] = mt.residual_m;
     }
 
     // Following error: y must lie within the window of the segment between
-    // the tube reference (moving toward r at the slowest speed the loop is
-    // allowed) and r itself. The reference ratchets to the best progress so
-    // far: it never lags behind a position already reached, so a jam in
-    // mid-travel is seen after window / speed.
-    // During a profiled move r is the profile's reference r(t), not its
-    // target: y must lie between the tube and r(t), so running ahead of
-    // the profile by more than the window trips too.
+    // the tube reference and r itself. The tube moves toward r as a loop
+    // slower than this one would (a fraction of the slowest closed-loop
+    // mode of the design and Kp, model.follow_rate_per_tick; at most at
+    // following_speed_mps) and lands on r once within half the window. It
+    // ratchets to the best progress so far: it never lags behind a
+    // position already reached, so a jam in mid-travel is seen. During a
+    // profiled move r is the profile's reference r(t): running ahead of
+    // it by more than the window trips too.
     const float r = in.move_running ? in.move_reference_m : setpoint_m_;
     float lo = r, hi = r;
-    if (tube_m_ < r) {
-      if (y > tube_m_) tube_m_ = y < r ? y : r;
-      tube_m_ = (tube_m_ + tube_step_m_ < r) ? tube_m_ + tube_step_m_ : r;
-      lo = tube_m_;
-    } else if (tube_m_ > r) {
-      if (y < tube_m_) tube_m_ = y > r ? y : r;
-      tube_m_ = (tube_m_ - tube_step_m_ > r) ? tube_m_ - tube_step_m_ : r;
-      hi = tube_m_;
+    if (tube_m_ != r) {
+      const bool below = tube_m_ < r;
+      if (below ? y > tube_m_ : y < tube_m_) tube_m_ = below ? (y < r ? y : r) : (y > r ? y : r);
+      const float gap = below ? r - tube_m_ : tube_m_ - r;
+      float step = model_.follow_rate_per_tick > 0.0f ? model_.follow_rate_per_tick * gap : tube_step_m_;
+      if (step > tube_step_m_) step = tube_step_m_;
+      if (gap <= 0.5f * window_m_ || step >= gap) {
+        tube_m_ = r;
+      } else {
+        tube_m_ = below ? tube_m_ + step : tube_m_ - step;
+        (below ? lo : hi) = tube_m_;
+      }
     }
     const float dev = y < lo ? lo - y : (y > hi ? y - hi : 0.0f);
     if (dev > window_m_) {
@@ -365,18 +334,19 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
       value_[static_cast<std::size_t>(FaultCode::kFollowingError)] = dev;
     }
 
-    // Valve direction: with a correct valve, once the command has kept one
-    // sign for kDirectionRunTicks ticks the piston moves that way; the
-    // CUSUM adds up the travel against it (noise adds and cancels: its
-    // sum telescopes) and trips past the threshold. A reversed valve
-    // turns the loop into positive feedback and the piston runs away from
-    // the command at once. y_prev_m_ is the previous tick's position: the
-    // run needs every tick before it evaluated in full (|u| above
-    // kDirectionMinV is never quiet).
+    // Valve direction: once the model's velocity (the command through the
+    // valve and column lag, whatever the estimator) has kept one sign at
+    // kDirectionMinV x Kqa or more for kDirectionRunTicks ticks, the
+    // piston moves that way; the CUSUM adds up the travel against it
+    // (noise adds and cancels: its sum telescopes) and trips past the
+    // threshold. A reversed valve turns the loop into positive feedback
+    // and the piston runs away from the command at once. Without a model:
+    // the command itself.
     {
-      const float u = in.valve_v;
-      const bool up = u > 0.0f;
-      direction_run_ = __builtin_fabsf(u) >= kDirectionMinV ? next_run(direction_run_, up) : 0;
+      const float w = model_.valid ? mt.v_mps : in.valve_v;
+      const float w_min = model_.valid ? kDirectionMinV * model_.speed_per_v : kDirectionMinV;
+      const bool up = w > 0.0f;
+      direction_run_ = __builtin_fabsf(w) >= w_min ? next_run(direction_run_, up) : 0;
       if (direction_run_ == kDirectionRunTicks || direction_run_ == -kDirectionRunTicks) {
         const float dy = y - y_prev_m_;
         direction_m_ += up ? -dy : dy;
@@ -396,15 +366,13 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
       viol |= bit(FaultCode::kStrokeLimit);
       value_[static_cast<std::size_t>(FaultCode::kStrokeLimit)] = y;
     }
-  } else if ((live_mask_ & kMotionMask) != 0 || travel_m_ != 0.0f || cusum_ != 0.0f ||
-             direction_run_ != 0) {
+  } else if ((live_mask_ & kMotionMask) != 0 || travel_m_ != 0.0f || direction_run_ != 0) {
     for (FaultCode c : {FaultCode::kSensorFrozen, FaultCode::kInnovation, FaultCode::kFollowingError,
                         FaultCode::kStrokeLimit, FaultCode::kValveDirection})
       counters_[static_cast<std::size_t>(c)].clear();
     live_mask_ &= ~kMotionMask;
     tripped_ &= ~kMotionMask;
     travel_m_ = 0.0f;
-    cusum_ = 0.0f;
     direction_run_ = 0;
     direction_m_ = 0.0f;
   }

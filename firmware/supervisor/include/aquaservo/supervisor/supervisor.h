@@ -34,6 +34,13 @@ class Supervisor {
     return true;
   }
 
+  /// Takes the supervision observer's model of the design the loop runs
+  /// (loop configure(), between ticks): the residual, frozen-sensor,
+  /// following and valve-direction monitors derive their thresholds from it.
+  constexpr void set_model(const PlantModel& m) { monitors_.set_model(m); }
+  /// The model in use.
+  constexpr const PlantModel& model() const { return monitors_.model(); }
+
   /// One tick: monitors, then transitions, then the output decision. A
   /// quiet tick (docs/supervisor.md, "Cost per tick": settled state, the
   /// same control word and setpoint, every monitor clean and at rest) is

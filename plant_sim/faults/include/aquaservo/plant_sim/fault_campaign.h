@@ -72,6 +72,11 @@ void print_supervision(std::ostream& out, const Trace& trace);
 /// for noise_m), with the model-error floor.
 supervisor::SupervisorConfig supervisor_config_for(const core::ControllerConfig& controller, double noise_m);
 
+/// The same for the run's sensor: its noise (design_noise_std_m) with its
+/// resolution's quantisation, declared to the supervisor.
+supervisor::SupervisorConfig supervisor_config_for(const core::ControllerConfig& controller,
+                                                   const ConverterOptions& sensor);
+
 /// The spec of one campaign run (what `aquasim run --fault` would do).
 RunSpec campaign_spec(FaultKind k, Scenario s, double t_s);
 

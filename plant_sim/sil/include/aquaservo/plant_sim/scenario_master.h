@@ -13,12 +13,13 @@
 
 namespace aquaservo::plant_sim {
 
-/// The scenario's master at tick k: requests ACTIVE and sends the setpoint
-/// as its heartbeat every tick (the start position from spec.return_tick
-/// on), or follows spec.master_script; nothing is received once an
+/// The scenario's master at tick k: requests ACTIVE and sends setpoint_m
+/// as its heartbeat every tick (the step's target, a profiled move's
+/// present target or a streamed reference's position; the start position
+/// from spec.return_tick on), or follows spec.master_script; nothing is received once an
 /// injected link-loss is active (faults.begin_tick(k) already called). Pure.
 inline loop::MasterInputs scenario_master(const RunSpec& spec, const FaultInjector& faults,
-                                          std::int64_t k) {
+                                          std::int64_t k, float setpoint_m) {
   const bool talking = !faults.link_silent();
   const MasterStep* step = nullptr;
   for (const MasterStep& s : spec.master_script)
@@ -31,9 +32,14 @@ inline loop::MasterInputs scenario_master(const RunSpec& spec, const FaultInject
     return loop::MasterInputs{s.control_word, talking, talking, s.setpoint_m, 0};
   }
   const bool back = spec.return_tick >= 0 && k >= spec.return_tick;
-  const float r_m = back ? static_cast<float>(run_targets(spec).start_m)
-                         : controller_config(spec).setpoint_m;
+  const float r_m = back ? static_cast<float>(run_targets(spec).start_m) : setpoint_m;
   return loop::MasterInputs{supervisor::ControlWord::kRequestActive, talking, talking, r_m, 0};
+}
+
+/// The same with the run's own setpoint (a step or the scenario's).
+inline loop::MasterInputs scenario_master(const RunSpec& spec, const FaultInjector& faults,
+                                          std::int64_t k) {
+  return scenario_master(spec, faults, k, controller_config(spec).setpoint_m);
 }
 
 /// The trace's r of a supervised tick: the setpoint the loop followed while
