@@ -307,9 +307,13 @@ void own_ticks() {
   for (int k = 0; k < 5; ++k) app::aquaservo_on_tick();
   CHECK(a.state() == State::kActive && std::fabs(a.loop().last_command().estimate(0, 0) - 0.30f) < 1e-4f);
   CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Control{kDisabled})), ds));
-  b.sample = {code_of(kHoldM), 0, 0, false};
   app::aquaservo_on_tick();
   CHECK(a.state() == State::kDisabled);
+  // The fake axis moves to the hold position only with the valve off: a
+  // driven jump of 20 mm in one tick is a fault for the supervision
+  // observer (issue 16).
+  b.sample = {code_of(kHoldM), 0, 0, false};
+  app::aquaservo_on_tick();
   CHECK(start(b, a, short_run()) == Status::kOk);
   CHECK(protocol::decode(exchange(b, a, protocol::encode(protocol::Control{kActive})), ds));
   CHECK(b.watchdog);
