@@ -22,3 +22,5 @@ aquaservo_add_test(test_stroke_axes LABELS sil SOURCES test_stroke_axes.cc LIBS 
 target_compile_definitions(test_stroke_axes PRIVATE AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")
 # The supervision observer: the issue-16 reproductions judged by the true position.
 aquaservo_add_test(test_supervision_observer LABELS sil SOURCES test_supervision_observer.cc LIBS aquaservo_sim)
+# The seeded fault sweep's sample (issue 16); aquabench faults runs 10 000.
+aquaservo_add_test(test_fault_sweep LABELS sil SOURCES test_fault_sweep.cc LIBS aquaservo_sim)

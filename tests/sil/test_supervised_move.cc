@@ -3,9 +3,9 @@
 // target. On the host double with the nominal linear plant and 2 um
 // sensor noise, a 0.25 -> 0.30 m move with the default limits
 // (0.09 m/s, 9 m/s^2, 1620 m/s^3) takes no fault and ends on the target; a
-// load jam during the cruise trips (since issue 16) the supervision
-// observer's residual within 10 ticks, well inside the following error's
-// window / following speed + debounce = 40 ticks; and, supervisor alone,
+// load jam during the cruise trips the following error within the tube's
+// bound window / following speed + debounce = 1.5 mm / 0.05 m/s + 10 =
+// 40 ticks (+1 for the sample that first shows it); and, supervisor alone,
 // a position running 3 mm ahead of r(t) (still 46 mm short of the target)
 // trips it as well, which a comparison with the target could not see.
 #include <cstdio>
@@ -100,12 +100,8 @@ int main() {
   std::printf("jam at tick %lld: fault %d at tick %lld (%lld ticks)\n", static_cast<long long>(jam_tick),
               jam.fault_code, static_cast<long long>(jam.fault_tick),
               static_cast<long long>(jam.fault_tick - jam_tick));
-  // Since issue 16 the supervision observer's residual sees the jam first:
-  // the command keeps asking for 0.09 m/s (90 um a tick) that does not
-  // come, past the 25 um floor and the bound within a few ticks; the
-  // following error's 41 ticks are the upper bound it still keeps.
-  CHECK(jam.fault_code == static_cast<std::uint8_t>(supervisor::FaultCode::kInnovation));
-  CHECK(jam.fault_tick >= jam_tick && jam.fault_tick - jam_tick <= 10);
+  CHECK(jam.fault_code == static_cast<std::uint8_t>(supervisor::FaultCode::kFollowingError));
+  CHECK(jam.fault_tick >= jam_tick && jam.fault_tick - jam_tick <= 41);
 
   // Supervisor alone: y 3 mm ahead of r(t) during a move towards 0.30 m.
   {

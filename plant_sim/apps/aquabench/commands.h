@@ -77,4 +77,7 @@ int cmd_target(int argc, char** argv);
 /// No-false-alarm sweep: 10,000 seeded fault-free supervised runs.
 int cmd_alarms(int argc, char** argv);
 
+/// Fault sweep (issue 16): 10,000 seeded supervised runs with an injected fault.
+int cmd_faults(int argc, char** argv);
+
 }  // namespace aquaservo::aquabench

@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
        {"sim", "lockstep simulation speed", cmd_sim},
        {"montecarlo", "nonlinear plants drawn in stated ranges: fraction settled, settling times", cmd_montecarlo},
        {"target", "instructions per step on the Cortex-M4F (QEMU), flash, RAM, stack", cmd_target},
-       {"alarms", "no-false-alarm sweep: 10,000 seeded fault-free supervised runs", cmd_alarms}},
+       {"alarms", "no-false-alarm sweep: 10,000 seeded fault-free supervised runs", cmd_alarms},
+       {"faults", "fault sweep: 10,000 seeded supervised runs with a fault, judged by the true position",
+        cmd_faults}},
       argc, argv);
 }

@@ -37,6 +37,7 @@ std::string run_json(const RunOptions& o, const plant_sim::RunMetrics& m, const 
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(plant_sim::command_hash(t)));
   std::string j = "{\n" + run_settings_json(o);
   j += ",\n  \"summary\": " + plant_sim::run_metrics_json(m);
+  if (t.supervised) j += ",\n  \"supervisor\": " + plant_sim::supervision_json(t);
   j += ",\n  \"rows\": " + std::to_string(t.rows.size()) + ", \"command_hash\": \"" + hash + "\"\n}\n";
   return j;
 }

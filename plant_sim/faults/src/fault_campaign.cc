@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <string>
 
 #include "aquaservo/plant_sim/noise.h"
 #include "aquaservo/plant_sim/sil_run.h"
@@ -49,6 +50,20 @@ void print_supervision(std::ostream& out, const Trace& trace) {
   if (taken == 0) out << " no fault";
   out << "; state at the end "
       << device_state_name(trace.rows.empty() ? 0 : trace.rows.back().state) << "\n";
+}
+
+std::string supervision_json(const Trace& trace) {
+  std::string j = "{\"faults\": [";
+  int taken = 0;
+  for (std::size_t k = 0; k < trace.rows.size(); ++k) {
+    const std::uint8_t c = trace.rows[k].fault_taken;
+    if (c == 0) continue;
+    j += std::string(taken++ ? ", " : "") + "{\"tick\": " + std::to_string(k) + ", \"code\": " + std::to_string(c) +
+         ", \"name\": \"" + fault_code_name(c) + "\"}";
+  }
+  j += "], \"final_state\": \"";
+  j += device_state_name(trace.rows.empty() ? 0 : trace.rows.back().state);
+  return j + "\"}";
 }
 
 const char* device_state_name(std::uint8_t s) {

@@ -20,8 +20,8 @@ std::string supervised_pil_refusal(const RunSpec& spec, const protocol::HelloRep
   if (spec.axis || spec.design_plant_given)
     return "--fault/--supervise with a target: the compiled-in design only (no --params)";
   const SetpointKind k = spec.setpoint.kind;
-  if (k != SetpointKind::kScenario && k != SetpointKind::kStep)
-    return "--fault/--supervise: a supervised run follows a step setpoint only";
+  if (k == SetpointKind::kSine || k == SetpointKind::kTrajectory)
+    return "--fault/--supervise with a target: steps and profiled moves (a streamed reference is SIL only)";
   return "";
 }
 
@@ -60,6 +60,15 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
   float y_m = 0.0f;  // the loop's last valid measurement (zero before one)
   double held_r_m = 0.0;  // the reference of the last driven tick
 
+  // As run_sil(): a profiled move starts once the supervisor is ACTIVE
+  // (a move frame between two ticks), re-targets follow at their tick; the
+  // master's tick frames then carry the move's target.
+  const SetpointSpec& sp = spec.setpoint;
+  bool move_started = sp.kind != SetpointKind::kMove;
+  std::size_t next_move = 0;
+  float master_r_m = cfg.setpoint_m;
+  bool active = false;
+
   session.reset_slowest_reply();
   result.trace.supervised = true;
   result.trace.rows.reserve(static_cast<std::size_t>(spec.ticks) + 1);
@@ -77,7 +86,16 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
       if (!session.plant_side({output != written, output, static_cast<std::uint32_t>(stall_ns), false, false}))
         return failed(session.error() + at);
     }
-    const loop::MasterInputs m = scenario_master(spec, faults, k);
+    if (!move_started && active) {
+      if (!session.move_to({static_cast<float>(sp.target_m), sp.limits})) return failed(session.error() + at);
+      move_started = true;
+      master_r_m = static_cast<float>(sp.target_m);
+    }
+    for (; move_started && next_move < sp.moves.size() && sp.moves[next_move].at_tick <= k; ++next_move) {
+      if (!session.move_to({sp.moves[next_move].target_m, sp.limits})) return failed(session.error() + at);
+      master_r_m = sp.moves[next_move].target_m;
+    }
+    const loop::MasterInputs m = scenario_master(spec, faults, k, master_r_m);
     protocol::TickReply r{};
     if (!session.tick({static_cast<std::uint32_t>(k), s, m.control_word, m.command_received,
                        m.setpoint_received, m.setpoint_m},
@@ -92,6 +110,7 @@ PilResult run_pil_supervised(const RunSpec& spec, PilTarget& target) {
     row.status_word = static_cast<std::uint16_t>(r.status_word & ~protocol::kStatusLinkMode);
     row.state = static_cast<std::uint8_t>(r.status_word & supervisor::StatusWord::kStateMask);
     row.fault_taken = static_cast<std::uint8_t>(r.fault_taken);
+    active = row.state == static_cast<std::uint8_t>(supervisor::DeviceState::kActive);
     if (loop::sample_verdict(s, adc, cfg.estimator) == supervisor::PositionInput::kValid)
       y_m = hal::counts_to_metres(s.position_code, adc);
     row.y_m = static_cast<double>(y_m);

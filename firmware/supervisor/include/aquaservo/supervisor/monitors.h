@@ -24,13 +24,14 @@ inline constexpr float kTickS = 0.001f;
 /// (docs/supervisor.md, "Supervision observer").
 inline constexpr float kResidualFloorM = 25.0e-6f;
 
-/// Valve-direction monitor: the command counts once it has kept one sign
-/// at |u| >= kDirectionMinV for kDirectionRunTicks ticks in a row. 1 V
-/// moves a nominal piston 10 um per tick, the sensor noise's size (10 um at
-/// most); 6 ticks cover the valve's lag 1/wn = 5.6 ms, after which a
-/// correct valve moves the piston the command's way (docs/supervisor.md).
+/// Valve-direction monitor: the supervision observer's velocity counts once
+/// it has kept one sign at kDirectionMinV x Kqa or more for
+/// kDirectionRunTicks ticks in a row. 1 V moves a nominal piston 10 um per
+/// tick, the sensor noise's size (10 um at most); the model's velocity
+/// already carries the valve and column lag, so 3 ticks suffice (the
+/// command itself needed 6, 1/wn = 5.6 ms; docs/supervisor.md).
 inline constexpr float kDirectionMinV = 1.0f;
-inline constexpr std::int32_t kDirectionRunTicks = 6;
+inline constexpr std::int32_t kDirectionRunTicks = 3;
 
 /// The run after one more command of |u| >= kDirectionMinV: one longer if
 /// the sign (up: positive) is the run's, else a new run of 1; the count is
@@ -278,7 +279,7 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
   // sample is usable.
   if (drove_ && valid) {
     // The supervision observer: what last tick's command must have done.
-    const ModelTick mt = model_.valid ? motion_.step(model_, in.valve_v, y) : ModelTick{y, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    const ModelTick mt = model_.valid ? motion_.step(model_, in.valve_v, y) : ModelTick{y, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, y, 0.0f, 0.0f};
     motion_.keep(mt);
 
     // Frozen sensor: the code has not changed while the model, driven by
@@ -296,9 +297,11 @@ constexpr Verdict Monitors::evaluate(const TickInputs& in, DeviceState s) {
     }
 
     // Residual (fault code "innovation"): the reading against the model,
-    // beyond the model-error bound and the noise floor. An offset jumps
-    // it at once, a jam or a stuck valve lets it grow with the command.
-    if (model_.valid && !(__builtin_fabsf(mt.residual_m) <= mt.bound_m + residual_floor_m_)) {
+    // beyond the model-error bound and the noise floor, in either channel
+    // (slow: jams and stuck valves, whose residual grows with the command;
+    // fast: offsets, which jump it at once, also during fast moves).
+    if (model_.valid && (!(__builtin_fabsf(mt.residual_m) <= mt.bound_m + residual_floor_m_) ||
+                         !(__builtin_fabsf(mt.fast_residual_m) <= mt.fast_bound_m + residual_floor_m_))) {
       viol |= bit(FaultCode::kInnovation);
       value_[static_cast<std::size_t>(FaultCode::kInnovation)] = mt.residual_m;
     }

@@ -24,17 +24,32 @@
 namespace aquaservo::supervisor {
 
 /// Correction gain of the model's position per tick: the residual decays
-/// by (1 - kModelCorrection) a tick (20-tick memory). Small enough that a
-/// jammed piston under 1 V of command leaves a residual four times its
-/// bound, large enough that the bound at the profile's speed stays under
-/// a 0.5 mm offset (docs/supervisor.md, "Supervision observer").
+/// by (1 - kModelCorrection) a tick (20-tick memory). A jammed piston
+/// under a command of u leaves a residual of Kqa u Ts / 0.05, past its
+/// bound (35 % of it) and the 85 um floor from 0.65 V on (a longer memory
+/// raised false alarms on the fault-free sweep's plant spread); the fast
+/// channel below keeps offsets visible during moves (docs/supervisor.md,
+/// "Supervision observer").
 inline constexpr float kModelCorrection = 0.05f;
 
+/// Correction gain of the second, fast position channel: 0.3 a tick. Its
+/// bound forgets the model's gain error within a few ticks, so a 0.5 mm
+/// offset stands out even at the profile's 0.09 m/s (where the slow
+/// channel's bound is 0.6 mm); the slow channel keeps the jams.
+inline constexpr float kFastCorrection = 0.3f;
+
+/// The fast channel's bound grows at this multiple of the slow one's: over
+/// its 3-tick memory the plant spread's different ringing (wn +-20 %,
+/// delta +-50 %) is not yet averaged out (calibrated on the fault-free
+/// sweep; at 0.09 m/s the bound stays 0.2 mm + the floor).
+inline constexpr float kFastBoundScale = 2.0f;
+
 /// Relative gain uncertainty the bound allows: the accepted plant range is
-/// Kqa +-20 % (aquasim's --kqa-scale sweep); 35 % leaves a margin for the
-/// wn and delta spread's different ringing, the valve's nonlinearity and
-/// the DAC's quantisation (calibrated on the fault-free sweep).
-inline constexpr double kModelGainError = 0.35;
+/// Kqa +-20 % (aquasim's --kqa-scale sweep); 50 % leaves a margin for the
+/// wn and delta spread's different ringing and for the nonlinear valve
+/// and cylinder (flow under load, the 1 m oil lift of docs/cylinders at
+/// full speed: calibrated on the fault-free sweep and test_stroke_axes).
+inline constexpr double kModelGainError = 0.5;
 
 /// Sensor latency the bound allows, seconds: the SSI transducer's accepted
 /// 0..1000 us sampling latency (sensor_options, --ssi-latency-us).
@@ -149,6 +164,9 @@ struct ModelTick {
   float p_m = 0.0f, v_mps = 0.0f, a_mps2 = 0.0f;  ///< the corrected state after this tick
   float residual_m = 0.0f;  ///< y - predicted y
   float bound_m = 0.0f;     ///< model-error bound of the residual (without the noise floor)
+  float fast_p_m = 0.0f;        ///< the fast channel's corrected position
+  float fast_residual_m = 0.0f; ///< y - the fast channel's predicted y
+  float fast_bound_m = 0.0f;    ///< its bound
   float travel_m = 0.0f;    ///< the model's travel this tick, metres (signed)
 };
 
@@ -156,10 +174,14 @@ struct ModelTick {
 struct MotionModel {
   float p_m = 0.0f, v_mps = 0.0f, a_mps2 = 0.0f;  ///< position (corrected), velocity, acceleration
   float bound_m = 0.0f;                            ///< model-error bound of the residual
+  float fast_p_m = 0.0f;      ///< the fast channel's position
+  float fast_bound_m = 0.0f;  ///< the fast channel's bound
 
   /// At rest at y_m, nothing pending (the valve was not driven).
   constexpr void reset(float y_m) {
     p_m = y_m;
+    fast_p_m = y_m;
+    fast_bound_m = 0.0f;
     v_mps = 0.0f;
     a_mps2 = 0.0f;
     bound_m = 0.0f;
@@ -176,8 +198,12 @@ struct MotionModel {
     t.p_m = predicted_m + kModelCorrection * t.residual_m;
     t.travel_m = dp;
     const float dv = t.v_mps - v_mps;
-    t.bound_m = (1.0f - kModelCorrection) * bound_m + c.gain_error * __builtin_fabsf(dp) +
-                c.lag_error_s * __builtin_fabsf(dv);
+    const float grow_m = c.gain_error * __builtin_fabsf(dp) + c.lag_error_s * __builtin_fabsf(dv);
+    t.bound_m = (1.0f - kModelCorrection) * bound_m + grow_m;
+    const float fast_predicted_m = fast_p_m + dp;
+    t.fast_residual_m = y_m - fast_predicted_m;
+    t.fast_p_m = fast_predicted_m + kFastCorrection * t.fast_residual_m;
+    t.fast_bound_m = (1.0f - kFastCorrection) * fast_bound_m + kFastBoundScale * grow_m;
     return t;
   }
 
@@ -187,6 +213,8 @@ struct MotionModel {
     v_mps = t.v_mps;
     a_mps2 = t.a_mps2;
     bound_m = t.bound_m;
+    fast_p_m = t.fast_p_m;
+    fast_bound_m = t.fast_bound_m;
   }
 };
 

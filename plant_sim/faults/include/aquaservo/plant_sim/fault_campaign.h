@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <ostream>
+#include <string>
 #include <vector>
 
 #include "aquaservo/plant_sim/fault_spec.h"
@@ -65,6 +66,10 @@ const char* fault_code_name(std::uint8_t code);
 /// One line for a supervised run: every fault taken (tick, code) and the
 /// state at the end.
 void print_supervision(std::ostream& out, const Trace& trace);
+
+/// The same as a JSON object: {"faults": [{"tick", "code", "name"}, ...],
+/// "final_state": "ACTIVE"} (aquasim run --json, key "supervisor").
+std::string supervision_json(const Trace& trace);
 
 /// The default monitors for a sensor of noise std dev noise_m behind the
 /// controller configuration controller: the innovation scale of its
