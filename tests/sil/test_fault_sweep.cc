@@ -15,22 +15,24 @@
 using namespace aquaservo;
 
 int main() {
-  // SWEEP_DEBUG=1: each failing run of the sample, for diagnosis.
+  // SWEEP_DEBUG=N: each failing run of seeds 1..N, for diagnosis.
   if (std::getenv("SWEEP_DEBUG") != nullptr) {
-    for (std::uint64_t seed = 1; seed <= 500; ++seed) {
+    const std::uint64_t last = std::strtoull(std::getenv("SWEEP_DEBUG"), nullptr, 10);
+    for (std::uint64_t seed = 1; seed <= last; ++seed) {
       const plant_sim::FaultSweepRun r = plant_sim::fault_sweep_run(seed);
       const plant_sim::RunSpec spec = plant_sim::fault_sweep_spec(seed);
       const bool bad = (r.detect_tick < 0 && r.observable) || r.latency_ticks > plant_sim::sweep_latency_bound(r.kind) ||
                        r.early || !r.inside_stroke;
       if (!bad) continue;
       std::printf("seed %llu %s estimator %d gain %d setpoint %d %.4f -> %.4f t %.3f param %.5f noise %.1e: "
-                  "detect %lld code %d observable +%lld latency %lld\n",
+                  "detect %lld code %d observable +%lld latency %lld early %d\n",
                   static_cast<unsigned long long>(seed), std::string(plant_sim::fault_name(r.kind)).c_str(),
                   static_cast<int>(spec.controller.estimator), static_cast<int>(spec.controller.observer_gain),
                   static_cast<int>(spec.setpoint.kind), spec.setpoint.start_m, spec.setpoint.target_m,
                   spec.faults[0].t_s, spec.faults[0].param, spec.converters.noise_std_m,
                   static_cast<long long>(r.detect_tick), r.fault_code,
-                  static_cast<long long>(r.observable_tick - r.inject_tick), static_cast<long long>(r.latency_ticks));
+                  static_cast<long long>(r.observable_tick - r.inject_tick), static_cast<long long>(r.latency_ticks),
+                  r.early_code);
     }
   }
   const plant_sim::FaultSweepSummary s = plant_sim::run_fault_sweep(1, 500, {});

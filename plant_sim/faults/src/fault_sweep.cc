@@ -3,6 +3,7 @@
 #include "aquaservo/core/gains.h"
 #include "aquaservo/plant_sim/noise.h"
 #include "aquaservo/plant_sim/sil_run.h"
+#include "aquaservo/supervisor/fault_code.h"
 
 namespace aquaservo::plant_sim {
 
@@ -53,18 +54,19 @@ RunSpec fault_sweep_spec(std::uint64_t seed) {
     default: spec.controller.estimator = core::Estimator::kMeasured; break;
   }
   const FaultKind kind = kSweepKinds[pick(4)];
-  // Where: within 2 mm of the retracted or the extended end stop (the
-  // soft limit and 2 mm more inside), or anywhere in mid-stroke; the axis
-  // moves toward the near end.
+  // Where: within 2 mm of the retracted or the extended soft limit (0.5 to
+  // 2 mm inside it: 2.5 to 4 mm from the end stop; a setpoint on the soft
+  // limit itself lets noise touch it, a stroke fault), or anywhere in
+  // mid-stroke; the axis moves toward the near end.
   const int region = pick(3);
   double target_m = 0.0, dir = 1.0;
   if (region == 0) {
-    target_m = kSoftMinM + 0.002 * draw.uniform();
+    target_m = kSoftMinM + 0.0005 + 0.0015 * draw.uniform();
     dir = -1.0;
   } else if (region == 1) {
-    target_m = kSoftMaxM - 0.002 * draw.uniform();
+    target_m = kSoftMaxM - 0.0005 - 0.0015 * draw.uniform();
   } else {
-    target_m = 0.05 + 0.4 * draw.uniform();
+    target_m = 0.07 + 0.36 * draw.uniform();  // a 60 mm move from either side stays inside
     dir = draw.uniform() < 0.5 ? -1.0 : 1.0;
   }
   // How: at rest on the target, a short step (up to 1.5 mm, inside the
@@ -107,6 +109,18 @@ FaultSweepRun fault_sweep_run(std::uint64_t seed) {
   r.early = o.early_alarm;
   r.inside_stroke = o.inside_stroke;
   r.fault_code = o.fault_code;
+  // A stroke fault taken after the true piston passed a soft limit is no
+  // false alarm (the differentiator's overshoot at the end of a move into
+  // a soft limit): the axis did leave the permitted range.
+  bool beyond_soft = false;
+  for (std::size_t k = 0; k < t.rows.size() && static_cast<std::int64_t>(k) < o.inject_tick; ++k) {
+    if (t.rows[k].x[0] < kSoftMinM || t.rows[k].x[0] > kSoftMaxM) beyond_soft = true;
+    if (t.rows[k].fault_taken != 0 && r.early_code == 0) r.early_code = t.rows[k].fault_taken;
+  }
+  if (r.early && r.early_code == static_cast<std::uint8_t>(supervisor::FaultCode::kStrokeLimit) && beyond_soft) {
+    r.early = false;
+    r.stroke_before = true;
+  }
   for (const TraceRow& row : t.rows) {
     const double d = row.x[0] < kEndM - row.x[0] ? row.x[0] : kEndM - row.x[0];
     if (d < r.closest_to_end_m) r.closest_to_end_m = d;
@@ -150,7 +164,9 @@ FaultSweepSummary run_fault_sweep(std::uint64_t first, std::uint64_t n,
     bool bad = r.early || !r.inside_stroke;
     if (r.early) ++s.early;
     if (!r.inside_stroke) ++s.outside;
-    if (r.detect_tick < 0) {
+    if (r.stroke_before) {
+      ++s.stroke_before;
+    } else if (r.detect_tick < 0) {
       if (r.observable) {
         ++s.missed;
         bad = true;

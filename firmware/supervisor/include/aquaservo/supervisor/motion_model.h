@@ -24,13 +24,12 @@
 namespace aquaservo::supervisor {
 
 /// Correction gain of the model's position per tick: the residual decays
-/// by (1 - kModelCorrection) a tick (20-tick memory). A jammed piston
-/// under a command of u leaves a residual of Kqa u Ts / 0.05, past its
-/// bound (35 % of it) and the 85 um floor from 0.65 V on (a longer memory
-/// raised false alarms on the fault-free sweep's plant spread); the fast
-/// channel below keeps offsets visible during moves (docs/supervisor.md,
+/// by (1 - kModelCorrection) a tick (50-tick memory). A jammed piston
+/// under a command of u leaves a residual of Kqa u Ts / 0.02, past its
+/// bound (half of it) and the 85 um floor from 0.34 V on; the fast channel
+/// below keeps offsets visible during moves (docs/supervisor.md,
 /// "Supervision observer").
-inline constexpr float kModelCorrection = 0.05f;
+inline constexpr float kModelCorrection = 0.02f;
 
 /// Correction gain of the second, fast position channel: 0.3 a tick. Its
 /// bound forgets the model's gain error within a few ticks, so a 0.5 mm

@@ -33,6 +33,8 @@ struct FaultSweepRun {
   std::int64_t latency_ticks = -1;   ///< detect - observable, 0 if before (-1: not detected)
   std::uint8_t fault_code = 0;       ///< supervisor::FaultCode taken
   bool early = false;                ///< a fault taken before the injection
+  std::uint8_t early_code = 0;       ///< its supervisor::FaultCode
+  bool stroke_before = false;        ///< a stroke fault before the injection, the true piston past a soft limit (not a false alarm)
   bool inside_stroke = true;         ///< the true piston stayed in [0, 0.5] m
   double closest_to_end_m = 1.0;     ///< smallest distance of the true piston to an end stop
 };
@@ -48,6 +50,7 @@ struct FaultSweepSummary {
   std::uint64_t late = 0;         ///< detected beyond its bound
   std::uint64_t outside = 0;      ///< the true piston left [0, 0.5] m
   std::uint64_t early = 0;        ///< a fault taken before the injection (false alarm)
+  std::uint64_t stroke_before = 0;  ///< a true soft-limit overrun before the injection (FaultSweepRun::stroke_before)
   std::uint64_t first_bad_seed = 0;       ///< seed of the first failing run (0: none)
   std::int64_t worst_latency[kFaultKindCount] = {};  ///< per kind, ticks
   double closest_to_end_m = 1.0;  ///< smallest distance of the true piston to an end stop
