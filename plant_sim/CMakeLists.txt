@@ -38,7 +38,7 @@ target_link_libraries(aquaservo_paramfile PUBLIC aquaservo_params aquaservo_cli)
 # evaluation), so it is built here though it lives with the report code.
 add_library(aquaservo_sim STATIC sil/src/sil_run.cc sil/src/plant_factory.cc setpoint/src/setpoint.cc
             faults/src/fault_campaign.cc report/src/run_metrics.cc report/src/run_metrics_report.cc
-            faults/src/fault_sweep.cc)
+            faults/src/fault_sweep.cc faults/src/alarm_grid.cc)
 target_include_directories(aquaservo_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sil/include
                            ${CMAKE_CURRENT_SOURCE_DIR}/setpoint/include)
 target_link_libraries(aquaservo_sim PUBLIC aquaservo_motion)

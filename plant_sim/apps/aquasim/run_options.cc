@@ -239,17 +239,15 @@ bool parse_run_options(int argc, char** argv, RunOptions& o) {
   if (o.spec.supervised) {
     // The supervisor is told the run's sensor noise (the residual test's
     // floor); what it cannot tell a 0.5 mm offset from is refused here.
-    const double q_m = plant_sim::design_resolution_m(o.spec.converters);
-    const double n_m = plant_sim::design_noise_std_m(o.spec.converters);
-    const double noise_m = std::sqrt(n_m * n_m + q_m * q_m / 12.0);
+    const double noise_m = plant_sim::declared_noise_m(o.spec.converters);
     const double kalman_m = c.observer_gain == core::ObserverGain::kKalman && c.estimator == core::Estimator::kObserver
                                 ? static_cast<double>(c.design_noise_std_m) : 0.0;
     const double most_m = supervisor::SupervisorLimits::kMaxSupervisedNoiseM;
     if (noise_m > most_m || kalman_m > most_m)
       throw cli::UsageError(std::string("--supervise/--fault: ") +
                             (noise_m > most_m ? "the sensor's noise and resolution (" + cli::shortest(noise_m) + " m std)"
-                                              : "the Kalman design's noise " + cli::shortest(kalman_m)) +
-                            " m cannot be supervised: above " + cli::shortest(most_m) +
+                                              : "the Kalman design's noise (" + cli::shortest(kalman_m) + " m std)") +
+                            " cannot be supervised: above " + cli::shortest(most_m) +
                             " m the residual test cannot tell a 0.5 mm offset from noise (docs/supervisor.md)");
     o.spec.supervisor = plant_sim::supervisor_config_for(c, o.spec.converters);
   }

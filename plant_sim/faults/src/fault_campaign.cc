@@ -90,13 +90,21 @@ supervisor::SupervisorConfig supervisor_config_for(const core::ControllerConfig&
   return c;
 }
 
+double declared_noise_m(const ConverterOptions& sensor) {
+  // The sensor's noise with its resolution's quantisation (q / sqrt(12)).
+  // An analog input without converter noise moves in whole conversions,
+  // however many are summed; with at least half an LSB of converter noise
+  // the sum is dithered and its step is q / sqrt(conversions).
+  double q_m = design_resolution_m(sensor);
+  const double n_m = design_noise_std_m(sensor);
+  if (sensor.sensor == PositionSensor::kAnalog && sensor.adc_noise_lsb >= 0.5)
+    q_m /= std::sqrt(static_cast<double>(sensor.oversampling));
+  return std::sqrt(n_m * n_m + q_m * q_m / 12.0);
+}
+
 supervisor::SupervisorConfig supervisor_config_for(const core::ControllerConfig& controller,
                                                    const ConverterOptions& sensor) {
-  // The noise the supervisor is told: the sensor's noise with its
-  // resolution's quantisation (q / sqrt(12)); an analog input without
-  // converter noise moves in whole conversions, however many are summed.
-  const double q_m = design_resolution_m(sensor), n_m = design_noise_std_m(sensor);
-  return supervisor_config_for(controller, std::sqrt(n_m * n_m + q_m * q_m / 12.0));
+  return supervisor_config_for(controller, declared_noise_m(sensor));
 }
 
 RunSpec campaign_spec(FaultKind k, Scenario s, double t_s) {
@@ -216,6 +224,11 @@ void write_campaign_json(std::ostream& out, const std::vector<FaultOutcome>& r) 
   out << "  ]\n}\n";
 }
 
+int draw_index(GaussianNoise& draw, int n) {
+  const int i = static_cast<int>(draw.uniform() * n);
+  return i < n ? i : n - 1;
+}
+
 RunSpec false_alarm_spec(std::uint64_t seed) {
   GaussianNoise draw(seed);
   RunSpec spec{};
@@ -234,10 +247,25 @@ RunSpec false_alarm_spec(std::uint64_t seed) {
 
 FalseAlarmSummary run_false_alarm_sweep(std::uint64_t first, std::uint64_t n,
                                         const std::function<void(std::uint64_t)>& progress) {
+  return run_false_alarm_sweep(first, n, progress, false_alarm_spec);
+}
+
+FalseAlarmSummary run_false_alarm_sweep(std::uint64_t first, std::uint64_t n,
+                                        const std::function<void(std::uint64_t)>& progress,
+                                        const std::function<RunSpec(std::uint64_t)>& spec_of) {
   FalseAlarmSummary s{};
   for (std::uint64_t i = 0; i < n; ++i) {
     const std::uint64_t seed = first + i;
-    const Trace t = run_sil(false_alarm_spec(seed));
+    const RunSpec spec = spec_of(seed);
+    // What the host refuses before the run (aquasim run: the declared
+    // noise beyond what can be supervised) is no false alarm: counted apart.
+    if (supervisor::validate(spec.supervisor).error != supervisor::SupervisorConfigError::kOk) {
+      ++s.refused;
+      ++s.runs;
+      if (progress) progress(i);
+      continue;
+    }
+    const Trace t = run_sil(spec);
     for (const TraceRow& r : t.rows) {
       if (r.fault_taken == 0) continue;
       if (s.alarms == 0) {

@@ -34,10 +34,7 @@ std::int64_t sweep_latency_bound(FaultKind k) { return k == FaultKind::kLoadJam 
 
 RunSpec fault_sweep_spec(std::uint64_t seed) {
   GaussianNoise draw(seed * 7919u + 17u);
-  const auto pick = [&draw](int n) {
-    const int i = static_cast<int>(draw.uniform() * n);
-    return i < n ? i : n - 1;
-  };
+  const auto pick = [&draw](int n) { return draw_index(draw, n); };
   RunSpec spec{};
   spec.supervised = true;
   spec.fault_seed = seed;

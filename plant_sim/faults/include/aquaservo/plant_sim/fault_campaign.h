@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "aquaservo/plant_sim/fault_spec.h"
+#include "aquaservo/plant_sim/noise.h"
 #include "aquaservo/plant_sim/scenario.h"
 #include "aquaservo/plant_sim/trace.h"
 #include "aquaservo/supervisor/monitor_config.h"
@@ -77,8 +78,13 @@ std::string supervision_json(const Trace& trace);
 /// for noise_m), with the model-error floor.
 supervisor::SupervisorConfig supervisor_config_for(const core::ControllerConfig& controller, double noise_m);
 
-/// The same for the run's sensor: its noise (design_noise_std_m) with its
-/// resolution's quantisation, declared to the supervisor.
+/// The noise std dev a run's sensor is declared to the supervisor with,
+/// metres: its noise (design_noise_std_m) with its resolution's
+/// quantisation q / sqrt(12) (the analog input's q divided by
+/// sqrt(conversions) when its converter noise dithers the sum).
+double declared_noise_m(const ConverterOptions& sensor);
+
+/// The same for the run's sensor: declared_noise_m() declared to the supervisor.
 supervisor::SupervisorConfig supervisor_config_for(const core::ControllerConfig& controller,
                                                    const ConverterOptions& sensor);
 
@@ -106,10 +112,19 @@ struct FalseAlarmSummary {
   std::uint64_t alarms = 0;        ///< runs that took any fault
   std::uint64_t first_alarm_seed = 0;  ///< seed of the first run with an alarm
   std::uint8_t first_alarm_code = 0;   ///< its fault code
+  std::uint64_t refused = 0;           ///< runs refused before the run (the configuration cannot be supervised)
 };
 
 /// Runs seeds [first, first + n); progress(i) after each run (may be empty).
 FalseAlarmSummary run_false_alarm_sweep(std::uint64_t first, std::uint64_t n,
                                         const std::function<void(std::uint64_t)>& progress);
+
+/// The same over the runs spec_of(seed) draws (alarm_grid.h).
+FalseAlarmSummary run_false_alarm_sweep(std::uint64_t first, std::uint64_t n,
+                                        const std::function<void(std::uint64_t)>& progress,
+                                        const std::function<RunSpec(std::uint64_t)>& spec_of);
+
+/// An index 0..n-1 drawn uniformly from draw (the sweeps' choices).
+int draw_index(GaussianNoise& draw, int n);
 
 }  // namespace aquaservo::plant_sim
