@@ -149,8 +149,8 @@ void state_machine_sequence(const plant_sim::PilLink& link) {
 }
 
 // Mask of fault codes.
-constexpr std::uint32_t any_of(F a, F b = F::kNone, F c = F::kNone) {
-  return (supervisor::fault_bit(a) | supervisor::fault_bit(b) | supervisor::fault_bit(c)) &
+constexpr std::uint32_t any_of(F a, F b = F::kNone, F c = F::kNone, F d = F::kNone) {
+  return (supervisor::fault_bit(a) | supervisor::fault_bit(b) | supervisor::fault_bit(c) | supervisor::fault_bit(d)) &
          ~supervisor::fault_bit(F::kNone);
 }
 
@@ -234,7 +234,7 @@ int main(int argc, char** argv) {
       {FaultKind::kOffset, sh, 0.03, 0.04, any_of(F::kInnovation), 0, 20, S::kFaultDisabled},
       {FaultKind::kValveStuck, sh, 0.02, 0.03, any_of(F::kDacReadback), 0, 5, S::kFaultDisabled},
       {FaultKind::kValveSign, sh, 0.01, 0.05, any_of(F::kValveDirection), 0, 20, S::kFaultDisabled},
-      {FaultKind::kLoadJam, lg, 0.01, 0.06, any_of(F::kInnovation, F::kFollowingError, F::kValveDirection), 0, 100, S::kFaultDisabled},
+      {FaultKind::kLoadJam, lg, 0.01, 0.06, any_of(F::kInnovation, F::kFollowingError, F::kValveDirection, F::kSensorFrozen), 0, 100, S::kFaultDisabled},
       {FaultKind::kLinkLoss, lg, 0.02, 0.075, any_of(F::kLinkTimeout), 49, 50, S::kFaultHold},
       {FaultKind::kNoiseBurst, sh, 0.02, 0.03, any_of(F::kInnovation, F::kValveDirection), 0, 20, S::kFaultDisabled},
   };

@@ -148,7 +148,7 @@ class Monitors {
     tube_m_ = y;
     last_code_ = in.position_code;
     direction_run_ = 0;
-    motion_.reset(y);
+    motion_.coast(model_, y);
     undriven_setpoint_m = y;  // the supervisor's setpoint of an undriven axis
     return true;
   }
@@ -172,9 +172,10 @@ class Monitors {
   constexpr void commit(float setpoint_m, const TickInputs& in, bool drive) {
     setpoint_m_ = setpoint_m;
     if (!drive) tube_m_ = in.position_m;
-    // The supervision observer starts at rest where the axis is on every
-    // tick that was not driven before (the valve was closed).
-    if (!drive || !drove_) motion_.reset(in.position_m);
+    // The supervision observer starts where the axis is on every tick that
+    // was not driven before (the valve was closed), its column ringing
+    // down meanwhile.
+    if (!drive || !drove_) motion_.coast(model_, in.position_m);
     last_code_ = in.position_code;
     have_code_ = in.position_input == PositionInput::kValid;
     drove_ = drive;

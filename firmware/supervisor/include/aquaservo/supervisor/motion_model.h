@@ -176,14 +176,19 @@ struct MotionModel {
   float fast_p_m = 0.0f;      ///< the fast channel's position
   float fast_bound_m = 0.0f;  ///< the fast channel's bound
 
-  /// At rest at y_m, nothing pending (the valve was not driven).
-  constexpr void reset(float y_m) {
+  /// A tick with the valve closed: the position is where the reading is
+  /// (nothing to check it against), the velocity and acceleration ring
+  /// down as the model's column does with no command. So after a fault
+  /// reaction the model does not take a piston that still coasts for one
+  /// at rest when the valve is driven again.
+  constexpr void coast(const PlantModel& c, float y_m) {
+    const float v = c.v_v * v_mps + c.v_a * a_mps2;
+    a_mps2 = c.a_v * v_mps + c.a_a * a_mps2;
+    v_mps = v;
     p_m = y_m;
     fast_p_m = y_m;
-    fast_bound_m = 0.0f;
-    v_mps = 0.0f;
-    a_mps2 = 0.0f;
     bound_m = 0.0f;
+    fast_bound_m = 0.0f;
   }
 
   /// The tick after command u_v was held for one period, measured y_m.
