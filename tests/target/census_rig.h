@@ -97,6 +97,8 @@ struct Rig {
   Lcg noise{CENSUS_SEED};
   core::Controller<float> controller{kControllerCfg, kGains};
   Supervisor sup{supervisor_cfg(), {kAdc.metres_per_count, kPeriodStamps}};
+  // The supervision observer's model, as the loop's configure() hands it over (issue 16).
+  bool model_set = (sup.set_model(supervisor::plant_model(kGains, 0.0)), true);
   TickInputs in{};
   bool configured = false;
   // The master: control word, heartbeat, setpoint sent this tick.

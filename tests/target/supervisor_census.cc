@@ -135,7 +135,9 @@ void step_scenario(Rig& r, const char* name, float target_m, std::uint32_t n) {
 void fault_scenario(Rig& r, const char* name, bool Inject::*what, FaultCode code, std::uint32_t hold_ticks) {
   start(r);
   r.inject.*what = true;
-  if (what == &Inject::valve_reversed) {
+  // A reversed valve and (since the supervision observer, issue 16) a
+  // stuck sensor show once the valve commands motion: a move.
+  if (what == &Inject::valve_reversed || what == &Inject::stuck) {
     r.setpoint_m = 0.30f;
     r.send_setpoint = true;
   }
@@ -200,7 +202,8 @@ int main() {
   fault_scenario(r, "dac_readback", &Inject::dac_mismatch, FaultCode::kDacReadback, 20);
   fault_scenario(r, "overrun", &Inject::overrun, FaultCode::kOverrun, 1);
   fault_scenario(r, "link_loss", &Inject::link_lost, FaultCode::kLinkTimeout, 80);
-  fault_scenario(r, "valve_reversed", &Inject::valve_reversed, FaultCode::kValveDirection, 200);
+  // Since issue 16 the supervision observer's residual sees the reversal first.
+  fault_scenario(r, "valve_reversed", &Inject::valve_reversed, FaultCode::kInnovation, 200);
   fault_scenario(r, "sensor_stuck", &Inject::stuck, FaultCode::kSensorFrozen, 40);
   semi::put("end\n");
   semi::exit();
