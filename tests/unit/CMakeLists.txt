@@ -47,3 +47,5 @@ aquaservo_add_test(test_frame_sequence LABELS unit SOURCES test_frame_sequence.c
 aquaservo_add_test(test_valve_test LABELS unit SOURCES test_valve_test.cc LIBS aquaservo_app aquaservo_plant)
 aquaservo_add_test(test_null_offset LABELS unit SOURCES test_null_offset.cc LIBS aquaservo_app aquaservo_plant)
 aquaservo_add_test(test_jog LABELS unit SOURCES test_jog.cc LIBS aquaservo_app aquaservo_plant)
+# FAULT_HOLD stays supervised; the supervision observer's residual (issue 16).
+aquaservo_add_test(test_supervisor_hold LABELS unit SOURCES test_supervisor_hold.cc LIBS aquaservo_supervisor)

@@ -274,12 +274,25 @@ void finish_run_options(RunOptions& o) {
   // normalises by the filter's own S (docs/supervisor.md), as the loop does
   // on the target; the pole-placement default stays as it was. With
   // --params the loop runs the set's estimator and observer (params::apply),
-  // not --observer's, so the monitor is configured for the set's.
+  // not --observer's, so the monitors are configured for the set's.
   check_arithmetic(o);
   const core::ControllerConfig run_cfg = o.spec.axis ? params::check_design(*o.spec.axis).config : c;
-  if (o.spec.supervised && run_cfg.estimator == core::Estimator::kObserver &&
-      run_cfg.observer_gain == core::ObserverGain::kKalman)
-    o.spec.supervisor = plant_sim::supervisor_config_for(run_cfg, o.spec.converters.noise_std_m);
+  if (o.spec.supervised) {
+    // The supervisor is told the run's sensor noise (the residual test's
+    // floor); what it cannot tell a 0.5 mm offset from is refused here.
+    const double noise_m = plant_sim::declared_noise_m(o.spec.converters);
+    const double kalman_m =
+        run_cfg.observer_gain == core::ObserverGain::kKalman && run_cfg.estimator == core::Estimator::kObserver
+            ? static_cast<double>(run_cfg.design_noise_std_m) : 0.0;
+    const double most_m = supervisor::SupervisorLimits::kMaxSupervisedNoiseM;
+    if (noise_m > most_m || kalman_m > most_m)
+      throw cli::UsageError(std::string("--supervise/--fault: ") +
+                            (noise_m > most_m ? "the sensor's noise and resolution (" + cli::shortest(noise_m) + " m std)"
+                                              : "the Kalman design's noise (" + cli::shortest(kalman_m) + " m std)") +
+                            " cannot be supervised: above " + cli::shortest(most_m) +
+                            " m the residual test cannot tell a 0.5 mm offset from noise (docs/supervisor.md)");
+    o.spec.supervisor = plant_sim::supervisor_config_for(run_cfg, o.spec.converters);
+  }
   // The supervisor watches the set's stroke and soft limits (SIL and PIL).
   o.spec.supervisor = plant_sim::supervisor_of(o.spec);
 }

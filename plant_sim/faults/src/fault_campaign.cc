@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <string>
 
 #include "aquaservo/plant_sim/noise.h"
 #include "aquaservo/plant_sim/sil_run.h"
@@ -17,6 +18,10 @@ namespace {
 // monitors can see: 5x the +-0.4 V the loop commands at rest with the
 // campaign's 2 um sensor noise.
 constexpr double kObservableCommandV = 2.0;
+
+// Travel of the true piston after which a fault has had an effect (a
+// stuck reading that far wrong), metres.
+constexpr double kObservableTravelM = 1.0e-4;
 
 const char* scenario_name(Scenario s) { return s == Scenario::kShort ? "short" : "long"; }
 
@@ -47,6 +52,20 @@ void print_supervision(std::ostream& out, const Trace& trace) {
       << device_state_name(trace.rows.empty() ? 0 : trace.rows.back().state) << "\n";
 }
 
+std::string supervision_json(const Trace& trace) {
+  std::string j = "{\"faults\": [";
+  int taken = 0;
+  for (std::size_t k = 0; k < trace.rows.size(); ++k) {
+    const std::uint8_t c = trace.rows[k].fault_taken;
+    if (c == 0) continue;
+    j += std::string(taken++ ? ", " : "") + "{\"tick\": " + std::to_string(k) + ", \"code\": " + std::to_string(c) +
+         ", \"name\": \"" + fault_code_name(c) + "\"}";
+  }
+  j += "], \"final_state\": \"";
+  j += device_state_name(trace.rows.empty() ? 0 : trace.rows.back().state);
+  return j + "\"}";
+}
+
 const char* device_state_name(std::uint8_t s) {
   switch (static_cast<supervisor::DeviceState>(s)) {
     case supervisor::DeviceState::kInit: return "INIT";
@@ -62,11 +81,30 @@ const char* device_state_name(std::uint8_t s) {
 
 supervisor::SupervisorConfig supervisor_config_for(const core::ControllerConfig& controller, double noise_m) {
   supervisor::SupervisorConfig c = supervisor::default_config();
-  c.sensor_noise_m = static_cast<float>(noise_m);
+  // The declared noise: the run's, never below the default assumption.
+  c.sensor_noise_m = static_cast<float>(noise_m) > supervisor::kDeclaredNoiseM ? static_cast<float>(noise_m)
+                                                                             : supervisor::kDeclaredNoiseM;
   c.innovation_sigma_m = static_cast<float>(
       supervisor::innovation_sigma_for(controller, noise_m, supervisor::kInnovationModelFloorM,
                                        supervisor::kKalmanInnovationModelFloorM));
   return c;
+}
+
+double declared_noise_m(const ConverterOptions& sensor) {
+  // The sensor's noise with its resolution's quantisation (q / sqrt(12)).
+  // An analog input without converter noise moves in whole conversions,
+  // however many are summed; with at least half an LSB of converter noise
+  // the sum is dithered and its step is q / sqrt(conversions).
+  double q_m = design_resolution_m(sensor);
+  const double n_m = design_noise_std_m(sensor);
+  if (sensor.sensor == PositionSensor::kAnalog && sensor.adc_noise_lsb >= 0.5)
+    q_m /= std::sqrt(static_cast<double>(sensor.oversampling));
+  return std::sqrt(n_m * n_m + q_m * q_m / 12.0);
+}
+
+supervisor::SupervisorConfig supervisor_config_for(const core::ControllerConfig& controller,
+                                                   const ConverterOptions& sensor) {
+  return supervisor_config_for(controller, declared_noise_m(sensor));
 }
 
 RunSpec campaign_spec(FaultKind k, Scenario s, double t_s) {
@@ -104,13 +142,17 @@ FaultOutcome evaluate_fault_run(const RunSpec& spec, const Trace& trace) {
     std::int64_t k = o.inject_tick;
     while (k < static_cast<std::int64_t>(rows.size()) && at(k).valve_code == frozen) ++k;
     o.observable_tick = k;
-  } else if (f.kind == FaultKind::kLoadJam || f.kind == FaultKind::kValveSign) {
-    // A jam, or a reversed valve, changes nothing while the loop asks the
-    // valve for (almost) nothing: observable from the first tick the
-    // command reaches kObservableCommandV (the step itself, the return
-    // move, or a noise-driven oscillation that has grown).
+  } else if (f.kind == FaultKind::kLoadJam || f.kind == FaultKind::kValveSign || f.kind == FaultKind::kStuck) {
+    // A jam, a reversed valve or a frozen reading changes nothing while
+    // the loop asks the valve for (almost) nothing: observable from the
+    // first tick the command reaches kObservableCommandV (the step itself,
+    // the return move, or a noise-driven oscillation that has grown) or
+    // the true piston has moved kObservableTravelM since the injection
+    // (a reversed valve's runaway, a stuck reading now that far wrong).
     std::int64_t k = o.inject_tick;
-    while (k < static_cast<std::int64_t>(rows.size()) && std::fabs(at(k).u_v) < kObservableCommandV) ++k;
+    while (k < static_cast<std::int64_t>(rows.size()) && std::fabs(at(k).u_v) < kObservableCommandV &&
+           std::fabs(at(k).x[0] - x_inject) < kObservableTravelM)
+      ++k;
     o.observable_tick = k;
   }
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -182,6 +224,11 @@ void write_campaign_json(std::ostream& out, const std::vector<FaultOutcome>& r) 
   out << "  ]\n}\n";
 }
 
+int draw_index(GaussianNoise& draw, int n) {
+  const int i = static_cast<int>(draw.uniform() * n);
+  return i < n ? i : n - 1;
+}
+
 RunSpec false_alarm_spec(std::uint64_t seed) {
   GaussianNoise draw(seed);
   RunSpec spec{};
@@ -200,10 +247,25 @@ RunSpec false_alarm_spec(std::uint64_t seed) {
 
 FalseAlarmSummary run_false_alarm_sweep(std::uint64_t first, std::uint64_t n,
                                         const std::function<void(std::uint64_t)>& progress) {
+  return run_false_alarm_sweep(first, n, progress, false_alarm_spec);
+}
+
+FalseAlarmSummary run_false_alarm_sweep(std::uint64_t first, std::uint64_t n,
+                                        const std::function<void(std::uint64_t)>& progress,
+                                        const std::function<RunSpec(std::uint64_t)>& spec_of) {
   FalseAlarmSummary s{};
   for (std::uint64_t i = 0; i < n; ++i) {
     const std::uint64_t seed = first + i;
-    const Trace t = run_sil(false_alarm_spec(seed));
+    const RunSpec spec = spec_of(seed);
+    // What the host refuses before the run (aquasim run: the declared
+    // noise beyond what can be supervised) is no false alarm: counted apart.
+    if (supervisor::validate(spec.supervisor).error != supervisor::SupervisorConfigError::kOk) {
+      ++s.refused;
+      ++s.runs;
+      if (progress) progress(i);
+      continue;
+    }
+    const Trace t = run_sil(spec);
     for (const TraceRow& r : t.rows) {
       if (r.fault_taken == 0) continue;
       if (s.alarms == 0) {
