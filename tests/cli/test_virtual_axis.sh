@@ -80,7 +80,7 @@ echo "move 0.25 -> 0.31 m at --speed 10: position $pos m"
 echo valve-sign >>"$tmp/ctl"
 until_true grep -q 'valve-sign injected at tick' "$tmp/b.err" || fail "control file line not taken"
 out=$("$sim" board enable wait 0.2 move 0.28 wait 0.3 faults --serial "$pty" 2>&1) || fail "fault run: $out"
-grep -q 'valve-direction at .* reaction FAULT_DISABLED' <<<"$out" || fail "reversed valve not caught: $out"
+grep -qE '(valve-direction|innovation) at .* reaction FAULT_DISABLED' <<<"$out" || fail "reversed valve not caught: $out"
 out=$("$sim" board disable reset wait 0.1 status --serial "$pty" 2>&1) || fail "reset: $out"
 grep -q '^status: state DISABLED' <<<"$out" || fail "reset did not reach DISABLED: $out"
 stop b

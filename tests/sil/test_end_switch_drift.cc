@@ -50,7 +50,12 @@ DriftRun run(double r_m, double drift_mps, double seconds, bool switches) {
     const double x = plant.position_m();
     out.x_min_m = std::fmin(out.x_min_m, x);
     out.x_max_m = std::fmax(out.x_max_m, x);
-    const double reading = x - drift_mps * static_cast<double>(k) * core::kControlPeriodS;
+    // A +-1 um deterministic dither: a real sensor's code moves every tick.
+    // (Noise-free, the loop holds the drifting reading on one code while
+    // the valve drives: that is the frozen-sensor monitor's case, which
+    // the supervision observer then catches before a switch, issue 16.)
+    const double dither_m = 1.0e-6 * (static_cast<double>((k * 7919) % 11) - 5.0) / 5.0;
+    const double reading = x - drift_mps * static_cast<double>(k) * core::kControlPeriodS + dither_m;
     backend.override_next_sample(
         {static_cast<std::int32_t>(std::llround((reading - adc.offset_m) / adc.metres_per_count)), 0.0f, 0.0f,
          true});

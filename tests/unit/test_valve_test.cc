@@ -192,7 +192,11 @@ void reversed(bool direction_monitor) {
     CHECK(protocol::decode(r.request(protocol::encode(protocol::FaultDetailRead{0})), d));
     CHECK(d.size == 1 && d.code == static_cast<std::uint8_t>(supervisor::FaultCode::kValveDirection));
     CHECK(d.position_known);
-    CHECK_NEAR(static_cast<double>(d.position_m), kStartM - 1.0e-4, 5.0e-5);
+    // Where it tripped: past the monitor's 0.1 mm the wrong way, inside the
+    // travel limit (the model-velocity run of the supervision observer,
+    // issue 16, trips a few ticks after the raw 0.1 mm).
+    CHECK(static_cast<double>(d.position_m) < kStartM - 1.0e-4);
+    CHECK(static_cast<double>(d.position_m) > kStartM - static_cast<double>(c.travel_limit_m));
     CHECK(d.value > 1.0e-4f && d.threshold == 1.0e-4f && d.monitor_enabled);
     CHECK(d.reaction == static_cast<std::uint8_t>(supervisor::Reaction::kDisable));
   } else {

@@ -41,7 +41,9 @@ const char* threshold_unit(supervisor::Monitor m) {
   using M = supervisor::Monitor;
   switch (m) {
     case M::kFrozenSensor: case M::kFollowingError: case M::kStrokeLimit: case M::kValveDirection: return " m";
-    case M::kInnovation: return " (CUSUM level)";
+    // The residual against the supervision observer (issue 16): its
+    // threshold is the noise floor's factor k (k sigma + 25 um), docs/supervisor.md.
+    case M::kInnovation: return " x sigma (residual noise-floor factor)";
     case M::kValveOutput: return " counts";
     case M::kOverrun: return " x the period";
     case M::kMissedTicks: return " ticks in a row";
@@ -102,7 +104,8 @@ int faults_in_words(plant_sim::PilSession& s) {
     if (d.position_known) std::printf(", position %.6f m", static_cast<double>(d.position_m));
     else std::printf(", position not recorded");
     std::printf(", value %.6g%s, threshold %.6g%s%s, reaction %s\n", static_cast<double>(d.value),
-                threshold_unit(m), static_cast<double>(d.threshold), threshold_unit(m),
+                m == supervisor::Monitor::kInnovation ? " m (residual)" : threshold_unit(m),
+                static_cast<double>(d.threshold), threshold_unit(m),
                 d.monitor_enabled ? "" : " (monitor now off)", reaction_name(d.reaction));
   }
 }
