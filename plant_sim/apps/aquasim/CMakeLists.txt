@@ -16,3 +16,5 @@ aquaservo_add_executable(aquasim BACKEND host_sim SOURCES main.cc)
 target_link_libraries(aquasim PRIVATE aquasim_commands)
 # issue 18: aquasim family
 target_sources(aquasim_commands PRIVATE cmd_family.cc)
+# issue 19: aquasim freqresp (docs/technician.md, "Frequency response")
+target_sources(aquasim_commands PRIVATE cmd_freqresp.cc)

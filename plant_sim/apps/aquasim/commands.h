@@ -177,6 +177,9 @@ int cmd_identify(int argc, char** argv);
 /// `aquasim paper --out DIR`: every simulated figure plus the results table.
 int cmd_paper(int argc, char** argv);
 
+/// `aquasim freqresp`: the frequency response in SIL (cmd_freqresp.cc).
+int cmd_freqresp(int argc, char** argv);
+
 /// `aquasim family`: the data-sheet family's table (cmd_family.cc).
 int cmd_family(int argc, char** argv);
 

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
        {"faults", "the fault campaign: every injected fault, its detection and reaction", cmd_faults},
        {"plot", "overlay runs written by run --csv in one SVG", cmd_plot},
        {"board", "drive a board over the link: status, faults, enable/hold/disable, move", cmd_board},
-       {"virtual-axis", "the firmware against the plant simulator, as a board on a pseudo-terminal", cmd_virtual_axis}},
+       {"virtual-axis", "the firmware against the plant simulator, as a board on a pseudo-terminal", cmd_virtual_axis},
+       {"freqresp", "frequency response (closed loop y/r, plant y/u) by stepped sines in SIL, with the model", cmd_freqresp}},
       argc, argv);
 }
