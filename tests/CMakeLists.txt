@@ -70,3 +70,7 @@ add_subdirectory(target)
 add_test(NAME test_family_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_family_table.sh $<TARGET_FILE:aquasim>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_family_table PROPERTIES LABELS "sil" TIMEOUT 120)
+
+# issue 19: aquasim freqresp against the design's model (docs/technician.md)
+add_test(NAME test_freqresp COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_freqresp.sh $<TARGET_FILE:aquasim>)
+set_tests_properties(test_freqresp PROPERTIES LABELS "sil" TIMEOUT 60)
