@@ -29,3 +29,5 @@ aquaservo_add_test(test_family_runs LABELS sil SOURCES test_family_runs.cc LIBS 
 target_compile_definitions(test_family_runs PRIVATE AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")
 aquaservo_add_test(test_family_montecarlo LABELS sil SOURCES test_family_montecarlo.cc LIBS aquaservo_montecarlo aquaservo_sim aquaservo_paramfile)
 target_compile_definitions(test_family_montecarlo PRIVATE AQUASERVO_CYLINDERS_DIR="${PROJECT_SOURCE_DIR}/docs/cylinders")
+# issue 19: the frequency-response reduction and model (aquasim freqresp)
+aquaservo_add_test(test_freq_response LABELS sil SOURCES test_freq_response.cc LIBS aquaservo_sim)
