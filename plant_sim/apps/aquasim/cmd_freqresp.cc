@@ -143,11 +143,15 @@ int cmd_freqresp(int argc, char** argv) {
   if (o.f_min_hz >= o.f_max_hz) throw cli::UsageError("--f-min must be below --f-max");
   if (o.f_max_hz > 0.25 / core::kControlPeriodS)
     throw cli::UsageError("--f-max: at most a quarter of the 1 kHz tick rate, 250 Hz");
-  finish_run_options(o.run);
   const params::ParamSet set = o.run.params.resolve();
   if (o.position_m - o.amplitude_m < set.soft_min_m || o.position_m + o.amplitude_m > set.soft_max_m)
     throw cli::UsageError("--position/--amplitude: the sine leaves the soft limits [" +
                           cli::shortest(set.soft_min_m) + ", " + cli::shortest(set.soft_max_m) + "] m");
+  // The run's checks judge the sines' start, not the default scenario's.
+  o.run.sine_given = true;
+  o.run.spec.setpoint.start_m = o.position_m;
+  o.run.spec.setpoint.sine_amplitude_m = o.amplitude_m;
+  finish_run_options(o.run);
   const params::DesignCheck d = params::check_design(set, core::kControlPeriodS);
   if (d.config.estimator == core::Estimator::kMeasured)
     throw cli::UsageError("freqresp: the model covers the observer and the differentiator, not the measured estimator");
