@@ -33,3 +33,5 @@ target_compile_definitions(test_family_montecarlo PRIVATE AQUASERVO_CYLINDERS_DI
 aquaservo_add_test(test_supervision_observer LABELS sil SOURCES test_supervision_observer.cc LIBS aquaservo_sim)
 # The seeded fault sweep's sample (issue 16); aquabench faults runs 10 000.
 aquaservo_add_test(test_fault_sweep LABELS sil SOURCES test_fault_sweep.cc LIBS aquaservo_sim)
+# issue 19: the frequency-response reduction and model (aquasim freqresp)
+aquaservo_add_test(test_freq_response LABELS sil SOURCES test_freq_response.cc LIBS aquaservo_sim)
