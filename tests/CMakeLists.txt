@@ -26,6 +26,8 @@ add_subdirectory(unit)
 add_subdirectory(sil)
 add_subdirectory(contract)
 add_subdirectory(stm32f4_model)
+# Mutation testing (issue 16).
+add_subdirectory(mutation)
 
 add_test(NAME test_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:aquasim>
   ${PROJECT_SOURCE_DIR}/docs/paper)

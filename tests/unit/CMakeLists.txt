@@ -34,3 +34,9 @@ aquaservo_add_test(test_fuzz_frames LABELS fuzz SOURCES test_fuzz_frames.cc LIBS
 aquaservo_add_test(test_trace_capture LABELS unit SOURCES test_trace_capture.cc LIBS aquaservo_app)
 # Issue 16: fresh frames only (sequence numbers) and the state rules of 0x30 and 0x03.
 aquaservo_add_test(test_frame_sequence LABELS unit SOURCES test_frame_sequence.cc LIBS aquaservo_app)
+# Issue 16: the debounce's arithmetic, by hand (kills a mutation survivor, docs/mutation.md).
+aquaservo_add_test(test_debounce LABELS unit SOURCES test_debounce.cc LIBS aquaservo_supervisor)
+# Issue 16: the reset out of FAULT_HOLD (kills a mutation survivor, docs/mutation.md).
+aquaservo_add_test(test_fault_hold_reset LABELS unit SOURCES test_fault_hold_reset.cc LIBS aquaservo_supervisor)
+# Issue 16: the control law term by term on a moving axis (kills controller.h mutation survivors).
+aquaservo_add_test(test_control_law LABELS unit SOURCES test_control_law.cc LIBS aquaservo_core)
