@@ -49,3 +49,9 @@ aquaservo_add_test(test_null_offset LABELS unit SOURCES test_null_offset.cc LIBS
 aquaservo_add_test(test_jog LABELS unit SOURCES test_jog.cc LIBS aquaservo_app aquaservo_plant)
 # FAULT_HOLD stays supervised; the supervision observer's residual (issue 16).
 aquaservo_add_test(test_supervisor_hold LABELS unit SOURCES test_supervisor_hold.cc LIBS aquaservo_supervisor)
+# Issue 16: the debounce's arithmetic, by hand (kills a mutation survivor, docs/mutation.md).
+aquaservo_add_test(test_debounce LABELS unit SOURCES test_debounce.cc LIBS aquaservo_supervisor)
+# Issue 16: the reset out of FAULT_HOLD (kills a mutation survivor, docs/mutation.md).
+aquaservo_add_test(test_fault_hold_reset LABELS unit SOURCES test_fault_hold_reset.cc LIBS aquaservo_supervisor)
+# Issue 16: the control law term by term on a moving axis (kills controller.h mutation survivors).
+aquaservo_add_test(test_control_law LABELS unit SOURCES test_control_law.cc LIBS aquaservo_core)
