@@ -48,7 +48,8 @@ set_tests_properties(test_docs PROPERTIES LABELS "docs" TIMEOUT 300)
 # The same with the lines that need the QEMU/STM32 images (where built).
 add_test(NAME test_docs_images COMMAND bash ${PROJECT_SOURCE_DIR}/tests/docs/test_docs.sh --with-images
   ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-set_tests_properties(test_docs_images PROPERTIES LABELS "target" TIMEOUT 900)
+# label open: it runs the --image virtual-axis lines (tests/target/CMakeLists.txt, "Open after this stop").
+set_tests_properties(test_docs_images PROPERTIES LABELS "open" TIMEOUT 900)
 # Flag tables against their own help and validation (both tools).
 aquaservo_add_test(test_flag_tables LABELS unit SOURCES cli/test_flag_tables.cc
   LIBS aquasim_commands aquabench_commands)

@@ -10,14 +10,14 @@ bare_metal_build() {
   local root="$1" out="$2"
   shift 2
   local inc="" d
-  for d in core motion app protocol supervisor loop timing trace params ident; do inc="$inc -I$root/firmware/$d/include"; done
+  for d in core motion app protocol supervisor loop timing trace params ident technician; do inc="$inc -I$root/firmware/$d/include"; done
   # shellcheck disable=SC2086
   arm-none-eabi-g++ -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -ffp-contract=off \
     -fno-fast-math -ffunction-sections -fdata-sections -fno-exceptions -fno-rtti -fno-unwind-tables \
     -fno-threadsafe-statics -fno-use-cxa-atexit -O3 --param=sra-max-scalarization-size-Ospeed=32 -DNDEBUG \
     -std=c++20 -ffreestanding $inc -I"$root/hal/include" -I"$root/toolchain/startup" \
     -I"$root/tests/target" -nostartfiles -specs=nano.specs -L"$root/toolchain/ld" \
-    -T"$root/toolchain/ld/mps2_an386.ld" "$@" "$root/toolchain/startup/reset.cc" \
+    -T"$root/toolchain/ld/mps2_an386.ld" "$@" "$root/toolchain/startup/reset.cc" "$root/toolchain/startup/reset_fpu.cc" \
     "$root/toolchain/startup/vectors_mps2_an386.cc" -o "$out"
 }
 

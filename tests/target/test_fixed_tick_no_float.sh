@@ -7,7 +7,7 @@ set -u
 src=${1:?usage: test_fixed_tick_no_float.sh SOURCE_DIR}
 work=$(mktemp -d); trap 'rm -rf "$work"' EXIT
 inc=""
-for d in firmware/core firmware/loop firmware/motion firmware/supervisor firmware/timing firmware/ident firmware/params hal; do
+for d in firmware/core firmware/loop firmware/motion firmware/supervisor firmware/timing firmware/ident firmware/params firmware/technician hal; do
   inc="$inc -I$src/$d/include"
 done
 fails=0

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   }
   const std::size_t depth = std::strtoul(argv[2], nullptr, 10);
   const unsigned bits = static_cast<unsigned>(std::strtoul(argv[3], nullptr, 10));
-  CHECK(bits == 2);  // the expectation below is instantiated for the preset's value
+  CHECK(bits == 1);  // the expectation below is instantiated for the preset's value
   plant_sim::PilTarget target;
   char* open_argv[] = {argv[0], argv[1]};
   if (const int rc = test::open_qemu_target(2, open_argv, "test_timing_microbit", true, target)) return rc;
@@ -90,8 +90,8 @@ int main(int argc, char** argv) {
   std::printf("timing: %u sub-bucket bits, %u bins; compute %u ticks, %u..%u counts, %d frames\n",
               td.summary.sub_bits, td.summary.bins, td.records.compute.count, td.records.compute.min,
               td.records.compute.max, td.frames);
-  CHECK(td.summary.sub_bits == bits && td.summary.bins == timing::LogBins<2>::kCount);
-  const timing::HistogramData<> want = rebinned<2>(computes);
+  CHECK(td.summary.sub_bits == bits && td.summary.bins == timing::LogBins<1>::kCount);
+  const timing::HistogramData<> want = rebinned<1>(computes);
   CHECK(std::memcmp(&td.records.compute, &want, sizeof want) == 0);
   CHECK(td.records.latency.count == computes.size() && td.records.period.count() == computes.size() - 1);
   return test::finish("test_timing_microbit");
