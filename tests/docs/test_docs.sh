@@ -27,7 +27,8 @@
 # or STM32 image when that build does not exist; build commands (cmake,
 # bash tests/run_all.sh: this test runs inside that build). Shortened, each
 # reported: `aquabench montecarlo --plants 10000` (2 min) runs 100 plants,
-# `aquabench jitter` 1 s instead of 10 s, `identify-run --pil` 0.5 s.
+# `aquabench jitter` 1 s instead of 10 s, `identify-run --pil` 0.5 s,
+# `aquabench family-mc --draws 1000` (about 35 min) 2 draws per cylinder.
 set -u
 images=0
 [ "${1:-}" = --with-images ] && { images=1; shift; }
@@ -39,7 +40,7 @@ cp "$src/README.md" "$work/"
 cp -r "$src/docs" "$work/docs"
 mkdir -p "$work/build"
 ln -s "$build" "$work/build/host"
-for p in qemu-m4f cortex-m4f cortex-m4f-ssi; do
+for p in qemu-m4f qemu-m0 cortex-m4f cortex-m4f-ssi; do
   [ -d "$(dirname "$build")/$p" ] && ln -s "$(dirname "$build")/$p" "$work/build/$p"
 done
 fails=0; ran=0; skipped=0
@@ -82,7 +83,7 @@ for doc in "$@"; do
     fi
     n=$((n + 1))
     if [[ "$cmd" == *" [--"* ]]; then echo "skip $where (a synopsis): $cmd"; skipped=$((skipped + 1)); continue; fi
-    imgs=$(grep -oE 'build/(qemu-m4f|cortex-m4f|cortex-m4f-ssi)/bin/[A-Za-z0-9_]+\.elf' <<<"$cmd")
+    imgs=$(grep -oE 'build/(qemu-m4f|qemu-m0|cortex-m4f|cortex-m4f-ssi)/bin/[A-Za-z0-9_]+\.elf' <<<"$cmd")
     if [ -n "$imgs" ] && [ $images -eq 0 ]; then
       echo "skip $where (needs an image: test_docs_images runs it): $cmd"; skipped=$((skipped + 1)); continue
     fi
@@ -93,6 +94,7 @@ for doc in "$@"; do
     fi
     run="$cmd"
     run=${run//--plants 10000/--plants 100}
+    run=${run//family-mc --draws 1000/family-mc --draws 2}
     # The identification experiment on the QEMU image: 0.5 s of it (20 s,
     # its default, is 5 minutes of QEMU here).
     if [[ "$run" == *"identify-run --pil"* ]]; then
